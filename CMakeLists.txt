@@ -1,0 +1,58 @@
+# ILMR toolchain: the Intermediate Language for Mobile Robots.
+# Each folder is one layer with its own CMakeLists.txt; layers only reach down:
+#   grammar (language tables) <- hal (robot model, HAL interface) <- frontend
+#   <- bytecode <- vm <- runtime <- simulator <- tools.
+# All dependencies come from Debian packages through find_package; nothing is
+# downloaded at build time.
+cmake_minimum_required(VERSION 3.25)
+project(ilmr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ILMR_WERROR "Treat warnings as errors" OFF)
+option(ILMR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ILMR_BUILD_TESTS "Build the test suite" ON)
+option(ILMR_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(ILMR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(ILMR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Where the bundled data lives (robot models, worlds, skills, examples), so
+# tools run from the build tree find it without installation.
+set(ILMR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(grammar)
+add_subdirectory(hal)
+add_subdirectory(frontend)
+foreach(dir bytecode vm runtime simulator)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(tools)
+
+if(ILMR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ILMR_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+// PLACEHOLDER: replaced by the static checker.
+#include "frontend/ast.h"

@@ -1,0 +1,7 @@
+# grammar/: the language's definition. The normative EBNF (ilmr.ebnf), the
+# example tasks, and the vocabulary tables every other layer expands: the
+# command catalog, the diagnostic registry, named limits, source locations.
+# Depends on fmt only; everything else depends on it.
+add_library(ilmr_lang STATIC source.cpp diagnostics.cpp command_catalog.cpp result.cpp)
+target_include_directories(ilmr_lang PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ilmr_lang PUBLIC fmt::fmt)

@@ -1,0 +1,89 @@
+// Diagnostics: the registry expanded from diagnostics.def, the collected
+// diagnostics of a run, and their two printed forms — the
+// `file:line:col: severity: message [Id]` line editors and CI parse, and JSON.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/source.h"
+
+namespace ilmr {
+
+enum class Severity : uint8_t { Note, Warning, Error };
+
+enum class DiagId : uint16_t {
+#define DIAG(id, sev, tmpl) id,
+#include "grammar/diagnostics.def"
+  kCount
+};
+
+struct DiagInfo {
+  std::string_view name;
+  Severity severity;
+  std::string_view tmpl;
+};
+
+const DiagInfo& Info(DiagId id);
+std::string_view SeverityName(Severity s);
+// Looks an id up by its printed name; nullopt when there is none.
+std::optional<DiagId> DiagIdFromName(std::string_view name);
+
+struct FixIt {
+  SourceRange range;
+  std::string replacement;
+};
+
+struct Diagnostic {
+  DiagId id{};
+  Severity severity = Severity::Error;
+  SourceRange range;
+  std::string message;
+  struct Note {
+    SourceRange range;
+    std::string message;
+  };
+  std::vector<Note> notes;
+  std::optional<FixIt> fixit;
+};
+
+class DiagnosticEngine {
+ public:
+  // Emits `id` at `range` with the template's placeholders filled from args.
+  template <typename... Args>
+  Diagnostic& Emit(DiagId id, SourceRange range, const Args&... args) {
+    return Add(id, range, fmt::format(fmt::runtime(Info(id).tmpl), args...));
+  }
+  Diagnostic& Add(DiagId id, SourceRange range, std::string message);
+
+  const std::vector<Diagnostic>& All() const { return diags_; }
+  size_t ErrorCount() const { return errors_; }
+  size_t WarningCount() const { return warnings_; }
+  bool HasErrors() const { return errors_ > 0; }
+  void Clear();
+  // Moves every diagnostic of `other` into this engine.
+  void Absorb(DiagnosticEngine&& other);
+
+ private:
+  std::vector<Diagnostic> diags_;
+  size_t errors_ = 0;
+  size_t warnings_ = 0;
+};
+
+// `file:line:col: error: message [Id]` followed by its notes, one per line.
+std::string FormatText(const SourceManager& sm, const Diagnostic& d);
+// One JSON object: file, range {start, end} with 1-based line/col, severity,
+// id, message, notes, and fixit {range, replacement} where known.
+std::string FormatJson(const SourceManager& sm, const Diagnostic& d);
+std::string JsonEscape(std::string_view s);
+
+// "did you mean `x`?" against a list of candidates (edit distance); empty when
+// nothing is close. Case-insensitive.
+std::string DidYouMean(std::string_view word, const std::vector<std::string_view>& candidates);
+size_t EditDistance(std::string_view a, std::string_view b);
+
+}  // namespace ilmr

@@ -1,0 +1,35 @@
+// Result<T>: a value or an error message, for errors that cross a library
+// boundary (file I/O, image loading). Exceptions are for programmer errors.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace ilmr {
+
+struct Error {
+  std::string message;
+};
+
+template <typename T>
+class Result {
+ public:
+  Result(T value) : v_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(Error e) : v_(std::move(e)) {}      // NOLINT(google-explicit-constructor)
+  bool ok() const { return v_.index() == 0; }
+  explicit operator bool() const { return ok(); }
+  T& value() { return std::get<0>(v_); }
+  const T& value() const { return std::get<0>(v_); }
+  T& operator*() { return value(); }
+  T* operator->() { return &value(); }
+  const std::string& error() const { return std::get<1>(v_).message; }
+
+ private:
+  std::variant<T, Error> v_;
+};
+
+// Reads a whole file; the error names the file and the reason.
+Result<std::string> ReadFile(const std::string& path);
+
+}  // namespace ilmr

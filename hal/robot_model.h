@@ -1,0 +1,94 @@
+// The robot model (seed Figure 31/39, ROBO.INI): what the robot has and what
+// it may do. The static checker reads its ranges, the runtime its control
+// parameters, the simulator its geometry and vehicle kind. Loading never
+// fails: a missing or corrupt file, or a bad line, falls back to the built-in
+// defaults with a warning naming file, line and what was assumed.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/diagnostics.h"
+#include "grammar/source.h"
+
+namespace ilmr {
+
+enum class VehicleKind : uint8_t { FrontSteered, Articulated, DiffDrive };
+
+// [SENSORSANDACTUATORS] row: name id min max count.
+struct DeviceSpec {
+  std::string name;  // lowercase
+  int id = 0;
+  double min = 0;
+  double max = 0;
+  int count = 1;
+};
+
+// [OBJECTS] row: a recognisable object and its parameters (e.g. colour, size).
+struct ObjectSpec {
+  std::string name;
+  std::vector<std::string> params;
+};
+
+struct RobotModel {
+  std::string name = "moro";
+  std::string source;  // file it came from, or "built-in"
+  VehicleKind vehicle = VehicleKind::FrontSteered;
+
+  std::vector<DeviceSpec> devices;
+  std::vector<ObjectSpec> objects;
+  std::map<std::string, double> colors;
+  std::map<std::string, double> identifiers;
+  // Every [PARAMETERS] entry, known or not, by lowercase name.
+  std::map<std::string, double> parameters;
+
+  // Known parameters, typed (mirrors of `parameters`, filled by the loader).
+  double max_time_to_search = 10;   // s
+  double default_speed = 0.3;       // m/s
+  double max_speed = 0.8;           // m/s
+  double pos_interval = 0.5;        // m, spacing of recorded path points
+  double max_curvature = 1.333;     // 1/m (moro: turning diameter 1.5 m)
+  double curinc = 1.0;              // 1/m/s, maximum curvature rate
+  double robot_length = 1.2;        // m
+  double robot_width = 0.6;         // m
+  double followwall_d = 1.0;        // m
+  double bs_security = 1.0;         // m, security distance of the scanner
+  double link_distance = 0.5;       // m left when the next movement may link
+  double pose_tolerance = 0.5;      // m, `==` between two poses
+  double approach_d = 0.5;          // m, default distance of approach()
+  double max_accel = 0.5;           // m/s^2
+  double steering_lag = 0.1;        // s, first-order lag of the steering
+  double scanner_range = 30.0;      // m
+  double scanner_noise = 0.01;      // m, standard deviation
+  double low_battery = 24.0;        // V
+  double body_roll_min = -30, body_roll_max = 30;    // deg
+  double body_pitch_min = -30, body_pitch_max = 30;  // deg
+  double clearance_min = 0, clearance_max = 1;       // m
+
+  const DeviceSpec* FindDevice(std::string_view name) const;
+  const DeviceSpec* FindDeviceById(int id) const;
+  const ObjectSpec* FindObject(std::string_view name) const;
+  std::optional<double> FindIdentifier(std::string_view name) const;
+  std::optional<double> FindParameter(std::string_view name) const;
+  // A stable 64-bit hash of everything above; program images carry it.
+  uint64_t Fingerprint() const;
+};
+
+// The names of the bundled robots: moro, workpartner, diffdrive.
+std::vector<std::string_view> BundledRobotNames();
+// The ROBO.INI text of a bundled robot, or nullopt.
+std::optional<std::string_view> BundledRobotText(std::string_view name);
+
+// Parses ROBO.INI text. Bad lines become warnings in `diags` (file `file`).
+RobotModel ParseRobotModel(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
+// `--robot NAME|FILE`: a bundled name, else a file path. A missing file gives
+// ModelFileMissing and the moro defaults; an unknown bare name (no `/` or
+// `.`) gives ModelUnknownRobot and nullopt.
+std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceManager& sm,
+                                         DiagnosticEngine& diags);
+
+}  // namespace ilmr

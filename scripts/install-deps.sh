@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs what ILMR needs to build and test, from Debian 12's packages, and
+# only what is missing (so a second run costs nothing). Run as root.
+set -euo pipefail
+packages=(g++ cmake ninja-build pkg-config libeigen3-dev libcli11-dev libfmt-dev
+          libgtest-dev libgmock-dev libbenchmark-dev lua5.4)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "ilmr: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
