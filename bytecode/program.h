@@ -1,0 +1,105 @@
+// A lowered ILMR program: code, constant and string pools, the variable
+// table, the call-site table (every `[v =] cmd(args)` in the task), the block
+// table (every nested block a fiber can run), and the skill table. This is
+// what the VM runs and what an .ilmrb image stores; it is self-contained
+// (source positions are file/line/col, not pointers into a SourceManager).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grammar/command_catalog.h"
+
+namespace ilmr {
+
+enum class OpCode : uint8_t {
+#define OP(name, operands, effect, meaning) name,
+#include "bytecode/opcodes.def"
+  kCount
+};
+
+// Variable fields (seed Table 8, plus ok): LoadV's field operand.
+enum class Field : uint8_t { Status, X, Y, H, Value, Dist, Ok, kCount };
+// How a command or construct ended; the `ok` field holds it.
+enum class Outcome : uint8_t { None = 0, Done = 1, Broken = 2, Failed = 3 };
+
+struct SourcePos {
+  uint32_t file = 0;  // index into Program::files
+  uint32_t line = 0;
+  uint32_t col = 0;
+};
+
+// One argument of a call site, as the checker resolved it.
+struct SiteArg {
+  enum class Kind : uint8_t {
+    Const,     // number: constant value in `number`
+    Expr,      // number: evaluate the code at `index` (ends with Ret) when the command starts
+    Variable,  // a whole variable: `index` is the variable
+    Local,     // a skill parameter used as a number: `index` is the local slot
+    Word,      // keyword / name / object / identifier / text: `index` is a string
+    Device,    // a model device: `index` is its id, `word` its name string
+  };
+  Kind kind = Kind::Const;
+  uint8_t param = 0;     // index of the parameter in the matched form
+  uint32_t index = 0;
+  double number = 0;
+};
+
+struct CallSite {
+  CommandId command = CommandId::kCount;
+  uint8_t form = 0;
+  int32_t binding = -1;  // variable index or -1
+  uint32_t text = 0;     // string index: the statement's source text, lowercase (break matching)
+  SourcePos pos;
+  std::vector<SiteArg> args;
+};
+
+enum class BlockKind : uint8_t {
+  Main,   // the task's top level: forks its blocks
+  Plain,  // a block of statements
+  If,     // guard loop then body
+  While,  // loop
+  Skill,  // a skill body's top level
+};
+
+struct BlockInfo {
+  uint32_t entry = 0;  // code offset
+  BlockKind kind = BlockKind::Plain;
+  int32_t binding = -1;  // variable bound to a while, or -1
+  uint32_t label = 0;    // string index: "while", "if", skill name, ...
+  SourcePos pos;
+  bool priority = false;  // first statement is `priority = highest`
+};
+
+struct SkillInfo {
+  uint32_t name = 0;     // string index
+  uint32_t nparams = 0;
+  uint32_t block = 0;    // BlockInfo index of its body (kind Skill)
+};
+
+struct Program {
+  static constexpr uint32_t kNoBlock = UINT32_MAX;
+  std::vector<uint32_t> code;  // opcode words and operand words
+  std::vector<double> constants;
+  std::vector<std::string> strings;
+  std::vector<std::string> variables;  // lowercase names
+  std::vector<std::string> files;
+  std::vector<CallSite> sites;
+  std::vector<BlockInfo> blocks;
+  std::vector<SkillInfo> skills;
+  uint32_t main_block = kNoBlock;
+  uint64_t model_fingerprint = 0;
+};
+
+struct OpInfo {
+  const char* name;
+  const char* operands;  // one letter per operand word
+  const char* effect;
+  const char* meaning;
+};
+const OpInfo& Info(OpCode op);
+// Number of code words of an instruction (1 + operands).
+uint32_t InstrWords(OpCode op);
+
+}  // namespace ilmr
