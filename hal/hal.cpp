@@ -1,0 +1,281 @@
+// The checking layer of the HAL: readings are handed out only when they are
+// there, recent and finite; writes are refused when they exceed the robot
+// model's limits. Every refusal and every sensor fault becomes a HalReport
+// with the registry's diagnostic text.
+#include "hal/hal.h"
+
+#include <cmath>
+
+namespace ilmr::hal {
+
+std::string_view RequestKindName(RequestKind k) {
+  switch (k) {
+    case RequestKind::Actuator:
+      return "actuator";
+    case RequestKind::Manipulate:
+      return "manipulate";
+    case RequestKind::MoveMode:
+      return "movemode";
+    case RequestKind::LocMode:
+      return "locmode";
+    case RequestKind::BodyPose:
+      return "bodypose";
+  }
+  return "?";
+}
+
+namespace {
+// The locmode keywords, in LocMode order (the catalog's choices for locmode).
+constexpr std::string_view kLocModeNames[] = {"automatic", "scanner", "gps", "odo"};
+// The manipulation tasks (the catalog's choices for manipulate).
+constexpr std::string_view kManipulateTasks[] = {"take", "leave", "getball", "giveball"};
+}  // namespace
+
+std::string_view LocModeName(LocMode m) {
+  return kLocModeNames[static_cast<int>(m)];
+}
+
+std::optional<LocMode> LocModeFromName(std::string_view name) {
+  for (int i = 0; i < 4; ++i) {
+    if (kLocModeNames[i] == name) return static_cast<LocMode>(i);
+  }
+  return std::nullopt;
+}
+
+std::string_view SensorName(SensorId s) {
+  switch (s) {
+    case SensorId::Odometry:
+      return "odometry";
+    case SensorId::Scanner:
+      return "scanner";
+    case SensorId::NavFix:
+      return "navigation";
+    case SensorId::Battery:
+      return "battery";
+    case SensorId::Camera:
+      return "camera";
+    case SensorId::Device:
+      return "device";
+  }
+  return "?";
+}
+
+namespace {
+bool Finite(const Pose& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.h);
+}
+}  // namespace
+
+bool AllFinite(const Odometry& v) {
+  return Finite(v.pose) && std::isfinite(v.speed) && std::isfinite(v.curvature) &&
+         std::isfinite(v.distance);
+}
+bool AllFinite(const LaserScan& v) {
+  for (double r : v.ranges) {
+    if (!std::isfinite(r)) return false;
+  }
+  return Finite(v.origin) && std::isfinite(v.max_range);
+}
+bool AllFinite(const NavFix& v) {
+  return Finite(v.pose);
+}
+bool AllFinite(const BatteryState& v) {
+  return std::isfinite(v.voltage);
+}
+bool AllFinite(const std::vector<TargetSighting>& v) {
+  for (const auto& t : v) {
+    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.bearing) ||
+        !std::isfinite(t.distance) || !std::isfinite(t.width)) {
+      return false;
+    }
+  }
+  return true;
+}
+bool AllFinite(double v) {
+  return std::isfinite(v);
+}
+
+Hal::Hal(RobotBackend& backend, const RobotModel& model, HalConfig config)
+    : backend_(backend), model_(model), config_(config) {}
+
+template <typename T>
+SensorRead<T> Hal::Check(SensorId s, const std::optional<Reading<T>>& r, double max_age,
+                         std::string_view name) {
+  SensorRead<T> out;
+  const int slot = static_cast<int>(s);
+  if (!r) return out;
+  out.age = Now() - r->stamp;
+  if (!AllFinite(r->value) || !std::isfinite(r->stamp)) {
+    out.status = ReadStatus::NonFinite;
+    if (!faulty_[slot]) {
+      reports_.push_back({DiagId::RunSensorNonFinite,
+                          fmt::format(fmt::runtime(Info(DiagId::RunSensorNonFinite).tmpl), name),
+                          Now(), s});
+    }
+    faulty_[slot] = true;
+    return out;
+  }
+  if (out.age > max_age) {
+    out.status = ReadStatus::Stale;
+    if (!faulty_[slot]) {
+      reports_.push_back({DiagId::RunSensorStale,
+                          fmt::format(fmt::runtime(Info(DiagId::RunSensorStale).tmpl), name,
+                                      fmt::format("{:.2f}", out.age)),
+                          Now(), s});
+    }
+    faulty_[slot] = true;
+    return out;
+  }
+  faulty_[slot] = false;
+  out.status = ReadStatus::Ok;
+  out.is_new = r->seq != last_seq_[slot];
+  last_seq_[slot] = r->seq;
+  out.reading = r;
+  return out;
+}
+
+SensorRead<Odometry> Hal::ReadOdometry() {
+  return Check(SensorId::Odometry, backend_.LatestOdometry(), config_.max_odometry_age,
+               SensorName(SensorId::Odometry));
+}
+SensorRead<LaserScan> Hal::ReadScan() {
+  return Check(SensorId::Scanner, backend_.LatestScan(), config_.max_scan_age,
+               SensorName(SensorId::Scanner));
+}
+SensorRead<NavFix> Hal::ReadFix() {
+  return Check(SensorId::NavFix, backend_.LatestFix(), config_.max_fix_age,
+               SensorName(SensorId::NavFix));
+}
+SensorRead<BatteryState> Hal::ReadBattery() {
+  return Check(SensorId::Battery, backend_.LatestBattery(), config_.max_battery_age,
+               SensorName(SensorId::Battery));
+}
+SensorRead<std::vector<TargetSighting>> Hal::ReadTargets() {
+  return Check(SensorId::Camera, backend_.LatestTargets(), config_.max_camera_age,
+               SensorName(SensorId::Camera));
+}
+SensorRead<double> Hal::ReadDevice(std::string_view name) {
+  return Check(SensorId::Device, backend_.LatestDevice(name), config_.max_device_age, name);
+}
+
+Verdict Hal::Refuse(DiagId id, std::string reason) {
+  reports_.push_back({id, reason, Now(), SensorId::Device});
+  return Verdict::Refuse(id, std::move(reason));
+}
+
+namespace {
+std::string Fill(DiagId id, auto&&... args) {
+  return fmt::format(fmt::runtime(Info(id).tmpl), args...);
+}
+}  // namespace
+
+Verdict Hal::Drive(double speed, double curvature) {
+  if (!std::isfinite(speed) || std::abs(speed) > model_.max_speed) {
+    return Refuse(DiagId::RunSpeedAboveMax,
+                  Fill(DiagId::RunSpeedAboveMax, speed, model_.max_speed));
+  }
+  if (!std::isfinite(curvature) || std::abs(curvature) > model_.max_curvature) {
+    return Refuse(DiagId::RunCurvatureAboveMax,
+                  Fill(DiagId::RunCurvatureAboveMax, curvature, model_.max_curvature));
+  }
+  last_drive_ = {speed, curvature};
+  backend_.SetDrive(last_drive_);
+  return Verdict::Accept();
+}
+
+void Hal::Stop() {
+  last_drive_.speed = 0;
+  backend_.SetDrive(last_drive_);
+}
+
+Verdict Hal::Locate(const Pose& pose) {
+  if (!Finite(pose)) {
+    return Refuse(DiagId::RunInputRefused,
+                  Fill(DiagId::RunInputRefused, "locate() with a non-finite pose"));
+  }
+  backend_.SetPose(pose);
+  return Verdict::Accept();
+}
+
+Verdict Hal::CheckActuator(const Request& r) const {
+  const DeviceSpec* dev = model_.FindDevice(r.name);
+  if (dev == nullptr || !dev->IsActuator()) {
+    return Verdict::Refuse(
+        DiagId::RunInputRefused,
+        Fill(DiagId::RunInputRefused, fmt::format("the robot has no actuator `{}`", r.name)));
+  }
+  if (!std::isfinite(r.value) || r.value < dev->min || r.value > dev->max) {
+    return Verdict::Refuse(DiagId::RunValueOutOfRange,
+                           Fill(DiagId::RunValueOutOfRange, fmt::format("`{}` value", r.name),
+                                r.value, dev->min, dev->max));
+  }
+  return Verdict::Accept();
+}
+
+Verdict Hal::CheckBodyPose(const Request& r) const {
+  struct Axis {
+    const std::optional<double>& v;
+    std::string_view what;
+    double lo, hi;
+  };
+  const Axis axes[] = {
+      {r.roll_deg, "roll (deg)", model_.body_roll_min, model_.body_roll_max},
+      {r.pitch_deg, "pitch (deg)", model_.body_pitch_min, model_.body_pitch_max},
+      {r.clearance_m, "clearance (m)", model_.clearance_min, model_.clearance_max}};
+  for (const Axis& a : axes) {
+    if (a.v && (!std::isfinite(*a.v) || *a.v < a.lo || *a.v > a.hi)) {
+      return Verdict::Refuse(DiagId::RunValueOutOfRange,
+                             Fill(DiagId::RunValueOutOfRange, a.what, *a.v, a.lo, a.hi));
+    }
+  }
+  return Verdict::Accept();
+}
+
+Verdict Hal::CheckMode(const Request& r) const {
+  auto refuse = [&](std::string why) {
+    return Verdict::Refuse(DiagId::RunInputRefused, Fill(DiagId::RunInputRefused, why));
+  };
+  switch (r.kind) {
+    case RequestKind::LocMode:
+      if (!LocModeFromName(r.name)) return refuse(fmt::format("unknown locmode `{}`", r.name));
+      break;
+    case RequestKind::Manipulate:
+      for (std::string_view t : kManipulateTasks) {
+        if (t == r.name) return Verdict::Accept();
+      }
+      return refuse(fmt::format("unknown manipulation task `{}`", r.name));
+    case RequestKind::MoveMode:
+      if (r.name.empty() || !model_.FindIdentifier(r.name)) {
+        return refuse(fmt::format("the robot model has no movement mode `{}`", r.name));
+      }
+      break;
+    default:
+      break;
+  }
+  return Verdict::Accept();
+}
+
+Verdict Hal::Submit(const Request& request, RequestId* id) {
+  Verdict v;
+  switch (request.kind) {
+    case RequestKind::Actuator:
+      v = CheckActuator(request);
+      break;
+    case RequestKind::BodyPose:
+      v = CheckBodyPose(request);
+      break;
+    default:
+      v = CheckMode(request);
+      break;
+  }
+  if (!v) {
+    reports_.push_back({v.id, v.reason, Now(), SensorId::Device});
+    return v;
+  }
+  const RequestId rid = next_request_++;
+  if (id != nullptr) *id = rid;
+  backend_.Submit(rid, request);
+  return v;
+}
+
+}  // namespace ilmr::hal

@@ -1,0 +1,267 @@
+// The hardware abstraction layer: the robot-independent interface the runtime
+// talks to, after the seed's intermediate process and shared memory (4.2.1–
+// 4.2.2.1, Figures 22–24). A robot (the simulator, a real vehicle) implements
+// `RobotBackend`; the runtime holds a `Hal`, the one checking layer in front of
+// it. Everything is asynchronous as in the seed: a backend publishes its latest
+// readings with a timestamp and sequence number, and the runtime looks at them
+// each tick; a reading that is not there yet is simply looked at again next
+// tick. `Hal` reports stale or non-finite readings (RunSensorStale,
+// RunSensorNonFinite) instead of handing them out, and refuses requests that
+// could harm the robot (speed, curvature, actuator and body-pose ranges of the
+// robot model) with a reason. Time is virtual: only `Now()` tells it.
+//
+// Units: metres, seconds, radians (heading 0 = +x, counter-clockwise
+// positive), metres per second, 1/m for curvature (positive turns left).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/diagnostics.h"
+#include "hal/robot_model.h"
+
+namespace ilmr::hal {
+
+// A planar pose; the same layout as the runtime's motion::Pose2.
+struct Pose {
+  double x = 0;
+  double y = 0;
+  double h = 0;
+};
+
+// One published value: when it was measured (virtual time, s) and a sequence
+// number that grows by one with each new value of that sensor (so a reader can
+// tell a new reading from the one it already used).
+template <typename T>
+struct Reading {
+  T value{};
+  double stamp = 0;
+  uint64_t seq = 0;
+};
+
+// The dead-reckoned state (seed SensorData x_pos, y_pos, h_pos, speed,
+// distance): equation (1) at 10 Hz, corrected by navigation fixes.
+struct Odometry {
+  Pose pose;
+  double speed = 0;      // m/s, negative when reversing
+  double curvature = 0;  // 1/m, the vehicle's actual (measured) curvature
+  double distance = 0;   // m, odometer: total |ds| since start
+};
+
+// A 2D laser scan (Sick LMS 291 as in the seed): kBeams beams from −90° (right)
+// to +90° (left) of the heading, kBeams−1 steps of 0.5°. A range equal to
+// `max_range` means no echo. `origin` is the scanner's pose in the
+// dead-reckoning frame when the scan was taken.
+struct LaserScan {
+  static constexpr int kBeams = 361;
+  static constexpr double kFirstAngle = -1.5707963267948966;  // −π/2
+  static constexpr double kStep = 3.141592653589793 / (kBeams - 1);
+  std::array<double, kBeams> ranges{};
+  double max_range = 30;
+  Pose origin;
+  static double BeamAngle(int i) { return kFirstAngle + i * kStep; }
+};
+
+// A navigation fix (the navigation subsystem's pose, 2 Hz in the seed).
+struct NavFix {
+  Pose pose;
+  double sigma_xy = 0.01;   // m, its stated accuracy
+  double sigma_h = 0.0035;  // rad
+};
+
+struct BatteryState {
+  double voltage = 0;
+  bool charging = false;
+};
+
+// A coloured target seen by the camera (seed SensorData targ_x, targ_y,
+// targ_a, targ_w): its position in the dead-reckoning frame, bearing relative
+// to the heading and apparent width.
+struct TargetSighting {
+  std::string color;
+  double x = 0;
+  double y = 0;
+  double bearing = 0;  // rad
+  double distance = 0;
+  double width = 0;  // m
+};
+
+// The drive command: the only motion output. The backend applies it through
+// its own limits (acceleration, curvature rate, steering lag) and keeps it
+// until the next one.
+struct DriveCommand {
+  double speed = 0;      // m/s
+  double curvature = 0;  // 1/m
+};
+
+// A request that needs an acknowledgement from the robot.
+enum class RequestKind : uint8_t { Actuator, Manipulate, MoveMode, LocMode, BodyPose };
+std::string_view RequestKindName(RequestKind k);
+
+enum class LocMode : uint8_t { Automatic, Scanner, Gps, Odo };
+std::string_view LocModeName(LocMode m);
+std::optional<LocMode> LocModeFromName(std::string_view name);
+
+struct Request {
+  RequestKind kind = RequestKind::Actuator;
+  // Actuator: device name; Manipulate: take|leave|getball|giveball;
+  // MoveMode: identifier (wheels, rolking, …); LocMode: automatic|scanner|gps|odo.
+  std::string name;
+  double value = 0;  // Actuator: reference value; MoveMode: the identifier's value
+  // BodyPose: any of the three may be left out.
+  std::optional<double> roll_deg, pitch_deg, clearance_m;
+};
+
+using RequestId = uint64_t;
+
+struct Ack {
+  RequestId id = 0;
+  bool ok = false;
+  std::string reason;  // why not, when !ok
+  double stamp = 0;
+};
+
+// What a robot implements. All reads are cheap and never block; nullopt means
+// "nothing published yet". Writes are latched or queued and never block.
+class RobotBackend {
+ public:
+  virtual ~RobotBackend() = default;
+  virtual double Now() const = 0;
+  virtual std::optional<Reading<Odometry>> LatestOdometry() const = 0;
+  virtual std::optional<Reading<LaserScan>> LatestScan() const = 0;
+  virtual std::optional<Reading<NavFix>> LatestFix() const = 0;
+  virtual std::optional<Reading<BatteryState>> LatestBattery() const = 0;
+  virtual std::optional<Reading<std::vector<TargetSighting>>> LatestTargets() const = 0;
+  // Any other device of the robot model by name (gyro, laser, an actuator's
+  // current value); nullopt when it has none or none yet.
+  virtual std::optional<Reading<double>> LatestDevice(std::string_view name) const = 0;
+  virtual void SetDrive(const DriveCommand& cmd) = 0;
+  // locate(x, y, h): the dead-reckoning pose (and the frame fixes are given
+  // in) becomes `pose` now.
+  virtual void SetPose(const Pose& pose) = 0;
+  // Requests are already checked by Hal; the backend acknowledges them later.
+  virtual void Submit(RequestId id, const Request& request) = 0;
+  // The acknowledgement of `id` once it is there (then it is consumed).
+  virtual std::optional<Ack> TakeAck(RequestId id) = 0;
+};
+
+// Which reading a check is about (names as the diagnostics print them).
+enum class SensorId : uint8_t { Odometry, Scanner, NavFix, Battery, Camera, Device };
+std::string_view SensorName(SensorId s);
+
+enum class ReadStatus : uint8_t {
+  Ok,         // a usable reading (maybe the same one as last tick: see is_new)
+  Pending,    // nothing published yet: look again next tick
+  Stale,      // older than the allowed age: not handed out
+  NonFinite,  // NaN or infinite values: not handed out
+};
+
+template <typename T>
+struct SensorRead {
+  ReadStatus status = ReadStatus::Pending;
+  std::optional<Reading<T>> reading;  // set only when status == Ok
+  bool is_new = false;                // a sequence number not handed out before
+  double age = 0;                     // s, of the latest published reading
+  bool ok() const { return status == ReadStatus::Ok; }
+  const T& value() const { return reading->value; }
+};
+
+// Allowed ages of readings before they count as stale (s). The defaults give
+// several missed periods of the seed's rates (odometry 10 Hz, fix 2 Hz).
+struct HalConfig {
+  double max_odometry_age = 0.5;
+  double max_scan_age = 1.5;
+  double max_fix_age = 2.0;
+  double max_battery_age = 5.0;
+  double max_camera_age = 1.5;
+  double max_device_age = 2.0;
+};
+
+// A problem the Hal detected: a stale or non-finite reading, or a refused
+// request. `message` is the diagnostic's text, `id` its registry id.
+struct HalReport {
+  DiagId id{};
+  std::string message;
+  double stamp = 0;
+  SensorId sensor = SensorId::Device;
+};
+
+// The verdict on a write: accepted, or refused with the diagnostic saying why.
+struct Verdict {
+  bool ok = true;
+  DiagId id{};
+  std::string reason;
+  explicit operator bool() const { return ok; }
+  static Verdict Accept() { return {}; }
+  static Verdict Refuse(DiagId id, std::string reason) { return {false, id, std::move(reason)}; }
+};
+
+// The checking layer: the one place readings are validated and harmful
+// requests refused. Not thread-safe; the runtime calls it from its tick.
+class Hal {
+ public:
+  Hal(RobotBackend& backend, const RobotModel& model, HalConfig config = {});
+
+  double Now() const { return backend_.Now(); }
+  const RobotModel& Model() const { return model_; }
+  const HalConfig& Config() const { return config_; }
+
+  SensorRead<Odometry> ReadOdometry();
+  SensorRead<LaserScan> ReadScan();
+  SensorRead<NavFix> ReadFix();
+  SensorRead<BatteryState> ReadBattery();
+  SensorRead<std::vector<TargetSighting>> ReadTargets();
+  SensorRead<double> ReadDevice(std::string_view name);
+
+  // Speed within ±max_speed and |curvature| within max_curvature, both
+  // finite; a refused command leaves the previous one in force.
+  Verdict Drive(double speed, double curvature);
+  // A controlled stop: speed 0, curvature kept (the backend decelerates).
+  void Stop();
+  const DriveCommand& LastDrive() const { return last_drive_; }
+  Verdict Locate(const Pose& pose);
+
+  // Checks the request against the robot model; on success it goes to the
+  // backend and `id` is where its acknowledgement will come.
+  Verdict Submit(const Request& request, RequestId* id);
+  // nullopt while the robot has not acknowledged yet.
+  std::optional<Ack> PollAck(RequestId id) { return backend_.TakeAck(id); }
+
+  // Everything detected so far, oldest first. A sensor is reported once when
+  // it turns stale or non-finite, and again only after it recovered.
+  const std::vector<HalReport>& Reports() const { return reports_; }
+  // Whether the last read of `s` was stale or non-finite.
+  bool Faulty(SensorId s) const { return faulty_[static_cast<int>(s)]; }
+
+ private:
+  template <typename T>
+  SensorRead<T> Check(SensorId s, const std::optional<Reading<T>>& r, double max_age,
+                      std::string_view name);
+  Verdict Refuse(DiagId id, std::string reason);
+  Verdict CheckActuator(const Request& r) const;
+  Verdict CheckBodyPose(const Request& r) const;
+  Verdict CheckMode(const Request& r) const;
+
+  RobotBackend& backend_;
+  RobotModel model_;
+  HalConfig config_;
+  DriveCommand last_drive_;
+  std::vector<HalReport> reports_;
+  std::array<uint64_t, 6> last_seq_{};
+  std::array<bool, 6> faulty_{};
+  RequestId next_request_ = 1;
+};
+
+// Whether every number in a reading is finite (the NaN check of Hal).
+bool AllFinite(const Odometry& v);
+bool AllFinite(const LaserScan& v);
+bool AllFinite(const NavFix& v);
+bool AllFinite(const BatteryState& v);
+bool AllFinite(const std::vector<TargetSighting>& v);
+bool AllFinite(double v);
+
+}  // namespace ilmr::hal
