@@ -1,0 +1,272 @@
+// The ILMR lexer (see lexer.h). It walks the file one line at a time: a line
+// too long, or holding a NUL byte, is one Error token; otherwise the line is
+// cut into tokens by LexLine. Productions quoted here are the lexical rules of
+// grammar/ilmr.ebnf.
+#include "frontend/lexer.h"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <string>
+
+#include "grammar/limits.h"
+
+namespace ilmr {
+namespace {
+
+constexpr std::array<std::string_view, 0
+#define TOKEN(name, spelling) +1
+#include "frontend/tokens.def"
+                     >
+    kTokenNames = {
+#define TOKEN(name, spelling) spelling,
+#include "frontend/tokens.def"
+};
+
+struct KeywordRow {
+  std::string_view word;
+  TokenKind kind;
+};
+
+constexpr KeywordRow kKeywords[] = {
+#define TOKEN(name, spelling)
+#define KEYWORD(name, word) {word, TokenKind::name},
+#include "frontend/tokens.def"
+};
+
+bool IsSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
+bool IsLetter(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) != 0;
+}
+bool IsDigit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
+bool IsWordChar(char c) {
+  return IsLetter(c) || IsDigit(c) || c == '_';
+}
+
+bool EqualNoCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  }
+  return true;
+}
+
+// A character as a message shows it: itself when printable, else `\xNN`.
+std::string Printable(char c) {
+  auto u = static_cast<unsigned char>(c);
+  if (u >= 0x20 && u < 0x7f) return std::string(1, c);
+  static constexpr char kHex[] = "0123456789abcdef";
+  return std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
+}
+
+class Lexer {
+ public:
+  Lexer(const SourceManager& sm, FileId file, DiagnosticEngine& diags)
+      : file_(file), text_(sm.File(file).Text()), diags_(diags) {}
+
+  std::vector<Token> Run();
+
+ private:
+  void LexLine(uint32_t begin, uint32_t end);
+  bool LineIsBlank(uint32_t begin, uint32_t end) const;
+  bool CheckLineWhole(uint32_t begin, uint32_t end);
+  uint32_t LexToken(uint32_t i, uint32_t end);
+  uint32_t LexWord(uint32_t i, uint32_t end);
+  uint32_t LexNumber(uint32_t i, uint32_t end);
+  uint32_t LexOperator(uint32_t i, uint32_t end);
+  uint32_t LexRawText(uint32_t i, uint32_t end);
+  void ErrorRest(uint32_t i, uint32_t end);
+  void Push(TokenKind kind, uint32_t begin, uint32_t end, double number = 0);
+
+  FileId file_;
+  std::string_view text_;
+  DiagnosticEngine& diags_;
+  std::vector<Token> tokens_;
+  // Set once the current line has had its one lexical diagnostic.
+  bool line_failed_ = false;
+};
+
+std::vector<Token> Lexer::Run() {
+  uint32_t size = static_cast<uint32_t>(text_.size());
+  uint32_t begin = 0;
+  while (begin < size) {
+    size_t nl = text_.find('\n', begin);
+    uint32_t end = nl == std::string_view::npos ? size : static_cast<uint32_t>(nl);
+    LexLine(begin, end);
+    begin = end + 1;
+  }
+  Push(TokenKind::Eof, size, size);
+  return std::move(tokens_);
+}
+
+void Lexer::Push(TokenKind kind, uint32_t begin, uint32_t end, double number) {
+  tokens_.push_back({kind, {file_, begin, end}, text_.substr(begin, end - begin), number});
+}
+
+bool Lexer::LineIsBlank(uint32_t begin, uint32_t end) const {
+  for (uint32_t i = begin; i < end; ++i) {
+    if (!IsSpace(text_[i])) return false;
+  }
+  return true;
+}
+
+// The checks on a line as a whole: its length and NUL bytes. On failure the
+// line becomes one Error token.
+bool Lexer::CheckLineWhole(uint32_t begin, uint32_t end) {
+  if (end - begin > limits::kMaxLineBytes) {
+    diags_.Emit(DiagId::LexLineTooLong, {file_, begin, end}, end - begin, limits::kMaxLineBytes);
+    Push(TokenKind::Error, begin, end);
+    return false;
+  }
+  size_t nul = text_.substr(begin, end - begin).find('\0');
+  if (nul != std::string_view::npos) {
+    uint32_t at = begin + static_cast<uint32_t>(nul);
+    diags_.Emit(DiagId::LexNulByte, {file_, at, at + 1});
+    Push(TokenKind::Error, begin, end);
+    return false;
+  }
+  return true;
+}
+
+// line = blank_line | { token } [ comment ] NL ;
+void Lexer::LexLine(uint32_t begin, uint32_t end) {
+  if (LineIsBlank(begin, end)) {
+    Push(TokenKind::BlankLine, begin, end);
+    return;
+  }
+  line_failed_ = false;
+  if (CheckLineWhole(begin, end)) {
+    uint32_t i = begin;
+    while (i < end && !line_failed_) {
+      if (IsSpace(text_[i])) {
+        ++i;
+      } else if (text_[i] == '/' && i + 1 < end && text_[i + 1] == '/') {
+        // comment = "//" { any character } ;
+        break;
+      } else {
+        i = LexToken(i, end);
+      }
+    }
+  }
+  Push(TokenKind::Newline, end, end);
+}
+
+uint32_t Lexer::LexToken(uint32_t i, uint32_t end) {
+  char c = text_[i];
+  if (IsLetter(c)) return LexWord(i, end);
+  if (IsDigit(c) || (c == '.' && i + 1 < end && IsDigit(text_[i + 1]))) return LexNumber(i, end);
+  return LexOperator(i, end);
+}
+
+// Records the line's lexical error as one Error token up to the line's end.
+void Lexer::ErrorRest(uint32_t i, uint32_t end) {
+  Push(TokenKind::Error, i, end);
+  line_failed_ = true;
+}
+
+// name = letter { letter | digit | "_" } ;
+uint32_t Lexer::LexWord(uint32_t i, uint32_t end) {
+  uint32_t j = i;
+  while (j < end && IsWordChar(text_[j])) ++j;
+  std::string_view word = text_.substr(i, j - i);
+  Push(KeywordKind(word), i, j);
+  if (!EqualNoCase(word, "break")) return j;
+  uint32_t k = j;
+  while (k < end && IsSpace(text_[k])) ++k;
+  return k < end && text_[k] == '(' ? LexRawText(k, end) : j;
+}
+
+// raw_text = { any character } ;  (up to the last `)` before a comment)
+uint32_t Lexer::LexRawText(uint32_t open, uint32_t end) {
+  Push(TokenKind::LParen, open, open + 1);
+  std::string_view rest = text_.substr(open + 1, end - open - 1);
+  size_t comment = rest.find("//");
+  if (comment != std::string_view::npos) rest = rest.substr(0, comment);
+  size_t close = rest.rfind(')');
+  std::string_view raw = close == std::string_view::npos ? rest : rest.substr(0, close);
+  uint32_t b = open + 1;
+  uint32_t e = b + static_cast<uint32_t>(raw.size());
+  uint32_t after = e;
+  while (b < e && IsSpace(text_[b])) ++b;
+  while (e > b && IsSpace(text_[e - 1])) --e;
+  Push(TokenKind::Text, b, e);
+  if (close == std::string_view::npos) return after;
+  Push(TokenKind::RParen, after, after + 1);
+  return after + 1;
+}
+
+// number = digit { digit } [ "." digit { digit } ] | "." digit { digit } ;
+uint32_t Lexer::LexNumber(uint32_t i, uint32_t end) {
+  uint32_t j = i;
+  while (j < end && IsDigit(text_[j])) ++j;
+  if (j < end && text_[j] == '.' && j + 1 < end && IsDigit(text_[j + 1])) {
+    ++j;
+    while (j < end && IsDigit(text_[j])) ++j;
+  }
+  if (j < end && (IsWordChar(text_[j]) || text_[j] == '.')) {
+    uint32_t k = j;
+    while (k < end && (IsWordChar(text_[k]) || text_[k] == '.')) ++k;
+    diags_.Emit(DiagId::LexBadNumber, {file_, i, k}, text_.substr(i, k - i));
+    ErrorRest(i, end);
+    return end;
+  }
+  double value = 0;
+  std::from_chars(text_.data() + i, text_.data() + j, value);
+  Push(TokenKind::Number, i, j, value);
+  return j;
+}
+
+struct OperatorRow {
+  std::string_view spelling;
+  TokenKind kind;
+};
+
+// Longest first: two-character operators before their one-character prefixes.
+constexpr OperatorRow kOperators[] = {
+    {"<=", TokenKind::LessEq}, {">=", TokenKind::GreaterEq}, {"=>", TokenKind::GreaterEq},
+    {"==", TokenKind::EqEq},   {"!=", TokenKind::NotEq},     {"(", TokenKind::LParen},
+    {")", TokenKind::RParen},  {",", TokenKind::Comma},      {":", TokenKind::Colon},
+    {".", TokenKind::Dot},     {"=", TokenKind::Assign},     {"+", TokenKind::Plus},
+    {"-", TokenKind::Minus},   {"*", TokenKind::Star},       {"/", TokenKind::Slash},
+    {"<", TokenKind::Less},    {">", TokenKind::Greater},
+};
+
+uint32_t Lexer::LexOperator(uint32_t i, uint32_t end) {
+  std::string_view rest = text_.substr(i, end - i);
+  for (const auto& op : kOperators) {
+    if (rest.substr(0, op.spelling.size()) == op.spelling) {
+      uint32_t j = i + static_cast<uint32_t>(op.spelling.size());
+      Push(op.kind, i, j);
+      return j;
+    }
+  }
+  diags_.Emit(DiagId::LexUnexpectedChar, {file_, i, i + 1}, Printable(text_[i]));
+  ErrorRest(i, end);
+  return end;
+}
+
+}  // namespace
+
+std::string_view TokenName(TokenKind kind) {
+  auto i = static_cast<size_t>(kind);
+  return i < kTokenNames.size() ? kTokenNames[i] : "token";
+}
+
+TokenKind KeywordKind(std::string_view word) {
+  for (const auto& k : kKeywords) {
+    if (EqualNoCase(k.word, word)) return k.kind;
+  }
+  return TokenKind::Identifier;
+}
+
+std::vector<Token> Lex(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
+  return Lexer(sm, file, diags).Run();
+}
+
+}  // namespace ilmr
