@@ -26,5 +26,8 @@ inline constexpr size_t kMaxVariables = 65535;
 // Instructions one fiber may run in one tick before it yields, so a pure
 // arithmetic while loop cannot starve the scheduler.
 inline constexpr uint32_t kInstructionsPerTick = 10000;
+// Warnings one ROBO.INI file may produce before the loader gives up on the
+// rest of it: a binary file must yield a short report, not one per byte.
+inline constexpr size_t kMaxModelWarnings = 100;
 
 }  // namespace ilmr::limits

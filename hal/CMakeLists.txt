@@ -11,7 +11,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUT=${ILMR_BUNDLED_CPP} -DNAMESPACE=ilmr -DSYMBOL=kBundledModels
           "-DFILES=${ILMR_MODEL_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${ILMR_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding bundled robot models")
+  COMMENT "Embedding bundled robot models"
+  VERBATIM)
 add_library(ilmr_model STATIC ${ILMR_MODEL_SOURCES} "${ILMR_BUNDLED_CPP}")
 target_link_libraries(ilmr_model PUBLIC ilmr_lang)
 

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,13 +20,22 @@ namespace ilmr {
 
 enum class VehicleKind : uint8_t { FrontSteered, Articulated, DiffDrive };
 
-// [SENSORSANDACTUATORS] row: name id min max count.
+// What a [SENSORSANDACTUATORS] row is, from its optional sixth column. The
+// seed's rows have no such column: they are Any (usable as either).
+enum class DeviceKind : uint8_t { Any, Sensor, Actuator, Service };
+std::string_view DeviceKindName(DeviceKind k);
+
+// [SENSORSANDACTUATORS] row: name id min max [count] [kind].
 struct DeviceSpec {
   std::string name;  // lowercase
   int id = 0;
   double min = 0;
   double max = 0;
   int count = 1;
+  DeviceKind kind = DeviceKind::Any;
+
+  bool IsSensor() const { return kind == DeviceKind::Any || kind == DeviceKind::Sensor; }
+  bool IsActuator() const { return kind == DeviceKind::Any || kind == DeviceKind::Actuator; }
 };
 
 // [OBJECTS] row: a recognisable object and its parameters (e.g. colour, size).
@@ -73,15 +83,43 @@ struct RobotModel {
   const DeviceSpec* FindDeviceById(int id) const;
   const ObjectSpec* FindObject(std::string_view name) const;
   std::optional<double> FindIdentifier(std::string_view name) const;
+  // A [PARAMETERS] entry by name; a known parameter not in the file gives
+  // its default (so `lowbattery` always resolves).
   std::optional<double> FindParameter(std::string_view name) const;
   // A stable 64-bit hash of everything above; program images carry it.
   uint64_t Fingerprint() const;
 };
 
+std::string_view VehicleKindName(VehicleKind k);
+
+// A known [PARAMETERS] entry: the RobotModel field it sets, its unit, the
+// closed range it must lie in, and one line of meaning. One table; the loader,
+// docs/ROBOT_MODEL.md (checked by a test) and tools read it.
+struct ParameterSpec {
+  std::string_view name;   // the field name, as written in [PARAMETERS]
+  std::string_view alias;  // another accepted spelling (seed's `lowbattery`), or empty
+  double RobotModel::*field;
+  std::string_view unit;
+  double min;
+  double max;
+  std::string_view help;
+};
+std::span<const ParameterSpec> KnownParameters();
+// The spec whose name or alias is `name` (case-insensitive), or nullptr.
+const ParameterSpec* FindKnownParameter(std::string_view name);
+
+// The canonical ROBO.INI text of a model: sections in a fixed order, rows
+// sorted by name, every known parameter. Parsing it gives the same model;
+// Fingerprint() hashes it.
+std::string FormatRobotModel(const RobotModel& model);
+
 // The names of the bundled robots: moro, workpartner, diffdrive.
 std::vector<std::string_view> BundledRobotNames();
 // The ROBO.INI text of a bundled robot, or nullopt.
 std::optional<std::string_view> BundledRobotText(std::string_view name);
+
+// The bundled moro model, parsed once: what a missing file falls back to.
+const RobotModel& DefaultRobotModel();
 
 // Parses ROBO.INI text. Bad lines become warnings in `diags` (file `file`).
 RobotModel ParseRobotModel(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
