@@ -109,6 +109,7 @@ void Lexer::Push(TokenKind kind, uint32_t begin, uint32_t end, double number) {
   tokens_.push_back({kind, {file_, begin, end}, text_.substr(begin, end - begin), number});
 }
 
+// blank_line = ? a line of only spaces, tabs, CR, FF or VT ? ;
 bool Lexer::LineIsBlank(uint32_t begin, uint32_t end) const {
   for (uint32_t i = begin; i < end; ++i) {
     if (!IsSpace(text_[i])) return false;
@@ -147,7 +148,7 @@ void Lexer::LexLine(uint32_t begin, uint32_t end) {
       if (IsSpace(text_[i])) {
         ++i;
       } else if (text_[i] == '/' && i + 1 < end && text_[i + 1] == '/') {
-        // comment = "//" { any character } ;
+        // comment = "//" { ? any character but newline ? } ;
         break;
       } else {
         i = LexToken(i, end);
@@ -157,6 +158,7 @@ void Lexer::LexLine(uint32_t begin, uint32_t end) {
   Push(TokenKind::Newline, end, end);
 }
 
+// token = name | number | operator ;
 uint32_t Lexer::LexToken(uint32_t i, uint32_t end) {
   char c = text_[i];
   if (IsLetter(c)) return LexWord(i, end);
@@ -182,7 +184,7 @@ uint32_t Lexer::LexWord(uint32_t i, uint32_t end) {
   return k < end && text_[k] == '(' ? LexRawText(k, end) : j;
 }
 
-// raw_text = { any character } ;  (up to the last `)` before a comment)
+// raw_text = { ? any character ? } ;  (up to the last `)` before a comment)
 uint32_t Lexer::LexRawText(uint32_t open, uint32_t end) {
   Push(TokenKind::LParen, open, open + 1);
   std::string_view rest = text_.substr(open + 1, end - open - 1);
@@ -237,6 +239,7 @@ constexpr OperatorRow kOperators[] = {
     {"<", TokenKind::Less},    {">", TokenKind::Greater},
 };
 
+// operator = "(" | ")" | "," | ":" | "." | "=" | "+" | "-" | "*" | "/" | "<" | "<=" | ">" | ...
 uint32_t Lexer::LexOperator(uint32_t i, uint32_t end) {
   std::string_view rest = text_.substr(i, end - i);
   for (const auto& op : kOperators) {
