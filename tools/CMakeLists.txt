@@ -1,15 +1,11 @@
 # tools/: the user-facing programs. ilmrc (check, ast, compile, disasm task
 # files) and, with the simulator, ilmr-run. They sit on top of every layer.
-file(GLOB ILMRC_SOURCES CONFIGURE_DEPENDS ilmrc*.cpp)
-if(ILMRC_SOURCES)
-  add_executable(ilmrc ${ILMRC_SOURCES})
-  target_link_libraries(ilmrc PRIVATE ilmr_frontend CLI11::CLI11)
-  if(TARGET ilmr_bytecode)
-    target_link_libraries(ilmrc PRIVATE ilmr_bytecode)
-    target_compile_definitions(ilmrc PRIVATE ILMR_HAVE_BYTECODE=1)
-  endif()
-  target_compile_definitions(ilmrc PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
-endif()
+add_library(ilmr_driver STATIC ilmrc_driver.cpp)
+target_link_libraries(ilmr_driver PUBLIC ilmr_frontend)
+target_compile_definitions(ilmr_driver PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
+
+add_executable(ilmrc ilmrc.cpp ilmrc_image.cpp)
+target_link_libraries(ilmrc PRIVATE ilmr_driver ilmr_bytecode CLI11::CLI11)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt")
   add_subdirectory(run)
 endif()
