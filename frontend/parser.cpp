@@ -11,6 +11,7 @@
 // deeper than limits::kMaxNesting are skipped line by line without recursion.
 #include "frontend/parser.h"
 
+#include <algorithm>
 #include <cctype>
 #include <optional>
 #include <string>
@@ -790,8 +791,21 @@ std::span<const std::string_view> VariableFields() {
   return kFields;
 }
 
+// Lexer and parser diagnostics are collected apart and handed on in source
+// order, so a file's errors read top to bottom.
 Ast Parse(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
-  return Parser(sm, file, diags).ParseFile();
+  DiagnosticEngine local;
+  Ast ast = Parser(sm, file, local).ParseFile();
+  std::vector<Diagnostic> found = local.All();
+  std::stable_sort(found.begin(), found.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.range.begin < b.range.begin;
+  });
+  for (auto& d : found) {
+    Diagnostic& out = diags.Add(d.id, d.range, std::move(d.message));
+    out.notes = std::move(d.notes);
+    out.fixit = std::move(d.fixit);
+  }
+  return ast;
 }
 
 }  // namespace ilmr
