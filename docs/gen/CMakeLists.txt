@@ -1,0 +1,9 @@
+# docs/gen/: ilmr-docs, the generator of the reference parts of the docs from
+# the tables (the command catalog into docs/LANGUAGE.md, the robot-model
+# parameters into docs/ROBOT_MODEL.md). The logic is the library ilmr_docs so
+# tests/docs can check that the committed files match what it generates.
+add_library(ilmr_docs STATIC docs_gen.cpp)
+target_link_libraries(ilmr_docs PUBLIC ilmr_lang ilmr_model)
+
+add_executable(ilmr-docs gen_docs.cpp)
+target_link_libraries(ilmr-docs PRIVATE ilmr_docs CLI11::CLI11)
