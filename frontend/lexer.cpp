@@ -37,11 +37,13 @@ constexpr KeywordRow kKeywords[] = {
 bool IsSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
 }
+// letter = ? an ASCII letter a-z or A-Z ? ;
 bool IsLetter(char c) {
-  return std::isalpha(static_cast<unsigned char>(c)) != 0;
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
 }
+// digit = "0" | "1" | "2" | "3" | "4" | "5" | "6" | "7" | "8" | "9" ;
 bool IsDigit(char c) {
-  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+  return c >= '0' && c <= '9';
 }
 bool IsWordChar(char c) {
   return IsLetter(c) || IsDigit(c) || c == '_';
