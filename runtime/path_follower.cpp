@@ -1,0 +1,125 @@
+// The movement executor (see path_follower.h).
+#include "runtime/path_follower.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ilmr::motion {
+
+FollowerConfig FollowerConfigFrom(const RobotModel& m) {
+  FollowerConfig c;
+  c.controller = ControllerConfigFrom(m);
+  c.speed = {m.max_speed, m.max_accel, c.controller.dt};
+  c.plan = {m.max_curvature, kRefSpacing};
+  return c;
+}
+
+PathFollower::PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed)
+    : plan_(std::move(plan)), cfg_(cfg), v_mag_(std::abs(initial_speed)) {
+  if (plan_.segments.empty()) status_ = FollowStatus::Done;
+}
+
+double PathFollower::RemainingLength() const {
+  if (status_ != FollowStatus::Running) return 0;
+  double l = progress_.remaining;
+  for (size_t i = seg_ + 1; i < plan_.segments.size(); ++i) l += plan_.segments[i].Length();
+  return l;
+}
+
+Plan PathFollower::Rest() const {
+  Plan rest;
+  rest.goal = plan_.goal;
+  if (status_ != FollowStatus::Running) return rest;
+  AppendSegment(rest, Tail(plan_.segments[seg_], progress_.s));
+  for (size_t i = seg_ + 1; i < plan_.segments.size(); ++i) AppendSegment(rest, plan_.segments[i]);
+  rest.goal = plan_.goal;
+  return rest;
+}
+
+// At a standstill before a segment the robot may steer first. Always after
+// a change of direction (a cusp of reverse-and-turn); at the start of a
+// movement only with the saturation fix, so the fix can be compared.
+bool PathFollower::Presteering(const VehicleState& s, const RefPath& path) {
+  if (v_mag_ > 0 || (seg_ == 0 && !cfg_.saturation_fix)) return false;
+  const double c_ref = PointAt(path, progress_.s).curvature;
+  const double step = cfg_.controller.curinc * cfg_.controller.dt;
+  const double limit = std::abs(c_ref) / std::max(cfg_.controller.curinc, 1e-6) + 1.0;
+  if (std::abs(s.curvature - c_ref) <= step || presteer_time_ >= limit) return false;
+  presteer_time_ += cfg_.controller.dt;
+  decision_.curvature = c_ref;
+  return true;
+}
+
+namespace {
+
+// With the fix: the speed at which the steering reaches the sharpest
+// curvature ahead within kCurvatureTransitionDistance, when it is near the max.
+double TransitionSpeedLimit(const RefPath& path, double s, double c_now, double lookahead,
+                            const FollowerConfig& cfg) {
+  double need = 0, peak = 0;
+  for (const RefPoint& p : path.points) {
+    if (p.s < s || p.s > s + lookahead) continue;
+    need = std::max(need, std::abs(p.curvature - c_now));
+    peak = std::max(peak, std::abs(p.curvature));
+  }
+  if (peak < kNearMaxCurvatureFraction * cfg.controller.max_curvature || need < 1e-9) return 1e9;
+  return cfg.controller.curinc * kCurvatureTransitionDistance / need;
+}
+
+}  // namespace
+
+double PathFollower::SegmentSpeed(const VehicleState& s, const RefPath& path) {
+  const SpeedLimits& lim = cfg_.speed;
+  const double dv = lim.max_accel * lim.dt;
+  const bool at_end = progress_.remaining <= kGoalTolerance || progress_.passed_end;
+  if (halting_ || at_end) return std::max(0.0, v_mag_ - dv);
+  if (Presteering(s, path)) return 0;
+  double v = NextSpeed(v_mag_, v_set_, progress_.remaining, lim);
+  if (cfg_.saturation_fix) {
+    const double cap =
+        TransitionSpeedLimit(path, progress_.s, s.curvature, decision_.lookahead, cfg_);
+    v = std::max(std::min(v, cap), std::max(0.0, v_mag_ - dv));
+  }
+  return v;
+}
+
+void PathFollower::NextSegmentIfDone(const VehicleState& /*s*/) {
+  if (v_mag_ > 0) return;
+  if (halting_) {
+    status_ = failure_.empty() ? FollowStatus::Halted : FollowStatus::Failed;
+    return;
+  }
+  if (progress_.remaining > kGoalTolerance && !progress_.passed_end) return;
+  if (seg_ + 1 >= plan_.segments.size()) {
+    status_ = FollowStatus::Done;
+    return;
+  }
+  ++seg_;
+  progress_ = {};
+  presteer_time_ = 0;
+}
+
+MotionCommand PathFollower::Tick(const VehicleState& s) {
+  if (status_ != FollowStatus::Running) return {0, s.curvature};
+  if (cfg_.open_ended && seg_ + 1 == plan_.segments.size()) {
+    ExtendOpenEnded(plan_, progress_.remaining, cfg_.plan);
+  }
+  const RefPath& path = plan_.segments[seg_];
+  progress_ = FindProgress(path, s.pose, progress_.index);
+  max_deviation_ = std::max(max_deviation_, progress_.deviation);
+  if (progress_.deviation > cfg_.max_deviation && failure_.empty()) {
+    failure_ = fmt::format("the robot is {:.2f} m from its path (more than {:.2f} m); stopped",
+                           progress_.deviation, cfg_.max_deviation);
+    halting_ = true;
+  }
+  decision_ = ControlStep(path, progress_.index, s, cfg_.controller);
+  v_mag_ = SegmentSpeed(s, path);
+  travelled_ += v_mag_ * cfg_.speed.dt;
+  const MotionCommand cmd{path.direction * v_mag_, decision_.curvature};
+  NextSegmentIfDone(s);
+  return cmd;
+}
+
+}  // namespace ilmr::motion

@@ -1,0 +1,97 @@
+// PathFollower: one movement command's motion, ticked every controller
+// period. It walks a Plan segment by segment, finds the robot's progress on
+// the current reference path, runs the position controller for the curvature
+// and the speed profile for the speed, and says when the goal is reached.
+// Stateful but robot-independent: the caller reads the pose, speed and
+// curvature from the HAL and sends the returned command back through it.
+// The saturation fix (docs/MOTION.md, seed Test 1 / Figure 48) is a flag.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "runtime/planner.h"
+#include "runtime/position_controller.h"
+#include "runtime/speed_profile.h"
+
+namespace ilmr::motion {
+
+// The curvature near the maximum above which the saturation fix slows down.
+inline constexpr double kNearMaxCurvatureFraction = 0.8;
+// With the fix, the distance (m) in which a curvature change must be made.
+inline constexpr double kCurvatureTransitionDistance = 0.25;
+// The goal is reached when this close along the path (m).
+inline constexpr double kGoalTolerance = 0.02;
+
+struct FollowerConfig {
+  ControllerConfig controller;
+  SpeedLimits speed;
+  PlanLimits plan;
+  // The Workpartner fix: pre-steer to the path's curvature before moving
+  // off, and slow down where the curvature ahead is near the maximum so the
+  // rate-limited steering can reach it in kCurvatureTransitionDistance.
+  bool saturation_fix = false;
+  bool open_ended = false;  // goahead() without a distance
+  // Farther than this from the path (m) the robot is lost: it stops and the
+  // movement fails (our addition; the seed does not say).
+  double max_deviation = 1.0;
+};
+
+FollowerConfig FollowerConfigFrom(const RobotModel& m);
+
+struct MotionCommand {
+  double speed = 0;      // m/s, signed
+  double curvature = 0;  // 1/m
+};
+
+// Running; Done (goal reached, stopped); Halted (Halt(), stopped); Failed
+// (lost the path, stopped; failure() says why).
+enum class FollowStatus { Running, Done, Halted, Failed };
+
+class PathFollower {
+ public:
+  // `initial_speed`: the speed magnitude the robot already has (linking
+  // continues from the previous movement without a stop).
+  PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed = 0);
+
+  // speed(v): the set speed magnitude, applied from the next period.
+  void SetSpeed(double magnitude) { v_set_ = std::abs(magnitude); }
+  // One controller period from the measured state.
+  MotionCommand Tick(const VehicleState& s);
+  // Decelerate to a standstill; status becomes Halted when stopped.
+  void Halt() { halting_ = true; }
+
+  FollowStatus status() const { return status_; }
+  const std::string& failure() const { return failure_; }
+  const Plan& plan() const { return plan_; }
+  size_t segment() const { return seg_; }
+  const PathProgress& progress() const { return progress_; }
+  const ControlDecision& decision() const { return decision_; }
+  // Path left over all segments from the current progress (m).
+  double RemainingLength() const;
+  // What is left of the plan, for linking (LinkPlans(Rest(), next)).
+  Plan Rest() const;
+  double max_deviation() const { return max_deviation_; }
+  double travelled() const { return travelled_; }
+
+ private:
+  double SegmentSpeed(const VehicleState& s, const RefPath& path);
+  bool Presteering(const VehicleState& s, const RefPath& path);
+  void NextSegmentIfDone(const VehicleState& s);
+
+  Plan plan_;
+  FollowerConfig cfg_;
+  double v_set_ = 0.3;
+  double v_mag_ = 0;  // last commanded speed magnitude
+  size_t seg_ = 0;
+  double presteer_time_ = 0;
+  bool halting_ = false;
+  std::string failure_;
+  FollowStatus status_ = FollowStatus::Running;
+  PathProgress progress_;
+  ControlDecision decision_;
+  double max_deviation_ = 0;
+  double travelled_ = 0;
+};
+
+}  // namespace ilmr::motion

@@ -1,0 +1,189 @@
+// Movement command plans (see planner.h).
+#include "runtime/planner.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ilmr::motion {
+
+double Plan::Length() const {
+  double l = 0;
+  for (const RefPath& s : segments) l += s.Length();
+  return l;
+}
+
+void AppendSegment(Plan& plan, RefPath segment) {
+  if (segment.points.empty()) return;
+  plan.goal = segment.End();
+  if (!plan.segments.empty() && plan.segments.back().direction == segment.direction) {
+    plan.segments.back() = JoinPaths(plan.segments.back(), segment);
+  } else {
+    plan.segments.push_back(std::move(segment));
+  }
+}
+
+Plan PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
+                 const PlanLimits& lim) {
+  const double dist = d.value_or(kOpenEndedLength);
+  const int dir = (dist < 0 ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
+  Plan plan;
+  plan.goal = start;
+  AppendSegment(plan, ArcPath(start, 0.0, std::abs(dist), dir, lim.spacing));
+  return plan;
+}
+
+void ExtendOpenEnded(Plan& plan, double remaining, const PlanLimits& lim) {
+  if (plan.segments.empty() || remaining >= kOpenEndedLength) return;
+  const RefPath& last = plan.segments.back();
+  AppendSegment(plan, ArcPath(last.End(), 0.0, kOpenEndedLength, last.direction, lim.spacing));
+}
+
+namespace {
+
+bool Finite(std::initializer_list<double> v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+bool Admissible(const RefPath& p, const PlanLimits& lim) {
+  return p.MaxAbsCurvature() <= lim.max_curvature * (1 + 1e-9);
+}
+
+// The travel heading of a vehicle heading for a direction.
+double TravelHeading(double h, int dir) {
+  return dir < 0 ? WrapAngle(h + kPi) : h;
+}
+
+RefPath BezierPath(const Pose2& from, const Pose2& to, int dir, const PlanLimits& lim) {
+  const CubicBezier b = BezierBetween({from.x, from.y, TravelHeading(from.h, dir)},
+                                      {to.x, to.y, TravelHeading(to.h, dir)});
+  return SampleCurves(std::span<const CubicBezier>(&b, 1), dir, lim.spacing);
+}
+
+// How far the reverse-and-turn manoeuvre must back up on the arc of vehicle
+// curvature c until the Bezier from there is admissible; 0 if never.
+int ReverseSteps(const Pose2& start, const Pose2& goal, double c, int dir, const PlanLimits& lim) {
+  for (int i = 1; i <= kMaxReverseSteps; ++i) {
+    const Pose2 from = AdvanceOnArc(start, c, -dir * i * kReverseStep);
+    if (Admissible(BezierPath(from, goal, dir, lim), lim)) return i;
+  }
+  return 0;
+}
+
+// 4.5.2.1: back up (against `dir`) turning, a step at a time, until the
+// Bezier from there is admissible. Both turning sides are tried, the one
+// towards the goal first; the shorter manoeuvre wins.
+Result<Plan> ReverseAndTurn(const Pose2& start, const Pose2& goal, int dir, const PlanLimits& lim) {
+  const double bearing = std::atan2(goal.y - start.y, goal.x - start.x);
+  const double rel = WrapAngle(bearing - TravelHeading(start.h, dir));
+  const double c = (rel >= 0 ? 1 : -1) * -dir * kReverseCurvatureFraction * lim.max_curvature;
+  int steps = ReverseSteps(start, goal, c, dir, lim);
+  double c_used = c;
+  const int other = ReverseSteps(start, goal, -c, dir, lim);
+  if (other > 0 && (steps == 0 || other < steps)) {
+    steps = other;
+    c_used = -c;
+  }
+  if (steps == 0) {
+    return Error{fmt::format("no admissible path to ({:.2f}, {:.2f}) after backing up {:.1f} m",
+                             goal.x, goal.y, kMaxReverseSteps * kReverseStep)};
+  }
+  const double len = steps * kReverseStep;
+  Plan plan;
+  AppendSegment(plan, ArcPath(start, c_used, len, -dir, lim.spacing));
+  AppendSegment(plan, BezierPath(AdvanceOnArc(start, c_used, -dir * len), goal, dir, lim));
+  plan.reverses_first = true;
+  return plan;
+}
+
+}  // namespace
+
+Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, int speed_sign,
+                      const PlanLimits& lim) {
+  if (!Finite({angle_deg, curvature})) return Error{"turn with a non-finite angle or curvature"};
+  if (std::abs(curvature) < 1e-9) return Error{"turn curvature 0 cannot turn; use goahead"};
+  if (std::abs(curvature) > lim.max_curvature * (1 + 1e-9)) {
+    return Error{fmt::format("curvature {} 1/m is beyond the robot's maximum of {} 1/m",
+                             std::abs(curvature), lim.max_curvature)};
+  }
+  const int dir = speed_sign < 0 ? -1 : 1;
+  const double a = Deg2Rad(angle_deg);
+  const double c = (a < 0 ? -1 : 1) * dir * std::abs(curvature);
+  Plan plan;
+  plan.goal = start;
+  AppendSegment(plan, ArcPath(start, c, std::abs(a) / std::abs(curvature), dir, lim.spacing));
+  return plan;
+}
+
+Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
+                        bool allow_reverse, int speed_sign, const PlanLimits& lim) {
+  if (!Finite({x, y, h_deg.value_or(0)})) return Error{"gotoxy with a non-finite coordinate"};
+  const int dir = speed_sign < 0 ? -1 : 1;
+  if (Distance(start.x, start.y, x, y) < 1e-3) {
+    return Error{fmt::format("goal ({:.2f}, {:.2f}) is the current position", x, y)};
+  }
+  const double bearing = std::atan2(y - start.y, x - start.x);
+  const Pose2 goal{x, y, h_deg ? WrapAngle(Deg2Rad(*h_deg)) : TravelHeading(bearing, dir)};
+  RefPath path = BezierPath(start, goal, dir, lim);
+  if (Admissible(path, lim)) {
+    Plan plan;
+    AppendSegment(plan, std::move(path));
+    return plan;
+  }
+  if (allow_reverse) return ReverseAndTurn(start, goal, dir, lim);
+  return Error{fmt::format(
+      "path to ({:.2f}, {:.2f}) needs curvature {:.3f} 1/m, beyond the robot's maximum of {} 1/m; "
+      "add `r` to allow reversing",
+      x, y, path.MaxAbsCurvature(), lim.max_curvature)};
+}
+
+Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::optional<double> dh_deg,
+                           bool allow_reverse, int speed_sign, const PlanLimits& lim) {
+  const Pose2 g = FromFrame(start, {dx, dy, 0});
+  std::optional<double> h;
+  if (dh_deg) h = Rad2Deg(WrapAngle(start.h + Deg2Rad(*dh_deg)));
+  return PlanGotoXY(start, g.x, g.y, h, allow_reverse, speed_sign, lim);
+}
+
+Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
+                            int speed_sign, const PlanLimits& lim) {
+  std::vector<Point2> pts(points.begin(), points.end());
+  for (const Point2& p : pts) {
+    if (!Finite({p.x, p.y})) return Error{"followpath over a path with a non-finite point"};
+  }
+  if (backwards) std::reverse(pts.begin(), pts.end());
+  const int dir = (reverse ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
+  RefPath path = PolylinePath(pts, dir, lim.spacing);
+  if (path.points.size() < 2)
+    return Error{"followpath needs a path of at least two distinct points"};
+  Plan plan;
+  AppendSegment(plan, std::move(path));
+  return plan;
+}
+
+Plan LinkPlans(const Plan& rest, const Plan& next) {
+  Plan out = rest;
+  for (const RefPath& s : next.segments) AppendSegment(out, s);
+  out.reverses_first = rest.empty() ? next.reverses_first : rest.reverses_first;
+  if (out.segments.empty()) out.goal = next.goal;
+  return out;
+}
+
+Plan AdvanceStop(const Plan& plan, double d) {
+  Plan out = plan;
+  while (d > 0 && !out.segments.empty()) {
+    RefPath& last = out.segments.back();
+    const double l = last.Length();
+    if (d < l || out.segments.size() == 1) {
+      last = TrimEnd(last, d);
+      break;
+    }
+    d -= l;
+    out.segments.pop_back();
+  }
+  if (!out.segments.empty()) out.goal = out.segments.back().End();
+  return out;
+}
+
+}  // namespace ilmr::motion

@@ -1,0 +1,95 @@
+// Plans for the movement commands (seed 4.5.3): the reference paths of
+// goahead, turn(d=…,c=…), gotoxy, gotorelxy and followpath, the maximum-
+// curvature check with the reverse-and-turn manoeuvre (4.5.2.1, the `r`
+// flag), linking (the rest of one plan joined to the next, Test 5) and
+// advancestop. Pure: a plan is computed from a start pose and the command's
+// arguments; which start pose (measured, or the previous goal for
+// `use(goalpos)`) is the caller's choice. Errors are values whose message
+// says what was refused and why.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "grammar/result.h"
+#include "runtime/pose2.h"
+#include "runtime/ref_path.h"
+
+namespace ilmr::motion {
+
+// Reverse-and-turn: each try backs up this far more along an arc...
+inline constexpr double kReverseStep = 0.2;  // m
+// ...at this fraction of the maximum curvature (margin for the controller)...
+inline constexpr double kReverseCurvatureFraction = 0.9;
+// ...and gives up after this many tries (more than a full circle for every
+// bundled robot: 2π / (0.9 · 0.25) / 0.2 ≈ 140).
+inline constexpr int kMaxReverseSteps = 160;
+// goahead() without a distance: the straight is this long and is extended
+// (ExtendOpenEnded) while the command runs.
+inline constexpr double kOpenEndedLength = 20.0;  // m
+
+struct PlanLimits {
+  double max_curvature = 1.333;  // 1/m
+  double spacing = kRefSpacing;  // m
+};
+
+// A movement: segments driven one after the other. Consecutive segments of
+// the same direction are joined into one (no stop); a change of direction
+// stops the robot between them.
+struct Plan {
+  std::vector<RefPath> segments;
+  Pose2 goal;                   // the pose the plan ends in (the next `use(goalpos)` start)
+  bool reverses_first = false;  // begins with a reverse-and-turn manoeuvre
+
+  bool empty() const { return segments.empty(); }
+  double Length() const;
+};
+
+// Appends a segment, joining it to the last one when they share direction.
+void AppendSegment(Plan& plan, RefPath segment);
+
+// The sign of a speed: −1 for negative (reverse driving), +1 otherwise.
+inline int SpeedSign(double speed) {
+  return speed < 0 ? -1 : 1;
+}
+
+// goahead(d): a straight d metres (negative = backwards; a negative speed
+// reverses the direction again). Without d: an open-ended straight.
+Plan PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
+                 const PlanLimits& lim);
+// Lengthens an open-ended goahead so at least kOpenEndedLength is left.
+void ExtendOpenEnded(Plan& plan, double remaining, const PlanLimits& lim);
+
+// turn(d=angle_deg, c=curvature): the exact arc turning the heading by the
+// angle (positive left) with |c|; with a negative speed it reverses along the
+// arc (turn(d=-90,c=1) after speed(-0.3) backs up turning right). Refused:
+// c = 0, |c| beyond the maximum, non-finite values.
+Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, int speed_sign,
+                      const PlanLimits& lim);
+
+// gotoxy(x, y[, h][, r]): the Bezier of equations (2)–(3) from start to the
+// goal (h in degrees; without h the goal heading is the bearing from the start
+// to the goal). A path whose curvature exceeds the maximum is refused unless
+// `allow_reverse`: then the robot first backs up turning towards the goal
+// until the path from there is admissible.
+Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
+                        bool allow_reverse, int speed_sign, const PlanLimits& lim);
+// gotorelxy: x ahead and y left of the start pose, h relative to its heading.
+Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::optional<double> dh_deg,
+                           bool allow_reverse, int speed_sign, const PlanLimits& lim);
+
+// followpath(points[, reverse][, backwards]): `backwards` follows the points
+// from the last to the first; `reverse` drives backwards (a negative speed
+// flips it again). Refused: fewer than two distinct points.
+Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
+                            int speed_sign, const PlanLimits& lim);
+
+// Linking: the rest of the running plan with `next` (planned from the rest's
+// end pose) joined after it.
+Plan LinkPlans(const Plan& rest, const Plan& next);
+
+// advancestop(d): the plan stopping d metres short of its end.
+Plan AdvanceStop(const Plan& plan, double d);
+
+}  // namespace ilmr::motion

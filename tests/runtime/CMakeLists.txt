@@ -1,0 +1,1 @@
+ilmr_add_test_suite(runtime ilmr_runtime)

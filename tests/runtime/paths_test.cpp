@@ -1,0 +1,195 @@
+// Reference paths and plans: Bezier endpoints and tangents (equations 2–3),
+// curvature of known curves, the maximum-curvature check, reverse-and-turn,
+// turn's exact arc (also reversing), joining and trimming.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "runtime/planner.h"
+#include "runtime/ref_path.h"
+
+namespace ilmr::motion {
+namespace {
+
+TEST(Bezier, EndpointsAndTangentsFollowEquation3) {
+  const Pose2 a{1, 2, 0.3}, b{4, 6, 2.0};
+  const CubicBezier c = BezierBetween(a, b);
+  EXPECT_NEAR(c.At(0).x, 1, 1e-12);
+  EXPECT_NEAR(c.At(0).y, 2, 1e-12);
+  EXPECT_NEAR(c.At(1).x, 4, 1e-12);
+  EXPECT_NEAR(c.At(1).y, 6, 1e-12);
+  EXPECT_NEAR(std::atan2(c.D1(0).y, c.D1(0).x), 0.3, 1e-12);
+  EXPECT_NEAR(std::atan2(c.D1(1).y, c.D1(1).x), 2.0, 1e-12);
+  // x1 = x_start + 0.4 trajdist cos(h_start), trajdist = 5.
+  EXPECT_NEAR(c.p[1].x, 1 + 0.4 * 5 * std::cos(0.3), 1e-12);
+  EXPECT_NEAR(c.p[2].y, 6 - 0.4 * 5 * std::sin(2.0), 1e-12);
+}
+
+TEST(Bezier, SampledPathHasFixedSpacingAndExactEnds) {
+  const CubicBezier c = BezierBetween({0, 0, 0}, {3, 2, kPi / 2});
+  const RefPath p = SampleCurves(std::span<const CubicBezier>(&c, 1), 1);
+  ASSERT_GT(p.points.size(), 10u);
+  EXPECT_NEAR(p.points.back().x, 3, 1e-9);
+  EXPECT_NEAR(p.points.back().y, 2, 1e-9);
+  EXPECT_NEAR(p.points.back().h, kPi / 2, 1e-9);
+  for (size_t i = 1; i < p.points.size(); ++i) {
+    const double ds = p.points[i].s - p.points[i - 1].s;
+    EXPECT_NEAR(ds, kRefSpacing, 0.01);
+    EXPECT_NEAR(Distance(p.points[i].x, p.points[i].y, p.points[i - 1].x, p.points[i - 1].y), ds,
+                1e-3);
+  }
+}
+
+TEST(Curvature, QuarterCircleBezierIsNearOneOverRadius) {
+  // The 0.4·trajdist handles approximate a circle of radius 2 (ideal 0.39).
+  const CubicBezier c = BezierBetween({0, 0, 0}, {2, 2, kPi / 2});
+  for (double t = 0; t <= 1.0; t += 0.1) EXPECT_NEAR(c.CurvatureAt(t), 0.5, 0.05) << t;
+  const CubicBezier right = BezierBetween({0, 0, 0}, {2, -2, -kPi / 2});
+  EXPECT_NEAR(right.CurvatureAt(0.5), -0.5, 0.05);
+  const CubicBezier straight = BezierBetween({0, 0, 0}, {5, 0, 0});
+  EXPECT_NEAR(straight.CurvatureAt(0.3), 0, 1e-12);
+}
+
+TEST(Curvature, ExactArcLiesOnItsCircle) {
+  const RefPath arc = ArcPath({0, 0, 0}, 0.5, kPi, 1);
+  for (const RefPoint& p : arc.points) {
+    EXPECT_NEAR(Distance(p.x, p.y, 0, 2), 2, 1e-9);
+    EXPECT_DOUBLE_EQ(p.curvature, 0.5);
+  }
+  EXPECT_NEAR(arc.End().h, kPi / 2, 1e-9);
+}
+
+TEST(MaxCurvature, TightGotoIsRefusedWithoutR) {
+  const PlanLimits lim{0.25, kRefSpacing};  // workpartner
+  auto r = PlanGotoXY({0, 0, 0}, 1.0, 1.0, 90.0, false, 1, lim);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("beyond the robot's maximum"), std::string::npos) << r.error();
+  auto wide = PlanGotoXY({0, 0, 0}, 6.0, 6.0, 90.0, false, 1, lim);
+  ASSERT_TRUE(wide.ok()) << wide.error();
+  EXPECT_LE(wide->segments[0].MaxAbsCurvature(), 0.25);
+}
+
+TEST(ReverseAndTurn, GivesAnAdmissiblePathEndingAtTheGoal) {
+  const PlanLimits lim{1.333, kRefSpacing};
+  // A goal close beside the robot: no forward Bezier is admissible.
+  auto r = PlanGotoXY({0, 0, 0}, 0.0, 1.0, std::nullopt, true, 1, lim);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_EQ(r->segments.size(), 2u);
+  EXPECT_TRUE(r->reverses_first);
+  EXPECT_EQ(r->segments[0].direction, -1);
+  EXPECT_EQ(r->segments[1].direction, 1);
+  for (const RefPath& s : r->segments)
+    EXPECT_LE(s.MaxAbsCurvature(), lim.max_curvature * (1 + 1e-9));
+  EXPECT_NEAR(Distance(r->segments[0].End(), r->segments[1].Start()), 0, 1e-9);
+  EXPECT_NEAR(r->goal.x, 0, 1e-9);
+  EXPECT_NEAR(r->goal.y, 1, 1e-9);
+  EXPECT_NEAR(r->goal.h, kPi / 2, 1e-9);
+  EXPECT_FALSE(PlanGotoXY({0, 0, 0}, 0.0, 1.0, std::nullopt, false, 1, lim).ok());
+}
+
+TEST(Turn, ExactArcLeftAndReversing) {
+  const PlanLimits lim{1.333, kRefSpacing};
+  auto left = PlanTurn({0, 0, 0}, 90, 0.5, 1, lim);
+  ASSERT_TRUE(left.ok());
+  EXPECT_NEAR(left->goal.x, 2, 1e-9);
+  EXPECT_NEAR(left->goal.y, 2, 1e-9);
+  EXPECT_NEAR(left->goal.h, kPi / 2, 1e-9);
+  // Figure 20: Speed(-0.3) then Turn(d=-90,c=1): backs up, heading −90°.
+  auto back = PlanTurn({0, 0, 0}, -90, 1, -1, lim);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->segments[0].direction, -1);
+  EXPECT_NEAR(back->goal.h, -kPi / 2, 1e-9);
+  EXPECT_NEAR(back->goal.x, -1, 1e-9);
+  EXPECT_NEAR(back->goal.y, 1, 1e-9);
+  EXPECT_NEAR(back->segments[0].Length(), kPi / 2, 1e-9);
+}
+
+TEST(Turn, RefusesHarmfulCurvature) {
+  const PlanLimits lim{0.25, kRefSpacing};
+  auto r = PlanTurn({0, 0, 0}, 90, 0.6, 1, lim);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("0.6"), std::string::npos) << r.error();
+  EXPECT_FALSE(PlanTurn({0, 0, 0}, 90, 0, 1, lim).ok());
+  EXPECT_FALSE(PlanTurn({0, 0, 0}, NAN, 0.1, 1, lim).ok());
+}
+
+TEST(Goahead, NegativeDistanceOrSpeedDrivesBackwards) {
+  const PlanLimits lim;
+  EXPECT_EQ(PlanGoahead({}, -1.45, 1, lim).segments[0].direction, -1);
+  EXPECT_EQ(PlanGoahead({}, 1.0, -1, lim).segments[0].direction, -1);
+  const Plan p = PlanGoahead({0, 0, kPi / 2}, -1.45, 1, lim);
+  EXPECT_NEAR(p.goal.y, -1.45, 1e-9);
+  EXPECT_NEAR(p.goal.h, kPi / 2, 1e-9);
+}
+
+TEST(GotoRelXY, IsRelativeToThePose) {
+  auto r = PlanGotoRelXY({1, 1, kPi / 2}, 2, 0, std::nullopt, false, 1, PlanLimits{});
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->goal.x, 1, 1e-9);
+  EXPECT_NEAR(r->goal.y, 3, 1e-9);
+  EXPECT_NEAR(r->goal.h, kPi / 2, 1e-9);
+}
+
+TEST(Linking, JoinsTwoAndThreePathsContinuously) {
+  const PlanLimits lim;
+  Plan p = PlanGoahead({0, 0, 0}, 1.2, 1, lim);
+  auto t = PlanTurn(p.goal, 90, 0.5, 1, lim);
+  ASSERT_TRUE(t.ok());
+  Plan two = LinkPlans(p, *t);
+  auto g = PlanGoahead(two.goal, 1.0, 1, lim);
+  Plan three = LinkPlans(two, g);
+  ASSERT_EQ(two.segments.size(), 1u);
+  ASSERT_EQ(three.segments.size(), 1u);
+  const RefPath& path = three.segments[0];
+  EXPECT_NEAR(path.Length(), 1.2 + kPi + 1.0, 1e-6);
+  for (size_t i = 1; i < path.points.size(); ++i) {
+    const RefPoint &a = path.points[i - 1], &b = path.points[i];
+    EXPECT_LE(Distance(a.x, a.y, b.x, b.y), kRefSpacing * 1.01);
+    EXPECT_NEAR(b.s - a.s, Distance(a.x, a.y, b.x, b.y), 1e-5);
+  }
+  EXPECT_NEAR(three.goal.x, 3.2, 1e-9);
+  EXPECT_NEAR(three.goal.y, 3, 1e-9);
+}
+
+TEST(Linking, TailStartsWhereTheRobotIs) {
+  const RefPath line = ArcPath({0, 0, 0}, 0, 1.2, 1);
+  const RefPath rest = Tail(line, 0.7);
+  EXPECT_NEAR(rest.points.front().x, 0.7, 1e-9);
+  EXPECT_NEAR(rest.Length(), 0.5, 1e-9);
+}
+
+TEST(AdvanceStop, TrimsThePlanEnd) {
+  const PlanLimits lim;
+  const Plan p = AdvanceStop(PlanGoahead({0, 0, 0}, 2.0, 1, lim), 0.5);
+  EXPECT_NEAR(p.Length(), 1.5, 1e-9);
+  EXPECT_NEAR(p.goal.x, 1.5, 1e-9);
+  const Plan all = AdvanceStop(PlanGoahead({0, 0, 0}, 2.0, 1, lim), 5);
+  EXPECT_NEAR(all.Length(), 0, 1e-9);
+}
+
+TEST(FollowPath, BackwardsAndReverseFlags) {
+  const std::vector<Point2> pts{{0, 0}, {1, 0}, {2, 0.5}, {3, 1.5}};
+  auto fwd = PlanFollowPath(pts, false, false, 1, PlanLimits{});
+  ASSERT_TRUE(fwd.ok());
+  EXPECT_NEAR(fwd->goal.x, 3, 1e-9);
+  auto back = PlanFollowPath(pts, true, true, 1, PlanLimits{});
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->segments[0].direction, -1);
+  EXPECT_NEAR(back->goal.x, 0, 1e-9);
+  // Driving backwards from (3, 1.5) to (0, 0): the vehicle faces +x.
+  EXPECT_NEAR(back->goal.h, 0, 1e-6);
+  EXPECT_FALSE(PlanFollowPath(std::vector<Point2>{{1, 1}, {1, 1}}, false, false, 1, {}).ok());
+}
+
+TEST(Progress, FindsIndexDeviationAndEnd) {
+  const RefPath line = ArcPath({0, 0, 0}, 0, 2.0, 1);
+  PathProgress p = FindProgress(line, {1.0, 0.1, 0}, 0);
+  EXPECT_NEAR(p.s, 1.0, 1e-9);
+  EXPECT_NEAR(p.deviation, 0.1, 1e-9);
+  EXPECT_NEAR(p.remaining, 1.0, 1e-9);
+  EXPECT_FALSE(p.passed_end);
+  EXPECT_TRUE(FindProgress(line, {2.1, 0, 0}, p.index).passed_end);
+}
+
+}  // namespace
+}  // namespace ilmr::motion
