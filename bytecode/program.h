@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct SourcePos {
   uint32_t file = 0;  // index into Program::files
   uint32_t line = 0;
   uint32_t col = 0;
+  bool operator==(const SourcePos&) const = default;
 };
 
 // One argument of a call site, as the checker resolved it.
@@ -44,6 +46,12 @@ struct SiteArg {
   uint8_t param = 0;     // index of the parameter in the matched form
   uint32_t index = 0;
   double number = 0;
+  // String index of the argument's name where it has one: the device of a
+  // Device, the model identifier a Const was folded from; else kNoWord.
+  // (ISA change 1.)
+  static constexpr uint32_t kNoWord = UINT32_MAX;
+  uint32_t word = kNoWord;
+  bool operator==(const SiteArg&) const = default;
 };
 
 struct CallSite {
@@ -53,6 +61,7 @@ struct CallSite {
   uint32_t text = 0;     // string index: the statement's source text, lowercase (break matching)
   SourcePos pos;
   std::vector<SiteArg> args;
+  bool operator==(const CallSite&) const = default;
 };
 
 enum class BlockKind : uint8_t {
@@ -70,16 +79,25 @@ struct BlockInfo {
   uint32_t label = 0;    // string index: "while", "if", skill name, ...
   SourcePos pos;
   bool priority = false;  // first statement is `priority = highest`
+  // Continuation (ISA change 2, for LowerAppend): when a fiber's cursor
+  // reaches this block's final End and `next` is a block index, the cursor
+  // continues at blocks[next].entry in the same fiber (same stack, locals,
+  // children) instead of passing the end. UINT32_MAX (Program::kNoBlock): none.
+  uint32_t next = UINT32_MAX;
+  bool operator==(const BlockInfo&) const = default;
 };
 
 struct SkillInfo {
   uint32_t name = 0;     // string index
   uint32_t nparams = 0;
   uint32_t block = 0;    // BlockInfo index of its body (kind Skill)
+  bool operator==(const SkillInfo&) const = default;
 };
 
 struct Program {
   static constexpr uint32_t kNoBlock = UINT32_MAX;
+  // CallSkill's variable operand when the call is not bound (ISA change 3).
+  static constexpr uint32_t kNoVariable = UINT32_MAX;
   std::vector<uint32_t> code;  // opcode words and operand words
   std::vector<double> constants;
   std::vector<std::string> strings;
@@ -90,6 +108,7 @@ struct Program {
   std::vector<SkillInfo> skills;
   uint32_t main_block = kNoBlock;
   uint64_t model_fingerprint = 0;
+  bool operator==(const Program&) const = default;
 };
 
 struct OpInfo {
@@ -101,5 +120,14 @@ struct OpInfo {
 const OpInfo& Info(OpCode op);
 // Number of code words of an instruction (1 + operands).
 uint32_t InstrWords(OpCode op);
+// The opcode of a code word, or nullopt when the word is no opcode.
+std::optional<OpCode> DecodeOp(uint32_t word);
+// Values an instruction pops and pushes (CallSkill pops its count operand:
+// `pops` is then -1). The verifier's abstract interpretation reads this.
+struct StackEffect {
+  int pops;
+  int pushes;
+};
+StackEffect Effect(OpCode op);
 
 }  // namespace ilmr

@@ -30,4 +30,12 @@ inline constexpr uint32_t kInstructionsPerTick = 10000;
 // rest of it: a binary file must yield a short report, not one per byte.
 inline constexpr size_t kMaxModelWarnings = 100;
 
+// Value-stack depth of one fiber, checked statically by the bytecode
+// verifier: a skill call pushes at most kMaxArguments values and an
+// expression at most kMaxExprDepth + 1, so 512 is ample and bounds a fiber.
+inline constexpr uint32_t kMaxStackDepth = 512;
+// A program image (.ilmrb) is refused beyond this size before it is parsed;
+// a 16 MiB task lowers to far less.
+inline constexpr size_t kMaxImageBytes = 64u << 20;
+
 }  // namespace ilmr::limits

@@ -1,0 +1,93 @@
+// CompileFile and the image-file helpers (see compile.h).
+#include "bytecode/compile.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <fstream>
+#include <iterator>
+
+#include "bytecode/image.h"
+#include "bytecode/lower.h"
+#include "bytecode/verify.h"
+#include "frontend/checker.h"
+#include "frontend/parser.h"
+#include "frontend/skills.h"
+#include "grammar/limits.h"
+#include "hal/robot_model.h"
+
+namespace ilmr {
+
+std::optional<std::string> RobotDirective(std::string_view text) {
+  while (!text.empty()) {
+    size_t nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
+    size_t i = line.find_first_not_of(" \t\r");
+    if (i == std::string_view::npos) continue;
+    line = line.substr(i);
+    if (!line.starts_with("//")) return std::nullopt;
+    line.remove_prefix(2);
+    line.remove_prefix(std::min(line.find_first_not_of(" \t"), line.size()));
+    std::string lower;
+    for (char c : line) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!lower.starts_with("robot:")) continue;
+    std::string name = lower.substr(6);
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t\r") + 1);
+    if (!name.empty()) return name;
+  }
+  return std::nullopt;
+}
+
+Result<Program> CompileSource(FileId file, const CompileOptions& options, SourceManager& sm,
+                              DiagnosticEngine& diags) {
+  std::string robot = options.robot;
+  if (robot.empty()) robot = RobotDirective(sm.File(file).Text()).value_or("moro");
+  std::optional<RobotModel> model = LoadRobotModel(robot, sm, diags);
+  if (!model) return Error{fmt::format("unknown robot `{}`", robot)};
+  Ast task = Parse(sm, file, diags);
+  SkillTable skills;
+  for (const std::string& dir : options.skill_dirs) skills.LoadDir(dir, sm, diags);
+  if (diags.HasErrors()) return Error{fmt::format("{} errors", diags.ErrorCount())};
+  CheckResult check = Check(task, skills, *model, sm, diags);
+  if (diags.HasErrors()) return Error{fmt::format("{} errors", diags.ErrorCount())};
+  Program program = Lower(task, skills, check, *model, sm);
+  auto v = Verify(program);
+  if (!v) return Error{"internal error: the lowered program fails verification: " + v.error()};
+  return program;
+}
+
+Result<Program> CompileFile(const std::string& path, const CompileOptions& options,
+                            SourceManager& sm, DiagnosticEngine& diags) {
+  Result<std::string> text = ReadFile(path);
+  if (!text) return Error{text.error()};
+  return CompileSource(sm.Add(path, std::move(*text)), options, sm, diags);
+}
+
+Result<bool> WriteImageFile(const Program& program, const std::string& path) {
+  std::vector<uint8_t> bytes = WriteImage(program);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) return Error{fmt::format("cannot write `{}`", path)};
+  return true;
+}
+
+Result<Program> ReadImageFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{fmt::format("cannot read image `{}`: cannot open the file", path)};
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0 || static_cast<size_t>(size) > limits::kMaxImageBytes) {
+    return Error{fmt::format("invalid program image `{}`: larger than {} bytes", path, limits::kMaxImageBytes)};
+  }
+  in.seekg(0);
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  in.read(reinterpret_cast<char*>(bytes.data()), size);
+  if (!in) return Error{fmt::format("cannot read image `{}`: read failed", path)};
+  Result<Program> p = ReadImage(bytes);
+  if (!p) return Error{fmt::format("invalid program image `{}`: {}", path, p.error())};
+  return p;
+}
+
+}  // namespace ilmr

@@ -1,0 +1,92 @@
+// Program images: round trip, and each header/section corruption rejected
+// with a clear message.
+#include "bytecode/image.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sample_program.h"
+
+namespace ilmr {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ReadError(const std::vector<uint8_t>& bytes) {
+  auto r = ReadImage(bytes);
+  return r.ok() ? std::string("<accepted>") : r.error();
+}
+
+TEST(Image, RoundTripsTheSample) {
+  Program p = testing::SampleProgram();
+  std::vector<uint8_t> bytes = WriteImage(p);
+  ASSERT_GE(bytes.size(), kImageHeaderBytes);
+  EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 5), "ILMRB");
+  EXPECT_EQ(bytes[5], 0);
+  auto back = ReadImage(bytes);
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(*back, p);
+  EXPECT_EQ(back->model_fingerprint, 0x1234abcd5678ef00ull);
+  EXPECT_EQ(WriteImage(*back), bytes);
+}
+
+TEST(Image, IsLittleEndian) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  EXPECT_EQ(bytes[6], kImageVersion & 0xff);
+  EXPECT_EQ(bytes[7], kImageVersion >> 8);
+  EXPECT_EQ(bytes[8], 0x00);  // fingerprint low byte
+  EXPECT_EQ(bytes[15], 0x12);
+  EXPECT_EQ(std::string(bytes.begin() + 24, bytes.begin() + 28), "CODE");
+}
+
+TEST(Image, RejectsBadHeader) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  auto bad = bytes;
+  bad[0] = 'X';
+  EXPECT_THAT(ReadError(bad), HasSubstr("bad magic"));
+  bad = bytes;
+  bad[6] = 9;
+  EXPECT_THAT(ReadError(bad), HasSubstr("format version 9"));
+  bad = bytes;
+  bad[20] = 3;
+  EXPECT_THAT(ReadError(bad), HasSubstr("3 sections"));
+  EXPECT_THAT(ReadError({}), HasSubstr("bad magic"));
+  EXPECT_THAT(ReadError(std::vector<uint8_t>(bytes.begin(), bytes.begin() + 10)), HasSubstr("truncated header"));
+}
+
+TEST(Image, RejectsEveryTruncation) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + n);
+    EXPECT_FALSE(ReadImage(cut).ok()) << "accepted a cut at " << n;
+  }
+}
+
+TEST(Image, RejectsTrailingBytesAndLyingLengths) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  auto extra = bytes;
+  extra.push_back(0);
+  EXPECT_THAT(ReadError(extra), HasSubstr("1 bytes after the last section"));
+  auto huge = bytes;
+  huge[28] = 0xff;  // CODE length
+  huge[29] = 0xff;
+  huge[30] = 0xff;
+  huge[31] = 0x7f;
+  EXPECT_THAT(ReadError(huge), HasSubstr("section CODE claims"));
+  auto count = bytes;
+  count[32] = 0xff;  // CODE word count
+  count[33] = 0xff;
+  EXPECT_THAT(ReadError(count), HasSubstr("section CODE is truncated or its counts are corrupt"));
+  auto tag = bytes;
+  tag[24] = 'X';
+  EXPECT_THAT(ReadError(tag), HasSubstr("expected section CODE"));
+}
+
+TEST(Image, ReadImageVerifies) {
+  Program p = testing::SampleProgram();
+  p.main_block = 99;
+  EXPECT_THAT(ReadError(WriteImage(p)), HasSubstr("main block 99"));
+}
+
+}  // namespace
+}  // namespace ilmr
