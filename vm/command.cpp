@@ -1,0 +1,91 @@
+// The command registry and the CommandContext a command sees (command.h);
+// the context forwards to the Vm, which owns variables and the trace.
+#include "vm/command.h"
+
+#include "vm/vm.h"
+
+namespace ilmr {
+
+void CommandRegistry::Register(CommandId id, CommandFactory factory) {
+  auto i = static_cast<size_t>(id);
+  if (i < factories_.size()) factories_[i] = std::move(factory);
+}
+
+bool CommandRegistry::Has(CommandId id) const {
+  auto i = static_cast<size_t>(id);
+  return i < factories_.size() && static_cast<bool>(factories_[i]);
+}
+
+std::unique_ptr<Command> CommandRegistry::Create(const CallSite& site) const {
+  if (!Has(site.command)) return nullptr;
+  return factories_[static_cast<size_t>(site.command)](site);
+}
+
+uint64_t CommandContext::Tick() const {
+  return vm_.TickCount();
+}
+double CommandContext::Time() const {
+  return vm_.Time();
+}
+double CommandContext::Dt() const {
+  return vm_.Dt();
+}
+CommandId CommandContext::Id() const {
+  return Site().command;
+}
+const CallSite& CommandContext::Site() const {
+  return vm_.SiteOf(rec_);
+}
+std::span<const ArgValue> CommandContext::Args() const {
+  return rec_.args;
+}
+
+const ArgValue* CommandContext::Arg(uint8_t param) const {
+  for (const ArgValue& a : rec_.args) {
+    if (a.param == param) return &a;
+  }
+  return nullptr;
+}
+
+std::string_view CommandContext::Word(const ArgValue& a) const {
+  const auto& strings = vm_.Prog().strings;
+  return a.index < strings.size() ? std::string_view(strings[a.index]) : std::string_view();
+}
+
+std::string_view CommandContext::SourceText() const {
+  const auto& strings = vm_.Prog().strings;
+  uint32_t t = Site().text;
+  return t < strings.size() ? std::string_view(strings[t]) : std::string_view();
+}
+
+const VarFields& CommandContext::Variable(uint32_t index) const {
+  return vm_.Variable(index);
+}
+CommandEnv* CommandContext::Env() const {
+  return vm_.Config().env;
+}
+const Handover* CommandContext::LinkedFrom() const {
+  return rec_.linked ? &rec_.handover : nullptr;
+}
+double CommandContext::LinkDistance() const {
+  return vm_.Config().link_distance;
+}
+bool CommandContext::Bound() const {
+  return Site().binding >= 0;
+}
+
+void CommandContext::Write(Field field, double value) {
+  vm_.WriteField(rec_, field, value);
+}
+
+void CommandContext::SetPose(const Pose& p) {
+  Write(Field::X, p.x);
+  Write(Field::Y, p.y);
+  Write(Field::H, p.h);
+}
+
+void CommandContext::Note(std::string text) {
+  vm_.CommandNote(rec_, std::move(text));
+}
+
+}  // namespace ilmr

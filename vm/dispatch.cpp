@@ -1,0 +1,389 @@
+// The dispatch loop: runs one fiber's code until its cursor stops (vm.h). It
+// is the one long function of the VM (STYLE.md): hot state lives in locals,
+// its macros are defined here and #undef'd after it, and everything that is
+// not arithmetic or a jump calls out to the scheduler (vm.cpp). The loop
+// trusts the verifier for the program's shape but still bounds-checks what
+// a malformed program could use to escape (indices, stack depth), ending the
+// fiber with a runtime error instead.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "vm/vm.h"
+
+namespace ilmr {
+namespace {
+
+// Words per instruction, expanded from the opcode table.
+constexpr uint32_t OperandCount(const char* s) {
+  uint32_t n = 0;
+  while (s[n] != '\0') ++n;
+  return n;
+}
+constexpr uint32_t kWords[] = {
+#define OP(name, operands, effect, meaning) 1 + OperandCount(operands),
+#include "bytecode/opcodes.def"
+};
+constexpr const char* kOpNames[] = {
+#define OP(name, operands, effect, meaning) #name,
+#include "bytecode/opcodes.def"
+};
+constexpr uint32_t kOpCount = static_cast<uint32_t>(OpCode::kCount);
+
+// Ticks a wait(seconds) holds the cursor: whole ticks, rounded up, so the
+// same program gives the same trace at every tick rate that divides it.
+uint64_t WaitTicks(double seconds, double hz) {
+  double n = std::ceil(seconds * hz - 1e-9);
+  if (n <= 0) return 0;
+  if (n > 1e15) return UINT64_C(1000000000000000);
+  return static_cast<uint64_t>(n);
+}
+
+}  // namespace
+
+ExecStatus Vm::Execute(Fiber& f) {
+  const uint32_t* code = prog_->code.data();
+  const auto code_size = static_cast<uint32_t>(prog_->code.size());
+  const double* konst = prog_->constants.data();
+  const auto nconst = static_cast<uint32_t>(prog_->constants.size());
+  VarFields* vars = vars_.data();
+  const auto nvars = static_cast<uint32_t>(vars_.size());
+  double* stack = f.stack.data();
+  const auto cap = static_cast<uint32_t>(f.stack.size());
+  const bool expr_mode = &f == &scratch_;
+  const uint32_t budget = config_.instructions_per_tick;
+  uint32_t pc = f.pc;
+  uint32_t sp = f.sp;
+  uint32_t used = f.budget_used;
+
+#define SAVE() (f.pc = pc, f.sp = sp, f.budget_used = used)
+#define FAIL(...)                           \
+  do {                                      \
+    SAVE();                                 \
+    exec_error_ = fmt::format(__VA_ARGS__); \
+    return ExecStatus::Error;               \
+  } while (0)
+#define YIELD(st)             \
+  do {                        \
+    f.state = (st);           \
+    SAVE();                   \
+    return ExecStatus::Yield; \
+  } while (0)
+#define A(i) code[pc + 1 + (i)]
+#define NEED(n) \
+  if (sp < (n)) FAIL("value stack underflow at code {}", pc)
+#define PUSH(v)                                                 \
+  do {                                                          \
+    if (sp >= cap) FAIL("value stack overflow at code {}", pc); \
+    stack[sp++] = (v);                                          \
+  } while (0)
+#define BINARY(expr)          \
+  do {                        \
+    NEED(2);                  \
+    double b = stack[--sp];   \
+    double a = stack[sp - 1]; \
+    stack[sp - 1] = (expr);   \
+    pc += 1;                  \
+  } while (0)
+#define CHECK_VAR(v) \
+  if ((v) >= nvars) FAIL("variable index {} out of range at code {}", (v), pc)
+#define FIBER_ONLY() \
+  if (expr_mode) FAIL("`{}` inside an argument expression", kOpNames[raw])
+#define CALLED_OUT()                                                                               \
+  do {                                                                                             \
+    vars = vars_.data();                                                                           \
+    if (f.state == FiberState::Dying || f.state == FiberState::Complete) return ExecStatus::Yield; \
+  } while (0)
+
+  for (;;) {
+    if (pc >= code_size) FAIL("code offset {} is outside the program", pc);
+    const uint32_t raw = code[pc];
+    if (raw >= kOpCount) FAIL("unknown opcode {} at code {}", raw, pc);
+    if (pc + kWords[raw] > code_size) FAIL("truncated instruction at code {}", pc);
+    const auto op = static_cast<OpCode>(raw);
+    ++used;
+    switch (op) {
+      // ---- values ----
+      case OpCode::PushK:
+        if (A(0) >= nconst) FAIL("constant index {} out of range", A(0));
+        PUSH(konst[A(0)]);
+        pc += 2;
+        break;
+      case OpCode::LoadV:
+        CHECK_VAR(A(0));
+        if (A(1) >= static_cast<uint32_t>(Field::kCount)) FAIL("field index {} out of range", A(1));
+        PUSH(vars[A(0)].f[A(1)]);
+        pc += 3;
+        break;
+      case OpCode::StoreV: {
+        CHECK_VAR(A(0));
+        NEED(1);
+        VarFields& v = vars[A(0)];
+        v.Set(Field::Value, stack[--sp]);
+        v.Set(Field::Status, 1);
+        writes_in_pass_ = in_pass_;
+        if (Tracing()) {
+          SAVE();
+          SourcePos pos = prog_->blocks[f.block].pos;
+          SetVar(A(0), Field::Value, v.Get(Field::Value), pos, f.id);
+        }
+        pc += 2;
+        break;
+      }
+      case OpCode::LoadL:
+        if (A(0) >= f.locals.size()) FAIL("parameter slot {} out of range", A(0));
+        PUSH(f.locals[A(0)]);
+        pc += 2;
+        break;
+      case OpCode::Pop:
+        NEED(1);
+        --sp;
+        pc += 1;
+        break;
+      case OpCode::Neg:
+        NEED(1);
+        stack[sp - 1] = -stack[sp - 1];
+        pc += 1;
+        break;
+      case OpCode::Add:
+        BINARY(a + b);
+        break;
+      case OpCode::Sub:
+        BINARY(a - b);
+        break;
+      case OpCode::Mul:
+        BINARY(a * b);
+        break;
+      case OpCode::Div:
+        NEED(2);
+        if (stack[sp - 1] == 0) FAIL("division by zero");
+        BINARY(a / b);
+        break;
+      case OpCode::Lt:
+        BINARY(a < b ? 1.0 : 0.0);
+        break;
+      case OpCode::Le:
+        BINARY(a <= b ? 1.0 : 0.0);
+        break;
+      case OpCode::Gt:
+        BINARY(a > b ? 1.0 : 0.0);
+        break;
+      case OpCode::Ge:
+        BINARY(a >= b ? 1.0 : 0.0);
+        break;
+      case OpCode::Eq:
+        BINARY(a == b ? 1.0 : 0.0);
+        break;
+      case OpCode::Ne:
+        BINARY(a != b ? 1.0 : 0.0);
+        break;
+      case OpCode::EqVar:
+      case OpCode::NeVar: {
+        CHECK_VAR(A(0));
+        CHECK_VAR(A(1));
+        bool eq = VarsEqual(A(0), A(1));
+        PUSH((op == OpCode::EqVar) == eq ? 1.0 : 0.0);
+        pc += 3;
+        break;
+      }
+      case OpCode::Ret:
+        if (!expr_mode) FAIL("`Ret` outside an argument expression at code {}", pc);
+        NEED(1);
+        ret_value_ = stack[--sp];
+        SAVE();
+        return ExecStatus::Returned;
+
+      // ---- control within a fiber ----
+      case OpCode::Jmp:
+      case OpCode::JmpF: {
+        const uint32_t target = A(0);
+        bool jump = true;
+        if (op == OpCode::JmpF) {
+          NEED(1);
+          jump = stack[--sp] == 0;
+        }
+        if (!jump) {
+          pc += 2;
+          break;
+        }
+        if (target <= pc && used >= budget) {
+          if (expr_mode) FAIL("argument expression exceeded the instruction budget");
+          pc = target;
+          YIELD(FiberState::Runnable);
+        }
+        pc = target;
+        break;
+      }
+      case OpCode::PollF:
+        FIBER_ONLY();
+        NEED(1);
+        if (stack[--sp] == 0) {
+          pc = A(0);
+          YIELD(FiberState::Poll);
+        }
+        pc += 2;
+        if (!f.guard_fired) {
+          f.guard_fired = true;
+          if (Tracing()) Emit(FiberEvent(EventKind::GuardFired, f));
+        }
+        break;
+      case OpCode::End:
+        FIBER_ONLY();
+        SAVE();
+        CursorDone(f);
+        if (f.state != FiberState::Runnable) return ExecStatus::Yield;
+        pc = f.pc;
+        break;
+
+      // ---- blocks and waiting ----
+      case OpCode::Fork:
+        FIBER_ONLY();
+        {
+          const uint32_t block = A(0);
+          if (block >= prog_->blocks.size()) FAIL("block index {} out of range", block);
+          pc += 2;
+          SAVE();
+          NewFiber(f.id, block, prog_->blocks[block].entry);
+        }
+        break;
+      case OpCode::Join:
+        FIBER_ONLY();
+        pc += 1;
+        if (f.pending != 0) YIELD(FiberState::Join);
+        break;
+      case OpCode::WaitTime: {
+        FIBER_ONLY();
+        NEED(1);
+        double t = stack[--sp];
+        if (!std::isfinite(t)) FAIL("`wait` with a non-finite time");
+        pc += 1;
+        uint64_t n = WaitTicks(t, config_.tick_hz);
+        if (n > 0) {
+          f.wake_tick = run_ticks_ + n;
+          YIELD(FiberState::WaitTime);
+        }
+        break;
+      }
+      case OpCode::WaitVar:
+        FIBER_ONLY();
+        CHECK_VAR(A(0));
+        pc += 2;
+        if (!vars[code[pc - 1]].Status()) {
+          f.wait_var = code[pc - 1];
+          YIELD(FiberState::WaitVar);
+        }
+        break;
+      case OpCode::SetDone: {
+        CHECK_VAR(A(0));
+        SAVE();
+        SourcePos pos = prog_->blocks[f.block].pos;
+        SetVar(A(0), Field::Status, 1, pos, f.id);
+        SetVar(A(0), Field::Ok, static_cast<double>(Outcome::Done), pos, f.id);
+        pc += 2;
+        break;
+      }
+      case OpCode::Reset:
+      case OpCode::Clear:
+        CHECK_VAR(A(0));
+        ClearVar(A(0));
+        if (op == OpCode::Clear && Tracing()) {
+          Event e = FiberEvent(EventKind::VariableWritten, f);
+          e.subject = prog_->variables[A(0)];
+          e.var.clear();
+          e.detail = "cleared";
+          Emit(std::move(e));
+        }
+        pc += 2;
+        break;
+
+      // ---- commands ----
+      case OpCode::Start:
+      case OpCode::StartWait: {
+        FIBER_ONLY();
+        const uint32_t site = A(0);
+        if (site >= prog_->sites.size()) FAIL("call site {} out of range", site);
+        pc += 2;
+        SAVE();
+        const bool wait = op == OpCode::StartWait;
+        StartSite(f, site, wait);
+        CALLED_OUT();
+        if (wait) {
+          if (f.wait_cmd != nullptr) return ExecStatus::Yield;
+          f.state = FiberState::Runnable;
+        }
+        break;
+      }
+      case OpCode::CallSkill: {
+        FIBER_ONLY();
+        const uint32_t skill = A(0);
+        const uint32_t nargs = A(1);
+        const uint32_t bind = A(2);
+        if (skill >= prog_->skills.size()) FAIL("skill index {} out of range", skill);
+        const SkillInfo& si = prog_->skills[skill];
+        if (si.block >= prog_->blocks.size()) FAIL("skill block {} out of range", si.block);
+        NEED(nargs);
+        if (f.skill_depth + 1 > static_cast<uint32_t>(limits::kMaxSkillDepth))
+          FAIL("skill calls nested deeper than {}", limits::kMaxSkillDepth);
+        pc += 4;
+        sp -= nargs;
+        SAVE();
+        int32_t binding = bind < nvars ? static_cast<int32_t>(bind) : -1;
+        if (binding >= 0) ClearVar(bind);
+        uint32_t child = NewFiber(f.id, si.block, prog_->blocks[si.block].entry, binding);
+        Fiber& c = *fibers_[child];
+        c.locals.assign(stack + sp, stack + sp + nargs);
+        c.skill_depth = f.skill_depth + 1;
+        break;
+      }
+      case OpCode::Break:
+        FIBER_ONLY();
+        pc += 1;
+        SAVE();
+        DoBreakAll(f.id);
+        CALLED_OUT();
+        break;
+      case OpCode::BreakName:
+        FIBER_ONLY();
+        if (A(0) >= prog_->strings.size()) FAIL("string index {} out of range", A(0));
+        pc += 2;
+        SAVE();
+        DoBreakName(f.id, prog_->strings[code[pc - 1]]);
+        CALLED_OUT();
+        break;
+      case OpCode::Stop:
+      case OpCode::Cont:
+        FIBER_ONLY();
+        pc += 1;
+        SAVE();
+        if (op == OpCode::Stop) {
+          DoStop();
+        } else {
+          DoCont();
+        }
+        CALLED_OUT();
+        break;
+      case OpCode::Priority:
+        FIBER_ONLY();
+        pc += 1;
+        SAVE();
+        DoPriority(f);
+        CALLED_OUT();
+        break;
+      default:
+        FAIL("unknown opcode {} at code {}", raw, pc);
+    }
+  }
+
+#undef SAVE
+#undef FAIL
+#undef YIELD
+#undef A
+#undef NEED
+#undef PUSH
+#undef BINARY
+#undef CHECK_VAR
+#undef FIBER_ONLY
+#undef CALLED_OUT
+}
+
+}  // namespace ilmr

@@ -1,0 +1,115 @@
+// Names and printed forms of trace events (see trace.h).
+#include "vm/trace.h"
+
+#include <fmt/format.h>
+
+#include <array>
+
+namespace ilmr {
+namespace {
+
+struct EventRow {
+  std::string_view json;
+  std::string_view meaning;
+};
+
+constexpr EventRow kEvents[] = {
+#define EVENT(name, json, meaning) {json, meaning},
+#include "vm/trace_events.def"
+};
+static_assert(std::size(kEvents) == static_cast<size_t>(EventKind::kCount));
+
+// Shortest text that reads back as the same double: golden files stay stable.
+std::string Num(double v) {
+  return fmt::format("{}", v);
+}
+
+void AppendJsonString(std::string& out, std::string_view s) {
+  out += '"';
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+}
+
+}  // namespace
+
+std::string_view EventName(EventKind k) {
+  auto i = static_cast<size_t>(k);
+  return i < std::size(kEvents) ? kEvents[i].json : "?";
+}
+
+std::string_view OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::None:
+      return "none";
+    case Outcome::Done:
+      return "done";
+    case Outcome::Broken:
+      return "broken";
+    case Outcome::Failed:
+      return "failed";
+  }
+  return "?";
+}
+
+std::string_view FieldName(Field f) {
+  constexpr std::array<std::string_view, static_cast<size_t>(Field::kCount)> kNames = {
+      "status", "x", "y", "h", "value", "dist", "ok"};
+  auto i = static_cast<size_t>(f);
+  return i < kNames.size() ? kNames[i] : "?";
+}
+
+std::string FormatEventText(const Event& e) {
+  std::string out =
+      fmt::format("{:>6} {:>3}:{:<3} {}", e.tick, e.pos.line, e.pos.col, EventName(e.kind));
+  if (!e.subject.empty()) out += " " + e.subject;
+  if (!e.var.empty()) out += " var=" + e.var;
+  if (e.outcome != Outcome::None) out += fmt::format(" outcome={}", OutcomeName(e.outcome));
+  if (e.has_value) out += " value=" + Num(e.value);
+  if (!e.detail.empty()) out += "  " + e.detail;
+  return out;
+}
+
+std::string FormatEventJson(const Event& e, const std::vector<std::string>& files) {
+  std::string out = fmt::format("{{\"tick\":{},\"event\":\"{}\"", e.tick, EventName(e.kind));
+  if (e.pos.file < files.size()) {
+    out += ",\"file\":";
+    AppendJsonString(out, files[e.pos.file]);
+  }
+  out += fmt::format(",\"line\":{},\"col\":{},\"fiber\":{}", e.pos.line, e.pos.col, e.fiber);
+  if (!e.subject.empty()) {
+    out += ",\"subject\":";
+    AppendJsonString(out, e.subject);
+  }
+  if (!e.var.empty()) {
+    out += ",\"var\":";
+    AppendJsonString(out, e.var);
+  }
+  if (e.outcome != Outcome::None) out += fmt::format(",\"outcome\":\"{}\"", OutcomeName(e.outcome));
+  if (e.has_value) out += ",\"value\":" + Num(e.value);
+  if (!e.detail.empty()) {
+    out += ",\"detail\":";
+    AppendJsonString(out, e.detail);
+  }
+  out += '}';
+  return out;
+}
+
+std::string FormatTraceText(const std::vector<Event>& events) {
+  std::string out;
+  for (const Event& e : events) {
+    out += FormatEventText(e);
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace ilmr

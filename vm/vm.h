@@ -1,0 +1,242 @@
+// The cooperative scheduler: runs a lowered Program's blocks as fibers, each
+// with its own cursor and value stack, and ticks every active command once
+// per tick of a virtual clock (100 Hz by default). No wall-clock reads; the
+// same program, registry and inputs give the same trace bit for bit.
+//
+// One tick, in this fixed order:
+//   1. the tick counter advances; unless stopped, so does the unfrozen time
+//      that timers (wait(seconds)) and commands see;
+//   2. unless stopped, every active command is ticked once, in the order the
+//      commands were started; before the running movement is ticked the
+//      linking hook runs (see MovementCommand); a command that ends writes
+//      its bound variable (status 1, ok) and a freed movement lock is
+//      granted to the head of the queue at once;
+//   3. every fiber that can go on runs, in the order the fibers were created
+//      (children forked during the pass run later in the same pass; a parent
+//      whose children all completed during the pass runs again after it),
+//      each until its cursor stops: wait, init, a join, a guard that is false
+//      (PollF: re-evaluated next tick), its end, or the per-tick instruction
+//      budget (a loop then goes on next tick);
+//   4. unless stopped, the movement lock is granted to the head of the queue
+//      when it is free;
+//   5. the end rule: the task ends when its main block is complete, or when
+//      only unfired guards (and waits nothing can satisfy) remain while no
+//      command runs or is queued and no cursor waits on a timer. A live VM
+//      (VmConfig::live) never ends by itself.
+// Commands started during a tick are started (Start) at once and first
+// ticked on the next tick. Errors never throw across Tick: a runtime error
+// ends its command or fiber with outcome failed and a runtime_error event.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bytecode/program.h"
+#include "grammar/limits.h"
+#include "vm/command.h"
+#include "vm/trace.h"
+
+namespace ilmr {
+
+struct VmConfig {
+  double tick_hz = 100;
+  // Metres left on the running movement when the next may link (model link_distance).
+  double link_distance = 0.5;
+  // `==` between two poses (model pose_tolerance).
+  double pose_tolerance = 0.5;
+  uint32_t instructions_per_tick = limits::kInstructionsPerTick;
+  // A live interpreter keeps its main block open for appended lines.
+  bool live = false;
+  // Also trace every field a command writes through its context (noisy).
+  bool trace_command_writes = false;
+  CommandEnv* env = nullptr;
+};
+
+enum class FiberState : uint8_t {
+  Runnable,    // runs in this tick's pass
+  Poll,        // a guard was false: runs again next tick
+  WaitTime,    // wait(seconds)
+  WaitVar,     // wait(var)
+  WaitCmd,     // init: until its command ends
+  Join,        // until every child is complete
+  CursorDone,  // passed End; complete when everything it started is
+  Dying,       // being ended (break / priority)
+  Complete,
+};
+
+struct Fiber {
+  uint32_t id = 0;
+  uint32_t gen = 0;  // bumped when the slot is reused
+  uint32_t parent = UINT32_MAX;
+  uint32_t block = 0;
+  uint32_t pc = 0;
+  FiberState state = FiberState::Runnable;
+  uint32_t pending = 0;  // children and commands not yet complete
+  int32_t binding = -1;  // variable set when this fiber completes (skill call, while)
+  uint32_t skill_depth = 0;
+  bool priority = false;     // ran `priority = highest`
+  bool guard_fired = false;  // an If block's guard became true
+  bool queued_again = false;
+  uint64_t wake_tick = 0;  // WaitTime: unfrozen tick to go on at
+  uint32_t wait_var = 0;
+  CommandRecord* wait_cmd = nullptr;
+  uint64_t budget_tick = UINT64_MAX;
+  uint32_t budget_used = 0;
+  uint32_t sp = 0;
+  std::vector<double> stack;
+  std::vector<double> locals;
+  uint32_t first_block = 0;  // the block it was started for (f.block follows `next`)
+};
+
+enum class CommandState : uint8_t { Queued, PendingStart, Running, Suspended, Ended };
+
+struct CommandRecord {
+  std::unique_ptr<Command> cmd;
+  MovementCommand* movement = nullptr;
+  bool is_movement = false;
+  uint32_t site = 0;
+  uint32_t fiber = 0;
+  CommandState state = CommandState::Queued;
+  std::vector<ArgValue> args;
+  bool linked = false;
+  Handover handover;
+  uint64_t started_tick = 0;
+};
+
+// Result of running one fiber's code (dispatch.cpp).
+enum class ExecStatus : uint8_t { Yield, Returned, Error };
+
+class Vm {
+ public:
+  explicit Vm(const CommandRegistry& registry, VmConfig config = {});
+  ~Vm();
+  Vm(const Vm&) = delete;
+  Vm& operator=(const Vm&) = delete;
+
+  void SetTrace(TraceSink* sink) { trace_ = sink; }
+  // Starts the program's main block. The Program must outlive the Vm (and
+  // may grow between ticks through the incremental interface below).
+  void Load(const Program& program);
+  void Tick();
+  // Ticks until Finished() or `max_ticks` ticks; returns whether it finished.
+  bool Run(uint64_t max_ticks);
+  bool Finished() const { return finished_; }
+
+  uint64_t TickCount() const { return tick_; }
+  double Time() const { return static_cast<double>(run_ticks_) * dt_; }
+  double Dt() const { return dt_; }
+  const VmConfig& Config() const { return config_; }
+  const Program& Prog() const { return *prog_; }
+  const VarFields& Variable(uint32_t index) const { return vars_.at(index); }
+  std::optional<uint32_t> FindVariable(std::string_view name) const;
+  size_t ActiveCommands() const;
+  size_t QueuedMovements() const { return lock_queue_.size(); }
+  size_t LiveFibers() const;
+  bool Stopped() const { return stopped_; }
+  // False while a priority block runs: outside input is refused.
+  bool AcceptsInput() const { return priority_fiber_ == UINT32_MAX; }
+
+  // ---- incremental programs and outside control (live interpreter) ----
+  // The Program grew (LowerAppend: code, sites, blocks, variables; an
+  // existing block's `next` set): take the new tables. `continued` is the
+  // block whose `next` now is the joined block (the fiber parked at its End
+  // goes on there; if that block's fiber already completed, a new top-level
+  // fiber runs the joined block); `main_continued` likewise for the main
+  // chain's new forks. Program::kNoBlock for either when not set.
+  void ProgramGrew(uint32_t continued = Program::kNoBlock,
+                   uint32_t main_continued = Program::kNoBlock);
+  void OutsideStop();
+  void OutsideCont();
+  void OutsideBreak(std::string_view name);  // empty: break everything
+  void EmitInput(bool accepted, std::string detail, SourcePos pos);
+
+  // For CommandContext.
+  void WriteField(CommandRecord& rec, Field field, double value);
+  void CommandNote(CommandRecord& rec, std::string text);
+  const CallSite& SiteOf(const CommandRecord& rec) const { return prog_->sites[rec.site]; }
+
+ private:
+  friend class DispatchAccess;
+  ExecStatus Execute(Fiber& f);  // dispatch.cpp: the one long function
+
+  // fibers
+  uint32_t NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t binding = -1);
+  void RunFibers();
+  bool Ready(Fiber& f);
+  void RunFiber(Fiber& f);
+  void CursorDone(Fiber& f);
+  void CompleteFiber(Fiber& f, Outcome outcome);
+  void ChildDone(uint32_t parent);
+  void KillFiber(Fiber& f, Outcome outcome);
+  void FiberError(Fiber& f, std::string detail);
+  bool IsAncestor(uint32_t maybe_ancestor, uint32_t fiber) const;
+  uint32_t EnclosingWhile(uint32_t fiber) const;
+
+  // commands
+  void StartSite(Fiber& f, uint32_t site, bool wait);
+  bool EvalArgs(CommandRecord& rec);
+  bool EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& err);
+  void BeginCommand(CommandRecord& rec);
+  void GrantLock();
+  void TryLink(CommandRecord& running);
+  void TickCommands();
+  void EndCommand(CommandRecord& rec, Outcome outcome, bool halt);
+  void AfterStatus(CommandRecord& rec, CommandStatus s);
+  void Compact();
+
+  // control
+  void DoBreakAll(uint32_t by_fiber);
+  void DoBreakName(uint32_t by_fiber, std::string_view name);
+  void DoStop();
+  void DoCont();
+  void DoPriority(Fiber& f);
+  void ClearVar(uint32_t v);
+  void SetVar(uint32_t v, Field field, double value, SourcePos pos, uint32_t fiber);
+  bool VarsEqual(uint32_t a, uint32_t b) const;
+  void CheckEnd();
+  void ReportUnfiredGuards();
+
+  // trace
+  bool Tracing() const { return trace_ != nullptr; }
+  void Emit(Event e);
+  Event FiberEvent(EventKind kind, const Fiber& f) const;
+  Event CommandEvent(EventKind kind, const CommandRecord& rec) const;
+  std::string BlockLabel(uint32_t block) const;
+
+  const CommandRegistry& registry_;
+  VmConfig config_;
+  double dt_;
+  const Program* prog_ = nullptr;
+  TraceSink* trace_ = nullptr;
+
+  uint64_t tick_ = 0;
+  uint64_t run_ticks_ = 0;  // unfrozen ticks
+  bool stopped_ = false;
+  bool finished_ = false;
+  uint32_t main_fiber_ = UINT32_MAX;
+  uint32_t priority_fiber_ = UINT32_MAX;
+
+  std::vector<VarFields> vars_;
+  std::vector<std::unique_ptr<Fiber>> fibers_;  // by id; stable addresses
+  std::vector<uint32_t> free_fibers_;
+  std::vector<uint32_t> live_;   // fiber ids in creation order
+  std::vector<uint32_t> again_;  // woken during this tick's pass
+  bool in_pass_ = false;
+  std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order
+  std::deque<CommandRecord*> lock_queue_;
+  CommandRecord* lock_holder_ = nullptr;
+  int killing_ = 0;  // inside a kill: the lock is granted afterwards
+  bool granting_ = false;
+  bool writes_in_pass_ = false;
+  size_t ended_since_compact_ = 0;
+  Fiber scratch_;  // evaluates argument expressions
+  double ret_value_ = 0;
+  std::string exec_error_;
+};
+
+}  // namespace ilmr
