@@ -434,7 +434,8 @@ void Parser::SetRobotKey(const Token& key, const Token& value) {
     Warn(DiagId::ModelBadKeyword, Range(value), value.text, "vehicle",
          "`front_steered`, `articulated`, `diffdrive`", VehicleKindName(m_.vehicle));
   } else {
-    Warn(DiagId::ModelUnknownParameter, Range(key), k, DidYouMean(k, {"name", "vehicle"}));
+    Token row[] = {key, value};
+    BadRest(row);
   }
 }
 

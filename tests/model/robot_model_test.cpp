@@ -227,8 +227,8 @@ TEST(Syntax, EveryKnownParameterIsSettableByItsFieldName) {
   for (const auto& spec : KnownParameters()) {
     double v = spec.max;
     std::string first = spec.name == "max_speed" ? "" : "max_speed 10\n";
-    auto p = Parse("[PARAMETERS]\n" + first + std::string(spec.name) + " " +
-                   fmt::format("{}", v) + "\n[END]\n");
+    auto p = Parse("[PARAMETERS]\n" + first + std::string(spec.name) + " " + fmt::format("{}", v) +
+                   "\n[END]\n");
     // min/max pairs set to their top stay ordered only for *_max; skip the check for them.
     if (spec.name.ends_with("_min")) continue;
     EXPECT_EQ(p->diags.All().size(), 0u) << spec.name << "\n" << p->Messages();
@@ -341,9 +341,8 @@ TEST(BadLines, SectionsAndRobotKeys) {
   for (size_t i = 0; i < p->diags.All().size(); ++i)
     got.push_back({p->diags.All()[i].id, p->Line(i)});
   std::vector<std::pair<DiagId, uint32_t>> want = {
-      {DiagId::ModelBadLine, 1},       {DiagId::ModelUnknownSection, 2},
-      {DiagId::ModelBadKeyword, 5},    {DiagId::ModelUnknownParameter, 6},
-      {DiagId::ModelDuplicateName, 9}, {DiagId::ModelBadLine, 10},
+      {DiagId::ModelBadLine, 1},    {DiagId::ModelUnknownSection, 2}, {DiagId::ModelBadKeyword, 5},
+      {DiagId::ModelBadLine, 6},    {DiagId::ModelDuplicateName, 9},  {DiagId::ModelBadLine, 10},
       {DiagId::ModelMissingEnd, 10}};
   EXPECT_EQ(got, want) << p->Messages();
   EXPECT_EQ(p->model.vehicle, VehicleKind::FrontSteered);
