@@ -184,6 +184,9 @@ bool Checker::PlaceKeyed(const FormSpec& form, const Arg& a, size_t ai, FormMatc
     m.failure = Pending(DiagId::CheckUnknownNamedArg, a.key_range, a.key, name,
                         BacktickList(views, " or "));
     std::string fix = Suggestion(a.key, keys);
+    for (size_t j = 0; j < form.params.size(); ++j) {
+      if (form.params[j].key == fix && m.used[j]) fix.clear();
+    }
     if (!fix.empty()) m.failure.fixit = FixIt{a.key_range, fix};
   } else {
     m.failure =
@@ -386,36 +389,39 @@ void Checker::CheckArgValue(const Stmt& s, const CommandSpec& spec, const ParamS
   }
 }
 
-void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec& p, const Arg& a) {
-  double v = a.const_value;
+void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec& p,
+                         const Arg& arg) {
+  double v = arg.const_value;
+  // Point at the value, not at a `c=` key in front of it.
+  SourceRange at = arg.value ? arg.value->range : arg.range;
   auto out = [&](double lo, double hi) { return v < lo || v > hi; };
   switch (p.range) {
     case RangeKind::None:
       break;
     case RangeKind::Speed:
       if (std::fabs(v) > model_.max_speed)
-        diags_.Emit(DiagId::CheckSpeedAboveMax, a.range, v, model_.max_speed);
+        diags_.Emit(DiagId::CheckSpeedAboveMax, at, v, model_.max_speed);
       break;
     case RangeKind::Curvature:
       if (std::fabs(v) > model_.max_curvature)
-        diags_.Emit(DiagId::CheckCurvatureAboveMax, a.range, v, model_.max_curvature);
+        diags_.Emit(DiagId::CheckCurvatureAboveMax, at, v, model_.max_curvature);
       break;
     case RangeKind::HeadingDeg:
-      if (out(-180, 180)) diags_.Emit(DiagId::CheckHeadingOutOfRange, a.range, v);
+      if (out(-180, 180)) diags_.Emit(DiagId::CheckHeadingOutOfRange, at, v);
       break;
     case RangeKind::BodyRoll:
       if (out(model_.body_roll_min, model_.body_roll_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, a.range, "roll", v, model_.body_roll_min,
+        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "roll", v, model_.body_roll_min,
                     model_.body_roll_max, p.unit);
       break;
     case RangeKind::BodyPitch:
       if (out(model_.body_pitch_min, model_.body_pitch_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, a.range, "pitch", v, model_.body_pitch_min,
+        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "pitch", v, model_.body_pitch_min,
                     model_.body_pitch_max, p.unit);
       break;
     case RangeKind::Clearance:
       if (out(model_.clearance_min, model_.clearance_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, a.range, "clearance", v, model_.clearance_min,
+        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "clearance", v, model_.clearance_min,
                     model_.clearance_max, p.unit);
       break;
     case RangeKind::ActuatorValue:
@@ -423,20 +429,20 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
         if (other.role != ArgRole::Sensor) continue;
         const DeviceSpec* dev = model_.FindDeviceById(other.device_id);
         if (dev && out(dev->min, dev->max))
-          diags_.Emit(DiagId::CheckActuatorOutOfRange, a.range, v, dev->name, dev->min, dev->max);
+          diags_.Emit(DiagId::CheckActuatorOutOfRange, at, v, dev->name, dev->min, dev->max);
       }
       break;
     case RangeKind::Positive:
       if (v <= 0)
-        diags_.Emit(DiagId::CheckValueOutOfRange, a.range, p.name, v, spec.name, "0 (exclusive)",
-                    "∞", p.unit);
+        diags_.Emit(DiagId::CheckValueOutOfRange, at, p.name, v, spec.name, "0 (exclusive)", "∞",
+                    p.unit);
       break;
     case RangeKind::NonNegative:
       if (v >= 0) break;
       if (spec.id == CommandId::Wait) {
-        diags_.Emit(DiagId::CheckNegativeWait, a.range, Trim(sm_.Text(a.range)));
+        diags_.Emit(DiagId::CheckNegativeWait, at, Trim(sm_.Text(arg.range)));
       } else {
-        diags_.Emit(DiagId::CheckValueOutOfRange, a.range, p.name, v, spec.name, 0, "∞", p.unit);
+        diags_.Emit(DiagId::CheckValueOutOfRange, at, p.name, v, spec.name, 0, "∞", p.unit);
       }
       break;
   }
