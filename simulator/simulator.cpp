@@ -1,0 +1,348 @@
+// The simulator's step: vehicle, collisions, odometry and dead reckoning,
+// fixes, scans, camera, battery and requests, each at its own rate on the one
+// virtual clock (step count × dt).
+#include "simulator/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "simulator/scanner.h"
+
+namespace ilmr::sim {
+
+namespace {
+double Wrap(double a) {
+  return std::remainder(a, 2 * 3.141592653589793);
+}
+
+// a ∘ b: pose b given in the frame of a, in a's parent frame.
+hal::Pose Compose(const hal::Pose& a, const hal::Pose& b) {
+  const double c = std::cos(a.h), s = std::sin(a.h);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, Wrap(a.h + b.h)};
+}
+hal::Pose Inverse(const hal::Pose& a) {
+  const double c = std::cos(a.h), s = std::sin(a.h);
+  return {-c * a.x - s * a.y, s * a.x - c * a.y, Wrap(-a.h)};
+}
+
+// How long the robot takes to acknowledge a request of each kind (s), in
+// RequestKind order.
+constexpr double kAckDelay[] = {0.2, 3.0, 1.0, 0.1, 1.0};
+
+// How far (m) a robot must be from what it touched before contact ends.
+constexpr double kContactRelease = 0.02;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+void Poison(hal::Odometry& v) {
+  v.pose.x = kNaN;
+}
+void Poison(hal::LaserScan& v) {
+  v.ranges[180] = kNaN;
+}
+void Poison(hal::NavFix& v) {
+  v.pose.x = kNaN;
+}
+void Poison(hal::BatteryState& v) {
+  v.voltage = kNaN;
+}
+void Poison(std::vector<hal::TargetSighting>& v) {
+  v.push_back({"", kNaN, kNaN, kNaN, kNaN, kNaN});
+}
+}  // namespace
+
+std::string_view SimEventKindName(SimEvent::Kind k) {
+  switch (k) {
+    case SimEvent::Kind::Collision:
+      return "collision";
+    case SimEvent::Kind::LowBattery:
+      return "low_battery";
+    case SimEvent::Kind::Charging:
+      return "charging";
+  }
+  return "?";
+}
+
+Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
+    : world_(std::move(world)),
+      model_(model),
+      params_(VehicleParams::FromModel(model)),
+      config_(config),
+      obstacles_(world_.Obstacles()),
+      odo_rng_(Rng::Stream(config.seed, 0)),
+      scan_rng_(Rng::Stream(config.seed, 1)),
+      fix_rng_(Rng::Stream(config.seed, 2)),
+      camera_rng_(Rng::Stream(config.seed, 3)) {
+  if (!(config_.dt > 0) || !std::isfinite(config_.dt)) config_.dt = 0.01;
+  Rng setup = Rng::Stream(config.seed, 4);
+  scale_left_ = 1 + setup.Normal(0, config_.odo_scale_sigma);
+  scale_right_ = 1 + setup.Normal(0, config_.odo_scale_sigma);
+  truth_.pose = world_.start;
+  dr_pose_ = world_.start;
+  if (!std::isfinite(config_.battery_full)) config_.battery_full = 1.1 * model_.low_battery;
+  voltage_ = config_.battery_full;
+  CheckCollision(truth_);
+  PublishOdometry();
+  PublishFix();
+  PublishScan();
+  PublishTargets();
+  Publish(battery_, hal::BatteryState{voltage_, false}, hal::SensorId::Battery);
+}
+
+bool Simulator::Due(double hz) const {
+  if (!(hz > 0)) return false;
+  const auto period =
+      std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1 / (hz * config_.dt))));
+  return step_ % period == 0;
+}
+
+bool Simulator::Faulted(hal::SensorId s, FaultKind k) const {
+  const double t = Now();
+  return std::any_of(faults_.begin(), faults_.end(), [&](const Fault& f) {
+    return f.sensor == s && f.kind == k && t >= f.from && t < f.until;
+  });
+}
+
+template <typename T>
+void Simulator::Publish(std::optional<hal::Reading<T>>& slot, T value, hal::SensorId s) {
+  if (Faulted(s, FaultKind::Freeze)) return;
+  if (Faulted(s, FaultKind::NonFinite)) Poison(value);
+  slot = hal::Reading<T>{std::move(value), Now(), ++seq_};
+}
+
+void Simulator::Step() {
+  const VehicleState before = truth_;
+  truth_ = StepVehicle(params_, truth_, drive_, config_.dt);
+  CheckCollision(before);
+  ++step_;
+  StepOdometry(before);
+  StepBattery(std::abs(truth_.distance - before.distance));
+  if (Due(config_.odometry_hz)) PublishOdometry();
+  if (Due(config_.fix_hz)) PublishFix();
+  if (Due(config_.scan_hz)) PublishScan();
+  if (Due(config_.camera_hz)) PublishTargets();
+  if (Due(config_.battery_hz)) {
+    Publish(battery_, hal::BatteryState{voltage_, charging_}, hal::SensorId::Battery);
+  }
+  ServeRequests();
+}
+
+void Simulator::Advance(double seconds) {
+  if (!(seconds > 0) || !std::isfinite(seconds)) return;
+  const auto n = static_cast<uint64_t>(std::llround(seconds / config_.dt));
+  for (uint64_t i = 0; i < n; ++i) Step();
+}
+
+size_t Simulator::CollisionCount() const {
+  return static_cast<size_t>(std::count_if(events_.begin(), events_.end(), [](const SimEvent& e) {
+    return e.kind == SimEvent::Kind::Collision;
+  }));
+}
+
+// The wheels' true increments with noise, summed until the next dead
+// reckoning update.
+void Simulator::StepOdometry(const VehicleState& before) {
+  const double dx = truth_.pose.x - before.pose.x, dy = truth_.pose.y - before.pose.y;
+  const double hm = before.pose.h + Wrap(truth_.pose.h - before.pose.h) / 2;
+  const double ds = dx * std::cos(hm) + dy * std::sin(hm);
+  const double dh = Wrap(truth_.pose.h - before.pose.h);
+  const double dl = ds - dh * params_.track / 2, dr = ds + dh * params_.track / 2;
+  pending_left_ +=
+      dl * scale_left_ + odo_rng_.Normal(0, config_.odo_sigma * std::sqrt(std::abs(dl)));
+  pending_right_ +=
+      dr * scale_right_ + odo_rng_.Normal(0, config_.odo_sigma * std::sqrt(std::abs(dr)));
+}
+
+// Dead reckoning by the seed's equation (1) (two wheels instead of four legs):
+// ds = mean wheel increment, dh = their difference over the track,
+// h += dh, x += cos(h)·ds, y += sin(h)·ds.
+void Simulator::PublishOdometry() {
+  const double ds = (pending_left_ + pending_right_) / 2;
+  const double dh = (pending_right_ - pending_left_) / params_.track;
+  pending_left_ = pending_right_ = 0;
+  dr_pose_.h = Wrap(dr_pose_.h + dh);
+  dr_pose_.x += std::cos(dr_pose_.h) * ds;
+  dr_pose_.y += std::sin(dr_pose_.h) * ds;
+  odometer_ += std::abs(ds);
+  const double period = config_.odometry_hz > 0 ? 1 / config_.odometry_hz : config_.dt;
+  measured_speed_ = step_ == 0 ? 0 : ds / period;
+  Publish(odo_, hal::Odometry{dr_pose_, measured_speed_, truth_.curvature, odometer_},
+          hal::SensorId::Odometry);
+  const double gyro = dr_pose_.h * 180 / 3.141592653589793;
+  devices_["gyro"] = {gyro, Now(), ++seq_};
+  devices_["battery"] = {voltage_, Now(), ++seq_};
+}
+
+// A fix is the true pose in the navigation frame plus noise; it resets dead
+// reckoning unless the robot is told to use odometry only.
+void Simulator::PublishFix() {
+  hal::Pose p = WorldToNav(truth_.pose);
+  p.x += fix_rng_.Normal(0, config_.fix_sigma_xy);
+  p.y += fix_rng_.Normal(0, config_.fix_sigma_xy);
+  p.h = Wrap(p.h + fix_rng_.Normal(0, config_.fix_sigma_h));
+  const bool frozen = Faulted(hal::SensorId::NavFix, FaultKind::Freeze) ||
+                      Faulted(hal::SensorId::NavFix, FaultKind::NonFinite);
+  if (step_ > 0 && locmode_ != hal::LocMode::Odo && !frozen) dr_pose_ = p;
+  Publish(fix_, hal::NavFix{p, config_.fix_sigma_xy, config_.fix_sigma_h}, hal::SensorId::NavFix);
+}
+
+hal::Pose Simulator::ScannerPose(const hal::Pose& ref) const {
+  const double ahead = params_.footprint_offset + params_.length / 2 - 0.05;
+  return Compose(ref, hal::Pose{ahead, 0, 0});
+}
+
+hal::LaserScan Simulator::CastScan(Rng* noise) const {
+  std::vector<Circle> circles;
+  for (const Target& t : world_.targets) circles.push_back({t.PositionAt(Now()), t.radius});
+  hal::LaserScan s = Scan(ScannerPose(truth_.pose), obstacles_, circles, model_.scanner_range,
+                          model_.scanner_noise, noise);
+  s.origin = ScannerPose(dr_pose_);
+  return s;
+}
+
+void Simulator::PublishScan() {
+  hal::LaserScan s = CastScan(&scan_rng_);
+  devices_["laser"] = {s.ranges[hal::LaserScan::kBeams / 2], Now(), ++seq_};
+  Publish(scan_, std::move(s), hal::SensorId::Scanner);
+}
+
+void Simulator::PublishTargets() {
+  std::vector<hal::TargetSighting> seen;
+  const hal::Pose eye = ScannerPose(truth_.pose), eye_nav = ScannerPose(dr_pose_);
+  for (const Target& t : world_.targets) {
+    const Vec2 p = t.PositionAt(Now());
+    const double d = std::hypot(p.x - eye.x, p.y - eye.y);
+    const double bearing = Wrap(std::atan2(p.y - eye.y, p.x - eye.x) - eye.h);
+    if (d > config_.camera_range || std::abs(bearing) > config_.camera_fov / 2) continue;
+    const double free = CastRay({eye.x, eye.y}, eye.h + bearing, obstacles_, {}, d);
+    if (free < d - t.radius) continue;
+    const double dm = d + camera_rng_.Normal(0, 0.01 * d);
+    const double bm = bearing + camera_rng_.Normal(0, 0.005);
+    const hal::Pose at = Compose(eye_nav, hal::Pose{dm * std::cos(bm), dm * std::sin(bm), 0});
+    seen.push_back({t.color, at.x, at.y, bm, dm, 2 * t.radius});
+  }
+  Publish(targets_, std::move(seen), hal::SensorId::Camera);
+}
+
+void Simulator::StepBattery(double ds) {
+  voltage_ -= config_.battery_per_m * ds + config_.battery_per_s * config_.dt;
+  const bool docked = world_.charger &&
+                      std::hypot(truth_.pose.x - world_.charger->x,
+                                 truth_.pose.y - world_.charger->y) <= config_.charger_radius &&
+                      std::abs(truth_.speed) < 0.01;
+  if (docked && !charging_)
+    events_.push_back({SimEvent::Kind::Charging, Now(), truth_.pose, "charger"});
+  charging_ = docked;
+  if (docked)
+    voltage_ = std::min(config_.battery_full, voltage_ + config_.battery_charge * config_.dt);
+  if (voltage_ < model_.low_battery && !low_reported_) {
+    events_.push_back({SimEvent::Kind::LowBattery, Now(), truth_.pose,
+                       fmt::format("{:.2f} V below {:.2f} V", voltage_, model_.low_battery)});
+  }
+  low_reported_ = voltage_ < model_.low_battery;
+}
+
+// The footprint against every wall and box edge; touching one is an event
+// when contact begins, and (by default) stops the robot where it was.
+const Segment* Simulator::Touching(const Rect& fp) const {
+  const double reach = std::hypot(fp.half_length, fp.half_width);
+  for (const Segment& s : obstacles_) {
+    if (PointSegmentDistance(fp.center, s) > reach) continue;
+    if (RectTouchesSegment(fp, s)) return &s;
+  }
+  return nullptr;
+}
+
+void Simulator::CheckCollision(const VehicleState& before) {
+  const Rect fp = Footprint(params_, truth_.pose);
+  const Segment* hit = Touching(fp);
+  if (hit == nullptr) {
+    // Contact ends only once the robot is clear by kContactRelease, so a
+    // robot pushing against a wall is one collision, not one per step.
+    Rect grown = fp;
+    grown.half_length += kContactRelease;
+    grown.half_width += kContactRelease;
+    if (in_contact_ && Touching(grown) != nullptr) return;
+    in_contact_ = false;
+    return;
+  }
+  if (!in_contact_) {
+    events_.push_back({SimEvent::Kind::Collision, Now(), truth_.pose,
+                       fmt::format("obstacle ({:.2f}, {:.2f})-({:.2f}, {:.2f})", hit->a.x, hit->a.y,
+                                   hit->b.x, hit->b.y)});
+  }
+  in_contact_ = true;
+  if (config_.stop_on_collision && &before != &truth_) {
+    const double steer = truth_.steer, c = truth_.curvature, cc = truth_.curvature_cmd;
+    truth_ = before;
+    truth_.speed = 0;
+    truth_.steer = steer, truth_.curvature = c, truth_.curvature_cmd = cc;
+  }
+}
+
+hal::Pose Simulator::NavToWorld(const hal::Pose& p) const {
+  return Compose(Inverse(nav_origin_), p);
+}
+hal::Pose Simulator::WorldToNav(const hal::Pose& p) const {
+  return Compose(nav_origin_, p);
+}
+
+void Simulator::SetPose(const hal::Pose& pose) {
+  nav_origin_ = Compose(pose, Inverse(truth_.pose));
+  dr_pose_ = pose;
+}
+
+std::optional<hal::Reading<double>> Simulator::LatestDevice(std::string_view name) const {
+  auto it = devices_.find(name);
+  if (it == devices_.end()) return std::nullopt;
+  if (Faulted(hal::SensorId::Device, FaultKind::NonFinite)) {
+    return hal::Reading<double>{kNaN, it->second.stamp, it->second.seq};
+  }
+  return it->second;
+}
+
+void Simulator::Submit(hal::RequestId id, const hal::Request& request) {
+  pending_.push_back({id, request, Now() + kAckDelay[static_cast<int>(request.kind)]});
+}
+
+void Simulator::Apply(const hal::Request& r) {
+  switch (r.kind) {
+    case hal::RequestKind::Actuator:
+      devices_[r.name] = {r.value, Now(), ++seq_};
+      break;
+    case hal::RequestKind::LocMode:
+      locmode_ = hal::LocModeFromName(r.name).value_or(hal::LocMode::Automatic);
+      break;
+    case hal::RequestKind::MoveMode:
+      movemode_ = r.name;
+      break;
+    case hal::RequestKind::BodyPose:
+      if (r.roll_deg) devices_["roll"] = {*r.roll_deg, Now(), ++seq_};
+      if (r.pitch_deg) devices_["pitch"] = {*r.pitch_deg, Now(), ++seq_};
+      if (r.clearance_m) devices_["clearance"] = {*r.clearance_m, Now(), ++seq_};
+      break;
+    case hal::RequestKind::Manipulate:
+      break;
+  }
+}
+
+void Simulator::ServeRequests() {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->due > Now() + 1e-9) {
+      ++it;
+      continue;
+    }
+    Apply(it->request);
+    acks_[it->id] = {it->id, true, "", Now()};
+    it = pending_.erase(it);
+  }
+}
+
+std::optional<hal::Ack> Simulator::TakeAck(hal::RequestId id) {
+  auto it = acks_.find(id);
+  if (it == acks_.end()) return std::nullopt;
+  hal::Ack a = it->second;
+  acks_.erase(it);
+  return a;
+}
+
+}  // namespace ilmr::sim

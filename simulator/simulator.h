@@ -1,0 +1,189 @@
+// The simulator: one implementation of hal::RobotBackend. It owns a world, a
+// vehicle and the sensors, and advances them on virtual time in fixed physics
+// steps (10 ms): kinematics (vehicle.h), odometry with seeded noise and dead
+// reckoning by the seed's equation (1) at 10 Hz, navigation fixes at 2 Hz that
+// correct it (unless locmode(odo)), a ray-cast laser scanner, a camera for
+// coloured targets, battery drain and charging, acknowledged requests, and
+// footprint collisions reported as events. Deterministic for a seed: every
+// noise source draws from its own stream (rng.h) and nothing reads a clock.
+//
+// Typical loop (ilmr-run):
+//   sim::Simulator sim(world, model, {.seed = 7});
+//   hal::Hal hal(sim, model);
+//   while (!done && sim.Now() < max_time) { vm.Tick(); sim.Advance(0.01); }
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/hal.h"
+#include "simulator/rng.h"
+#include "simulator/vehicle.h"
+#include "simulator/world.h"
+
+namespace ilmr::sim {
+
+struct SimConfig {
+  uint64_t seed = 1;
+  double dt = 0.01;         // s, physics step
+  double odometry_hz = 10;  // dead reckoning (seed 4.2.1)
+  double fix_hz = 2;        // navigation fixes (seed 4.2.1)
+  double scan_hz = 5;       // laser scans
+  double camera_hz = 5;     // target sightings
+  double battery_hz = 1;    // battery readings
+  // Noise. Odometry: each wheel's increment gets N(0, odo_sigma·√|d|) and a
+  // per-run scale error N(0, odo_scale_sigma).
+  double odo_sigma = 0.003;        // m/√m
+  double odo_scale_sigma = 0.002;  // relative
+  double fix_sigma_xy = 0.01;      // m (seed 5.1.2: 1 cm)
+  double fix_sigma_h = 0.0035;     // rad (0.2°)
+  double camera_range = 10;        // m
+  double camera_fov = 1.0472;      // rad (60°) in total
+  // Battery: full voltage (NaN: low_battery + 10 %), drain per metre driven
+  // and per second, charging rate at the charger.
+  double battery_full = std::numeric_limits<double>::quiet_NaN();
+  double battery_per_m = 0.01;    // V/m
+  double battery_per_s = 0.0005;  // V/s
+  double battery_charge = 0.05;   // V/s
+  double charger_radius = 0.3;    // m, how close counts as docked
+  // A colliding robot stops where it touched (speed 0) instead of passing
+  // through.
+  bool stop_on_collision = true;
+};
+
+struct SimEvent {
+  enum class Kind : uint8_t { Collision, LowBattery, Charging };
+  Kind kind = Kind::Collision;
+  double t = 0;
+  hal::Pose pose;    // true pose of the robot
+  std::string what;  // e.g. "wall (0.00, 2.00)-(10.00, 2.00)"
+};
+std::string_view SimEventKindName(SimEvent::Kind k);
+
+// A sensor fault to test the HAL's checks: the sensor stops publishing
+// (Freeze, so its reading grows stale) or publishes NaN, from `from` to
+// `until` (virtual seconds).
+enum class FaultKind : uint8_t { Freeze, NonFinite };
+struct Fault {
+  hal::SensorId sensor;
+  FaultKind kind;
+  double from;
+  double until;
+};
+
+class Simulator : public hal::RobotBackend {
+ public:
+  Simulator(World world, const RobotModel& model, SimConfig config = {});
+
+  // One physics step of config().dt.
+  void Step();
+  // Steps until `seconds` more have passed (rounded to whole steps).
+  void Advance(double seconds);
+
+  const World& GetWorld() const { return world_; }
+  const RobotModel& Model() const { return model_; }
+  const VehicleParams& Params() const { return params_; }
+  const SimConfig& Config() const { return config_; }
+  uint64_t Steps() const { return step_; }
+
+  // Ground truth (not visible to the runtime).
+  const VehicleState& Truth() const { return truth_; }
+  hal::Pose TruePose() const { return truth_.pose; }
+  double TrueDistance() const { return truth_.distance; }
+  const hal::Pose& DeadReckoning() const { return dr_pose_; }
+  const std::vector<SimEvent>& Events() const { return events_; }
+  size_t CollisionCount() const;
+  bool InContact() const { return in_contact_; }
+  double BatteryVoltage() const { return voltage_; }
+  hal::LocMode CurrentLocMode() const { return locmode_; }
+  const hal::DriveCommand& Drive() const { return drive_; }
+
+  // The runtime's coordinates (dead-reckoning frame, moved by locate) and the
+  // world's: reference paths are in the former, plots in the latter.
+  hal::Pose NavToWorld(const hal::Pose& p) const;
+  hal::Pose WorldToNav(const hal::Pose& p) const;
+
+  void InjectFault(const Fault& f) { faults_.push_back(f); }
+
+  // hal::RobotBackend
+  double Now() const override { return static_cast<double>(step_) * config_.dt; }
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return odo_; }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return scan_; }
+  std::optional<hal::Reading<hal::NavFix>> LatestFix() const override { return fix_; }
+  std::optional<hal::Reading<hal::BatteryState>> LatestBattery() const override { return battery_; }
+  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> LatestTargets() const override {
+    return targets_;
+  }
+  std::optional<hal::Reading<double>> LatestDevice(std::string_view name) const override;
+  void SetDrive(const hal::DriveCommand& cmd) override { drive_ = cmd; }
+  void SetPose(const hal::Pose& pose) override;
+  void Submit(hal::RequestId id, const hal::Request& request) override;
+  std::optional<hal::Ack> TakeAck(hal::RequestId id) override;
+
+  // A scan from the true pose now, without publishing it (tests, plots).
+  hal::LaserScan CastScan(Rng* noise) const;
+
+ private:
+  struct Pending {
+    hal::RequestId id;
+    hal::Request request;
+    double due;
+  };
+
+  bool Due(double hz) const;
+  bool Faulted(hal::SensorId s, FaultKind k) const;
+  void StepOdometry(const VehicleState& before);
+  void PublishOdometry();
+  void PublishFix();
+  void PublishScan();
+  void PublishTargets();
+  void StepBattery(double ds);
+  void CheckCollision(const VehicleState& before);
+  const Segment* Touching(const Rect& footprint) const;
+  void ServeRequests();
+  void Apply(const hal::Request& r);
+  hal::Pose ScannerPose(const hal::Pose& ref) const;
+  template <typename T>
+  void Publish(std::optional<hal::Reading<T>>& slot, T value, hal::SensorId s);
+
+  World world_;
+  RobotModel model_;
+  VehicleParams params_;
+  SimConfig config_;
+  std::vector<Segment> obstacles_;
+  uint64_t step_ = 0;
+  VehicleState truth_;
+  hal::DriveCommand drive_;
+  Rng odo_rng_, scan_rng_, fix_rng_, camera_rng_;
+  double scale_left_ = 1, scale_right_ = 1;
+  double pending_left_ = 0, pending_right_ = 0;
+  hal::Pose dr_pose_;
+  double odometer_ = 0;
+  double measured_speed_ = 0;
+  // nav = nav_origin_ ∘ world: the frame locate() defines.
+  hal::Pose nav_origin_;
+  hal::LocMode locmode_ = hal::LocMode::Automatic;
+  double voltage_ = 0;
+  bool low_reported_ = false;
+  bool charging_ = false;
+  bool in_contact_ = false;
+  std::optional<hal::Reading<hal::Odometry>> odo_;
+  std::optional<hal::Reading<hal::LaserScan>> scan_;
+  std::optional<hal::Reading<hal::NavFix>> fix_;
+  std::optional<hal::Reading<hal::BatteryState>> battery_;
+  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> targets_;
+  std::map<std::string, hal::Reading<double>, std::less<>> devices_;
+  std::deque<Pending> pending_;
+  std::map<hal::RequestId, hal::Ack> acks_;
+  std::vector<Fault> faults_;
+  std::vector<SimEvent> events_;
+  std::string movemode_;
+  uint64_t seq_ = 0;
+};
+
+}  // namespace ilmr::sim

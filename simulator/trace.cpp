@@ -1,0 +1,30 @@
+// CSV rows of the trace (see trace.h).
+#include "simulator/trace.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace ilmr::sim {
+
+TraceWriter::TraceWriter(std::ostream& out, std::vector<std::string> extra_columns)
+    : out_(out), extra_(extra_columns.size()) {
+  std::string header;
+  for (const char* c : kTraceColumns) header += (header.empty() ? "" : ",") + std::string(c);
+  for (const std::string& c : extra_columns) header += "," + c;
+  out_ << header << '\n';
+}
+
+void TraceWriter::Row(double t, const hal::Pose& pose, double speed, double curvature,
+                      std::span<const double> extra) {
+  std::string line = fmt::format("{:.3f},{:.4f},{:.4f},{:.3f},{:.4f},{:.5f}", t, pose.x, pose.y,
+                                 pose.h * 180 / 3.141592653589793, speed, curvature);
+  for (size_t i = 0; i < extra_; ++i) {
+    line += ',';
+    if (i < extra.size() && std::isfinite(extra[i])) line += fmt::format("{:.4f}", extra[i]);
+  }
+  out_ << line << '\n';
+  ++rows_;
+}
+
+}  // namespace ilmr::sim

@@ -1,0 +1,390 @@
+// The `.world` parser and the bundled worlds. One element per line; the
+// element table below is the whole vocabulary (docs/SIMULATOR.md lists the
+// same rows, and a test checks that). After reading, doors cut their gaps
+// into the walls they lie on.
+#include "simulator/world.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <span>
+#include <utility>
+
+#include "grammar/result.h"
+
+namespace ilmr::sim {
+
+extern const std::span<const std::pair<std::string_view, std::string_view>> kBundledWorlds;
+
+namespace {
+
+double Rad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
+
+struct Token {
+  std::string_view text;
+  uint32_t offset = 0;
+};
+
+// State of one parse: the tokens of the current line and where to report.
+class WorldParser {
+ public:
+  WorldParser(const SourceManager& sm, FileId file, DiagnosticEngine& diags)
+      : sm_(sm), file_(file), diags_(diags) {}
+  World Run();
+
+ private:
+  struct Element {
+    std::string_view keyword;
+    std::string_view syntax;
+    bool (WorldParser::*parse)();
+  };
+  static const Element kElements[];
+
+  bool ParseName();
+  bool ParseStart();
+  bool ParseWall();
+  bool ParseDoor();
+  bool ParseBox();
+  bool ParseTarget();
+  bool ParseCharger();
+
+  void Tokenize(std::string_view line, uint32_t offset);
+  void ParseLine();
+  bool Number(size_t i, double* out);
+  bool Numbers(size_t from, size_t count, double* out);
+  bool Fail(std::string_view syntax);
+  bool Budget();
+  SourceRange LineRange() const;
+  void CutDoors();
+
+  const SourceManager& sm_;
+  FileId file_;
+  DiagnosticEngine& diags_;
+  World world_;
+  std::vector<Token> tokens_;
+  const Element* current_ = nullptr;
+  size_t warnings_ = 0;
+  bool gave_up_ = false;
+  std::vector<Segment> raw_walls_;
+};
+
+// The element table: keyword, the syntax a warning quotes, its parser.
+const WorldParser::Element WorldParser::kElements[] = {
+    {"name", "name NAME", &WorldParser::ParseName},
+    {"start", "start X Y H_DEG", &WorldParser::ParseStart},
+    {"wall", "wall X1 Y1 X2 Y2 [X3 Y3 ...]", &WorldParser::ParseWall},
+    {"door", "door X1 Y1 X2 Y2 [NAME]", &WorldParser::ParseDoor},
+    {"box", "box CX CY LENGTH WIDTH [H_DEG]", &WorldParser::ParseBox},
+    {"target", "target NAME COLOR X Y [RADIUS] [path SPEED X Y ...]", &WorldParser::ParseTarget},
+    {"charger", "charger X Y H_DEG", &WorldParser::ParseCharger},
+};
+
+bool WorldParser::Budget() {
+  if (gave_up_) return false;
+  if (++warnings_ <= kMaxWorldWarnings) return true;
+  diags_.Emit(DiagId::WorldTooManyWarnings, LineRange(), kMaxWorldWarnings);
+  gave_up_ = true;
+  return false;
+}
+
+SourceRange WorldParser::LineRange() const {
+  if (tokens_.empty()) return {file_, 0, 0};
+  const Token& last = tokens_.back();
+  return {file_, tokens_.front().offset, last.offset + static_cast<uint32_t>(last.text.size())};
+}
+
+void WorldParser::Tokenize(std::string_view line, uint32_t offset) {
+  tokens_.clear();
+  const size_t hash = line.find('#');
+  if (hash != std::string_view::npos) line = line.substr(0, hash);
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() &&
+           (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == ',')) {
+      ++i;
+    }
+    const size_t b = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r' &&
+           line[i] != ',') {
+      ++i;
+    }
+    if (i > b) tokens_.push_back({line.substr(b, i - b), offset + static_cast<uint32_t>(b)});
+  }
+}
+
+bool WorldParser::Number(size_t i, double* out) {
+  if (i >= tokens_.size()) return Fail(current_->syntax);
+  const std::string_view t = tokens_[i].text;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), *out);
+  if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(*out)) {
+    if (Budget()) {
+      diags_.Emit(DiagId::WorldBadNumber,
+                  SourceRange{file_, tokens_[i].offset,
+                              tokens_[i].offset + static_cast<uint32_t>(t.size())},
+                  t);
+    }
+    return false;
+  }
+  return true;
+}
+
+bool WorldParser::Numbers(size_t from, size_t count, double* out) {
+  for (size_t k = 0; k < count; ++k) {
+    if (!Number(from + k, &out[k])) return false;
+  }
+  return true;
+}
+
+bool WorldParser::Fail(std::string_view syntax) {
+  if (Budget()) {
+    diags_.Emit(DiagId::WorldBadLine, LineRange(), sm_.Text(LineRange()), syntax);
+  }
+  return false;
+}
+
+// name = "name" NAME
+bool WorldParser::ParseName() {
+  if (tokens_.size() != 2) return Fail(current_->syntax);
+  world_.name = std::string(tokens_[1].text);
+  return true;
+}
+
+// start = "start" X Y H_DEG
+bool WorldParser::ParseStart() {
+  double v[3];
+  if (tokens_.size() != 4) return Fail(current_->syntax);
+  if (!Numbers(1, 3, v)) return false;
+  if (world_.has_start && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "start");
+  world_.start = {v[0], v[1], Rad(v[2])};
+  world_.has_start = true;
+  return true;
+}
+
+// wall = "wall" X1 Y1 X2 Y2 { X Y }
+bool WorldParser::ParseWall() {
+  const size_t n = tokens_.size() - 1;
+  if (n < 4 || n % 2 != 0) return Fail(current_->syntax);
+  std::vector<double> v(n);
+  if (!Numbers(1, n, v.data())) return false;
+  for (size_t k = 2; k + 1 < n; k += 2) {
+    raw_walls_.push_back({{v[k - 2], v[k - 1]}, {v[k], v[k + 1]}});
+  }
+  return true;
+}
+
+// door = "door" X1 Y1 X2 Y2 [ NAME ]
+bool WorldParser::ParseDoor() {
+  double v[4];
+  if (tokens_.size() != 5 && tokens_.size() != 6) return Fail(current_->syntax);
+  if (!Numbers(1, 4, v)) return false;
+  Door d{{{v[0], v[1]}, {v[2], v[3]}}, "", false};
+  d.name = tokens_.size() == 6 ? std::string(tokens_[5].text)
+                               : "door" + std::to_string(world_.doors.size() + 1);
+  if ((d.Width() < kMinDoorWidth || d.Width() > kMaxDoorWidth) && Budget()) {
+    diags_.Emit(DiagId::WorldDoorWidth, LineRange(), fmt::format("{:.2f}", d.Width()));
+  }
+  world_.doors.push_back(std::move(d));
+  return true;
+}
+
+// box = "box" CX CY LENGTH WIDTH [ H_DEG ]
+bool WorldParser::ParseBox() {
+  double v[5] = {0, 0, 0, 0, 0};
+  if (tokens_.size() != 5 && tokens_.size() != 6) return Fail(current_->syntax);
+  if (!Numbers(1, tokens_.size() - 1, v)) return false;
+  if (v[2] <= 0 || v[3] <= 0) return Fail(current_->syntax);
+  world_.boxes.push_back({{v[0], v[1]}, Rad(v[4]), v[2] / 2, v[3] / 2});
+  return true;
+}
+
+// target = "target" NAME COLOR X Y [ RADIUS ] [ "path" SPEED X Y { X Y } ]
+bool WorldParser::ParseTarget() {
+  if (tokens_.size() < 5) return Fail(current_->syntax);
+  Target t{std::string(tokens_[1].text), std::string(tokens_[2].text), {}, 0.15, 0, {}};
+  double v[2];
+  if (!Numbers(3, 2, v)) return false;
+  t.position = {v[0], v[1]};
+  size_t i = 5;
+  if (i < tokens_.size() && tokens_[i].text != "path") {
+    if (!Number(i++, &t.radius)) return false;
+    if (t.radius <= 0) return Fail(current_->syntax);
+  }
+  if (i < tokens_.size()) {
+    const size_t n = tokens_.size() - i - 2;
+    if (tokens_[i].text != "path" || tokens_.size() < i + 4 || n % 2 != 0) {
+      return Fail(current_->syntax);
+    }
+    if (!Number(i + 1, &t.speed)) return false;
+    std::vector<double> p(n);
+    if (!Numbers(i + 2, n, p.data())) return false;
+    for (size_t k = 0; k + 1 < n; k += 2) t.path.push_back({p[k], p[k + 1]});
+  }
+  world_.targets.push_back(std::move(t));
+  return true;
+}
+
+// charger = "charger" X Y H_DEG
+bool WorldParser::ParseCharger() {
+  double v[3];
+  if (tokens_.size() != 4) return Fail(current_->syntax);
+  if (!Numbers(1, 3, v)) return false;
+  if (world_.charger && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "charger");
+  world_.charger = hal::Pose{v[0], v[1], Rad(v[2])};
+  return true;
+}
+
+void WorldParser::ParseLine() {
+  std::string word(tokens_[0].text);
+  std::transform(word.begin(), word.end(), word.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const Element& e : kElements) {
+    if (e.keyword == word) {
+      current_ = &e;
+      (this->*e.parse)();
+      return;
+    }
+  }
+  std::vector<std::string_view> names;
+  for (const Element& e : kElements) names.push_back(e.keyword);
+  if (Budget()) {
+    diags_.Emit(DiagId::WorldUnknownElement,
+                SourceRange{file_, tokens_[0].offset,
+                            tokens_[0].offset + static_cast<uint32_t>(tokens_[0].text.size())},
+                tokens_[0].text, DidYouMean(word, names));
+  }
+}
+
+// Cuts each door's gap out of the wall segment it lies on.
+void WorldParser::CutDoors() {
+  for (Door& d : world_.doors) {
+    for (size_t w = 0; w < raw_walls_.size(); ++w) {
+      const Segment s = raw_walls_[w];
+      if (PointSegmentDistance(d.opening.a, s) > kDoorOnWallTolerance ||
+          PointSegmentDistance(d.opening.b, s) > kDoorOnWallTolerance) {
+        continue;
+      }
+      const Vec2 e = s.b - s.a;
+      const double len2 = Dot(e, e);
+      double ua = Dot(d.opening.a - s.a, e) / len2, ub = Dot(d.opening.b - s.a, e) / len2;
+      if (ua > ub) std::swap(ua, ub);
+      raw_walls_.erase(raw_walls_.begin() + static_cast<std::ptrdiff_t>(w));
+      if (ua > 1e-9) raw_walls_.push_back({s.a, s.a + ua * e});
+      if (ub < 1 - 1e-9) raw_walls_.push_back({s.a + ub * e, s.b});
+      d.on_wall = true;
+      break;
+    }
+    if (!d.on_wall && Budget()) {
+      diags_.Emit(DiagId::WorldDoorNotOnWall, SourceRange{file_, 0, 0}, d.opening.a.x,
+                  d.opening.a.y, d.opening.b.x, d.opening.b.y);
+    }
+  }
+  world_.walls = raw_walls_;
+}
+
+World WorldParser::Run() {
+  const SourceFile& f = sm_.File(file_);
+  world_.source = f.Name();
+  for (uint32_t line = 1; line <= f.LineCount() && !gave_up_; ++line) {
+    Tokenize(f.LineText(line), f.LineStart(line));
+    if (!tokens_.empty()) ParseLine();
+  }
+  tokens_.clear();
+  CutDoors();
+  if (!world_.has_start) diags_.Emit(DiagId::WorldNoStart, SourceRange{file_, 0, 0});
+  return std::move(world_);
+}
+
+}  // namespace
+
+Vec2 Target::PositionAt(double t) const {
+  if (path.empty() || speed <= 0) return position;
+  std::vector<Vec2> pts{position};
+  pts.insert(pts.end(), path.begin(), path.end());
+  double total = 0;
+  for (size_t i = 1; i < pts.size(); ++i) total += Norm(pts[i] - pts[i - 1]);
+  if (total <= 0) return position;
+  // Back and forth: the distance folds into [0, total].
+  double s = std::fmod(speed * t, 2 * total);
+  if (s > total) s = 2 * total - s;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    const double len = Norm(pts[i] - pts[i - 1]);
+    if (s <= len && len > 0) return pts[i - 1] + (s / len) * (pts[i] - pts[i - 1]);
+    s -= len;
+  }
+  return pts.back();
+}
+
+std::vector<Segment> World::Obstacles() const {
+  std::vector<Segment> out = walls;
+  for (const Rect& b : boxes) {
+    for (const Segment& e : b.Edges()) out.push_back(e);
+  }
+  return out;
+}
+
+void World::Bounds(Vec2* lo, Vec2* hi) const {
+  *lo = {start.x, start.y};
+  *hi = *lo;
+  auto grow = [&](Vec2 p) {
+    lo->x = std::min(lo->x, p.x), lo->y = std::min(lo->y, p.y);
+    hi->x = std::max(hi->x, p.x), hi->y = std::max(hi->y, p.y);
+  };
+  for (const Segment& s : Obstacles()) grow(s.a), grow(s.b);
+  for (const Door& d : doors) grow(d.opening.a), grow(d.opening.b);
+  for (const Target& t : targets) {
+    grow(t.position);
+    for (Vec2 p : t.path) grow(p);
+  }
+  if (charger) grow({charger->x, charger->y});
+}
+
+World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
+  return WorldParser(sm, file, diags).Run();
+}
+
+std::vector<std::string_view> BundledWorldNames() {
+  std::vector<std::string_view> names;
+  for (const auto& [name, text] : kBundledWorlds) names.push_back(name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::optional<std::string_view> BundledWorldText(std::string_view name) {
+  for (const auto& [n, text] : kBundledWorlds) {
+    if (n == name) return text;
+  }
+  return std::nullopt;
+}
+
+std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
+                               DiagnosticEngine& diags) {
+  if (auto text = BundledWorldText(name_or_file)) {
+    const FileId id = sm.Add(std::string(name_or_file) + ".world", std::string(*text));
+    World w = ParseWorld(sm, id, diags);
+    w.source = "bundled";
+    if (w.name.empty()) w.name = std::string(name_or_file);
+    return w;
+  }
+  const bool looks_like_path = name_or_file.find_first_of("/.") != std::string_view::npos;
+  if (!looks_like_path) {
+    std::string list;
+    for (std::string_view n : BundledWorldNames())
+      list += (list.empty() ? "" : ", ") + std::string(n);
+    diags.Emit(DiagId::WorldUnknown, SourceRange{}, name_or_file, list);
+    return std::nullopt;
+  }
+  Result<std::string> text = ReadFile(std::string(name_or_file));
+  if (!text) {
+    diags.Emit(DiagId::WorldFileMissing, SourceRange{}, name_or_file, text.error());
+    return std::nullopt;
+  }
+  const FileId id = sm.Add(std::string(name_or_file), std::move(*text));
+  World w = ParseWorld(sm, id, diags);
+  if (w.name.empty()) w.name = std::string(name_or_file);
+  return w;
+}
+
+}  // namespace ilmr::sim

@@ -1,0 +1,82 @@
+// Simulated worlds: walls, door openings, boxes, coloured targets (which may
+// move along a path), a charging station and the start pose, read from the
+// line-based `.world` format documented in docs/SIMULATOR.md. Parsing never
+// fails: a bad line becomes a warning with file:line and is ignored. The
+// bundled worlds (simulator/worlds/*.world) are compiled in, so
+// `LoadWorld("office", …)` works from anywhere; a file path works too.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/diagnostics.h"
+#include "grammar/source.h"
+#include "hal/hal.h"
+#include "simulator/geometry.h"
+
+namespace ilmr::sim {
+
+// Warnings one world file may produce before the parser gives up on the rest
+// of it: a binary file must give a short report, not one line per byte.
+inline constexpr size_t kMaxWorldWarnings = 100;
+// A door opening is 0.8–1.2 m wide (doors narrower or wider are warned about).
+inline constexpr double kMinDoorWidth = 0.8;
+inline constexpr double kMaxDoorWidth = 1.2;
+// How far (m) a door's end points may lie off the wall line and still cut it.
+inline constexpr double kDoorOnWallTolerance = 0.02;
+
+// A door opening: the gap it leaves in a wall, from a to b.
+struct Door {
+  Segment opening;
+  std::string name;
+  bool on_wall = false;
+  double Width() const { return opening.Length(); }
+  Vec2 Center() const { return 0.5 * (opening.a + opening.b); }
+};
+
+// A coloured round target; with a path it moves back and forth along
+// [position, path...] at `speed`.
+struct Target {
+  std::string name;
+  std::string color;
+  Vec2 position;
+  double radius = 0.15;
+  double speed = 0;
+  std::vector<Vec2> path;
+  // Where it is at virtual time t.
+  Vec2 PositionAt(double t) const;
+};
+
+struct World {
+  std::string name;
+  std::string source;  // file it came from, or "bundled"
+  hal::Pose start;
+  bool has_start = false;
+  // The walls with the door openings already cut out.
+  std::vector<Segment> walls;
+  std::vector<Door> doors;
+  std::vector<Rect> boxes;
+  std::vector<Target> targets;
+  std::optional<hal::Pose> charger;
+
+  // Walls and the edges of boxes: what the scanner sees and the robot hits.
+  std::vector<Segment> Obstacles() const;
+  // The bounding box of everything in the world, at least the start pose.
+  void Bounds(Vec2* lo, Vec2* hi) const;
+};
+
+World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
+
+// The names of the bundled worlds: office, open, yard.
+std::vector<std::string_view> BundledWorldNames();
+std::optional<std::string_view> BundledWorldText(std::string_view name);
+
+// `--world NAME|FILE`: a bundled name, else a file path. An unknown bare name
+// gives WorldUnknown, an unreadable file WorldFileMissing; both nullopt.
+std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
+                               DiagnosticEngine& diags);
+
+}  // namespace ilmr::sim

@@ -1,0 +1,1 @@
+ilmr_add_test_suite(sim ilmr_sim)

@@ -1,0 +1,185 @@
+// The HAL's checking layer over the simulator: readings pending, new and
+// old; stale and non-finite readings reported once and never handed out;
+// harmful drive commands and requests refused with the registry's reason.
+#include "hal/hal.h"
+
+#include <gtest/gtest.h>
+
+#include "sim_test_util.h"
+
+namespace ilmr::sim {
+namespace {
+
+using testing::BundledWorld;
+using testing::Robot;
+
+struct Rig {
+  RobotModel model = Robot("moro");
+  Simulator sim{BundledWorld("open"), model, {.seed = 1}};
+  hal::Hal hal{sim, model};
+};
+
+// A backend that has published nothing yet.
+class EmptyBackend : public hal::RobotBackend {
+ public:
+  double Now() const override { return 0; }
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return {}; }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return {}; }
+  std::optional<hal::Reading<hal::NavFix>> LatestFix() const override { return {}; }
+  std::optional<hal::Reading<hal::BatteryState>> LatestBattery() const override { return {}; }
+  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> LatestTargets() const override {
+    return {};
+  }
+  std::optional<hal::Reading<double>> LatestDevice(std::string_view) const override { return {}; }
+  void SetDrive(const hal::DriveCommand&) override {}
+  void SetPose(const hal::Pose&) override {}
+  void Submit(hal::RequestId, const hal::Request&) override {}
+  std::optional<hal::Ack> TakeAck(hal::RequestId) override { return {}; }
+};
+
+TEST(Hal, NothingYetIsPendingNotAnError) {
+  EmptyBackend b;
+  hal::Hal hal(b, Robot("moro"));
+  EXPECT_EQ(hal.ReadOdometry().status, hal::ReadStatus::Pending);
+  EXPECT_EQ(hal.ReadScan().status, hal::ReadStatus::Pending);
+  EXPECT_TRUE(hal.Reports().empty());
+}
+
+TEST(Hal, NewReadingsAreMarkedNew) {
+  Rig r;
+  auto a = r.hal.ReadOdometry();
+  ASSERT_TRUE(a.ok());
+  EXPECT_TRUE(a.is_new);
+  EXPECT_FALSE(r.hal.ReadOdometry().is_new);  // same reading again
+  r.sim.Advance(0.1);
+  auto b = r.hal.ReadOdometry();
+  EXPECT_TRUE(b.is_new);
+  EXPECT_GT(b.reading->seq, a.reading->seq);
+}
+
+TEST(Hal, StaleReadingIsReportedOnceAndNotHandedOut) {
+  Rig r;
+  r.sim.InjectFault({hal::SensorId::Odometry, FaultKind::Freeze, 1.0, 3.0});
+  r.sim.Advance(1.3);
+  EXPECT_TRUE(r.hal.ReadOdometry().ok());  // 0.3 s old: still fresh enough
+  r.sim.Advance(0.5);
+  const auto s = r.hal.ReadOdometry();
+  EXPECT_EQ(s.status, hal::ReadStatus::Stale);
+  EXPECT_FALSE(s.reading.has_value());
+  EXPECT_NEAR(s.age, 0.9, 1e-9);  // the last reading was at 0.9 s
+  r.hal.ReadOdometry();
+  ASSERT_EQ(r.hal.Reports().size(), 1u);
+  EXPECT_EQ(r.hal.Reports()[0].id, DiagId::RunSensorStale);
+  EXPECT_EQ(r.hal.Reports()[0].message,
+            "sensor `odometry` reading is 0.90 s old; the robot is stopped");
+  EXPECT_TRUE(r.hal.Faulty(hal::SensorId::Odometry));
+  // After the fault it recovers, and a new fault is reported again.
+  r.sim.Advance(1.5);
+  EXPECT_TRUE(r.hal.ReadOdometry().ok());
+  EXPECT_FALSE(r.hal.Faulty(hal::SensorId::Odometry));
+}
+
+TEST(Hal, NonFiniteReadingIsReportedAndNotHandedOut) {
+  Rig r;
+  r.sim.InjectFault({hal::SensorId::Scanner, FaultKind::NonFinite, 0.5, 10});
+  r.sim.InjectFault({hal::SensorId::Odometry, FaultKind::NonFinite, 0.5, 10});
+  r.sim.Advance(1);
+  const auto s = r.hal.ReadScan();
+  EXPECT_EQ(s.status, hal::ReadStatus::NonFinite);
+  EXPECT_FALSE(s.reading.has_value());
+  EXPECT_EQ(r.hal.ReadOdometry().status, hal::ReadStatus::NonFinite);
+  ASSERT_EQ(r.hal.Reports().size(), 2u);
+  EXPECT_EQ(r.hal.Reports()[0].id, DiagId::RunSensorNonFinite);
+  EXPECT_EQ(r.hal.Reports()[0].message,
+            "sensor `scanner` gave a non-finite reading; the robot is stopped");
+}
+
+TEST(Hal, DeviceReadingsByName) {
+  Rig r;
+  r.sim.Advance(0.1);
+  const auto g = r.hal.ReadDevice("gyro");
+  ASSERT_TRUE(g.ok());
+  EXPECT_NEAR(g.value(), 0, 1);
+  EXPECT_EQ(r.hal.ReadDevice("nosuch").status, hal::ReadStatus::Pending);
+}
+
+TEST(Hal, HarmfulDriveCommandsAreRefused) {
+  Rig r;
+  EXPECT_TRUE(r.hal.Drive(0.8, -1.333));
+  const auto v = r.hal.Drive(0.9, 0);
+  EXPECT_FALSE(v);
+  EXPECT_EQ(v.id, DiagId::RunSpeedAboveMax);
+  EXPECT_NE(v.reason.find("±0.8 m/s"), std::string::npos) << v.reason;
+  EXPECT_EQ(r.hal.Drive(-0.81, 0).id, DiagId::RunSpeedAboveMax);
+  EXPECT_EQ(r.hal.Drive(0.3, 1.5).id, DiagId::RunCurvatureAboveMax);
+  EXPECT_EQ(r.hal.Drive(std::nan(""), 0).id, DiagId::RunSpeedAboveMax);
+  EXPECT_EQ(r.hal.Drive(0.1, INFINITY).id, DiagId::RunCurvatureAboveMax);
+  // The refused commands never reached the robot.
+  EXPECT_DOUBLE_EQ(r.sim.Drive().speed, 0.8);
+  EXPECT_DOUBLE_EQ(r.sim.Drive().curvature, -1.333);
+  EXPECT_EQ(r.hal.Reports().size(), 5u);
+  r.hal.Stop();
+  EXPECT_DOUBLE_EQ(r.sim.Drive().speed, 0);
+}
+
+TEST(Hal, WorkpartnerLimitsComeFromItsModel) {
+  RobotModel m = Robot("workpartner");
+  Simulator sim(BundledWorld("yard"), m, {.seed = 1});
+  hal::Hal hal(sim, m);
+  EXPECT_TRUE(hal.Drive(0.6, 0.25));
+  EXPECT_EQ(hal.Drive(0.3, 0.3).id, DiagId::RunCurvatureAboveMax);
+  EXPECT_EQ(hal.Drive(0.7, 0).id, DiagId::RunSpeedAboveMax);
+}
+
+TEST(Hal, RequestsAreCheckedThenAcknowledged) {
+  RobotModel m = Robot("workpartner");
+  Simulator sim(BundledWorld("yard"), m, {.seed = 1});
+  hal::Hal hal(sim, m);
+  hal::RequestId id = 0;
+  hal::Request pose{hal::RequestKind::BodyPose, "", 0, 10.0, 20.0, 0.5};
+  ASSERT_TRUE(hal.Submit(pose, &id));
+  EXPECT_FALSE(hal.PollAck(id).has_value());
+  sim.Advance(1.1);
+  auto ack = hal.PollAck(id);
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_TRUE(ack->ok);
+  EXPECT_NEAR(hal.ReadDevice("pitch").value(), 20, 1e-12);
+  // Out of the model's body-pose range.
+  hal::Request bad{hal::RequestKind::BodyPose, "", 0, 45.0, {}, {}};
+  const auto v = hal.Submit(bad, &id);
+  EXPECT_FALSE(v);
+  EXPECT_EQ(v.id, DiagId::RunValueOutOfRange);
+  EXPECT_NE(v.reason.find("roll"), std::string::npos);
+  // locmode and manipulate keywords, movemode identifiers.
+  EXPECT_TRUE(hal.Submit({hal::RequestKind::LocMode, "odo", 0, {}, {}, {}}, &id));
+  EXPECT_EQ(hal.Submit({hal::RequestKind::LocMode, "sonar", 0, {}, {}, {}}, &id).id,
+            DiagId::RunInputRefused);
+  EXPECT_EQ(hal.Submit({hal::RequestKind::Manipulate, "juggle", 0, {}, {}, {}}, &id).id,
+            DiagId::RunInputRefused);
+  EXPECT_TRUE(hal.Submit({hal::RequestKind::MoveMode, "rolking", 4, {}, {}, {}}, &id));
+  EXPECT_FALSE(hal.Submit({hal::RequestKind::MoveMode, "flying", 9, {}, {}, {}}, &id));
+}
+
+TEST(Hal, ActuatorValuesWithinTheirRange) {
+  RobotModel m = Robot("workpartner");
+  Simulator sim(BundledWorld("yard"), m, {.seed = 1});
+  hal::Hal hal(sim, m);
+  const DeviceSpec* ptu = m.FindDevice("ptu");
+  ASSERT_NE(ptu, nullptr);
+  hal::RequestId id = 0;
+  EXPECT_TRUE(hal.Submit({hal::RequestKind::Actuator, "ptu", ptu->max, {}, {}, {}}, &id));
+  const auto v = hal.Submit({hal::RequestKind::Actuator, "ptu", ptu->max + 1, {}, {}, {}}, &id);
+  EXPECT_EQ(v.id, DiagId::RunValueOutOfRange);
+  EXPECT_EQ(hal.Submit({hal::RequestKind::Actuator, "warpdrive", 1, {}, {}, {}}, &id).id,
+            DiagId::RunInputRefused);
+}
+
+TEST(Hal, LocateRefusesNonFinitePoses) {
+  Rig r;
+  EXPECT_FALSE(r.hal.Locate({std::nan(""), 0, 0}));
+  EXPECT_TRUE(r.hal.Locate({1, 2, 0}));
+  EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().x, 1);
+}
+
+}  // namespace
+}  // namespace ilmr::sim

@@ -1,0 +1,67 @@
+// The SVG plot and the CSV trace: what they contain, and that the same input
+// gives the same bytes.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "sim_test_util.h"
+#include "simulator/svg.h"
+#include "simulator/trace.h"
+
+namespace ilmr::sim {
+namespace {
+
+using testing::BundledWorld;
+
+TEST(Svg, DrawsWorldPathsScaleBarAndLegend) {
+  const World w = BundledWorld("office");
+  SvgPlot plot("turn(d=90,c=0.6) <moro>");
+  plot.SetWorld(w);
+  plot.AddReference({{0, 0}, {1, 0}, {2, 1}}, "turn reference");
+  plot.AddTrajectory({{0, 0}, {1, 0.01}, {2, 1.02}});
+  plot.AddMarker({2, 1}, "goal");
+  const std::string svg = plot.Render();
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("&lt;moro&gt;"), std::string::npos);  // escaped title
+  EXPECT_NE(svg.find("turn reference"), std::string::npos);
+  EXPECT_NE(svg.find("driven"), std::string::npos);
+  EXPECT_NE(svg.find("stroke-dasharray=\"6 4\""), std::string::npos);
+  EXPECT_NE(svg.find(" m</text>"), std::string::npos);  // scale bar label
+  size_t lines = 0;
+  for (size_t p = svg.find("stroke=\"#444\""); p != std::string::npos;
+       p = svg.find("stroke=\"#444\"", p + 1))
+    ++lines;
+  EXPECT_EQ(lines, w.walls.size());
+  EXPECT_EQ(svg, plot.Render());
+}
+
+TEST(Svg, SavesAndReportsUnwritablePaths) {
+  SvgPlot plot;
+  plot.AddTrajectory({{0, 0}, {1, 1}});
+  const std::string path = ::testing::TempDir() + "/ilmr_plot_test.svg";
+  auto ok = plot.Save(path);
+  ASSERT_TRUE(ok) << ok.error();
+  EXPECT_EQ(*ok, plot.Render().size());
+  std::remove(path.c_str());
+  auto bad = plot.Save("/nonexistent-dir/x.svg");
+  EXPECT_FALSE(bad);
+  EXPECT_NE(bad.error().find("/nonexistent-dir/x.svg"), std::string::npos);
+}
+
+TEST(Trace, HeaderAndRows) {
+  std::ostringstream out;
+  TraceWriter t(out, {"ref_x", "ref_y", "deviation"});
+  const double extra[] = {1.5, std::nan(""), 0.02};
+  t.Row(0.1, {1, 2, 3.141592653589793 / 2}, 0.3, 0.25, extra);
+  t.Row(0.2, {1, 2, 0}, 0.3, 0.25);
+  EXPECT_EQ(out.str(),
+            "t,x,y,h,v,curvature,ref_x,ref_y,deviation\n"
+            "0.100,1.0000,2.0000,90.000,0.3000,0.25000,1.5000,,0.0200\n"
+            "0.200,1.0000,2.0000,0.000,0.3000,0.25000,,,\n");
+  EXPECT_EQ(t.Rows(), 2u);
+}
+
+}  // namespace
+}  // namespace ilmr::sim

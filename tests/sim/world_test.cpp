@@ -1,0 +1,161 @@
+// World files: the bundled worlds parse cleanly and have what their
+// description promises; bad lines become warnings with file:line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim_test_util.h"
+
+namespace ilmr::sim {
+namespace {
+
+using testing::BundledWorld;
+using testing::HasDiag;
+using testing::WorldFromText;
+
+TEST(World, BundledNames) {
+  const auto names = BundledWorldNames();
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names[0], "office");
+  EXPECT_EQ(names[1], "open");
+  EXPECT_EQ(names[2], "yard");
+}
+
+TEST(World, OpenIsEmpty) {
+  const World w = BundledWorld("open");
+  EXPECT_TRUE(w.has_start);
+  EXPECT_TRUE(w.Obstacles().empty());
+  EXPECT_TRUE(w.doors.empty());
+}
+
+TEST(World, OfficeHasLabCorridorAndDoorsOnBothSides) {
+  const World w = BundledWorld("office");
+  EXPECT_EQ(w.name, "office");
+  int left = 0, right = 0;
+  for (const Door& d : w.doors) {
+    EXPECT_TRUE(d.on_wall) << d.name;
+    EXPECT_GE(d.Width(), kMinDoorWidth - 1e-9) << d.name;
+    EXPECT_LE(d.Width(), kMaxDoorWidth + 1e-9) << d.name;
+    if (d.name.starts_with("left")) {
+      ++left;
+      EXPECT_DOUBLE_EQ(d.Center().y, 1);
+    }
+    if (d.name.starts_with("right")) {
+      ++right;
+      EXPECT_DOUBLE_EQ(d.Center().y, -1);
+    }
+  }
+  EXPECT_GE(left, 3);
+  EXPECT_GE(right, 3);
+  // The door's gap is really cut: no wall crosses the lab door's centre.
+  for (const Segment& s : w.walls) {
+    EXPECT_GT(PointSegmentDistance({0, 0}, s), 0.4);
+  }
+  EXPECT_TRUE(w.charger.has_value());
+  EXPECT_FALSE(w.targets.empty());
+  EXPECT_FALSE(w.boxes.empty());
+}
+
+TEST(World, YardHasRoomForWorkpartnersTurningCircle) {
+  const World w = BundledWorld("yard");
+  // Circles of radius 4 m (curvature 0.25) on either side of the start pose,
+  // plus half the robot's length of clearance.
+  for (double side : {-1.0, 1.0}) {
+    const Vec2 c{w.start.x - side * 4 * std::sin(w.start.h),
+                 w.start.y + side * 4 * std::cos(w.start.h)};
+    for (const Segment& s : w.Obstacles()) {
+      EXPECT_GT(PointSegmentDistance(c, s), 4 + 1.5);
+    }
+  }
+}
+
+TEST(World, ElementsParse) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  const World w = WorldFromText(
+      "# comment\nname t\nstart 1 2 90\nwall 0 0 10 0 10 5\ndoor 4 0 5 0 main\n"
+      "box 3 3 1 2 45\ntarget b red 5 5 0.3 path 1 5 5 7 5\ncharger 9 4 -90\n",
+      sm, d);
+  EXPECT_EQ(d.All().size(), 0u);
+  EXPECT_EQ(w.name, "t");
+  EXPECT_NEAR(w.start.h, std::numbers::pi / 2, 1e-12);
+  EXPECT_EQ(w.walls.size(), 3u);  // the door splits the first of two segments
+  ASSERT_EQ(w.doors.size(), 1u);
+  EXPECT_EQ(w.doors[0].name, "main");
+  ASSERT_EQ(w.boxes.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.boxes[0].half_width, 1);
+  ASSERT_EQ(w.targets.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.targets[0].radius, 0.3);
+  // A moving target goes back and forth at its speed.
+  EXPECT_NEAR(w.targets[0].PositionAt(1).x, 6, 1e-12);
+  EXPECT_NEAR(w.targets[0].PositionAt(3).x, 6, 1e-12);
+  EXPECT_NEAR(w.targets[0].PositionAt(4).x, 5, 1e-12);
+  ASSERT_TRUE(w.charger.has_value());
+  EXPECT_NEAR(w.charger->h, -std::numbers::pi / 2, 1e-12);
+}
+
+TEST(World, BadLinesAreWarningsWithFileAndLine) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  const World w = WorldFromText(
+      "start 0 0 0\nwal 0 0 1 1\nwall 0 0 1\nbox 1 x 1 1\ndoor 0 5 3 5\ndoor 10 10 11 10\n"
+      "start 1 1 1\nwall 0 0 4 0\n",
+      sm, d, "bad.world");
+  EXPECT_EQ(d.ErrorCount(), 0u);
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldUnknownElement));
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldBadLine));
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldBadNumber));
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldDoorWidth));
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldDoorNotOnWall));
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldDuplicate));
+  // The good lines still count.
+  EXPECT_EQ(w.walls.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.start.x, 1);
+  const std::string first = FormatText(sm, d.All()[0]);
+  EXPECT_NE(first.find("bad.world:2:1:"), std::string::npos) << first;
+  EXPECT_NE(first.find("did you mean `wall`"), std::string::npos) << first;
+  EXPECT_NE(first.find("[WorldUnknownElement]"), std::string::npos) << first;
+  const std::string second = FormatText(sm, d.All()[1]);
+  EXPECT_NE(second.find("bad.world:3:"), std::string::npos) << second;
+  EXPECT_NE(second.find("wall X1 Y1 X2 Y2"), std::string::npos) << second;
+}
+
+TEST(World, MissingStartIsAWarning) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  const World w = WorldFromText("wall 0 0 1 0\n", sm, d);
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldNoStart));
+  EXPECT_FALSE(w.has_start);
+}
+
+TEST(World, GarbageGivesAShortReport) {
+  std::string junk;
+  for (int i = 0; i < 5000; ++i) junk += "\x01\xff zz\n";
+  SourceManager sm;
+  DiagnosticEngine d;
+  WorldFromText(junk + std::string("\0\0", 2), sm, d);
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldTooManyWarnings));
+  EXPECT_LE(d.All().size(), kMaxWorldWarnings + 2);
+}
+
+TEST(World, UnknownNameAndMissingFile) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  EXPECT_FALSE(LoadWorld("ofice", sm, d).has_value());
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldUnknown));
+  EXPECT_FALSE(LoadWorld("/nonexistent/x.world", sm, d).has_value());
+  EXPECT_TRUE(HasDiag(d, DiagId::WorldFileMissing));
+}
+
+TEST(World, FilePathLoads) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  auto w = LoadWorld(std::string(ILMR_SOURCE_DIR) + "/simulator/worlds/office.world", sm, d);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_EQ(d.All().size(), 0u);
+  EXPECT_EQ(w->walls.size(), BundledWorld("office").walls.size());
+}
+
+}  // namespace
+}  // namespace ilmr::sim
