@@ -95,6 +95,11 @@ class Lexer {
 };
 
 std::vector<Token> Lexer::Run() {
+  if (text_.size() > limits::kMaxSourceBytes) {
+    diags_.Emit(DiagId::LexFileTooLarge, {file_, 0, 0}, text_.size(), limits::kMaxSourceBytes);
+    Push(TokenKind::Eof, 0, 0);
+    return std::move(tokens_);
+  }
   uint32_t size = static_cast<uint32_t>(text_.size());
   uint32_t begin = 0;
   while (begin < size) {

@@ -462,7 +462,7 @@ Stmt Parser::ParseCheck() {
   s.kind = StmtKind::Check;
   s.opener_range = s.range = Peek().range;
   if (!OpenNested(s)) return s;
-  Advance();
+  diags_.Emit(DiagId::ParseStatementInCheck, Advance().range);
   FinishLine();
   ParseBody(s, TokenKind::KwCheckend);
   return s;
@@ -566,10 +566,10 @@ Stmt Parser::ParseCall() {
     return s;
   }
   s.has_parens = true;
-  bool ok = Peek(1).kind == TokenKind::Text ? ParseBreakArgs(s) : ParseArgList(s);
-  if (!ok) return s;
+  bool raw = Peek(1).kind == TokenKind::Text;
+  if (!(raw ? ParseBreakArgs(s) : ParseArgList(s))) return s;
   if (!At(TokenKind::RParen)) {
-    ErrorAt(Peek(), DiagId::ParseExpected, "`,` or `)`", Describe(Peek()));
+    ErrorAt(Peek(), DiagId::ParseExpected, raw ? "`)`" : "`,` or `)`", Describe(Peek()));
     return s;
   }
   s.range = SourceRange::Join(s.range, Advance().range);

@@ -176,6 +176,16 @@ TEST(Lexer, LineLengthAtAndPastTheLimit) {
   EXPECT_EQ(l->diags.All()[0].id, DiagId::LexLineTooLong);
 }
 
+TEST(Lexer, FileSizeAtAndPastTheLimit) {
+  auto at = LexText(std::string(limits::kMaxSourceBytes, ' '));
+  EXPECT_FALSE(at->diags.HasErrors());
+  EXPECT_EQ(Kinds(at->tokens), (std::vector<K>{K::BlankLine, K::Eof}));
+  auto past = LexText(std::string(limits::kMaxSourceBytes + 1, ' '));
+  ASSERT_EQ(past->diags.All().size(), 1u);
+  EXPECT_EQ(past->diags.All()[0].id, DiagId::LexFileTooLarge);
+  EXPECT_EQ(Kinds(past->tokens), std::vector<K>{K::Eof});
+}
+
 TEST(Lexer, TokenNamesComeFromTheTable) {
   EXPECT_EQ(TokenName(K::Newline), "end of line");
   EXPECT_EQ(TokenName(K::RParen), "`)`");

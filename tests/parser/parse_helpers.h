@@ -27,9 +27,10 @@ struct Parsed {
 
   LineCol At(SourceRange r) const { return sm.Begin(r); }
   // "Id@line" for every diagnostic, in order: readable in failure messages.
-  std::vector<std::string> Ids() const {
+  std::vector<std::string> Ids(bool with_notes = true) const {
     std::vector<std::string> out;
     for (const auto& d : diags.All()) {
+      if (!with_notes && d.severity == Severity::Note) continue;
       out.push_back(std::string(Info(d.id).name) + "@" + std::to_string(sm.Begin(d.range).line));
     }
     return out;
