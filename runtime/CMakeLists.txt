@@ -5,3 +5,4 @@
 file(GLOB ILMR_RUNTIME_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_library(ilmr_runtime STATIC ${ILMR_RUNTIME_SOURCES})
 target_link_libraries(ilmr_runtime PUBLIC ilmr_model Eigen3::Eigen PRIVATE fmt::fmt)
+target_compile_features(ilmr_runtime PUBLIC cxx_std_20)

@@ -18,7 +18,12 @@ FollowerConfig FollowerConfigFrom(const RobotModel& m) {
 
 PathFollower::PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed)
     : plan_(std::move(plan)), cfg_(cfg), v_mag_(std::abs(initial_speed)) {
-  if (plan_.segments.empty()) status_ = FollowStatus::Done;
+  if (plan_.segments.empty()) {
+    status_ = FollowStatus::Done;
+    return;
+  }
+  // Before the first period the whole first segment is ahead.
+  progress_.remaining = plan_.segments[0].Length();
 }
 
 double PathFollower::RemainingLength() const {

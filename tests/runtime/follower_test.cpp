@@ -121,6 +121,8 @@ TEST(Linking, TwoAndThreeMovementsWithoutStopping) {
     ASSERT_TRUE(r.done) << count;
     // Around each link the robot keeps its set speed: no stop in between.
     ASSERT_EQ(r.link_ticks.size(), static_cast<size_t>(count - 1));
+    // The first link comes when goahead(1.2) has 0.5 m left: after 0.7 m.
+    EXPECT_GT(r.link_ticks[0], 20u);
     for (size_t tick : r.link_ticks) {
       for (size_t i = tick - 5; i < tick + 5; ++i) EXPECT_NEAR(r.commands[i].speed, 0.3, 1e-9) << i;
     }
@@ -129,6 +131,22 @@ TEST(Linking, TwoAndThreeMovementsWithoutStopping) {
     const Pose2 goal = count == 2 ? Pose2{3.2, 2, kPi / 2} : Pose2{3.2, 3, kPi / 2};
     EXPECT_LT(Distance(r.final_pose, goal), 0.05) << count;
   }
+}
+
+TEST(Follower, WholePlanIsAheadBeforeTheFirstTick) {
+  const PathFollower f(PlanGoahead({}, 1.2, 1, PlanLimits{}), ConfigFor(VehicleParams{}));
+  EXPECT_NEAR(f.RemainingLength(), 1.2, 1e-9);
+  EXPECT_NEAR(f.Rest().Length(), 1.2, 1e-9);
+}
+
+TEST(Follower, LosingThePathFailsCleanly) {
+  const VehicleParams moro;
+  Unicycle car{moro, {0, 3, 0}};
+  PathFollower f(PlanGoahead({}, 5, 1, PlanLimits{}), ConfigFor(moro));
+  const auto r = Drive(car, f);
+  EXPECT_EQ(f.status(), FollowStatus::Failed);
+  EXPECT_NE(f.failure().find("from its path"), std::string::npos) << f.failure();
+  EXPECT_DOUBLE_EQ(r.commands.back().speed, 0);
 }
 
 TEST(AdvanceStop, StopsShort) {

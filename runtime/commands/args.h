@@ -1,0 +1,69 @@
+// Reading a command's evaluated arguments (vm/command.h ArgValue) by the
+// parameter index of its matched catalog form: numbers, words (keywords,
+// names, objects), flags, variables' poses and device names.
+#pragma once
+
+#include <cctype>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hal/robot_model.h"
+#include "runtime/pose2.h"
+#include "vm/command.h"
+
+namespace ilmr::runtime {
+
+inline std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The number given for `param`, or nullopt when it was not given.
+inline std::optional<double> NumberArg(const CommandContext& ctx, uint8_t param) {
+  const ArgValue* a = ctx.Arg(param);
+  if (a == nullptr || a->kind != ArgValue::Kind::Number) return std::nullopt;
+  return a->number;
+}
+
+// The word given for `param` (lowercase), or empty.
+inline std::string WordArg(const CommandContext& ctx, uint8_t param) {
+  const ArgValue* a = ctx.Arg(param);
+  if (a == nullptr || a->kind != ArgValue::Kind::Word) return {};
+  return Lower(ctx.Word(*a));
+}
+
+// Whether any word argument is `word` (flags such as `r`, `w`, `reverse`).
+inline bool HasWord(const CommandContext& ctx, std::string_view word) {
+  for (const ArgValue& a : ctx.Args()) {
+    if (a.kind == ArgValue::Kind::Word && Lower(ctx.Word(a)) == word) return true;
+  }
+  return false;
+}
+
+// The variable given for `param`, or null.
+inline const ArgValue* VariableArg(const CommandContext& ctx, uint8_t param) {
+  const ArgValue* a = ctx.Arg(param);
+  return a != nullptr && a->kind == ArgValue::Kind::Variable ? a : nullptr;
+}
+
+// A variable's pose (x, y, h in radians) when a command wrote one into it.
+inline std::optional<motion::Pose2> PoseOf(const VarFields& v) {
+  if (!v.has_pose) return std::nullopt;
+  return motion::Pose2{v.Get(Field::X), v.Get(Field::Y), v.Get(Field::H)};
+}
+
+// The model's name of a device argument (by its id), or empty.
+inline std::string DeviceArg(const CommandContext& ctx, uint8_t param, const RobotModel& model) {
+  const ArgValue* a = ctx.Arg(param);
+  if (a == nullptr) return {};
+  if (a->kind == ArgValue::Kind::Device) {
+    const DeviceSpec* d = model.FindDeviceById(a->device);
+    return d != nullptr ? d->name : std::string();
+  }
+  if (a->kind == ArgValue::Kind::Word) return Lower(ctx.Word(*a));
+  return {};
+}
+
+}  // namespace ilmr::runtime

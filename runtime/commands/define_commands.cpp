@@ -1,0 +1,219 @@
+// The define commands (seed 4.5.1): speed, locate (set and read), use,
+// advancestop, obsavoid, record / record(close), savepos, createpath, and
+// movemode / locmode / bodypose, which go to the robot as HAL requests and
+// end with its acknowledgement. Values that arrive through variables are
+// checked here against the robot model (RunSpeedAboveMax, RunValueOutOfRange)
+// and refused with a note saying why.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "runtime/commands/args.h"
+#include "runtime/commands/factories.h"
+#include "runtime/commands/request.h"
+#include "runtime/commands/runtime_env.h"
+
+namespace ilmr::runtime {
+namespace {
+
+// A command that does its work in Start and ends there.
+class Instant : public Command {
+ public:
+  CommandStatus Start(CommandContext& ctx) override {
+    RuntimeEnv* env = EnvOf(ctx);
+    if (env == nullptr) {
+      ctx.Note("no runtime environment: this command needs a robot");
+      return CommandStatus::Failed;
+    }
+    return Run(ctx, *env);
+  }
+  CommandStatus Tick(CommandContext& ctx) override {
+    RuntimeEnv* env = EnvOf(ctx);
+    return env == nullptr ? CommandStatus::Failed : Again(ctx, *env);
+  }
+  void Halt(CommandContext&) override {}
+
+ protected:
+  virtual CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) = 0;
+  // Commands that wait for something (a reading) go on here.
+  virtual CommandStatus Again(CommandContext&, RuntimeEnv&) { return CommandStatus::Done; }
+  static CommandStatus Refuse(CommandContext& ctx, std::string note) {
+    ctx.Note(std::move(note));
+    return CommandStatus::Failed;
+  }
+};
+
+// speed(value[, w])
+class SpeedCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    const double v = NumberArg(ctx, 0).value_or(env.Model().default_speed);
+    const double vmax = env.Model().max_speed;
+    if (!std::isfinite(v) || std::abs(v) > vmax) return Refuse(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
+    if (HasWord(ctx, "w") && env.MovementActive()) {
+      env.SetSpeedAfterMovement(v);
+    } else {
+      env.SetSpeed(v);
+    }
+    ctx.SetValue(v);
+    return CommandStatus::Done;
+  }
+};
+
+// locate(x, y, h) | v = locate(x|y|h)
+class LocateCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    if (ctx.Site().form == 1) return Again(ctx, env);
+    const double x = NumberArg(ctx, 0).value_or(0), y = NumberArg(ctx, 1).value_or(0);
+    const double h = NumberArg(ctx, 2).value_or(0);
+    if (!std::isfinite(h) || std::abs(h) > 180) {
+      return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "heading (deg)", h, -180, 180));
+    }
+    const motion::Pose2 p{x, y, motion::Deg2Rad(h)};
+    hal::Verdict v = env.Locate(p);
+    if (!v) return Refuse(ctx, RefusalNote(v.id, v.reason));
+    ctx.SetPose({p.x, p.y, p.h});
+    return CommandStatus::Done;
+  }
+  // The read form waits for the first odometry.
+  CommandStatus Again(CommandContext& ctx, RuntimeEnv& env) override {
+    SensorFault fault;
+    auto s = env.ReadState(&fault);
+    if (!fault.message.empty()) return Refuse(ctx, fault.message);
+    if (!s) return CommandStatus::Running;
+    const std::string field = WordArg(ctx, 0);
+    const double v = field == "x" ? s->pose.x : field == "y" ? s->pose.y : motion::Rad2Deg(s->pose.h);
+    ctx.SetValue(v);
+    ctx.SetPose({s->pose.x, s->pose.y, s->pose.h});
+    return CommandStatus::Done;
+  }
+};
+
+// use(abspos|goalpos)
+class UseCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    env.SetUseGoalPos(WordArg(ctx, 0) == "goalpos");
+    return CommandStatus::Done;
+  }
+};
+
+// advancestop(distance)
+class AdvanceStopCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    const double d = NumberArg(ctx, 0).value_or(0);
+    if (!std::isfinite(d) || d < 0) {
+      return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "advancestop distance", d, 0, "∞"));
+    }
+    env.SetAdvanceStop(d);
+    return CommandStatus::Done;
+  }
+};
+
+// obsavoid(on|off|stop)
+class ObsAvoidCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    const std::string m = WordArg(ctx, 0);
+    env.SetObsAvoid(m == "on" ? ObsAvoidMode::On : m == "stop" ? ObsAvoidMode::Stop : ObsAvoidMode::Off);
+    return CommandStatus::Done;
+  }
+};
+
+// record(path) | record(close)
+class RecordCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    if (ctx.Site().form == 0) {
+      auto len = env.CloseRecording();
+      if (!len) return Refuse(ctx, "record(close) without an open recording");
+      ctx.SetDist(*len);
+      return CommandStatus::Done;
+    }
+    env.StartRecording(WordArg(ctx, 0));
+    return CommandStatus::Done;
+  }
+};
+
+// savepos(name[, device]): the robot's pose, or the point a pointing device hits.
+class SavePosCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override { return Again(ctx, env); }
+  CommandStatus Again(CommandContext& ctx, RuntimeEnv& env) override {
+    SensorFault fault;
+    auto s = env.ReadState(&fault);
+    if (!fault.message.empty()) return Refuse(ctx, fault.message);
+    if (!s) return CommandStatus::Running;
+    motion::Pose2 p = s->pose;
+    if (!DeviceArg(ctx, 1, env.Model()).empty()) {
+      auto scan = env.Hal().ReadScan();
+      if (!scan.ok()) return CommandStatus::Running;
+      const double r = scan.value().ranges[hal::LaserScan::kBeams / 2];
+      p = motion::AdvanceOnArc(p, 0, r);
+    }
+    env.SavePosition(WordArg(ctx, 0), p);
+    ctx.SetPose({p.x, p.y, p.h});
+    return CommandStatus::Done;
+  }
+};
+
+// createpath(name, x1, y1, x2, y2, ...)
+class CreatePathCmd : public Instant {
+  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+    std::vector<double> nums;
+    for (const ArgValue& a : ctx.Args()) {
+      if (a.kind == ArgValue::Kind::Number) nums.push_back(a.number);
+    }
+    std::vector<motion::Point2> pts;
+    for (size_t i = 0; i + 1 < nums.size(); i += 2) pts.push_back({nums[i], nums[i + 1]});
+    for (const auto& p : pts) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return Refuse(ctx, "createpath: a point is not finite");
+    }
+    double len = 0;
+    for (size_t i = 1; i < pts.size(); ++i) len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+    env.SetPath(WordArg(ctx, 0), std::move(pts));
+    ctx.SetDist(len);
+    return CommandStatus::Done;
+  }
+};
+
+// movemode(mode): the identifier's name and value.
+hal::Request MoveModeRequest(CommandContext& ctx, RuntimeEnv&) {
+  hal::Request r;
+  r.kind = hal::RequestKind::MoveMode;
+  const SiteArg* a = ctx.Site().args.empty() ? nullptr : &ctx.Site().args[0];
+  if (a != nullptr && a->word != SiteArg::kNoWord) {
+    const ArgValue w{ArgValue::Kind::Word, 0, a->word, -1, 0, {}};
+    r.name = Lower(ctx.Word(w));
+  }
+  r.value = NumberArg(ctx, 0).value_or(0);
+  if (r.name.empty()) r.name = WordArg(ctx, 0);
+  return r;
+}
+
+hal::Request LocModeRequest(CommandContext& ctx, RuntimeEnv&) {
+  hal::Request r;
+  r.kind = hal::RequestKind::LocMode;
+  r.name = WordArg(ctx, 0);
+  return r;
+}
+
+hal::Request BodyPoseRequest(CommandContext& ctx, RuntimeEnv&) {
+  hal::Request r;
+  r.kind = hal::RequestKind::BodyPose;
+  r.roll_deg = NumberArg(ctx, 0);
+  r.pitch_deg = NumberArg(ctx, 1);
+  r.clearance_m = NumberArg(ctx, 2);
+  return r;
+}
+
+}  // namespace
+
+std::unique_ptr<Command> MakeSpeed(const CallSite&) { return std::make_unique<SpeedCmd>(); }
+std::unique_ptr<Command> MakeLocate(const CallSite&) { return std::make_unique<LocateCmd>(); }
+std::unique_ptr<Command> MakeUse(const CallSite&) { return std::make_unique<UseCmd>(); }
+std::unique_ptr<Command> MakeAdvanceStop(const CallSite&) { return std::make_unique<AdvanceStopCmd>(); }
+std::unique_ptr<Command> MakeObsAvoid(const CallSite&) { return std::make_unique<ObsAvoidCmd>(); }
+std::unique_ptr<Command> MakeRecord(const CallSite&) { return std::make_unique<RecordCmd>(); }
+std::unique_ptr<Command> MakeSavePos(const CallSite&) { return std::make_unique<SavePosCmd>(); }
+std::unique_ptr<Command> MakeCreatePath(const CallSite&) { return std::make_unique<CreatePathCmd>(); }
+std::unique_ptr<Command> MakeMoveMode(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(MoveModeRequest)); }
+std::unique_ptr<Command> MakeLocMode(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(LocModeRequest)); }
+std::unique_ptr<Command> MakeBodyPose(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(BodyPoseRequest)); }
+
+}  // namespace ilmr::runtime

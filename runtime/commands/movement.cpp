@@ -1,0 +1,208 @@
+// The shared life of a movement command (see movement.h).
+#include "runtime/commands/movement.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ilmr::runtime {
+
+motion::PlanLimits PlannedMovement::Limits(const RuntimeEnv& env) const {
+  return env.FollowerConfig().plan;
+}
+
+double PlannedMovement::RemainingPath() const {
+  if (OpenEnded() || !follower_ || halted_) return kOpenEndedRemaining;
+  // Before its first controller period the follower knows no progress yet.
+  if (!stepped_) return follower_->plan().Length();
+  return follower_->RemainingLength();
+}
+
+Pose PlannedMovement::FinalPose() const { return {goal_.x, goal_.y, goal_.h}; }
+
+CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
+  env.BeginStop();
+  env.SetSample({});
+  env.MovementEnded();
+  ctx.Note(std::move(note));
+  return CommandStatus::Failed;
+}
+
+void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv& env) {
+  motion::FollowerConfig cfg = env.FollowerConfig();
+  cfg.open_ended = ExtendsAtEnd();
+  goal_ = plan.goal;
+  follower_.emplace(std::move(plan), cfg, std::abs(initial_speed));
+  follower_->SetSpeed(std::abs(env.Speed()));
+  stepped_ = false;
+  env.TakeMotion(this);
+  next_control_ = env.Now();
+}
+
+CommandStatus PlannedMovement::Start(CommandContext& ctx) {
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env == nullptr) {
+    ctx.Note("no runtime environment: movement commands need a robot");
+    return CommandStatus::Failed;
+  }
+  auto rest = env->TakeRest();
+  if (ctx.LinkedFrom() != nullptr && link_plan_) {
+    motion::Plan plan = rest ? motion::LinkPlans(rest->first, *link_plan_) : *link_plan_;
+    plan.goal = link_plan_->goal;
+    if (auto d = env->TakeAdvanceStop()) plan = motion::AdvanceStop(plan, *d);
+    start_odometer_ = env->LastOdometry() ? env->LastOdometry()->distance : -1;
+    env->AddPlan(plan);
+    Follow(std::move(plan), rest ? rest->second : 0, *env);
+    return CommandStatus::Running;
+  }
+  SensorFault fault;
+  auto s = env->ReadState(&fault);
+  if (!fault.message.empty()) return Fail(ctx, *env, fault.message);
+  if (!s) return CommandStatus::Running;  // no odometry yet: begin on a later tick
+  return Begin(ctx, *env, *s);
+}
+
+CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
+                                     const motion::VehicleState& s) {
+  motion::Pose2 start = s.pose;
+  if (env.UseGoalPos() && env.LastGoal()) start = *env.LastGoal();
+  Result<motion::Plan> plan = MakePlan(start, ctx, env);
+  if (!plan) return Fail(ctx, env, plan.error());
+  if (auto d = env.TakeAdvanceStop()) *plan = motion::AdvanceStop(*plan, *d);
+  start_odometer_ = env.LastOdometry() ? env.LastOdometry()->distance : 0;
+  // Moving on from a halted predecessor keeps the speed it still has.
+  int dir = plan->segments.empty() ? 1 : plan->segments.front().direction;
+  double v0 = (s.speed * dir > 0) ? std::abs(s.speed) : 0.0;
+  env.AddPlan(*plan);
+  Follow(std::move(*plan), v0, env);
+  return CommandStatus::Running;
+}
+
+CommandStatus PlannedMovement::Tick(CommandContext& ctx) {
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env == nullptr || halted_ || suspended_) return CommandStatus::Running;
+  if (!follower_) {
+    SensorFault fault;
+    auto s = env->ReadState(&fault);
+    if (!fault.message.empty()) return Fail(ctx, *env, fault.message);
+    return s ? Begin(ctx, *env, *s) : CommandStatus::Running;
+  }
+  if (env->Now() + 1e-9 < next_control_) return CommandStatus::Running;
+  next_control_ = env->Now() + kControlPeriod;
+  return ControlStep(ctx, *env);
+}
+
+void PlannedMovement::UpdateDistance(CommandContext& ctx, RuntimeEnv& env) {
+  if (!env.LastOdometry()) return;
+  if (start_odometer_ < 0) start_odometer_ = env.LastOdometry()->distance;
+  travelled_ = env.LastOdometry()->distance - start_odometer_;
+  ctx.SetDist(travelled_);
+  ctx.SetValue(travelled_);
+}
+
+// The obstacle check of obsavoid: stop in front, go on when the way is free.
+bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s) {
+  const auto& segs = follower_->plan().segments;
+  const int dir = segs.empty() ? 1 : segs[std::min(follower_->segment(), segs.size() - 1)].direction;
+  const bool obstacle = env.ObstacleAhead(dir);
+  if (obstacle && !blocked_) {
+    blocked_ = true;
+    ctx.Note("obstacle within the security distance ahead; stopping until the way is free");
+    env.BeginStop();
+  } else if (!obstacle && blocked_) {
+    blocked_ = false;
+    Follow(follower_->Rest(), s.speed, env);
+  }
+  return blocked_;
+}
+
+CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env) {
+  SensorFault fault;
+  auto s = env.ReadState(&fault);
+  if (!fault.message.empty()) return Fail(ctx, env, fault.message);
+  if (!s) return CommandStatus::Running;
+  UpdateDistance(ctx, env);
+  if (auto p = Replan(*s, ctx, env)) {
+    env.AddPlan(*p);
+    Follow(std::move(*p), s->speed, env);
+  }
+  if (Blocked(ctx, env, *s)) return CommandStatus::Running;
+  if (!env.OwnsMotion(this)) env.TakeMotion(this);
+  follower_->SetSpeed(std::abs(env.Speed()));
+  const motion::MotionCommand cmd = follower_->Tick(*s);
+  stepped_ = true;
+  const motion::PathProgress& pr = follower_->progress();
+  max_deviation_ = std::max(max_deviation_, pr.deviation);
+  const auto& segs = follower_->plan().segments;
+  if (follower_->segment() < segs.size()) {
+    env.SetSample({true, env.Now(), motion::PointAt(segs[follower_->segment()], pr.s), pr.deviation});
+  }
+  hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
+  if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));
+  if (follower_->status() == motion::FollowStatus::Done) {
+    // An open-ended movement (followwall, followtarget) stands and re-plans.
+    if (OpenEnded()) return CommandStatus::Running;
+    return Finish(ctx, env, *s);
+  }
+  return CommandStatus::Running;
+}
+
+CommandStatus PlannedMovement::Finish(CommandContext& ctx, RuntimeEnv& env,
+                                      const motion::VehicleState& s) {
+  ctx.SetPose({s.pose.x, s.pose.y, s.pose.h});
+  env.SetSample({});
+  env.SetLastGoal(goal_);
+  env.ReleaseMotion(this);
+  env.MovementEnded();
+  return CommandStatus::Done;
+}
+
+void PlannedMovement::Halt(CommandContext& ctx) {
+  RuntimeEnv* env = EnvOf(ctx);
+  halted_ = true;
+  if (env == nullptr) return;
+  if (env->OwnsMotion(this) || follower_) env->BeginStop();
+  env->SetSample({});
+  if (env->LastOdometry()) {
+    const hal::Pose& p = env->LastOdometry()->pose;
+    ctx.SetPose({p.x, p.y, p.h});
+  }
+  env->MovementEnded();
+}
+
+void PlannedMovement::Suspend(CommandContext& ctx) {
+  suspended_ = true;
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env != nullptr && env->OwnsMotion(this)) env->BeginStop();
+}
+
+void PlannedMovement::Resume(CommandContext& ctx) {
+  suspended_ = false;
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env == nullptr || !follower_) return;
+  const double v = env->LastOdometry() ? env->LastOdometry()->speed : 0;
+  Follow(follower_->Rest(), v, *env);
+}
+
+bool PlannedMovement::HandOver(const MovementCommand& /*next*/, CommandContext& ctx) {
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env == nullptr || !follower_ || !stepped_) return false;
+  UpdateDistance(ctx, *env);
+  ctx.SetPose({goal_.x, goal_.y, goal_.h});
+  env->OfferRest(follower_->Rest(), env->Hal().LastDrive().speed);
+  env->SetLastGoal(goal_);
+  env->ReleaseMotion(this);
+  env->MovementEnded();
+  return true;
+}
+
+bool PlannedMovement::CanLinkFrom(const Handover& from, CommandContext& ctx) {
+  RuntimeEnv* env = EnvOf(ctx);
+  if (env == nullptr) return false;
+  const motion::Pose2 start{from.final_pose.x, from.final_pose.y, from.final_pose.h};
+  Result<motion::Plan> plan = MakePlan(start, ctx, *env);
+  if (!plan || plan->empty()) return false;
+  link_plan_ = std::move(*plan);
+  return true;
+}
+
+}  // namespace ilmr::runtime

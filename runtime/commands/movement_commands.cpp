@@ -1,0 +1,235 @@
+// The movement commands that plan once from their arguments (seed 4.5.3):
+// goahead, turn (exact, to a side, to a variable's pose), gotoxy, gotorelxy,
+// followpath, approach, and followtarget (which re-plans towards a moving
+// target). Each only says how to plan; PlannedMovement does the rest.
+// Harmful values from variables are refused here with the run-time
+// diagnostics (RunCurvatureAboveMax), before anything moves.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "runtime/commands/args.h"
+#include "runtime/commands/factories.h"
+#include "runtime/commands/movement.h"
+
+namespace ilmr::runtime {
+namespace {
+
+using motion::Plan;
+using motion::Pose2;
+
+// turn(left|right): a quarter turn at this fraction of the maximum curvature.
+constexpr double kSideTurnCurvatureFraction = 0.9;
+constexpr double kSideTurnAngle = 90;  // deg
+// followtarget: re-plan towards the target this often (s).
+constexpr double kFollowTargetReplan = 0.5;
+
+Result<Plan> NotFinite(std::string_view what) {
+  return Error{fmt::format("`{}` is not a finite number; the movement is refused", what)};
+}
+
+// goahead([distance])
+class Goahead : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    std::optional<double> d = NumberArg(ctx, 0);
+    if (d && !std::isfinite(*d)) return NotFinite("distance");
+    open_ = !d.has_value();
+    return motion::PlanGoahead(start, d, SpeedSign(env), Limits(env));
+  }
+  bool OpenEnded() const override { return open_; }
+  bool ExtendsAtEnd() const override { return open_; }
+
+ private:
+  bool open_ = false;
+};
+
+// A goal pose from a variable, or an error saying it holds none.
+Result<Pose2> VariableGoal(const CommandContext& ctx, uint8_t param) {
+  const ArgValue* v = VariableArg(ctx, param);
+  if (v == nullptr) return Error{"no target variable was given"};
+  auto p = PoseOf(v->var);
+  if (!p) return Error{"the target variable holds no pose (no command wrote x, y, h into it); the movement is refused"};
+  return *p;
+}
+
+// turn(d=angle, c=curvature) | turn(left|right) | turn(variable)
+class Turn : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    const double cmax = env.Model().max_curvature;
+    switch (ctx.Site().form) {
+      case 0: {
+        const double d = NumberArg(ctx, 0).value_or(0), c = NumberArg(ctx, 1).value_or(0);
+        if (!std::isfinite(d)) return NotFinite("d");
+        if (!std::isfinite(c) || std::abs(c) > cmax) {
+          return Error{Refusal(DiagId::RunCurvatureAboveMax, c, cmax)};
+        }
+        return motion::PlanTurn(start, d, c, SpeedSign(env), Limits(env));
+      }
+      case 1: {
+        const double angle = WordArg(ctx, 0) == "right" ? -kSideTurnAngle : kSideTurnAngle;
+        return motion::PlanTurn(start, angle, kSideTurnCurvatureFraction * cmax, SpeedSign(env),
+                                Limits(env));
+      }
+      default: {
+        Result<Pose2> goal = VariableGoal(ctx, 0);
+        if (!goal) return Error{goal.error()};
+        return motion::PlanGotoXY(start, goal->x, goal->y, motion::Rad2Deg(goal->h), true,
+                                  SpeedSign(env), Limits(env));
+      }
+    }
+  }
+};
+
+// gotoxy(x, y[, h][, r]) | gotoxy(variable[, r]); gotorelxy likewise, relative.
+class GotoXY : public PlannedMovement {
+ public:
+  explicit GotoXY(bool relative) : relative_(relative) {}
+
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    const bool r = HasWord(ctx, "r");
+    double x = 0, y = 0;
+    std::optional<double> h;
+    if (ctx.Site().form == 0) {
+      x = NumberArg(ctx, 0).value_or(0);
+      y = NumberArg(ctx, 1).value_or(0);
+      h = NumberArg(ctx, 2);
+    } else {
+      Result<Pose2> goal = VariableGoal(ctx, 0);
+      if (!goal) return Error{goal.error()};
+      x = goal->x;
+      y = goal->y;
+      h = motion::Rad2Deg(goal->h);
+    }
+    if (!std::isfinite(x) || !std::isfinite(y) || (h && !std::isfinite(*h))) return NotFinite("goal");
+    if (relative_) return motion::PlanGotoRelXY(start, x, y, h, r, SpeedSign(env), Limits(env));
+    return motion::PlanGotoXY(start, x, y, h, r, SpeedSign(env), Limits(env));
+  }
+
+ private:
+  bool relative_;
+};
+
+// The text of the first argument in a call's source: `followpath(p1, r)` → p1
+// (a path named like a variable arrives as one; its name is the text).
+std::string FirstArgText(std::string_view text) {
+  size_t open = text.find('(');
+  if (open == std::string_view::npos) return {};
+  size_t end = text.find_first_of(",)", open + 1);
+  std::string_view a = text.substr(open + 1, end == std::string_view::npos ? std::string_view::npos : end - open - 1);
+  while (!a.empty() && a.front() == ' ') a.remove_prefix(1);
+  while (!a.empty() && a.back() == ' ') a.remove_suffix(1);
+  return Lower(a);
+}
+
+// followpath(path[, reverse][, backwards])
+class FollowPath : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& /*start*/, CommandContext& ctx, RuntimeEnv& env) override {
+    std::string name = WordArg(ctx, 0);
+    if (name.empty()) name = FirstArgText(ctx.SourceText());
+    const std::vector<motion::Point2>* pts = env.FindPath(name);
+    if (pts == nullptr) {
+      return Error{fmt::format("no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
+    }
+    return motion::PlanFollowPath(*pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"),
+                                  SpeedSign(env), Limits(env));
+  }
+};
+
+// Where the target of approach/followtarget is now: a variable's pose (its
+// current fields, so a target updated by a sensor is followed) or an object
+// the camera sees.
+std::optional<Pose2> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string* why) {
+  if (const ArgValue* v = VariableArg(ctx, 0)) {
+    auto p = PoseOf(ctx.Variable(v->index));
+    if (!p) *why = "the target variable holds no pose";
+    return p;
+  }
+  const std::string object = WordArg(ctx, 0);
+  SensorFault fault;
+  auto p = env.SeeObject(object, &fault);
+  if (!p) *why = fault.message.empty() ? fmt::format("the camera does not see `{}`", object) : fault.message;
+  return p;
+}
+
+// A plan that ends `distance` short of `target`, facing it.
+Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distance, int sign,
+                         const motion::PlanLimits& lim) {
+  const double dx = target.x - start.x, dy = target.y - start.y;
+  const double len = std::hypot(dx, dy);
+  if (len <= distance + motion::kGoalTolerance) {
+    Plan stay;
+    stay.goal = start;
+    return stay;
+  }
+  const double bearing = std::atan2(dy, dx);
+  const double gx = target.x - distance * std::cos(bearing), gy = target.y - distance * std::sin(bearing);
+  Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
+  if (p) return p;
+  return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
+}
+
+// approach(target[, distance])
+class Approach : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    const double d = NumberArg(ctx, 1).value_or(env.Model().approach_d);
+    if (!std::isfinite(d) || d < 0) {
+      return Error{Refusal(DiagId::RunValueOutOfRange, "approach distance", d, 0, "∞")};
+    }
+    std::string why;
+    auto target = TargetNow(ctx, env, &why);
+    if (!target) return Error{fmt::format("approach: {}; the movement is refused", why)};
+    return PlanTowards(start, *target, d, SpeedSign(env), Limits(env));
+  }
+};
+
+// followtarget(target, distance): open-ended; re-plans every 0.5 s.
+class FollowTarget : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    distance_ = NumberArg(ctx, 1).value_or(1.0);
+    if (!std::isfinite(distance_) || distance_ <= 0) {
+      return Error{Refusal(DiagId::RunValueOutOfRange, "followtarget distance", distance_, 0, "∞")};
+    }
+    last_plan_ = env.Now();
+    std::string why;
+    auto target = TargetNow(ctx, env, &why);
+    if (!target) {
+      Plan stay;  // not seen yet: stand and look again
+      stay.goal = start;
+      return stay;
+    }
+    return PlanTowards(start, *target, distance_, SpeedSign(env), Limits(env));
+  }
+  bool OpenEnded() const override { return true; }
+  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx, RuntimeEnv& env) override {
+    if (env.Now() < last_plan_ + kFollowTargetReplan) return std::nullopt;
+    last_plan_ = env.Now();
+    std::string why;
+    auto target = TargetNow(ctx, env, &why);
+    if (!target) return std::nullopt;
+    Result<Plan> p = PlanTowards(s.pose, *target, distance_, SpeedSign(env), Limits(env));
+    if (!p) return std::nullopt;
+    return std::move(*p);
+  }
+
+ private:
+  double distance_ = 1;
+  double last_plan_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeGoahead(const CallSite&) { return std::make_unique<Goahead>(); }
+std::unique_ptr<Command> MakeTurn(const CallSite&) { return std::make_unique<Turn>(); }
+std::unique_ptr<Command> MakeGotoXY(const CallSite&) { return std::make_unique<GotoXY>(false); }
+std::unique_ptr<Command> MakeGotoRelXY(const CallSite&) { return std::make_unique<GotoXY>(true); }
+std::unique_ptr<Command> MakeFollowPath(const CallSite&) { return std::make_unique<FollowPath>(); }
+std::unique_ptr<Command> MakeApproach(const CallSite&) { return std::make_unique<Approach>(); }
+std::unique_ptr<Command> MakeFollowTarget(const CallSite&) { return std::make_unique<FollowTarget>(); }
+
+}  // namespace ilmr::runtime

@@ -1,0 +1,41 @@
+// RequestCommand: a command that is one HAL request with an acknowledgement
+// (movemode, locmode, bodypose, actuator, manipulate). Start builds the
+// request and submits it through the HAL's checking layer — a refused one
+// fails the command with the HAL's reason and diagnostic id — and every tick
+// looks for the acknowledgement: ok ends it done, not ok failed with the
+// robot's reason. Halt just stops waiting.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "runtime/commands/runtime_env.h"
+
+namespace ilmr::runtime {
+
+// Builds the request from the arguments, or fails with a note (an empty
+// name with kind Actuator and `refused` set).
+struct BuiltRequest {
+  hal::Request request;
+  std::string refused;  // non-empty: the note to fail with
+};
+
+class RequestCommand : public Command {
+ public:
+  using Builder = std::function<hal::Request(CommandContext&, RuntimeEnv&)>;
+  using CheckedBuilder = std::function<BuiltRequest(CommandContext&, RuntimeEnv&)>;
+  explicit RequestCommand(Builder b)
+      : build_([b](CommandContext& c, RuntimeEnv& e) { return BuiltRequest{b(c, e), {}}; }) {}
+  explicit RequestCommand(CheckedBuilder b) : build_(std::move(b)) {}
+
+  CommandStatus Start(CommandContext& ctx) override;
+  CommandStatus Tick(CommandContext& ctx) override;
+  void Halt(CommandContext&) override {}
+
+ private:
+  CheckedBuilder build_;
+  hal::RequestId id_ = 0;
+  double value_ = 0;
+};
+
+}  // namespace ilmr::runtime

@@ -1,0 +1,220 @@
+// The runtime's shared state and the drive output between movements (see
+// runtime_env.h).
+#include "runtime/commands/runtime_env.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ilmr::runtime {
+
+std::string RefusalNote(DiagId id, const std::string& message) {
+  return fmt::format("{} [{}]", message, Info(id).name);
+}
+
+RuntimeEnv* EnvOf(CommandContext& ctx) { return dynamic_cast<RuntimeEnv*>(ctx.Env()); }
+
+RuntimeEnv::RuntimeEnv(hal::Hal& hal, const RobotModel& model)
+    : hal_(hal), model_(model), speed_(model.default_speed) {}
+
+motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
+  motion::FollowerConfig c = motion::FollowerConfigFrom(model_);
+  c.controller.dt = kControlPeriod;
+  c.speed.dt = kControlPeriod;
+  // The seed's Workpartner fix (Test 1, Figure 48) for the articulated vehicle.
+  c.saturation_fix = model_.vehicle == VehicleKind::Articulated;
+  return c;
+}
+
+void RuntimeEnv::Tick() {
+  Refresh();
+  StepRamp();
+  StepRecording();
+}
+
+void RuntimeEnv::MovementEnded() {
+  if (pending_speed_) speed_ = *pending_speed_;
+  pending_speed_.reset();
+}
+
+std::optional<double> RuntimeEnv::TakeAdvanceStop() {
+  auto d = advance_stop_;
+  advance_stop_.reset();
+  return d;
+}
+
+void RuntimeEnv::TakeMotion(const void* owner) {
+  owner_ = owner;
+  ramp_ = false;
+}
+
+void RuntimeEnv::ReleaseMotion(const void* owner) {
+  if (owner_ == owner) owner_ = nullptr;
+}
+
+void RuntimeEnv::BeginStop() {
+  owner_ = nullptr;
+  if (ramp_) return;
+  ramp_ = true;
+  ramp_speed_ = hal_.LastDrive().speed;
+  next_ramp_ = hal_.Now();
+}
+
+void RuntimeEnv::OfferRest(motion::Plan rest, double speed) { rest_.emplace(std::move(rest), speed); }
+
+std::optional<std::pair<motion::Plan, double>> RuntimeEnv::TakeRest() {
+  auto r = std::move(rest_);
+  rest_.reset();
+  return r;
+}
+
+// The controlled stop: the commanded speed falls by max_accel per second.
+void RuntimeEnv::StepRamp() {
+  if (!ramp_ || owner_ != nullptr || hal_.Now() + 1e-9 < next_ramp_) return;
+  next_ramp_ = hal_.Now() + kControlPeriod;
+  const double dv = model_.max_accel * kControlPeriod;
+  const double mag = std::max(0.0, std::abs(ramp_speed_) - dv);
+  ramp_speed_ = std::copysign(mag, ramp_speed_);
+  if (!hal_.Drive(ramp_speed_, hal_.LastDrive().curvature)) hal_.Stop();
+  if (mag <= 0) ramp_ = false;
+}
+
+void RuntimeEnv::StepRecording() {
+  if (!recording_ || !last_odo_) return;
+  const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
+  auto& pts = recording_->points;
+  if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
+    pts.push_back(p);
+  }
+}
+
+void RuntimeEnv::Refresh() {
+  const auto odo = hal_.ReadOdometry();
+  if (!odo.ok()) return;
+  last_odo_ = odo.value();
+  if (located_ && odo.reading->stamp + 1e-9 < located_->second) {
+    last_odo_->pose = {located_->first.x, located_->first.y, located_->first.h};
+  }
+}
+
+std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
+  const auto odo = hal_.ReadOdometry();
+  if (odo.status == hal::ReadStatus::Pending) return std::nullopt;
+  if (!odo.ok()) {
+    const bool stale = odo.status == hal::ReadStatus::Stale;
+    const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
+    if (fault != nullptr) {
+      fault->id = id;
+      fault->message = stale ? Refusal(id, "odometry", fmt::format("{:.2f}", odo.age))
+                             : Refusal(id, "odometry");
+    }
+    BeginStop();
+    return std::nullopt;
+  }
+  Refresh();
+  const hal::Odometry& o = *last_odo_;
+  return motion::VehicleState{{o.pose.x, o.pose.y, o.pose.h}, o.speed, o.curvature};
+}
+
+bool RuntimeEnv::ObstacleAhead(double speed) {
+  if (obsavoid_ == ObsAvoidMode::Off || std::abs(speed) < 1e-6) return false;
+  const auto scan = hal_.ReadScan();
+  if (!scan.ok()) return false;
+  // The scanner looks forwards; reversing is not watched.
+  if (speed < 0) return false;
+  const hal::LaserScan& s = scan.value();
+  const double reach = model_.bs_security;
+  const double half_width = model_.robot_width / 2 + 0.1;
+  for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+    const double r = s.ranges[static_cast<size_t>(i)];
+    if (r >= s.max_range) continue;
+    const double a = hal::LaserScan::BeamAngle(i);
+    const double ahead = r * std::cos(a), side = r * std::sin(a);
+    if (ahead > 0 && ahead < reach && std::abs(side) < half_width) return true;
+  }
+  return false;
+}
+
+hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
+  hal::Verdict v = hal_.Locate({p.x, p.y, p.h});
+  if (!v) return v;
+  located_.emplace(p, hal_.Now());
+  if (last_odo_) last_odo_->pose = {p.x, p.y, p.h};
+  last_goal_ = p;
+  return v;
+}
+
+void RuntimeEnv::AddPlan(const motion::Plan& plan) {
+  if (plans_.size() >= kMaxKeptPlans) return;
+  plans_.push_back(plan);
+}
+
+void RuntimeEnv::SetSample(const ControlSample& s) {
+  sample_ = s;
+  if (s.active) max_deviation_ = std::max(max_deviation_, s.deviation);
+}
+
+std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, SensorFault* fault) {
+  const auto seen = hal_.ReadTargets();
+  if (seen.status == hal::ReadStatus::Stale || seen.status == hal::ReadStatus::NonFinite) {
+    const bool stale = seen.status == hal::ReadStatus::Stale;
+    const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
+    if (fault != nullptr) {
+      fault->id = id;
+      fault->message = stale ? Refusal(id, "camera", fmt::format("{:.2f}", seen.age)) : Refusal(id, "camera");
+    }
+    return std::nullopt;
+  }
+  if (!seen.ok() || !last_odo_) return std::nullopt;
+  const ObjectSpec* spec = model_.FindObject(object);
+  for (const hal::TargetSighting& t : seen.value()) {
+    const bool match = t.color == object || (spec != nullptr && !spec->params.empty() && spec->params[0] == t.color);
+    if (!match) continue;
+    const hal::Pose& r = last_odo_->pose;
+    return motion::Pose2{t.x, t.y, std::atan2(t.y - r.y, t.x - r.x)};
+  }
+  return std::nullopt;
+}
+
+void RuntimeEnv::StartRecording(std::string name) {
+  recording_ = OpenRecording{std::move(name), {}};
+  if (last_odo_) recording_->points.push_back({last_odo_->pose.x, last_odo_->pose.y});
+  StepRecording();
+}
+
+std::optional<double> RuntimeEnv::CloseRecording() {
+  if (!recording_) return std::nullopt;
+  auto& pts = recording_->points;
+  if (last_odo_) {
+    const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
+    if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > 0.05) pts.push_back(p);
+  }
+  double len = 0;
+  for (size_t i = 1; i < pts.size(); ++i) len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+  paths_[recording_->name] = std::move(pts);
+  recording_.reset();
+  return len;
+}
+
+void RuntimeEnv::SetPath(const std::string& name, std::vector<motion::Point2> pts) {
+  paths_[name] = std::move(pts);
+}
+
+const std::vector<motion::Point2>* RuntimeEnv::FindPath(const std::string& name) const {
+  auto it = paths_.find(name);
+  return it == paths_.end() ? nullptr : &it->second;
+}
+
+const motion::Pose2* RuntimeEnv::FindPosition(const std::string& name) const {
+  auto it = positions_.find(name);
+  return it == positions_.end() ? nullptr : &it->second;
+}
+
+bool RuntimeEnv::DoorReported(const motion::Pose2& door) const {
+  return std::any_of(doors_.begin(), doors_.end(), [&](const motion::Pose2& d) {
+    return motion::Distance(d, door) < model_.pose_tolerance;
+  });
+}
+
+}  // namespace ilmr::runtime

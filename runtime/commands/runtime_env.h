@@ -1,0 +1,181 @@
+// RuntimeEnv: what the runtime's elementary commands share while a task
+// runs — the HAL (the only way to the robot), the robot model, and the motion
+// state the define commands set for the movements: the speed setting and a
+// pending `speed(v,w)`, `use(goalpos)` with the last goal pose, a pending
+// `advancestop`, the obstacle-avoidance mode, the open recording, recorded and
+// created paths and saved positions by name, doors already reported. It also
+// owns the drive output between movements: at most one movement drives at a
+// time (TakeMotion); when none does, a started stop ramp decelerates the
+// robot within max_accel (a halt is never a jump to zero). The host calls
+// Tick() once per VM tick, after Vm::Tick() and before the robot advances.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hal/hal.h"
+#include "hal/robot_model.h"
+#include "runtime/path_follower.h"
+#include "runtime/pose2.h"
+#include "runtime/ref_path.h"
+#include "vm/command.h"
+
+namespace ilmr::runtime {
+
+// Period of the position controller and of the stop ramp (seed: 100 ms).
+inline constexpr double kControlPeriod = 0.1;  // s
+// Plans kept for tools (plots); older ones beyond this are dropped.
+inline constexpr size_t kMaxKeptPlans = 2000;
+// Open-ended movements report this much path left (they never link).
+inline constexpr double kOpenEndedRemaining = 1e9;  // m
+
+enum class ObsAvoidMode : uint8_t { Off, On, Stop };
+
+// Why a reading could not be used, as the note a command fails with.
+struct SensorFault {
+  DiagId id{};
+  std::string message;
+};
+
+class RuntimeEnv : public CommandEnv {
+ public:
+  RuntimeEnv(hal::Hal& hal, const RobotModel& model);
+
+  hal::Hal& Hal() { return hal_; }
+  const RobotModel& Model() const { return model_; }
+  double Now() const { return hal_.Now(); }
+  motion::FollowerConfig FollowerConfig() const;
+
+  // ---- host ----
+  void Tick();
+
+  // ---- speed ----
+  double Speed() const { return speed_; }
+  void SetSpeed(double v) { speed_ = v; }
+  void SetSpeedAfterMovement(double v) { pending_speed_ = v; }
+  // A movement ended (done, linked or halted): `speed(v,w)` takes effect.
+  void MovementEnded();
+
+  // ---- planning state ----
+  bool UseGoalPos() const { return use_goalpos_; }
+  void SetUseGoalPos(bool on) { use_goalpos_ = on; }
+  const std::optional<motion::Pose2>& LastGoal() const { return last_goal_; }
+  void SetLastGoal(const motion::Pose2& p) { last_goal_ = p; }
+  void SetAdvanceStop(double d) { advance_stop_ = d; }
+  // The pending advancestop distance, consumed by the next movement.
+  std::optional<double> TakeAdvanceStop();
+  ObsAvoidMode ObsAvoid() const { return obsavoid_; }
+  void SetObsAvoid(ObsAvoidMode m) { obsavoid_ = m; }
+
+  // ---- drive ownership ----
+  void TakeMotion(const void* owner);
+  void ReleaseMotion(const void* owner);
+  bool OwnsMotion(const void* owner) const { return owner_ == owner; }
+  // Starts the controlled stop (the owner, if any, gives up the drive).
+  void BeginStop();
+  bool Stopping() const { return ramp_; }
+  // Linking: the running movement leaves the rest of its plan and its speed
+  // for the next one, which takes them when it starts.
+  void OfferRest(motion::Plan rest, double speed);
+  std::optional<std::pair<motion::Plan, double>> TakeRest();
+
+  // ---- readings ----
+  // The vehicle state from odometry; nullopt while none is published yet.
+  // A stale or non-finite reading sets `fault` and starts the stop.
+  std::optional<motion::VehicleState> ReadState(SensorFault* fault);
+  // True when an obstacle is within the security distance in the driving
+  // direction (obsavoid on/stop; always false when off or without a scan).
+  bool ObstacleAhead(double speed);
+
+  // Where the camera sees an object of the model ([OBJECTS]): a sighting
+  // whose colour is the object's name or its first parameter. Position in
+  // the dead-reckoning frame, heading the bearing from the robot to it.
+  std::optional<motion::Pose2> SeeObject(std::string_view object, SensorFault* fault);
+
+  // ---- paths and positions ----
+  void StartRecording(std::string name);
+  // Closes the recording: the length of the recorded path (m), or nullopt
+  // when none was open.
+  std::optional<double> CloseRecording();
+  bool Recording() const { return recording_.has_value(); }
+  void SetPath(const std::string& name, std::vector<motion::Point2> pts);
+  const std::vector<motion::Point2>* FindPath(const std::string& name) const;
+  void SavePosition(const std::string& name, const motion::Pose2& p) { positions_[name] = p; }
+  const motion::Pose2* FindPosition(const std::string& name) const;
+
+  // Doors reported by sensor(scanner,door…): a door is reported once.
+  bool DoorReported(const motion::Pose2& door) const;
+  void ReportDoor(const motion::Pose2& door) { doors_.push_back(door); }
+
+  // locate(x, y, h): the pose holds from now until odometry published after
+  // it (a movement started in the same tick plans from it).
+  hal::Verdict Locate(const motion::Pose2& p);
+
+  // What tools read: every plan a movement began to follow, and the latest
+  // controller period (reference point, deviation) of the running movement.
+  struct ControlSample {
+    bool active = false;
+    double t = 0;
+    motion::RefPoint ref;
+    double deviation = 0;
+  };
+  void AddPlan(const motion::Plan& plan);
+  const std::vector<motion::Plan>& Plans() const { return plans_; }
+  void SetSample(const ControlSample& s);
+  const ControlSample& Sample() const { return sample_; }
+  double MaxDeviation() const { return max_deviation_; }
+  bool MovementActive() const { return owner_ != nullptr; }
+
+  // The last odometry pose (for recording and the tool's progress line).
+  const std::optional<hal::Odometry>& LastOdometry() const { return last_odo_; }
+
+ private:
+  void Refresh();
+  void StepRamp();
+  void StepRecording();
+
+  hal::Hal& hal_;
+  RobotModel model_;
+  double speed_;
+  std::optional<double> pending_speed_;
+  bool use_goalpos_ = false;
+  std::optional<motion::Pose2> last_goal_;
+  std::optional<double> advance_stop_;
+  ObsAvoidMode obsavoid_ = ObsAvoidMode::Off;
+
+  const void* owner_ = nullptr;
+  bool ramp_ = false;
+  double ramp_speed_ = 0;
+  double next_ramp_ = 0;
+  std::optional<std::pair<motion::Plan, double>> rest_;
+
+  struct OpenRecording {
+    std::string name;
+    std::vector<motion::Point2> points;
+  };
+  std::optional<OpenRecording> recording_;
+  std::map<std::string, std::vector<motion::Point2>> paths_;
+  std::map<std::string, motion::Pose2> positions_;
+  std::vector<motion::Pose2> doors_;
+  std::optional<hal::Odometry> last_odo_;
+  std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
+  std::vector<motion::Plan> plans_;
+  ControlSample sample_;
+  double max_deviation_ = 0;
+};
+
+// The note of a runtime refusal: the diagnostic's message and its [Id].
+std::string RefusalNote(DiagId id, const std::string& message);
+template <typename... Args>
+std::string Refusal(DiagId id, const Args&... args) {
+  return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
+}
+
+// The environment of a command's context (commands are only registered
+// together with a RuntimeEnv; a null env makes the command fail).
+RuntimeEnv* EnvOf(CommandContext& ctx);
+
+}  // namespace ilmr::runtime

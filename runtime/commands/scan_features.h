@@ -1,0 +1,51 @@
+// Features the runtime reads from a laser scan (pure functions, testable
+// without a robot): the wall beside the robot as a line (followwall), and
+// door openings — a gap of a door's width (0.8–1.2 m, the model's `door`
+// object) between two wall points, the beams between them reaching farther
+// (sensor(scanner,door,left|right), findtarget(scanner,door)).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "hal/hal.h"
+#include "runtime/pose2.h"
+#include "runtime/ref_path.h"
+
+namespace ilmr::runtime {
+
+// Wall points farther than this from the robot are ignored (m).
+inline constexpr double kWallSearchRange = 4.0;
+// Wall points are looked for from this far behind to this far ahead (m).
+inline constexpr double kWallBehind = 1.0;
+inline constexpr double kWallAhead = 4.0;
+// A range jump larger than this (m) starts or ends a gap.
+inline constexpr double kGapJump = 0.3;
+// Doors are reported up to this far from the robot (m).
+inline constexpr double kDoorSearchRange = 5.0;
+
+// A scan's echoes in the frame of `robot` (x ahead, y left).
+std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan, const motion::Pose2& robot);
+
+// A wall beside the robot in its frame: y = offset + slope · x.
+struct WallLine {
+  double offset = 0;
+  double slope = 0;
+  int points = 0;
+};
+// The nearest wall on the left (side +1) or right (−1): per 0.25 m of x the
+// nearest point on that side, fitted by least squares, outliers dropped.
+std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side);
+
+struct DoorSighting {
+  motion::Pose2 pose;  // centre of the opening (dead-reckoning frame), facing through it
+  double width = 0;
+  int side = 0;        // +1 left of the robot, −1 right
+  double distance = 0; // from the robot to the centre
+};
+// The openings between `min_width` and `max_width` in the scan, as seen
+// from `robot` (the robot's pose in the same frame as the scan's origin).
+std::vector<DoorSighting> FindDoors(const hal::LaserScan& scan, const motion::Pose2& robot,
+                                    double min_width, double max_width);
+
+}  // namespace ilmr::runtime
