@@ -18,12 +18,14 @@
 namespace ilmr::test {
 
 struct FakeSpec {
-  double metres = 1.0;       // movement: path length
-  double step = 0.1;         // movement: metres per tick
-  bool linkable = false;     // movement: can plan from a handover
-  uint64_t report_tick = 0;  // sensor: absolute tick it reports at (0: never)
-  double value = 1.0;        // sensor: reading written to value
-  Pose pose;                 // sensor: where the found thing is (x, y, h)
+  double metres = 1.0;        // movement: path length
+  double step = 0.1;          // movement: metres per tick
+  bool linkable = false;      // movement: can plan from a handover
+  uint64_t report_tick = 0;   // sensor: absolute tick it reports at (0: never)
+  uint64_t report_after = 0;  // sensor: or this many ticks after its start (0: not used)
+  uint64_t every = 0;         // sensor: `forever`: reports every N ticks and keeps running
+  double value = 1.0;         // sensor: reading written to value
+  Pose pose;                  // sensor: where the found thing is (x, y, h)
   bool has_pose = false;
   double start_value = NAN;  // sensor: a first reading written at Start
   bool fail = false;         // ends with Failed instead of Done
@@ -52,7 +54,8 @@ class FakeMove : public MovementCommand {
   CommandStatus Start(CommandContext& ctx) override {
     spec_ = script_.Find(ctx);
     const ArgValue* a = ctx.Arg(0);
-    if (a != nullptr && a->kind == ArgValue::Kind::Number &&
+    // goahead(d) goes d metres unless the script says otherwise.
+    if (ctx.Id() == CommandId::Goahead && a != nullptr && a->kind == ArgValue::Kind::Number &&
         script_.by_text.count(std::string(ctx.SourceText())) == 0)
       spec_.metres = std::fabs(a->number);
     if (a != nullptr && a->kind == ArgValue::Kind::Variable) {
@@ -93,6 +96,8 @@ class FakeSensor : public Command {
   CommandStatus Start(CommandContext& ctx) override {
     spec_ = script_.Find(ctx);
     script_.Log(ctx, "start");
+    if (spec_.report_after > 0) spec_.report_tick = ctx.Tick() + spec_.report_after;
+    if (spec_.every > 0) spec_.report_tick = ctx.Tick() + spec_.every;
     if (!std::isnan(spec_.start_value)) ctx.SetValue(spec_.start_value);
     return Check(ctx);
   }
@@ -105,6 +110,13 @@ class FakeSensor : public Command {
     ctx.SetValue(spec_.value);
     if (spec_.has_pose) ctx.SetPose(spec_.pose);
     script_.Log(ctx, "report");
+    if (spec_.every > 0) {
+      // Keeps looking: each find sets status so `wait(v)` and `if(v)` see it.
+      ctx.Write(Field::Status, 1);
+      spec_.report_tick = ctx.Tick() + spec_.every;
+      spec_.pose.x += 1;
+      return CommandStatus::Running;
+    }
     return spec_.fail ? CommandStatus::Failed : CommandStatus::Done;
   }
   Script& script_;

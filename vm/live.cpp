@@ -1,0 +1,148 @@
+// LiveSession (live.h): lines of text to a growing, running program.
+#include "vm/live.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "bytecode/lower.h"
+#include "frontend/ast.h"
+#include "frontend/checker.h"
+#include "frontend/parser.h"
+
+namespace ilmr {
+namespace {
+
+bool IsUnclosed(DiagId id) {
+  return id == DiagId::ParseExpectedEndif || id == DiagId::ParseExpectedEndwhile ||
+         id == DiagId::ParseExpectedCheckend;
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+bool Blank(std::string_view line) {
+  return std::all_of(line.begin(), line.end(),
+                     [](char c) { return c == ' ' || c == '\t' || c == '\r'; });
+}
+
+}  // namespace
+
+LiveSession::LiveSession(const CommandRegistry& registry, RobotModel model, SkillTable skills,
+                         VmConfig config)
+    : model_(std::move(model)), skills_(std::move(skills)) {
+  Ast empty;
+  CheckResult none;
+  program_ = ilmr::Lower(empty, skills_, none, model_, sm_);
+  config.live = true;
+  vm_ = std::make_unique<Vm>(registry, config);
+  vm_->Load(program_);
+}
+
+LiveSession::~LiveSession() = default;
+
+LineResult LiveSession::Reject(std::vector<Diagnostic> diags, std::string message) {
+  vm_->EmitInput(false, message, {});
+  LineResult r;
+  r.status = LineStatus::Rejected;
+  r.diagnostics = std::move(diags);
+  r.message = std::move(message);
+  return r;
+}
+
+LineResult LiveSession::Feed(std::string_view line) {
+  if (!vm_->AcceptsInput()) {
+    DiagnosticEngine d;
+    d.Emit(DiagId::RunInputRefused, SourceRange{}, "a `priority = highest` block is running");
+    pending_.clear();
+    return Reject(d.All(), "input refused: a priority block is running");
+  }
+  if (pending_.empty() && Blank(line)) {
+    new_block_ = true;
+    LineResult r;
+    r.message = "new block";
+    return r;
+  }
+  pending_ += line;
+  pending_ += '\n';
+  return Accept(pending_);
+}
+
+bool LiveSession::IsImmediateControl(const Ast& fragment) {
+  if (fragment.main.blocks.size() != 1 || fragment.main.blocks[0].stmts.size() != 1) return false;
+  const Stmt& s = fragment.main.blocks[0].stmts[0];
+  if (s.kind != StmtKind::Command || s.target != CallTarget::Command) return false;
+  switch (s.command) {
+    case CommandId::Stop:
+      vm_->OutsideStop();
+      return true;
+    case CommandId::Cont:
+      vm_->OutsideCont();
+      return true;
+    case CommandId::Break:
+      vm_->OutsideBreak(s.args.empty() ? std::string() : Lower(s.args[0].text));
+      return true;
+    default:
+      return false;
+  }
+}
+
+LineResult LiveSession::Accept(std::string text) {
+  FileId file = sm_.Add(fmt::format("live:{}", ++fragments_), text);
+  DiagnosticEngine diags;
+  Ast fragment = Parse(sm_, file, diags);
+  bool unclosed = false;
+  bool other = false;
+  for (const Diagnostic& d : diags.All()) {
+    if (d.severity != Severity::Error) continue;
+    (IsUnclosed(d.id) ? unclosed : other) = true;
+  }
+  if (unclosed && !other) {
+    LineResult r;
+    r.status = LineStatus::Pending;
+    r.message = "more lines needed to close the block";
+    return r;
+  }
+  pending_.clear();
+  if (other) return Reject(diags.All(), "line rejected: syntax error");
+  DiagnosticEngine checked;
+  CheckResult check = Check(fragment, skills_, model_, sm_, checked);
+  // Findings about the whole task are judged against the running program:
+  // a variable assigned by an earlier line is known; a break that matches
+  // nothing yet may match what comes later.
+  std::vector<Diagnostic> errors;
+  std::vector<Diagnostic> warnings;
+  for (const Diagnostic& d : checked.All()) {
+    bool known = false;
+    if (d.id == DiagId::CheckVariableNeverAssigned || d.id == DiagId::CheckWaitNeverBound) {
+      std::string name = Lower(sm_.Text(d.range));
+      known = std::find(program_.variables.begin(), program_.variables.end(), name) !=
+              program_.variables.end();
+    }
+    if (d.id == DiagId::CheckBreakMatchesNothing) known = true;
+    if (known) continue;
+    (d.severity == Severity::Error ? errors : warnings).push_back(d);
+  }
+  if (!errors.empty()) return Reject(std::move(errors), "line rejected: check error");
+  LineResult r;
+  r.diagnostics = std::move(warnings);
+  if (IsImmediateControl(fragment)) {
+    r.message = "done";
+    return r;
+  }
+  AppendMode mode = new_block_ ? AppendMode::NewBlock : AppendMode::JoinCurrent;
+  new_block_ = false;
+  AppendResult ar = LowerAppend(program_, fragment, skills_, check, model_, sm_, mode);
+  vm_->ProgramGrew(ar.continued, ar.main_continued);
+  SourcePos pos;
+  pos.line = 1;
+  vm_->EmitInput(true, std::string(sm_.File(file).LineText(1)), pos);
+  r.message = "accepted";
+  return r;
+}
+
+}  // namespace ilmr

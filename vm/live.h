@@ -1,0 +1,63 @@
+// The engine of the live interpreter: a running program that grows a line
+// at a time, as the seed's interpreter does. Each line is parsed and checked
+// at once and gets an immediate answer: accepted (lowered with LowerAppend
+// and running from the next tick), pending (an `if`/`while`/`check` opened
+// and not yet closed: more lines are needed), or rejected (with the
+// diagnostics). A line at the top level joins the current block; an empty
+// line makes the next one start a new concurrent block. `stop`, `cont` and
+// `break[(…)]` typed alone act at once on the whole task rather than waiting
+// for the current block's cursor. While a priority block runs, input is
+// refused (RunInputRefused).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bytecode/program.h"
+#include "frontend/skills.h"
+#include "grammar/diagnostics.h"
+#include "grammar/source.h"
+#include "hal/robot_model.h"
+#include "vm/vm.h"
+
+namespace ilmr {
+
+enum class LineStatus : uint8_t { Accepted, Pending, Rejected };
+
+struct LineResult {
+  LineStatus status = LineStatus::Accepted;
+  std::vector<Diagnostic> diagnostics;  // errors for Rejected; warnings otherwise
+  std::string message;                  // one line for the user
+};
+
+class LiveSession {
+ public:
+  LiveSession(const CommandRegistry& registry, RobotModel model, SkillTable skills,
+              VmConfig config = {});
+  ~LiveSession();
+
+  // One line of input, without its newline.
+  LineResult Feed(std::string_view line);
+  void Tick() { vm_->Tick(); }
+  Vm& Machine() { return *vm_; }
+  const Program& Prog() const { return program_; }
+  const SourceManager& Sources() const { return sm_; }
+
+ private:
+  LineResult Accept(std::string text);
+  bool IsImmediateControl(const struct Ast& fragment);
+  LineResult Reject(std::vector<Diagnostic> diags, std::string message);
+
+  RobotModel model_;
+  SkillTable skills_;
+  SourceManager sm_;
+  Program program_;
+  std::unique_ptr<Vm> vm_;
+  std::string pending_;     // lines of an unclosed if/while/check
+  bool new_block_ = false;  // an empty line came: the next line starts a block
+  uint32_t fragments_ = 0;
+};
+
+}  // namespace ilmr
