@@ -112,6 +112,11 @@ inline std::unique_ptr<Checked> CheckText(std::string text, CheckOptions opt = {
   return c;
 }
 
+// No parser (or library loading) error or warning; notes are fine.
+inline bool ParseClean(const Checked& c) {
+  return c.parse_diags.ErrorCount() == 0 && c.parse_diags.WarningCount() == 0;
+}
+
 inline std::vector<std::string> ParseIds(const Checked& c) {
   std::vector<std::string> out;
   for (const auto& d : c.parse_diags.All()) out.push_back(FormatText(c.sm, d));

@@ -24,7 +24,7 @@ TEST(CheckExamples, ValidFilesCheckCleanly) {
   for (const auto& f : files) {
     std::string text = ReadText(f);
     auto c = CheckText(text, {RobotOf(text), true});
-    EXPECT_TRUE(c->parse_diags.All().empty())
+    EXPECT_TRUE(test::ParseClean(*c))
         << f.filename() << ": " << testing::PrintToString(test::ParseIds(*c));
     EXPECT_TRUE(c->diags.All().empty()) << f.filename() << " (" << RobotOf(text) << "):\n"
                                         << c->Text();
@@ -40,7 +40,7 @@ TEST(CheckExamples, InvalidCheckFilesGiveTheirExpectedError) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(text, m, re)) << f.filename() << " has no expectation line";
     auto c = CheckText(text, {RobotOf(text), true});
-    EXPECT_TRUE(c->parse_diags.All().empty())
+    EXPECT_TRUE(test::ParseClean(*c))
         << f.filename() << ": " << testing::PrintToString(test::ParseIds(*c));
     std::vector<std::string> want = {m[1].str() + "@" + m[2].str()};
     EXPECT_EQ(c->IdLines(), want) << f.filename() << ":\n" << c->Text();
@@ -49,7 +49,7 @@ TEST(CheckExamples, InvalidCheckFilesGiveTheirExpectedError) {
 
 TEST(CheckExamples, StdlibSkillsAreCleanOnMoro) {
   auto c = CheckText("", {"moro", true});
-  EXPECT_TRUE(c->parse_diags.All().empty()) << testing::PrintToString(test::ParseIds(*c));
+  EXPECT_TRUE(test::ParseClean(*c)) << testing::PrintToString(test::ParseIds(*c));
   CheckLibrary(c->skills, c->model, c->sm, c->diags);
   EXPECT_TRUE(c->diags.All().empty()) << c->Text();
   for (const char* name : {"takebox", "go_charger", "goto_charger", "clap", "shake", "bow"}) {

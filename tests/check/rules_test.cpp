@@ -22,10 +22,10 @@ class CheckRule : public testing::TestWithParam<Rule> {};
 TEST_P(CheckRule, WrongInputGivesItsDiagnosticAndNearMissNone) {
   const Rule& r = GetParam();
   auto bad = CheckText(r.bad, {r.robot, true});
-  EXPECT_TRUE(bad->parse_diags.All().empty()) << testing::PrintToString(test::ParseIds(*bad));
+  EXPECT_TRUE(test::ParseClean(*bad)) << testing::PrintToString(test::ParseIds(*bad));
   EXPECT_EQ(bad->Ids(), r.want) << bad->Text();
   auto good = CheckText(r.good, {r.robot, true});
-  EXPECT_TRUE(good->parse_diags.All().empty()) << testing::PrintToString(test::ParseIds(*good));
+  EXPECT_TRUE(test::ParseClean(*good)) << testing::PrintToString(test::ParseIds(*good));
   EXPECT_TRUE(good->diags.All().empty()) << good->Text();
 }
 
@@ -239,7 +239,7 @@ TEST(CheckRules, TenMistakesGiveTenDiagnosticsAtTheirLines) {
       "x = 1 / 0\n"               // 12 division
       "wait(x)\n"
       "wait(b)\n");
-  EXPECT_TRUE(c->parse_diags.All().empty()) << testing::PrintToString(test::ParseIds(*c));
+  EXPECT_TRUE(test::ParseClean(*c)) << testing::PrintToString(test::ParseIds(*c));
   std::vector<std::string> lines = c->IdLines();
   std::sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
     return std::stoi(a.substr(a.find('@') + 1)) < std::stoi(b.substr(b.find('@') + 1));
