@@ -462,7 +462,7 @@ Stmt Parser::ParseCheck() {
   s.kind = StmtKind::Check;
   s.opener_range = s.range = Peek().range;
   if (!OpenNested(s)) return s;
-  diags_.Emit(DiagId::ParseStatementInCheck, Advance().range);
+  Advance();
   FinishLine();
   ParseBody(s, TokenKind::KwCheckend);
   return s;

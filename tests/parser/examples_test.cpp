@@ -25,7 +25,7 @@ TEST(Examples, ValidFilesParseCleanly) {
   ASSERT_GE(files.size(), 30u);
   for (const auto& f : files) {
     auto p = ParseText(ReadFile(f), f.filename().string());
-    EXPECT_TRUE(p->Ids(false).empty()) << f.filename() << ": " << testing::PrintToString(p->Ids());
+    EXPECT_TRUE(p->diags.All().empty()) << f.filename() << ": " << testing::PrintToString(p->Ids());
     EXPECT_FALSE(p->ast.main.blocks.empty() && p->ast.skills.empty()) << f.filename();
   }
 }
@@ -79,8 +79,7 @@ TEST(Examples, InvalidFilesGiveTheirExpectedDiagnostic) {
     ASSERT_TRUE(expect) << f.filename() << " has no `// expect error [Id] line N` first line";
     ASSERT_TRUE(DiagIdFromName(expect->id)) << f.filename() << ": unknown id " << expect->id;
     auto p = ParseText(text, f.filename().string());
-    EXPECT_EQ(p->Ids(false),
-              std::vector<std::string>{expect->id + "@" + std::to_string(expect->line)})
+    EXPECT_EQ(p->Ids(), std::vector<std::string>{expect->id + "@" + std::to_string(expect->line)})
         << f.filename();
   }
 }

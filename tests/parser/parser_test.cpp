@@ -121,9 +121,7 @@ TEST(Parser, IfWhileNestingAndRanges) {
 
 TEST(Parser, PriorityAndCheck) {
   auto p = ParseText("Priority = Highest\ncheck\ngoahead(3)\nturn(left)\ncheckend\n");
-  // The note says the lines are checked, never run.
-  ASSERT_EQ(p->Ids(), std::vector<std::string>{"ParseStatementInCheck@2"});
-  EXPECT_EQ(p->diags.All()[0].severity, Severity::Note);
+  ASSERT_TRUE(p->diags.All().empty());
   EXPECT_EQ(StmtAt(p->ast.main, 0, 0).kind, StmtKind::Priority);
   const Stmt& c = StmtAt(p->ast.main, 0, 1);
   EXPECT_EQ(c.kind, StmtKind::Check);
@@ -221,9 +219,8 @@ TEST(Parser, UnclosedIfAtEndOfFile) {
 TEST(Parser, EveryUnclosedBlockIsReported) {
   auto p = ParseText("while(a)\nif(b)\ncheck\n");
   // In source order, although the innermost is found first.
-  EXPECT_EQ(p->Ids(false),
-            (std::vector<std::string>{"ParseExpectedEndwhile@1", "ParseExpectedEndif@2",
-                                      "ParseExpectedCheckend@3"}));
+  EXPECT_EQ(p->Ids(), (std::vector<std::string>{"ParseExpectedEndwhile@1", "ParseExpectedEndif@2",
+                                                "ParseExpectedCheckend@3"}));
 }
 
 TEST(Parser, CrossedBlockClosesTheInnerOne) {
@@ -253,8 +250,8 @@ TEST(Parser, OneDiagnosticPerLine) {
 
 TEST(Parser, BadBindingKeepsTheStructure) {
   auto p = ParseText("f = if(a)\nb\nendif\nc = check\ncheckend\nd = endif\n");
-  EXPECT_EQ(p->Ids(false), (std::vector<std::string>{"ParseBadBinding@1", "ParseBadBinding@4",
-                                                     "ParseBadBinding@6"}));
+  EXPECT_EQ(p->Ids(), (std::vector<std::string>{"ParseBadBinding@1", "ParseBadBinding@4",
+                                                "ParseBadBinding@6"}));
   EXPECT_EQ(StmtAt(p->ast.main, 0, 1).kind, StmtKind::Check);
   EXPECT_EQ(StmtAt(p->ast.main, 0, 0).kind, StmtKind::If);
 }

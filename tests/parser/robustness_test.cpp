@@ -74,7 +74,7 @@ std::unique_ptr<test::Parsed> Survive(const std::string& text) {
   EXPECT_FALSE(DumpAst(p->sm, p->ast).empty());
   for (const auto& d : p->diags.All()) {
     EXPECT_LE(d.range.end, text.size());
-    EXPECT_TRUE(d.severity == Severity::Error || d.id == DiagId::ParseStatementInCheck);
+    EXPECT_EQ(d.severity, Severity::Error);
   }
   return p;
 }
