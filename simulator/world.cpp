@@ -23,6 +23,22 @@ double Rad(double deg) {
   return deg * std::numbers::pi / 180.0;
 }
 
+// The element table: keyword, the syntax a warning quotes, one line of help.
+// Units: metres, degrees, metres per second.
+constexpr WorldElementSpec kWorldElements[] = {
+    {"name", "name NAME", "the world's name (default: the file name)"},
+    {"start", "start X Y H_DEG", "the robot's start pose"},
+    {"wall", "wall X1 Y1 X2 Y2 [X3 Y3 ...]", "a wall along a polyline of two or more points"},
+    {"door", "door X1 Y1 X2 Y2 [NAME]",
+     "a door opening (0.8-1.2 m) cut into the wall it lies on; kept as ground truth for door "
+     "finders"},
+    {"box", "box CX CY LENGTH WIDTH [H_DEG]", "a rectangular obstacle, centre, size and heading"},
+    {"target", "target NAME COLOR X Y [RADIUS] [path SPEED X Y ...]",
+     "a coloured round target (radius 0.15 m by default); with a path it moves back and forth "
+     "along start point and path points at SPEED"},
+    {"charger", "charger X Y H_DEG", "the charging station: standing within 0.3 m of it charges"},
+};
+
 struct Token {
   std::string_view text;
   uint32_t offset = 0;
@@ -35,14 +51,11 @@ class WorldParser {
       : sm_(sm), file_(file), diags_(diags) {}
   World Run();
 
- private:
-  struct Element {
-    std::string_view keyword;
-    std::string_view syntax;
-    bool (WorldParser::*parse)();
-  };
-  static const Element kElements[];
+  // The parser of each element, in the order of kWorldElements.
+  using ParseFn = bool (WorldParser::*)();
+  static const ParseFn kParsers[];
 
+ private:
   bool ParseName();
   bool ParseStart();
   bool ParseWall();
@@ -65,22 +78,18 @@ class WorldParser {
   DiagnosticEngine& diags_;
   World world_;
   std::vector<Token> tokens_;
-  const Element* current_ = nullptr;
+  const WorldElementSpec* current_ = nullptr;
   size_t warnings_ = 0;
   bool gave_up_ = false;
   std::vector<Segment> raw_walls_;
 };
 
-// The element table: keyword, the syntax a warning quotes, its parser.
-const WorldParser::Element WorldParser::kElements[] = {
-    {"name", "name NAME", &WorldParser::ParseName},
-    {"start", "start X Y H_DEG", &WorldParser::ParseStart},
-    {"wall", "wall X1 Y1 X2 Y2 [X3 Y3 ...]", &WorldParser::ParseWall},
-    {"door", "door X1 Y1 X2 Y2 [NAME]", &WorldParser::ParseDoor},
-    {"box", "box CX CY LENGTH WIDTH [H_DEG]", &WorldParser::ParseBox},
-    {"target", "target NAME COLOR X Y [RADIUS] [path SPEED X Y ...]", &WorldParser::ParseTarget},
-    {"charger", "charger X Y H_DEG", &WorldParser::ParseCharger},
+const WorldParser::ParseFn WorldParser::kParsers[] = {
+    &WorldParser::ParseName,    &WorldParser::ParseStart, &WorldParser::ParseWall,
+    &WorldParser::ParseDoor,    &WorldParser::ParseBox,   &WorldParser::ParseTarget,
+    &WorldParser::ParseCharger,
 };
+static_assert(std::size(WorldParser::kParsers) == std::size(kWorldElements));
 
 bool WorldParser::Budget() {
   if (gave_up_) return false;
@@ -240,15 +249,15 @@ void WorldParser::ParseLine() {
   std::string word(tokens_[0].text);
   std::transform(word.begin(), word.end(), word.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (const Element& e : kElements) {
-    if (e.keyword == word) {
-      current_ = &e;
-      (this->*e.parse)();
+  for (size_t i = 0; i < std::size(kWorldElements); ++i) {
+    if (kWorldElements[i].keyword == word) {
+      current_ = &kWorldElements[i];
+      (this->*kParsers[i])();
       return;
     }
   }
   std::vector<std::string_view> names;
-  for (const Element& e : kElements) names.push_back(e.keyword);
+  for (const WorldElementSpec& e : kWorldElements) names.push_back(e.keyword);
   if (Budget()) {
     diags_.Emit(DiagId::WorldUnknownElement,
                 SourceRange{file_, tokens_[0].offset,
@@ -343,6 +352,10 @@ void World::Bounds(Vec2* lo, Vec2* hi) const {
 
 World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
   return WorldParser(sm, file, diags).Run();
+}
+
+std::span<const WorldElementSpec> WorldElements() {
+  return kWorldElements;
 }
 
 std::vector<std::string_view> BundledWorldNames() {

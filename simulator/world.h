@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,6 +68,16 @@ struct World {
   // The bounding box of everything in the world, at least the start pose.
   void Bounds(Vec2* lo, Vec2* hi) const;
 };
+
+// One element of the `.world` format: its keyword, the syntax a warning
+// quotes, and one line of meaning. The parser's table; docs/SIMULATOR.md
+// lists the same rows (a test checks).
+struct WorldElementSpec {
+  std::string_view keyword;
+  std::string_view syntax;
+  std::string_view help;
+};
+std::span<const WorldElementSpec> WorldElements();
 
 World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
 
