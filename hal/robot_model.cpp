@@ -137,7 +137,10 @@ class Parser {
   // Each returns the number of tokens it used, or nullopt when the rest of
   // the line was given up on (already reported).
   std::optional<size_t> ParseRow(std::span<const Token> t, bool flattened);
-  std::optional<size_t> ParseDevice(std::span<const Token> t);
+  std::optional<size_t> ParseDevice(std::span<const Token> t, bool flattened);
+  // A bad row: in a flattened line only its first `n` tokens are skipped
+  // (the rows after it are still read); otherwise the rest of the line.
+  std::optional<size_t> Skip(std::span<const Token> t, size_t n, bool flattened);
   std::optional<size_t> ParseObject(std::span<const Token> t, bool flattened);
   std::optional<size_t> ParsePair(std::span<const Token> t);
   void EnterSection(const Token& t);
@@ -198,6 +201,15 @@ SourceRange Parser::SetAt(std::string_view a, std::string_view b) const {
     if (it != set_at_.end()) return it->second;
   }
   return {id_, 0, 0};
+}
+
+std::optional<size_t> Parser::Skip(std::span<const Token> t, size_t n, bool flattened) {
+  if (!flattened) {
+    BadRest(t);
+    return std::nullopt;
+  }
+  BadRest(t.first(n));
+  return n;
 }
 
 void Parser::BadRest(std::span<const Token> t) {
@@ -283,13 +295,10 @@ void Parser::EnterSection(const Token& t) {
 }
 
 std::optional<size_t> Parser::ParseRow(std::span<const Token> t, bool flattened) {
-  if (section_ == Section::None || !IsName(t[0].text)) {
-    BadRest(t);
-    return std::nullopt;
-  }
+  if (section_ == Section::None || !IsName(t[0].text)) return Skip(t, 1, flattened);
   switch (section_) {
     case Section::Devices:
-      return ParseDevice(t);
+      return ParseDevice(t, flattened);
     case Section::Objects:
       return ParseObject(t, flattened);
     default:
@@ -298,16 +307,13 @@ std::optional<size_t> Parser::ParseRow(std::span<const Token> t, bool flattened)
 }
 
 // device_row = name id min max [count] [kind]
-std::optional<size_t> Parser::ParseDevice(std::span<const Token> t) {
+std::optional<size_t> Parser::ParseDevice(std::span<const Token> t, bool flattened) {
   size_t n = std::min<size_t>(t.size(), 4);
   for (size_t i = 1; i < n; ++i) {
     // A word where a number belongs means the row is short.
     if (IsName(t[i].text) && !ToNumber(t[i].text)) n = i;
   }
-  if (n < 4) {
-    BadRest(t);
-    return std::nullopt;
-  }
+  if (n < 4) return Skip(t, n, flattened);
   DeviceSpec d;
   d.name = Lower(t[0].text);
   d.kind = device_kind_;

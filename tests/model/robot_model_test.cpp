@@ -203,6 +203,41 @@ TEST(Figure39, FlattenedOneLineFormGivesTheSameModel) {
   EXPECT_EQ(b->model.objects[1].params, (std::vector<std::string>{"200", "30"}));
 }
 
+TEST(Figure39, TheTextExtractionsTyposGiveWarningsAndTheRestIsRead) {
+  // Figure 39 exactly as the seed's text extraction flattens it.
+  auto p = Parse(
+      "[SENSORSANDACTUATORS] gyro 0 -180 180 1 scanner 1 0 30000 361 laser 2 0 30000 1 ptu 3 0 "
+      "100 2 [OBJECTS] user yellow 30 side_edge 200 30 [COLORS] vellow 18 [IDENTIFIERS] off 0 "
+      "automatic 1 scanner 2 qps 3 odo 4 rolking 4 wheels 5 parking 6 [PARAMETERS] "
+      "max_time_to_search 10 default_speed 0.2 max_speed 0.6 pos interval 0.5 omax_curvature 0.4 "
+      "curinc 0.8 robot_length 2.2 robot_width 1.0 followwall_d 1.0 bs_security 1.0 [END]");
+  std::vector<DiagId> got;
+  for (const auto& d : p->diags.All()) got.push_back(d.id);
+  // `pos interval`: an unknown `pos` whose value is no number; `0.5` is no
+  // name; `omax_curvature` is unknown (with a did-you-mean).
+  std::vector<DiagId> want = {DiagId::ModelUnknownParameter, DiagId::ModelBadNumber,
+                              DiagId::ModelBadLine, DiagId::ModelUnknownParameter};
+  EXPECT_EQ(got, want) << p->Messages();
+  EXPECT_NE(p->Messages().find("did you mean `max_curvature`"), std::string::npos);
+  EXPECT_EQ(p->model.devices.size(), 4u);
+  EXPECT_TRUE(p->model.FindIdentifier("qps").has_value());
+  EXPECT_EQ(p->model.colors.count("vellow"), 1u);
+  EXPECT_DOUBLE_EQ(p->model.curinc, 0.8);
+  EXPECT_DOUBLE_EQ(p->model.bs_security, 1.0);
+  EXPECT_DOUBLE_EQ(p->model.robot_length, 2.2);
+  EXPECT_DOUBLE_EQ(p->model.max_curvature, RobotModel{}.max_curvature);
+}
+
+TEST(Syntax, ABadRowInAFlattenedLineSkipsOnlyItself) {
+  auto p = Parse("[SENSORSANDACTUATORS] gyro 0 -180 180 1 bad 1 2 scanner 1 0 30000 361 [END]");
+  ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
+  EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelBadLine);
+  EXPECT_NE(p->model.FindDevice("gyro"), nullptr);
+  EXPECT_EQ(p->model.FindDevice("bad"), nullptr);
+  ASSERT_NE(p->model.FindDevice("scanner"), nullptr);
+  EXPECT_EQ(p->model.FindDevice("scanner")->count, 361);
+}
+
 TEST(Syntax, CommentsCaseAndEqualsSigns) {
   auto p = Parse(
       "; a comment\n# another\n[Parameters] // trailing\nMAX_SPEED = 0.5 ; why\n"
