@@ -94,7 +94,12 @@ ExprPtr MakeBinary(BinOp op, ExprPtr lhs, ExprPtr rhs) {
 struct OpenBlock {
   TokenKind closer;
   uint32_t line;
+  // A bare word in the body that looks like a misspelt closer (`endiff`).
+  SourceRange near_closer;
 };
+
+// Misspellings this close to a closer get a did-you-mean when it is missing.
+constexpr size_t kCloserTypoDistance = 2;
 
 class Parser {
  public:
@@ -163,7 +168,9 @@ class Parser {
   Stmt ParseCheck();
   bool OpenNested(Stmt& s);
   void ParseBody(Stmt& s, TokenKind closer);
-  void ParseCloser(Stmt& s, TokenKind closer);
+  void ParseCloser(Stmt& s, TokenKind closer, SourceRange near_closer);
+  void NoteNearCloser(const Stmt& call);
+  void AddCloserHint(Diagnostic& d, TokenKind closer, SourceRange near_closer);
   ExprPtr ParseCondLine();
   Stmt ParsePriority();
   void ParseBinding(Stmt& s);
@@ -469,17 +476,18 @@ Stmt Parser::ParseCheck() {
 }
 
 void Parser::ParseBody(Stmt& s, TokenKind closer) {
-  open_.push_back({closer, LineOf(s.opener_range)});
+  open_.push_back({closer, LineOf(s.opener_range), {}});
   s.body = std::make_unique<Level>(ParseLevel());
+  SourceRange near_closer = open_.back().near_closer;
   open_.pop_back();
   for (const auto& b : s.body->blocks) s.range = SourceRange::Join(s.range, b.range);
-  ParseCloser(s, closer);
+  ParseCloser(s, closer, near_closer);
 }
 
 // The end of a block: its own closer; a closer of an outer block (crossed:
 // this block ends here and the outer one takes the closer); or the end of the
 // file or of the skill (missing closer, reported at the opener).
-void Parser::ParseCloser(Stmt& s, TokenKind closer) {
+void Parser::ParseCloser(Stmt& s, TokenKind closer, SourceRange near_closer) {
   const Token& t = Peek();
   uint32_t line = LineOf(s.opener_range);
   if (t.kind == closer) {
@@ -493,13 +501,30 @@ void Parser::ParseCloser(Stmt& s, TokenKind closer) {
     for (const auto& o : open_) {
       if (o.closer == t.kind) outer = o.line;
     }
-    diags_.Emit(DiagId::ParseCrossedBlock, t.range, TokenName(t.kind), OpenerOf(t.kind), outer,
-                OpenerOf(closer), line);
+    Diagnostic& d = diags_.Emit(DiagId::ParseCrossedBlock, t.range, TokenName(t.kind),
+                                OpenerOf(t.kind), outer, OpenerOf(closer), line);
+    AddCloserHint(d, closer, near_closer);
     reported_line_ = LineOf(t.range);
     ++owed_closers_[CloserIndex(closer)];
     return;
   }
-  diags_.Emit(ExpectedCloserId(closer), s.opener_range, line);
+  Diagnostic& d = diags_.Emit(ExpectedCloserId(closer), s.opener_range, line);
+  AddCloserHint(d, closer, near_closer);
+}
+
+void Parser::AddCloserHint(Diagnostic& d, TokenKind closer, SourceRange near_closer) {
+  if (near_closer.Valid()) {
+    d.notes.push_back({near_closer, fmt::format("did you mean `{}`?", TokenName(closer))});
+  }
+}
+
+// Remembers a bare word like `endiff` inside a block for ParseCloser's hint.
+void Parser::NoteNearCloser(const Stmt& call) {
+  if (open_.empty() || open_.back().near_closer.Valid()) return;
+  std::string_view closer = TokenName(open_.back().closer);
+  if (EditDistance(call.callee, closer) <= kCloserTypoDistance) {
+    open_.back().near_closer = call.callee_range;
+  }
 }
 
 // priority_stmt = "priority" "=" "highest" ;
@@ -563,6 +588,7 @@ Stmt Parser::ParseCall() {
   s.callee_range = s.range = name.range;
   if (!At(TokenKind::LParen)) {
     s.kind = StmtKind::Command;
+    NoteNearCloser(s);
     return s;
   }
   s.has_parens = true;

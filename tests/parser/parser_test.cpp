@@ -216,6 +216,22 @@ TEST(Parser, UnclosedIfAtEndOfFile) {
   EXPECT_EQ(i.body->blocks.size(), 1u);
 }
 
+TEST(Parser, MisspeltCloserGetsADidYouMean) {
+  auto p = ParseText("while(a)\n  if(b)\n    c\n  endiff\nendwhile\n");
+  ASSERT_EQ(p->Ids(), std::vector<std::string>{"ParseCrossedBlock@5"});
+  ASSERT_EQ(p->diags.All()[0].notes.size(), 1u);
+  EXPECT_EQ(p->At(p->diags.All()[0].notes[0].range).line, 4u);
+  auto q = ParseText("if(b)\n  c\nEndIff\n");
+  ASSERT_EQ(q->Ids(), std::vector<std::string>{"ParseExpectedEndif@1"});
+  ASSERT_EQ(q->diags.All()[0].notes.size(), 1u);
+  EXPECT_EQ(q->diags.All()[0].notes[0].message, "did you mean `endif`?");
+  EXPECT_EQ(q->At(q->diags.All()[0].notes[0].range).line, 3u);
+  // A far word gets no hint.
+  auto r = ParseText("if(b)\n  goahead\n");
+  ASSERT_EQ(r->diags.All().size(), 1u);
+  EXPECT_TRUE(r->diags.All()[0].notes.empty());
+}
+
 TEST(Parser, EveryUnclosedBlockIsReported) {
   auto p = ParseText("while(a)\nif(b)\ncheck\n");
   // In source order, although the innermost is found first.
