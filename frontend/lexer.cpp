@@ -14,6 +14,7 @@
 namespace ilmr {
 namespace {
 
+// The TOKEN rows' spellings in TokenKind order; the `+1` per row counts them.
 constexpr std::array<std::string_view, 0
 #define TOKEN(name, spelling) +1
 #include "frontend/tokens.def"
