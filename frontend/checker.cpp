@@ -110,14 +110,21 @@ void Checker::CollectAssigned(const std::vector<UnitPart>& parts) {
   skill_ = nullptr;
 }
 
+void Checker::CheckBody(const Stmt& s) {
+  if (!s.body) return;
+  const Stmt* outer = owner_;
+  owner_ = &s;
+  CheckLevel(*s.body);
+  owner_ = outer;
+}
+
 void Checker::CheckLevel(Level& level) {
   for (auto& block : level.blocks) {
-    for (size_t i = 0; i < block.stmts.size(); ++i) CheckStmt(block.stmts[i], block, i);
+    for (size_t i = 0; i < block.stmts.size(); ++i) CheckStmt(block.stmts[i], i);
   }
 }
 
-void Checker::CheckStmt(Stmt& s, const Block& block, size_t index) {
-  (void)block;
+void Checker::CheckStmt(Stmt& s, size_t index) {
   switch (s.kind) {
     case StmtKind::Command:
       CheckCommand(s);
@@ -131,13 +138,21 @@ void Checker::CheckStmt(Stmt& s, const Block& block, size_t index) {
       if (s.expr) {
         stmt_texts_.push_back(Lower(sm_.Text(SourceRange::Join(s.opener_range, s.expr->range))));
       }
-      if (s.body) CheckLevel(*s.body);
+      CheckBody(s);
       break;
     case StmtKind::Check:
-      if (s.body) CheckLevel(*s.body);
+      CheckBody(s);
       break;
     case StmtKind::Priority:
-      if (index != 0) diags_.Emit(DiagId::CheckPriorityNotFirst, s.range);
+      if (index != 0) {
+        auto& d = diags_.Emit(DiagId::CheckPriorityNotFirst, s.range);
+        if (owner_ && owner_->opener_range.Valid()) {
+          std::string opener = Lower(sm_.Text(owner_->opener_range));
+          d.notes.push_back(
+              {owner_->opener_range,
+               fmt::format(fmt::runtime(Info(DiagId::CheckNoteOpenedHere).tmpl), opener)});
+        }
+      }
       break;
     case StmtKind::Error:
       break;

@@ -114,7 +114,9 @@ class Checker {
   // Pre-pass: names bound or assigned anywhere in the unit.
   void CollectAssigned(const std::vector<UnitPart>& parts);
   void CheckLevel(Level& level);
-  void CheckStmt(Stmt& s, const Block& block, size_t index);
+  // Checks the nested level of an if/while/check, noting it as the owner.
+  void CheckBody(const Stmt& s);
+  void CheckStmt(Stmt& s, size_t index);
   void CheckCommand(Stmt& s);
   void CheckAssign(Stmt& s);
   void CheckSkillCall(Stmt& s, int skill);
@@ -156,6 +158,7 @@ class Checker {
   DiagnosticEngine& diags_;
 
   const SkillDef* skill_ = nullptr;  // the skill whose body is being checked
+  const Stmt* owner_ = nullptr;      // the if/while/check whose body is being checked
   std::string_view cmd_name_;        // the command whose arguments are being matched
   SourceRange cmd_range_;            // ... and where its name stands
   std::set<std::string> assigned_;

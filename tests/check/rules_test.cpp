@@ -292,6 +292,16 @@ TEST(CheckRules, RecursionMessageNamesTheCycleAndPointsAtTheDefinition) {
   EXPECT_EQ(c->At(d.notes[0].range).line, 3u);
 }
 
+TEST(CheckRules, PriorityNotFirstNotesTheOpener) {
+  auto c = CheckText("b = sensor(battery)\nif(b < 24)\nstop\npriority = highest\nendif\n");
+  ASSERT_EQ(c->diags.All().size(), 1u) << c->Text();
+  const Diagnostic& d = c->diags.All()[0];
+  EXPECT_EQ(d.id, DiagId::CheckPriorityNotFirst);
+  ASSERT_EQ(d.notes.size(), 1u);
+  EXPECT_EQ(d.notes[0].message, "`if` opened here");
+  EXPECT_EQ(c->At(d.notes[0].range).line, 2u);
+}
+
 TEST(CheckRules, DuplicateSkillNotesTheFirstDefinition) {
   auto c = CheckText("Twice:\ngoahead(1)\n\nTwice:\ngoahead(2)\n", {"moro", false});
   ASSERT_EQ(c->diags.All().size(), 1u) << c->Text();
