@@ -351,7 +351,7 @@ bool Parser::ParseSkillHeader(SkillDef& skill) {
   return AtLineEnd();
 }
 
-// level = { blank_line | NL } [ block { blank_line { blank_line | NL } block } ] ;
+// level = { blank_line | NL } [ block { blank_line { blank_line | NL } [ block ] } ] ;
 Level Parser::ParseLevel() {
   Level level;
   while (!AtLevelEnd()) {
