@@ -57,23 +57,20 @@ bool PathFollower::Presteering(const VehicleState& s, const RefPath& path) {
   return true;
 }
 
-namespace {
-
-// With the fix: the speed at which the steering reaches the sharpest
-// curvature ahead within kCurvatureTransitionDistance, when it is near the max.
-double TransitionSpeedLimit(const RefPath& path, double s, double c_now, double lookahead,
-                            const FollowerConfig& cfg) {
-  double need = 0, peak = 0;
-  for (const RefPoint& p : path.points) {
-    if (p.s < s || p.s > s + lookahead) continue;
-    need = std::max(need, std::abs(p.curvature - c_now));
-    peak = std::max(peak, std::abs(p.curvature));
+// The fix's second part: where the reference curvature is near the maximum,
+// a command turning less than the reference is replaced by the reference
+// unless the robot is more than kSaturationDeadband inside the turn.
+double PathFollower::HoldAtSaturation(const VehicleState& s, const RefPath& path, double c) const {
+  const RefPoint r = PointAt(path, progress_.s);
+  if (!cfg_.saturation_fix ||
+      std::abs(r.curvature) < kNearMaxCurvatureFraction * cfg_.controller.max_curvature) {
+    return c;
   }
-  if (peak < kNearMaxCurvatureFraction * cfg.controller.max_curvature || need < 1e-9) return 1e9;
-  return cfg.controller.curinc * kCurvatureTransitionDistance / need;
+  const double sign = r.curvature > 0 ? 1.0 : -1.0;
+  const double left = -std::sin(r.h) * (s.pose.x - r.x) + std::cos(r.h) * (s.pose.y - r.y);
+  if (sign * (c - r.curvature) >= 0 || sign * left > kSaturationDeadband) return c;
+  return std::clamp(r.curvature, -cfg_.controller.max_curvature, cfg_.controller.max_curvature);
 }
-
-}  // namespace
 
 double PathFollower::SegmentSpeed(const VehicleState& s, const RefPath& path) {
   const SpeedLimits& lim = cfg_.speed;
@@ -81,13 +78,7 @@ double PathFollower::SegmentSpeed(const VehicleState& s, const RefPath& path) {
   const bool at_end = progress_.remaining <= kGoalTolerance || progress_.passed_end;
   if (halting_ || at_end) return std::max(0.0, v_mag_ - dv);
   if (Presteering(s, path)) return 0;
-  double v = NextSpeed(v_mag_, v_set_, progress_.remaining, lim);
-  if (cfg_.saturation_fix) {
-    const double cap =
-        TransitionSpeedLimit(path, progress_.s, s.curvature, decision_.lookahead, cfg_);
-    v = std::max(std::min(v, cap), std::max(0.0, v_mag_ - dv));
-  }
-  return v;
+  return NextSpeed(v_mag_, v_set_, progress_.remaining, lim);
 }
 
 void PathFollower::NextSegmentIfDone(const VehicleState& /*s*/) {
@@ -120,6 +111,7 @@ MotionCommand PathFollower::Tick(const VehicleState& s) {
     halting_ = true;
   }
   decision_ = ControlStep(path, progress_.index, s, cfg_.controller);
+  decision_.curvature = HoldAtSaturation(s, path, decision_.curvature);
   v_mag_ = SegmentSpeed(s, path);
   travelled_ += v_mag_ * cfg_.speed.dt;
   const MotionCommand cmd{path.direction * v_mag_, decision_.curvature};

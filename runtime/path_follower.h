@@ -16,10 +16,13 @@
 
 namespace ilmr::motion {
 
-// The curvature near the maximum above which the saturation fix slows down.
+// The saturation fix acts where the reference curvature is above this
+// fraction of the maximum.
 inline constexpr double kNearMaxCurvatureFraction = 0.8;
-// With the fix, the distance (m) in which a curvature change must be made.
-inline constexpr double kCurvatureTransitionDistance = 0.25;
+// With the fix, near the maximum curvature the controller may turn less than
+// the reference only when the robot is more than this far inside the turn (m):
+// pose noise then cannot push it outwards, where it could not come back.
+inline constexpr double kSaturationDeadband = 0.03;
 // The goal is reached when this close along the path (m).
 inline constexpr double kGoalTolerance = 0.02;
 
@@ -27,9 +30,11 @@ struct FollowerConfig {
   ControllerConfig controller;
   SpeedLimits speed;
   PlanLimits plan;
-  // The Workpartner fix: pre-steer to the path's curvature before moving
-  // off, and slow down where the curvature ahead is near the maximum so the
-  // rate-limited steering can reach it in kCurvatureTransitionDistance.
+  // The Workpartner fix (seed Test 1, Figure 48; docs/MOTION.md): steer to
+  // the path's curvature at a standstill before moving off, and where the
+  // reference curvature is near the maximum never turn less than the path
+  // unless clearly inside it (noise cannot push the robot outwards, where the
+  // clipped controller could not bring it back).
   bool saturation_fix = false;
   bool open_ended = false;  // goahead() without a distance
   // Farther than this from the path (m) the robot is lost: it stops and the
@@ -77,6 +82,7 @@ class PathFollower {
  private:
   double SegmentSpeed(const VehicleState& s, const RefPath& path);
   bool Presteering(const VehicleState& s, const RefPath& path);
+  double HoldAtSaturation(const VehicleState& s, const RefPath& path, double c) const;
   void NextSegmentIfDone(const VehicleState& s);
 
   Plan plan_;

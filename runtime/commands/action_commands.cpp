@@ -46,9 +46,11 @@ double ParamOr(const ObjectSpec* o, size_t i, double fallback) {
 }
 
 // The nearest door not reported before on `side` (0: either), within reach.
-std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan, int side, bool fresh) {
+std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan, int side,
+                                     bool fresh) {
   const ObjectSpec* door = env.Model().FindObject("door");
-  const double lo = ParamOr(door, 0, 0.8) - kDoorWidthSlack, hi = ParamOr(door, 1, 1.2) + kDoorWidthSlack;
+  const double lo = ParamOr(door, 0, 0.8) - kDoorWidthSlack,
+               hi = ParamOr(door, 1, 1.2) + kDoorWidthSlack;
   if (!env.LastOdometry()) return std::nullopt;
   const hal::Pose& r = env.LastOdometry()->pose;
   std::optional<DoorSighting> best;
@@ -116,7 +118,8 @@ class SensorCmd : public Poller {
     if (Faulty(d)) return Fail(ctx, FaultNote(d, name));
     if (!d.ok()) {
       if (env.Now() - started_ > env.Model().max_time_to_search) {
-        return Fail(ctx, fmt::format("sensor `{}` gave no reading within {} s", name, env.Model().max_time_to_search));
+        return Fail(ctx, fmt::format("sensor `{}` gave no reading within {} s", name,
+                                     env.Model().max_time_to_search));
       }
       return CommandStatus::Running;
     }
@@ -148,7 +151,8 @@ class SensorCmd : public Poller {
     if (auto index = NumberArg(ctx, 1)) {
       const int i = static_cast<int>(std::lround(*index));
       if (i < 0 || i >= hal::LaserScan::kBeams) {
-        return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "scanner reading index", *index, 0, hal::LaserScan::kBeams - 1));
+        return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "scanner reading index", *index, 0,
+                                 hal::LaserScan::kBeams - 1));
       }
       ctx.SetValue(r[static_cast<size_t>(i)]);
       return CommandStatus::Done;
@@ -213,7 +217,8 @@ BuiltRequest ActuatorRequest(CommandContext& ctx, RuntimeEnv& env) {
   b.request.value = *v;
   const DeviceSpec* dev = env.Model().FindDevice(b.request.name);
   if (dev != nullptr && (!std::isfinite(*v) || *v < dev->min || *v > dev->max)) {
-    b.refused = Refusal(DiagId::RunValueOutOfRange, fmt::format("`{}` value", dev->name), *v, dev->min, dev->max);
+    b.refused = Refusal(DiagId::RunValueOutOfRange, fmt::format("`{}` value", dev->name), *v,
+                        dev->min, dev->max);
   }
   return b;
 }
@@ -227,14 +232,20 @@ hal::Request ManipulateRequest(CommandContext& ctx, RuntimeEnv&) {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeSensor(const CallSite&) { return std::make_unique<SensorCmd>(); }
-std::unique_ptr<Command> MakeFindTarget(const CallSite&) { return std::make_unique<FindTargetCmd>(); }
+std::unique_ptr<Command> MakeSensor(const CallSite&) {
+  return std::make_unique<SensorCmd>();
+}
+std::unique_ptr<Command> MakeFindTarget(const CallSite&) {
+  return std::make_unique<FindTargetCmd>();
+}
 std::unique_ptr<Command> MakeActuator(const CallSite&) {
   return std::make_unique<RequestCommand>(RequestCommand::CheckedBuilder(ActuatorRequest));
 }
 std::unique_ptr<Command> MakeManipulate(const CallSite&) {
   return std::make_unique<RequestCommand>(RequestCommand::Builder(ManipulateRequest));
 }
-std::unique_ptr<Command> MakeInit(const CallSite&) { return std::make_unique<InitCmd>(); }
+std::unique_ptr<Command> MakeInit(const CallSite&) {
+  return std::make_unique<InitCmd>();
+}
 
 }  // namespace ilmr::runtime

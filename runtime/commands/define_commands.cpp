@@ -48,7 +48,8 @@ class SpeedCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
     const double v = NumberArg(ctx, 0).value_or(env.Model().default_speed);
     const double vmax = env.Model().max_speed;
-    if (!std::isfinite(v) || std::abs(v) > vmax) return Refuse(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
+    if (!std::isfinite(v) || std::abs(v) > vmax)
+      return Refuse(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
     if (HasWord(ctx, "w") && env.MovementActive()) {
       env.SetSpeedAfterMovement(v);
     } else {
@@ -81,7 +82,9 @@ class LocateCmd : public Instant {
     if (!fault.message.empty()) return Refuse(ctx, fault.message);
     if (!s) return CommandStatus::Running;
     const std::string field = WordArg(ctx, 0);
-    const double v = field == "x" ? s->pose.x : field == "y" ? s->pose.y : motion::Rad2Deg(s->pose.h);
+    const double v = field == "x"   ? s->pose.x
+                     : field == "y" ? s->pose.y
+                                    : motion::Rad2Deg(s->pose.h);
     ctx.SetValue(v);
     ctx.SetPose({s->pose.x, s->pose.y, s->pose.h});
     return CommandStatus::Done;
@@ -112,7 +115,9 @@ class AdvanceStopCmd : public Instant {
 class ObsAvoidCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string m = WordArg(ctx, 0);
-    env.SetObsAvoid(m == "on" ? ObsAvoidMode::On : m == "stop" ? ObsAvoidMode::Stop : ObsAvoidMode::Off);
+    env.SetObsAvoid(m == "on"     ? ObsAvoidMode::On
+                    : m == "stop" ? ObsAvoidMode::Stop
+                                  : ObsAvoidMode::Off);
     return CommandStatus::Done;
   }
 };
@@ -162,10 +167,12 @@ class CreatePathCmd : public Instant {
     std::vector<motion::Point2> pts;
     for (size_t i = 0; i + 1 < nums.size(); i += 2) pts.push_back({nums[i], nums[i + 1]});
     for (const auto& p : pts) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return Refuse(ctx, "createpath: a point is not finite");
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        return Refuse(ctx, "createpath: a point is not finite");
     }
     double len = 0;
-    for (size_t i = 1; i < pts.size(); ++i) len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+    for (size_t i = 1; i < pts.size(); ++i)
+      len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
     env.SetPath(WordArg(ctx, 0), std::move(pts));
     ctx.SetDist(len);
     return CommandStatus::Done;
@@ -204,16 +211,38 @@ hal::Request BodyPoseRequest(CommandContext& ctx, RuntimeEnv&) {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeSpeed(const CallSite&) { return std::make_unique<SpeedCmd>(); }
-std::unique_ptr<Command> MakeLocate(const CallSite&) { return std::make_unique<LocateCmd>(); }
-std::unique_ptr<Command> MakeUse(const CallSite&) { return std::make_unique<UseCmd>(); }
-std::unique_ptr<Command> MakeAdvanceStop(const CallSite&) { return std::make_unique<AdvanceStopCmd>(); }
-std::unique_ptr<Command> MakeObsAvoid(const CallSite&) { return std::make_unique<ObsAvoidCmd>(); }
-std::unique_ptr<Command> MakeRecord(const CallSite&) { return std::make_unique<RecordCmd>(); }
-std::unique_ptr<Command> MakeSavePos(const CallSite&) { return std::make_unique<SavePosCmd>(); }
-std::unique_ptr<Command> MakeCreatePath(const CallSite&) { return std::make_unique<CreatePathCmd>(); }
-std::unique_ptr<Command> MakeMoveMode(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(MoveModeRequest)); }
-std::unique_ptr<Command> MakeLocMode(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(LocModeRequest)); }
-std::unique_ptr<Command> MakeBodyPose(const CallSite&) { return std::make_unique<RequestCommand>(RequestCommand::Builder(BodyPoseRequest)); }
+std::unique_ptr<Command> MakeSpeed(const CallSite&) {
+  return std::make_unique<SpeedCmd>();
+}
+std::unique_ptr<Command> MakeLocate(const CallSite&) {
+  return std::make_unique<LocateCmd>();
+}
+std::unique_ptr<Command> MakeUse(const CallSite&) {
+  return std::make_unique<UseCmd>();
+}
+std::unique_ptr<Command> MakeAdvanceStop(const CallSite&) {
+  return std::make_unique<AdvanceStopCmd>();
+}
+std::unique_ptr<Command> MakeObsAvoid(const CallSite&) {
+  return std::make_unique<ObsAvoidCmd>();
+}
+std::unique_ptr<Command> MakeRecord(const CallSite&) {
+  return std::make_unique<RecordCmd>();
+}
+std::unique_ptr<Command> MakeSavePos(const CallSite&) {
+  return std::make_unique<SavePosCmd>();
+}
+std::unique_ptr<Command> MakeCreatePath(const CallSite&) {
+  return std::make_unique<CreatePathCmd>();
+}
+std::unique_ptr<Command> MakeMoveMode(const CallSite&) {
+  return std::make_unique<RequestCommand>(RequestCommand::Builder(MoveModeRequest));
+}
+std::unique_ptr<Command> MakeLocMode(const CallSite&) {
+  return std::make_unique<RequestCommand>(RequestCommand::Builder(LocModeRequest));
+}
+std::unique_ptr<Command> MakeBodyPose(const CallSite&) {
+  return std::make_unique<RequestCommand>(RequestCommand::Builder(BodyPoseRequest));
+}
 
 }  // namespace ilmr::runtime

@@ -40,7 +40,8 @@ class FollowWall : public PlannedMovement {
     return PlanAlongWall(start, env);
   }
 
-  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&, RuntimeEnv& env) override {
+  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,
+                             RuntimeEnv& env) override {
     if (Travelled() < replanned_at_ + kWallReplanDistance) return std::nullopt;
     replanned_at_ = Travelled();
     Result<Plan> p = PlanAlongWall(s.pose, env);
@@ -76,7 +77,8 @@ class FollowWall : public PlannedMovement {
     auto aim = Aim(start, env);
     if (!aim) return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
     const Pose2 goal = motion::FromFrame(start, {kAhead, aim->first, std::atan(aim->second)});
-    Result<Plan> p = motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
+    Result<Plan> p =
+        motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
     if (!p) return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
     Plan beyond = motion::PlanGoahead(p->goal, kBeyond, sign, lim);
     for (auto& seg : beyond.segments) motion::AppendSegment(*p, std::move(seg));
@@ -91,6 +93,8 @@ class FollowWall : public PlannedMovement {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeFollowWall(const CallSite&) { return std::make_unique<FollowWall>(); }
+std::unique_ptr<Command> MakeFollowWall(const CallSite&) {
+  return std::make_unique<FollowWall>();
+}
 
 }  // namespace ilmr::runtime

@@ -17,7 +17,9 @@ double PlannedMovement::RemainingPath() const {
   return follower_->RemainingLength();
 }
 
-Pose PlannedMovement::FinalPose() const { return {goal_.x, goal_.y, goal_.h}; }
+Pose PlannedMovement::FinalPose() const {
+  return {goal_.x, goal_.y, goal_.h};
+}
 
 CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
   env.BeginStop();
@@ -102,7 +104,8 @@ void PlannedMovement::UpdateDistance(CommandContext& ctx, RuntimeEnv& env) {
 // The obstacle check of obsavoid: stop in front, go on when the way is free.
 bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s) {
   const auto& segs = follower_->plan().segments;
-  const int dir = segs.empty() ? 1 : segs[std::min(follower_->segment(), segs.size() - 1)].direction;
+  const int dir =
+      segs.empty() ? 1 : segs[std::min(follower_->segment(), segs.size() - 1)].direction;
   const bool obstacle = env.ObstacleAhead(dir);
   if (obstacle && !blocked_) {
     blocked_ = true;
@@ -134,7 +137,8 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   max_deviation_ = std::max(max_deviation_, pr.deviation);
   const auto& segs = follower_->plan().segments;
   if (follower_->segment() < segs.size()) {
-    env.SetSample({true, env.Now(), motion::PointAt(segs[follower_->segment()], pr.s), pr.deviation});
+    env.SetSample(
+        {true, env.Now(), motion::PointAt(segs[follower_->segment()], pr.s), pr.deviation});
   }
   hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
   if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));

@@ -49,7 +49,10 @@ Result<Pose2> VariableGoal(const CommandContext& ctx, uint8_t param) {
   const ArgValue* v = VariableArg(ctx, param);
   if (v == nullptr) return Error{"no target variable was given"};
   auto p = PoseOf(v->var);
-  if (!p) return Error{"the target variable holds no pose (no command wrote x, y, h into it); the movement is refused"};
+  if (!p)
+    return Error{
+        "the target variable holds no pose (no command wrote x, y, h into it); the movement is "
+        "refused"};
   return *p;
 }
 
@@ -103,7 +106,8 @@ class GotoXY : public PlannedMovement {
       y = goal->y;
       h = motion::Rad2Deg(goal->h);
     }
-    if (!std::isfinite(x) || !std::isfinite(y) || (h && !std::isfinite(*h))) return NotFinite("goal");
+    if (!std::isfinite(x) || !std::isfinite(y) || (h && !std::isfinite(*h)))
+      return NotFinite("goal");
     if (relative_) return motion::PlanGotoRelXY(start, x, y, h, r, SpeedSign(env), Limits(env));
     return motion::PlanGotoXY(start, x, y, h, r, SpeedSign(env), Limits(env));
   }
@@ -118,7 +122,8 @@ std::string FirstArgText(std::string_view text) {
   size_t open = text.find('(');
   if (open == std::string_view::npos) return {};
   size_t end = text.find_first_of(",)", open + 1);
-  std::string_view a = text.substr(open + 1, end == std::string_view::npos ? std::string_view::npos : end - open - 1);
+  std::string_view a = text.substr(
+      open + 1, end == std::string_view::npos ? std::string_view::npos : end - open - 1);
   while (!a.empty() && a.front() == ' ') a.remove_prefix(1);
   while (!a.empty() && a.back() == ' ') a.remove_suffix(1);
   return Lower(a);
@@ -132,7 +137,8 @@ class FollowPath : public PlannedMovement {
     if (name.empty()) name = FirstArgText(ctx.SourceText());
     const std::vector<motion::Point2>* pts = env.FindPath(name);
     if (pts == nullptr) {
-      return Error{fmt::format("no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
+      return Error{fmt::format(
+          "no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
     }
     return motion::PlanFollowPath(*pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"),
                                   SpeedSign(env), Limits(env));
@@ -151,7 +157,9 @@ std::optional<Pose2> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string
   const std::string object = WordArg(ctx, 0);
   SensorFault fault;
   auto p = env.SeeObject(object, &fault);
-  if (!p) *why = fault.message.empty() ? fmt::format("the camera does not see `{}`", object) : fault.message;
+  if (!p)
+    *why =
+        fault.message.empty() ? fmt::format("the camera does not see `{}`", object) : fault.message;
   return p;
 }
 
@@ -166,7 +174,8 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
     return stay;
   }
   const double bearing = std::atan2(dy, dx);
-  const double gx = target.x - distance * std::cos(bearing), gy = target.y - distance * std::sin(bearing);
+  const double gx = target.x - distance * std::cos(bearing),
+               gy = target.y - distance * std::sin(bearing);
   Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
   if (p) return p;
   return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
@@ -206,7 +215,8 @@ class FollowTarget : public PlannedMovement {
     return PlanTowards(start, *target, distance_, SpeedSign(env), Limits(env));
   }
   bool OpenEnded() const override { return true; }
-  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx, RuntimeEnv& env) override {
+  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
+                             RuntimeEnv& env) override {
     if (env.Now() < last_plan_ + kFollowTargetReplan) return std::nullopt;
     last_plan_ = env.Now();
     std::string why;
@@ -224,12 +234,26 @@ class FollowTarget : public PlannedMovement {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeGoahead(const CallSite&) { return std::make_unique<Goahead>(); }
-std::unique_ptr<Command> MakeTurn(const CallSite&) { return std::make_unique<Turn>(); }
-std::unique_ptr<Command> MakeGotoXY(const CallSite&) { return std::make_unique<GotoXY>(false); }
-std::unique_ptr<Command> MakeGotoRelXY(const CallSite&) { return std::make_unique<GotoXY>(true); }
-std::unique_ptr<Command> MakeFollowPath(const CallSite&) { return std::make_unique<FollowPath>(); }
-std::unique_ptr<Command> MakeApproach(const CallSite&) { return std::make_unique<Approach>(); }
-std::unique_ptr<Command> MakeFollowTarget(const CallSite&) { return std::make_unique<FollowTarget>(); }
+std::unique_ptr<Command> MakeGoahead(const CallSite&) {
+  return std::make_unique<Goahead>();
+}
+std::unique_ptr<Command> MakeTurn(const CallSite&) {
+  return std::make_unique<Turn>();
+}
+std::unique_ptr<Command> MakeGotoXY(const CallSite&) {
+  return std::make_unique<GotoXY>(false);
+}
+std::unique_ptr<Command> MakeGotoRelXY(const CallSite&) {
+  return std::make_unique<GotoXY>(true);
+}
+std::unique_ptr<Command> MakeFollowPath(const CallSite&) {
+  return std::make_unique<FollowPath>();
+}
+std::unique_ptr<Command> MakeApproach(const CallSite&) {
+  return std::make_unique<Approach>();
+}
+std::unique_ptr<Command> MakeFollowTarget(const CallSite&) {
+  return std::make_unique<FollowTarget>();
+}
 
 }  // namespace ilmr::runtime

@@ -1,8 +1,7 @@
 // The one table of runtime command factories (see commands.h).
-#include "runtime/commands/commands.h"
-
 #include <array>
 
+#include "runtime/commands/commands.h"
 #include "runtime/commands/factories.h"
 
 namespace ilmr::runtime {
@@ -14,18 +13,30 @@ struct Row {
 };
 
 constexpr Row kFactories[] = {
-    {CommandId::MoveMode, MakeMoveMode},       {CommandId::LocMode, MakeLocMode},
-    {CommandId::Speed, MakeSpeed},             {CommandId::BodyPose, MakeBodyPose},
-    {CommandId::Locate, MakeLocate},           {CommandId::AdvanceStop, MakeAdvanceStop},
-    {CommandId::ObsAvoid, MakeObsAvoid},       {CommandId::Record, MakeRecord},
-    {CommandId::Use, MakeUse},                 {CommandId::SavePos, MakeSavePos},
-    {CommandId::CreatePath, MakeCreatePath},   {CommandId::Goahead, MakeGoahead},
-    {CommandId::Turn, MakeTurn},               {CommandId::FollowPath, MakeFollowPath},
-    {CommandId::FollowWall, MakeFollowWall},   {CommandId::FollowTarget, MakeFollowTarget},
-    {CommandId::GotoXY, MakeGotoXY},           {CommandId::GotoRelXY, MakeGotoRelXY},
-    {CommandId::Approach, MakeApproach},       {CommandId::Sensor, MakeSensor},
-    {CommandId::FindTarget, MakeFindTarget},   {CommandId::Actuator, MakeActuator},
-    {CommandId::Manipulate, MakeManipulate},   {CommandId::Init, MakeInit},
+    {CommandId::MoveMode, MakeMoveMode},
+    {CommandId::LocMode, MakeLocMode},
+    {CommandId::Speed, MakeSpeed},
+    {CommandId::BodyPose, MakeBodyPose},
+    {CommandId::Locate, MakeLocate},
+    {CommandId::AdvanceStop, MakeAdvanceStop},
+    {CommandId::ObsAvoid, MakeObsAvoid},
+    {CommandId::Record, MakeRecord},
+    {CommandId::Use, MakeUse},
+    {CommandId::SavePos, MakeSavePos},
+    {CommandId::CreatePath, MakeCreatePath},
+    {CommandId::Goahead, MakeGoahead},
+    {CommandId::Turn, MakeTurn},
+    {CommandId::FollowPath, MakeFollowPath},
+    {CommandId::FollowWall, MakeFollowWall},
+    {CommandId::FollowTarget, MakeFollowTarget},
+    {CommandId::GotoXY, MakeGotoXY},
+    {CommandId::GotoRelXY, MakeGotoRelXY},
+    {CommandId::Approach, MakeApproach},
+    {CommandId::Sensor, MakeSensor},
+    {CommandId::FindTarget, MakeFindTarget},
+    {CommandId::Actuator, MakeActuator},
+    {CommandId::Manipulate, MakeManipulate},
+    {CommandId::Init, MakeInit},
 };
 
 constexpr CommandId kVmHandled[] = {CommandId::Break, CommandId::Stop, CommandId::Cont,
@@ -37,7 +48,9 @@ void RegisterRuntimeCommands(CommandRegistry& registry) {
   for (const Row& r : kFactories) registry.Register(r.id, r.make);
 }
 
-std::span<const CommandId> VmHandledCommands() { return kVmHandled; }
+std::span<const CommandId> VmHandledCommands() {
+  return kVmHandled;
+}
 
 VmConfig VmConfigFor(const RobotModel& model, RuntimeEnv* env) {
   VmConfig c;

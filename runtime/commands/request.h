@@ -25,7 +25,9 @@ class RequestCommand : public Command {
   using Builder = std::function<hal::Request(CommandContext&, RuntimeEnv&)>;
   using CheckedBuilder = std::function<BuiltRequest(CommandContext&, RuntimeEnv&)>;
   explicit RequestCommand(Builder b)
-      : build_([b](CommandContext& c, RuntimeEnv& e) { return BuiltRequest{b(c, e), {}}; }) {}
+      : build_([b](CommandContext& c, RuntimeEnv& e) {
+          return BuiltRequest{b(c, e), {}};
+        }) {}
   explicit RequestCommand(CheckedBuilder b) : build_(std::move(b)) {}
 
   CommandStatus Start(CommandContext& ctx) override;

@@ -13,7 +13,9 @@ std::string RefusalNote(DiagId id, const std::string& message) {
   return fmt::format("{} [{}]", message, Info(id).name);
 }
 
-RuntimeEnv* EnvOf(CommandContext& ctx) { return dynamic_cast<RuntimeEnv*>(ctx.Env()); }
+RuntimeEnv* EnvOf(CommandContext& ctx) {
+  return dynamic_cast<RuntimeEnv*>(ctx.Env());
+}
 
 RuntimeEnv::RuntimeEnv(hal::Hal& hal, const RobotModel& model)
     : hal_(hal), model_(model), speed_(model.default_speed) {}
@@ -61,7 +63,9 @@ void RuntimeEnv::BeginStop() {
   next_ramp_ = hal_.Now();
 }
 
-void RuntimeEnv::OfferRest(motion::Plan rest, double speed) { rest_.emplace(std::move(rest), speed); }
+void RuntimeEnv::OfferRest(motion::Plan rest, double speed) {
+  rest_.emplace(std::move(rest), speed);
+}
 
 std::optional<std::pair<motion::Plan, double>> RuntimeEnv::TakeRest() {
   auto r = std::move(rest_);
@@ -84,7 +88,8 @@ void RuntimeEnv::StepRecording() {
   if (!recording_ || !last_odo_) return;
   const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
   auto& pts = recording_->points;
-  if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
+  if (pts.empty() ||
+      motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
     pts.push_back(p);
   }
 }
@@ -106,8 +111,8 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
     const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
     if (fault != nullptr) {
       fault->id = id;
-      fault->message = stale ? Refusal(id, "odometry", fmt::format("{:.2f}", odo.age))
-                             : Refusal(id, "odometry");
+      fault->message =
+          stale ? Refusal(id, "odometry", fmt::format("{:.2f}", odo.age)) : Refusal(id, "odometry");
     }
     BeginStop();
     return std::nullopt;
@@ -162,14 +167,16 @@ std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, Sens
     const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
     if (fault != nullptr) {
       fault->id = id;
-      fault->message = stale ? Refusal(id, "camera", fmt::format("{:.2f}", seen.age)) : Refusal(id, "camera");
+      fault->message =
+          stale ? Refusal(id, "camera", fmt::format("{:.2f}", seen.age)) : Refusal(id, "camera");
     }
     return std::nullopt;
   }
   if (!seen.ok() || !last_odo_) return std::nullopt;
   const ObjectSpec* spec = model_.FindObject(object);
   for (const hal::TargetSighting& t : seen.value()) {
-    const bool match = t.color == object || (spec != nullptr && !spec->params.empty() && spec->params[0] == t.color);
+    const bool match = t.color == object ||
+                       (spec != nullptr && !spec->params.empty() && spec->params[0] == t.color);
     if (!match) continue;
     const hal::Pose& r = last_odo_->pose;
     return motion::Pose2{t.x, t.y, std::atan2(t.y - r.y, t.x - r.x)};
@@ -188,10 +195,12 @@ std::optional<double> RuntimeEnv::CloseRecording() {
   auto& pts = recording_->points;
   if (last_odo_) {
     const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
-    if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > 0.05) pts.push_back(p);
+    if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > 0.05)
+      pts.push_back(p);
   }
   double len = 0;
-  for (size_t i = 1; i < pts.size(); ++i) len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+  for (size_t i = 1; i < pts.size(); ++i)
+    len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
   paths_[recording_->name] = std::move(pts);
   recording_.reset();
   return len;

@@ -8,8 +8,8 @@
 namespace ilmr::runtime {
 namespace {
 
-constexpr double kWallBin = 0.25;       // m of x per nearest-point bin
-constexpr double kWallOutlier = 0.15;   // m off the first fit
+constexpr double kWallBin = 0.25;      // m of x per nearest-point bin
+constexpr double kWallOutlier = 0.15;  // m off the first fit
 constexpr int kMinWallPoints = 4;
 
 motion::Point2 BeamPoint(const hal::LaserScan& scan, int i) {
@@ -39,7 +39,8 @@ std::optional<WallLine> LeastSquares(const std::vector<motion::Point2>& pts) {
 
 }  // namespace
 
-std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan, const motion::Pose2& robot) {
+std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan,
+                                              const motion::Pose2& robot) {
   std::vector<motion::Point2> out;
   for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
     if (scan.ranges[static_cast<size_t>(i)] >= scan.max_range) continue;
@@ -54,7 +55,8 @@ std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side
   std::map<int, motion::Point2> nearest;
   for (const auto& p : pts) {
     const double lateral = p.y * side;
-    if (lateral <= 0.05 || lateral > kWallSearchRange || p.x < -kWallBehind || p.x > kWallAhead) continue;
+    if (lateral <= 0.05 || lateral > kWallSearchRange || p.x < -kWallBehind || p.x > kWallAhead)
+      continue;
     const int bin = static_cast<int>(std::floor(p.x / kWallBin));
     auto it = nearest.find(bin);
     if (it == nearest.end() || std::abs(p.y) < std::abs(it->second.y)) nearest[bin] = p;
@@ -75,10 +77,14 @@ std::vector<DoorSighting> FindDoors(const hal::LaserScan& scan, const motion::Po
   std::vector<DoorSighting> out;
   const auto& r = scan.ranges;
   for (int i = 0; i + 1 < hal::LaserScan::kBeams; ++i) {
-    if (r[static_cast<size_t>(i)] >= scan.max_range || r[static_cast<size_t>(i + 1)] < r[static_cast<size_t>(i)] + kGapJump) continue;
+    if (r[static_cast<size_t>(i)] >= scan.max_range ||
+        r[static_cast<size_t>(i + 1)] < r[static_cast<size_t>(i)] + kGapJump)
+      continue;
     // A jump away at beam i: the gap ends at the first beam that comes back.
     int j = i + 2;
-    while (j < hal::LaserScan::kBeams && r[static_cast<size_t>(j)] > r[static_cast<size_t>(j - 1)] - kGapJump) ++j;
+    while (j < hal::LaserScan::kBeams &&
+           r[static_cast<size_t>(j)] > r[static_cast<size_t>(j - 1)] - kGapJump)
+      ++j;
     if (j >= hal::LaserScan::kBeams) break;
     const motion::Point2 a = BeamPoint(scan, i), b = BeamPoint(scan, j);
     const double width = motion::Distance(a.x, a.y, b.x, b.y);
@@ -88,7 +94,9 @@ std::vector<DoorSighting> FindDoors(const hal::LaserScan& scan, const motion::Po
       double h = std::atan2(b.y - a.y, b.x - a.x) - motion::kPi / 2;
       if (std::cos(h) * (c.x - robot.x) + std::sin(h) * (c.y - robot.y) < 0) h += motion::kPi;
       const motion::Pose2 rel = motion::ToFrame(robot, {c.x, c.y, 0});
-      out.push_back({{c.x, c.y, motion::WrapAngle(h)}, width, rel.y >= 0 ? 1 : -1,
+      out.push_back({{c.x, c.y, motion::WrapAngle(h)},
+                     width,
+                     rel.y >= 0 ? 1 : -1,
                      motion::Distance(c.x, c.y, robot.x, robot.y)});
     }
     i = j - 1;

@@ -25,7 +25,8 @@ inline constexpr double kGapJump = 0.3;
 inline constexpr double kDoorSearchRange = 5.0;
 
 // A scan's echoes in the frame of `robot` (x ahead, y left).
-std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan, const motion::Pose2& robot);
+std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan,
+                                              const motion::Pose2& robot);
 
 // A wall beside the robot in its frame: y = offset + slope · x.
 struct WallLine {
@@ -40,8 +41,8 @@ std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side
 struct DoorSighting {
   motion::Pose2 pose;  // centre of the opening (dead-reckoning frame), facing through it
   double width = 0;
-  int side = 0;        // +1 left of the robot, −1 right
-  double distance = 0; // from the robot to the centre
+  int side = 0;         // +1 left of the robot, −1 right
+  double distance = 0;  // from the robot to the centre
 };
 // The openings between `min_width` and `max_width` in the scan, as seen
 // from `robot` (the robot's pose in the same frame as the scan's origin).

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "unicycle.h"
 
@@ -234,6 +235,35 @@ TEST(SaturationFix, ReducesWorkpartnerDeviation) {
   }
   EXPECT_GT(dev[0], 0.05);
   EXPECT_LT(dev[1], dev[0] / 3);
+}
+
+TEST(SaturationFix, HoldsAgainstPoseNoiseAtTheMaximum) {
+  // The turn at the maximum curvature with ±2 cm pose jitter: without the fix
+  // the clipped controller drifts outwards; with it the robot stays close.
+  const VehicleParams wp{0.25, 0.8, 0.3, 0.3};
+  double dev[2];
+  for (int fix = 0; fix < 2; ++fix) {
+    std::mt19937 gen(42);
+    const auto jitter = [&] { return 0.02 * (2.0 * gen() / std::mt19937::max() - 1.0); };
+    Unicycle car{wp, {}};
+    auto cfg = ConfigFor(wp, 0.6);
+    cfg.saturation_fix = fix == 1;
+    const Plan plan = *PlanTurn({}, 90, 0.25, 1, cfg.plan);
+    PathFollower f(plan, cfg);
+    f.SetSpeed(0.3);
+    double worst = 0;
+    for (int i = 0; i < 1000 && f.status() == FollowStatus::Running; ++i) {
+      VehicleState s = car.State();
+      s.pose.x += jitter();
+      s.pose.y += jitter();
+      car.Step(f.Tick(s), kDt);
+      worst = std::max(worst, DeviationFrom(plan.segments[0], car.pose.x, car.pose.y));
+    }
+    ASSERT_EQ(f.status(), FollowStatus::Done);
+    dev[fix] = worst;
+  }
+  EXPECT_GT(dev[0], 0.06);
+  EXPECT_LT(dev[1], 0.04);
 }
 
 }  // namespace
