@@ -1,0 +1,389 @@
+// A simulated run of one task (see run_session.h): loading, the lock-step
+// loop, and the outputs (trace, plot, events, report).
+#include "tools/run/run_session.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <ostream>
+
+#include "bytecode/compile.h"
+#include "bytecode/lower.h"
+#include "bytecode/verify.h"
+#include "runtime/commands/commands.h"
+#include "simulator/pacer.h"
+#include "simulator/simulator.h"
+#include "simulator/svg.h"
+#include "simulator/trace.h"
+#include "simulator/world.h"
+#include "tools/ilmrc_driver.h"
+#include "vm/trace.h"
+#include "vm/vm.h"
+
+namespace ilmr::tools {
+namespace {
+
+constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines (not a TTY)
+constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
+constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
+constexpr double kDegPerRad = 180.0 / 3.141592653589793;
+
+bool EndsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+// Counts what the summary needs and writes the JSON lines of --events.
+class EventSink : public TraceSink {
+ public:
+  EventSink(const Program& p, std::ostream* jsonl) : prog_(p), out_(jsonl) {}
+  void OnEvent(const Event& e) override {
+    if (out_ != nullptr) *out_ << FormatEventJson(e, prog_.files) << '\n';
+    switch (e.kind) {
+      case EventKind::CommandStarted:
+        ++started;
+        break;
+      case EventKind::CommandEnded:
+        ++ended;
+        if (e.outcome == Outcome::Failed) {
+          ++failed;
+          if (first_failure.empty())
+            first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
+        }
+        break;
+      case EventKind::CommandNote:
+        notes.push_back(Where(e) + " " + e.subject + ": " + e.detail);
+        last_note_subject_ = e.subject;
+        last_note_ = e.detail;
+        break;
+      case EventKind::RuntimeError:
+        ++runtime_errors;
+        if (first_failure.empty()) first_failure = Where(e) + " runtime error: " + e.detail;
+        break;
+      case EventKind::GuardNeverFired:
+        unfired.push_back(Where(e));
+        break;
+      default:
+        break;
+    }
+  }
+  size_t started = 0, ended = 0, failed = 0, runtime_errors = 0;
+  std::string first_failure;
+  std::vector<std::string> notes, unfired;
+
+ private:
+  static std::string Where(const Event& e) { return fmt::format("{}:{}", e.pos.line, e.pos.col); }
+  std::string LastNote(const Event& e) const {
+    return last_note_subject_ == e.subject && !last_note_.empty() ? ": " + last_note_ : "";
+  }
+  const Program& prog_;
+  std::ostream* out_;
+  std::string last_note_subject_, last_note_;
+};
+
+struct Loaded {
+  Program program;
+  RobotModel model;
+  sim::World world;
+};
+
+// The task as a Program with its robot model; false after printing why.
+bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std::ostream& err,
+              std::string& error) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  auto print = [&] {
+    for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+  };
+  if (EndsWith(opts.task, ".ilmrb")) {
+    auto p = ReadImageFile(opts.task);
+    if (!p) {
+      error = p.error();
+      err << opts.task << ": error: " << p.error() << " [ImageInvalid]\n";
+      return false;
+    }
+    out.program = std::move(*p);
+    auto m = LoadRobotModel(opts.robot.empty() ? "moro" : opts.robot, sm, diags);
+    print();
+    if (!m) return error = "unknown robot", false;
+    out.model = *m;
+    if (out.program.model_fingerprint != 0 && out.program.model_fingerprint != m->Fingerprint()) {
+      err << opts.task << ": warning: the image was compiled for another robot model than `"
+          << m->name << "`\n";
+    }
+    return true;
+  }
+  DriverOptions dopts;
+  dopts.robot = opts.robot;
+  dopts.skill_dirs = opts.skill_dirs;
+  auto task = CheckTaskFile(opts.task, dopts, sm, diags);
+  print();
+  if (task->io_error || !task->model) return error = "cannot load the task or its robot", false;
+  if (diags.HasErrors())
+    return error = fmt::format("{} error(s) in the task", diags.ErrorCount()), false;
+  out.model = *task->model;
+  out.program = Lower(task->ast, task->skills, task->result, out.model, sm);
+  if (auto v = Verify(out.program); !v) return error = "internal error: " + v.error(), false;
+  if (world_name.empty()) world_name = WorldComment(sm.File(task->file).Text());
+  return true;
+}
+
+bool LoadWorldNamed(const std::string& name, sim::World& out, std::ostream& err) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  auto w = sim::LoadWorld(name, sm, diags);
+  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+  if (!w) return false;
+  out = std::move(*w);
+  return true;
+}
+
+sim::Vec2 ToWorld(const sim::Simulator& sim, double x, double y) {
+  const hal::Pose p = sim.NavToWorld({x, y, 0});
+  return {p.x, p.y};
+}
+
+// Everything that runs: simulator, HAL, runtime, VM, and what is recorded.
+class Session {
+ public:
+  Session(const RunOptions& o, Loaded& l)
+      : opts_(o),
+        loaded_(l),
+        sim_(l.world, l.model, {.seed = o.seed}),
+        hal_(sim_, l.model),
+        env_(hal_, l.model) {
+    runtime::RegisterRuntimeCommands(registry_);
+    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
+  }
+
+  RunSummary Run(std::ostream& err);
+
+ private:
+  void OpenOutputs();
+  void TraceRow();
+  void Progress(std::ostream& err, bool final);
+  std::string Active() const;
+  void WritePlot();
+
+  const RunOptions& opts_;
+  Loaded& loaded_;
+  sim::Simulator sim_;
+  hal::Hal hal_;
+  runtime::RuntimeEnv env_;
+  CommandRegistry registry_;
+  std::unique_ptr<Vm> vm_;
+  std::unique_ptr<std::ofstream> events_file_, trace_file_;
+  std::unique_ptr<EventSink> sink_;
+  std::unique_ptr<sim::TraceWriter> trace_;
+  std::vector<sim::Vec2> driven_;
+  double next_traj_ = 0, next_progress_ = 0;
+};
+
+void Session::OpenOutputs() {
+  if (!opts_.events_jsonl.empty())
+    events_file_ = std::make_unique<std::ofstream>(opts_.events_jsonl);
+  sink_ = std::make_unique<EventSink>(loaded_.program, events_file_.get());
+  vm_->SetTrace(sink_.get());
+  if (!opts_.trace_csv.empty()) {
+    trace_file_ = std::make_unique<std::ofstream>(opts_.trace_csv);
+    trace_ = std::make_unique<sim::TraceWriter>(
+        *trace_file_,
+        std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
+  }
+}
+
+void Session::TraceRow() {
+  if (!trace_) return;
+  const auto& truth = sim_.Truth();
+  const auto& s = env_.Sample();
+  const double nan = std::nan("");
+  double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
+  if (s.active) {
+    const hal::Pose r = sim_.NavToWorld({s.ref.x, s.ref.y, s.ref.h});
+    extra[0] = r.x;
+    extra[1] = r.y;
+    extra[2] = r.h * kDegPerRad;
+    extra[3] = s.deviation;
+  }
+  trace_->Row(sim_.Now(), truth.pose, truth.speed, truth.curvature, extra);
+}
+
+std::string Session::Active() const {
+  return fmt::format("{} active, {} queued", vm_->ActiveCommands(), vm_->QueuedMovements());
+}
+
+void Session::Progress(std::ostream& err, bool final) {
+  using P = RunOptions::Progress;
+  if (opts_.progress == P::None) return;
+  const double every = opts_.progress == P::InPlace ? kProgressInPlace : kProgressEvery;
+  if (!final && sim_.Now() + 1e-9 < next_progress_) return;
+  next_progress_ = sim_.Now() + every;
+  const hal::Pose p = sim_.TruePose();
+  std::string line =
+      fmt::format("t={:7.1f}s  x={:7.2f} y={:7.2f} h={:7.1f}°  v={:5.2f}  {}", sim_.Now(), p.x, p.y,
+                  p.h * kDegPerRad, sim_.Truth().speed, Active());
+  if (opts_.progress == P::InPlace) {
+    err << '\r' << line << "\x1b[K" << (final ? "\n" : "") << std::flush;
+  } else if (!final) {
+    err << line << '\n';
+  }
+}
+
+void Session::WritePlot() {
+  if (opts_.plot_svg.empty()) return;
+  sim::SvgPlot plot(
+      fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name));
+  plot.SetWorld(loaded_.world);
+  bool first = true;
+  for (const motion::Plan& plan : env_.Plans()) {
+    for (const motion::RefPath& seg : plan.segments) {
+      std::vector<sim::Vec2> pts;
+      for (const motion::RefPoint& q : seg.points) pts.push_back(ToWorld(sim_, q.x, q.y));
+      plot.AddReference(std::move(pts), first ? "reference" : "");
+      first = false;
+    }
+  }
+  plot.AddTrajectory(driven_, "driven");
+  if (!driven_.empty()) {
+    plot.AddMarker(driven_.front(), "start", "#2ca02c");
+    plot.AddMarker(driven_.back(), "end", "#1f77b4");
+  }
+  for (const sim::SimEvent& e : sim_.Events()) {
+    if (e.kind == sim::SimEvent::Kind::Collision) plot.AddMarker({e.pose.x, e.pose.y}, "collision");
+  }
+  (void)plot.Save(opts_.plot_svg);
+}
+
+RunSummary Session::Run(std::ostream& err) {
+  OpenOutputs();
+  vm_->Load(loaded_.program);
+  std::optional<sim::RealtimePacer> pacer;
+  if (opts_.realtime) pacer.emplace(1.0);
+  RunSummary s;
+  s.loaded = true;
+  while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
+    vm_->Tick();
+    env_.Tick();
+    sim_.Advance(vm_->Dt());
+    TraceRow();
+    if (sim_.Now() + 1e-9 >= next_traj_) {
+      driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
+      next_traj_ = sim_.Now() + kTrajectoryEvery;
+    }
+    Progress(err, false);
+    if (pacer) pacer->Pace(sim_.Now());
+    if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
+  }
+  Progress(err, true);
+  driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
+  s.sim_time = sim_.Now();
+  s.distance = sim_.TrueDistance();
+  s.final_pose = sim_.TruePose();
+  s.collisions = sim_.CollisionCount();
+  s.max_deviation = env_.MaxDeviation();
+  s.commands_started = sink_->started;
+  s.commands_ended = sink_->ended;
+  s.commands_failed = sink_->failed;
+  s.notes = sink_->notes;
+  s.unfired_guards = sink_->unfired;
+  if (s.collisions > 0) {
+    s.why = "collision";
+    for (const auto& e : sim_.Events()) {
+      if (e.kind == sim::SimEvent::Kind::Collision) {
+        s.why = fmt::format("collision at t={:.2f} s with {}", e.t, e.what);
+        break;
+      }
+    }
+  } else if (!sink_->first_failure.empty()) {
+    s.why = sink_->first_failure;
+  } else if (!vm_->Finished()) {
+    s.why = fmt::format("--max-time {} s reached", opts_.max_time);
+  } else {
+    s.completed = true;
+  }
+  if (trace_file_) trace_file_->flush();
+  WritePlot();
+  return s;
+}
+
+std::string JsonString(std::string_view s) {
+  return "\"" + JsonEscape(s) + "\"";
+}
+
+}  // namespace
+
+std::string WorldComment(std::string_view text) {
+  while (!text.empty()) {
+    size_t nl = text.find('\n');
+    std::string line(text.substr(0, nl));
+    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
+    size_t i = line.find_first_not_of(" \t\r");
+    if (i == std::string::npos) continue;
+    if (line.compare(i, 2, "//") != 0) return {};
+    for (char& c : line) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    size_t at = line.find("world:");
+    if (at == std::string::npos) continue;
+    size_t b = line.find_first_not_of(" \t", at + 6);
+    if (b == std::string::npos) continue;
+    size_t e = b;
+    while (e < line.size() && !std::isspace(static_cast<unsigned char>(line[e]))) ++e;
+    std::string name = line.substr(b, e - b);
+    while (!name.empty() && (name.back() == '.' || name.back() == ',')) name.pop_back();
+    if (!name.empty()) return name;
+  }
+  return {};
+}
+
+RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
+  RunSummary fail;
+  Loaded l;
+  std::string world_name = opts.world;
+  if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
+  if (world_name.empty()) world_name = "open";
+  if (!LoadWorldNamed(world_name, l.world, err)) {
+    fail.error = fmt::format("cannot load world `{}`", world_name);
+    return fail;
+  }
+  Session session(opts, l);
+  RunSummary s = session.Run(err);
+  s.robot = l.model.name;
+  s.world = l.world.name;
+  return s;
+}
+
+std::string FormatSummary(const RunSummary& s) {
+  std::string out = s.completed ? "completed" : "not completed: " + s.why;
+  out += fmt::format(
+      "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
+      "{:.2f}, {:.1f}°)\n"
+      "  max deviation from the reference path {:.3f} m, collisions {}\n"
+      "  commands started {}, ended {} ({} failed)\n",
+      s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
+      s.final_pose.h * kDegPerRad, s.max_deviation, s.collisions, s.commands_started,
+      s.commands_ended, s.commands_failed);
+  for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
+  for (const auto& n : s.notes) out += "  note " + n + "\n";
+  return out;
+}
+
+std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
+  std::string notes, guards;
+  for (const auto& n : s.notes) notes += (notes.empty() ? "" : ", ") + JsonString(n);
+  for (const auto& g : s.unfired_guards) guards += (guards.empty() ? "" : ", ") + JsonString(g);
+  return fmt::format(
+      "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n  \"world\": "
+      "{},\n"
+      "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
+      "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n  \"collisions\": "
+      "{},\n"
+      "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": {},\n"
+      "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
+      s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task), JsonString(s.robot),
+      JsonString(s.world), opts.seed, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
+      s.final_pose.h * kDegPerRad, s.collisions, s.max_deviation, s.commands_started,
+      s.commands_ended, s.commands_failed, notes, guards);
+}
+
+}  // namespace ilmr::tools
