@@ -58,5 +58,25 @@ TEST(LanguageDoc, FieldTableListsEveryVariableField) {
   }
 }
 
+// Each row of the Limits table names a constant of grammar/limits.h, and a
+// plain number in the row is the constant's value there.
+TEST(LanguageDoc, LimitsTableAgreesWithLimitsHeader) {
+  std::string md = Language();
+  auto header = ReadFile(ILMR_SOURCE_DIR "/grammar/limits.h");
+  ASSERT_TRUE(header.ok());
+  std::regex row("\\| `(k[A-Za-z]+)` \\| ([^|]+) \\|");
+  int rows = 0;
+  for (std::sregex_iterator it(md.begin(), md.end(), row), end; it != end; ++it, ++rows) {
+    std::string name = (*it)[1].str(), value = (*it)[2].str();
+    std::smatch def;
+    std::regex decl(name + " = ([^;]+);");
+    ASSERT_TRUE(std::regex_search(*header, def, decl)) << name << " is not in limits.h";
+    if (std::regex_match(value, std::regex("[0-9]+"))) {
+      EXPECT_EQ(def[1].str(), value) << name;
+    }
+  }
+  EXPECT_GE(rows, 8);
+}
+
 }  // namespace
 }  // namespace ilmr
