@@ -3,11 +3,13 @@
 // pathological shapes (10,000-deep `if` nesting, 10,000 `(`). Each case also
 // checks that the tree's ranges lie inside the file, and that input known to
 // be broken got a diagnostic. Fixed seeds and bounded iterations keep the
-// default run to a few seconds.
+// default run to a few seconds (ILMR_LONG_TESTS=1 for a long run).
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <random>
+#include <regex>
 
 #include "frontend/ast_dump.h"
 #include "grammar/limits.h"
@@ -79,25 +81,33 @@ std::unique_ptr<test::Parsed> Survive(const std::string& text) {
   return p;
 }
 
-// Open blocks at the end of `text`, by a line scan independent of the parser.
+// Open blocks at the end of `text`, by a line scan independent of the parser:
+// the first word of each line (after an optional `name =`), comments cut.
 int OpenBlocks(const std::string& text) {
+  static const std::regex first_word(R"(^\s*(?:[A-Za-z][A-Za-z0-9_]*\s*=\s*)?([A-Za-z]+))");
   int depth = 0;
   std::stringstream ss(text);
   for (std::string line; std::getline(ss, line);) {
-    std::string w;
-    for (char c : line) {
-      if (std::isalpha(static_cast<unsigned char>(c)))
-        w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      else if (!w.empty() || c == '(' || c == '/')
-        break;
-    }
-    if (line.find('=') != std::string::npos && line.find("while") != std::string::npos &&
-        line.find('=') < line.find("while") && w != "while")
-      w = "while";
+    line = line.substr(0, line.find("//"));
+    std::smatch m;
+    if (!std::regex_search(line, m, first_word)) continue;
+    std::string w = m[1].str();
+    for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    // A word only counts when it is whole: `iffy` is no `if`.
+    size_t after = static_cast<size_t>(m.position(1) + m.length(1));
+    if (after < line.size() &&
+        (std::isalnum(static_cast<unsigned char>(line[after])) || line[after] == '_'))
+      continue;
     if (w == "if" || w == "while" || w == "check") ++depth;
     if (w == "endif" || w == "endwhile" || w == "checkend") --depth;
   }
   return depth;
+}
+
+// ILMR_LONG_TESTS=1 multiplies the random iterations by 100 (minutes, not
+// seconds); the default run stays short.
+int Iterations(int n) {
+  return std::getenv("ILMR_LONG_TESTS") ? n * 100 : n;
 }
 
 std::vector<std::string> ValidExamples() {
@@ -108,7 +118,7 @@ std::vector<std::string> ValidExamples() {
 
 TEST(Robustness, RandomBytes) {
   std::mt19937 rng(20031);
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < Iterations(300); ++i) {
     std::string text(rng() % 2000 + 50, '\0');
     for (char& c : text) c = static_cast<char>(rng() & 0xff);
     auto p = Survive(text);
@@ -122,7 +132,7 @@ TEST(Robustness, RandomTokenSoup) {
                           ",",        "break(", "d=",       "<",       "=>",    "-",        "*",
                           ".",        ":",      "priority", "highest", "// c",  "skill:",   " "};
   std::mt19937 rng(5);
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 0; i < Iterations(400); ++i) {
     std::string text;
     size_t n = rng() % 200;
     for (size_t k = 0; k < n; ++k) text += pieces[rng() % std::size(pieces)];
@@ -151,7 +161,7 @@ TEST(Robustness, RandomMutationsOfValidExamples) {
   const std::string inserts[] = {
       std::string(1, '\0'), "(", ")", "\n",   "\nendif\n", "if(",
       "while(a)\n",         "=", "#", "\xff", "..",        std::string(5000, 'x')};
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < Iterations(1500); ++i) {
     std::string text = examples[rng() % examples.size()];
     int edits = 1 + static_cast<int>(rng() % 4);
     bool nul = false;
