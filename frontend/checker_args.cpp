@@ -322,23 +322,25 @@ std::optional<ArgFit> Checker::NearMiss(const ParamSpec& p, const std::string& w
   };
   if (p.accept & kAcceptKeyword) {
     auto choices = Choices(p);
-    return make(ArgRole::Keyword, choices, 3, DiagId::CheckUnknownKeyword, p.name, cmd_name_,
-                BacktickList(choices, " or "));
+    if (auto f = make(ArgRole::Keyword, choices, 3, DiagId::CheckUnknownKeyword, p.name, cmd_name_,
+                      BacktickList(choices, " or "))) {
+      return f;
+    }
   }
   if (p.accept & kAcceptSensor) {
     std::vector<std::string_view> names;
     for (const auto& d : model_.devices) names.push_back(d.name);
-    return make(ArgRole::Sensor, names, 2, DiagId::CheckUnknownSensor);
+    if (auto f = make(ArgRole::Sensor, names, 2, DiagId::CheckUnknownSensor)) return f;
   }
   if (p.accept & kAcceptObject) {
     std::vector<std::string_view> names;
     for (const auto& o : model_.objects) names.push_back(o.name);
-    return make(ArgRole::Object, names, 2, DiagId::CheckUnknownObject);
+    if (auto f = make(ArgRole::Object, names, 2, DiagId::CheckUnknownObject)) return f;
   }
   if (p.accept & kAcceptIdentifier) {
     std::vector<std::string_view> names;
     for (const auto& [n, v] : model_.identifiers) names.push_back(n);
-    return make(ArgRole::Identifier, names, 2, DiagId::CheckUnknownIdentifier);
+    if (auto f = make(ArgRole::Identifier, names, 2, DiagId::CheckUnknownIdentifier)) return f;
   }
   return std::nullopt;
 }
