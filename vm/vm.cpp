@@ -107,6 +107,7 @@ uint32_t Vm::NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t b
   f.parent = parent;
   f.block = block;
   f.first_block = block;
+  MarkEntered(block);
   f.pc = entry;
   f.binding = binding;
   if (parent != kNone) {
@@ -117,6 +118,12 @@ uint32_t Vm::NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t b
   live_.push_back(id);
   if (Tracing()) Emit(FiberEvent(EventKind::BlockStarted, f));
   return id;
+}
+
+void Vm::MarkEntered(uint32_t block) {
+  if (!config_.live) return;
+  if (block_entered_.size() <= block) block_entered_.resize(block + 1);
+  block_entered_[block] = true;
 }
 
 bool Vm::Ready(Fiber& f) {
@@ -171,6 +178,7 @@ void Vm::RunFibers() {
 void Vm::CursorDone(Fiber& f) {
   uint32_t next = prog_->blocks[f.block].next;
   if (next < prog_->blocks.size()) {
+    MarkEntered(next);
     f.block = next;
     f.pc = prog_->blocks[next].entry;
     f.state = FiberState::Runnable;
@@ -706,7 +714,11 @@ void Vm::ProgramGrew(uint32_t continued, uint32_t main_continued) {
       // A parked cursor goes on; a busy one follows `next` when it gets there.
       if (f.state == FiberState::CursorDone) CursorDone(f);
     }
-    if (!found && b != main_continued && main_fiber_ != kNone) {
+    // No fiber there: if one already ran the block to its end, a new
+    // top-level fiber runs the joined code; if none got there yet, the one
+    // that does will follow `next`.
+    bool ran = b < block_entered_.size() && block_entered_[b];
+    if (!found && ran && b != main_continued && main_fiber_ != kNone) {
       uint32_t nb = prog_->blocks[b].next;
       NewFiber(main_fiber_, nb, prog_->blocks[nb].entry);
     }

@@ -167,6 +167,7 @@ class Vm {
   // fibers
   uint32_t NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t binding = -1);
   void RunFibers();
+  void MarkEntered(uint32_t block);
   bool Ready(Fiber& f);
   void RunFiber(Fiber& f);
   void CursorDone(Fiber& f);
@@ -224,8 +225,9 @@ class Vm {
   std::vector<VarFields> vars_;
   std::vector<std::unique_ptr<Fiber>> fibers_;  // by id; stable addresses
   std::vector<uint32_t> free_fibers_;
-  std::vector<uint32_t> live_;   // fiber ids in creation order
-  std::vector<uint32_t> again_;  // woken during this tick's pass
+  std::vector<uint32_t> live_;       // fiber ids in creation order
+  std::vector<uint32_t> again_;      // woken during this tick's pass
+  std::vector<bool> block_entered_;  // live: blocks some fiber has run
   bool in_pass_ = false;
   std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order
   std::deque<CommandRecord*> lock_queue_;
