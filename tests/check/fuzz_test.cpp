@@ -20,10 +20,28 @@ const char* const kTokens[] = {
     " ",       "followwall", "left",     "middle",     "gotoxy",   "r",          "savepos",
     "p1",      "bodypose",   "rc=",      "//c"};
 
+// One source manager, robot model and library table for all rounds: each
+// round checks against a copy of the table (as a tool checking many tasks does).
+struct Harness {
+  SourceManager sm;
+  DiagnosticEngine setup;
+  RobotModel model;
+  SkillTable lib;
+  Harness() {
+    if (auto m = LoadRobotModel("moro", sm, setup)) model = *m;
+    lib.LoadDir((test::SourceDir() / "stdlib_skills").string(), sm, setup);
+  }
+};
+
 void CheckSurvives(const std::string& text) {
-  auto c = test::CheckText(text);
+  static Harness h;
+  DiagnosticEngine diags;
+  FileId f = h.sm.Add("fuzz.ilmr", text);
+  Ast ast = Parse(h.sm, f, diags);
+  SkillTable skills = h.lib;
+  Check(ast, skills, h.model, h.sm, diags);
   // Every diagnostic has a registered id and a message.
-  for (const auto& d : c->diags.All()) {
+  for (const auto& d : diags.All()) {
     ASSERT_LT(static_cast<size_t>(d.id), static_cast<size_t>(DiagId::kCount));
     ASSERT_FALSE(d.message.empty());
   }
