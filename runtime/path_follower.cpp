@@ -68,7 +68,11 @@ double PathFollower::HoldAtSaturation(const VehicleState& s, const RefPath& path
   }
   const double sign = r.curvature > 0 ? 1.0 : -1.0;
   const double left = -std::sin(r.h) * (s.pose.x - r.x) + std::cos(r.h) * (s.pose.y - r.y);
-  if (sign * (c - r.curvature) >= 0 || sign * left > kSaturationDeadband) return c;
+  const double inward = sign * WrapAngle(s.pose.h - r.h);
+  if (sign * (c - r.curvature) >= 0 || sign * left > kSaturationDeadband ||
+      inward > kSaturationHeadingDeadband) {
+    return c;
+  }
   return std::clamp(r.curvature, -cfg_.controller.max_curvature, cfg_.controller.max_curvature);
 }
 

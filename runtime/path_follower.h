@@ -23,6 +23,8 @@ inline constexpr double kNearMaxCurvatureFraction = 0.8;
 // the reference only when the robot is more than this far inside the turn (m):
 // pose noise then cannot push it outwards, where it could not come back.
 inline constexpr double kSaturationDeadband = 0.03;
+// ...or when its heading points this far (rad) into the turn.
+inline constexpr double kSaturationHeadingDeadband = 0.05;
 // The goal is reached when this close along the path (m).
 inline constexpr double kGoalTolerance = 0.02;
 
