@@ -189,8 +189,16 @@ TEST(Robustness, RandomMutationsOfValidExamples) {
   }
 }
 
+// Debug and sanitizer builds run several times slower.
+#ifdef NDEBUG
+constexpr double kSlowBuild = 1;
+#else
+constexpr double kSlowBuild = 10;
+#endif
+
 template <typename F>
 void WithinSeconds(double limit, F&& f) {
+  limit *= kSlowBuild;
   auto start = std::chrono::steady_clock::now();
   f();
   std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
