@@ -68,7 +68,8 @@ Result<Program> CompileFile(const std::string& path, const CompileOptions& optio
 Result<bool> WriteImageFile(const Program& program, const std::string& path) {
   std::vector<uint8_t> bytes = WriteImage(program);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) return Error{fmt::format("cannot write `{}`", path)};
   return true;
 }
@@ -79,7 +80,8 @@ Result<Program> ReadImageFile(const std::string& path) {
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0 || static_cast<size_t>(size) > limits::kMaxImageBytes) {
-    return Error{fmt::format("invalid program image `{}`: larger than {} bytes", path, limits::kMaxImageBytes)};
+    return Error{fmt::format("invalid program image `{}`: larger than {} bytes", path,
+                             limits::kMaxImageBytes)};
   }
   in.seekg(0);
   std::vector<uint8_t> bytes(static_cast<size_t>(size));

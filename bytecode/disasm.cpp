@@ -14,11 +14,16 @@ namespace {
 
 const char* KindName(BlockKind k) {
   switch (k) {
-    case BlockKind::Main: return "main";
-    case BlockKind::Plain: return "plain";
-    case BlockKind::If: return "if";
-    case BlockKind::While: return "while";
-    case BlockKind::Skill: return "skill";
+    case BlockKind::Main:
+      return "main";
+    case BlockKind::Plain:
+      return "plain";
+    case BlockKind::If:
+      return "if";
+    case BlockKind::While:
+      return "while";
+    case BlockKind::Skill:
+      return "skill";
   }
   return "?";
 }
@@ -50,7 +55,9 @@ class Disassembler {
   std::string Run();
 
  private:
-  std::string Str(uint32_t i) const { return i < p_.strings.size() ? p_.strings[i] : fmt::format("?{}", i); }
+  std::string Str(uint32_t i) const {
+    return i < p_.strings.size() ? p_.strings[i] : fmt::format("?{}", i);
+  }
   std::string Var(uint32_t i) const {
     return i < p_.variables.size() ? p_.variables[i] : fmt::format("?v{}", i);
   }
@@ -83,12 +90,17 @@ std::string Disassembler::Arg(const CallSite& site, const SiteArg& a) const {
     case SiteArg::Kind::Const:
       if (a.word != SiteArg::kNoWord) return fmt::format("{}{}({})", key, Str(a.word), a.number);
       return fmt::format("{}{}", key, a.number);
-    case SiteArg::Kind::Expr: return fmt::format("{}<expr {}>", key, a.index);
-    case SiteArg::Kind::Variable: return key + Var(a.index);
-    case SiteArg::Kind::Local: return fmt::format("{}$param{}", key, a.index);
-    case SiteArg::Kind::Word: return key + Quote(Str(a.index));
+    case SiteArg::Kind::Expr:
+      return fmt::format("{}<expr {}>", key, a.index);
+    case SiteArg::Kind::Variable:
+      return key + Var(a.index);
+    case SiteArg::Kind::Local:
+      return fmt::format("{}$param{}", key, a.index);
+    case SiteArg::Kind::Word:
+      return key + Quote(Str(a.index));
     case SiteArg::Kind::Device:
-      return fmt::format("{}device {}#{}", key, a.word == SiteArg::kNoWord ? "?" : Str(a.word), a.index);
+      return fmt::format("{}device {}#{}", key, a.word == SiteArg::kNoWord ? "?" : Str(a.word),
+                         a.index);
   }
   return key + "?";
 }
@@ -105,23 +117,31 @@ std::string Disassembler::Site(uint32_t s) const {
 
 std::string Disassembler::Operand(OpCode op, char kind, uint32_t v, const uint32_t* words) const {
   switch (kind) {
-    case 'K': return v < p_.constants.size() ? fmt::format("{}", p_.constants[v]) : fmt::format("?k{}", v);
+    case 'K':
+      return v < p_.constants.size() ? fmt::format("{}", p_.constants[v]) : fmt::format("?k{}", v);
     case 'V':
       if (op == OpCode::CallSkill && v == Program::kNoVariable) return "-";
       if (op == OpCode::LoadV) return fmt::format("{}.{}", Var(v), FieldName(words[1]));
       return Var(v);
-    case 'F': return "";  // printed with its LoadV variable
-    case 'S': return Site(v);
-    case 'L': return fmt::format("$param{}", v);
-    case 'B': return fmt::format("b{}", v);
+    case 'F':
+      return "";  // printed with its LoadV variable
+    case 'S':
+      return Site(v);
+    case 'L':
+      return fmt::format("$param{}", v);
+    case 'B':
+      return fmt::format("b{}", v);
     case 'J': {
       auto it = labels_.find(v);
       return it != labels_.end() ? fmt::format(".L{}", it->second) : fmt::format("?{}", v);
     }
-    case 'T': return v < p_.strings.size() ? Quote(p_.strings[v]) : fmt::format("?t{}", v);
-    case 'N': return fmt::format("{}", v);
+    case 'T':
+      return v < p_.strings.size() ? Quote(p_.strings[v]) : fmt::format("?t{}", v);
+    case 'N':
+      return fmt::format("{}", v);
     case 'P':
-      return v < p_.skills.size() ? fmt::format("{}", Str(p_.skills[v].name)) : fmt::format("?p{}", v);
+      return v < p_.skills.size() ? fmt::format("{}", Str(p_.skills[v].name))
+                                  : fmt::format("?p{}", v);
   }
   return "?";
 }
@@ -131,7 +151,8 @@ void Disassembler::Tables() {
   out_ += "files\n";
   for (size_t i = 0; i < p_.files.size(); ++i) out_ += fmt::format("  f{} {}\n", i, p_.files[i]);
   out_ += "variables\n";
-  for (size_t i = 0; i < p_.variables.size(); ++i) out_ += fmt::format("  v{} {}\n", i, p_.variables[i]);
+  for (size_t i = 0; i < p_.variables.size(); ++i)
+    out_ += fmt::format("  v{} {}\n", i, p_.variables[i]);
   out_ += "skills\n";
   for (size_t i = 0; i < p_.skills.size(); ++i) {
     const SkillInfo& k = p_.skills[i];
@@ -156,7 +177,8 @@ void Disassembler::Code() {
   for (size_t s = 0; s < p_.sites.size(); ++s) {
     for (size_t a = 0; a < p_.sites[s].args.size(); ++a) {
       if (p_.sites[s].args[a].kind == SiteArg::Kind::Expr) {
-        headers_[p_.sites[s].args[a].index] += fmt::format("expr {} (s{} arg {}):", p_.sites[s].args[a].index, s, a);
+        headers_[p_.sites[s].args[a].index] +=
+            fmt::format("expr {} (s{} arg {}):", p_.sites[s].args[a].index, s, a);
       }
     }
   }
@@ -206,6 +228,8 @@ std::string Disassembler::Run() {
 
 }  // namespace
 
-std::string Disassemble(const Program& program) { return Disassembler(program).Run(); }
+std::string Disassemble(const Program& program) {
+  return Disassembler(program).Run();
+}
 
 }  // namespace ilmr

@@ -73,7 +73,9 @@ void WritePayload(Writer& w, const Program& p, Section s) {
     case Section::Strings:
     case Section::Variables:
     case Section::Files: {
-      const auto& v = s == Section::Strings ? p.strings : s == Section::Variables ? p.variables : p.files;
+      const auto& v = s == Section::Strings     ? p.strings
+                      : s == Section::Variables ? p.variables
+                                                : p.files;
       w.U32(static_cast<uint32_t>(v.size()));
       for (const std::string& str : v) w.Str(str);
       break;
@@ -122,8 +124,8 @@ void WritePayload(Writer& w, const Program& p, Section s) {
 // ---- reader -------------------------------------------------------------------
 
 // Minimum encoded size of one item of each section, to bound counts.
-constexpr size_t kMinItemBytes[] = {4, 8, 4, 4, 4, 2 + 1 + 4 + 4 + 12 + 4, 4 + 1 + 4 + 4 + 12 + 1 + 4,
-                                    12};
+constexpr size_t kMinItemBytes[] = {
+    4, 8, 4, 4, 4, 2 + 1 + 4 + 4 + 12 + 4, 4 + 1 + 4 + 4 + 12 + 1 + 4, 12};
 constexpr size_t kArgBytes = 1 + 1 + 4 + 8 + 4;
 
 class Reader {
@@ -237,11 +239,21 @@ void ReadPayload(Reader& r, Program& p, Section s, bool& bad_flag) {
       for (uint32_t i = 0; i < n && !r.Failed(); ++i) p.constants.push_back(r.F64());
       break;
     }
-    case Section::Strings: ReadStrings(r, p.strings); break;
-    case Section::Variables: ReadStrings(r, p.variables); break;
-    case Section::Files: ReadStrings(r, p.files); break;
-    case Section::Sites: ReadSites(r, p.sites); break;
-    case Section::Blocks: ReadBlocks(r, p.blocks, bad_flag); break;
+    case Section::Strings:
+      ReadStrings(r, p.strings);
+      break;
+    case Section::Variables:
+      ReadStrings(r, p.variables);
+      break;
+    case Section::Files:
+      ReadStrings(r, p.files);
+      break;
+    case Section::Sites:
+      ReadSites(r, p.sites);
+      break;
+    case Section::Blocks:
+      ReadBlocks(r, p.blocks, bad_flag);
+      break;
     case Section::Skills: {
       uint32_t n = r.Count(kMinItemBytes[size_t(Section::Skills)]);
       p.skills.reserve(n);
@@ -264,7 +276,8 @@ std::optional<std::string> ReadHeader(Reader& r, Program& p) {
   uint16_t version = r.U16();
   if (r.Failed()) return std::string("truncated header");
   if (version != kImageVersion) {
-    return fmt::format("format version {}; this toolchain reads version {}", version, kImageVersion);
+    return fmt::format("format version {}; this toolchain reads version {}", version,
+                       kImageVersion);
   }
   p.model_fingerprint = r.U64();
   p.main_block = r.U32();
@@ -297,10 +310,13 @@ std::optional<std::string> ReadSections(std::span<const uint8_t> bytes, Program&
     Reader body(bytes.subspan(at, len));
     bool bad_flag = false;
     ReadPayload(body, p, static_cast<Section>(i), bad_flag);
-    if (body.Failed()) return fmt::format("section {} is truncated or its counts are corrupt", kSectionTags[i]);
-    if (bad_flag) return fmt::format("section {} has a flag byte other than 0 or 1", kSectionTags[i]);
+    if (body.Failed())
+      return fmt::format("section {} is truncated or its counts are corrupt", kSectionTags[i]);
+    if (bad_flag)
+      return fmt::format("section {} has a flag byte other than 0 or 1", kSectionTags[i]);
     if (body.Left() != 0) {
-      return fmt::format("section {} has {} bytes after its contents", kSectionTags[i], body.Left());
+      return fmt::format("section {} has {} bytes after its contents", kSectionTags[i],
+                         body.Left());
     }
     at += len;
   }
@@ -329,7 +345,8 @@ std::vector<uint8_t> WriteImage(const Program& p) {
 
 Result<Program> ReadImage(std::span<const uint8_t> bytes) {
   if (bytes.size() > limits::kMaxImageBytes) {
-    return Error{fmt::format("image is {} bytes; the limit is {}", bytes.size(), limits::kMaxImageBytes)};
+    return Error{
+        fmt::format("image is {} bytes; the limit is {}", bytes.size(), limits::kMaxImageBytes)};
   }
   Program p;
   if (auto e = ReadSections(bytes, p)) return Error{*e};

@@ -24,8 +24,8 @@ std::string Lowercase(std::string_view s) {
 
 std::optional<Field> FieldByName(std::string_view name) {
   static constexpr std::pair<std::string_view, Field> kFields[] = {
-      {"status", Field::Status}, {"x", Field::X},         {"y", Field::Y},   {"h", Field::H},
-      {"value", Field::Value},   {"dist", Field::Dist},   {"ok", Field::Ok}};
+      {"status", Field::Status}, {"x", Field::X},       {"y", Field::Y},  {"h", Field::H},
+      {"value", Field::Value},   {"dist", Field::Dist}, {"ok", Field::Ok}};
   for (const auto& [n, f] : kFields) {
     if (n == name) return f;
   }
@@ -34,16 +34,26 @@ std::optional<Field> FieldByName(std::string_view name) {
 
 OpCode BinaryOp(BinOp op) {
   switch (op) {
-    case BinOp::Add: return OpCode::Add;
-    case BinOp::Sub: return OpCode::Sub;
-    case BinOp::Mul: return OpCode::Mul;
-    case BinOp::Div: return OpCode::Div;
-    case BinOp::Lt: return OpCode::Lt;
-    case BinOp::Le: return OpCode::Le;
-    case BinOp::Gt: return OpCode::Gt;
-    case BinOp::Ge: return OpCode::Ge;
-    case BinOp::Eq: return OpCode::Eq;
-    case BinOp::Ne: return OpCode::Ne;
+    case BinOp::Add:
+      return OpCode::Add;
+    case BinOp::Sub:
+      return OpCode::Sub;
+    case BinOp::Mul:
+      return OpCode::Mul;
+    case BinOp::Div:
+      return OpCode::Div;
+    case BinOp::Lt:
+      return OpCode::Lt;
+    case BinOp::Le:
+      return OpCode::Le;
+    case BinOp::Gt:
+      return OpCode::Gt;
+    case BinOp::Ge:
+      return OpCode::Ge;
+    case BinOp::Eq:
+      return OpCode::Eq;
+    case BinOp::Ne:
+      return OpCode::Ne;
   }
   return OpCode::Add;
 }
@@ -154,7 +164,8 @@ uint32_t Lowerer::Str(std::string_view s) {
 }
 
 uint32_t Lowerer::Const(double v) {
-  auto [it, fresh] = consts_.emplace(std::bit_cast<uint64_t>(v), static_cast<uint32_t>(p_.constants.size()));
+  auto [it, fresh] =
+      consts_.emplace(std::bit_cast<uint64_t>(v), static_cast<uint32_t>(p_.constants.size()));
   if (fresh) p_.constants.push_back(v);
   return it->second;
 }
@@ -221,13 +232,16 @@ NameRef Lowerer::Resolve(const std::string& name, const SkillDef* skill) {
 
 void Lowerer::EmitValue(const Expr& e, const SkillDef* skill) {
   switch (e.kind) {
-    case ExprKind::Number: Emit(OpCode::PushK, Const(e.number)); return;
+    case ExprKind::Number:
+      Emit(OpCode::PushK, Const(e.number));
+      return;
     case ExprKind::Name:
     case ExprKind::Field: {
       NameRef r = Resolve(e.name, skill);
       if (r.kind == NameRef::Local) return Emit(OpCode::LoadL, r.index);
       if (r.kind == NameRef::Constant) return Emit(OpCode::PushK, Const(r.value));
-      Field f = e.kind == ExprKind::Field ? FieldByName(e.field).value_or(Field::Value) : Field::Value;
+      Field f =
+          e.kind == ExprKind::Field ? FieldByName(e.field).value_or(Field::Value) : Field::Value;
       return Emit(OpCode::LoadV, r.index, static_cast<uint32_t>(f));
     }
     case ExprKind::Unary:
@@ -237,7 +251,9 @@ void Lowerer::EmitValue(const Expr& e, const SkillDef* skill) {
       EmitValue(*e.lhs, skill);
       EmitValue(*e.rhs, skill);
       return Emit(BinaryOp(e.op));
-    case ExprKind::Error: Emit(OpCode::PushK, Const(0)); return;
+    case ExprKind::Error:
+      Emit(OpCode::PushK, Const(0));
+      return;
   }
 }
 
@@ -306,8 +322,12 @@ SiteArg Lowerer::MakeArg(const Arg& a, uint32_t site, size_t index, const SkillD
       break;
     case ArgRole::Keyword:
     case ArgRole::Object:
-    case ArgRole::Name: word(a.word); break;
-    case ArgRole::Text: word(a.text); break;
+    case ArgRole::Name:
+      word(a.word);
+      break;
+    case ArgRole::Text:
+      word(a.text);
+      break;
   }
   return out;
 }
@@ -330,7 +350,8 @@ uint32_t Lowerer::MakeSite(const Stmt& s, const SkillDef* skill) {
 void Lowerer::EmitSkillCall(const Stmt& s, const SkillDef* skill) {
   std::vector<const Arg*> args;
   for (const Arg& a : s.args) args.push_back(&a);
-  std::stable_sort(args.begin(), args.end(), [](const Arg* a, const Arg* b) { return a->param < b->param; });
+  std::stable_sort(args.begin(), args.end(),
+                   [](const Arg* a, const Arg* b) { return a->param < b->param; });
   for (const Arg* a : args) {
     if (a->is_const) {
       Emit(OpCode::PushK, Const(a->const_value));
@@ -363,13 +384,16 @@ void Lowerer::EmitCommand(const Stmt& s, const SkillDef* skill) {
     case CommandId::Break:
       if (first == nullptr) return Emit(OpCode::Break);
       return Emit(OpCode::BreakName, Str(first->text.empty() ? first->word : first->text));
-    case CommandId::Stop: return Emit(OpCode::Stop);
-    case CommandId::Cont: return Emit(OpCode::Cont);
+    case CommandId::Stop:
+      return Emit(OpCode::Stop);
+    case CommandId::Cont:
+      return Emit(OpCode::Cont);
     case CommandId::Clear:
-      return Emit(OpCode::Clear, Var(first == nullptr ? std::string("?")
+      return Emit(OpCode::Clear, Var(first == nullptr       ? std::string("?")
                                      : !first->word.empty() ? first->word
                                                             : first->value->name));
-    default: break;
+    default:
+      break;
   }
   const uint32_t site = MakeSite(s, skill);
   Emit(Spec(s.command).blocks_cursor ? OpCode::StartWait : OpCode::Start, site);
@@ -377,7 +401,8 @@ void Lowerer::EmitCommand(const Stmt& s, const SkillDef* skill) {
 
 void Lowerer::EmitStmt(const Stmt& s, uint32_t block, const SkillDef* skill) {
   switch (s.kind) {
-    case StmtKind::Command: return EmitCommand(s, skill);
+    case StmtKind::Command:
+      return EmitCommand(s, skill);
     case StmtKind::Assign:
       if (s.assign_is_skill_call) {
         return Emit(OpCode::CallSkill, Skill(s.skill), 0, Var(s.binding));
@@ -399,7 +424,8 @@ void Lowerer::EmitStmt(const Stmt& s, uint32_t block, const SkillDef* skill) {
       p_.blocks[block].priority = true;
       return Emit(OpCode::Priority);
     case StmtKind::Check:
-    case StmtKind::Error: return;
+    case StmtKind::Error:
+      return;
   }
 }
 
@@ -436,12 +462,16 @@ void Lowerer::EmitWhile(const Work& w) {
 void Lowerer::EmitWork(const Work& w) {
   p_.blocks[w.block].entry = Here();
   switch (w.what) {
-    case Work::Level: EmitForksOfLevel(*w.level, w.skill); break;
+    case Work::Level:
+      EmitForksOfLevel(*w.level, w.skill);
+      break;
     case Work::Plain:
       for (const Stmt& s : w.stmts->stmts) EmitStmt(s, w.block, w.skill);
       break;
-    case Work::If: return EmitIf(w);
-    case Work::While: return EmitWhile(w);
+    case Work::If:
+      return EmitIf(w);
+    case Work::While:
+      return EmitWhile(w);
     case Work::Forks:
       for (uint32_t b : w.forks) Emit(OpCode::Fork, b);
       break;
@@ -465,7 +495,8 @@ void Lowerer::Drain() {
 
 // The end of a block's continuation chain.
 uint32_t ChainTail(const Program& p, uint32_t b) {
-  for (size_t steps = 0; p.blocks[b].next != Program::kNoBlock && steps < p.blocks.size(); ++steps) {
+  for (size_t steps = 0; p.blocks[b].next != Program::kNoBlock && steps < p.blocks.size();
+       ++steps) {
     b = p.blocks[b].next;
   }
   return b;
@@ -508,8 +539,8 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
 }
 
 AppendResult LowerAppend(Program& p, const Ast& fragment, const SkillTable& skills,
-                         const CheckResult& check, const RobotModel& model,
-                         const SourceManager& sm, AppendMode mode) {
+                         const CheckResult& check, const RobotModel& model, const SourceManager& sm,
+                         AppendMode mode) {
   AppendResult r;
   r.first_block = static_cast<uint32_t>(p.blocks.size());
   r.first_site = static_cast<uint32_t>(p.sites.size());

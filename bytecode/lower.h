@@ -37,14 +37,14 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
 // block yet, JoinCurrent acts as NewBlock.
 enum class AppendMode : uint8_t { JoinCurrent, NewBlock };
 struct AppendResult {
-  uint32_t first_block = 0;  // blocks[first_block..] are new
-  uint32_t first_site = 0;   // sites[first_site..] are new
-  uint32_t first_code = 0;   // code[first_code..] is new
-  uint32_t continued = Program::kNoBlock;  // block whose `next` now is the joined block
+  uint32_t first_block = 0;                     // blocks[first_block..] are new
+  uint32_t first_site = 0;                      // sites[first_site..] are new
+  uint32_t first_code = 0;                      // code[first_code..] is new
+  uint32_t continued = Program::kNoBlock;       // block whose `next` now is the joined block
   uint32_t main_continued = Program::kNoBlock;  // main-chain block whose `next` was set
 };
 AppendResult LowerAppend(Program& program, const Ast& fragment, const SkillTable& skills,
-                         const CheckResult& check, const RobotModel& model,
-                         const SourceManager& sm, AppendMode mode);
+                         const CheckResult& check, const RobotModel& model, const SourceManager& sm,
+                         AppendMode mode);
 
 }  // namespace ilmr

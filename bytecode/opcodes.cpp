@@ -27,9 +27,13 @@ constexpr uint32_t kWidths[] = {
 
 }  // namespace
 
-const OpInfo& Info(OpCode op) { return kOps[static_cast<size_t>(op)]; }
+const OpInfo& Info(OpCode op) {
+  return kOps[static_cast<size_t>(op)];
+}
 
-uint32_t InstrWords(OpCode op) { return kWidths[static_cast<size_t>(op)]; }
+uint32_t InstrWords(OpCode op) {
+  return kWidths[static_cast<size_t>(op)];
+}
 
 std::optional<OpCode> DecodeOp(uint32_t word) {
   if (word >= static_cast<uint32_t>(OpCode::kCount)) return std::nullopt;
@@ -42,14 +46,17 @@ StackEffect Effect(OpCode op) {
     case OpCode::LoadV:
     case OpCode::LoadL:
     case OpCode::EqVar:
-    case OpCode::NeVar: return {0, 1};
+    case OpCode::NeVar:
+      return {0, 1};
     case OpCode::StoreV:
     case OpCode::Pop:
     case OpCode::Ret:
     case OpCode::JmpF:
     case OpCode::PollF:
-    case OpCode::WaitTime: return {1, 0};
-    case OpCode::Neg: return {1, 1};
+    case OpCode::WaitTime:
+      return {1, 0};
+    case OpCode::Neg:
+      return {1, 1};
     case OpCode::Add:
     case OpCode::Sub:
     case OpCode::Mul:
@@ -59,8 +66,10 @@ StackEffect Effect(OpCode op) {
     case OpCode::Gt:
     case OpCode::Ge:
     case OpCode::Eq:
-    case OpCode::Ne: return {2, 1};
-    case OpCode::CallSkill: return {-1, 0};
+    case OpCode::Ne:
+      return {2, 1};
+    case OpCode::CallSkill:
+      return {-1, 0};
     case OpCode::Jmp:
     case OpCode::End:
     case OpCode::Fork:
@@ -76,7 +85,8 @@ StackEffect Effect(OpCode op) {
     case OpCode::Stop:
     case OpCode::Cont:
     case OpCode::Priority:
-    case OpCode::kCount: return {0, 0};
+    case OpCode::kCount:
+      return {0, 0};
   }
   return {0, 0};
 }

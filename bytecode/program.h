@@ -43,7 +43,7 @@ struct SiteArg {
     Device,    // a model device: `index` is its id, `word` its name string
   };
   Kind kind = Kind::Const;
-  uint8_t param = 0;     // index of the parameter in the matched form
+  uint8_t param = 0;  // index of the parameter in the matched form
   uint32_t index = 0;
   double number = 0;
   // String index of the argument's name where it has one: the device of a
@@ -88,9 +88,9 @@ struct BlockInfo {
 };
 
 struct SkillInfo {
-  uint32_t name = 0;     // string index
+  uint32_t name = 0;  // string index
   uint32_t nparams = 0;
-  uint32_t block = 0;    // BlockInfo index of its body (kind Skill)
+  uint32_t block = 0;  // BlockInfo index of its body (kind Skill)
   bool operator==(const SkillInfo&) const = default;
 };
 

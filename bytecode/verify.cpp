@@ -25,11 +25,16 @@ constexpr int kNoOwner = -1;  // a region of the task itself (no locals)
 
 const char* KindName(BlockKind k) {
   switch (k) {
-    case BlockKind::Main: return "main";
-    case BlockKind::Plain: return "plain";
-    case BlockKind::If: return "if";
-    case BlockKind::While: return "while";
-    case BlockKind::Skill: return "skill";
+    case BlockKind::Main:
+      return "main";
+    case BlockKind::Plain:
+      return "plain";
+    case BlockKind::If:
+      return "if";
+    case BlockKind::While:
+      return "while";
+    case BlockKind::Skill:
+      return "skill";
   }
   return "?";
 }
@@ -66,9 +71,9 @@ class Verifier {
   std::vector<Region> regions_;
   std::map<uint32_t, size_t> region_of_start_;
   // Decoded facts, per block region: forks, started sites, skill calls.
-  std::vector<std::vector<uint32_t>> forks_;       // by block
-  std::vector<std::vector<uint32_t>> starts_;      // by block
-  std::vector<std::vector<uint32_t>> calls_;       // by block: skill indices
+  std::vector<std::vector<uint32_t>> forks_;   // by block
+  std::vector<std::vector<uint32_t>> starts_;  // by block
+  std::vector<std::vector<uint32_t>> calls_;   // by block: skill indices
   std::vector<int> block_owner_;
   std::vector<int> site_owner_;
 };
@@ -143,7 +148,8 @@ std::optional<std::string> Verifier::CheckBlocksAndSkills() const {
     if (b.kind == BlockKind::Skill && skill_of_block[i] < 0) {
       return what + ": skill block that no skill names";
     }
-    if (b.binding < -1 || (b.binding >= 0 && static_cast<size_t>(b.binding) >= p_.variables.size())) {
+    if (b.binding < -1 ||
+        (b.binding >= 0 && static_cast<size_t>(b.binding) >= p_.variables.size())) {
       return fmt::format("{}: bound variable {} is out of range", what, b.binding);
     }
     if (b.label >= p_.strings.size()) return what + ": label string out of range";
@@ -163,7 +169,8 @@ std::optional<std::string> Verifier::BuildRegions() {
   std::map<uint32_t, int> starts;  // offset -> block index or -1 (expression)
   for (size_t i = 0; i < p_.blocks.size(); ++i) {
     uint32_t e = p_.blocks[i].entry;
-    if (e >= size) return fmt::format("block {}: entry {} is outside the code (size {})", i, e, size);
+    if (e >= size)
+      return fmt::format("block {}: entry {} is outside the code (size {})", i, e, size);
     auto [it, fresh] = starts.emplace(e, static_cast<int>(i));
     if (!fresh) return fmt::format("blocks {} and {} share entry {}", it->second, i, e);
   }
@@ -236,12 +243,15 @@ std::optional<std::string> Verifier::CheckOperand(const Region& r, uint32_t at, 
     case 'N':
       if (v > limits::kMaxStackDepth) return bad("count", limits::kMaxStackDepth + 1);
       break;
-    default: return fmt::format("{}: `{}` has an unknown operand format", Where(r, at), Info(op).name);
+    default:
+      return fmt::format("{}: `{}` has an unknown operand format", Where(r, at), Info(op).name);
   }
   return std::nullopt;
 }
 
-bool IsValueOp(OpCode op) { return op <= OpCode::Ret; }
+bool IsValueOp(OpCode op) {
+  return op <= OpCode::Ret;
+}
 
 std::optional<std::string> Verifier::DecodeRegion(Region& r) {
   uint32_t pc = r.begin;
@@ -321,7 +331,8 @@ std::optional<std::string> Verifier::AssignOwners() {
     uint32_t b = work.back();
     work.pop_back();
     for (uint32_t c : children[b]) {
-      if (parents[c] != 1) return fmt::format("block {} has {} parents; blocks form a tree", c, parents[c]);
+      if (parents[c] != 1)
+        return fmt::format("block {} has {} parents; blocks form a tree", c, parents[c]);
       block_owner_[c] = block_owner_[b];
       work.push_back(c);
     }
@@ -378,7 +389,8 @@ std::optional<std::string> CheckSiteArg(const Program& p, size_t s, const SiteAr
     case SiteArg::Kind::Const:
       if (!std::isfinite(a.number)) return what + ": argument constant is not a finite number";
       break;
-    case SiteArg::Kind::Expr: break;  // a region start by construction
+    case SiteArg::Kind::Expr:
+      break;  // a region start by construction
     case SiteArg::Kind::Variable:
       if (a.index >= p.variables.size()) return what + ": argument variable out of range";
       break;
@@ -451,7 +463,8 @@ std::optional<std::string> Verifier::CheckStack(const Region& r) const {
   depth[0] = 0;
   auto flow = [&](uint32_t from, uint32_t to, int d) -> std::optional<std::string> {
     if (to >= r.end || !boundary[to - r.begin]) {
-      return fmt::format("{}: jump target {} is not an instruction of this code", Where(r, from), to);
+      return fmt::format("{}: jump target {} is not an instruction of this code", Where(r, from),
+                         to);
     }
     int& slot = depth[to - r.begin];
     if (slot == -1) {
@@ -485,15 +498,20 @@ std::optional<std::string> Verifier::CheckStack(const Region& r) const {
         if (d != 0) e = fmt::format("{}: `End` with {} values left on the stack", Where(r, pc), d);
         break;
       case OpCode::Ret:
-        if (nd != 0) e = fmt::format("{}: `Ret` with {} values left on the stack", Where(r, pc), nd);
+        if (nd != 0)
+          e = fmt::format("{}: `Ret` with {} values left on the stack", Where(r, pc), nd);
         break;
-      case OpCode::Jmp: e = flow(pc, p_.code[pc + 1], nd); break;
+      case OpCode::Jmp:
+        e = flow(pc, p_.code[pc + 1], nd);
+        break;
       case OpCode::JmpF:
       case OpCode::PollF:
         e = flow(pc, p_.code[pc + 1], nd);
         if (!e) e = flow(pc, next, nd);
         break;
-      default: e = flow(pc, next, nd); break;
+      default:
+        e = flow(pc, next, nd);
+        break;
     }
     if (e) return e;
   }

@@ -5,6 +5,7 @@
 // hand-assembled sample and the compiled golden tasks.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <random>
 
@@ -21,7 +22,8 @@ constexpr int kMutations = 10000;
 
 std::vector<std::vector<uint8_t>> BaseImages() {
   std::vector<std::vector<uint8_t>> out{WriteImage(testing::SampleProgram())};
-  const std::filesystem::path dir = std::filesystem::path(ILMR_SOURCE_DIR) / "tests/bytecode/golden";
+  const std::filesystem::path dir =
+      std::filesystem::path(ILMR_SOURCE_DIR) / "tests/bytecode/golden";
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() == ".ilmr") files.push_back(e.path());
@@ -56,9 +58,15 @@ std::vector<uint8_t> Mutate(const std::vector<std::vector<uint8_t>>& bases, std:
   const int edits = 1 + static_cast<int>(rng() % 4);
   for (int e = 0; e < edits && !img.empty(); ++e) {
     switch (rng() % 6) {
-      case 0: img[rng() % img.size()] ^= uint8_t(1u << (rng() % 8)); break;
-      case 1: img[rng() % img.size()] = uint8_t(rng()); break;
-      case 2: img.resize(rng() % img.size()); break;
+      case 0:
+        img[rng() % img.size()] ^= uint8_t(1u << (rng() % 8));
+        break;
+      case 1:
+        img[rng() % img.size()] = uint8_t(rng());
+        break;
+      case 2:
+        img.resize(rng() % img.size());
+        break;
       case 3: {
         auto fields = LengthFields(img);
         if (fields.empty()) break;
@@ -105,6 +113,8 @@ TEST(Fuzz, MutatedImagesAreRejectedCleanlyOrVerify) {
   // Most mutations must be caught; some (a flipped constant, a renamed
   // variable) are legitimately still valid programs.
   EXPECT_LT(accepted, kMutations / 2);
+  RecordProperty("accepted", accepted);
+  std::printf("%d of %d mutated images accepted (and verified)\n", accepted, kMutations);
 }
 
 }  // namespace

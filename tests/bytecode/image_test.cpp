@@ -51,7 +51,8 @@ TEST(Image, RejectsBadHeader) {
   bad[20] = 3;
   EXPECT_THAT(ReadError(bad), HasSubstr("3 sections"));
   EXPECT_THAT(ReadError({}), HasSubstr("bad magic"));
-  EXPECT_THAT(ReadError(std::vector<uint8_t>(bytes.begin(), bytes.begin() + 10)), HasSubstr("truncated header"));
+  EXPECT_THAT(ReadError(std::vector<uint8_t>(bytes.begin(), bytes.begin() + 10)),
+              HasSubstr("truncated header"));
 }
 
 TEST(Image, RejectsEveryTruncation) {
