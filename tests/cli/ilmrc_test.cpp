@@ -18,14 +18,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int status = -1;
   std::string out;  // stdout and stderr together
 };
 
-Run Ilmrc(const std::string& args) {
+CliRun Ilmrc(const std::string& args) {
   std::string cmd = std::string(ILMR_BINARY_DIR) + "/tools/ilmrc " + args + " 2>&1";
-  Run r;
+  CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
@@ -54,7 +54,7 @@ TEST(Ilmrc, EveryValidExampleChecksClean) {
   auto files = Files("grammar/examples/valid");
   ASSERT_GE(files.size(), 5u);
   for (const auto& f : files) {
-    Run r = Ilmrc("check " + f.string());
+    CliRun r = Ilmrc("check " + f.string());
     EXPECT_EQ(r.status, 0) << f << "\n" << r.out;
     EXPECT_NE(r.out.find(": 0 errors, 0 warnings"), std::string::npos) << f << "\n" << r.out;
   }
@@ -62,7 +62,7 @@ TEST(Ilmrc, EveryValidExampleChecksClean) {
 
 TEST(Ilmrc, EveryBundledExampleTaskChecksClean) {
   for (const auto& f : Files("examples")) {
-    Run r = Ilmrc("check " + f.string());
+    CliRun r = Ilmrc("check " + f.string());
     EXPECT_EQ(r.status, 0) << f << "\n" << r.out;
   }
 }
@@ -77,7 +77,7 @@ TEST(Ilmrc, EveryInvalidExampleReportsTheErrorItIsNamedFor) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(*text, m, expect))
         << f << " has no `// expect error [Id] line N`";
-    Run r = Ilmrc("check " + f.string());
+    CliRun r = Ilmrc("check " + f.string());
     EXPECT_EQ(r.status, 1) << f << "\n" << r.out;
     std::string want = f.filename().string() + ":" + m[2].str() + ":";
     bool found = false;
@@ -97,7 +97,7 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
     std::ofstream os(tmp);
     os << "speed(0.3)\n  goahed(3)\n";
   }
-  Run r = Ilmrc("check " + tmp.string());
+  CliRun r = Ilmrc("check " + tmp.string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find(tmp.string() + ":2:3: error: unknown command or skill `goahed`"),
             std::string::npos)
@@ -105,7 +105,7 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
   EXPECT_NE(r.out.find("did you mean `goahead`?"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("[CheckUnknownCommand]"), std::string::npos) << r.out;
 
-  Run j = Ilmrc("check --format json " + tmp.string());
+  CliRun j = Ilmrc("check --format json " + tmp.string());
   EXPECT_EQ(j.status, 1);
   EXPECT_NE(j.out.find(R"("id":"CheckUnknownCommand")"), std::string::npos) << j.out;
   EXPECT_NE(j.out.find(R"("start":{"line":2,"col":3})"), std::string::npos) << j.out;
@@ -128,7 +128,7 @@ TEST(Ilmrc, RobotOptionOverridesTheTasksComment) {
     os << "// robot: workpartner\nturn(d=90,c=0.6)\n";
   }
   // 0.6 1/m is beyond Workpartner's 0.25 but within MoRo's 1.33.
-  Run wp = Ilmrc("check " + tmp.string());
+  CliRun wp = Ilmrc("check " + tmp.string());
   EXPECT_EQ(wp.status, 1) << wp.out;
   EXPECT_NE(wp.out.find("[CheckCurvatureAboveMax]"), std::string::npos) << wp.out;
   EXPECT_EQ(Ilmrc("check --robot moro " + tmp.string()).status, 0);
@@ -138,9 +138,9 @@ TEST(Ilmrc, RobotOptionOverridesTheTasksComment) {
 TEST(Ilmrc, CompileThenDisasmWorksOnEveryValidExample) {
   for (const auto& f : Files("grammar/examples/valid")) {
     fs::path out = fs::temp_directory_path() / (f.stem().string() + ".ilmrb");
-    Run c = Ilmrc("compile " + f.string() + " -o " + out.string());
+    CliRun c = Ilmrc("compile " + f.string() + " -o " + out.string());
     ASSERT_EQ(c.status, 0) << f << "\n" << c.out;
-    Run d = Ilmrc("disasm " + out.string());
+    CliRun d = Ilmrc("disasm " + out.string());
     EXPECT_EQ(d.status, 0) << f << "\n" << d.out;
     EXPECT_FALSE(d.out.empty());
     fs::remove(out);
@@ -153,7 +153,7 @@ TEST(Ilmrc, DisasmRejectsAGarbageImage) {
     std::ofstream os(tmp, std::ios::binary);
     os << "ILMRB\0garbage-that-is-not-an-image";
   }
-  Run r = Ilmrc("disasm " + tmp.string());
+  CliRun r = Ilmrc("disasm " + tmp.string());
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("[ImageInvalid]"), std::string::npos) << r.out;
   fs::remove(tmp);
