@@ -120,8 +120,19 @@ void Checker::CheckBody(const Stmt& s) {
 
 void Checker::CheckLevel(Level& level) {
   for (auto& block : level.blocks) {
-    for (size_t i = 0; i < block.stmts.size(); ++i) CheckStmt(block.stmts[i], i);
+    for (size_t i = 0; i < block.stmts.size(); ++i) {
+      CheckStmt(block.stmts[i], i);
+      if (i + 1 < block.stmts.size() && IsBareBreak(block.stmts[i])) {
+        diags_.Emit(DiagId::CheckUnreachableAfterBreak, block.stmts[i + 1].range);
+      }
+    }
   }
+}
+
+// `break` alone is the protective stop: it ends every command and block.
+bool Checker::IsBareBreak(const Stmt& s) {
+  return s.kind == StmtKind::Command && s.args.empty() && s.binding.empty() &&
+         FindCommand(s.callee) == CommandId::Break;
 }
 
 void Checker::CheckStmt(Stmt& s, size_t index) {

@@ -114,6 +114,7 @@ class Checker {
   // Pre-pass: names bound or assigned anywhere in the unit.
   void CollectAssigned(const std::vector<UnitPart>& parts);
   void CheckLevel(Level& level);
+  static bool IsBareBreak(const Stmt& s);
   // Checks the nested level of an if/while/check, noting it as the owner.
   void CheckBody(const Stmt& s);
   void CheckStmt(Stmt& s, size_t index);

@@ -1,6 +1,8 @@
 // One test per checker rule: a wrong input gives exactly its diagnostic at
 // the offending name or argument (id, line, column), and a correct near miss
 // gives none, so each test fails if its rule breaks either way.
+#include <set>
+
 #include "check_helpers.h"
 
 namespace ilmr {
@@ -218,6 +220,10 @@ const Rule kRules[] = {
      "x = 1\ngoahead(2)\n",
      {"CheckUnusedVariable@1:1"},
      "x = 1\ngoahead(x)\n"},
+    {"UnreachableAfterBareBreak",
+     "goahead(1)\nbreak\ngoahead(2)\n",
+     {"CheckUnreachableAfterBreak@3:1"},
+     "goahead(1)\nbreak(goahead)\ngoahead(2)\n"},
     {"NotBindableWarning", "s = stop\ncont\n", {"CheckNotBindable@1:1"}, "stop\ncont\n"},
     {"ChecksInsideCheckRegion",
      "check\ngoahed(3)\ncheckend\n",
@@ -332,6 +338,32 @@ TEST(CheckRules, Figure20StyleTaskHasNoWarnings) {
       "Battery=sensor(battery)\nIf(Battery<lowbattery)\nPriority=Highest\nGo_Charger\nEndIf\n");
   EXPECT_EQ(c->diags.All().size(), 0u) << c->Text();
   EXPECT_EQ(c->diags.WarningCount(), 0u);
+}
+
+}  // namespace
+}  // namespace ilmr
+
+namespace ilmr {
+namespace {
+
+// Every Check* diagnostic of the registry has a rule above (or, for the few
+// that need a folder or a hand-built tree, a named test elsewhere here).
+TEST(CheckRules, EveryCheckDiagnosticHasARuleTest) {
+  std::set<std::string> covered = {
+      "CheckSkillFileHasTask",  // skills_test.cpp
+      "CheckSkillLibraryIo",    // skills_test.cpp
+      "CheckUnknownField",      // sema_test.cpp (the parser rejects bad fields first)
+      "CheckNoteDefinedHere",   // DuplicateSkillNotesTheFirstDefinition, recursion
+      "CheckNoteOpenedHere",    // PriorityNotFirstNotesTheOpener
+  };
+  for (const Rule& r : kRules) {
+    for (const auto& w : r.want) covered.insert(w.substr(0, w.find('@')));
+  }
+  for (size_t i = 0; i < static_cast<size_t>(DiagId::kCount); ++i) {
+    std::string name(Info(static_cast<DiagId>(i)).name);
+    if (name.rfind("Check", 0) != 0) continue;
+    EXPECT_TRUE(covered.count(name)) << name << " has no rule test";
+  }
 }
 
 }  // namespace
