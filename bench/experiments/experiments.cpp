@@ -332,14 +332,6 @@ Test5Trial RunLinked(const Robot& robot, Kinematics kin, double noise, uint64_t 
     for (const RefPath& r : driven) dev = std::min(dev, DeviationFrom(r, p.x, p.y));
     t.max_deviation = std::max(t.max_deviation, dev);
   }
-  if (std::getenv("ILMR_EXP_DEBUG")) {
-    for (size_t tick : link_ticks) {
-      fmt::print("link at {}:", tick);
-      for (size_t i = tick >= 10 ? tick - 10 : 0; i < std::min(speeds.size(), tick + 10); ++i)
-        fmt::print(" {:.2f}", speeds[i]);
-      fmt::print("\n");
-    }
-  }
   for (size_t tick : link_ticks) {
     for (size_t i = tick >= 10 ? tick - 10 : 0; i < std::min(speeds.size(), tick + 10); ++i) {
       t.min_link_speed = std::min(t.min_link_speed, speeds[i]);
@@ -374,8 +366,8 @@ int RunTest5(Kinematics kin, int seeds, double noise) {
              d.max, d.mean);
   fmt::print("  final distance from the start:    max {:.3f} m, mean {:.3f} m\n", e.max, e.mean);
   fmt::print(
-      "  time to link: within one controller period ({:.1f} s); worst compute {:.0f} us   "
-      "(seed: ~0.1 s)\n",
+      "  time to link: 0 s of driving, the joined path drives from the same {:.1f} s period; "
+      "worst compute {:.0f} us   (seed: ~0.1 s)\n",
       kControlDt, compute);
   fmt::print("  lowest commanded speed within 1 s of a link: {:.3f} m/s (set {:.1f})\n", min_speed,
              kTest5Speed);
