@@ -23,8 +23,8 @@ std::string RobotComment(std::string_view text) {
     std::string lower;
     for (char c : line.substr(i + 2))
       lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    size_t at = lower.find("robot:");
-    if (at != std::string::npos) {
+    size_t at = lower.find_first_not_of(" \t");
+    if (at != std::string::npos && lower.compare(at, 6, "robot:") == 0) {
       std::string name = lower.substr(at + 6);
       size_t b = name.find_first_not_of(" \t\r");
       size_t e = name.find_last_not_of(" \t\r");

@@ -64,6 +64,8 @@ TEST(Ilmrc, EveryBundledExampleTaskChecksClean) {
   for (const auto& f : Files("examples")) {
     CliRun r = Ilmrc("check " + f.string());
     EXPECT_EQ(r.status, 0) << f << "\n" << r.out;
+    // Also: prose such as "Robot: moro." in a comment is not a robot directive.
+    EXPECT_NE(r.out.find(": 0 errors, 0 warnings"), std::string::npos) << f << "\n" << r.out;
   }
 }
 
