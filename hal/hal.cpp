@@ -95,79 +95,79 @@ bool AllFinite(double v) {
   return std::isfinite(v);
 }
 
+namespace {
+std::string Fill(DiagId id, auto&&... args) {
+  return fmt::format(fmt::runtime(Info(id).tmpl), args...);
+}
+}  // namespace
+
 Hal::Hal(RobotBackend& backend, const RobotModel& model, HalConfig config)
     : backend_(backend), model_(model), config_(config) {}
 
 template <typename T>
-SensorRead<T> Hal::Check(SensorId s, const std::optional<Reading<T>>& r, double max_age,
+SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>& r, double max_age,
                          std::string_view name) {
   SensorRead<T> out;
-  const int slot = static_cast<int>(s);
   if (!r) return out;
   out.age = Now() - r->stamp;
   if (!AllFinite(r->value) || !std::isfinite(r->stamp)) {
     out.status = ReadStatus::NonFinite;
-    if (!faulty_[slot]) {
-      reports_.push_back({DiagId::RunSensorNonFinite,
-                          fmt::format(fmt::runtime(Info(DiagId::RunSensorNonFinite).tmpl), name),
-                          Now(), s});
+    if (!seen.faulty) {
+      reports_.push_back(
+          {DiagId::RunSensorNonFinite, Fill(DiagId::RunSensorNonFinite, name), Now(), s});
     }
-    faulty_[slot] = true;
+    seen.faulty = true;
     return out;
   }
   if (out.age > max_age) {
     out.status = ReadStatus::Stale;
-    if (!faulty_[slot]) {
+    if (!seen.faulty) {
       reports_.push_back({DiagId::RunSensorStale,
-                          fmt::format(fmt::runtime(Info(DiagId::RunSensorStale).tmpl), name,
-                                      fmt::format("{:.2f}", out.age)),
-                          Now(), s});
+                          Fill(DiagId::RunSensorStale, name, fmt::format("{:.2f}", out.age)), Now(),
+                          s});
     }
-    faulty_[slot] = true;
+    seen.faulty = true;
     return out;
   }
-  faulty_[slot] = false;
+  seen.faulty = false;
   out.status = ReadStatus::Ok;
-  out.is_new = r->seq != last_seq_[slot];
-  last_seq_[slot] = r->seq;
+  out.is_new = r->seq != seen.seq;
+  seen.seq = r->seq;
   out.reading = r;
   return out;
 }
 
 SensorRead<Odometry> Hal::ReadOdometry() {
-  return Check(SensorId::Odometry, backend_.LatestOdometry(), config_.max_odometry_age,
-               SensorName(SensorId::Odometry));
+  return Check(SensorId::Odometry, seen_[static_cast<int>(SensorId::Odometry)],
+               backend_.LatestOdometry(), config_.max_odometry_age, SensorName(SensorId::Odometry));
 }
 SensorRead<LaserScan> Hal::ReadScan() {
-  return Check(SensorId::Scanner, backend_.LatestScan(), config_.max_scan_age,
-               SensorName(SensorId::Scanner));
+  return Check(SensorId::Scanner, seen_[static_cast<int>(SensorId::Scanner)], backend_.LatestScan(),
+               config_.max_scan_age, SensorName(SensorId::Scanner));
 }
 SensorRead<NavFix> Hal::ReadFix() {
-  return Check(SensorId::NavFix, backend_.LatestFix(), config_.max_fix_age,
-               SensorName(SensorId::NavFix));
+  return Check(SensorId::NavFix, seen_[static_cast<int>(SensorId::NavFix)], backend_.LatestFix(),
+               config_.max_fix_age, SensorName(SensorId::NavFix));
 }
 SensorRead<BatteryState> Hal::ReadBattery() {
-  return Check(SensorId::Battery, backend_.LatestBattery(), config_.max_battery_age,
-               SensorName(SensorId::Battery));
+  return Check(SensorId::Battery, seen_[static_cast<int>(SensorId::Battery)],
+               backend_.LatestBattery(), config_.max_battery_age, SensorName(SensorId::Battery));
 }
 SensorRead<std::vector<TargetSighting>> Hal::ReadTargets() {
-  return Check(SensorId::Camera, backend_.LatestTargets(), config_.max_camera_age,
-               SensorName(SensorId::Camera));
+  return Check(SensorId::Camera, seen_[static_cast<int>(SensorId::Camera)],
+               backend_.LatestTargets(), config_.max_camera_age, SensorName(SensorId::Camera));
 }
 SensorRead<double> Hal::ReadDevice(std::string_view name) {
-  return Check(SensorId::Device, backend_.LatestDevice(name), config_.max_device_age, name);
+  auto it = devices_seen_.find(name);
+  if (it == devices_seen_.end()) it = devices_seen_.emplace(std::string(name), Seen{}).first;
+  return Check(SensorId::Device, it->second, backend_.LatestDevice(name), config_.max_device_age,
+               name);
 }
 
 Verdict Hal::Refuse(DiagId id, std::string reason) {
   reports_.push_back({id, reason, Now(), SensorId::Device});
   return Verdict::Refuse(id, std::move(reason));
 }
-
-namespace {
-std::string Fill(DiagId id, auto&&... args) {
-  return fmt::format(fmt::runtime(Info(id).tmpl), args...);
-}
-}  // namespace
 
 Verdict Hal::Drive(double speed, double curvature) {
   if (!std::isfinite(speed) || std::abs(speed) > model_.max_speed) {

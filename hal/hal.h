@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -235,11 +236,16 @@ class Hal {
   // it turns stale or non-finite, and again only after it recovered.
   const std::vector<HalReport>& Reports() const { return reports_; }
   // Whether the last read of `s` was stale or non-finite.
-  bool Faulty(SensorId s) const { return faulty_[static_cast<int>(s)]; }
+  bool Faulty(SensorId s) const { return seen_[static_cast<int>(s)].faulty; }
 
  private:
+  // What the checks remember of one sensor between reads.
+  struct Seen {
+    uint64_t seq = 0;
+    bool faulty = false;
+  };
   template <typename T>
-  SensorRead<T> Check(SensorId s, const std::optional<Reading<T>>& r, double max_age,
+  SensorRead<T> Check(SensorId s, Seen& seen, const std::optional<Reading<T>>& r, double max_age,
                       std::string_view name);
   Verdict Refuse(DiagId id, std::string reason);
   Verdict CheckActuator(const Request& r) const;
@@ -251,8 +257,9 @@ class Hal {
   HalConfig config_;
   DriveCommand last_drive_;
   std::vector<HalReport> reports_;
-  std::array<uint64_t, 6> last_seq_{};
-  std::array<bool, 6> faulty_{};
+  std::array<Seen, 6> seen_{};
+  // Devices are remembered by name.
+  std::map<std::string, Seen, std::less<>> devices_seen_;
   RequestId next_request_ = 1;
 };
 

@@ -38,12 +38,12 @@ struct SimConfig {
   double battery_hz = 1;    // battery readings
   // Noise. Odometry: each wheel's increment gets N(0, odo_sigma·√|d|) and a
   // per-run scale error N(0, odo_scale_sigma).
-  double odo_sigma = 0.003;        // m/√m
-  double odo_scale_sigma = 0.002;  // relative
-  double fix_sigma_xy = 0.01;      // m (seed 5.1.2: 1 cm)
-  double fix_sigma_h = 0.0035;     // rad (0.2°)
-  double camera_range = 10;        // m
-  double camera_fov = 1.0472;      // rad (60°) in total
+  double odo_sigma = 0.002;         // m/√m
+  double odo_scale_sigma = 0.0005;  // relative
+  double fix_sigma_xy = 0.01;       // m (seed 5.1.2: 1 cm)
+  double fix_sigma_h = 0.0035;      // rad (0.2°)
+  double camera_range = 10;         // m
+  double camera_fov = 1.0472;       // rad (60°) in total
   // Battery: full voltage (NaN: low_battery + 10 %), drain per metre driven
   // and per second, charging rate at the charger.
   double battery_full = std::numeric_limits<double>::quiet_NaN();

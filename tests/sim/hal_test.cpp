@@ -101,6 +101,11 @@ TEST(Hal, DeviceReadingsByName) {
   ASSERT_TRUE(g.ok());
   EXPECT_NEAR(g.value(), 0, 1);
   EXPECT_EQ(r.hal.ReadDevice("nosuch").status, hal::ReadStatus::Pending);
+  // Each device remembers its own sequence: reading another in between does
+  // not make an old reading new.
+  EXPECT_TRUE(r.hal.ReadDevice("battery").is_new);
+  EXPECT_FALSE(r.hal.ReadDevice("gyro").is_new);
+  EXPECT_FALSE(r.hal.ReadDevice("battery").is_new);
 }
 
 TEST(Hal, HarmfulDriveCommandsAreRefused) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sim_test_util.h"
+#include "simulator/pacer.h"
 #include "simulator/svg.h"
 #include "simulator/trace.h"
 
@@ -61,6 +62,13 @@ TEST(Trace, HeaderAndRows) {
             "0.100,1.0000,2.0000,90.000,0.3000,0.25000,1.5000,,0.0200\n"
             "0.200,1.0000,2.0000,0.000,0.3000,0.25000,,,\n");
   EXPECT_EQ(t.Rows(), 2u);
+}
+
+TEST(Pacer, WaitsForTheWallClock) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RealtimePacer pacer(10);  // ten times real time
+  pacer.Pace(0.2);          // 0.2 virtual seconds: at least 20 ms of wall clock
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(20));
 }
 
 }  // namespace

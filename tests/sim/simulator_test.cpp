@@ -59,16 +59,16 @@ TEST(Simulator, ReadingsArriveAtTheirRates) {
 }
 
 TEST(Simulator, DeadReckoningDriftsAndFixesCorrectIt) {
-  SimConfig cfg{.seed = 5};
-  cfg.odo_sigma = 0.01;
-  cfg.odo_scale_sigma = 0.01;
+  const SimConfig cfg{.seed = 5};  // the default noise
   Simulator odo_only(BundledWorld("open"), Robot("moro"), cfg);
   odo_only.Submit(1, {hal::RequestKind::LocMode, "odo", 0, {}, {}, {}});
   Simulator fixed(BundledWorld("open"), Robot("moro"), cfg);
   const double drift = DriveAndMeasure(odo_only, 60);
   const double corrected = DriveAndMeasure(fixed, 60);
+  RecordProperty("drift_m", std::to_string(drift));
+  RecordProperty("corrected_m", std::to_string(corrected));
   EXPECT_EQ(odo_only.CurrentLocMode(), hal::LocMode::Odo);
-  EXPECT_GT(drift, 0.1);       // 30 m of odometry alone drifts
+  EXPECT_GT(drift, 0.2);       // 30 m of odometry alone drifts (about 1 m on this seed)
   EXPECT_LT(corrected, 0.06);  // fixes every 0.5 s keep it within centimetres
   EXPECT_GT(odo_only.LatestOdometry()->value.distance, 25);
 }
