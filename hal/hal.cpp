@@ -169,12 +169,18 @@ Verdict Hal::Refuse(DiagId id, std::string reason) {
   return Verdict::Refuse(id, std::move(reason));
 }
 
+namespace {
+// Rounding slack on the limits, so a value computed to be exactly the
+// limit (a clipped curvature, a scaled speed) is not refused.
+constexpr double kLimitSlack = 1e-9;
+}  // namespace
+
 Verdict Hal::Drive(double speed, double curvature) {
-  if (!std::isfinite(speed) || std::abs(speed) > model_.max_speed) {
+  if (!std::isfinite(speed) || std::abs(speed) > model_.max_speed + kLimitSlack) {
     return Refuse(DiagId::RunSpeedAboveMax,
                   Fill(DiagId::RunSpeedAboveMax, speed, model_.max_speed));
   }
-  if (!std::isfinite(curvature) || std::abs(curvature) > model_.max_curvature) {
+  if (!std::isfinite(curvature) || std::abs(curvature) > model_.max_curvature + kLimitSlack) {
     return Refuse(DiagId::RunCurvatureAboveMax,
                   Fill(DiagId::RunCurvatureAboveMax, curvature, model_.max_curvature));
   }

@@ -105,6 +105,15 @@ SessionSummary SimSession::Summary() const {
   return s;
 }
 
+std::string SimSession::StatusLine() const {
+  const hal::Pose p = sim_.WorldToNav(sim_.TruePose());
+  return fmt::format(
+      "t={:.2f} s  x={:.2f} y={:.2f} h={:.1f}°  v={:.2f} m/s  c={:.3f} 1/m  {:.1f} V  {} "
+      "collisions",
+      sim_.Now(), p.x, p.y, Deg(p.h), sim_.Truth().speed, sim_.Truth().curvature,
+      sim_.BatteryVoltage(), sim_.CollisionCount());
+}
+
 std::string SimSession::EventsJsonLines() const {
   std::string out;
   for (const SimEvent& e : sim_.Events()) {

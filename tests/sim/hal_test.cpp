@@ -111,6 +111,7 @@ TEST(Hal, DeviceReadingsByName) {
 TEST(Hal, HarmfulDriveCommandsAreRefused) {
   Rig r;
   EXPECT_TRUE(r.hal.Drive(0.8, -1.333));
+  EXPECT_TRUE(r.hal.Drive(0.8 * (1 + 1e-15), -1.333));  // rounding at the limit is not a refusal
   const auto v = r.hal.Drive(0.9, 0);
   EXPECT_FALSE(v);
   EXPECT_EQ(v.id, DiagId::RunSpeedAboveMax);
@@ -120,7 +121,7 @@ TEST(Hal, HarmfulDriveCommandsAreRefused) {
   EXPECT_EQ(r.hal.Drive(std::nan(""), 0).id, DiagId::RunSpeedAboveMax);
   EXPECT_EQ(r.hal.Drive(0.1, INFINITY).id, DiagId::RunCurvatureAboveMax);
   // The refused commands never reached the robot.
-  EXPECT_DOUBLE_EQ(r.sim.Drive().speed, 0.8);
+  EXPECT_NEAR(r.sim.Drive().speed, 0.8, 1e-12);
   EXPECT_DOUBLE_EQ(r.sim.Drive().curvature, -1.333);
   EXPECT_EQ(r.hal.Reports().size(), 5u);
   r.hal.Stop();

@@ -89,6 +89,31 @@ TEST(Session, SummaryPlotAndEvents) {
   EXPECT_NE(ev.find("\"event\":\"collision\""), std::string::npos);
 }
 
+TEST(Session, EveryRobotStartsClearInEveryBundledWorld) {
+  for (std::string_view w : BundledWorldNames()) {
+    for (std::string_view r : BundledRobotNames()) {
+      SourceManager sm;
+      DiagnosticEngine d;
+      auto s = SimSession::Open(w, Robot(std::string(r)), {}, sm, d);
+      ASSERT_TRUE(s);
+      for (int i = 0; i < 100; ++i) (*s)->Tick();
+      EXPECT_EQ((*s)->Sim().CollisionCount(), 0u) << r << " in " << w;
+      EXPECT_TRUE((*s)->Hal().ReadScan().ok()) << r << " in " << w;
+    }
+  }
+}
+
+TEST(Session, StatusLine) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  auto s = SimSession::Open("open", Robot("moro"), {}, sm, d);
+  ASSERT_TRUE(s);
+  for (int i = 0; i < 123; ++i) (*s)->Tick();
+  const std::string line = (*s)->StatusLine();
+  EXPECT_EQ(line.rfind("t=1.23 s  x=0.00 y=0.00 h=0.0°  v=0.00 m/s", 0), 0u) << line;
+  EXPECT_NE(line.find("0 collisions"), std::string::npos) << line;
+}
+
 TEST(Session, RunsMuchFasterThanRealTime) {
   SourceManager sm;
   DiagnosticEngine d;
