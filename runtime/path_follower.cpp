@@ -13,6 +13,10 @@ FollowerConfig FollowerConfigFrom(const RobotModel& m) {
   c.controller = ControllerConfigFrom(m);
   c.speed = {m.max_speed, m.max_accel, c.controller.dt};
   c.plan = {m.max_curvature, kRefSpacing};
+  // The fix helps wherever the heading follows the curvature; an articulated
+  // vehicle's front body swings with its joint, and there pre-steering at a
+  // standstill turns it into the curve (bench/experiments/README.md).
+  c.saturation_fix = m.vehicle != VehicleKind::Articulated;
   return c;
 }
 

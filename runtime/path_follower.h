@@ -44,6 +44,8 @@ struct FollowerConfig {
   double max_deviation = 1.0;
 };
 
+// The limits of a robot model; saturation_fix on except for articulated
+// vehicles.
 FollowerConfig FollowerConfigFrom(const RobotModel& m);
 
 struct MotionCommand {

@@ -45,6 +45,16 @@ double ParamOr(const ObjectSpec* o, size_t i, double fallback) {
   return v;
 }
 
+// Where a found door is written: its centre moved this fraction of the
+// robot's length through the opening, so that `gotoxy(door)` ends with the
+// whole robot in the door rather than its reference point on the wall line.
+constexpr double kDoorGoalDepth = 0.5;
+
+motion::Pose2 DoorGoal(const RuntimeEnv& env, const motion::Pose2& centre) {
+  const double d = kDoorGoalDepth * env.Model().robot_length;
+  return {centre.x + d * std::cos(centre.h), centre.y + d * std::sin(centre.h), centre.h};
+}
+
 // The nearest door not reported before on `side` (0: either), within reach.
 std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan, int side,
                                      bool fresh) {
@@ -142,7 +152,8 @@ class SensorCmd : public Poller {
       auto door = NextDoor(env, scan.value(), s, true);
       if (!door) return CommandStatus::Running;
       env.ReportDoor(door->pose);
-      ctx.SetPose({door->pose.x, door->pose.y, door->pose.h});
+      const motion::Pose2 goal = DoorGoal(env, door->pose);
+      ctx.SetPose({goal.x, goal.y, goal.h});
       ctx.SetValue(door->width);
       ctx.SetDist(door->distance);
       return CommandStatus::Done;
@@ -173,7 +184,7 @@ class FindTargetCmd : public Poller {
       auto scan = env.Hal().ReadScan();
       if (Faulty(scan)) return Fail(ctx, FaultNote(scan, "scanner"));
       if (scan.ok()) {
-        if (auto d = NextDoor(env, scan.value(), 0, false)) found = d->pose;
+        if (auto d = NextDoor(env, scan.value(), 0, false)) found = DoorGoal(env, d->pose);
       }
     } else {
       SensorFault fault;

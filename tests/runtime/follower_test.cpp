@@ -150,6 +150,47 @@ TEST(Follower, LosingThePathFailsCleanly) {
   EXPECT_DOUBLE_EQ(r.commands.back().speed, 0);
 }
 
+TEST(UseGoalpos, PlansFromThePreviousGoalNotTheMeasuredPose) {
+  // goahead(2) is broken off at about 1.5 m. The next gotorelxy(2, 0) from
+  // the measured pose ends near 3.6 m; with use(goalpos) it plans from the
+  // previous goal and ends at 4 m.
+  const VehicleParams moro;
+  Unicycle car{moro, {}};
+  const Plan first = PlanGoahead({}, 2.0, 1, PlanLimits{});
+  PathFollower f(first, ConfigFor(moro));
+  f.SetSpeed(0.5);
+  for (int i = 0; i < 500 && f.status() == FollowStatus::Running; ++i) {
+    if (car.pose.x >= 1.5) f.Halt();
+    car.Step(f.Tick(car.State()), kDt);
+  }
+  ASSERT_EQ(f.status(), FollowStatus::Halted);
+  auto from_measured = PlanGotoRelXY(car.pose, 2, 0, std::nullopt, false, 1, PlanLimits{});
+  auto from_goal = PlanGotoRelXY(first.goal, 2, 0, std::nullopt, false, 1, PlanLimits{});
+  ASSERT_TRUE(from_measured.ok() && from_goal.ok());
+  EXPECT_NEAR(from_goal->goal.x, 4.0, 1e-9);
+  EXPECT_NEAR(from_goal->segments[0].Start().x, 2.0, 1e-9);
+  EXPECT_LT(from_measured->goal.x, 3.8);
+  EXPECT_GT(from_measured->goal.x, 3.4);
+}
+
+TEST(Turn, Figure20ReverseTurnIsDrivenBackwards) {
+  // Speed(-0.3) Turn(d=-90,c=1): backs up along the arc to heading −90°.
+  const VehicleParams moro;
+  Unicycle car{moro, {}};
+  auto plan = PlanTurn({}, -90, 1, SpeedSign(-0.3), PlanLimits{});
+  ASSERT_TRUE(plan.ok());
+  auto cfg = ConfigFor(moro);
+  cfg.saturation_fix = true;  // pre-steer: the arc starts at curvature 1
+  PathFollower f(*plan, cfg);
+  f.SetSpeed(0.3);
+  const auto r = Drive(car, f);
+  ASSERT_TRUE(r.done);
+  for (const auto& c : r.commands) EXPECT_LE(c.speed, 0);
+  EXPECT_LT(Distance(r.final_pose, plan->goal), 0.05);
+  EXPECT_NEAR(r.final_pose.h, -kPi / 2, 0.05);
+  EXPECT_LT(r.max_deviation, 0.05);
+}
+
 TEST(AdvanceStop, StopsShort) {
   const VehicleParams moro;
   Unicycle car{moro, {}};
