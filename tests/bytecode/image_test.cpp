@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "grammar/limits.h"
 #include "sample_program.h"
 
 namespace ilmr {
@@ -87,6 +88,19 @@ TEST(Image, ReadImageVerifies) {
   Program p = testing::SampleProgram();
   p.main_block = 99;
   EXPECT_THAT(ReadError(WriteImage(p)), HasSubstr("main block 99"));
+}
+
+}  // namespace
+}  // namespace ilmr
+
+namespace ilmr {
+namespace {
+
+TEST(Image, SizeAtTheLimitIsParsedAndOnePastIsRefused) {
+  std::vector<uint8_t> big(limits::kMaxImageBytes + 1, 0);
+  EXPECT_THAT(ReadError(big), ::testing::HasSubstr("the limit is"));
+  big.pop_back();
+  EXPECT_THAT(ReadError(big), ::testing::HasSubstr("bad magic"));
 }
 
 }  // namespace

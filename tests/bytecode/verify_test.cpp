@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 
+#include "grammar/limits.h"
 #include "sample_program.h"
 
 namespace ilmr {
@@ -148,6 +149,33 @@ TEST(Verify, RejectsWrongSkillArgumentCountAndRecursion) {
 TEST(Verify, RejectsExpressionThatIsABlockEntry) {
   EXPECT_THAT(Reject([](Program& p) { p.sites[0].args[0].index = p.blocks[1].entry; }),
               HasSubstr("is the entry of block 1"));
+}
+
+}  // namespace
+}  // namespace ilmr
+
+namespace ilmr {
+namespace {
+
+// main: PushK 0 ×n; Pop ×n; End
+Program DeepStack(uint32_t n) {
+  Program p;
+  p.files = {"deep.ilmr"};
+  p.strings = {"main"};
+  p.constants = {0};
+  for (uint32_t i = 0; i < n; ++i) p.code.insert(p.code.end(), {uint32_t(OpCode::PushK), 0});
+  for (uint32_t i = 0; i < n; ++i) p.code.push_back(uint32_t(OpCode::Pop));
+  p.code.push_back(uint32_t(OpCode::End));
+  p.blocks = {BlockInfo{0, BlockKind::Main, -1, 0, {}, false}};
+  p.main_block = 0;
+  return p;
+}
+
+TEST(Verify, StackDepthAtTheLimitAndOnePast) {
+  EXPECT_TRUE(Verify(DeepStack(limits::kMaxStackDepth)).ok());
+  auto r = Verify(DeepStack(limits::kMaxStackDepth + 1));
+  ASSERT_FALSE(r.ok());
+  EXPECT_THAT(r.error(), ::testing::HasSubstr("stack depth exceeds 512"));
 }
 
 }  // namespace
