@@ -148,6 +148,10 @@ sim::Vec2 ToWorld(const sim::Simulator& sim, double x, double y) {
 // Everything that runs: simulator, HAL, runtime, VM, and what is recorded.
 class Session {
  public:
+  ~Session() {
+    // The VM may end what still runs when destroyed: nothing to trace then.
+    if (vm_) vm_->SetTrace(nullptr);
+  }
   Session(const RunOptions& o, Loaded& l)
       : opts_(o),
         loaded_(l),
