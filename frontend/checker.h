@@ -46,7 +46,8 @@
 //  - Identifier: `word` is a model identifier; const_value its value,
 //    is_const true.
 //  - Name: `word` is the free name (path, saved position, init subsystem).
-//  - Text: `text` is the raw break text (value null).
+//  - Text: `text` is the raw break text (value null). A bare `break` is form
+//    0 with no arguments.
 // Arguments of a skill call: role Variable (a bare variable name, `word`
 // set) or Number (any other expression, folded as above); param is the index
 // of the skill parameter it binds (positional order, or by `key` = param
@@ -58,11 +59,14 @@
 //
 // Names
 //  - CheckResult::variables lists every global variable of the task (bound,
-//    assigned, saved with savepos, or read), in order of first appearance in
-//    the task's main level, then in its skills. A Name/Field expression or a
-//    Variable argument whose name is not in it is a model constant listed in
-//    CheckResult::constants — except inside a skill body, where a name equal
-//    to one of that skill's params is the parameter (a local of the call).
+//    assigned or saved with savepos), in order of first appearance: the
+//    task's main level, then its own skills, then the library skills it
+//    reaches (table order). Variable arguments and Field expressions always
+//    name a variable. A Name expression (in a Number argument, a condition
+//    or an assignment) whose name is not in `variables` is a model constant
+//    listed in CheckResult::constants. Inside a skill body, a name equal to
+//    one of that skill's params is the parameter (a local of the call),
+//    before either rule.
 //  - `savepos(name)` defines `name` as a variable holding the saved pose.
 //  - Lines inside `check … checkend` are checked like the rest; the lowering
 //    skips them (it must still not run them).
