@@ -46,6 +46,9 @@ Result<std::vector<std::string>> SkillFiles(const std::string& dir) {
 
 int SkillTable::Add(const SkillDef* def, const SourceManager& sm, DiagnosticEngine& diags) {
   if (def == nullptr || def->name.empty()) return -1;
+  if (FindCommand(def->name)) {
+    diags.Emit(DiagId::CheckSkillNamedLikeCommand, def->name_range, def->name);
+  }
   int first = Find(def->name);
   if (first >= 0) {
     const SkillDef& old = At(first);
