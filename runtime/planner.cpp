@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 namespace ilmr::motion {
 
@@ -24,9 +26,20 @@ void AppendSegment(Plan& plan, RefPath segment) {
   }
 }
 
-Plan PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
-                 const PlanLimits& lim) {
+namespace {
+
+std::string TooLong(std::string_view what, double length) {
+  return fmt::format("{} of {:.1f} m is longer than the {:.0f} m one movement may plan", what,
+                     length, kMaxPathLength);
+}
+
+}  // namespace
+
+Result<Plan> PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
+                         const PlanLimits& lim) {
   const double dist = d.value_or(kOpenEndedLength);
+  if (!std::isfinite(dist)) return Error{"goahead with a non-finite distance"};
+  if (std::abs(dist) > kMaxPathLength) return Error{TooLong("goahead", std::abs(dist))};
   const int dir = (dist < 0 ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
   Plan plan;
   plan.goal = start;
@@ -109,10 +122,12 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
   }
   const int dir = speed_sign < 0 ? -1 : 1;
   const double a = Deg2Rad(angle_deg);
+  const double length = std::abs(a) / std::abs(curvature);
+  if (length > kMaxPathLength) return Error{TooLong("the turn's arc", length)};
   const double c = (a < 0 ? -1 : 1) * dir * std::abs(curvature);
   Plan plan;
   plan.goal = start;
-  AppendSegment(plan, ArcPath(start, c, std::abs(a) / std::abs(curvature), dir, lim.spacing));
+  AppendSegment(plan, ArcPath(start, c, length, dir, lim.spacing));
   return plan;
 }
 
@@ -123,6 +138,8 @@ Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<do
   if (Distance(start.x, start.y, x, y) < 1e-3) {
     return Error{fmt::format("goal ({:.2f}, {:.2f}) is the current position", x, y)};
   }
+  const double trajdist = Distance(start.x, start.y, x, y);
+  if (trajdist > kMaxPathLength) return Error{TooLong("the way to the goal", trajdist)};
   const double bearing = std::atan2(y - start.y, x - start.x);
   const Pose2 goal{x, y, h_deg ? WrapAngle(Deg2Rad(*h_deg)) : TravelHeading(bearing, dir)};
   RefPath path = BezierPath(start, goal, dir, lim);
@@ -152,6 +169,11 @@ Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool b
   for (const Point2& p : pts) {
     if (!Finite({p.x, p.y})) return Error{"followpath over a path with a non-finite point"};
   }
+  double length = 0;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    length += Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+  }
+  if (length > kMaxPathLength) return Error{TooLong("the path", length)};
   if (backwards) std::reverse(pts.begin(), pts.end());
   const int dir = (reverse ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
   RefPath path = PolylinePath(pts, dir, lim.spacing);

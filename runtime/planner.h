@@ -29,6 +29,10 @@ inline constexpr int kMaxReverseSteps = 160;
 // (ExtendOpenEnded) while the command runs.
 inline constexpr double kOpenEndedLength = 20.0;  // m
 
+// The longest path one movement may plan (m): 20,000 reference points. A
+// goahead(1e9) from a variable must be refused, not allocate gigabytes.
+inline constexpr double kMaxPathLength = 1000.0;
+
 struct PlanLimits {
   double max_curvature = 1.333;  // 1/m
   double spacing = kRefSpacing;  // m
@@ -56,15 +60,17 @@ inline int SpeedSign(double speed) {
 
 // goahead(d): a straight d metres (negative = backwards; a negative speed
 // reverses the direction again). Without d: an open-ended straight.
-Plan PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
-                 const PlanLimits& lim);
+// Refused: non-finite d, |d| beyond kMaxPathLength.
+Result<Plan> PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
+                         const PlanLimits& lim);
 // Lengthens an open-ended goahead so at least kOpenEndedLength is left.
 void ExtendOpenEnded(Plan& plan, double remaining, const PlanLimits& lim);
 
 // turn(d=angle_deg, c=curvature): the exact arc turning the heading by the
 // angle (positive left) with |c|; with a negative speed it reverses along the
 // arc (turn(d=-90,c=1) after speed(-0.3) backs up turning right). Refused:
-// c = 0, |c| beyond the maximum, non-finite values.
+// c = 0, |c| beyond the maximum, non-finite values, an arc longer than
+// kMaxPathLength.
 Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, int speed_sign,
                       const PlanLimits& lim);
 
@@ -72,7 +78,8 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
 // goal (h in degrees; without h the goal heading is the bearing from the start
 // to the goal). A path whose curvature exceeds the maximum is refused unless
 // `allow_reverse`: then the robot first backs up turning towards the goal
-// until the path from there is admissible.
+// until the path from there is admissible. A goal farther than
+// kMaxPathLength is refused.
 Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
                         bool allow_reverse, int speed_sign, const PlanLimits& lim);
 // gotorelxy: x ahead and y left of the start pose, h relative to its heading.
@@ -81,7 +88,8 @@ Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::option
 
 // followpath(points[, reverse][, backwards]): `backwards` follows the points
 // from the last to the first; `reverse` drives backwards (a negative speed
-// flips it again). Refused: fewer than two distinct points.
+// flips it again). Refused: fewer than two distinct points, non-finite
+// points, a polyline longer than kMaxPathLength.
 Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
                             int speed_sign, const PlanLimits& lim);
 

@@ -283,7 +283,7 @@ constexpr double kTest5Curvature = 0.5;
 constexpr double kTest5Speed = 0.3;
 
 Plan PlanMove(const Move& m, const Pose2& from, const PlanLimits& lim) {
-  if (!m.turn) return PlanGoahead(from, m.value, 1, lim);
+  if (!m.turn) return *PlanGoahead(from, m.value, 1, lim);
   return *PlanTurn(from, m.value, kTest5Curvature, 1, lim);
 }
 

@@ -98,7 +98,7 @@ INSTANTIATE_TEST_SUITE_P(ForwardsAndReverse, Tracking, ::testing::Values(1, -1))
 TEST(Tracking, RecoversFromAnOffset) {
   const VehicleParams moro;
   Unicycle car{moro, {0, 0.3, 0}};
-  const Plan plan = PlanGoahead({0, 0, 0}, 6, 1, PlanLimits{});
+  const Plan plan = *PlanGoahead({0, 0, 0}, 6, 1, PlanLimits{});
   PathFollower f(plan, ConfigFor(moro));
   f.SetSpeed(0.4);
   const auto r = Drive(car, f);

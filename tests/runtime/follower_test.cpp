@@ -32,7 +32,7 @@ TEST(SpeedProfile, NeverExceedsMaxAccelAndEndsAtZero) {
   const VehicleParams moro;
   for (double v : {0.2, 0.8}) {
     Unicycle car{moro, {}};
-    PathFollower f(PlanGoahead({}, 2.0, 1, PlanLimits{}), ConfigFor(moro));
+    PathFollower f(*PlanGoahead({}, 2.0, 1, PlanLimits{}), ConfigFor(moro));
     f.SetSpeed(v);
     const auto r = Drive(car, f);
     ASSERT_TRUE(r.done);
@@ -57,7 +57,7 @@ TEST(SpeedProfile, NextSpeedBrakesForTheEnd) {
 TEST(Halt, DeceleratesNeverJumps) {
   const VehicleParams moro;
   Unicycle car{moro, {}};
-  PathFollower f(PlanGoahead({}, 10.0, 1, PlanLimits{}), ConfigFor(moro));
+  PathFollower f(*PlanGoahead({}, 10.0, 1, PlanLimits{}), ConfigFor(moro));
   f.SetSpeed(0.8);
   std::vector<MotionCommand> cmds;
   for (int i = 0; i < 40; ++i) cmds.push_back(f.Tick(car.State())), car.Step(cmds.back(), kDt);
@@ -115,10 +115,10 @@ TEST(Linking, TwoAndThreeMovementsWithoutStopping) {
   const PlanLimits lim;
   const auto next = [&](int i, const Pose2& from) {
     if (i == 1) return *PlanTurn(from, 90, 0.5, 1, lim);
-    return PlanGoahead(from, 1.0, 1, lim);
+    return *PlanGoahead(from, 1.0, 1, lim);
   };
   for (int count : {2, 3}) {
-    const LinkRun r = DriveLinked(PlanGoahead({}, 1.2, 1, lim), count, next, 0.5);
+    const LinkRun r = DriveLinked(*PlanGoahead({}, 1.2, 1, lim), count, next, 0.5);
     ASSERT_TRUE(r.done) << count;
     // Around each link the robot keeps its set speed: no stop in between.
     ASSERT_EQ(r.link_ticks.size(), static_cast<size_t>(count - 1));
@@ -135,7 +135,7 @@ TEST(Linking, TwoAndThreeMovementsWithoutStopping) {
 }
 
 TEST(Follower, WholePlanIsAheadBeforeTheFirstTick) {
-  const PathFollower f(PlanGoahead({}, 1.2, 1, PlanLimits{}), ConfigFor(VehicleParams{}));
+  const PathFollower f(*PlanGoahead({}, 1.2, 1, PlanLimits{}), ConfigFor(VehicleParams{}));
   EXPECT_NEAR(f.RemainingLength(), 1.2, 1e-9);
   EXPECT_NEAR(f.Rest().Length(), 1.2, 1e-9);
 }
@@ -143,7 +143,7 @@ TEST(Follower, WholePlanIsAheadBeforeTheFirstTick) {
 TEST(Follower, LosingThePathFailsCleanly) {
   const VehicleParams moro;
   Unicycle car{moro, {0, 3, 0}};
-  PathFollower f(PlanGoahead({}, 5, 1, PlanLimits{}), ConfigFor(moro));
+  PathFollower f(*PlanGoahead({}, 5, 1, PlanLimits{}), ConfigFor(moro));
   const auto r = Drive(car, f);
   EXPECT_EQ(f.status(), FollowStatus::Failed);
   EXPECT_NE(f.failure().find("from its path"), std::string::npos) << f.failure();
@@ -156,7 +156,7 @@ TEST(UseGoalpos, PlansFromThePreviousGoalNotTheMeasuredPose) {
   // previous goal and ends at 4 m.
   const VehicleParams moro;
   Unicycle car{moro, {}};
-  const Plan first = PlanGoahead({}, 2.0, 1, PlanLimits{});
+  const Plan first = *PlanGoahead({}, 2.0, 1, PlanLimits{});
   PathFollower f(first, ConfigFor(moro));
   f.SetSpeed(0.5);
   for (int i = 0; i < 500 && f.status() == FollowStatus::Running; ++i) {
@@ -194,7 +194,7 @@ TEST(Turn, Figure20ReverseTurnIsDrivenBackwards) {
 TEST(AdvanceStop, StopsShort) {
   const VehicleParams moro;
   Unicycle car{moro, {}};
-  PathFollower f(AdvanceStop(PlanGoahead({}, 3.0, 1, PlanLimits{}), 0.8), ConfigFor(moro));
+  PathFollower f(AdvanceStop(*PlanGoahead({}, 3.0, 1, PlanLimits{}), 0.8), ConfigFor(moro));
   f.SetSpeed(0.5);
   const auto r = Drive(car, f);
   ASSERT_TRUE(r.done);
@@ -249,7 +249,7 @@ TEST(Goahead, OpenEndedKeepsGoingUntilHalted) {
   Unicycle car{moro, {}};
   auto cfg = ConfigFor(moro);
   cfg.open_ended = true;
-  PathFollower f(PlanGoahead({}, std::nullopt, 1, cfg.plan), cfg);
+  PathFollower f(*PlanGoahead({}, std::nullopt, 1, cfg.plan), cfg);
   f.SetSpeed(0.8);
   for (int i = 0; i < 600; ++i) car.Step(f.Tick(car.State()), kDt);
   EXPECT_EQ(f.status(), FollowStatus::Running);

@@ -115,11 +115,29 @@ TEST(Turn, RefusesHarmfulCurvature) {
 
 TEST(Goahead, NegativeDistanceOrSpeedDrivesBackwards) {
   const PlanLimits lim;
-  EXPECT_EQ(PlanGoahead({}, -1.45, 1, lim).segments[0].direction, -1);
-  EXPECT_EQ(PlanGoahead({}, 1.0, -1, lim).segments[0].direction, -1);
-  const Plan p = PlanGoahead({0, 0, kPi / 2}, -1.45, 1, lim);
+  EXPECT_EQ(PlanGoahead({}, -1.45, 1, lim)->segments[0].direction, -1);
+  EXPECT_EQ(PlanGoahead({}, 1.0, -1, lim)->segments[0].direction, -1);
+  const Plan p = *PlanGoahead({0, 0, kPi / 2}, -1.45, 1, lim);
   EXPECT_NEAR(p.goal.y, -1.45, 1e-9);
   EXPECT_NEAR(p.goal.h, kPi / 2, 1e-9);
+}
+
+TEST(Limits, HugeOrNonFiniteMovementsAreRefused) {
+  const PlanLimits lim;
+  EXPECT_TRUE(PlanGoahead({}, kMaxPathLength, 1, lim).ok());
+  auto far = PlanGoahead({}, kMaxPathLength + 1, 1, lim);
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.error().find("longer than"), std::string::npos) << far.error();
+  EXPECT_FALSE(PlanGoahead({}, 1e300, 1, lim).ok());
+  EXPECT_FALSE(PlanGoahead({}, NAN, 1, lim).ok());
+  EXPECT_FALSE(PlanGoahead({}, -INFINITY, 1, lim).ok());
+  EXPECT_FALSE(PlanTurn({}, 1e9, 0.01, 1, lim).ok());
+  EXPECT_FALSE(PlanGotoXY({}, 1e7, 0, std::nullopt, true, 1, lim).ok());
+  EXPECT_FALSE(PlanGotoXY({}, INFINITY, 0, std::nullopt, true, 1, lim).ok());
+  const std::vector<Point2> long_path{{0, 0}, {800, 0}, {800, 800}};
+  EXPECT_FALSE(PlanFollowPath(long_path, false, false, 1, lim).ok());
+  const std::vector<Point2> bad{{0, 0}, {NAN, 1}};
+  EXPECT_FALSE(PlanFollowPath(bad, false, false, 1, lim).ok());
 }
 
 TEST(GotoRelXY, IsRelativeToThePose) {
@@ -132,11 +150,11 @@ TEST(GotoRelXY, IsRelativeToThePose) {
 
 TEST(Linking, JoinsTwoAndThreePathsContinuously) {
   const PlanLimits lim;
-  Plan p = PlanGoahead({0, 0, 0}, 1.2, 1, lim);
+  Plan p = *PlanGoahead({0, 0, 0}, 1.2, 1, lim);
   auto t = PlanTurn(p.goal, 90, 0.5, 1, lim);
   ASSERT_TRUE(t.ok());
   Plan two = LinkPlans(p, *t);
-  auto g = PlanGoahead(two.goal, 1.0, 1, lim);
+  auto g = *PlanGoahead(two.goal, 1.0, 1, lim);
   Plan three = LinkPlans(two, g);
   ASSERT_EQ(two.segments.size(), 1u);
   ASSERT_EQ(three.segments.size(), 1u);
@@ -160,10 +178,10 @@ TEST(Linking, TailStartsWhereTheRobotIs) {
 
 TEST(AdvanceStop, TrimsThePlanEnd) {
   const PlanLimits lim;
-  const Plan p = AdvanceStop(PlanGoahead({0, 0, 0}, 2.0, 1, lim), 0.5);
+  const Plan p = AdvanceStop(*PlanGoahead({0, 0, 0}, 2.0, 1, lim), 0.5);
   EXPECT_NEAR(p.Length(), 1.5, 1e-9);
   EXPECT_NEAR(p.goal.x, 1.5, 1e-9);
-  const Plan all = AdvanceStop(PlanGoahead({0, 0, 0}, 2.0, 1, lim), 5);
+  const Plan all = AdvanceStop(*PlanGoahead({0, 0, 0}, 2.0, 1, lim), 5);
   EXPECT_NEAR(all.Length(), 0, 1e-9);
 }
 
