@@ -110,6 +110,18 @@ MotionCommand PathFollower::Tick(const VehicleState& s) {
   if (cfg_.open_ended && seg_ + 1 == plan_.segments.size()) {
     ExtendOpenEnded(plan_, progress_.remaining, cfg_.plan);
   }
+  const bool finite = std::isfinite(s.pose.x) && std::isfinite(s.pose.y) &&
+                      std::isfinite(s.pose.h) && std::isfinite(s.speed) &&
+                      std::isfinite(s.curvature);
+  if (!finite) {
+    // Never steer on a non-finite reading: stop on the last good curvature.
+    if (failure_.empty()) failure_ = "the measured pose, speed or curvature is not finite; stopped";
+    halting_ = true;
+    v_mag_ = std::max(0.0, v_mag_ - cfg_.speed.max_accel * cfg_.speed.dt);
+    const MotionCommand cmd{plan_.segments[seg_].direction * v_mag_, decision_.curvature};
+    NextSegmentIfDone(s);
+    return cmd;
+  }
   const RefPath& path = plan_.segments[seg_];
   progress_ = FindProgress(path, s.pose, progress_.index);
   max_deviation_ = std::max(max_deviation_, progress_.deviation);

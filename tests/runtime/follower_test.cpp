@@ -150,6 +150,26 @@ TEST(Follower, LosingThePathFailsCleanly) {
   EXPECT_DOUBLE_EQ(r.commands.back().speed, 0);
 }
 
+TEST(Follower, NonFiniteStateStopsByDeceleratingAndFails) {
+  const VehicleParams moro;
+  Unicycle car{moro, {}};
+  PathFollower f(*PlanGoahead({}, 5, 1, PlanLimits{}), ConfigFor(moro));
+  f.SetSpeed(0.5);
+  std::vector<MotionCommand> cmds;
+  for (int i = 0; i < 30; ++i) cmds.push_back(f.Tick(car.State())), car.Step(cmds.back(), kDt);
+  for (int i = 0; i < 30 && f.status() == FollowStatus::Running; ++i) {
+    VehicleState s = car.State();
+    s.pose.x = NAN;
+    cmds.push_back(f.Tick(s));
+    EXPECT_TRUE(std::isfinite(cmds.back().speed) && std::isfinite(cmds.back().curvature));
+    car.Step(cmds.back(), kDt);
+  }
+  EXPECT_EQ(f.status(), FollowStatus::Failed);
+  EXPECT_NE(f.failure().find("not finite"), std::string::npos) << f.failure();
+  ExpectAccelWithin(cmds, moro.max_accel);
+  EXPECT_DOUBLE_EQ(cmds.back().speed, 0);
+}
+
 TEST(UseGoalpos, PlansFromThePreviousGoalNotTheMeasuredPose) {
   // goahead(2) is broken off at about 1.5 m. The next gotorelxy(2, 0) from
   // the measured pose ends near 3.6 m; with use(goalpos) it plans from the
