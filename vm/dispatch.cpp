@@ -7,6 +7,7 @@
 // fiber with a runtime error instead.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vm/vm.h"
@@ -41,6 +42,13 @@ uint64_t WaitTicks(double seconds, double hz) {
 
 }  // namespace
 
+bool Vm::GrowStack(Fiber& f) {
+  size_t n = f.stack.size();
+  if (n >= kMaxStack) return false;
+  f.stack.resize(std::min<size_t>(kMaxStack, n < 8 ? 16 : 2 * n));
+  return true;
+}
+
 ExecStatus Vm::Execute(Fiber& f) {
   const uint32_t* code = prog_->code.data();
   const auto code_size = static_cast<uint32_t>(prog_->code.size());
@@ -49,7 +57,7 @@ ExecStatus Vm::Execute(Fiber& f) {
   VarFields* vars = vars_.data();
   const auto nvars = static_cast<uint32_t>(vars_.size());
   double* stack = f.stack.data();
-  const auto cap = static_cast<uint32_t>(f.stack.size());
+  auto cap = static_cast<uint32_t>(f.stack.size());
   const bool expr_mode = &f == &scratch_;
   const uint32_t budget = config_.instructions_per_tick;
   uint32_t pc = f.pc;
@@ -72,10 +80,14 @@ ExecStatus Vm::Execute(Fiber& f) {
 #define A(i) code[pc + 1 + (i)]
 #define NEED(n) \
   if (sp < (n)) FAIL("value stack underflow at code {}", pc)
-#define PUSH(v)                                                 \
-  do {                                                          \
-    if (sp >= cap) FAIL("value stack overflow at code {}", pc); \
-    stack[sp++] = (v);                                          \
+#define PUSH(v)                                                       \
+  do {                                                                \
+    if (sp >= cap) {                                                  \
+      if (!GrowStack(f)) FAIL("value stack overflow at code {}", pc); \
+      stack = f.stack.data();                                         \
+      cap = static_cast<uint32_t>(f.stack.size());                    \
+    }                                                                 \
+    stack[sp++] = (v);                                                \
   } while (0)
 #define BINARY(expr)          \
   do {                        \

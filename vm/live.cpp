@@ -92,7 +92,11 @@ bool LiveSession::IsImmediateControl(const Ast& fragment) {
 }
 
 LineResult LiveSession::Accept(std::string text) {
-  FileId file = sm_.Add(fmt::format("live:{}", ++fragments_), text);
+  // One file name for every fragment: LowerAppend indexes Program::files by
+  // name on each call, so a name per line would make each append slower
+  // than the last. Positions are fragment-local; the input event says which.
+  ++fragments_;
+  FileId file = sm_.Add("<live>", text);
   DiagnosticEngine diags;
   Ast fragment = Parse(sm_, file, diags);
   bool unclosed = false;
@@ -140,7 +144,7 @@ LineResult LiveSession::Accept(std::string text) {
   vm_->ProgramGrew(ar.continued, ar.main_continued);
   SourcePos pos;
   pos.line = 1;
-  vm_->EmitInput(true, std::string(sm_.File(file).LineText(1)), pos);
+  vm_->EmitInput(true, fmt::format("#{}: {}", fragments_, sm_.File(file).LineText(1)), pos);
   r.message = "accepted";
   return r;
 }

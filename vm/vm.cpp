@@ -12,9 +12,8 @@ namespace ilmr {
 namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
-// Value stack of one fiber: the verifier bounds expression depth by
-// limits::kMaxExprDepth; two operands per level leave room.
-constexpr uint32_t kStackCapacity = 4 * limits::kMaxExprDepth + 8;
+// Initial value stack of a fiber; Execute grows it up to Vm::kMaxStack.
+constexpr uint32_t kStackCapacity = 16;
 
 bool Alive(const CommandRecord& r) {
   return r.state != CommandState::Ended;
@@ -164,9 +163,10 @@ void Vm::RunFibers() {
       if (Ready(f)) RunFiber(f);
     }
     if (again_.empty()) break;
-    std::vector<uint32_t> woken;
-    woken.swap(again_);
-    for (uint32_t id : woken) {
+    // Two buffers swapped, so waking allocates nothing after the first ticks.
+    woken_.clear();
+    woken_.swap(again_);
+    for (uint32_t id : woken_) {
       Fiber& f = *fibers_[id];
       f.queued_again = false;
       if (f.state == FiberState::Join && Ready(f)) RunFiber(f);

@@ -113,6 +113,10 @@ enum class ExecStatus : uint8_t { Yield, Returned, Error };
 
 class Vm {
  public:
+  // Value stacks start small and grow up to kMaxStack: the deepest
+  // expression (limits::kMaxExprDepth) plus a skill call's arguments.
+  static constexpr size_t kMaxStack = 2 * limits::kMaxExprDepth + limits::kMaxArguments + 8;
+
   explicit Vm(const CommandRegistry& registry, VmConfig config = {});
   ~Vm();
   Vm(const Vm&) = delete;
@@ -163,6 +167,7 @@ class Vm {
  private:
   friend class DispatchAccess;
   ExecStatus Execute(Fiber& f);  // dispatch.cpp: the one long function
+  bool GrowStack(Fiber& f);
 
   // fibers
   uint32_t NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t binding = -1);
@@ -227,6 +232,7 @@ class Vm {
   std::vector<uint32_t> free_fibers_;
   std::vector<uint32_t> live_;       // fiber ids in creation order
   std::vector<uint32_t> again_;      // woken during this tick's pass
+  std::vector<uint32_t> woken_;      // the batch of again_ being run
   std::vector<bool> block_entered_;  // live: blocks some fiber has run
   bool in_pass_ = false;
   std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order

@@ -722,3 +722,46 @@ TEST(Trace, JsonLinesFormHasTheFields) {
 
 }  // namespace
 }  // namespace ilmr::test
+
+namespace ilmr::test {
+namespace {
+
+// The value stack starts small and grows to Vm::kMaxStack; one push past it
+// is a runtime error, not a crash.
+TEST(Limits, ValueStackGrowsToItsLimitAndNoFurther) {
+  for (size_t depth : {Vm::kMaxStack, Vm::kMaxStack + 1}) {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    uint32_t one = a.K(1);
+    for (size_t i = 0; i < depth; ++i) a.Op(b, OpCode::PushK, {one});
+    for (size_t i = 1; i < depth; ++i) a.Op(b, OpCode::Add);
+    a.Op(b, OpCode::StoreV, {a.Var("sum")});
+    a.End(b);
+    Harness h(a.Finish());
+    EXPECT_TRUE(h.Run(5));
+    if (depth == Vm::kMaxStack) {
+      EXPECT_EQ(h.Value("sum"), static_cast<double>(depth));
+      EXPECT_EQ(h.Count(EventKind::RuntimeError), 0);
+    } else {
+      EXPECT_EQ(h.Count(EventKind::RuntimeError), 1);
+    }
+  }
+}
+
+// Skill calls nest up to limits::kMaxSkillDepth at run time.
+TEST(Limits, SkillDepthIsBounded) {
+  Asm a;
+  uint32_t sk = a.Skill("deep", 0, 10);
+  a.CallSkill(sk, 0, {});
+  a.End(sk);
+  uint32_t b = a.TopBlock(1);
+  a.CallSkill(b, 0, {});
+  a.End(b);
+  Harness h(a.Finish());
+  EXPECT_TRUE(h.Run(10));
+  EXPECT_EQ(h.Count(EventKind::BlockStarted, "deep"), limits::kMaxSkillDepth);
+  EXPECT_EQ(h.Count(EventKind::RuntimeError), 1);
+}
+
+}  // namespace
+}  // namespace ilmr::test

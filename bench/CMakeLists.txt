@@ -1,0 +1,19 @@
+# bench/: Google Benchmark figures of the VM (bench/README.md records them
+# with the commands that reproduce them). Not run by ctest.
+add_executable(ilmr_vm_bench vm_bench.cpp)
+target_link_libraries(ilmr_vm_bench PRIVATE ilmr_vm benchmark::benchmark)
+if(TARGET ilmr_live)
+  target_link_libraries(ilmr_vm_bench PRIVATE ilmr_live)
+  target_compile_definitions(ilmr_vm_bench PRIVATE ILMR_HAVE_LIVE=1)
+endif()
+find_library(LUA54 lua5.4)
+if(LUA54 AND EXISTS /usr/include/lua5.4/lua.h)
+  target_include_directories(ilmr_vm_bench PRIVATE /usr/include/lua5.4)
+  target_link_libraries(ilmr_vm_bench PRIVATE ${LUA54})
+  target_compile_definitions(ilmr_vm_bench PRIVATE ILMR_HAVE_LUA=1)
+endif()
+
+# The seed-experiment reproductions live beside the VM benchmarks.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt")
+  add_subdirectory(experiments)
+endif()
