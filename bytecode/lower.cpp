@@ -67,8 +67,8 @@ struct NameRef {
 
 class Lowerer {
  public:
-  Lowerer(Program& p, const SkillTable& skills, const CheckResult& check, const RobotModel& model,
-          const SourceManager& sm);
+  Lowerer(Program& p, LowerCache& cache, const SkillTable& skills, const CheckResult& check,
+          const RobotModel& model, const SourceManager& sm);
 
   // Block bodies a Lowerer can queue.
   struct Work {
@@ -134,20 +134,46 @@ class Lowerer {
   const SourceManager& sm_;
   std::deque<Work> work_;
   std::vector<PendingExpr> exprs_;
-  std::unordered_map<std::string, uint32_t> vars_, strs_, files_, skill_names_;
-  std::unordered_map<uint64_t, uint32_t> consts_;
+  std::unordered_map<std::string, uint32_t>& vars_;
+  std::unordered_map<std::string, uint32_t>& strs_;
+  std::unordered_map<std::string, uint32_t>& files_;
+  std::unordered_map<std::string, uint32_t>& skill_names_;
+  std::unordered_map<uint64_t, uint32_t>& consts_;
 };
 
-Lowerer::Lowerer(Program& p, const SkillTable& skills, const CheckResult& check,
-                 const RobotModel& model, const SourceManager& sm)
-    : p_(p), skills_(skills), check_(check), model_(model), sm_(sm) {
-  for (size_t i = 0; i < p.variables.size(); ++i) vars_.emplace(p.variables[i], i);
-  for (size_t i = 0; i < p.strings.size(); ++i) strs_.emplace(p.strings[i], i);
-  for (size_t i = 0; i < p.files.size(); ++i) files_.emplace(p.files[i], i);
-  for (size_t i = 0; i < p.constants.size(); ++i) {
-    consts_.emplace(std::bit_cast<uint64_t>(p.constants[i]), i);
+// Brings the cache's maps up to the Program's pools (entries appended since).
+void Sync(const Program& p, LowerCache& c) {
+  for (; c.synced_variables < p.variables.size(); ++c.synced_variables) {
+    c.variables.emplace(p.variables[c.synced_variables], c.synced_variables);
   }
-  for (size_t i = 0; i < p.skills.size(); ++i) skill_names_.emplace(p.strings[p.skills[i].name], i);
+  for (; c.synced_strings < p.strings.size(); ++c.synced_strings) {
+    c.strings.emplace(p.strings[c.synced_strings], c.synced_strings);
+  }
+  for (; c.synced_files < p.files.size(); ++c.synced_files) {
+    c.files.emplace(p.files[c.synced_files], c.synced_files);
+  }
+  for (; c.synced_constants < p.constants.size(); ++c.synced_constants) {
+    c.constants.emplace(std::bit_cast<uint64_t>(p.constants[c.synced_constants]),
+                        c.synced_constants);
+  }
+  for (; c.synced_skills < p.skills.size(); ++c.synced_skills) {
+    c.skills.emplace(p.strings[p.skills[c.synced_skills].name], c.synced_skills);
+  }
+}
+
+Lowerer::Lowerer(Program& p, LowerCache& cache, const SkillTable& skills, const CheckResult& check,
+                 const RobotModel& model, const SourceManager& sm)
+    : p_(p),
+      skills_(skills),
+      check_(check),
+      model_(model),
+      sm_(sm),
+      vars_(cache.variables),
+      strs_(cache.strings),
+      files_(cache.files),
+      skill_names_(cache.skills),
+      consts_(cache.constants) {
+  Sync(p, cache);
   for (const std::string& v : check.variables) Var(v);
 }
 
@@ -529,7 +555,8 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
               const RobotModel& model, const SourceManager& sm) {
   Program p;
   p.model_fingerprint = model.Fingerprint();
-  Lowerer l(p, skills, check, model, sm);
+  LowerCache cache;
+  Lowerer l(p, cache, skills, check, model, sm);
   SourceRange where{task.file, 0, 0};
   if (!task.main.blocks.empty()) where = task.main.blocks.front().range;
   p.main_block = l.NewBlock(BlockKind::Main, "main", where, -1);
@@ -540,20 +567,28 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
 
 AppendResult LowerAppend(Program& p, const Ast& fragment, const SkillTable& skills,
                          const CheckResult& check, const RobotModel& model, const SourceManager& sm,
-                         AppendMode mode) {
+                         AppendMode mode, LowerCache* cache) {
+  LowerCache local;
+  LowerCache& c = cache != nullptr ? *cache : local;
+  if (!c.located) {
+    c.current = CurrentTopBlock(p);
+    c.current_tail = c.current == Program::kNoBlock ? Program::kNoBlock : ChainTail(p, c.current);
+    c.main_tail = ChainTail(p, p.main_block);
+    c.located = true;
+  }
   AppendResult r;
   r.first_block = static_cast<uint32_t>(p.blocks.size());
   r.first_site = static_cast<uint32_t>(p.sites.size());
   r.first_code = static_cast<uint32_t>(p.code.size());
-  Lowerer l(p, skills, check, model, sm);
-  const uint32_t current = CurrentTopBlock(p);
+  Lowerer l(p, c, skills, check, model, sm);
   std::vector<uint32_t> fresh;
   for (size_t i = 0; i < fragment.main.blocks.size(); ++i) {
     const Block& b = fragment.main.blocks[i];
     const uint32_t idx = l.QueuePlain(b, nullptr);
-    if (i == 0 && mode == AppendMode::JoinCurrent && current != Program::kNoBlock) {
-      r.continued = ChainTail(p, current);
+    if (i == 0 && mode == AppendMode::JoinCurrent && c.current != Program::kNoBlock) {
+      r.continued = ChainTail(p, c.current_tail);
       p.blocks[r.continued].next = idx;
+      c.current_tail = idx;
     } else {
       fresh.push_back(idx);
     }
@@ -562,10 +597,13 @@ AppendResult LowerAppend(Program& p, const Ast& fragment, const SkillTable& skil
     SourceRange where = fragment.main.blocks.back().range;
     uint32_t forker = l.NewBlock(BlockKind::Plain, "main", where, -1);
     l.Queue({Lowerer::Work::Forks, forker, nullptr, nullptr, nullptr, nullptr, fresh});
-    r.main_continued = ChainTail(p, p.main_block);
+    r.main_continued = ChainTail(p, c.main_tail);
     p.blocks[r.main_continued].next = forker;
+    c.main_tail = forker;
+    c.current = c.current_tail = fresh.back();
   }
   l.Drain();
+  Sync(p, c);
   return r;
 }
 

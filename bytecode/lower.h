@@ -8,6 +8,10 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <string>
+#include <unordered_map>
 
 #include "bytecode/program.h"
 #include "frontend/ast.h"
@@ -43,8 +47,23 @@ struct AppendResult {
   uint32_t continued = Program::kNoBlock;       // block whose `next` now is the joined block
   uint32_t main_continued = Program::kNoBlock;  // main-chain block whose `next` was set
 };
+// What LowerAppend remembers between calls on one Program (interned names,
+// constants, the current block and chain ends), so that appending a line
+// costs what the line costs, not what the program costs. Optional: without
+// one LowerAppend rebuilds it from the Program (linear in its size). A cache
+// serves one Program, which may only grow between calls.
+struct LowerCache {
+  std::unordered_map<std::string, uint32_t> variables, strings, files, skills;
+  std::unordered_map<uint64_t, uint32_t> constants;
+  size_t synced_variables = 0, synced_strings = 0, synced_files = 0, synced_constants = 0,
+         synced_skills = 0;
+  bool located = false;
+  uint32_t current = Program::kNoBlock;       // the current top-level block
+  uint32_t current_tail = Program::kNoBlock;  // the end of its chain
+  uint32_t main_tail = Program::kNoBlock;     // the end of the main block's chain
+};
 AppendResult LowerAppend(Program& program, const Ast& fragment, const SkillTable& skills,
                          const CheckResult& check, const RobotModel& model, const SourceManager& sm,
-                         AppendMode mode);
+                         AppendMode mode, LowerCache* cache = nullptr);
 
 }  // namespace ilmr

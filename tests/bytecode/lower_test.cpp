@@ -143,7 +143,8 @@ struct Live {
     model = LoadRobotModel("moro", sm, diags);
   }
   // Parses and checks `text` as a new file; lowers it whole or appends it.
-  void Feed(const std::string& text, std::optional<AppendMode> mode, AppendResult* out = nullptr) {
+  void Feed(const std::string& text, std::optional<AppendMode> mode, AppendResult* out = nullptr,
+            LowerCache* cache = nullptr) {
     FileId f = sm.Add("line" + std::to_string(asts.size()), text);
     asts.push_back(std::make_unique<Ast>(Parse(sm, f, diags)));
     SkillTable table = skills;
@@ -152,7 +153,7 @@ struct Live {
     if (!mode) {
       program = Lower(*asts.back(), table, check, *model, sm);
     } else {
-      AppendResult r = LowerAppend(program, *asts.back(), table, check, *model, sm, *mode);
+      AppendResult r = LowerAppend(program, *asts.back(), table, check, *model, sm, *mode, cache);
       if (out) *out = r;
     }
     auto v = Verify(program);
@@ -212,6 +213,29 @@ TEST(LowerAppend, SkillsAreLoweredOnceAcrossAppends) {
   live.Feed("Takebox\nGo_Charger\n", AppendMode::JoinCurrent);
   EXPECT_EQ(live.program.skills.size(), 2u);
   EXPECT_EQ(live.program.strings[live.program.skills[1].name], "go_charger");
+}
+
+TEST(LowerAppend, ACacheGivesTheSameProgram) {
+  const std::vector<std::pair<std::string, AppendMode>> lines = {
+      {"turn(left)\n", AppendMode::JoinCurrent},
+      {"g = goahead(2)\n", AppendMode::NewBlock},
+      {"h = turn(right)\nwait(h)\n", AppendMode::JoinCurrent},
+      {"Takebox\n", AppendMode::JoinCurrent},
+      {"speed(0.3)\n", AppendMode::NewBlock},
+      {"a = 1\nb = a + 2\n", AppendMode::JoinCurrent},
+      {"Go_Charger\n", AppendMode::NewBlock}};
+  Live plain, cached;
+  plain.Feed("goahead(1)\n", std::nullopt);
+  cached.Feed("goahead(1)\n", std::nullopt);
+  LowerCache cache;
+  for (const auto& [text, mode] : lines) {
+    AppendResult a, b;
+    plain.Feed(text, mode, &a);
+    cached.Feed(text, mode, &b, &cache);
+    EXPECT_EQ(a.continued, b.continued) << text;
+    EXPECT_EQ(a.main_continued, b.main_continued) << text;
+  }
+  EXPECT_EQ(plain.program, cached.program);
 }
 
 }  // namespace
