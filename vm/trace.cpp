@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 
 namespace ilmr {
 namespace {
@@ -94,7 +95,9 @@ std::string FormatEventJson(const Event& e, const std::vector<std::string>& file
     AppendJsonString(out, e.var);
   }
   if (e.outcome != Outcome::None) out += fmt::format(",\"outcome\":\"{}\"", OutcomeName(e.outcome));
-  if (e.has_value) out += ",\"value\":" + Num(e.value);
+  // JSON has no inf or nan.
+  if (e.has_value)
+    out += ",\"value\":" + (std::isfinite(e.value) ? Num(e.value) : std::string("null"));
   if (!e.detail.empty()) {
     out += ",\"detail\":";
     AppendJsonString(out, e.detail);

@@ -702,6 +702,14 @@ TEST(Determinism, SameProgramSameTraceBitForBit) {
   EXPECT_FALSE(first.empty());
 }
 
+TEST(Trace, JsonHasNoInfinity) {
+  Event e;
+  e.kind = EventKind::VariableWritten;
+  e.has_value = true;
+  e.value = 1.0 / 0.0;
+  EXPECT_NE(FormatEventJson(e, {}).find("\"value\":null"), std::string::npos);
+}
+
 TEST(Trace, JsonLinesFormHasTheFields) {
   Event e;
   e.tick = 7;
