@@ -80,9 +80,10 @@ class FollowWall : public PlannedMovement {
     Result<Plan> p =
         motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
     if (!p) return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
-    Plan beyond = motion::PlanGoahead(p->goal, kBeyond, sign, lim);
-    for (auto& seg : beyond.segments) motion::AppendSegment(*p, std::move(seg));
-    p->goal = beyond.goal;
+    Result<Plan> beyond = motion::PlanGoahead(p->goal, kBeyond, sign, lim);
+    if (!beyond) return p;
+    for (auto& seg : beyond->segments) motion::AppendSegment(*p, std::move(seg));
+    p->goal = beyond->goal;
     return p;
   }
 

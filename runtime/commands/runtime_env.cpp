@@ -98,7 +98,7 @@ void RuntimeEnv::Refresh() {
   const auto odo = hal_.ReadOdometry();
   if (!odo.ok()) return;
   last_odo_ = odo.value();
-  if (located_ && odo.reading->stamp + 1e-9 < located_->second) {
+  if (located_ && odo.reading->stamp <= located_->second + 1e-9) {
     last_odo_->pose = {located_->first.x, located_->first.y, located_->first.h};
   }
 }

@@ -11,6 +11,10 @@ namespace {
 constexpr double kWallBin = 0.25;      // m of x per nearest-point bin
 constexpr double kWallOutlier = 0.15;  // m off the first fit
 constexpr int kMinWallPoints = 4;
+// Jumps also count relative to the range (ranges inside a room fall fast).
+constexpr double kGapRatio = 0.1;
+// Door edges are echoes nearer than this (m).
+constexpr double kEdgeRange = 8.0;
 
 motion::Point2 BeamPoint(const hal::LaserScan& scan, int i) {
   const double a = scan.origin.h + hal::LaserScan::BeamAngle(i);
@@ -76,15 +80,14 @@ std::vector<DoorSighting> FindDoors(const hal::LaserScan& scan, const motion::Po
                                     double min_width, double max_width) {
   std::vector<DoorSighting> out;
   const auto& r = scan.ranges;
+  auto at = [&](int k) { return r[static_cast<size_t>(k)]; };
+  // A jump between neighbouring beams: absolute, or relative for far ones.
+  auto jump = [](double near) { return std::max(kGapJump, kGapRatio * near); };
   for (int i = 0; i + 1 < hal::LaserScan::kBeams; ++i) {
-    if (r[static_cast<size_t>(i)] >= scan.max_range ||
-        r[static_cast<size_t>(i + 1)] < r[static_cast<size_t>(i)] + kGapJump)
-      continue;
+    if (at(i) > kEdgeRange || at(i + 1) < at(i) + jump(at(i))) continue;
     // A jump away at beam i: the gap ends at the first beam that comes back.
     int j = i + 2;
-    while (j < hal::LaserScan::kBeams &&
-           r[static_cast<size_t>(j)] > r[static_cast<size_t>(j - 1)] - kGapJump)
-      ++j;
+    while (j < hal::LaserScan::kBeams && at(j) > at(j - 1) - jump(at(j))) ++j;
     if (j >= hal::LaserScan::kBeams) break;
     const motion::Point2 a = BeamPoint(scan, i), b = BeamPoint(scan, j);
     const double width = motion::Distance(a.x, a.y, b.x, b.y);
