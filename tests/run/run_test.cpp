@@ -1,0 +1,192 @@
+// ilmr-run end to end: bundled examples and grammar examples in suitable
+// worlds, exit codes (0 completed, 1 failed, 2 input errors), report fields,
+// and the same seed giving the identical trace file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "bytecode/compile.h"
+#include "tools/run/run_session.h"
+
+namespace ilmr::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Src(const std::string& rel) {
+  return std::string(ILMR_SOURCE_DIR) + "/" + rel;
+}
+
+fs::path TempDir() {
+  fs::path d = fs::temp_directory_path() / ("ilmr_run_tests_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  fs::path p = TempDir() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Exec {
+  int code = -1;
+  std::string out;
+};
+
+Exec RunCli(const std::string& args) {
+  std::string cmd = std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q " + args + " 2>&1";
+  Exec r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+RunSummary RunLib(RunOptions o) {
+  std::ostringstream err;
+  RunSummary s = RunTask(o, err);
+  EXPECT_TRUE(s.loaded) << err.str();
+  return s;
+}
+
+TEST(RunSession, ShortTaskCompletesAndComesBack) {
+  RunOptions o;
+  o.task = Src("examples/short_task.ilmr");
+  RunSummary s = RunLib(o);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_EQ(s.world, "open");
+  EXPECT_EQ(s.robot, "moro");
+  EXPECT_NEAR(s.final_pose.x, 0, 0.2);
+  EXPECT_NEAR(s.final_pose.y, 0, 0.2);
+  // Four 1.2 m straights and four quarter arcs of radius 2.
+  EXPECT_NEAR(s.distance, 4 * 1.2 + 4 * 3.14159, 0.3);
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_LT(s.max_deviation, 0.1);
+  EXPECT_EQ(s.commands_started, s.commands_ended);
+  EXPECT_EQ(s.commands_started, 10u);
+}
+
+TEST(RunSession, WorldComment) {
+  EXPECT_EQ(WorldComment("// World: office. Robot: moro.\ngoahead(1)\n"), "office");
+  EXPECT_EQ(WorldComment("// a task\n// world: yard\n"), "yard");
+  EXPECT_EQ(WorldComment("goahead(1)\n// world: yard\n"), "");
+}
+
+TEST(RunSession, MaxTimeReachedIsAFailure) {
+  RunOptions o;
+  o.task = Write("long.ilmr", "goahead(30)\n");
+  o.max_time = 5;
+  RunSummary s = RunLib(o);
+  EXPECT_FALSE(s.completed);
+  EXPECT_NE(s.why.find("--max-time"), std::string::npos) << s.why;
+  EXPECT_NEAR(s.sim_time, 5, 0.02);
+}
+
+TEST(RunSession, RuntimeRefusalIsAFailureSayingWhy) {
+  RunOptions o;
+  o.task = Write("refuse.ilmr", "v = 1.5\nspeed(v)\ngoahead(1)\n");
+  RunSummary s = RunLib(o);
+  EXPECT_FALSE(s.completed);
+  EXPECT_NE(s.why.find("RunSpeedAboveMax"), std::string::npos) << s.why;
+}
+
+TEST(RunSession, CollisionIsAFailure) {
+  RunOptions o;
+  o.world = Write("wall.world", "name wall\nstart 0 0 0\nwall 2 -2 2 2\n");
+  o.task = Write("crash.ilmr", "goahead(5)\n");
+  RunSummary s = RunLib(o);
+  EXPECT_FALSE(s.completed);
+  EXPECT_GE(s.collisions, 1u);
+  EXPECT_NE(s.why.find("collision"), std::string::npos);
+}
+
+TEST(RunSession, ImageRunsLikeItsSource) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  auto p = CompileFile(Src("examples/short_task.ilmr"), {}, sm, diags);
+  ASSERT_TRUE(p) << p.error();
+  const std::string image = (TempDir() / "short.ilmrb").string();
+  ASSERT_TRUE(WriteImageFile(*p, image));
+  RunOptions a, b;
+  a.task = Src("examples/short_task.ilmr");
+  b.task = image;
+  RunSummary sa = RunLib(a), sb = RunLib(b);
+  EXPECT_TRUE(sb.completed) << sb.why;
+  EXPECT_DOUBLE_EQ(sa.sim_time, sb.sim_time);
+  EXPECT_DOUBLE_EQ(sa.final_pose.x, sb.final_pose.x);
+}
+
+TEST(RunSession, SameSeedGivesTheIdenticalTrace) {
+  auto trace = [](uint64_t seed, const std::string& name) {
+    RunOptions o;
+    o.task = Src("examples/short_task.ilmr");
+    o.seed = seed;
+    o.trace_csv = (TempDir() / name).string();
+    RunLib(o);
+    return Slurp(o.trace_csv);
+  };
+  const std::string a = trace(7, "a.csv"), b = trace(7, "b.csv"), c = trace(8, "c.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a.substr(0, a.find('\n')),
+            "t,x,y,h,v,curvature,ref_x,ref_y,ref_h,deviation,cmd_v,cmd_c");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(IlmrRun, ExitCodesAndOutputs) {
+  const fs::path d = TempDir();
+  const std::string report = (d / "r.json").string(), plot = (d / "p.svg").string();
+  const std::string events = (d / "e.jsonl").string();
+  Exec ok = RunCli("--report " + report + " --plot " + plot + " --events " + events + " " +
+                   Src("examples/short_task.ilmr"));
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("completed"), std::string::npos);
+  const std::string r = Slurp(report);
+  for (const char* key :
+       {"\"completed\": true", "\"sim_time_s\"", "\"distance_m\"", "\"final_pose\"", "\"h_deg\"",
+        "\"collisions\": 0", "\"max_deviation_m\""}) {
+    EXPECT_NE(r.find(key), std::string::npos) << key << "\n" << r;
+  }
+  EXPECT_NE(Slurp(plot).find("<svg"), std::string::npos);
+  EXPECT_NE(Slurp(events).find("\"event\":\"task_ended\""), std::string::npos);
+
+  Exec fail = RunCli("--max-time 2 " + Src("examples/short_task.ilmr"));
+  EXPECT_EQ(fail.code, 1) << fail.out;
+
+  Exec bad = RunCli(Write("bad.ilmr", "goahed(1)\n"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("bad.ilmr:1:1: error:"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("[Check"), std::string::npos) << bad.out;
+
+  EXPECT_EQ(RunCli("--no-such-option x.ilmr").code, 2);
+  EXPECT_EQ(RunCli((d / "missing.ilmr").string()).code, 2);
+  EXPECT_EQ(RunCli("--world nowhere " + Src("examples/short_task.ilmr")).code, 2);
+}
+
+TEST(IlmrRun, GrammarExamplesInTheOpenWorld) {
+  for (const char* f :
+       {"cmd_goahead.ilmr", "cmd_advancestop.ilmr", "cmd_use.ilmr", "cmd_speed.ilmr",
+        "cmd_locate.ilmr", "cmd_actuator.ilmr", "cmd_locmode.ilmr", "cmd_record.ilmr"}) {
+    Exec e = RunCli("--max-time 120 " + Src(std::string("grammar/examples/valid/") + f));
+    EXPECT_EQ(e.code, 0) << f << "\n" << e.out;
+  }
+}
+
+}  // namespace
+}  // namespace ilmr::tools
