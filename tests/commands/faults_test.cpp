@@ -133,3 +133,43 @@ TEST(ScanFeatures, AGapOfADoorsWidthIsADoor) {
 
 }  // namespace
 }  // namespace ilmr::test
+
+namespace ilmr::test {
+namespace {
+
+TEST(ObsAvoid, StopModeStopsInFrontOfAWallAndWaits) {
+  // The wall is 4 m ahead; the robot must stop within its security distance.
+  Rig rig("obsavoid(stop)\ng = goahead(6)\n", "moro", "open");
+  rig.sim = std::make_unique<sim::Simulator>(
+      [] {
+        SourceManager sm;
+        DiagnosticEngine diags;
+        return sim::ParseWorld(sm, sm.Add("w.world", "name w\nstart 0 0 0\nwall 4 -2 4 2\n"),
+                               diags);
+      }(),
+      rig.model, sim::SimConfig{.seed = 1});
+  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
+  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
+  rig.vm->SetTrace(&rig.trace);
+  EXPECT_FALSE(rig.Run(30));  // blocked: the goahead waits for the way to clear
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  EXPECT_LT(rig.Truth().x, 4.0 - rig.model.robot_length / 2);
+  EXPECT_GT(rig.Truth().x, 1.0);
+  EXPECT_LT(std::abs(rig.speeds.back()), 1e-3);
+  EXPECT_NE(rig.Notes().find("obstacle"), std::string::npos);
+}
+
+TEST(Vehicles, EveryBundledRobotDrivesAnArcAndAStraight) {
+  for (const char* robot : {"moro", "workpartner", "diffdrive"}) {
+    Rig rig("locate(0,0,0)\nspeed(0.3)\ngoahead(2)\nt = turn(d=90,c=0.25)\nwait(t)\n", robot,
+            "yard");
+    ASSERT_TRUE(rig.Run(120)) << robot;
+    EXPECT_EQ(rig.Ok("t"), Outcome::Done) << robot;
+    EXPECT_LE(rig.env->MaxDeviation(), 0.1) << robot;
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << robot;
+  }
+}
+
+}  // namespace
+}  // namespace ilmr::test
