@@ -86,6 +86,7 @@ TEST(RunSession, WorldComment) {
   EXPECT_EQ(WorldComment("// World: office. Robot: moro.\ngoahead(1)\n"), "office");
   EXPECT_EQ(WorldComment("// a task\n// world: yard\n"), "yard");
   EXPECT_EQ(WorldComment("goahead(1)\n// world: yard\n"), "");
+  EXPECT_EQ(LeadingCommentValue("// World: office. Robot: moro.\n", "robot:"), "moro");
 }
 
 TEST(RunSession, MaxTimeReachedIsAFailure) {
