@@ -276,7 +276,7 @@ std::optional<std::string> Verifier::DecodeRegion(Region& r) {
     for (uint32_t i = 0; fmt_ops[i] != '\0'; ++i) {
       if (auto e = CheckOperand(r, pc, *op, fmt_ops[i], p_.code[pc + 1 + i])) return e;
     }
-    if (!in_expr) {
+    if (!in_expr && width > 1) {
       const uint32_t a = p_.code[pc + 1];
       if (*op == OpCode::Fork) forks_[r.block].push_back(a);
       if (*op == OpCode::Start || *op == OpCode::StartWait) starts_[r.block].push_back(a);
