@@ -253,6 +253,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         {
           const uint32_t block = A(0);
           if (block >= prog_->blocks.size()) FAIL("block index {} out of range", block);
+          if (live_.size() >= kMaxFibers) FAIL("more than {} blocks running at once", kMaxFibers);
           pc += 2;
           SAVE();
           NewFiber(f.id, block, prog_->blocks[block].entry);
@@ -333,6 +334,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         if (skill >= prog_->skills.size()) FAIL("skill index {} out of range", skill);
         const SkillInfo& si = prog_->skills[skill];
         if (si.block >= prog_->blocks.size()) FAIL("skill block {} out of range", si.block);
+        if (live_.size() >= kMaxFibers) FAIL("more than {} blocks running at once", kMaxFibers);
         NEED(nargs);
         if (f.skill_depth + 1 > static_cast<uint32_t>(limits::kMaxSkillDepth))
           FAIL("skill calls nested deeper than {}", limits::kMaxSkillDepth);

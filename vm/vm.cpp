@@ -224,22 +224,38 @@ void Vm::ChildDone(uint32_t parent) {
   }
 }
 
+// Ends f and everything under it in O(fibers + commands): live_ is in
+// creation order, so one forward pass finds every descendant (a parent is
+// always listed before its children); commands are ended next, then the
+// fibers, children before parents.
 void Vm::KillFiber(Fiber& f, Outcome outcome) {
   if (f.state == FiberState::Complete || f.state == FiberState::Dying) return;
-  f.state = FiberState::Dying;
   ++killing_;
-  for (size_t i = 0; i < live_.size(); ++i) {
-    Fiber& c = *fibers_[live_[i]];
-    if (c.parent == f.id && c.state != FiberState::Complete) KillFiber(c, outcome);
+  const uint64_t epoch = ++kill_epoch_;
+  std::vector<uint32_t> doomed;
+  f.state = FiberState::Dying;
+  f.doomed = epoch;
+  doomed.push_back(f.id);
+  for (uint32_t id : live_) {
+    Fiber& c = *fibers_[id];
+    if (c.state == FiberState::Complete || c.state == FiberState::Dying || c.parent == kNone)
+      continue;
+    if (fibers_[c.parent]->doomed != epoch) continue;
+    c.state = FiberState::Dying;
+    c.doomed = epoch;
+    doomed.push_back(id);
   }
   for (size_t i = 0; i < cmds_.size(); ++i) {
     CommandRecord& r = *cmds_[i];
-    if (r.fiber == f.id && Alive(r)) EndCommand(r, outcome, true);
+    if (Alive(r) && fibers_[r.fiber]->doomed == epoch) EndCommand(r, outcome, true);
   }
   --killing_;
-  f.pending = 0;
-  f.wait_cmd = nullptr;
-  CompleteFiber(f, outcome);
+  for (auto it = doomed.rbegin(); it != doomed.rend(); ++it) {
+    Fiber& d = *fibers_[*it];
+    d.pending = 0;
+    d.wait_cmd = nullptr;
+    CompleteFiber(d, outcome);
+  }
 }
 
 void Vm::FiberError(Fiber& f, std::string detail) {

@@ -90,6 +90,7 @@ struct Fiber {
   uint32_t sp = 0;
   std::vector<double> stack;
   std::vector<double> locals;
+  uint64_t doomed = 0;       // KillFiber's mark
   uint32_t first_block = 0;  // the block it was started for (f.block follows `next`)
 };
 
@@ -116,6 +117,9 @@ class Vm {
   // Value stacks start small and grow up to kMaxStack: the deepest
   // expression (limits::kMaxExprDepth) plus a skill call's arguments.
   static constexpr size_t kMaxStack = 2 * limits::kMaxExprDepth + limits::kMaxArguments + 8;
+  // Fibers alive at once: a runaway loop of forks ends with a runtime error
+  // instead of eating memory (a task has a few hundred blocks at most).
+  static constexpr size_t kMaxFibers = 100000;
 
   explicit Vm(const CommandRegistry& registry, VmConfig config = {});
   ~Vm();
@@ -238,6 +242,7 @@ class Vm {
   std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order
   std::deque<CommandRecord*> lock_queue_;
   CommandRecord* lock_holder_ = nullptr;
+  uint64_t kill_epoch_ = 0;
   int killing_ = 0;  // inside a kill: the lock is granted afterwards
   bool granting_ = false;
   bool writes_in_pass_ = false;
