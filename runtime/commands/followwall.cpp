@@ -6,6 +6,8 @@
 // metres driven, as the seed says. Without a wall in sight it goes straight
 // ahead. It never ends by itself (break(followwall)); it writes the distance
 // driven into dist and value.
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "runtime/commands/args.h"
@@ -38,6 +40,16 @@ class FollowWall : public PlannedMovement {
     }
     replanned_at_ = Travelled();
     return PlanAlongWall(start, env);
+  }
+
+  std::string SensorFaultNote(RuntimeEnv& env) override {
+    auto scan = env.Hal().ReadScan();
+    if (scan.status == hal::ReadStatus::Stale) {
+      return Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
+    }
+    if (scan.status == hal::ReadStatus::NonFinite)
+      return Refusal(DiagId::RunSensorNonFinite, "scanner");
+    return {};
   }
 
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,

@@ -123,6 +123,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   auto s = env.ReadState(&fault);
   if (!fault.message.empty()) return Fail(ctx, env, fault.message);
   if (!s) return CommandStatus::Running;
+  if (std::string note = SensorFaultNote(env); !note.empty()) return Fail(ctx, env, note);
   UpdateDistance(ctx, env);
   if (auto p = Replan(*s, ctx, env)) {
     env.AddPlan(*p);

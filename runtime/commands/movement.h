@@ -55,6 +55,9 @@ class PlannedMovement : public MovementCommand {
                                              CommandContext& /*ctx*/, RuntimeEnv& /*env*/) {
     return std::nullopt;
   }
+  // A sensor the movement depends on besides odometry (followwall: the
+  // scanner) that is stale or non-finite: the note to stop and fail with.
+  virtual std::string SensorFaultNote(RuntimeEnv& /*env*/) { return {}; }
   // The sign of the set speed (negative: reverse driving).
   int SpeedSign(const RuntimeEnv& env) const { return motion::SpeedSign(env.Speed()); }
   double Travelled() const { return travelled_; }

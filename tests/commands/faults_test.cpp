@@ -173,3 +173,20 @@ TEST(Vehicles, EveryBundledRobotDrivesAnArcAndAStraight) {
 
 }  // namespace
 }  // namespace ilmr::test
+
+namespace ilmr::test {
+namespace {
+
+TEST(Faults, StaleScannerStopsFollowWall) {
+  Rig rig("speed(0.4)\nf = followwall(middle)\nwait(f)\nwait(3)\n", "moro", "office");
+  rig.sim->InjectFault({hal::SensorId::Scanner, sim::FaultKind::Freeze, 6.0, 1000});
+  ASSERT_TRUE(rig.Run(40));
+  EXPECT_EQ(rig.Ok("f"), Outcome::Failed);
+  EXPECT_NE(rig.Notes().find("[RunSensorStale]"), std::string::npos) << rig.Notes();
+  EXPECT_GT(rig.sim->TrueDistance(), 1.0);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  rig.ExpectControlledStop();
+}
+
+}  // namespace
+}  // namespace ilmr::test

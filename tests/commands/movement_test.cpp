@@ -167,3 +167,22 @@ TEST(Speed, WithWTakesEffectWhenTheMovementEnds) {
 
 }  // namespace
 }  // namespace ilmr::test
+
+namespace ilmr::test {
+namespace {
+
+TEST(FollowWall, KeepsTheMiddleOfTheOfficeCorridor) {
+  Rig rig("speed(0.5)\nf = followwall(middle)\nwait(30)\nbreak(followwall)\nwait(2)\n", "moro",
+          "office");
+  ASSERT_TRUE(rig.Run(60));
+  EXPECT_EQ(rig.Ok("f"), Outcome::Broken);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  // From the lab at x = −4 through its door into the corridor (y −1…1).
+  EXPECT_GT(rig.Truth().x, 6.0);
+  EXPECT_NEAR(rig.Truth().y, 0.0, 0.3);
+  EXPECT_GT(rig.Var("f").Get(Field::Dist), 10.0);
+  rig.ExpectControlledStop();
+}
+
+}  // namespace
+}  // namespace ilmr::test
