@@ -8,6 +8,7 @@
 // driven into dist and value.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "runtime/commands/args.h"
@@ -25,6 +26,9 @@ constexpr double kWallReplanDistance = 2.0;  // m, seed 4.5.3
 constexpr double kAhead = 3.0;               // m, where the plan rejoins the wall line
 constexpr double kBeyond = 2.0;              // m of straight after it
 constexpr double kMaxWallAngle = 0.5;        // rad: steeper fits are not followed
+// Each plan moves the robot at most this far sideways (m), so a wall far
+// away is approached gradually instead of by a sharp turn towards it.
+constexpr double kMaxLateralStep = 0.75;
 
 class FollowWall : public PlannedMovement {
  protected:
@@ -88,7 +92,8 @@ class FollowWall : public PlannedMovement {
     const int sign = SpeedSign(env);
     auto aim = Aim(start, env);
     if (!aim) return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
-    const Pose2 goal = motion::FromFrame(start, {kAhead, aim->first, std::atan(aim->second)});
+    const double lateral = std::clamp(aim->first, -kMaxLateralStep, kMaxLateralStep);
+    const Pose2 goal = motion::FromFrame(start, {kAhead, lateral, std::atan(aim->second)});
     Result<Plan> p =
         motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
     if (!p) return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
