@@ -11,6 +11,7 @@
 #include <string>
 
 #include "bytecode/compile.h"
+#include "tools/ilmrc_driver.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr::tools {
@@ -83,10 +84,12 @@ TEST(RunSession, ShortTaskCompletesAndComesBack) {
 }
 
 TEST(RunSession, WorldComment) {
-  EXPECT_EQ(WorldComment("// World: office. Robot: moro.\ngoahead(1)\n"), "office");
-  EXPECT_EQ(WorldComment("// a task\n// world: yard\n"), "yard");
+  EXPECT_EQ(WorldComment("// robot: moro\n// World: Office\ngoahead(1)\n"), "office");
+  EXPECT_EQ(WorldComment("// a task\n\n// world: yard\n"), "yard");
   EXPECT_EQ(WorldComment("goahead(1)\n// world: yard\n"), "");
-  EXPECT_EQ(LeadingCommentValue("// World: office. Robot: moro.\n", "robot:"), "moro");
+  // Prose that mentions a world is not a directive.
+  EXPECT_EQ(WorldComment("// drive through the world: yard or office\n"), "");
+  EXPECT_EQ(RobotComment("// Robot: workpartner\n"), "workpartner");
 }
 
 TEST(RunSession, MaxTimeReachedIsAFailure) {

@@ -119,7 +119,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   dopts.robot = opts.robot;
   // `// World: office. Robot: moro.`: the robot named in the same line form.
   if (dopts.robot.empty()) {
-    if (auto text = ReadFile(opts.task)) dopts.robot = LeadingCommentValue(*text, "robot:");
+    if (auto text = ReadFile(opts.task)) dopts.robot = RobotComment(*text);
   }
   dopts.skill_dirs = opts.skill_dirs;
   auto task = CheckTaskFile(opts.task, dopts, sm, diags);
@@ -322,29 +322,8 @@ std::string JsonString(std::string_view s) {
 
 }  // namespace
 
-std::string WorldComment(std::string_view text) { return LeadingCommentValue(text, "world:"); }
+std::string WorldComment(std::string_view text) { return LeadingDirective(text, "world"); }
 
-std::string LeadingCommentValue(std::string_view text, std::string_view key) {
-  while (!text.empty()) {
-    size_t nl = text.find('\n');
-    std::string line(text.substr(0, nl));
-    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
-    size_t i = line.find_first_not_of(" \t\r");
-    if (i == std::string::npos) continue;
-    if (line.compare(i, 2, "//") != 0) return {};
-    for (char& c : line) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    size_t at = line.find(key);
-    if (at == std::string::npos) continue;
-    size_t b = line.find_first_not_of(" \t", at + key.size());
-    if (b == std::string::npos) continue;
-    size_t e = b;
-    while (e < line.size() && !std::isspace(static_cast<unsigned char>(line[e]))) ++e;
-    std::string name = line.substr(b, e - b);
-    while (!name.empty() && (name.back() == '.' || name.back() == ',')) name.pop_back();
-    if (!name.empty()) return name;
-  }
-  return {};
-}
 
 RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   RunSummary fail;

@@ -48,12 +48,9 @@ struct RunSummary {
   std::vector<std::string> unfired_guards;
 };
 
-// `// world: NAME` in the leading comment lines of a task (also the
-// examples' `// World: office. Robot: moro.` form), or empty.
+// `// world: NAME` in the leading comment lines of a task, or empty
+// (tools::LeadingDirective).
 std::string WorldComment(std::string_view text);
-// The word after `key` (e.g. "robot:") in the leading comment lines, lowercase,
-// trailing `.`/`,` dropped; empty when there is none.
-std::string LeadingCommentValue(std::string_view text, std::string_view key);
 
 // Runs it; diagnostics of loading go to `err` as `file:line:col: …` lines.
 RunSummary RunTask(const RunOptions& opts, std::ostream& err);
