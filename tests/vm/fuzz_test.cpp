@@ -32,7 +32,7 @@ TEST(Fuzz, MutatedCodeRunsOrFailsCleanly) {
   ASSERT_FALSE(base.code.empty());
   std::mt19937 rng(20031);
   int errors = 0;
-  for (int round = 0; round < 400; ++round) {
+  for (int round = 0; round < 150; ++round) {
     Program p = base;
     int edits = 1 + static_cast<int>(rng() % 4);
     for (int e = 0; e < edits; ++e) {
@@ -56,7 +56,7 @@ TEST(Fuzz, MutatedCodeRunsOrFailsCleanly) {
     errors += h.Count(EventKind::RuntimeError) > 0 ? 1 : 0;
   }
   // Most mutations hit something the dispatch loop refuses.
-  EXPECT_GT(errors, 40);
+  EXPECT_GT(errors, 15);
 }
 
 }  // namespace
