@@ -23,7 +23,8 @@ std::string LeadingDirective(std::string_view text, std::string_view key) {
     if (i == std::string_view::npos) continue;
     if (line.substr(i, 2) != "//") break;
     std::string body;
-    for (char c : line.substr(i + 2)) body += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char c : line.substr(i + 2))
+      body += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     size_t b = body.find_first_not_of(" \t");
     if (b == std::string::npos || body.compare(b, key.size(), key) != 0 ||
         body.compare(b + key.size(), 1, ":") != 0)
@@ -36,7 +37,9 @@ std::string LeadingDirective(std::string_view text, std::string_view key) {
   return "";
 }
 
-std::string RobotComment(std::string_view text) { return LeadingDirective(text, "robot"); }
+std::string RobotComment(std::string_view text) {
+  return LeadingDirective(text, "robot");
+}
 
 std::unique_ptr<CheckedTask> CheckTaskFile(const std::string& path, const DriverOptions& opts,
                                            SourceManager& sm, DiagnosticEngine& diags) {

@@ -143,6 +143,11 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   }
   hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
   if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));
+  // The follower lost its path (or met non-finite input) and has stopped
+  // the robot: the movement ends failed, never stands forever.
+  if (follower_->status() == motion::FollowStatus::Failed) {
+    return Fail(ctx, env, follower_->failure());
+  }
   if (follower_->status() == motion::FollowStatus::Done) {
     // An open-ended movement (followwall, followtarget) stands and re-plans.
     if (OpenEnded()) return CommandStatus::Running;

@@ -30,6 +30,16 @@ TEST(Faults, NonFiniteOdometryStopsTheRobotAndFailsTheMovement) {
   rig.ExpectControlledStop();
 }
 
+TEST(Faults, ARobotFarFromItsPathStopsAndFailsTheMovementInsteadOfStanding) {
+  // A concurrent locate() moves the measured pose 3 m off the path: the
+  // follower gives up, and the movement must end (failed), not stand forever.
+  Rig rig("locate(0,0,0)\nspeed(0.4)\na = goahead(6)\nwait(a)\n\nwait(3)\nlocate(1,3,0)\n");
+  ASSERT_TRUE(rig.Run(60));
+  EXPECT_EQ(rig.Ok("a"), Outcome::Failed);
+  EXPECT_NE(rig.Notes().find("from its path"), std::string::npos) << rig.Notes();
+  rig.ExpectControlledStop();
+}
+
 TEST(Faults, StaleBatteryFailsTheSensorCommand) {
   Rig rig("wait(8)\nb = sensor(battery)\nwait(b)\n");
   rig.sim->InjectFault({hal::SensorId::Battery, sim::FaultKind::Freeze, 0.5, 1000});

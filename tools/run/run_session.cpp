@@ -322,8 +322,9 @@ std::string JsonString(std::string_view s) {
 
 }  // namespace
 
-std::string WorldComment(std::string_view text) { return LeadingDirective(text, "world"); }
-
+std::string WorldComment(std::string_view text) {
+  return LeadingDirective(text, "world");
+}
 
 RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   RunSummary fail;
