@@ -86,7 +86,11 @@ std::string SvgPlot::Render() const {
   for (const Marker& m : markers_) grow(m.at);
   const double span = std::max({hi.x - lo.x, hi.y - lo.y, 1.0});
   const double k = scale_ > 0 ? scale_ : kTargetSize / span;
-  const double legend_h = kLegendRow * static_cast<double>(lines_.size() + 2);
+  // Only labelled lines get a legend row (a run re-plans often; its
+  // unlabelled reference pieces share the first piece's row).
+  const auto labelled =
+      std::count_if(lines_.begin(), lines_.end(), [](const Line& l) { return !l.label.empty(); });
+  const double legend_h = kLegendRow * static_cast<double>(labelled + 2);
   const double w = (hi.x - lo.x) * k + 2 * kMargin;
   const double h = (hi.y - lo.y) * k + 2 * kMargin + legend_h;
   auto X = [&](double x) { return kMargin + (x - lo.x) * k; };
@@ -152,6 +156,7 @@ std::string SvgPlot::Render() const {
   // Legend, under the scale bar.
   double ly = by + kLegendRow;
   for (const Line& l : lines_) {
+    if (l.label.empty()) continue;
     out += fmt::format(
         "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
         "stroke-width=\"2\"{}/>\n<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
