@@ -11,6 +11,7 @@
 #include "bytecode/lower.h"
 #include "bytecode/verify.h"
 #include "frontend/checker.h"
+#include "frontend/lexer_directive.h"
 #include "frontend/parser.h"
 #include "frontend/skills.h"
 #include "grammar/limits.h"
@@ -18,32 +19,11 @@
 
 namespace ilmr {
 
-std::optional<std::string> RobotDirective(std::string_view text) {
-  while (!text.empty()) {
-    size_t nl = text.find('\n');
-    std::string_view line = text.substr(0, nl);
-    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
-    size_t i = line.find_first_not_of(" \t\r");
-    if (i == std::string_view::npos) continue;
-    line = line.substr(i);
-    if (!line.starts_with("//")) return std::nullopt;
-    line.remove_prefix(2);
-    line.remove_prefix(std::min(line.find_first_not_of(" \t"), line.size()));
-    std::string lower;
-    for (char c : line) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (!lower.starts_with("robot:")) continue;
-    std::string name = lower.substr(6);
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t\r") + 1);
-    if (!name.empty()) return name;
-  }
-  return std::nullopt;
-}
-
 Result<Program> CompileSource(FileId file, const CompileOptions& options, SourceManager& sm,
                               DiagnosticEngine& diags) {
   std::string robot = options.robot;
-  if (robot.empty()) robot = RobotDirective(sm.File(file).Text()).value_or("moro");
+  if (robot.empty()) robot = LeadingDirective(sm.File(file).Text(), "robot");
+  if (robot.empty()) robot = "moro";
   std::optional<RobotModel> model = LoadRobotModel(robot, sm, diags);
   if (!model) return Error{fmt::format("unknown robot `{}`", robot)};
   Ast task = Parse(sm, file, diags);

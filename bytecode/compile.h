@@ -22,10 +22,6 @@ struct CompileOptions {
   std::vector<std::string> skill_dirs;
 };
 
-// The robot named by a `// robot: NAME` comment line before the first
-// statement of `text`, or nullopt.
-std::optional<std::string> RobotDirective(std::string_view text);
-
 // Compiles `path`. Diagnostics (parse, model, check) go to `diags`; on any
 // error the result is an Error saying how many there were.
 Result<Program> CompileFile(const std::string& path, const CompileOptions& options,

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdlib>
 
+#include "frontend/lexer_directive.h"
 #include "frontend/parser.h"
 #include "grammar/result.h"
 
@@ -12,29 +13,6 @@ namespace ilmr::tools {
 std::string DataDir() {
   if (const char* env = std::getenv("ILMR_DATA_DIR"); env && *env) return env;
   return ILMR_DATA_DIR;
-}
-
-std::string LeadingDirective(std::string_view text, std::string_view key) {
-  while (!text.empty()) {
-    size_t nl = text.find('\n');
-    std::string_view line = text.substr(0, nl);
-    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
-    size_t i = line.find_first_not_of(" \t\r");
-    if (i == std::string_view::npos) continue;
-    if (line.substr(i, 2) != "//") break;
-    std::string body;
-    for (char c : line.substr(i + 2))
-      body += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    size_t b = body.find_first_not_of(" \t");
-    if (b == std::string::npos || body.compare(b, key.size(), key) != 0 ||
-        body.compare(b + key.size(), 1, ":") != 0)
-      continue;
-    std::string value = body.substr(b + key.size() + 1);
-    size_t vb = value.find_first_not_of(" \t\r");
-    size_t ve = value.find_last_not_of(" \t\r");
-    return vb == std::string::npos ? "" : value.substr(vb, ve - vb + 1);
-  }
-  return "";
 }
 
 std::string RobotComment(std::string_view text) {

@@ -37,12 +37,7 @@ struct CheckedTask {
 // The folder of the bundled data (stdlib_skills/, examples/): $ILMR_DATA_DIR
 // when set, else where the sources were at build time.
 std::string DataDir();
-// The value of a directive comment `// KEY: VALUE` among the leading comment
-// lines of a task (blank lines allowed between them), lowercase and trimmed;
-// empty when there is none. The comment must start with `KEY:`, so prose such
-// as "// see the robot: ..." is not a directive.
-std::string LeadingDirective(std::string_view text, std::string_view key);
-// LeadingDirective(text, "robot").
+// LeadingDirective(text, "robot") (frontend/lexer_directive.h).
 std::string RobotComment(std::string_view text);
 
 std::unique_ptr<CheckedTask> CheckTaskFile(const std::string& path, const DriverOptions& opts,

@@ -46,7 +46,9 @@ int RunCompile(const DriverOptions& opts, const std::string& file, std::string o
   os.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   os.close();
   if (!os) {
-    fmt::print(stderr, "ilmrc: error: cannot write `{}` [CliIo]\n", out);
+    diags.Clear();
+    diags.Emit(DiagId::CliIo, {}, out, "cannot write the file");
+    PrintDiags(sm, diags);
     return 2;
   }
   fmt::print(stderr, "ilmrc: wrote {} ({} bytes, {} blocks, {} call sites)\n", out, bytes.size(),
@@ -55,16 +57,22 @@ int RunCompile(const DriverOptions& opts, const std::string& file, std::string o
 }
 
 int RunDisasm(const std::string& image) {
+  SourceManager sm;
+  DiagnosticEngine diags;
   auto text = ReadFile(image);
   if (!text) {
-    fmt::print(stderr, "ilmrc: error: cannot read `{}`: {} [CliIo]\n", image, text.error());
+    diags.Emit(DiagId::CliIo, {}, image, text.error());
+    PrintDiags(sm, diags);
     return 2;
   }
+  // The image is not text: it is registered empty, so that its diagnostics
+  // still name the file.
+  const FileId file = sm.Add(image, "");
   auto bytes = std::span(reinterpret_cast<const uint8_t*>(text->data()), text->size());
   auto program = ReadImage(bytes);
   if (!program) {
-    fmt::print(stderr, "{}: error: invalid program image: {} [ImageInvalid]\n", image,
-               program.error());
+    diags.Emit(DiagId::ImageInvalid, {file, 0, 0}, program.error());
+    PrintDiags(sm, diags);
     return 1;
   }
   fmt::print("{}", Disassemble(*program));

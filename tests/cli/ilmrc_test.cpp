@@ -116,7 +116,11 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
 }
 
 TEST(Ilmrc, ExitCodesSeparateInputErrorsFromUsageErrors) {
-  EXPECT_EQ(Ilmrc("check /nonexistent/task.ilmr").status, 2);
+  CliRun missing = Ilmrc("check /nonexistent/task.ilmr");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.out.find("cannot read `/nonexistent/task.ilmr`"), std::string::npos)
+      << missing.out;
+  EXPECT_NE(missing.out.find("[CliIo]"), std::string::npos) << missing.out;
   EXPECT_EQ(Ilmrc("check --format yaml " + Src("examples/square.ilmr")).status, 2);
   EXPECT_EQ(Ilmrc("frobnicate").status, 2);
   EXPECT_EQ(Ilmrc("check --robot nosuchrobot " + Src("examples/square.ilmr")).status, 2);

@@ -136,6 +136,34 @@ TEST(RunSession, ImageRunsLikeItsSource) {
   EXPECT_DOUBLE_EQ(sa.final_pose.x, sb.final_pose.x);
 }
 
+TEST(RunSession, ImageForAnotherRobotWarnsAndBadImageIsAnInputError) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  CompileOptions wp;
+  wp.robot = "diffdrive";
+  auto p = CompileFile(Src("examples/short_task.ilmr"), wp, sm, diags);
+  ASSERT_TRUE(p) << p.error();
+  const std::string image = (TempDir() / "short_dd.ilmrb").string();
+  ASSERT_TRUE(WriteImageFile(*p, image));
+  RunOptions o;
+  o.task = image;  // run on the default robot, moro
+  o.max_time = 1;
+  std::ostringstream err;
+  RunTask(o, err);
+  EXPECT_NE(err.str().find("[ImageModelMismatch]"), std::string::npos) << err.str();
+
+  const std::string bad = Write("bad.ilmrb", "ILMRB-not-really-an-image");
+  RunOptions b;
+  b.task = bad;
+  std::ostringstream err2;
+  RunSummary s = RunTask(b, err2);
+  EXPECT_FALSE(s.loaded);
+  EXPECT_NE(err2.str().find("bad.ilmrb:1:1: error: cannot load the program image"),
+            std::string::npos)
+      << err2.str();
+  EXPECT_NE(err2.str().find("[ImageInvalid]"), std::string::npos) << err2.str();
+}
+
 TEST(RunSession, SameSeedGivesTheIdenticalTrace) {
   auto trace = [](uint64_t seed, const std::string& name) {
     RunOptions o;

@@ -13,6 +13,7 @@
 #include "bytecode/compile.h"
 #include "bytecode/lower.h"
 #include "bytecode/verify.h"
+#include "frontend/lexer_directive.h"
 #include "runtime/commands/commands.h"
 #include "simulator/pacer.h"
 #include "simulator/simulator.h"
@@ -98,21 +99,24 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
     for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
   };
   if (EndsWith(opts.task, ".ilmrb")) {
+    const FileId image = sm.Add(opts.task, "");
     auto p = ReadImageFile(opts.task);
     if (!p) {
       error = p.error();
-      err << opts.task << ": error: " << p.error() << " [ImageInvalid]\n";
+      diags.Emit(DiagId::ImageInvalid, {image, 0, 0}, p.error());
+      print();
       return false;
     }
     out.program = std::move(*p);
     auto m = LoadRobotModel(opts.robot.empty() ? "moro" : opts.robot, sm, diags);
+    if (m && out.program.model_fingerprint != 0 &&
+        out.program.model_fingerprint != m->Fingerprint()) {
+      diags.Emit(DiagId::ImageModelMismatch, {image, 0, 0}, out.program.model_fingerprint,
+                 m->Fingerprint());
+    }
     print();
     if (!m) return error = "unknown robot", false;
     out.model = *m;
-    if (out.program.model_fingerprint != 0 && out.program.model_fingerprint != m->Fingerprint()) {
-      err << opts.task << ": warning: the image was compiled for another robot model than `"
-          << m->name << "`\n";
-    }
     return true;
   }
   DriverOptions dopts;
