@@ -12,22 +12,6 @@
 namespace ilmr {
 namespace {
 
-const char* KindName(BlockKind k) {
-  switch (k) {
-    case BlockKind::Main:
-      return "main";
-    case BlockKind::Plain:
-      return "plain";
-    case BlockKind::If:
-      return "if";
-    case BlockKind::While:
-      return "while";
-    case BlockKind::Skill:
-      return "skill";
-  }
-  return "?";
-}
-
 const char* FieldName(uint32_t f) {
   static constexpr const char* kNames[] = {"status", "x", "y", "h", "value", "dist", "ok"};
   static_assert(std::size(kNames) == size_t(Field::kCount));
@@ -165,14 +149,14 @@ void Disassembler::Tables() {
     if (b.binding >= 0) extra += " bind=" + Var(uint32_t(b.binding));
     if (b.priority) extra += " priority";
     if (b.next != Program::kNoBlock) extra += fmt::format(" next=b{}", b.next);
-    out_ += fmt::format("  b{} {} {} {} entry={}{}\n", i, KindName(b.kind), Quote(Str(b.label)),
-                        Pos(b.pos), b.entry, extra);
+    out_ += fmt::format("  b{} {} {} {} entry={}{}\n", i, BlockKindName(b.kind),
+                        Quote(Str(b.label)), Pos(b.pos), b.entry, extra);
   }
 }
 
 void Disassembler::Code() {
   for (size_t i = 0; i < p_.blocks.size(); ++i) {
-    headers_[p_.blocks[i].entry] += fmt::format("b{} ({}):", i, KindName(p_.blocks[i].kind));
+    headers_[p_.blocks[i].entry] += fmt::format("b{} ({}):", i, BlockKindName(p_.blocks[i].kind));
   }
   for (size_t s = 0; s < p_.sites.size(); ++s) {
     for (size_t a = 0; a < p_.sites[s].args.size(); ++a) {

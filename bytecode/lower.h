@@ -10,8 +10,6 @@
 #include <cstdint>
 #include <string>
 #include <unordered_map>
-#include <string>
-#include <unordered_map>
 
 #include "bytecode/program.h"
 #include "frontend/ast.h"

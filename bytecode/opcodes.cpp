@@ -91,4 +91,20 @@ StackEffect Effect(OpCode op) {
   return {0, 0};
 }
 
+const char* BlockKindName(BlockKind k) {
+  switch (k) {
+    case BlockKind::Main:
+      return "main";
+    case BlockKind::Plain:
+      return "plain";
+    case BlockKind::If:
+      return "if";
+    case BlockKind::While:
+      return "while";
+    case BlockKind::Skill:
+      return "skill";
+  }
+  return "?";
+}
+
 }  // namespace ilmr

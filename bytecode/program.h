@@ -118,6 +118,8 @@ struct OpInfo {
   const char* meaning;
 };
 const OpInfo& Info(OpCode op);
+// "main", "plain", "if", "while", "skill": for the disassembler and messages.
+const char* BlockKindName(BlockKind k);
 // Number of code words of an instruction (1 + operands).
 uint32_t InstrWords(OpCode op);
 // The opcode of a code word, or nullopt when the word is no opcode.

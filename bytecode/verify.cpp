@@ -23,22 +23,6 @@ namespace {
 
 constexpr int kNoOwner = -1;  // a region of the task itself (no locals)
 
-const char* KindName(BlockKind k) {
-  switch (k) {
-    case BlockKind::Main:
-      return "main";
-    case BlockKind::Plain:
-      return "plain";
-    case BlockKind::If:
-      return "if";
-    case BlockKind::While:
-      return "while";
-    case BlockKind::Skill:
-      return "skill";
-  }
-  return "?";
-}
-
 struct Region {
   uint32_t begin = 0;
   uint32_t end = 0;
@@ -80,7 +64,8 @@ class Verifier {
 
 std::string Verifier::Where(const Region& r, uint32_t at) const {
   if (r.block >= 0) {
-    return fmt::format("block {} ({}) code {}", r.block, KindName(p_.blocks[r.block].kind), at);
+    return fmt::format("block {} ({}) code {}", r.block, BlockKindName(p_.blocks[r.block].kind),
+                       at);
   }
   return fmt::format("argument expression at code {}", at);
 }
@@ -287,7 +272,7 @@ std::optional<std::string> Verifier::DecodeRegion(Region& r) {
   }
   if (r.block >= 0 && last != OpCode::End && last != OpCode::Jmp) {
     return fmt::format("block {} ({}) does not end in `End` or `Jmp`", r.block,
-                       KindName(p_.blocks[r.block].kind));
+                       BlockKindName(p_.blocks[r.block].kind));
   }
   if (r.block < 0 && last != OpCode::Ret) {
     return fmt::format("argument expression at code {} does not end in `Ret`", r.begin);
@@ -305,7 +290,8 @@ std::optional<std::string> Verifier::AssignOwners() {
     for (uint32_t c : forks_[b]) {
       BlockKind k = p_.blocks[c].kind;
       if (k == BlockKind::Main || k == BlockKind::Skill) {
-        return fmt::format("block {}: `Fork` of block {}, which is a {} block", b, c, KindName(k));
+        return fmt::format("block {}: `Fork` of block {}, which is a {} block", b, c,
+                           BlockKindName(k));
       }
       children[b].push_back(c);
       ++parents[c];

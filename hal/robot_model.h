@@ -7,8 +7,8 @@
 
 #include <cstdint>
 #include <map>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,24 +57,24 @@ struct RobotModel {
   std::map<std::string, double> parameters;
 
   // Known parameters, typed (mirrors of `parameters`, filled by the loader).
-  double max_time_to_search = 10;   // s
-  double default_speed = 0.3;       // m/s
-  double max_speed = 0.8;           // m/s
-  double pos_interval = 0.5;        // m, spacing of recorded path points
-  double max_curvature = 1.333;     // 1/m (moro: turning diameter 1.5 m)
-  double curinc = 1.0;              // 1/m/s, maximum curvature rate
-  double robot_length = 1.2;        // m
-  double robot_width = 0.6;         // m
-  double followwall_d = 1.0;        // m
-  double bs_security = 1.0;         // m, security distance of the scanner
-  double link_distance = 0.5;       // m left when the next movement may link
-  double pose_tolerance = 0.5;      // m, `==` between two poses
-  double approach_d = 0.5;          // m, default distance of approach()
-  double max_accel = 0.5;           // m/s^2
-  double steering_lag = 0.1;        // s, first-order lag of the steering
-  double scanner_range = 30.0;      // m
-  double scanner_noise = 0.01;      // m, standard deviation
-  double low_battery = 24.0;        // V
+  double max_time_to_search = 10;                    // s
+  double default_speed = 0.3;                        // m/s
+  double max_speed = 0.8;                            // m/s
+  double pos_interval = 0.5;                         // m, spacing of recorded path points
+  double max_curvature = 1.333;                      // 1/m (moro: turning diameter 1.5 m)
+  double curinc = 1.0;                               // 1/m/s, maximum curvature rate
+  double robot_length = 1.2;                         // m
+  double robot_width = 0.6;                          // m
+  double followwall_d = 1.0;                         // m
+  double bs_security = 1.0;                          // m, security distance of the scanner
+  double link_distance = 0.5;                        // m left when the next movement may link
+  double pose_tolerance = 0.5;                       // m, `==` between two poses
+  double approach_d = 0.5;                           // m, default distance of approach()
+  double max_accel = 0.5;                            // m/s^2
+  double steering_lag = 0.1;                         // s, first-order lag of the steering
+  double scanner_range = 30.0;                       // m
+  double scanner_noise = 0.01;                       // m, standard deviation
+  double low_battery = 24.0;                         // V
   double body_roll_min = -30, body_roll_max = 30;    // deg
   double body_pitch_min = -30, body_pitch_max = 30;  // deg
   double clearance_min = 0, clearance_max = 1;       // m
