@@ -140,7 +140,8 @@ LineResult LiveSession::Accept(std::string text) {
   }
   AppendMode mode = new_block_ ? AppendMode::NewBlock : AppendMode::JoinCurrent;
   new_block_ = false;
-  AppendResult ar = LowerAppend(program_, fragment, skills_, check, model_, sm_, mode);
+  AppendResult ar =
+      LowerAppend(program_, fragment, skills_, check, model_, sm_, mode, &lower_cache_);
   vm_->ProgramGrew(ar.continued, ar.main_continued);
   SourcePos pos;
   pos.line = 1;

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bytecode/lower.h"
 #include "bytecode/program.h"
 #include "frontend/skills.h"
 #include "grammar/diagnostics.h"
@@ -54,6 +55,9 @@ class LiveSession {
   SkillTable skills_;
   SourceManager sm_;
   Program program_;
+  // LowerAppend's memory of program_ (which only grows), so a line costs
+  // what the line costs.
+  LowerCache lower_cache_;
   std::unique_ptr<Vm> vm_;
   std::string pending_;     // lines of an unclosed if/while/check
   bool new_block_ = false;  // an empty line came: the next line starts a block
