@@ -30,8 +30,10 @@ void AddTaskOptions(CLI::App* cmd, DriverOptions& opts) {
   cmd->add_option("--robot", opts.robot,
                   "robot model: a bundled name (moro, workpartner, diffdrive) or a ROBO.INI file; "
                   "default: the task's `// robot: NAME` comment, else moro");
+  // One folder per --skills, so `--skills DIR FILE` leaves FILE a task.
   cmd->add_option("--skills", opts.skill_dirs,
-                  "a folder of skill files (*.ilmr) to load after stdlib_skills/; repeatable");
+                  "a folder of skill files (*.ilmr) to load after stdlib_skills/; repeatable")
+      ->allow_extra_args(false);
   cmd->add_flag("!--no-stdlib", opts.stdlib, "do not load the bundled skills of stdlib_skills/");
 }
 

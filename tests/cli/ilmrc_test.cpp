@@ -141,6 +141,26 @@ TEST(Ilmrc, RobotOptionOverridesTheTasksComment) {
   fs::remove(tmp);
 }
 
+TEST(Ilmrc, SkillsOptionTakesOneFolderAndLeavesTheTaskAPositional) {
+  fs::path dir = fs::temp_directory_path() / "ilmrc_cli_skills";
+  fs::create_directories(dir);
+  {
+    std::ofstream os(dir / "wiggle.ilmr");
+    os << "Wiggle:\ngoahead(0.2)\ngoahead(-0.2)\n";
+  }
+  fs::path task = fs::temp_directory_path() / "ilmrc_cli_wiggle.ilmr";
+  {
+    std::ofstream os(task);
+    os << "w = wiggle\nwait(w)\n";
+  }
+  CliRun r = Ilmrc("check --skills " + dir.string() + " " + task.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  CliRun without = Ilmrc("check " + task.string());
+  EXPECT_EQ(without.status, 1) << without.out;
+  fs::remove_all(dir);
+  fs::remove(task);
+}
+
 TEST(Ilmrc, CompileThenDisasmWorksOnEveryValidExample) {
   for (const auto& f : Files("grammar/examples/valid")) {
     fs::path out = fs::temp_directory_path() / (f.stem().string() + ".ilmrb");

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
                  "world: open, office, yard or a .world file; default: the task's `// world: NAME` "
                  "comment, else open");
   app.add_option("--skills", opts.skill_dirs,
-                 "a folder of skill files to load after stdlib_skills/; repeatable");
+                 "a folder of skill files to load after stdlib_skills/; repeatable")
+      ->allow_extra_args(false);
   app.add_option("--seed", opts.seed, "seed of the simulator's noise (default 1)");
   app.add_option("--max-time", opts.max_time,
                  "give up after this many simulated seconds (default 600)")
