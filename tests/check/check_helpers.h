@@ -16,30 +16,9 @@
 #include "frontend/parser.h"
 #include "frontend/skills.h"
 #include "hal/robot_model.h"
+#include "tests/common/source_files.h"
 
 namespace ilmr::test {
-
-inline std::filesystem::path SourceDir() {
-  return ILMR_SOURCE_DIR;
-}
-
-inline std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-inline std::vector<std::filesystem::path> IlmrFiles(const std::filesystem::path& dir,
-                                                    std::string_view prefix = {}) {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    std::string name = e.path().filename().string();
-    if (e.path().extension() == ".ilmr" && name.rfind(prefix, 0) == 0) out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 // The robot a test file names in a leading `// robot: NAME` line, else moro.
 inline std::string RobotOf(const std::string& text) {

@@ -64,7 +64,7 @@ TEST(AstDump, UnclosedBlocksAreMarked) {
 
 TEST(AstDump, IsDeterministic) {
   std::string text =
-      test::ReadFile(test::SourceDir() / "grammar/examples/valid/fig20_bring_two_boxes.ilmr");
+      test::ReadText(test::SourceDir() / "grammar/examples/valid/fig20_bring_two_boxes.ilmr");
   auto a = test::ParseText(text);
   auto b = test::ParseText(text);
   EXPECT_EQ(DumpAst(a->sm, a->ast), DumpAst(b->sm, b->ast));

@@ -12,19 +12,19 @@
 namespace ilmr {
 namespace {
 
-using test::FilesIn;
+using test::IlmrFiles;
 using test::ParseText;
-using test::ReadFile;
+using test::ReadText;
 using test::SourceDir;
 
 const std::filesystem::path kValid = SourceDir() / "grammar/examples/valid";
 const std::filesystem::path kInvalid = SourceDir() / "grammar/examples/invalid";
 
 TEST(Examples, ValidFilesParseCleanly) {
-  auto files = FilesIn(kValid);
+  auto files = IlmrFiles(kValid);
   ASSERT_GE(files.size(), 30u);
   for (const auto& f : files) {
-    auto p = ParseText(ReadFile(f), f.filename().string());
+    auto p = ParseText(ReadText(f), f.filename().string());
     EXPECT_TRUE(p->diags.All().empty()) << f.filename() << ": " << testing::PrintToString(p->Ids());
     EXPECT_FALSE(p->ast.main.blocks.empty() && p->ast.skills.empty()) << f.filename();
   }
@@ -45,8 +45,8 @@ void Collect(const Level& level, std::set<std::string>& used) {
 
 TEST(Examples, EveryCatalogCommandHasAValidExample) {
   std::set<std::string> used;
-  for (const auto& f : FilesIn(kValid)) {
-    auto p = ParseText(ReadFile(f));
+  for (const auto& f : IlmrFiles(kValid)) {
+    auto p = ParseText(ReadText(f));
     Collect(p->ast.main, used);
     for (const auto& s : p->ast.skills) Collect(s.body, used);
   }
@@ -71,10 +71,10 @@ std::optional<Expectation> ReadExpectation(const std::string& text) {
 }
 
 TEST(Examples, InvalidFilesGiveTheirExpectedDiagnostic) {
-  auto files = FilesIn(kInvalid, "parse_");
+  auto files = IlmrFiles(kInvalid, "parse_");
   ASSERT_GE(files.size(), 13u);
   for (const auto& f : files) {
-    std::string text = ReadFile(f);
+    std::string text = ReadText(f);
     auto expect = ReadExpectation(text);
     ASSERT_TRUE(expect) << f.filename() << " has no `// expect error [Id] line N` first line";
     ASSERT_TRUE(DiagIdFromName(expect->id)) << f.filename() << ": unknown id " << expect->id;
@@ -86,8 +86,8 @@ TEST(Examples, InvalidFilesGiveTheirExpectedDiagnostic) {
 
 TEST(Examples, EveryParseAndLexErrorHasAnInvalidExample) {
   std::set<std::string> covered;
-  for (const auto& f : FilesIn(kInvalid, "parse_")) {
-    if (auto e = ReadExpectation(ReadFile(f))) covered.insert(e->id);
+  for (const auto& f : IlmrFiles(kInvalid, "parse_")) {
+    if (auto e = ReadExpectation(ReadText(f))) covered.insert(e->id);
   }
   // Errors that need bytes a text file should not carry are generated in
   // lexer_test.cpp and robustness_test.cpp instead.

@@ -29,7 +29,7 @@ TEST(Golden, AstDumpsOfExamples) {
   for (const char* name : kGoldenExamples) {
     auto source = test::SourceDir() / "grammar/examples/valid" / (std::string(name) + ".ilmr");
     auto golden = test::SourceDir() / "tests/parser/golden" / (std::string(name) + ".ast");
-    auto p = test::ParseText(test::ReadFile(source), source.filename().string());
+    auto p = test::ParseText(test::ReadText(source), source.filename().string());
     ASSERT_TRUE(p->diags.All().empty()) << name;
     std::string dump = DumpAst(p->sm, p->ast);
     if (update) {
@@ -38,7 +38,7 @@ TEST(Golden, AstDumpsOfExamples) {
     }
     ASSERT_TRUE(std::filesystem::exists(golden))
         << golden << " is missing; run with ILMR_UPDATE_GOLDEN=1";
-    EXPECT_EQ(dump, test::ReadFile(golden)) << name;
+    EXPECT_EQ(dump, test::ReadText(golden)) << name;
   }
 }
 

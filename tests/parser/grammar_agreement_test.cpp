@@ -16,7 +16,7 @@
 namespace ilmr {
 namespace {
 
-using test::ReadFile;
+using test::ReadText;
 using test::SourceDir;
 
 // Collapses runs of white space to one space and trims.
@@ -80,7 +80,7 @@ struct Grammar {
 };
 
 Grammar LoadGrammar() {
-  std::string text = ReadFile(SourceDir() / "grammar/ilmr.ebnf");
+  std::string text = ReadText(SourceDir() / "grammar/ilmr.ebnf");
   size_t syntax = text.find("1. SYNTAX  ");
   size_t lexical = text.find("2. LEXICAL  ");
   size_t commands = text.find("3. COMMAND ARGUMENTS (");
@@ -135,7 +135,7 @@ TEST(GrammarAgreement, GrammarHasAllThreeParts) {
 TEST(GrammarAgreement, ParserQuotesExactlyTheSyntaxRules) {
   Grammar g = LoadGrammar();
   std::set<std::string> quoted;
-  for (const auto& q : Quotes(ReadFile(SourceDir() / "frontend/parser.cpp"))) {
+  for (const auto& q : Quotes(ReadText(SourceDir() / "frontend/parser.cpp"))) {
     quoted.insert(q.name);
     auto it = g.syntax.find(q.name);
     if (it == g.syntax.end()) {
@@ -154,7 +154,7 @@ TEST(GrammarAgreement, ParserQuotesExactlyTheSyntaxRules) {
 TEST(GrammarAgreement, LexerQuotesExactlyTheLexicalRules) {
   Grammar g = LoadGrammar();
   std::set<std::string> quoted;
-  for (const auto& q : Quotes(ReadFile(SourceDir() / "frontend/lexer.cpp"))) {
+  for (const auto& q : Quotes(ReadText(SourceDir() / "frontend/lexer.cpp"))) {
     quoted.insert(q.name);
     EXPECT_TRUE(g.lexical.count(q.name)) << "lexer.cpp quotes `" << q.name << "`, no LEXICAL rule";
   }

@@ -16,6 +16,7 @@
 #include "frontend/parser.h"
 #include "grammar/diagnostics.h"
 #include "grammar/source.h"
+#include "tests/common/source_files.h"
 
 namespace ilmr::test {
 
@@ -42,28 +43,6 @@ inline std::unique_ptr<Parsed> ParseText(std::string text, std::string name = "t
   p->file = p->sm.Add(std::move(name), std::move(text));
   p->ast = Parse(p->sm, p->file, p->diags);
   return p;
-}
-
-inline std::filesystem::path SourceDir() {
-  return ILMR_SOURCE_DIR;
-}
-
-inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-inline std::vector<std::filesystem::path> FilesIn(const std::filesystem::path& dir,
-                                                  std::string_view prefix = {}) {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    std::string name = e.path().filename().string();
-    if (e.path().extension() == ".ilmr" && name.rfind(prefix, 0) == 0) out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 inline const Stmt& StmtAt(const Level& level, size_t block, size_t stmt) {

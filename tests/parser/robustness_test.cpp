@@ -18,9 +18,9 @@
 namespace ilmr {
 namespace {
 
-using test::FilesIn;
+using test::IlmrFiles;
 using test::ParseText;
-using test::ReadFile;
+using test::ReadText;
 using test::SourceDir;
 
 class RangeChecker {
@@ -112,7 +112,8 @@ int Iterations(int n) {
 
 std::vector<std::string> ValidExamples() {
   std::vector<std::string> out;
-  for (const auto& f : FilesIn(SourceDir() / "grammar/examples/valid")) out.push_back(ReadFile(f));
+  for (const auto& f : IlmrFiles(SourceDir() / "grammar/examples/valid"))
+    out.push_back(ReadText(f));
   return out;
 }
 
