@@ -20,6 +20,13 @@ option(ILMR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ILMR_BUILD_TESTS "Build the test suite" ON)
 option(ILMR_BUILD_BENCH "Build the benchmarks" ON)
 
+# A compiler cache, when the machine has one, makes rebuilds in several
+# checkouts (worktrees) of the same tree cheap; CI works without it.
+find_program(ILMR_CCACHE ccache)
+if(ILMR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${ILMR_CCACHE}")
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(ILMR_WERROR)
   add_compile_options(-Werror)
