@@ -15,7 +15,7 @@
 #include "vm/vm.h"
 
 #ifdef ILMR_HAVE_LIVE
-#include "vm/live.h"
+#include "tools/live/live_session.h"
 #endif
 #ifdef ILMR_HAVE_LUA
 extern "C" {

@@ -56,8 +56,9 @@ int RunCheck(const DriverOptions& opts, const std::vector<std::string>& files, F
   DiagnosticEngine diags;
   bool io_error = false;
   for (const auto& path : files) {
-    auto task = CheckTaskFile(path, opts, sm, diags);
-    io_error = io_error || task->io_error || !task->model;
+    auto task = CompileTaskFile(path, opts, ilmr::Stage::Check, sm, diags);
+    using F = CompiledTask::Failure;
+    io_error = io_error || task->failure == F::Io || task->failure == F::Robot;
   }
   Print(sm, diags, format);
   fmt::print(stderr, "ilmrc: checked {} file{}: {} error{}, {} warning{}\n", files.size(),

@@ -1,12 +1,9 @@
-// Parse and check of one task file for the ilmrc subcommands.
+// The tools' front of the compile pipeline (see ilmrc_driver.h).
 #include "tools/ilmrc_driver.h"
 
-#include <cctype>
 #include <cstdlib>
 
 #include "frontend/lexer_directive.h"
-#include "frontend/parser.h"
-#include "grammar/result.h"
 
 namespace ilmr::tools {
 
@@ -19,25 +16,20 @@ std::string RobotComment(std::string_view text) {
   return LeadingDirective(text, "robot");
 }
 
-std::unique_ptr<CheckedTask> CheckTaskFile(const std::string& path, const DriverOptions& opts,
-                                           SourceManager& sm, DiagnosticEngine& diags) {
-  auto task = std::make_unique<CheckedTask>();
-  auto text = ReadFile(path);
-  if (!text) {
-    diags.Emit(DiagId::CliIo, {}, path, text.error());
-    task->io_error = true;
-    return task;
-  }
-  std::string robot = opts.robot.empty() ? RobotComment(*text) : opts.robot;
-  if (robot.empty()) robot = "moro";
-  task->file = sm.Add(path, std::move(*text));
-  task->model = LoadRobotModel(robot, sm, diags);
-  task->ast = Parse(sm, task->file, diags);
-  if (!task->model) return task;
-  if (opts.stdlib) task->skills.LoadDir(DataDir() + "/stdlib_skills", sm, diags);
-  for (const auto& dir : opts.skill_dirs) task->skills.LoadDir(dir, sm, diags);
-  task->result = Check(task->ast, task->skills, *task->model, sm, diags);
-  return task;
+CompileOptions PipelineOptions(const DriverOptions& opts, Stage stage) {
+  CompileOptions o;
+  o.robot = opts.robot;
+  if (opts.stdlib) o.skill_dirs.push_back(DataDir() + "/stdlib_skills");
+  o.skill_dirs.insert(o.skill_dirs.end(), opts.skill_dirs.begin(), opts.skill_dirs.end());
+  o.stage = stage;
+  o.check_after_syntax_errors = stage == Stage::Check;
+  return o;
+}
+
+std::unique_ptr<CompiledTask> CompileTaskFile(const std::string& path, const DriverOptions& opts,
+                                              Stage stage, SourceManager& sm,
+                                              DiagnosticEngine& diags) {
+  return ilmr::CompileTaskFile(path, PipelineOptions(opts, stage), sm, diags);
 }
 
 }  // namespace ilmr::tools

@@ -1,20 +1,17 @@
-// What every ilmrc subcommand shares: finding the robot model of a task (the
-// --robot option, else a leading `// robot: NAME` comment, else moro), the
-// skill folders (stdlib_skills/ plus --skills DIR...), and parsing and
-// checking one task file into a kept Ast.
+// What every tool shares in front of the compile pipeline
+// (bytecode/compile.h): the --robot / --skills / --no-stdlib options, the
+// folder of the bundled data, and running one task file through the
+// pipeline up to a stage.
 #pragma once
 
 #include <memory>
-#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "frontend/ast.h"
-#include "frontend/checker.h"
-#include "frontend/skills.h"
+#include "bytecode/compile.h"
 #include "grammar/diagnostics.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
 
 namespace ilmr::tools {
 
@@ -24,23 +21,20 @@ struct DriverOptions {
   bool stdlib = true;                   // load stdlib_skills/
 };
 
-// A task after parse and check: everything the later phases need, alive.
-struct CheckedTask {
-  FileId file = kNoFile;
-  Ast ast;
-  SkillTable skills;
-  CheckResult result;
-  std::optional<RobotModel> model;
-  bool io_error = false;  // the file could not be read (exit code 2)
-};
-
 // The folder of the bundled data (stdlib_skills/, examples/): $ILMR_DATA_DIR
 // when set, else where the sources were at build time.
 std::string DataDir();
 // LeadingDirective(text, "robot") (frontend/lexer_directive.h).
 std::string RobotComment(std::string_view text);
 
-std::unique_ptr<CheckedTask> CheckTaskFile(const std::string& path, const DriverOptions& opts,
-                                           SourceManager& sm, DiagnosticEngine& diags);
+// The pipeline's options for these tool options: stdlib_skills/ first, then
+// the user's folders.
+CompileOptions PipelineOptions(const DriverOptions& opts, Stage stage);
+
+// `path` through the pipeline up to `stage`. Stage::Check also checks a file
+// with syntax errors, so `ilmrc check` reports everything at once.
+std::unique_ptr<CompiledTask> CompileTaskFile(const std::string& path, const DriverOptions& opts,
+                                              Stage stage, SourceManager& sm,
+                                              DiagnosticEngine& diags);
 
 }  // namespace ilmr::tools

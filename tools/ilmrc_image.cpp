@@ -31,15 +31,20 @@ std::string DefaultOutput(const std::string& file) {
 int RunCompile(const DriverOptions& opts, const std::string& file, std::string out) {
   SourceManager sm;
   DiagnosticEngine diags;
-  auto task = CheckTaskFile(file, opts, sm, diags);
+  auto task = CompileTaskFile(file, opts, Stage::Program, sm, diags);
   PrintDiags(sm, diags);
-  if (task->io_error || !task->model) return 2;
-  if (diags.HasErrors()) {
+  using F = CompiledTask::Failure;
+  if (task->failure == F::Io || task->failure == F::Robot) return 2;
+  if (task->failure == F::Internal) {
+    fmt::print(stderr, "ilmrc: {}\n", task->error);
+    return 1;
+  }
+  if (task->failure == F::Errors) {
     fmt::print(stderr, "ilmrc: {} error{}; no image written\n", diags.ErrorCount(),
                diags.ErrorCount() == 1 ? "" : "s");
     return 1;
   }
-  Program program = Lower(task->ast, task->skills, task->result, *task->model, sm);
+  const Program& program = *task->program;
   std::vector<uint8_t> bytes = WriteImage(program);
   if (out.empty()) out = DefaultOutput(file);
   std::ofstream os(out, std::ios::binary);

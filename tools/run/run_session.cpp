@@ -121,20 +121,18 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   }
   DriverOptions dopts;
   dopts.robot = opts.robot;
-  // `// World: office. Robot: moro.`: the robot named in the same line form.
-  if (dopts.robot.empty()) {
-    if (auto text = ReadFile(opts.task)) dopts.robot = RobotComment(*text);
-  }
   dopts.skill_dirs = opts.skill_dirs;
-  auto task = CheckTaskFile(opts.task, dopts, sm, diags);
+  auto task = CompileTaskFile(opts.task, dopts, Stage::Program, sm, diags);
   print();
-  if (task->io_error || !task->model) return error = "cannot load the task or its robot", false;
-  if (diags.HasErrors())
+  using F = CompiledTask::Failure;
+  if (task->failure == F::Io || task->failure == F::Robot)
+    return error = "cannot load the task or its robot", false;
+  if (task->failure == F::Errors)
     return error = fmt::format("{} error(s) in the task", diags.ErrorCount()), false;
-  out.model = *task->model;
-  out.program = Lower(task->ast, task->skills, task->result, out.model, sm);
-  if (auto v = Verify(out.program); !v) return error = "internal error: " + v.error(), false;
-  if (world_name.empty()) world_name = WorldComment(sm.File(task->file).Text());
+  if (!task->ok()) return error = task->error, false;
+  out.model = task->setup->model;
+  out.program = std::move(*task->program);
+  if (world_name.empty()) world_name = WorldComment(sm.File(task->source.file).Text());
   return true;
 }
 

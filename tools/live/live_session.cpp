@@ -1,5 +1,5 @@
-// LiveSession (live.h): lines of text to a growing, running program.
-#include "vm/live.h"
+// LiveSession (live_session.h): lines of text to a growing, running program.
+#include "tools/live/live_session.h"
 
 #include <fmt/format.h>
 
@@ -8,8 +8,6 @@
 
 #include "bytecode/lower.h"
 #include "frontend/ast.h"
-#include "frontend/checker.h"
-#include "frontend/parser.h"
 
 namespace ilmr {
 namespace {
@@ -34,10 +32,13 @@ bool Blank(std::string_view line) {
 
 LiveSession::LiveSession(const CommandRegistry& registry, RobotModel model, SkillTable skills,
                          VmConfig config)
-    : model_(std::move(model)), skills_(std::move(skills)) {
-  Ast empty;
-  CheckResult none;
-  program_ = ilmr::Lower(empty, skills_, none, model_, sm_);
+    : LiveSession(registry, TaskSetup{std::move(model), std::move(skills)}, config) {}
+
+LiveSession::LiveSession(const CommandRegistry& registry, TaskSetup setup, VmConfig config)
+    : setup_(std::move(setup)) {
+  CheckedSource empty;
+  auto start = LowerVerified(empty, setup_, sm_);
+  program_ = std::move(start.value());
   config.live = true;
   vm_ = std::make_unique<Vm>(registry, config);
   vm_->Load(program_);
@@ -98,29 +99,28 @@ LineResult LiveSession::Accept(std::string text) {
   ++fragments_;
   FileId file = sm_.Add("<live>", text);
   DiagnosticEngine diags;
-  Ast fragment = Parse(sm_, file, diags);
-  bool unclosed = false;
-  bool other = false;
-  for (const Diagnostic& d : diags.All()) {
-    if (d.severity != Severity::Error) continue;
-    (IsUnclosed(d.id) ? unclosed : other) = true;
-  }
-  if (unclosed && !other) {
-    LineResult r;
-    r.status = LineStatus::Pending;
-    r.message = "more lines needed to close the block";
-    return r;
+  CompileOptions options;  // syntax errors stop before the check
+  CheckedSource fragment = ParseAndCheck(file, setup_, options, sm_, diags);
+  if (fragment.syntax_errors) {
+    bool other = false;
+    for (const Diagnostic& d : diags.All())
+      if (d.severity == Severity::Error && !IsUnclosed(d.id)) other = true;
+    if (!other) {
+      LineResult r;
+      r.status = LineStatus::Pending;
+      r.message = "more lines needed to close the block";
+      return r;
+    }
+    pending_.clear();
+    return Reject(diags.All(), "line rejected: syntax error");
   }
   pending_.clear();
-  if (other) return Reject(diags.All(), "line rejected: syntax error");
-  DiagnosticEngine checked;
-  CheckResult check = Check(fragment, skills_, model_, sm_, checked);
   // Findings about the whole task are judged against the running program:
   // a variable assigned by an earlier line is known; a break that matches
   // nothing yet may match what comes later.
   std::vector<Diagnostic> errors;
   std::vector<Diagnostic> warnings;
-  for (const Diagnostic& d : checked.All()) {
+  for (const Diagnostic& d : diags.All()) {
     bool known = false;
     if (d.id == DiagId::CheckVariableNeverAssigned || d.id == DiagId::CheckWaitNeverBound) {
       std::string name = Lower(sm_.Text(d.range));
@@ -134,14 +134,14 @@ LineResult LiveSession::Accept(std::string text) {
   if (!errors.empty()) return Reject(std::move(errors), "line rejected: check error");
   LineResult r;
   r.diagnostics = std::move(warnings);
-  if (IsImmediateControl(fragment)) {
+  if (IsImmediateControl(fragment.ast)) {
     r.message = "done";
     return r;
   }
   AppendMode mode = new_block_ ? AppendMode::NewBlock : AppendMode::JoinCurrent;
   new_block_ = false;
-  AppendResult ar =
-      LowerAppend(program_, fragment, skills_, check, model_, sm_, mode, &lower_cache_);
+  AppendResult ar = LowerAppend(program_, fragment.ast, setup_.skills, fragment.check, setup_.model,
+                                sm_, mode, &lower_cache_);
   vm_->ProgramGrew(ar.continued, ar.main_continued);
   SourcePos pos;
   pos.line = 1;

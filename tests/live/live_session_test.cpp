@@ -1,12 +1,11 @@
-// The incremental program (LiveSession): lines typed into a running task
-// join the current block, an empty line starts a concurrent block, every
-// line gets an immediate accept / pending / reject.
+// The live interpreter's engine (tools/live/live_session.h): lines typed
+// into a running task join the current block, an empty line starts a
+// concurrent block, every line gets an immediate accept / pending / reject.
+#include "tools/live/live_session.h"
+
 #include <gtest/gtest.h>
 
-#ifdef ILMR_HAVE_LIVE
-
 #include "tests/vm/fakes.h"
-#include "vm/live.h"
 
 namespace ilmr::test {
 namespace {
@@ -144,5 +143,3 @@ TEST(LiveSession, InputIsRefusedWhileAPriorityBlockRuns) {
 
 }  // namespace
 }  // namespace ilmr::test
-
-#endif  // ILMR_HAVE_LIVE

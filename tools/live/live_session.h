@@ -1,13 +1,13 @@
-// The engine of the live interpreter: a running program that grows a line
-// at a time, as the seed's interpreter does. Each line is parsed and checked
-// at once and gets an immediate answer: accepted (lowered with LowerAppend
-// and running from the next tick), pending (an `if`/`while`/`check` opened
-// and not yet closed: more lines are needed), or rejected (with the
-// diagnostics). A line at the top level joins the current block; an empty
-// line makes the next one start a new concurrent block. `stop`, `cont` and
-// `break[(…)]` typed alone act at once on the whole task rather than waiting
-// for the current block's cursor. While a priority block runs, input is
-// refused (RunInputRefused).
+// The engine of the live interpreter (tools/live: the REPL of `ilmr-run
+// --live` and the planner link of `--listen` drive it): a running program
+// that grows a line at a time, as the seed's interpreter does. Each line goes
+// through the compile pipeline's ParseAndCheck (bytecode/compile.h) against
+// the session's TaskSetup, then LowerAppend, and gets an immediate answer: accepted (lowered with
+// LowerAppend and running from the next tick), pending (an `if`/`while`/`check` opened and not yet
+// closed: more lines are needed), or rejected (with the diagnostics). A line at the top level joins
+// the current block; an empty line makes the next one start a new concurrent block. `stop`, `cont`
+// and `break[(…)]` typed alone act at once on the whole task rather than waiting for the current
+// block's cursor. While a priority block runs, input is refused (RunInputRefused).
 #pragma once
 
 #include <memory>
@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bytecode/compile.h"
 #include "bytecode/lower.h"
 #include "bytecode/program.h"
 #include "frontend/skills.h"
@@ -37,6 +38,7 @@ class LiveSession {
  public:
   LiveSession(const CommandRegistry& registry, RobotModel model, SkillTable skills,
               VmConfig config = {});
+  LiveSession(const CommandRegistry& registry, TaskSetup setup, VmConfig config = {});
   ~LiveSession();
 
   // One line of input, without its newline.
@@ -45,14 +47,14 @@ class LiveSession {
   Vm& Machine() { return *vm_; }
   const Program& Prog() const { return program_; }
   const SourceManager& Sources() const { return sm_; }
+  const TaskSetup& Setup() const { return setup_; }
 
  private:
   LineResult Accept(std::string text);
   bool IsImmediateControl(const struct Ast& fragment);
   LineResult Reject(std::vector<Diagnostic> diags, std::string message);
 
-  RobotModel model_;
-  SkillTable skills_;
+  TaskSetup setup_;
   SourceManager sm_;
   Program program_;
   // LowerAppend's memory of program_ (which only grows), so a line costs
