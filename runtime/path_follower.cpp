@@ -20,8 +20,11 @@ FollowerConfig FollowerConfigFrom(const RobotModel& m) {
   return c;
 }
 
-PathFollower::PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed)
+PathFollower::PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed,
+                           double initial_curvature)
     : plan_(std::move(plan)), cfg_(cfg), v_mag_(std::abs(initial_speed)) {
+  if (!(v_mag_ >= kCreepSpeed)) v_mag_ = 0;  // standing (or NaN)
+  if (v_mag_ > 0 && std::isfinite(initial_curvature)) c_cmd_ = initial_curvature;
   if (plan_.segments.empty()) {
     status_ = FollowStatus::Done;
     return;
@@ -89,8 +92,20 @@ double PathFollower::SegmentSpeed(const VehicleState& s, const RefPath& path) {
   return NextSpeed(v_mag_, v_set_, progress_.remaining, lim);
 }
 
-void PathFollower::NextSegmentIfDone(const VehicleState& /*s*/) {
+void PathFollower::NextSegmentIfDone(const VehicleState& s) {
   if (v_mag_ > 0) return;
+  // Commanded to zero: done only once the robot has (nearly) stopped.
+  if (std::abs(s.speed) >= kCreepSpeed) {
+    settle_time_ += cfg_.speed.dt;
+    if (settle_time_ <= kSettleTimeout) return;
+    if (failure_.empty()) {
+      failure_ =
+          fmt::format("the robot still moves at {:.2f} m/s {:.0f} s after it was commanded to stop",
+                      s.speed, kSettleTimeout);
+    }
+    halting_ = true;
+  }
+  settle_time_ = 0;
   if (halting_) {
     status_ = failure_.empty() ? FollowStatus::Halted : FollowStatus::Failed;
     return;
@@ -103,6 +118,27 @@ void PathFollower::NextSegmentIfDone(const VehicleState& /*s*/) {
   ++seg_;
   progress_ = {};
   presteer_time_ = 0;
+}
+
+// The segment as the controller sees it: continued beyond its end on the end
+// curvature for the longest look-ahead, so near the end the predicted arcs
+// are compared with where the robot will go (on the end's curvature) instead
+// of with nothing, and the wheel settles on the end curvature while braking.
+const RefPath& PathFollower::ControlPath() {
+  const RefPath& seg = plan_.segments[seg_];
+  if (control_seg_ == seg_ && control_points_ == seg.points.size()) return control_;
+  control_seg_ = seg_;
+  control_points_ = seg.points.size();
+  if (seg.points.empty()) return control_ = seg;
+  const double extra = cfg_.controller.max_lookahead * cfg_.controller.prediction_overshoot;
+  // An end on a steady curvature (an arc) continues on it; any other end (a
+  // Bezier's, whose end curvature says nothing of what follows) straight.
+  const RefPoint& e = seg.points.back();
+  const RefPoint before = PointAt(seg, e.s - kSteadyEndLength);
+  const bool steady = std::abs(before.curvature - e.curvature) <= kSteadyEndCurvature;
+  control_ = JoinPaths(
+      seg, ArcPath(seg.End(), steady ? e.curvature : 0.0, extra, seg.direction, cfg_.plan.spacing));
+  return control_;
 }
 
 MotionCommand PathFollower::Tick(const VehicleState& s) {
@@ -130,9 +166,17 @@ MotionCommand PathFollower::Tick(const VehicleState& s) {
                            progress_.deviation, cfg_.max_deviation);
     halting_ = true;
   }
-  decision_ = ControlStep(path, progress_.index, s, cfg_.controller);
+  if (!std::isfinite(c_cmd_)) c_cmd_ = s.curvature;
+  decision_ = ControlStep(ControlPath(), progress_.index, s, c_cmd_, cfg_.controller);
   decision_.curvature = HoldAtSaturation(s, path, decision_.curvature);
   v_mag_ = SegmentSpeed(s, path);
+  // Braking at the end of a segment: the wheel holds the end curvature (the
+  // next movement or segment starts from it, or pre-steers from it).
+  if (progress_.remaining <= kGoalTolerance || progress_.passed_end) {
+    decision_.curvature = std::clamp(path.points.back().curvature, -cfg_.controller.max_curvature,
+                                     cfg_.controller.max_curvature);
+  }
+  c_cmd_ = decision_.curvature;
   travelled_ += v_mag_ * cfg_.speed.dt;
   const MotionCommand cmd{path.direction * v_mag_, decision_.curvature};
   NextSegmentIfDone(s);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include "runtime/planner.h"
@@ -27,6 +28,18 @@ inline constexpr double kSaturationDeadband = 0.03;
 inline constexpr double kSaturationHeadingDeadband = 0.05;
 // The goal is reached when this close along the path (m).
 inline constexpr double kGoalTolerance = 0.02;
+// A movement is done (and the next one starts from rest) only when the
+// *measured* speed is below this creep threshold (m/s), not when the
+// commanded speed reaches zero: the robot still rolls for a period or two.
+inline constexpr double kCreepSpeed = 0.01;
+// A segment whose curvature changes by at most kSteadyEndCurvature (1/m)
+// over its last kSteadyEndLength (m) ends on an arc: the controller sees it
+// continued on that arc; any other end continues straight.
+inline constexpr double kSteadyEndLength = 0.5;
+inline constexpr double kSteadyEndCurvature = 0.05;
+// Still moving this long (s) after commanding zero: the movement fails (the
+// robot does not obey the stop) instead of waiting for ever.
+inline constexpr double kSettleTimeout = 3.0;
 
 struct FollowerConfig {
   ControllerConfig controller;
@@ -60,8 +73,12 @@ enum class FollowStatus { Running, Done, Halted, Failed };
 class PathFollower {
  public:
   // `initial_speed`: the speed magnitude the robot already has (linking
-  // continues from the previous movement without a stop).
-  PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed = 0);
+  // continues from the previous movement without a stop); below kCreepSpeed
+  // the robot counts as standing. `initial_curvature`: the curvature last
+  // commanded when the movement continues one that was moving (linking,
+  // re-planning); NaN: the controller starts from the measured curvature.
+  PathFollower(Plan plan, const FollowerConfig& cfg, double initial_speed = 0,
+               double initial_curvature = std::numeric_limits<double>::quiet_NaN());
 
   // speed(v): the set speed magnitude, applied from the next period.
   void SetSpeed(double magnitude) { v_set_ = std::abs(magnitude); }
@@ -88,6 +105,7 @@ class PathFollower {
   bool Presteering(const VehicleState& s, const RefPath& path);
   double HoldAtSaturation(const VehicleState& s, const RefPath& path, double c) const;
   void NextSegmentIfDone(const VehicleState& s);
+  const RefPath& ControlPath();
 
   Plan plan_;
   FollowerConfig cfg_;
@@ -95,6 +113,15 @@ class PathFollower {
   double v_mag_ = 0;  // last commanded speed magnitude
   size_t seg_ = 0;
   double presteer_time_ = 0;
+  double settle_time_ = 0;  // s commanding zero while the robot still moves
+  // The controller's current curvature: its last command (NaN before the
+  // first period: then the measured one).
+  double c_cmd_ = std::numeric_limits<double>::quiet_NaN();
+  // The current segment with its end continued (the end curvature, one
+  // look-ahead farther), so the controller never looks past the end.
+  RefPath control_;
+  size_t control_seg_ = static_cast<size_t>(-1);
+  size_t control_points_ = 0;
   bool halting_ = false;
   std::string failure_;
   FollowStatus status_ = FollowStatus::Running;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace ilmr::motion {
@@ -28,12 +29,25 @@ double LookaheadDistance(double speed, double curvature_gap, const ControllerCon
   return std::clamp(l, cfg.min_lookahead, cfg.max_lookahead);
 }
 
-double PredictionError(const RefPath& path, size_t first, size_t last, const Pose2& pose, double c,
-                       double length, int travel, int segments) {
+VehicleState PredictForward(const VehicleState& s, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) return s;
+  VehicleState out = s;
+  out.pose = AdvanceOnArc(s.pose, s.curvature, s.speed * dt);
+  return out;
+}
+
+double PredictionError(const RefPath& path, size_t first, size_t last, const Pose2& pose,
+                       double c_start, double c, double rate, double length, int travel,
+                       int segments) {
   segments = std::max(segments, 1);
   std::vector<Pose2> arc(static_cast<size_t>(segments) + 1);
-  for (int i = 0; i <= segments; ++i) {
-    arc[static_cast<size_t>(i)] = AdvanceOnArc(pose, c, travel * length * i / segments);
+  arc[0] = pose;
+  const double ds = length / segments;
+  for (int i = 0; i < segments; ++i) {
+    // The curvature in the middle of the chord, on its way from c_start to c.
+    const double reach = rate * (i + 0.5) * ds;
+    const double ci = std::isfinite(reach) ? c_start + std::clamp(c - c_start, -reach, reach) : c;
+    arc[static_cast<size_t>(i) + 1] = AdvanceOnArc(arc[static_cast<size_t>(i)], ci, travel * ds);
   }
   double sum = 0;
   for (size_t j = first; j <= last && j < path.points.size(); ++j) {
@@ -80,22 +94,36 @@ double SideOf(const RefPoint& r, const Pose2& pose, int travel) {
 
 ControlDecision ControlStep(const RefPath& path, size_t k, const VehicleState& state,
                             const ControllerConfig& cfg) {
+  return ControlStep(path, k, state, state.curvature, cfg);
+}
+
+ControlDecision ControlStep(const RefPath& path, size_t k, const VehicleState& state, double c_now,
+                            const ControllerConfig& cfg) {
   ControlDecision d;
-  d.curvature = std::clamp(state.curvature, -cfg.max_curvature, cfg.max_curvature);
+  const double c_meas = state.curvature;
+  const double windup = std::max(cfg.curinc, 0.0) * std::max(cfg.windup_time, cfg.dt);
+  const double c = std::clamp(std::clamp(c_now, c_meas - windup, c_meas + windup),
+                              -cfg.max_curvature, cfg.max_curvature);
+  d.curvature = c;
   if (path.points.empty()) return d;
   k = std::min(k, path.points.size() - 1);
   const int travel = std::abs(state.speed) > 1e-6 ? (state.speed < 0 ? -1 : 1) : path.direction;
   const RefPoint ahead = PointAt(path, path.points[k].s + cfg.min_lookahead);
-  d.lookahead = LookaheadDistance(state.speed, ahead.curvature - state.curvature, cfg);
+  d.lookahead = LookaheadDistance(state.speed, ahead.curvature - c, cfg);
   const size_t last = LastIndexWithin(path, k, d.lookahead);
   d.points = last - k + 1;
   const double step = cfg.curinc * cfg.dt;
   const double len = d.lookahead * cfg.prediction_overshoot;
-  const double c = state.curvature;
   const int n = cfg.prediction_segments;
-  d.err_curr = PredictionError(path, k, last, state.pose, c, len, travel, n);
-  d.err_left = PredictionError(path, k, last, state.pose, c + step, len, travel, n);
-  d.err_right = PredictionError(path, k, last, state.pose, c - step, len, travel, n);
+  // Δc per metre at the current speed: the vehicle's curvature moves from the
+  // measured value to each candidate at the rate limit.
+  const double v = std::abs(state.speed);
+  const double rate =
+      v > 1e-3 ? std::max(cfg.curinc, 1e-6) / v : std::numeric_limits<double>::infinity();
+  const Pose2& p = state.pose;
+  d.err_curr = PredictionError(path, k, last, p, c_meas, c, rate, len, travel, n);
+  d.err_left = PredictionError(path, k, last, p, c_meas, c + step, rate, len, travel, n);
+  d.err_right = PredictionError(path, k, last, p, c_meas, c - step, rate, len, travel, n);
   double raw = ChooseCurvature(c, step, d.err_curr, d.err_left, d.err_right);
   if (Uninformative(d)) raw = c + step * SideOf(path.points[last], state.pose, travel);
   d.curvature = std::clamp(raw, -cfg.max_curvature, cfg.max_curvature);

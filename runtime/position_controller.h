@@ -3,8 +3,13 @@
 // where the robot goes on three constant-curvature arcs, c1 = c_now,
 // c2 = c_now + ΔcΔt and c3 = c_now − ΔcΔt (4), sums the distances from the
 // reference points ahead to each predicted arc (5) and moves the curvature by
-// (6a)/(6b)/(7)/(8). It knows a robot only through ControllerConfig (Δc, Δt,
-// maximum curvature) and works for negative speeds (predictions run
+// (6a)/(6b)/(7)/(8). c_now is the controller's own last command, not the
+// measured curvature: the measurement lags the command by the steering lag
+// and the reading's age, and stepping from it would only ever ask for ΔcΔt
+// more than a lagging value (an underdamped loop). The predicted arcs start
+// from the measured curvature and move to their candidate at the rate limit
+// Δc, as the vehicle will. It knows a robot only through ControllerConfig
+// (Δc, Δt, maximum curvature) and works for negative speeds (predictions run
 // backwards). docs/MOTION.md explains the choices the seed leaves open.
 #pragma once
 
@@ -28,6 +33,10 @@ struct ControllerConfig {
   // reference points are not penalised for the arc ending early.
   double prediction_overshoot = 1.25;
   int prediction_segments = 24;
+  // Anti-windup: the controller's current curvature stays within
+  // Δc·windup_time of the measured one (a vehicle that cannot follow its
+  // command does not wind the command up to the limit).
+  double windup_time = 0.6;  // s
 };
 
 // The controller parameters of a robot model.
@@ -41,8 +50,12 @@ inline ControllerConfig ControllerConfigFrom(const RobotModel& m) {
 struct VehicleState {
   Pose2 pose;
   double speed = 0;      // m/s, negative = reversing
-  double curvature = 0;  // current vehicle curvature (1/m)
+  double curvature = 0;  // measured vehicle curvature (1/m)
 };
+
+// The state `dt` seconds after it was measured, driving on at its speed and
+// curvature (brings a reading forward to the control instant).
+VehicleState PredictForward(const VehicleState& s, double dt);
 
 struct ControlDecision {
   double curvature = 0;  // the command, within ±max_curvature
@@ -62,13 +75,20 @@ double ChooseCurvature(double c_now, double step, double err_curr, double err_le
 double LookaheadDistance(double speed, double curvature_gap, const ControllerConfig& cfg);
 
 // Equation (5) for one candidate: the sum over reference points [first, last]
-// of the distance to the arc of curvature c from `pose`, `length` metres long,
-// driven in `travel` (+1 forwards, −1 backwards).
-double PredictionError(const RefPath& path, size_t first, size_t last, const Pose2& pose, double c,
-                       double length, int travel, int segments);
+// of the distance to the predicted trajectory from `pose`, `length` metres
+// long, driven in `travel` (+1 forwards, −1 backwards). The trajectory's
+// curvature starts at `c_start` and moves towards `c` by at most `rate` per
+// metre travelled (Δc/|v|; infinity: the arc of c from the start).
+double PredictionError(const RefPath& path, size_t first, size_t last, const Pose2& pose,
+                       double c_start, double c, double rate, double length, int travel,
+                       int segments);
 
 // One controller period: reference points from index k (the closest one) up to
-// the look-ahead distance.
+// the look-ahead distance. `c_now` is the controller's current curvature (its
+// last command); state.curvature the measured one the predictions start from.
+ControlDecision ControlStep(const RefPath& path, size_t k, const VehicleState& state, double c_now,
+                            const ControllerConfig& cfg);
+// The same with c_now = the measured curvature (a single step from rest).
 ControlDecision ControlStep(const RefPath& path, size_t k, const VehicleState& state,
                             const ControllerConfig& cfg);
 

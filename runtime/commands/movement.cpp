@@ -33,7 +33,9 @@ void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv
   motion::FollowerConfig cfg = env.FollowerConfig();
   cfg.open_ended = ExtendsAtEnd();
   goal_ = plan.goal;
-  follower_.emplace(std::move(plan), cfg, std::abs(initial_speed));
+  // A movement that continues a moving robot starts from the curvature last
+  // commanded (the measured one lags it).
+  follower_.emplace(std::move(plan), cfg, std::abs(initial_speed), env.Hal().LastDrive().curvature);
   follower_->SetSpeed(std::abs(env.Speed()));
   stepped_ = false;
   env.TakeMotion(this);

@@ -24,8 +24,8 @@ motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
   motion::FollowerConfig c = motion::FollowerConfigFrom(model_);
   c.controller.dt = kControlPeriod;
   c.speed.dt = kControlPeriod;
-  // The seed's Workpartner fix (Test 1, Figure 48) for the articulated vehicle.
-  c.saturation_fix = model_.vehicle == VehicleKind::Articulated;
+  // Which vehicles get the saturation fix is FollowerConfigFrom's decision
+  // alone (docs/MOTION.md, bench/experiments/README.md).
   return c;
 }
 
@@ -119,7 +119,12 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
   }
   Refresh();
   const hal::Odometry& o = *last_odo_;
-  return motion::VehicleState{{o.pose.x, o.pose.y, o.pose.h}, o.speed, o.curvature};
+  // The reading is up to one odometry period old at the control instant
+  // (the two run on their own phases): bring it forward to now.
+  double stamp = odo.reading->stamp;
+  if (located_ && stamp <= located_->second + 1e-9) stamp = located_->second;
+  const double age = std::clamp(hal_.Now() - stamp, 0.0, kMaxPredictedAge);
+  return motion::PredictForward({{o.pose.x, o.pose.y, o.pose.h}, o.speed, o.curvature}, age);
 }
 
 bool RuntimeEnv::ObstacleAhead(double speed) {

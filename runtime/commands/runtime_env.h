@@ -27,6 +27,9 @@ namespace ilmr::runtime {
 
 // Period of the position controller and of the stop ramp (seed: 100 ms).
 inline constexpr double kControlPeriod = 0.1;  // s
+// A reading is brought forward to the control instant by at most this much
+// (s); an older one is already refused as stale by the HAL's checks.
+inline constexpr double kMaxPredictedAge = 0.5;
 // Plans kept for tools (plots); older ones beyond this are dropped.
 inline constexpr size_t kMaxKeptPlans = 2000;
 // Open-ended movements report this much path left (they never link).
@@ -83,8 +86,9 @@ class RuntimeEnv : public CommandEnv {
   std::optional<std::pair<motion::Plan, double>> TakeRest();
 
   // ---- readings ----
-  // The vehicle state from odometry; nullopt while none is published yet.
-  // A stale or non-finite reading sets `fault` and starts the stop.
+  // The vehicle state from odometry, brought forward from the reading's
+  // stamp to now on its speed and curvature; nullopt while none is published
+  // yet. A stale or non-finite reading sets `fault` and starts the stop.
   std::optional<motion::VehicleState> ReadState(SensorFault* fault);
   // True when an obstacle is within the security distance in the driving
   // direction (obsavoid on/stop; always false when off or without a scan).

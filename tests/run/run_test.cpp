@@ -220,5 +220,26 @@ TEST(IlmrRun, GrammarExamplesInTheOpenWorld) {
   }
 }
 
+// ---- motion fidelity (issue 9) ----
+
+// The rounded square on MoRo completes on every seed: the controller steps
+// from its own last command (not the lagging measurement), readings are
+// brought forward to the control instant, a movement ends only when the
+// robot has stopped (so the next one pre-steers) and the wheel holds the end
+// curvature while braking. Before, 4 of 5 seeds ended "1.01 m from its path".
+TEST(Motion, SquareOnMoroCompletesOnTenSeeds) {
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    RunOptions o;
+    o.task = Src("examples/square.ilmr");
+    o.robot = "moro";
+    o.seed = seed;
+    RunSummary s = RunLib(o);
+    EXPECT_TRUE(s.completed) << "seed " << seed << ": " << s.why;
+    EXPECT_LT(s.max_deviation, 0.1) << "seed " << seed;
+    EXPECT_NEAR(s.final_pose.x, 0, 0.15) << "seed " << seed;
+    EXPECT_NEAR(s.final_pose.y, 0, 0.15) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace ilmr::tools

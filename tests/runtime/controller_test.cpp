@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "runtime/position_controller.h"
 #include "unicycle.h"
@@ -104,6 +105,76 @@ TEST(Tracking, RecoversFromAnOffset) {
   const auto r = Drive(car, f);
   ASSERT_TRUE(r.done);
   EXPECT_LT(std::abs(r.final_pose.y), 0.03);
+}
+
+// Issue 9 item 1: the controller steps from its own last command. Fed a
+// reading 80 ms old (the measured curvature then lags the command by the
+// steering lag and the age), stepping from the measurement builds curvature
+// at about half of Δc and the loop oscillates until it loses the path.
+struct DelayedRun {
+  bool done = false;
+  double max_deviation = 0;
+  double ramp_rate = 0;  // 1/m/s: the commanded curvature's rise over the first 0.5 s
+};
+
+DelayedRun DriveWithOldReadings(const RefPath& path, double speed, double age) {
+  const VehicleParams moro;
+  Unicycle car{moro, path.Start()};
+  Plan plan;
+  AppendSegment(plan, path);
+  FollowerConfig cfg = ConfigFor(moro);
+  cfg.saturation_fix = false;  // no pre-steer: the controller ramps the curvature itself
+  PathFollower f(plan, cfg, speed);
+  f.SetSpeed(speed);
+  car.v = speed;
+  VehicleState reading = car.State();
+  DelayedRun r;
+  double c0 = 0, c5 = 0;
+  for (int tick = 0; tick < 1200 && f.status() == FollowStatus::Running; ++tick) {
+    const MotionCommand cmd = f.Tick(reading);
+    if (tick == 0) c0 = cmd.curvature;
+    if (tick == 5) c5 = cmd.curvature;
+    // The reading the next period gets is `age` old at its control instant.
+    car.Step(cmd, 0.1 - age, 10);
+    reading = car.State();
+    car.Step(cmd, age, 10);
+    r.max_deviation = std::max(r.max_deviation, DeviationFrom(path, car.pose.x, car.pose.y));
+  }
+  r.done = f.status() == FollowStatus::Done;
+  r.ramp_rate = (c5 - c0) / 0.5;
+  return r;
+}
+
+TEST(ControlStep, StepsFromItsOwnCommandNotTheLaggingMeasurement) {
+  // A straight, then a left arc of 0.8 1/m: the robot arrives with the wheel
+  // straight and must build curvature at the rate limit.
+  RefPath path = ArcPath({0, 0, 0}, 0, 1.0, 1);
+  path = JoinPaths(path, ArcPath(path.End(), 0.8, kPi / 0.8, 1));
+  for (double age : {0.0, 0.08}) {
+    const DelayedRun r = DriveWithOldReadings(path, 0.5, age);
+    EXPECT_TRUE(r.done) << "age " << age;
+    EXPECT_LT(r.max_deviation, 0.045) << "age " << age;
+  }
+  // Entering an arc straight from a straight reading, the command climbs at
+  // Δc·(1 − ½·ratio) of equation (7), ~0.76 1/m/s, not at the 0.31 1/m/s of
+  // stepping from the measurement.
+  const DelayedRun ramp = DriveWithOldReadings(ArcPath({0, 0, 0}, 0.8, 3.0, 1), 0.5, 0.08);
+  EXPECT_GT(ramp.ramp_rate, 0.7);
+}
+
+TEST(ControlStep, PredictionStartsFromTheMeasuredCurvatureAtTheRateLimit) {
+  // On an arc of 1.0 with the wheel still straight, the candidate c = 1.0
+  // predicted with the rate limit ends outside the arc: its error is not 0.
+  const RefPath arc = ArcPath({0, 0, 0}, 1.0, 1.5, 1);
+  const double instant = PredictionError(arc, 0, 30, {0, 0, 0}, 1.0, 1.0,
+                                         std::numeric_limits<double>::infinity(), 1.5, 1, 24);
+  const double ramped = PredictionError(arc, 0, 30, {0, 0, 0}, 0.0, 1.0, 1.0 / 0.5, 1.5, 1, 24);
+  EXPECT_LT(instant, 0.02);  // the chords' sagitta only
+  EXPECT_GT(ramped, 10 * instant);
+  // Brought forward: 0.1 s at 0.5 m/s on the arc of 1.0.
+  const VehicleState ahead = PredictForward({{0, 0, 0}, 0.5, 1.0}, 0.1);
+  EXPECT_NEAR(ahead.pose.h, 0.05, 1e-9);
+  EXPECT_NEAR(ahead.pose.x, std::sin(0.05), 1e-9);
 }
 
 }  // namespace

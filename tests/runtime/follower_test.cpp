@@ -294,8 +294,8 @@ TEST(SaturationFix, ReducesWorkpartnerDeviation) {
     ExpectAccelWithin(r.commands, wp.max_accel);
     dev[fix] = r.max_deviation;
   }
-  EXPECT_GT(dev[0], 0.05);
-  EXPECT_LT(dev[1], dev[0] / 3);
+  EXPECT_GT(dev[0], 0.03) << dev[1];
+  EXPECT_LT(dev[1], dev[0] / 3) << dev[0];
 }
 
 TEST(SaturationFix, HoldsAgainstPoseNoiseAtTheMaximum) {
