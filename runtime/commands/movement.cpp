@@ -140,8 +140,9 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   max_deviation_ = std::max(max_deviation_, pr.deviation);
   const auto& segs = follower_->plan().segments;
   if (follower_->segment() < segs.size()) {
-    env.SetSample(
-        {true, env.Now(), motion::PointAt(segs[follower_->segment()], pr.s), pr.deviation});
+    const motion::RefPath& seg = segs[follower_->segment()];
+    env.SetSample({true, env.Now(), motion::PointAt(seg, pr.s), pr.deviation,
+                   env.TrueDeviation(seg, pr.index)});
   }
   hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
   if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));

@@ -10,6 +10,8 @@
 // Tick() once per VM tick, after Vm::Tick() and before the robot advances.
 #pragma once
 
+#include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -124,13 +126,24 @@ class RuntimeEnv : public CommandEnv {
     bool active = false;
     double t = 0;
     motion::RefPoint ref;
-    double deviation = 0;
+    double deviation = 0;  // of the estimated pose (what the controller sees)
+    // Of the true pose, when a truth probe is set (NaN otherwise).
+    double true_deviation = std::numeric_limits<double>::quiet_NaN();
   };
   void AddPlan(const motion::Plan& plan);
   const std::vector<motion::Plan>& Plans() const { return plans_; }
   void SetSample(const ControlSample& s);
   const ControlSample& Sample() const { return sample_; }
+  // The largest deviation of the estimated pose from the running path.
   double MaxDeviation() const { return max_deviation_; }
+  // A host with a ground truth (the simulator) gives the true pose in the
+  // runtime's frame. For reports only: nothing steers by it.
+  using TruthProbe = std::function<std::optional<motion::Pose2>()>;
+  void SetTruthProbe(TruthProbe probe) { truth_ = std::move(probe); }
+  // The true pose's distance from `path` near index `hint`; NaN without a probe.
+  double TrueDeviation(const motion::RefPath& path, size_t hint) const;
+  // The largest true deviation (NaN without a probe).
+  double MaxTrueDeviation() const;
   bool MovementActive() const { return owner_ != nullptr; }
 
   // The last odometry pose (for recording and the tool's progress line).
@@ -169,6 +182,8 @@ class RuntimeEnv : public CommandEnv {
   std::vector<motion::Plan> plans_;
   ControlSample sample_;
   double max_deviation_ = 0;
+  TruthProbe truth_;
+  double max_true_deviation_ = 0;
 };
 
 // The note of a runtime refusal: the diagnostic's message and its [Id].

@@ -241,5 +241,21 @@ TEST(Motion, SquareOnMoroCompletesOnTenSeeds) {
   }
 }
 
+// Item 6: the report's max_deviation_m is the *true* pose's distance from the
+// reference path; the estimate's is reported beside it. On dead reckoning
+// only, the estimate stays on the path while the robot drifts off it.
+TEST(Motion, ReportedDeviationIsTheTruePoses) {
+  RunOptions o;
+  o.task = Write("odo.ilmr", "locmode(odo)\nspeed(0.6)\ngoahead(30)\n");
+  o.seed = 3;
+  RunSummary s = RunLib(o);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_LT(s.max_estimated_deviation, 0.02);
+  EXPECT_GT(s.max_deviation, 0.1);
+  const std::string r = FormatReportJson(s, o);
+  EXPECT_NE(r.find("\"max_estimated_deviation_m\""), std::string::npos) << r;
+  EXPECT_NE(FormatSummary(s).find("(true pose; estimated"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ilmr::tools

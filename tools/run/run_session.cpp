@@ -164,6 +164,10 @@ class Session {
         sim_(l.world, l.model, {.seed = o.seed}),
         hal_(sim_, l.model),
         env_(hal_, l.model) {
+    env_.SetTruthProbe([this]() -> std::optional<motion::Pose2> {
+      const hal::Pose p = sim_.WorldToNav(sim_.TruePose());
+      return motion::Pose2{p.x, p.y, p.h};
+    });
     runtime::RegisterRuntimeCommands(registry_);
     vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
   }
@@ -292,7 +296,8 @@ RunSummary Session::Run(std::ostream& err) {
   s.distance = sim_.TrueDistance();
   s.final_pose = sim_.TruePose();
   s.collisions = sim_.CollisionCount();
-  s.max_deviation = env_.MaxDeviation();
+  s.max_deviation = env_.MaxTrueDeviation();
+  s.max_estimated_deviation = env_.MaxDeviation();
   s.commands_started = sink_->started;
   s.commands_ended = sink_->ended;
   s.commands_failed = sink_->failed;
@@ -350,11 +355,12 @@ std::string FormatSummary(const RunSummary& s) {
   out += fmt::format(
       "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
       "{:.2f}, {:.1f}°)\n"
-      "  max deviation from the reference path {:.3f} m, collisions {}\n"
+      "  max deviation from the reference path {:.3f} m (true pose; estimated {:.3f} m), "
+      "collisions {}\n"
       "  commands started {}, ended {} ({} failed)\n",
       s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
-      s.final_pose.h * kDegPerRad, s.max_deviation, s.collisions, s.commands_started,
-      s.commands_ended, s.commands_failed);
+      s.final_pose.h * kDegPerRad, s.max_deviation, s.max_estimated_deviation, s.collisions,
+      s.commands_started, s.commands_ended, s.commands_failed);
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
   for (const auto& n : s.notes) out += "  note " + n + "\n";
   return out;
@@ -370,12 +376,13 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
       "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
       "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n  \"collisions\": "
       "{},\n"
-      "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": {},\n"
+      "  \"max_deviation_m\": {:.4f},\n  \"max_estimated_deviation_m\": {:.4f},\n"
+      "  \"commands_started\": {},\n  \"commands_ended\": {},\n"
       "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
       s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task), JsonString(s.robot),
       JsonString(s.world), opts.seed, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
-      s.final_pose.h * kDegPerRad, s.collisions, s.max_deviation, s.commands_started,
-      s.commands_ended, s.commands_failed, notes, guards);
+      s.final_pose.h * kDegPerRad, s.collisions, s.max_deviation, s.max_estimated_deviation,
+      s.commands_started, s.commands_ended, s.commands_failed, notes, guards);
 }
 
 }  // namespace ilmr::tools

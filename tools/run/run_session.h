@@ -42,7 +42,10 @@ struct RunSummary {
   double distance = 0;
   hal::Pose final_pose;  // world frame, true pose
   size_t collisions = 0;
+  // From the reference path: of the true pose (the simulator's), and of the
+  // estimated pose the controller steered by.
   double max_deviation = 0;
+  double max_estimated_deviation = 0;
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
   std::vector<std::string> notes;  // command notes, `line:col cmd: text`
   std::vector<std::string> unfired_guards;
