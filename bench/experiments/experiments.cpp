@@ -1,70 +1,50 @@
-// ilmr-experiments: the seed's Test 1 / Table 10 and Test 5 on our motion
-// code. Each trial plans the movement with runtime/planner, drives it with
-// the PathFollower (three-curvature controller, 10 Hz) on the simulator's
-// vehicle kinematics (steering lag, curvature-rate limit, acceleration
-// limits; 100 Hz integration) and measures the true pose's distance from the
-// reference path. The controller sees a noisy pose: a slowly wandering bias
-// (dead reckoning corrected by fixes) plus white jitter, seeded per trial.
+// ilmr-experiments: the seed's Test 1 (Table 10), Test 5 and Test 3
+// (followwall, Table 12) measured on the product's own code path, with a
+// regulated pure-pursuit tracker as a reference controller beside ours.
+//
+// "Ours" is exactly what `ilmr-run` runs: the task text compiled by the real
+// pipeline, the VM with the runtime's commands, RuntimeEnv with ilmr-run's
+// configuration (RuntimeEnv::FollowerConfig, odometry brought forward to the
+// control instant), the HAL's checks and the simulator (its vehicle
+// kinematics, odometry noise and dead reckoning at 10 Hz on its own phase,
+// navigation fixes at 2 Hz), ticked in lock-step as tools/run/run_session.cpp
+// does. "Pure pursuit" drives the same simulator through the same HAL and
+// RuntimeEnv::ReadState on the same planned path, seed and speed profile;
+// only the curvature law differs. "Joined" drives our PathFollower (with
+// ilmr-run's configuration) on one path joined beforehand, to compare linking
+// with it. Deviation = distance of the *true* pose (the simulator's, in the
+// runtime's frame) from the reference path, every 10 ms physics step.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bytecode/compile.h"
+#include "hal/hal.h"
 #include "hal/robot_model.h"
+#include "runtime/commands/commands.h"
+#include "runtime/commands/runtime_env.h"
 #include "runtime/path_follower.h"
-#include "simulator/rng.h"
-#include "simulator/vehicle.h"
+#include "runtime/planner.h"
+#include "simulator/simulator.h"
+#include "simulator/world.h"
+#include "vm/trace.h"
+#include "vm/vm.h"
 
 namespace {
 
 using namespace ilmr;
 using namespace ilmr::motion;
 
-constexpr double kControlDt = 0.1;     // s, the seed's controller period
-constexpr int kSubsteps = 10;          // vehicle integration at 100 Hz
 constexpr double kMaxTrialTime = 120;  // s
 
-// Pose noise (scaled by --noise): Gauss–Markov bias and white jitter.
-struct NoiseModel {
-  double bias_xy = 0.01;    // m, stationary standard deviation of the bias
-  double bias_h = 0.005;    // rad
-  double tau = 2.0;         // s, correlation time of the bias
-  double white_xy = 0.005;  // m
-  double white_h = 0.002;   // rad
-};
-
-class PoseNoise {
- public:
-  PoseNoise(const NoiseModel& m, double scale, uint64_t seed)
-      : m_(m), scale_(scale), rng_(sim::Rng::Stream(seed, 7)) {}
-  Pose2 Measure(const Pose2& truth) {
-    const double a = std::exp(-kControlDt / m_.tau), b = std::sqrt(1 - a * a);
-    bx_ = a * bx_ + b * m_.bias_xy * rng_.Normal();
-    by_ = a * by_ + b * m_.bias_xy * rng_.Normal();
-    bh_ = a * bh_ + b * m_.bias_h * rng_.Normal();
-    return {truth.x + scale_ * (bx_ + m_.white_xy * rng_.Normal()),
-            truth.y + scale_ * (by_ + m_.white_xy * rng_.Normal()),
-            WrapAngle(truth.h + scale_ * (bh_ + m_.white_h * rng_.Normal()))};
-  }
-
- private:
-  NoiseModel m_;
-  double scale_;
-  sim::Rng rng_;
-  double bx_ = 0, by_ = 0, bh_ = 0;
-};
-
-struct Robot {
-  RobotModel model;
-  sim::VehicleParams vehicle;
-};
-
-Robot LoadRobot(const std::string& name) {
+RobotModel LoadModel(const std::string& name) {
   SourceManager sm;
   DiagnosticEngine diags;
   auto m = LoadRobotModel(name, sm, diags);
@@ -72,305 +52,548 @@ Robot LoadRobot(const std::string& name) {
     fmt::print(stderr, "ilmr-experiments: unknown robot `{}`\n", name);
     std::exit(2);
   }
-  return {*m, sim::VehicleParams::FromModel(*m)};
+  return *m;
 }
 
-// Which kinematics drive the trial. Sim: the simulator's StepVehicle (moro's
-// front wheel geometry, workpartner's articulation whose front body swings
-// when the joint moves). Lag: heading follows the curvature only, which is
-// lagged and rate-limited (the model the seed's controller assumes).
-enum class Kinematics { Sim, Lag };
+// A robot as the experiments use it: the bundled model, optionally with
+// another vehicle kind (Workpartner's parameters on the front-steered
+// kinematics, whose heading follows the curvature only: the `lag` kind the
+// seed's controller assumes, without the articulated front body's swing).
+struct Robot {
+  std::string name;  // the bundled model compiled against
+  std::string label;
+  RobotModel model;
+};
 
-sim::VehicleState StepLag(const sim::VehicleParams& p, sim::VehicleState s,
-                          const MotionCommand& cmd, double dt) {
-  const double demand = std::clamp(cmd.curvature, -p.max_curvature, p.max_curvature);
-  const double k = p.steering_lag > 0 ? 1 - std::exp(-dt / p.steering_lag) : 1;
-  s.curvature_cmd += (demand - s.curvature_cmd) * k;
-  s.curvature += std::clamp(s.curvature_cmd - s.curvature, -p.curinc * dt, p.curinc * dt);
-  const double v_goal = std::clamp(cmd.speed, -p.max_speed, p.max_speed);
-  s.speed += std::clamp(v_goal - s.speed, -p.max_accel * dt, p.max_accel * dt);
-  const Pose2 n = AdvanceOnArc({s.pose.x, s.pose.y, s.pose.h}, s.curvature, s.speed * dt);
-  s.pose = {n.x, n.y, n.h};
-  return s;
-}
-
-// One simulated robot: truth, noisy measurement, one controller period.
-struct Car {
-  const Robot& robot;
-  PoseNoise noise;
-  Kinematics kin = Kinematics::Sim;
-  sim::VehicleState truth;
-
-  VehicleState Measured() {
-    const Pose2 p = noise.Measure({truth.pose.x, truth.pose.y, truth.pose.h});
-    return {p, truth.speed, truth.curvature};
+Robot MakeRobot(const std::string& name, bool lag_kinematics = false) {
+  Robot r{name, name, LoadModel(name)};
+  if (lag_kinematics) {
+    r.model.vehicle = VehicleKind::FrontSteered;
+    r.label = name + " (lag)";
   }
-  void Step(const MotionCommand& cmd) {
-    const double h = kControlDt / kSubsteps;
-    for (int i = 0; i < kSubsteps; ++i) {
-      truth = kin == Kinematics::Sim
-                  ? sim::StepVehicle(robot.vehicle, truth, {cmd.speed, cmd.curvature}, h)
-                  : StepLag(robot.vehicle, truth, cmd, h);
+  return r;
+}
+
+struct Trial {
+  bool done = false;
+  double max_deviation = 0;  // m, true pose from the reference
+  double final_error = 0;    // m, true final pose from the plan's goal
+  std::string why;
+};
+
+// The product's stack on one seed: simulator -> HAL -> RuntimeEnv -> VM.
+class Stack {
+ public:
+  Stack(const Robot& robot, sim::World world, uint64_t seed)
+      : robot_(robot),
+        sim_(std::move(world), robot.model, {.seed = seed}),
+        hal_(sim_, robot.model),
+        env_(hal_, robot.model) {
+    env_.SetTruthProbe([this]() -> std::optional<Pose2> { return TrueNav(); });
+    runtime::RegisterRuntimeCommands(registry_);
+    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(robot.model, &env_));
+    vm_->SetTrace(&trace_);
+  }
+  ~Stack() { vm_->SetTrace(nullptr); }
+
+  Pose2 TrueNav() const {
+    const hal::Pose p = sim_.WorldToNav(sim_.TruePose());
+    return {p.x, p.y, p.h};
+  }
+  // The wheel turned to c0 at a standstill (the drive command through the HAL).
+  void TurnWheel(double c0) {
+    (void)hal_.Drive(0, c0);
+    sim_.Advance(3.0);
+  }
+
+  // Ours: the task text through the compiler and the VM, as ilmr-run.
+  // `deviation` gives the true deviation now (NaN: not measured now).
+  Trial RunTask(const std::string& text, const std::function<double(Stack&)>& deviation,
+                double max_time = kMaxTrialTime) {
+    SourceManager sm;
+    DiagnosticEngine diags;
+    CompileOptions opts;
+    opts.robot = robot_.name;
+    auto prog = CompileSource(sm.Add("experiment.ilmr", text), opts, sm, diags);
+    Trial t;
+    if (!prog) {
+      for (const auto& d : diags.All()) fmt::print(stderr, "{}\n", FormatText(sm, d));
+      t.why = "does not compile";
+      return t;
     }
+    vm_->Load(*prog);
+    const double t_end = sim_.Now() + max_time;
+    while (!vm_->Finished() && sim_.Now() < t_end) {
+      vm_->Tick();
+      env_.Tick();
+      sim_.Advance(vm_->Dt());
+      const double d = deviation(*this);
+      if (std::isfinite(d)) t.max_deviation = std::max(t.max_deviation, d);
+      if (sim_.CollisionCount() > 0) {
+        t.why = "collision";
+        break;
+      }
+    }
+    bool failed = false;
+    for (const Event& e : trace_.Events()) {
+      if (e.kind == EventKind::CommandEnded && e.outcome == Outcome::Failed) failed = true;
+      if (e.kind == EventKind::CommandNote && t.why.empty()) t.why = e.subject + ": " + e.detail;
+    }
+    t.done = vm_->Finished() && !failed && sim_.CollisionCount() == 0;
+    if (!env_.Plans().empty()) t.final_error = Distance(TrueNav(), env_.Plans().back().goal);
+    return t;
   }
-  Pose2 Pose() const { return {truth.pose.x, truth.pose.y, truth.pose.h}; }
+
+  // The deviation from the running movement's plan (the joined path while
+  // linking): what ilmr-run's report measures, here every physics step.
+  static double FromRunningPlan(Stack& s) {
+    if (!s.env_.MovementActive() || s.env_.Plans().empty()) return std::nan("");
+    const Pose2 p = s.TrueNav();
+    double d = 1e300;
+    for (const RefPath& seg : s.env_.Plans().back().segments)
+      d = std::min(d, DeviationFrom(seg, p.x, p.y));
+    return d;
+  }
+
+  // A controller driving a plan through the HAL every 0.1 s from
+  // RuntimeEnv::ReadState (odometry brought forward, as for ours).
+  struct Tracker {
+    virtual ~Tracker() = default;
+    virtual MotionCommand Tick(const VehicleState& s) = 0;
+    virtual bool Done() const = 0;
+    virtual bool Failed() const = 0;
+  };
+  Trial Drive(Tracker& tracker, const Plan& plan, double max_time = kMaxTrialTime) {
+    Trial t;
+    double next = sim_.Now();
+    const double t_end = sim_.Now() + max_time;
+    while (!tracker.Done() && !tracker.Failed() && sim_.Now() < t_end) {
+      env_.Tick();
+      if (sim_.Now() + 1e-9 >= next) {
+        next = sim_.Now() + runtime::kControlPeriod;
+        runtime::SensorFault fault;
+        if (auto s = env_.ReadState(&fault)) {
+          const MotionCommand cmd = tracker.Tick(*s);
+          if (!hal_.Drive(cmd.speed, cmd.curvature)) {
+            t.why = "drive refused";
+            break;
+          }
+        }
+      }
+      sim_.Advance(0.01);
+      const Pose2 p = TrueNav();
+      double d = 1e300;
+      for (const RefPath& seg : plan.segments) d = std::min(d, DeviationFrom(seg, p.x, p.y));
+      t.max_deviation = std::max(t.max_deviation, d);
+      if (sim_.CollisionCount() > 0) {
+        t.why = "collision";
+        break;
+      }
+    }
+    t.done = tracker.Done() && sim_.CollisionCount() == 0;
+    t.final_error = Distance(TrueNav(), plan.goal);
+    return t;
+  }
+
+  // The measured state now (for planning from it).
+  VehicleState State() {
+    runtime::SensorFault fault;
+    auto s = env_.ReadState(&fault);
+    return s ? *s : VehicleState{};
+  }
+  runtime::RuntimeEnv& Env() { return env_; }
+  sim::Simulator& Sim() { return sim_; }
+
+ private:
+  const Robot& robot_;
+  sim::Simulator sim_;
+  hal::Hal hal_;
+  runtime::RuntimeEnv env_;
+  CommandRegistry registry_;
+  std::unique_ptr<Vm> vm_;
+  TraceRecorder trace_;
+};
+
+// Our PathFollower with ilmr-run's configuration on a given plan.
+class OursTracker : public Stack::Tracker {
+ public:
+  OursTracker(Plan plan, const FollowerConfig& cfg, double v) : f_(std::move(plan), cfg) {
+    f_.SetSpeed(v);
+  }
+  MotionCommand Tick(const VehicleState& s) override { return f_.Tick(s); }
+  bool Done() const override { return f_.status() == FollowStatus::Done; }
+  bool Failed() const override {
+    return f_.status() == FollowStatus::Failed || f_.status() == FollowStatus::Halted;
+  }
+
+ private:
+  PathFollower f_;
+};
+
+// Regulated pure pursuit (after Nav2's RegulatedPurePursuitController):
+// look-ahead L = clamp(|v|·1.5 s, 0.3 m, 0.9 m); the carrot is the path
+// point L of arc length ahead of the closest point (past the end: on the end
+// tangent); curvature = 2·sin α / d with α the carrot's bearing and d its
+// distance; the curvature moves at most Δc·Δt per period (the vehicle's
+// rate limit) within ±max_curvature; the speed is regulated down on tight
+// curvature (radius below 0.9 m, not below 0.25 m/s) and follows the same
+// acceleration-limited profile that stops at the end; done when stopped.
+class PurePursuit : public Stack::Tracker {
+ public:
+  static constexpr double kLookaheadTime = 1.5, kMinLookahead = 0.3, kMaxLookahead = 0.9;
+  static constexpr double kMinRadius = 0.9, kMinRegulatedSpeed = 0.25;
+
+  PurePursuit(Plan plan, const FollowerConfig& cfg, double v)
+      : plan_(std::move(plan)), cfg_(cfg), v_set_(v) {}
+
+  MotionCommand Tick(const VehicleState& s) override {
+    if (seg_ >= plan_.segments.size()) return {0, c_};
+    const RefPath& path = plan_.segments[seg_];
+    progress_ = FindProgress(path, s.pose, progress_.index);
+    if (progress_.deviation > cfg_.max_deviation) failed_ = true;
+    const int dir = path.direction;
+    const double l = std::clamp(std::abs(s.speed) * kLookaheadTime, kMinLookahead, kMaxLookahead);
+    const double s_carrot = progress_.s + l;
+    Pose2 carrot;
+    if (s_carrot <= path.points.back().s) {
+      const RefPoint r = PointAt(path, s_carrot);
+      carrot = {r.x, r.y, r.h};
+    } else {
+      const RefPoint& e = path.points.back();
+      const double th = e.h + (dir < 0 ? kPi : 0.0);
+      const double over = s_carrot - e.s;
+      carrot = {e.x + over * std::cos(th), e.y + over * std::sin(th), e.h};
+    }
+    const Pose2 rel = ToFrame(s.pose, carrot);
+    const double rx = dir * rel.x, ry = rel.y;  // reversing: mirror the travel axis
+    const double d2 = rx * rx + ry * ry;
+    double target = d2 > 1e-9 ? 2 * ry / d2 : 0;  // 2 sin α / d = 2 y / d²
+    target *= dir;                                // vehicle curvature for reversing
+    const double step = cfg_.controller.curinc * cfg_.controller.dt;
+    if (!std::isfinite(c_)) c_ = s.curvature;
+    c_ = std::clamp(std::clamp(target, c_ - step, c_ + step), -cfg_.controller.max_curvature,
+                    cfg_.controller.max_curvature);
+    double v_reg = v_set_;
+    if (std::abs(target) > 1 / kMinRadius) {
+      v_reg =
+          std::max(std::min(v_set_, kMinRegulatedSpeed), v_set_ / (kMinRadius * std::abs(target)));
+    }
+    const bool at_end = progress_.remaining <= kGoalTolerance || progress_.passed_end;
+    const double dv = cfg_.speed.max_accel * cfg_.speed.dt;
+    v_ = at_end ? std::max(0.0, v_ - dv) : NextSpeed(v_, v_reg, progress_.remaining, cfg_.speed);
+    const MotionCommand cmd{dir * v_, c_};
+    if (at_end && v_ <= 0 && std::abs(s.speed) < kCreepSpeed) {
+      ++seg_;
+      progress_ = {};
+    }
+    return cmd;
+  }
+  bool Done() const override { return seg_ >= plan_.segments.size(); }
+  bool Failed() const override { return failed_; }
+
+ private:
+  Plan plan_;
+  FollowerConfig cfg_;
+  double v_set_;
+  double v_ = 0;
+  double c_ = std::nan("");
+  size_t seg_ = 0;
+  PathProgress progress_;
+  bool failed_ = false;
 };
 
 struct Stats {
   double max = 0, mean = 0, sd = 0;
-  size_t n = 0;
+  int n = 0, done = 0;
+  void Add(const Trial& t) {
+    values.push_back(t.max_deviation);
+    done += t.done ? 1 : 0;
+  }
+  std::vector<double> values;
+  Stats& Finish() {
+    n = static_cast<int>(values.size());
+    if (n == 0) return *this;
+    max = *std::max_element(values.begin(), values.end());
+    for (double v : values) mean += v / n;
+    for (double v : values) sd += (v - mean) * (v - mean);
+    sd = n > 1 ? std::sqrt(sd / (n - 1)) : 0;
+    return *this;
+  }
 };
 
-Stats Summarise(const std::vector<double>& v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  for (double x : v) s.max = std::max(s.max, x), s.mean += x;
-  s.mean /= static_cast<double>(v.size());
-  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
-  s.sd = v.size() > 1 ? std::sqrt(s.sd / static_cast<double>(v.size() - 1)) : 0;
-  return s;
+uint64_t SeedOf(int i) {
+  return 1000 * static_cast<uint64_t>(i) + 17;
 }
 
-// Test 1: turn(d=90,c) from a standstill, wheels straight; the maximum true
-// deviation from the reference arc.
-struct TurnTrial {
-  double max_deviation = 0;
-  bool done = false;
-  int clipped_ticks = 0;
-  int ticks = 0;
-};
-
-TurnTrial RunTurn(const Robot& robot, Kinematics kin, double c, double v, bool fix, double noise,
-                  uint64_t seed) {
-  FollowerConfig cfg = FollowerConfigFrom(robot.model);
-  cfg.saturation_fix = fix;
-  auto plan = PlanTurn({}, 90, c, 1, cfg.plan);
-  if (!plan.ok()) {
-    fmt::print(stderr, "ilmr-experiments: {}\n", plan.error());
-    std::exit(1);
-  }
-  const RefPath& path = plan->segments[0];
-  Car car{robot, PoseNoise({}, noise, seed), kin, {}};
-  PathFollower f(*plan, cfg);
-  f.SetSpeed(v);
-  TurnTrial t;
-  for (double time = 0; time < kMaxTrialTime && f.status() == FollowStatus::Running;
-       time += kControlDt) {
-    const MotionCommand cmd = f.Tick(car.Measured());
-    t.clipped_ticks += f.decision().clipped ? 1 : 0;
-    ++t.ticks;
-    car.Step(cmd);
-    const Pose2 p = car.Pose();
-    t.max_deviation = std::max(t.max_deviation, DeviationFrom(path, p.x, p.y));
-  }
-  t.done = f.status() == FollowStatus::Done;
-  return t;
+std::string Num(double v) {
+  return fmt::format("{}", v);
 }
+
+void PrintHeader(const char* first) {
+  fmt::print("{:<34} | {:>6} {:>7} {:>7} {:>6} | {:>6} {:>7} {:>6} | {:>6} {:>7}\n", first, "max",
+             "mean", "sd", "done", "pp max", "pp mean", "pp ok", "seed", "mean");
+}
+
+void PrintRow(const std::string& label, Stats ours, Stats pp, const std::string& seed_max,
+              const std::string& seed_mean) {
+  ours.Finish();
+  pp.Finish();
+  fmt::print(
+      "{:<34} | {:>6.3f} {:>7.4f} {:>7.4f} {:>3}/{:<2} | {:>6.3f} {:>7.4f} {:>3}/{:<2} | {:>6} "
+      "{:>7}\n",
+      label, ours.max, ours.mean, ours.sd, ours.done, ours.n, pp.max, pp.mean, pp.done, pp.n,
+      seed_max, seed_mean);
+}
+
+sim::World OpenWorld() {
+  sim::World w;
+  w.name = "open";
+  w.source = "experiments";
+  return w;
+}
+
+// ---- Test 1 / Table 10 ----
 
 struct Table10Row {
   const char* robot;
+  bool lag;
   double c;
   std::vector<double> speeds;
-  double seed_max, seed_mean, seed_sd;
-  int seed_trials;
+  const char* seed_max;
+  const char* seed_mean;
 };
 
-const char* KinematicsName(Kinematics k) {
-  return k == Kinematics::Sim ? "sim" : "lag";
-}
-
-void PrintTest1(Kinematics kin, int seeds, double noise) {
+void Test1(int seeds) {
   const Table10Row rows[] = {
-      {"moro", 0.60, {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, 0.08, 0.0225, 0.0242, 8},
-      {"moro", 0.40, {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, 0.04, 0.025, 0.0115, 7},
-      {"workpartner", 0.25, {0.2, 0.3, 0.4}, 0.22, 0.183, 0.0635, 3},
+      {"moro", false, 0.60, {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, "0.08", "0.0225"},
+      {"moro", false, 0.40, {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, "0.04", "0.025"},
+      {"workpartner", false, 0.25, {0.2, 0.3, 0.4}, "0.22", "0.183"},
+      {"workpartner", true, 0.25, {0.2, 0.3, 0.4}, "0.22", "0.183"},
   };
   fmt::print(
-      "\nTest 1 / Table 10: turn(d=90,c) from standstill, maximum deviation from the path (m)\n");
-  fmt::print("kinematics `{}`, {} seeds per speed, pose noise x{}\n", KinematicsName(kin), seeds,
-             noise);
-  fmt::print(
-      "{:<12} {:>5} {:>9} {:>4} | {:>6} {:>7} {:>7} | {:>6} {:>7} {:>7} | {:>6} {:>6} {:>6}\n",
-      "robot", "c", "v (m/s)", "fix", "max", "mean", "sd", "seed", "mean", "sd", "trials", "clip%",
-      "done");
+      "\nTest 1 / Table 10: turn(d=90,c) from a standstill, wheel straight; max true deviation (m)"
+      " per trial, {} seeds per speed\n",
+      seeds);
+  PrintHeader("robot, c, speeds");
   for (const Table10Row& r : rows) {
-    const Robot robot = LoadRobot(r.robot);
-    for (int fix = 0; fix < 2; ++fix) {
-      std::vector<double> devs;
-      int clipped = 0, ticks = 0, done = 0;
-      for (double v : r.speeds) {
-        for (int s = 0; s < seeds; ++s) {
-          const TurnTrial t = RunTurn(robot, kin, r.c, v, fix == 1, noise, 1000 * s + 17);
-          devs.push_back(t.max_deviation);
-          clipped += t.clipped_ticks;
-          ticks += t.ticks;
-          done += t.done ? 1 : 0;
+    const Robot robot = MakeRobot(r.robot, r.lag);
+    Stats ours, pp;
+    for (double v : r.speeds) {
+      for (int i = 0; i < seeds; ++i) {
+        {
+          Stack st(robot, OpenWorld(), SeedOf(i));
+          ours.Add(st.RunTask(fmt::format("speed({})\nturn(d=90,c={})\n", v, r.c),
+                              Stack::FromRunningPlan));
         }
+        Stack st(robot, OpenWorld(), SeedOf(i));
+        const FollowerConfig cfg = st.Env().FollowerConfig();
+        const Plan plan = *PlanTurn(st.State().pose, 90, r.c, 1, cfg.plan);
+        PurePursuit tracker(plan, cfg, v);
+        pp.Add(st.Drive(tracker, plan));
       }
-      const Stats st = Summarise(devs);
-      fmt::print(
-          "{:<12} {:>5.2f} {:>4.1f}-{:<4.1f} {:>4} | {:>6.3f} {:>7.4f} {:>7.4f} | {:>6.3f} "
-          "{:>7.4f} "
-          "{:>7.4f} | {:>6} {:>6.1f} {:>3}/{}\n",
-          r.robot, r.c, r.speeds.front(), r.speeds.back(), fix ? "on" : "off", st.max, st.mean,
-          st.sd, r.seed_max, r.seed_mean, r.seed_sd, st.n, 100.0 * clipped / std::max(1, ticks),
-          done, st.n);
     }
+    PrintRow(
+        fmt::format("{} c={:.2f} v={}-{}", robot.label, r.c, r.speeds.front(), r.speeds.back()),
+        ours, pp, r.seed_max, r.seed_mean);
   }
 }
 
-void PrintPerSpeed(Kinematics kin, const std::string& name, double c, double noise, int seeds) {
-  const Robot robot = LoadRobot(name);
-  fmt::print("per speed, {} c={:.2f} (`{}`): mean of max deviation (m), fix off / on:", name, c,
-             KinematicsName(kin));
-  for (double v = 0.2; v <= robot.model.max_speed + 1e-9; v += 0.1) {
-    double off = 0, on = 0;
-    for (int s = 0; s < seeds; ++s) {
-      off += RunTurn(robot, kin, c, v, false, noise, 1000 * s + 17).max_deviation / seeds;
-      on += RunTurn(robot, kin, c, v, true, noise, 1000 * s + 17).max_deviation / seeds;
-    }
-    fmt::print("  {:.1f}: {:.3f}/{:.3f}", v, off, on);
-  }
-  fmt::print("\n");
-}
-
-}  // namespace
-
-int RunTest5(Kinematics kin, int seeds, double noise);
-
-int main(int argc, char** argv) {
-  CLI::App app{"ilmr-experiments: the seed's Test 1 (Table 10) and Test 5 on our motion code"};
-  int seeds = 5;
-  double noise = 1.0;
-  std::string test = "all";
-  std::string vehicle = "both";
-  app.add_option("--seeds", seeds, "trials per speed (different noise seeds)")
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--noise", noise, "scale of the pose noise (0 = exact pose)")
-      ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--test", test, "which experiment")->check(CLI::IsMember({"1", "5", "all"}));
-  app.add_option("--vehicle", vehicle, "kinematics: sim (the simulator's), lag, or both")
-      ->check(CLI::IsMember({"sim", "lag", "both"}));
-  CLI11_PARSE(app, argc, argv);
-  std::vector<Kinematics> kins;
-  if (vehicle != "lag") kins.push_back(Kinematics::Sim);
-  if (vehicle != "sim") kins.push_back(Kinematics::Lag);
-  int rc = 0;
-  for (Kinematics kin : kins) {
-    if (test == "1" || test == "all") {
-      PrintTest1(kin, seeds, noise);
-      PrintPerSpeed(kin, "workpartner", 0.25, noise, seeds);
-    }
-    if (test == "5" || test == "all") rc |= RunTest5(kin, seeds, noise);
-  }
-  return rc;
-}
-
-// Test 5 (Figure 52's kind of task): straights and turns linked into one
-// loop that returns to the start. Each movement is planned from the previous
-// goal when the running one has link_distance left (0.5 m) and joined to the
-// rest of its path, as the movement lock does.
-namespace {
+// ---- Test 5 ----
 
 struct Move {
   bool turn;
   double value;  // goahead distance (m) or turn angle (deg)
 };
-constexpr Move kTest5[] = {{false, 1.2}, {true, 90}, {false, 1.0}, {true, 90},
-                           {false, 1.2}, {true, 90}, {false, 1.0}, {true, 90}};
+// Figure 52 is missing from our copy of the seed; its text names
+// goahead(1.2) then turn(d=90,c=0.5) and a return to the start. The same
+// shape as examples/short_task.ilmr: four sides, each goahead(1.2) then
+// turn(d=90,c=0.5) (a quarter arc of radius 2), ending where it started.
+constexpr Move kTest5[] = {{false, 1.2}, {true, 90}, {false, 1.2}, {true, 90},
+                           {false, 1.2}, {true, 90}, {false, 1.2}, {true, 90}};
 constexpr double kTest5Curvature = 0.5;
-constexpr double kTest5Speed = 0.3;
 
-Plan PlanMove(const Move& m, const Pose2& from, const PlanLimits& lim) {
-  if (!m.turn) return *PlanGoahead(from, m.value, 1, lim);
-  return *PlanTurn(from, m.value, kTest5Curvature, 1, lim);
+std::string Test5Task(double v) {
+  std::string t = fmt::format("speed({})\n", v);
+  for (size_t i = 0; i < std::size(kTest5); ++i) {
+    const Move& m = kTest5[i];
+    const std::string cmd = m.turn ? fmt::format("turn(d={},c={})", m.value, kTest5Curvature)
+                                   : fmt::format("goahead({})", m.value);
+    t += (i + 1 == std::size(kTest5) ? "last = " : "") + cmd + "\n";
+  }
+  return t + "wait(last)\n";
 }
 
-struct Test5Trial {
-  double max_deviation = 0;     // true pose from the joined reference paths
-  double final_error = 0;       // true final pose from the start
-  double link_compute_us = 0;   // worst wall time of one link (plan + join)
-  double min_link_speed = 1e9;  // lowest commanded speed within ±1 s of a link
-  int links = 0;
-  bool done = false;
+Plan Test5Joined(const Pose2& start, const PlanLimits& lim) {
+  Plan all;
+  all.goal = start;
+  for (const Move& m : kTest5) {
+    const Pose2 from = all.segments.empty() ? start : all.goal;
+    const Plan p = m.turn ? *PlanTurn(from, m.value, kTest5Curvature, 1, lim)
+                          : *PlanGoahead(from, m.value, 1, lim);
+    all = LinkPlans(all, p);
+    all.goal = p.goal;
+  }
+  return all;
+}
+
+void Test5(int seeds) {
+  const Robot robot = MakeRobot("moro");
+  fmt::print(
+      "\nTest 5: 4 x [goahead(1.2) turn(d=90,c=0.5)] back to the start on moro, linked by the VM "
+      "(ours) / one joined path (joined, pure pursuit); max true deviation (m), {} seeds\n",
+      seeds);
+  PrintHeader("speed, how");
+  for (double v : {0.3, 0.6}) {
+    Stats linked, joined, pp;
+    Stats back;
+    for (int i = 0; i < seeds; ++i) {
+      {
+        Stack st(robot, OpenWorld(), SeedOf(i));
+        const Trial t = st.RunTask(Test5Task(v), Stack::FromRunningPlan);
+        linked.Add(t);
+        back.values.push_back(t.final_error);
+      }
+      {
+        Stack st(robot, OpenWorld(), SeedOf(i));
+        const FollowerConfig cfg = st.Env().FollowerConfig();
+        const Plan plan = Test5Joined(st.State().pose, cfg.plan);
+        OursTracker tracker(plan, cfg, v);
+        joined.Add(st.Drive(tracker, plan));
+      }
+      Stack st(robot, OpenWorld(), SeedOf(i));
+      const FollowerConfig cfg = st.Env().FollowerConfig();
+      const Plan plan = Test5Joined(st.State().pose, cfg.plan);
+      PurePursuit tracker(plan, cfg, v);
+      pp.Add(st.Drive(tracker, plan));
+    }
+    PrintRow(fmt::format("v={} linked (ours, ilmr-run)", v), linked, pp, "0.07", "-");
+    PrintRow(fmt::format("v={} one joined path (ours)", v), joined, pp, "0.07", "-");
+    back.Finish();
+    fmt::print("{:<34} | back at the start within {:.3f} m (mean {:.3f} m)\n", "", back.max,
+               back.mean);
+  }
+}
+
+// ---- standstill with a turned wheel, then straight ----
+
+void TurnedWheel(int seeds) {
+  const Robot robot = MakeRobot("moro");
+  fmt::print(
+      "\nStraight from a standstill with the wheel turned to c0: goahead(3) at 0.5 m/s on moro; "
+      "max true deviation (m), {} seeds\n",
+      seeds);
+  PrintHeader("c0");
+  for (double c0 : {0.73, 1.0, 1.333}) {
+    Stats ours, pp;
+    for (int i = 0; i < seeds; ++i) {
+      {
+        Stack st(robot, OpenWorld(), SeedOf(i));
+        st.TurnWheel(c0);
+        ours.Add(st.RunTask("speed(0.5)\ngoahead(3)\n", Stack::FromRunningPlan));
+      }
+      Stack st(robot, OpenWorld(), SeedOf(i));
+      st.TurnWheel(c0);
+      const FollowerConfig cfg = st.Env().FollowerConfig();
+      const Plan plan = *PlanGoahead(st.State().pose, 3.0, 1, cfg.plan);
+      PurePursuit tracker(plan, cfg, 0.5);
+      pp.Add(st.Drive(tracker, plan));
+    }
+    PrintRow(fmt::format("c0={}", c0), ours, pp, "-", "-");
+  }
+}
+
+// ---- Test 3 / Table 12: followwall ----
+
+// A straight wall along y = w from x = −5 to 80; the robot at the origin
+// facing +x, `w` metres from it.
+sim::World WallWorld(double w) {
+  sim::World world;
+  world.name = fmt::format("wall at {} m", w);
+  world.source = "experiments";
+  world.walls.push_back({{-5, w}, {80, w}});
+  return world;
+}
+
+struct WallTrial {
+  bool ok = false;
+  double excess = 0;        // m beyond the desired distance, once reached
+  double reached_at = 1e9;  // m travelled when within 5 cm of it
+  std::string why;
 };
 
-Test5Trial RunLinked(const Robot& robot, Kinematics kin, double noise, uint64_t seed) {
-  const FollowerConfig cfg = FollowerConfigFrom(robot.model);
-  const double link_d = robot.model.link_distance;
-  Car car{robot, PoseNoise({}, noise, seed), kin, {}};
-  std::vector<RefPath> driven;  // every reference path, for the deviation
-  PathFollower f(PlanMove(kTest5[0], {}, cfg.plan), cfg);
-  driven.push_back(f.plan().segments[0]);
-  f.SetSpeed(kTest5Speed);
-  Test5Trial t;
-  size_t next = 1;
-  std::vector<double> speeds;
-  std::vector<size_t> link_ticks;
-  for (double time = 0; time < kMaxTrialTime && f.status() == FollowStatus::Running;
-       time += kControlDt) {
-    if (next < std::size(kTest5) && f.RemainingLength() <= link_d) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Plan rest = f.Rest();
-      Plan linked = LinkPlans(rest, PlanMove(kTest5[next], rest.goal, cfg.plan));
-      const auto t1 = std::chrono::steady_clock::now();
-      t.link_compute_us =
-          std::max(t.link_compute_us, std::chrono::duration<double, std::micro>(t1 - t0).count());
-      driven.push_back(linked.segments[0]);
-      f = PathFollower(std::move(linked), cfg, std::abs(car.truth.speed));
-      f.SetSpeed(kTest5Speed);
-      link_ticks.push_back(speeds.size());
-      ++next;
-      ++t.links;
+WallTrial RunWall(const Robot& robot, double start, double desired, uint64_t seed) {
+  Stack st(robot, WallWorld(start), seed);
+  WallTrial w;
+  bool reached = false;
+  auto measure = [&](Stack& s) {
+    const hal::Pose p = s.Sim().TruePose();
+    const double dist = start - p.y;  // the wall is at y = start in the world
+    if (!reached && std::abs(dist - desired) <= 0.05) {
+      reached = true;
+      w.reached_at = p.x;
     }
-    const MotionCommand cmd = f.Tick(car.Measured());
-    speeds.push_back(cmd.speed);
-    car.Step(cmd);
-    const Pose2 p = car.Pose();
-    double dev = 1e9;
-    for (const RefPath& r : driven) dev = std::min(dev, DeviationFrom(r, p.x, p.y));
-    t.max_deviation = std::max(t.max_deviation, dev);
-  }
-  for (size_t tick : link_ticks) {
-    for (size_t i = tick >= 10 ? tick - 10 : 0; i < std::min(speeds.size(), tick + 10); ++i) {
-      t.min_link_speed = std::min(t.min_link_speed, speeds[i]);
+    // Excess: past the desired distance on the side away from the start.
+    const double past = start > desired ? desired - dist : dist - desired;
+    if (reached || past > 0) w.excess = std::max(w.excess, past);
+    return std::nan("");
+  };
+  const Trial t = st.RunTask(
+      fmt::format("speed(0.3)\nf = followwall(left,{})\nwait(40)\nbreak(followwall)\nwait(2)\n",
+                  desired),
+      measure, 60);
+  w.ok = t.done;
+  w.why = t.why;
+  return w;
+}
+
+void Test3(int seeds) {
+  const Robot robot = MakeRobot("moro");
+  fmt::print(
+      "\nTest 3 / Table 12: followwall(left,d) at 0.3 m/s along a straight wall, moro, {} seeds; "
+      "excess = the largest overshoot beyond d once approached (seed: 0.02-0.05 m, d reached "
+      "within 3 m)\n",
+      seeds);
+  fmt::print("{:<26} | {:>10} {:>10} | {:>12} {:>6}\n", "d, start distance", "excess max", "mean",
+             "reached (m)", "ok");
+  for (double d : {0.5, 1.0, 2.0, 3.0}) {
+    for (double off : {1.2, 1.0, 0.4, -0.4}) {
+      const double start = d + off;
+      if (start < 0.5) continue;
+      double ex_max = 0, ex_mean = 0, reach = 0;
+      int ok = 0;
+      std::string why;
+      for (int i = 0; i < seeds; ++i) {
+        const WallTrial w = RunWall(robot, start, d, SeedOf(i));
+        ex_max = std::max(ex_max, w.excess);
+        ex_mean += w.excess / seeds;
+        reach = std::max(reach, w.reached_at);
+        ok += w.ok ? 1 : 0;
+        if (!w.ok && why.empty()) why = w.why;
+      }
+      fmt::print("{:<26} | {:>10.3f} {:>10.3f} | {:>12} {:>3}/{}{}\n",
+                 fmt::format("d={} from {:.1f} m", d, start), ex_max, ex_mean,
+                 reach > 1e8 ? std::string("never") : fmt::format("{:.2f}", reach), ok, seeds,
+                 why.empty() ? "" : "  (" + why + ")");
     }
   }
-  t.done = f.status() == FollowStatus::Done && next == std::size(kTest5);
-  t.final_error = Distance(car.Pose(), Pose2{});
-  return t;
 }
 
 }  // namespace
 
-int RunTest5(Kinematics kin, int seeds, double noise) {
-  const Robot robot = LoadRobot("moro");
-  fmt::print(
-      "\nTest 5 (`{}`): goahead(1.2) turn(d=90,c=0.5) goahead(1) turn(...) ... back to the "
-      "start, moro at {} m/s, {} links, link at {} m left\n",
-      KinematicsName(kin), kTest5Speed, std::size(kTest5) - 1, robot.model.link_distance);
-  std::vector<double> devs, finals;
-  double compute = 0, min_speed = 1e9;
-  int done = 0;
-  for (int s = 0; s < seeds; ++s) {
-    const Test5Trial t = RunLinked(robot, kin, noise, 1000 * s + 5);
-    devs.push_back(t.max_deviation);
-    finals.push_back(t.final_error);
-    compute = std::max(compute, t.link_compute_us);
-    min_speed = std::min(min_speed, t.min_link_speed);
-    done += t.done;
-  }
-  const Stats d = Summarise(devs), e = Summarise(finals);
-  fmt::print("  max position error from the path: max {:.3f} m, mean {:.3f} m   (seed: 0.07 m)\n",
-             d.max, d.mean);
-  fmt::print("  final distance from the start:    max {:.3f} m, mean {:.3f} m\n", e.max, e.mean);
-  fmt::print(
-      "  time to link: 0 s of driving, the joined path drives from the same {:.1f} s period; "
-      "worst compute {:.0f} us   (seed: ~0.1 s)\n",
-      kControlDt, compute);
-  fmt::print("  lowest commanded speed within 1 s of a link: {:.3f} m/s (set {:.1f})\n", min_speed,
-             kTest5Speed);
-  fmt::print("  completed: {}/{}\n", done, seeds);
-  return done == seeds ? 0 : 1;
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ilmr-experiments: the seed's Test 1 (Table 10), Test 5 and Test 3 (Table 12) through "
+      "ilmr-run's code path, with a regulated pure-pursuit reference beside ours"};
+  int seeds = 10;
+  std::string test = "all";
+  app.add_option("--seeds", seeds, "trials per case (different simulator seeds)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--test", test, "which experiment: 1, 5, wheel, 3 (followwall) or all")
+      ->check(CLI::IsMember({"1", "5", "wheel", "3", "all"}));
+  CLI11_PARSE(app, argc, argv);
+  if (test == "1" || test == "all") Test1(seeds);
+  if (test == "5" || test == "all") Test5(seeds);
+  if (test == "wheel" || test == "all") TurnedWheel(seeds);
+  if (test == "3" || test == "all") Test3(seeds);
+  return 0;
 }

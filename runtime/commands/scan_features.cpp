@@ -55,12 +55,11 @@ std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan,
   return out;
 }
 
-std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side) {
+std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side, double range) {
   std::map<int, motion::Point2> nearest;
   for (const auto& p : pts) {
     const double lateral = p.y * side;
-    if (lateral <= 0.05 || lateral > kWallSearchRange || p.x < -kWallBehind || p.x > kWallAhead)
-      continue;
+    if (lateral <= 0.05 || lateral > range || p.x < -kWallBehind || p.x > kWallAhead) continue;
     const int bin = static_cast<int>(std::floor(p.x / kWallBin));
     auto it = nearest.find(bin);
     if (it == nearest.end() || std::abs(p.y) < std::abs(it->second.y)) nearest[bin] = p;

@@ -35,8 +35,10 @@ struct WallLine {
   int points = 0;
 };
 // The nearest wall on the left (side +1) or right (−1): per 0.25 m of x the
-// nearest point on that side, fitted by least squares, outliers dropped.
-std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side);
+// nearest point on that side (at most `range` metres to the side), fitted by
+// least squares, outliers dropped.
+std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side,
+                                double range = kWallSearchRange);
 
 struct DoorSighting {
   motion::Pose2 pose;  // centre of the opening (dead-reckoning frame), facing through it

@@ -121,5 +121,71 @@ TEST(SaturationFix, OnePlaceDecidesWhichVehicleGetsIt) {
   }
 }
 
+// ---- followwall (item 7) ----
+
+std::string WorldFile(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The distance of the true reference point from the wall y = a·x + b (world).
+double FromLine(const Rig& rig, double a, double b) {
+  const hal::Pose p = rig.sim->TruePose();
+  return std::abs(a * p.x - p.y + b) / std::sqrt(a * a + 1);
+}
+
+// A wall converging on the path at 35° (a fit steeper than 0.5 rad) was
+// discarded and the robot planned straight ahead into it; it now turns along.
+TEST(FollowWall, FollowsAWallSteeperThanHalfARadian) {
+  const double a = -0.7;  // y = 2.5 − 0.7·x: crosses the path at x = 3.6
+  const std::string world = WorldFile("steep.world", "start 0 0 0\nwall -3 4.6 12 -5.9\n");
+  Rig rig("speed(0.3)\nf = followwall(left,1)\nwait(25)\nbreak(followwall)\nwait(2)\n", "moro",
+          world);
+  ASSERT_TRUE(rig.Run(40));
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u) << rig.Notes();
+  EXPECT_NEAR(FromLine(rig, a, 2.5), 1.0, 0.1);
+}
+
+// A wall 4.2 m to the side (beyond the 4 m the fit looked) is seen when the
+// desired distance is 3 m, and reached within 3 m of travel.
+TEST(FollowWall, SeesAWallFartherThanFourMetres) {
+  const std::string world = WorldFile("far.world", "start 0 0 0\nwall -5 4.2 60 4.2\n");
+  Rig rig("speed(0.3)\nf = followwall(left,3)\nwait(20)\nbreak(followwall)\nwait(2)\n", "moro",
+          world);
+  rig.vm->Load(rig.program);
+  double reached_at = -1, excess = 0;
+  while (!rig.vm->Finished() && rig.sim->Now() < 40) {
+    rig.Step();
+    const double d = 4.2 - rig.sim->TruePose().y;
+    if (reached_at < 0 && std::abs(d - 3) < 0.05) reached_at = rig.sim->TruePose().x;
+    excess = std::max(excess, 3 - d);
+  }
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  EXPECT_GT(reached_at, 0);
+  EXPECT_LT(reached_at, 3.0);
+  EXPECT_LT(excess, 0.05);  // the seed's 0.02–0.05 m
+  EXPECT_NEAR(4.2 - rig.sim->TruePose().y, 3, 0.05);
+}
+
+// followwall(middle) at 0.3 m/s from the office start passes the lab door
+// (before: it hit the frame at 10.5 s, the two wall fits pulled apart by the
+// door's edges) and keeps the corridor's middle.
+TEST(FollowWall, MiddlePassesTheLabDoorAtLowSpeed) {
+  Rig rig("speed(0.3)\nf = followwall(middle)\nwait(40)\nbreak(followwall)\nwait(2)\n", "moro",
+          "office");
+  double worst_in_door = 0;
+  rig.vm->Load(rig.program);
+  while (!rig.vm->Finished() && rig.sim->Now() < 60) {
+    rig.Step();
+    const hal::Pose p = rig.sim->TruePose();
+    if (std::abs(p.x) < 0.6) worst_in_door = std::max(worst_in_door, std::abs(p.y));
+  }
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u) << rig.Notes();
+  EXPECT_GT(rig.Truth().x, 6.0);
+  EXPECT_LT(worst_in_door, 0.08);
+  EXPECT_NEAR(rig.Truth().y, 0.0, 0.1);
+}
+
 }  // namespace
 }  // namespace ilmr::test
