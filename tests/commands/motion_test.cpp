@@ -67,6 +67,36 @@ TEST(Readings, SquareTracksAtTheWorstReadingAge) {
   }
 }
 
+// Item 8: linking at 0.6 m/s tracks as well as one joined path (the issue
+// measured 0.036 m joined against 0.26 m linked; bench/experiments has both
+// on the same seeds: 0.040 joined, 0.038 linked).
+TEST(Linking, AtHighSpeedTracksLikeOneJoinedPath) {
+  const char* task =
+      "locate(0,0,0)\nspeed(0.6)\ngoahead(1.2)\nturn(d=90,c=0.5)\ngoahead(1.2)\nturn(d=90,c=0.5)\n"
+      "goahead(1.2)\nturn(d=90,c=0.5)\ngoahead(1.2)\nlast = turn(d=90,c=0.5)\nwait(last)\n";
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    Rig rig(task, "moro", "open", seed);
+    rig.vm->Load(rig.program);
+    double worst = 0;
+    double slowest = 1e9;
+    while (!rig.vm->Finished() && rig.sim->Now() < 60) {
+      rig.Step();
+      if (!rig.env->MovementActive() || rig.env->Plans().empty()) continue;
+      const motion::Pose2 t = TrueNav(rig);
+      double d = 1e9;
+      for (const auto& seg : rig.env->Plans().back().segments)
+        d = std::min(d, motion::DeviationFrom(seg, t.x, t.y));
+      worst = std::max(worst, d);
+      if (rig.sim->Now() > 2 && rig.sim->Now() < 12)
+        slowest = std::min(slowest, rig.sim->Truth().speed);
+    }
+    EXPECT_EQ(rig.Ok("last"), Outcome::Done) << rig.Notes();
+    EXPECT_EQ(rig.Count(EventKind::CommandLinked), 7) << "seed " << seed;
+    EXPECT_LT(worst, 0.05) << "seed " << seed;
+    EXPECT_GT(slowest, 0.55) << "seed " << seed;  // no stop at the links
+  }
+}
+
 // Item 4: a movement is done when the measured speed is below the creep
 // threshold, so the next one starts from rest and pre-steers to its
 // curvature before moving off.
