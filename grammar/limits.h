@@ -38,4 +38,21 @@ inline constexpr uint32_t kMaxStackDepth = 512;
 // a 16 MiB task lowers to far less.
 inline constexpr size_t kMaxImageBytes = 64u << 20;
 
+// ---- the live interpreter and its planner link (ilmr-run --live / --listen)
+// One JSON-RPC message is one line of at most this many bytes; a `load` of a
+// larger task is refused (start it with --task instead). 1 MiB holds a task
+// of ~20,000 lines.
+inline constexpr size_t kMaxRpcMessageBytes = 1u << 20;
+// Bytes queued for one client that does not read; past it the client is
+// dropped rather than buffered without bound (a subscriber to every event
+// of a busy robot writes ~100 KiB/s).
+inline constexpr size_t kMaxRpcBacklogBytes = 4u << 20;
+// A message left half-written this long (no newline) gets an error reply
+// and is discarded, so a stuck client cannot hold a partial message forever.
+inline constexpr int kRpcPartialMessageMs = 2000;
+// Clients connected at once (one controls, the others watch).
+inline constexpr size_t kMaxRpcClients = 16;
+// VM events kept for `subscribe` from an earlier tick.
+inline constexpr size_t kLiveEventHistory = 65536;
+
 }  // namespace ilmr::limits

@@ -28,8 +28,9 @@ struct Event {
   EventKind kind = EventKind::TaskStarted;
   SourcePos pos;
   uint32_t fiber = 0;
-  std::string subject;  // command name, block label or variable name
-  std::string var;      // the bound variable, if any
+  uint32_t site = UINT32_MAX;  // command events: the call site (Program::sites)
+  std::string subject;         // command name, block label or variable name
+  std::string var;             // the bound variable, if any
   Outcome outcome = Outcome::None;
   bool has_value = false;
   double value = 0;

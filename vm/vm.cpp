@@ -75,6 +75,13 @@ size_t Vm::ActiveCommands() const {
       std::count_if(cmds_.begin(), cmds_.end(), [](const auto& r) { return Alive(*r); }));
 }
 
+std::vector<const CommandRecord*> Vm::CommandList() const {
+  std::vector<const CommandRecord*> out;
+  for (const auto& r : cmds_)
+    if (Alive(*r)) out.push_back(r.get());
+  return out;
+}
+
 size_t Vm::LiveFibers() const {
   return static_cast<size_t>(std::count_if(live_.begin(), live_.end(), [this](uint32_t id) {
     return fibers_[id]->state != FiberState::Complete;
@@ -798,6 +805,7 @@ Event Vm::CommandEvent(EventKind kind, const CommandRecord& rec) const {
   e.kind = kind;
   e.pos = s.pos;
   e.fiber = rec.fiber;
+  e.site = rec.site;
   e.subject = std::string(Spec(s.command).name);
   if (s.binding >= 0 && static_cast<size_t>(s.binding) < prog_->variables.size())
     e.var = prog_->variables[static_cast<size_t>(s.binding)];

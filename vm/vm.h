@@ -148,6 +148,11 @@ class Vm {
   bool Stopped() const { return stopped_; }
   // False while a priority block runs: outside input is refused.
   bool AcceptsInput() const { return priority_fiber_ == UINT32_MAX; }
+  // For status displays (ilmr-run --live :status, the planner link): the
+  // commands not ended, in start order, and the one holding the movement
+  // lock (nullptr when none does).
+  std::vector<const CommandRecord*> CommandList() const;
+  const CommandRecord* MovementHolder() const { return lock_holder_; }
 
   // ---- incremental programs and outside control (live interpreter) ----
   // The Program grew (LowerAppend: code, sites, blocks, variables; an

@@ -141,5 +141,35 @@ TEST(LiveSession, InputIsRefusedWhileAPriorityBlockRuns) {
   EXPECT_EQ(l.Feed("y = 1"), LineStatus::Accepted);
 }
 
+TEST(LiveSession, AWholeTaskIsCheckedAsOneAndStartsAsNewBlocks) {
+  Live l;
+  EXPECT_EQ(l.Feed("wait(1)"), LineStatus::Accepted);
+  LineResult r = l.session.FeedTask("a = 1\nb = a + 1\n");
+  ASSERT_EQ(r.status, LineStatus::Accepted) << r.message;
+  EXPECT_TRUE(r.sites.empty());  // assignments are not commands
+  l.Ticks(1);
+  EXPECT_EQ(l.Value("b"), 2);  // not behind the wait: a new block
+  // An open if is an error in a whole task, not held.
+  LineResult open = l.session.FeedTask("if(a > 0)\nc = 1\n");
+  EXPECT_EQ(open.status, LineStatus::Rejected);
+  EXPECT_TRUE(l.session.Held().empty());
+}
+
+TEST(LiveSession, AcceptedLinesNameTheCallSitesTheyAdded) {
+  Live l;
+  LineResult r = l.session.Feed("g = goahead(1)");
+  ASSERT_EQ(r.status, LineStatus::Accepted);
+  ASSERT_EQ(r.sites.size(), 1u);
+  EXPECT_EQ(l.session.Prog().sites[r.sites[0]].command, CommandId::Goahead);
+  LineResult held = l.session.Feed("if(g)");
+  EXPECT_EQ(held.status, LineStatus::Pending);
+  EXPECT_NE(held.message.find("endif"), std::string::npos);  // says what closes it
+  EXPECT_EQ(l.Feed("speed(0.2)"), LineStatus::Pending);
+  LineResult closed = l.session.Feed("endif");
+  ASSERT_EQ(closed.status, LineStatus::Accepted);
+  ASSERT_EQ(closed.sites.size(), 1u);
+  EXPECT_EQ(l.session.Prog().sites[closed.sites[0]].command, CommandId::Speed);
+}
+
 }  // namespace
 }  // namespace ilmr::test

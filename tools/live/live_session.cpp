@@ -70,7 +70,16 @@ LineResult LiveSession::Feed(std::string_view line) {
   }
   pending_ += line;
   pending_ += '\n';
-  return Accept(pending_);
+  return Accept(pending_, false);
+}
+
+LineResult LiveSession::FeedTask(std::string_view text) {
+  pending_.clear();
+  if (!vm_->AcceptsInput()) return Feed(text);  // the refusal
+  std::string whole(text);
+  if (whole.empty() || whole.back() != '\n') whole += '\n';
+  new_block_ = true;
+  return Accept(std::move(whole), true);
 }
 
 bool LiveSession::IsImmediateControl(const Ast& fragment) {
@@ -92,7 +101,7 @@ bool LiveSession::IsImmediateControl(const Ast& fragment) {
   }
 }
 
-LineResult LiveSession::Accept(std::string text) {
+LineResult LiveSession::Accept(std::string text, bool whole_task) {
   // One file name for every fragment: LowerAppend indexes Program::files by
   // name on each call, so a name per line would make each append slower
   // than the last. Positions are fragment-local; the input event says which.
@@ -105,10 +114,13 @@ LineResult LiveSession::Accept(std::string text) {
     bool other = false;
     for (const Diagnostic& d : diags.All())
       if (d.severity == Severity::Error && !IsUnclosed(d.id)) other = true;
-    if (!other) {
+    if (!other && !whole_task) {
       LineResult r;
+      r.file = file;
       r.status = LineStatus::Pending;
       r.message = "more lines needed to close the block";
+      for (const Diagnostic& d : diags.All())
+        if (IsUnclosed(d.id)) r.message = d.message;  // the innermost open block
       return r;
     }
     pending_.clear();
@@ -133,8 +145,9 @@ LineResult LiveSession::Accept(std::string text) {
   }
   if (!errors.empty()) return Reject(std::move(errors), "line rejected: check error");
   LineResult r;
+  r.file = file;
   r.diagnostics = std::move(warnings);
-  if (IsImmediateControl(fragment.ast)) {
+  if (!whole_task && IsImmediateControl(fragment.ast)) {
     r.message = "done";
     return r;
   }
@@ -143,9 +156,15 @@ LineResult LiveSession::Accept(std::string text) {
   AppendResult ar = LowerAppend(program_, fragment.ast, setup_.skills, fragment.check, setup_.model,
                                 sm_, mode, &lower_cache_);
   vm_->ProgramGrew(ar.continued, ar.main_continued);
+  for (uint32_t site = ar.first_site; site < program_.sites.size(); ++site) r.sites.push_back(site);
   SourcePos pos;
   pos.line = 1;
-  vm_->EmitInput(true, fmt::format("#{}: {}", fragments_, sm_.File(file).LineText(1)), pos);
+  std::string_view first = sm_.File(file).LineText(1);
+  vm_->EmitInput(
+      true,
+      whole_task ? fmt::format("#{}: a task of {} lines", fragments_, sm_.File(file).LineCount())
+                 : fmt::format("#{}: {}", fragments_, first),
+      pos);
   r.message = "accepted";
   return r;
 }

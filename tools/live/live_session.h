@@ -32,6 +32,11 @@ struct LineResult {
   LineStatus status = LineStatus::Accepted;
   std::vector<Diagnostic> diagnostics;  // errors for Rejected; warnings otherwise
   std::string message;                  // one line for the user
+  // Accepted: the call sites (Program::sites indices) the input added, in
+  // source order: the ids its commands carry in the trace (Event::site).
+  std::vector<uint32_t> sites;
+  // The fragment the input became (positions in `diagnostics` are in it).
+  FileId file = kNoFile;
 };
 
 class LiveSession {
@@ -43,6 +48,13 @@ class LiveSession {
 
   // One line of input, without its newline.
   LineResult Feed(std::string_view line);
+  // A whole task (`ilmr-run --live --task FILE`, the planner link's `load`):
+  // checked as one unit and, when it has no errors, started as new
+  // concurrent blocks; an open if/while in it is an error, not held. Lines
+  // held by Feed are dropped first.
+  LineResult FeedTask(std::string_view text);
+  // Lines held for an open if/while/check (empty when none).
+  const std::string& Held() const { return pending_; }
   void Tick() { vm_->Tick(); }
   Vm& Machine() { return *vm_; }
   const Program& Prog() const { return program_; }
@@ -50,7 +62,7 @@ class LiveSession {
   const TaskSetup& Setup() const { return setup_; }
 
  private:
-  LineResult Accept(std::string text);
+  LineResult Accept(std::string text, bool whole_task);
   bool IsImmediateControl(const struct Ast& fragment);
   LineResult Reject(std::vector<Diagnostic> diags, std::string message);
 

@@ -2,9 +2,14 @@
 //   ilmr-run [--robot NAME|FILE] [--world NAME|FILE] [--skills DIR].. [--seed N]
 //            [--max-time S] [--realtime] [--trace out.csv] [--plot out.svg]
 //            [--events out.jsonl] [--report out.json] TASK
+//   ilmr-run --live [--task FILE] [--listen ADDR] [--robot ..] [--world ..]
+//   ilmr-run --listen unix:PATH|tcp:HOST:PORT [--task FILE] ...
 // TASK is a source file (.ilmr) or a program image (.ilmrb). Exit status: 0
 // the task completed, 1 it failed (collision, a failed command or runtime
-// refusal, --max-time reached), 2 usage or input errors.
+// refusal, --max-time reached), 2 usage or input errors. With --live or
+// --listen (tools/live, docs/LIVE.md) the robot runs paced to the wall clock
+// and takes lines from the REPL or a planner until :quit or a signal; 0 it
+// ended at rest.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -13,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "tools/live/live_host.h"
 #include "tools/run/run_session.h"
 
 namespace {
@@ -56,12 +62,44 @@ int main(int argc, char** argv) {
   app.add_option("--report", opts.report_json, "write the summary as JSON");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
-  app.add_option("TASK", opts.task, "task source (.ilmr) or program image (.ilmrb)")->required();
+  bool live = false;
+  std::string listen, live_task, token_file;
+  bool keep_on_disconnect = false;
+  app.add_flag("--live", live,
+               "interactive: the robot runs paced to the wall clock while you type ILMR lines "
+               "(a terminal: line editing, history, Tab completion; else lines from stdin)");
+  app.add_option("--listen", listen,
+                 "serve planners JSON-RPC 2.0, one message per line (docs/LIVE.md): "
+                 "unix:PATH (owner-only socket) or tcp:HOST:PORT (a token is required)");
+  app.add_option("--task", live_task,
+                 "with --live/--listen: start with this task, then take input");
+  app.add_option("--token-file", token_file,
+                 "with --listen tcp:…: where to write the token (owner-only; default "
+                 "$XDG_RUNTIME_DIR or $HOME /ilmr-run-PORT.token)");
+  app.add_flag("--keep-on-disconnect", keep_on_disconnect,
+               "with --listen: when the controlling client disconnects, keep going (default: a "
+               "controlled stop)");
+  app.add_option("TASK", opts.task, "task source (.ilmr) or program image (.ilmrb)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int code = app.exit(e);
     return code == 0 ? 0 : kExitUsage;
+  }
+  if (live || !listen.empty()) {
+    if (!opts.task.empty()) {
+      fmt::print(stderr, "ilmr-run: with --live or --listen give the task as --task FILE\n");
+      return kExitUsage;
+    }
+    ilmr::live::HostOptions h;
+    h.robot = {opts.robot, opts.world, opts.skill_dirs, true, opts.seed, live_task};
+    h.repl = live;
+    if (!listen.empty()) h.link = ilmr::live::LinkOptions{listen, token_file, !keep_on_disconnect};
+    return ilmr::live::RunLive(h, std::cerr);
+  }
+  if (opts.task.empty()) {
+    fmt::print(stderr, "ilmr-run: a TASK is required (or --live / --listen); see --help\n");
+    return kExitUsage;
   }
   if (!quiet)
     opts.progress =

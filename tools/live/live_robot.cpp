@@ -1,0 +1,247 @@
+// LiveRobot (live_robot.h): the simulated robot behind the live interpreter.
+#include "tools/live/live_robot.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <ostream>
+
+#include "bytecode/compile.h"
+#include "frontend/lexer_directive.h"
+#include "grammar/command_catalog.h"
+#include "grammar/limits.h"
+#include "runtime/commands/commands.h"
+#include "simulator/simulator.h"
+#include "simulator/world.h"
+#include "tools/ilmrc_driver.h"
+
+namespace ilmr::live {
+
+struct LiveRobot::Parts {
+  Parts(sim::World w, RobotModel m, uint64_t seed)
+      : world(std::move(w)),
+        model(std::move(m)),
+        sim(world, model, {.seed = seed}),
+        hal(sim, model),
+        env(hal, model) {
+    runtime::RegisterRuntimeCommands(registry);
+  }
+  sim::World world;
+  RobotModel model;
+  sim::Simulator sim;
+  hal::Hal hal;
+  runtime::RuntimeEnv env;
+  CommandRegistry registry;
+  std::unique_ptr<LiveSession> session;
+};
+
+namespace {
+
+bool LoadWorldNamed(const std::string& name, sim::World& out, std::ostream& err) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  auto w = sim::LoadWorld(name, sm, diags);
+  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+  if (!w) return false;
+  out = std::move(*w);
+  return true;
+}
+
+std::string_view StateName(CommandState s) {
+  switch (s) {
+    case CommandState::Queued:
+      return "queued";
+    case CommandState::PendingStart:
+      return "starting";
+    case CommandState::Running:
+      return "running";
+    case CommandState::Suspended:
+      return "suspended";
+    case CommandState::Ended:
+      return "ended";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostream& err,
+                                             std::string& error) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  std::string task_text;
+  if (!opts.task.empty()) {
+    auto text = ReadFile(opts.task);
+    if (!text) {
+      error = fmt::format("cannot read `{}`: {}", opts.task, text.error());
+      return nullptr;
+    }
+    task_text = std::move(*text);
+  }
+  tools::DriverOptions dopts{opts.robot, opts.skill_dirs, opts.stdlib};
+  std::optional<TaskSetup> setup =
+      LoadTaskSetup(tools::PipelineOptions(dopts, Stage::Program), task_text, sm, diags);
+  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+  if (!setup) return error = "cannot load the robot model", nullptr;
+  if (diags.HasErrors()) return error = "errors in the skill libraries", nullptr;
+  std::string world_name = opts.world;
+  if (world_name.empty()) world_name = LeadingDirective(task_text, "world");
+  if (world_name.empty()) world_name = "open";
+  sim::World world;
+  if (!LoadWorldNamed(world_name, world, err))
+    return error = fmt::format("cannot load world `{}`", world_name), nullptr;
+
+  std::unique_ptr<LiveRobot> robot(new LiveRobot());
+  robot->parts_ = std::make_unique<Parts>(std::move(world), setup->model, opts.seed);
+  Parts& p = *robot->parts_;
+  p.session = std::make_unique<LiveSession>(p.registry, std::move(*setup),
+                                            runtime::VmConfigFor(p.model, &p.env));
+  robot->session_ = p.session.get();
+  robot->session_->Machine().SetTrace(robot.get());
+  if (!task_text.empty()) {
+    LineResult r = robot->session_->FeedTask(task_text);
+    if (r.status != LineStatus::Accepted) {
+      for (const auto& d : r.diagnostics) {
+        std::string line = FormatText(robot->Sources(), d);
+        // The fragment is named <live>; the user knows it as the file.
+        if (line.rfind("<live>:", 0) == 0) line = opts.task + line.substr(6);
+        err << line << '\n';
+      }
+      error = fmt::format("`{}` was rejected: {}", opts.task, r.message);
+      return nullptr;
+    }
+  }
+  return robot;
+}
+
+LiveRobot::~LiveRobot() {
+  if (session_ != nullptr) session_->Machine().SetTrace(nullptr);
+}
+
+void LiveRobot::Tick() {
+  Parts& p = *parts_;
+  session_->Tick();
+  p.env.Tick();
+  p.sim.Advance(session_->Machine().Dt());
+  if (p.sim.CollisionCount() > collisions_seen_) {
+    collisions_seen_ = p.sim.CollisionCount();
+    session_->Machine().OutsideBreak("");  // a protective stop of everything
+  }
+}
+
+double LiveRobot::Dt() const {
+  return session_->Machine().Dt();
+}
+double LiveRobot::Now() const {
+  return parts_->sim.Now();
+}
+uint64_t LiveRobot::TickCount() const {
+  return session_->Machine().TickCount();
+}
+
+ControlResult LiveRobot::Refused() const {
+  return {false, "input refused: a `priority = highest` block is running until it completes"};
+}
+
+ControlResult LiveRobot::Stop() {
+  if (!session_->Machine().AcceptsInput()) return Refused();
+  session_->Machine().OutsideStop();
+  return {true, {}};
+}
+
+ControlResult LiveRobot::Cont() {
+  if (!session_->Machine().AcceptsInput()) return Refused();
+  session_->Machine().OutsideCont();
+  return {true, {}};
+}
+
+ControlResult LiveRobot::Break(const std::string& name) {
+  if (!session_->Machine().AcceptsInput()) return Refused();
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  session_->Machine().OutsideBreak(lower);
+  return {true, {}};
+}
+
+std::vector<VariableInfo> LiveRobot::Variables() const {
+  const Vm& vm = session_->Machine();
+  std::vector<VariableInfo> out;
+  const auto& names = session_->Prog().variables;
+  for (uint32_t i = 0; i < names.size(); ++i) {
+    const VarFields& f = vm.Variable(i);
+    out.push_back({names[i], f.Get(Field::Status), f.Get(Field::Ok), f.Get(Field::X),
+                   f.Get(Field::Y), f.Get(Field::H), f.Get(Field::Value), f.Get(Field::Dist)});
+  }
+  return out;
+}
+
+StatusInfo LiveRobot::Status() const {
+  const Vm& vm = session_->Machine();
+  const Parts& p = *parts_;
+  StatusInfo s;
+  s.tick = vm.TickCount();
+  s.time = p.sim.Now();
+  s.pose = p.sim.TruePose();
+  s.speed = p.sim.Truth().speed;
+  s.stopped = vm.Stopped();
+  s.accepts_input = vm.AcceptsInput();
+  s.queued = vm.QueuedMovements();
+  s.held = session_->Held();
+  s.collisions = p.sim.CollisionCount();
+  const CommandRecord* holder = vm.MovementHolder();
+  for (const CommandRecord* r : vm.CommandList()) {
+    const CallSite& site = session_->Prog().sites[r->site];
+    CommandInfo c;
+    c.site = r->site;
+    c.name = std::string(Spec(site.command).name);
+    if (site.binding >= 0) c.var = session_->Prog().variables[static_cast<size_t>(site.binding)];
+    c.state = std::string(StateName(r->state));
+    c.movement = r->is_movement;
+    c.holds_lock = r == holder;
+    c.started_tick = r->started_tick;
+    if (c.holds_lock) s.movement = c;
+    s.commands.push_back(std::move(c));
+  }
+  s.variables = Variables();
+  return s;
+}
+
+bool LiveRobot::AtRest() const {
+  return std::fabs(parts_->sim.Truth().speed) < 1e-3;
+}
+
+bool LiveRobot::Idle() const {
+  const Vm& vm = session_->Machine();
+  return vm.ActiveCommands() == 0 && vm.QueuedMovements() == 0;
+}
+
+int LiveRobot::AddListener(Listener l) {
+  listeners_.emplace_back(next_listener_, std::move(l));
+  return next_listener_++;
+}
+
+void LiveRobot::RemoveListener(int id) {
+  std::erase_if(listeners_, [id](const auto& p) { return p.first == id; });
+}
+
+void LiveRobot::OnEvent(const Event& e) {
+  history_.push_back(e);
+  if (history_.size() > limits::kLiveEventHistory) {
+    dropped_through_tick_ = history_.front().tick;
+    dropped_any_ = true;
+    history_.pop_front();
+  }
+  // A listener may remove itself (a dropped client): iterate over a copy.
+  auto current = listeners_;
+  for (auto& [id, l] : current) l(e);
+}
+
+std::vector<Event> LiveRobot::EventsFrom(uint64_t from_tick, bool& truncated) const {
+  truncated = dropped_any_ && from_tick <= dropped_through_tick_;
+  std::vector<Event> out;
+  for (const Event& e : history_)
+    if (e.tick >= from_tick) out.push_back(e);
+  return out;
+}
+
+}  // namespace ilmr::live

@@ -1,0 +1,128 @@
+// The robot the live interpreter drives: the simulator, the HAL, the
+// runtime's commands and a LiveSession, ticked in lock-step (VM, runtime,
+// simulator: what ilmr-run does for a file) one VM tick at a time. It is the
+// one place the REPL and the planner link act on: input (lines, tasks,
+// stop / cont / break, refused while a `priority = highest` block runs),
+// status, variables, and the VM's events, kept in a bounded history so a
+// planner can subscribe from an earlier tick. No clock here: LiveHost paces
+// Tick() to the wall clock.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hal/hal.h"
+#include "tools/live/live_session.h"
+#include "vm/trace.h"
+
+namespace ilmr::live {
+
+struct LiveOptions {
+  std::string robot;  // empty: the --task file's `// robot:` comment, else moro
+  std::string world;  // empty: the --task file's `// world:` comment, else open
+  std::vector<std::string> skill_dirs;
+  bool stdlib = true;
+  uint64_t seed = 1;
+  std::string task;  // --task FILE: loaded first (empty: none)
+};
+
+// A command that has not ended.
+struct CommandInfo {
+  uint32_t site = 0;
+  std::string name;   // catalog name
+  std::string var;    // bound variable, or empty
+  std::string state;  // queued, running, suspended
+  bool movement = false;
+  bool holds_lock = false;
+  uint64_t started_tick = 0;
+};
+
+struct VariableInfo {
+  std::string name;
+  double status = 0, ok = 0, x = 0, y = 0, h = 0, value = 0, dist = 0;
+};
+
+struct StatusInfo {
+  uint64_t tick = 0;
+  double time = 0;       // s of robot time since the session started
+  hal::Pose pose;        // world frame, the simulator's true pose
+  double speed = 0;      // m/s
+  bool stopped = false;  // `stop` is in force
+  bool accepts_input = true;
+  std::optional<CommandInfo> movement;  // the one holding the movement lock
+  size_t queued = 0;                    // movements waiting for the lock
+  std::vector<CommandInfo> commands;    // every command not ended
+  std::vector<VariableInfo> variables;
+  std::string held;  // lines held for an open if/while/check
+  size_t collisions = 0;
+};
+
+// The answer to an outside control action (stop, cont, break).
+struct ControlResult {
+  bool done = false;
+  std::string why;  // when refused
+};
+
+class LiveRobot : public TraceSink {
+ public:
+  using Listener = std::function<void(const Event&)>;
+
+  // Loads model, skills, world and (if any) the task; nullptr after writing
+  // the diagnostics to `err` and the reason to `error`.
+  static std::unique_ptr<LiveRobot> Create(const LiveOptions& opts, std::ostream& err,
+                                           std::string& error);
+  ~LiveRobot() override;
+
+  // One VM tick: VM, runtime env, simulator. A collision ends every command
+  // (a protective break) once per contact.
+  void Tick();
+  double Dt() const;
+  double Now() const;
+  uint64_t TickCount() const;
+
+  LineResult Feed(std::string_view line) { return session_->Feed(line); }
+  LineResult Load(std::string_view text) { return session_->FeedTask(text); }
+  ControlResult Stop();
+  ControlResult Cont();
+  ControlResult Break(const std::string& name);  // empty: everything
+
+  StatusInfo Status() const;
+  std::vector<VariableInfo> Variables() const;
+  // True when the robot stands still (|v| below 1 mm/s).
+  bool AtRest() const;
+  // No command runs or is queued (the REPL's end of scripted input waits for it).
+  bool Idle() const;
+
+  LiveSession& Session() { return *session_; }
+  const SourceManager& Sources() const { return session_->Sources(); }
+
+  // Events in order; every listener sees every event as it happens.
+  int AddListener(Listener l);
+  void RemoveListener(int id);
+  // The kept events with tick >= `from_tick` (oldest first) and whether older
+  // ones with such ticks were already dropped from the bounded history.
+  std::vector<Event> EventsFrom(uint64_t from_tick, bool& truncated) const;
+  void OnEvent(const Event& e) override;
+
+ private:
+  struct Parts;
+  LiveRobot() = default;
+  ControlResult Refused() const;
+
+  std::unique_ptr<Parts> parts_;
+  LiveSession* session_ = nullptr;
+  std::deque<Event> history_;
+  uint64_t dropped_through_tick_ = 0;
+  bool dropped_any_ = false;
+  std::vector<std::pair<int, Listener>> listeners_;
+  int next_listener_ = 1;
+  size_t collisions_seen_ = 0;
+};
+
+}  // namespace ilmr::live

@@ -1,0 +1,556 @@
+// The planner link (planner_link.h): sockets, framing, JSON-RPC dispatch.
+#include "tools/live/planner_link.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/random.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "grammar/limits.h"
+#include "tools/live/json_forms.h"
+
+namespace ilmr::live {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+// JSON-RPC error codes (docs/LIVE.md lists them).
+namespace rpc {
+constexpr int kParseError = -32700;
+constexpr int kInvalidRequest = -32600;
+constexpr int kMethodNotFound = -32601;
+constexpr int kInvalidParams = -32602;
+constexpr int kTooLarge = -32000;
+constexpr int kNotController = -32001;
+constexpr int kNotAuthenticated = -32002;
+constexpr int kRefused = -32003;
+constexpr int kIncomplete = -32004;
+}  // namespace rpc
+
+struct PlannerLink::Client {
+  uint64_t id = 0;
+  int fd = -1;
+  std::string in;           // bytes of the message being read
+  bool discarding = false;  // an oversized message: skip to its newline
+  Clock::time_point partial_since{};
+  std::string out;  // replies not yet written
+  size_t out_sent = 0;
+  bool authed = false;
+  bool closed = false;
+  bool events = false;      // subscribed to events
+  uint64_t pose_every = 0;  // ticks between pose notifications (0: none)
+  uint64_t next_pose = 0;
+  std::optional<uint64_t> replay_from;  // subscribe: events to send after its reply
+  bool drop_after_reply = false;        // a failed `auth`
+};
+
+namespace {
+
+json Error(const json& id, int code, const std::string& message, json data = nullptr) {
+  json e{{"code", code}, {"message", message}};
+  if (!data.is_null()) e["data"] = std::move(data);
+  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(e)}};
+}
+
+json Notification(const std::string& method, json params) {
+  return {{"jsonrpc", "2.0"}, {"method", method}, {"params", std::move(params)}};
+}
+
+bool SetNonBlocking(int fd) {
+  int flags = fcntl(fd, F_GETFL, 0);
+  return flags >= 0 && fcntl(fd, F_SETFL, flags | O_NONBLOCK) == 0 &&
+         fcntl(fd, F_SETFD, FD_CLOEXEC) == 0;
+}
+
+std::string RandomToken() {
+  unsigned char bytes[32];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n > 0) got += static_cast<size_t>(n);
+  }
+  std::string hex;
+  for (unsigned char b : bytes) hex += fmt::format("{:02x}", b);
+  return hex;
+}
+
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+// Writes `token` to `path`, readable by its owner only; refuses a file
+// (or link) someone else owns.
+bool WriteTokenFile(const std::string& path, const std::string& token, std::string& error) {
+  int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0600);
+  if (fd < 0) return error = fmt::format("cannot write `{}`: {}", path, strerror(errno)), false;
+  struct stat st {};
+  bool ok =
+      fstat(fd, &st) == 0 && st.st_uid == getuid() && S_ISREG(st.st_mode) && fchmod(fd, 0600) == 0;
+  std::string line = token + "\n";
+  ok = ok && write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  close(fd);
+  if (!ok) error = fmt::format("cannot write `{}` as an owner-only file", path);
+  return ok;
+}
+
+}  // namespace
+
+std::string TokenFileFor(int port) {
+  const char* dir = std::getenv("XDG_RUNTIME_DIR");
+  if (dir == nullptr || *dir == 0) dir = std::getenv("HOME");
+  if (dir == nullptr || *dir == 0) dir = "/tmp";
+  return fmt::format("{}/ilmr-run-{}.token", dir, port);
+}
+
+PlannerLink::PlannerLink(LinkOptions opts, LiveRobot& robot)
+    : opts_(std::move(opts)), robot_(robot) {}
+
+PlannerLink::~PlannerLink() {
+  robot_.RemoveListener(listener_);
+  for (auto& c : clients_)
+    if (c->fd >= 0) close(c->fd);
+  if (listen_fd_ >= 0) close(listen_fd_);
+  if (!unix_path_.empty()) unlink(unix_path_.c_str());
+}
+
+std::unique_ptr<PlannerLink> PlannerLink::Open(const LinkOptions& opts, LiveRobot& robot,
+                                               std::string& error) {
+  std::unique_ptr<PlannerLink> link(new PlannerLink(opts, robot));
+  const std::string& a = opts.listen;
+  if (a.rfind("unix:", 0) == 0) {
+    std::string path = a.substr(5);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    if (path.empty() || path.size() >= sizeof addr.sun_path)
+      return error = fmt::format("bad unix socket path `{}`", path), nullptr;
+    std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+    int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    // A socket file nobody answers on is a leftover of an earlier run.
+    struct stat st {};
+    if (lstat(path.c_str(), &st) == 0 && S_ISSOCK(st.st_mode)) {
+      int probe = socket(AF_UNIX, SOCK_STREAM, 0);
+      bool live = connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+      close(probe);
+      if (live) {
+        close(fd);
+        return error = fmt::format("`{}` is in use by another server", path), nullptr;
+      }
+      unlink(path.c_str());
+    }
+    mode_t old = umask(0177);  // the socket file: owner only
+    int rc = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    umask(old);
+    if (rc != 0 || listen(fd, 16) != 0 || !SetNonBlocking(fd)) {
+      error = fmt::format("cannot listen on `{}`: {}", path, strerror(errno));
+      close(fd);
+      return nullptr;
+    }
+    link->listen_fd_ = fd;
+    link->unix_path_ = path;
+    link->describe_ = fmt::format("listening on unix:{} (owner only)", path);
+  } else if (a.rfind("tcp:", 0) == 0) {
+    std::string rest = a.substr(4);
+    size_t colon = rest.rfind(':');
+    if (colon == std::string::npos)
+      return error = fmt::format("bad address `{}`: expected tcp:HOST:PORT", a), nullptr;
+    std::string host = rest.substr(0, colon);
+    std::string port = rest.substr(colon + 1);
+    if (host.empty()) host = "127.0.0.1";
+    if (host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+    addrinfo hints{};
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+    addrinfo* res = nullptr;
+    if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr)
+      return error = fmt::format("bad address `{}`", a), nullptr;
+    int fd = socket(res->ai_family, SOCK_STREAM, 0);
+    int one = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    int rc = bind(fd, res->ai_addr, res->ai_addrlen);
+    freeaddrinfo(res);
+    if (rc != 0 || listen(fd, 16) != 0 || !SetNonBlocking(fd)) {
+      error = fmt::format("cannot listen on `{}`: {}", a, strerror(errno));
+      close(fd);
+      return nullptr;
+    }
+    sockaddr_storage bound{};
+    socklen_t len = sizeof bound;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);
+    int bound_port =
+        ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
+                                          : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+    link->tcp_ = true;
+    link->listen_fd_ = fd;
+    link->token_ = RandomToken();
+    std::string file = opts.token_file.empty() ? TokenFileFor(bound_port) : opts.token_file;
+    if (!WriteTokenFile(file, link->token_, error)) return nullptr;
+    link->describe_ = fmt::format("listening on tcp:{}:{}; token in {} (call auth first)", host,
+                                  bound_port, file);
+  } else {
+    return error = fmt::format("bad address `{}`: expected unix:PATH or tcp:HOST:PORT", a), nullptr;
+  }
+  PlannerLink* self = link.get();
+  link->listener_ = robot.AddListener([self](const Event& e) { self->OnEvent(e); });
+  return link;
+}
+
+std::string PlannerLink::Describe() const {
+  return describe_;
+}
+
+void PlannerLink::AddFds(std::vector<pollfd>& fds) {
+  fd_begin_ = fds.size();
+  fds.push_back({listen_fd_, POLLIN, 0});
+  for (auto& c : clients_) {
+    short ev = POLLIN;
+    if (c->out.size() > c->out_sent) ev |= POLLOUT;
+    fds.push_back({c->fd, ev, 0});
+  }
+  fd_count_ = fds.size() - fd_begin_;
+}
+
+void PlannerLink::Ready(const pollfd* fds, size_t n) {
+  (void)n;
+  const pollfd* mine = fds + fd_begin_;
+  // Clients as they were when the poll set was made (Accept adds at the end).
+  size_t polled = fd_count_ - 1;
+  for (size_t i = 0; i < polled && i < clients_.size(); ++i) {
+    Client& c = *clients_[i];
+    short re = mine[1 + i].revents;
+    if (c.closed) continue;
+    if (re & (POLLIN | POLLHUP | POLLERR)) ReadFrom(c);
+    if (!c.closed && (re & POLLOUT)) Flush(c);
+  }
+  if (mine[0].revents & POLLIN) Accept();
+  Reap();
+}
+
+void PlannerLink::Accept() {
+  for (;;) {
+    int fd = accept(listen_fd_, nullptr, nullptr);
+    if (fd < 0) return;
+    if (!SetNonBlocking(fd)) {
+      close(fd);
+      continue;
+    }
+    if (tcp_) {
+      int one = 1;
+      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    }
+    auto c = std::make_unique<Client>();
+    c->id = next_id_++;
+    c->fd = fd;
+    c->authed = !tcp_;
+    if (clients_.size() >= limits::kMaxRpcClients) {
+      Reply(*c, Error(nullptr, rpc::kRefused,
+                      fmt::format("too many clients (at most {})", limits::kMaxRpcClients)));
+      Flush(*c);
+      close(fd);
+      continue;
+    }
+    clients_.push_back(std::move(c));
+  }
+}
+
+void PlannerLink::ReadFrom(Client& c) {
+  char buf[65536];
+  for (;;) {
+    ssize_t n = recv(c.fd, buf, sizeof buf, 0);
+    if (n == 0) return Drop(c, "disconnected");
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+      if (errno == EINTR) continue;
+      return Drop(c, "read error");
+    }
+    std::string_view data(buf, static_cast<size_t>(n));
+    while (!data.empty() && !c.closed) {
+      size_t nl = data.find('\n');
+      std::string_view part = data.substr(0, nl);
+      if (c.discarding) {
+        if (nl != std::string_view::npos) c.discarding = false;
+      } else if (c.in.size() + part.size() > limits::kMaxRpcMessageBytes) {
+        c.in.clear();
+        c.discarding = nl == std::string_view::npos;
+        Reply(c, Error(nullptr, rpc::kTooLarge,
+                       fmt::format("message longer than {} bytes; discarded",
+                                   limits::kMaxRpcMessageBytes)));
+      } else {
+        if (c.in.empty() && nl == std::string_view::npos) c.partial_since = Clock::now();
+        c.in.append(part);
+        if (nl != std::string_view::npos) {
+          std::string line = std::move(c.in);
+          c.in.clear();
+          Handle(c, line);
+        }
+      }
+      if (nl == std::string_view::npos) break;
+      data.remove_prefix(nl + 1);
+    }
+    if (c.closed) return;
+  }
+  Flush(c);
+}
+
+void PlannerLink::AfterTick() {
+  const auto now = Clock::now();
+  const uint64_t tick = robot_.TickCount();
+  std::optional<StatusInfo> status;
+  for (auto& cp : clients_) {
+    Client& c = *cp;
+    if (c.closed) continue;
+    if (!c.in.empty() &&
+        now - c.partial_since > std::chrono::milliseconds(limits::kRpcPartialMessageMs)) {
+      c.in.clear();
+      Reply(c, Error(nullptr, rpc::kIncomplete,
+                     fmt::format("half-written message (no newline for {} ms); discarded",
+                                 limits::kRpcPartialMessageMs)));
+    }
+    if (c.pose_every > 0 && tick >= c.next_pose) {
+      c.next_pose = tick + c.pose_every;
+      if (!status) status = robot_.Status();
+      Reply(c, Notification("pose", PoseJson(tick, status->time, status->pose, status->speed)));
+    }
+    if (!c.closed) Flush(c);
+  }
+  Reap();
+}
+
+void PlannerLink::OnEvent(const Event& e) {
+  json n;
+  bool made = false;
+  for (auto& c : clients_) {
+    if (c->closed || !c->events) continue;
+    if (!made) n = Notification("event", EventJson(e)), made = true;
+    Reply(*c, n);
+  }
+}
+
+void PlannerLink::Reply(Client& c, const json& msg) {
+  if (c.closed) return;
+  c.out += msg.dump(-1, ' ', false, json::error_handler_t::replace);
+  c.out += '\n';
+  if (c.out.size() - c.out_sent > limits::kMaxRpcBacklogBytes)
+    Drop(c, fmt::format("it stopped reading ({} bytes unread)", c.out.size() - c.out_sent));
+}
+
+void PlannerLink::Flush(Client& c) {
+  while (!c.closed && c.out_sent < c.out.size()) {
+    ssize_t n = send(c.fd, c.out.data() + c.out_sent, c.out.size() - c.out_sent, MSG_NOSIGNAL);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+      if (errno == EINTR) continue;
+      return Drop(c, "write error");
+    }
+    c.out_sent += static_cast<size_t>(n);
+  }
+  if (c.out_sent == c.out.size()) {
+    c.out.clear();
+    c.out_sent = 0;
+  } else if (c.out_sent > (1u << 16)) {
+    c.out.erase(0, c.out_sent);
+    c.out_sent = 0;
+  }
+}
+
+void PlannerLink::Drop(Client& c, const std::string& why) {
+  if (c.closed) return;
+  c.closed = true;
+  close(c.fd);
+  c.fd = -1;
+  if (why != "disconnected") fmt::print(stderr, "ilmr-run: client {} dropped: {}\n", c.id, why);
+  if (controller_ == c.id) {
+    controller_ = 0;
+    std::string what = "released control";
+    if (opts_.stop_on_disconnect) {
+      ControlResult r = robot_.Stop();
+      what = r.done ? "released control; the robot comes to a controlled stop"
+                    : "released control; " + r.why;
+    }
+    robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what),
+                                         {});
+  }
+}
+
+void PlannerLink::Reap() {
+  std::erase_if(clients_, [](const auto& c) { return c->closed; });
+}
+
+bool PlannerLink::TakeControl(Client& c, json& error) {
+  if (controller_ == 0) controller_ = c.id;
+  if (controller_ == c.id) return true;
+  error = {{"code", rpc::kNotController},
+           {"message", fmt::format("read-only: client {} controls the robot", controller_)}};
+  return false;
+}
+
+void PlannerLink::Handle(Client& c, std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.find_first_not_of(" \t") == std::string_view::npos) return;
+  json msg = json::parse(line, nullptr, false);
+  if (msg.is_discarded())
+    return Reply(c, Error(nullptr, rpc::kParseError, "malformed JSON; one message per line"));
+  if (!msg.is_object())
+    return Reply(c, Error(nullptr, rpc::kInvalidRequest,
+                          "a request is one JSON object (batches are not supported)"));
+  json id = msg.contains("id") ? msg["id"] : json(nullptr);
+  const bool notification = !msg.contains("id");
+  if (!id.is_null() && !id.is_string() && !id.is_number_integer())
+    return Reply(c, Error(nullptr, rpc::kInvalidRequest, "`id` must be a string or an integer"));
+  if (msg.value("jsonrpc", json()) != "2.0" || !msg.contains("method") ||
+      !msg["method"].is_string())
+    return Reply(c, Error(id, rpc::kInvalidRequest,
+                          "a request has \"jsonrpc\": \"2.0\", a string `method` and an `id`"));
+  json params = msg.value("params", json::object());
+  if (!params.is_object())
+    return Reply(c, Error(id, rpc::kInvalidParams, "`params` must be an object"));
+  bool is_error = false;
+  json result = Call(c, msg["method"].get<std::string>(), params, is_error);
+  if (!notification && is_error)
+    Reply(c, {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(result)}});
+  else if (!notification)
+    Reply(c, {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}});
+  if (c.drop_after_reply) {
+    Flush(c);
+    return Drop(c, "failed authentication");
+  }
+  if (c.replay_from) {
+    bool truncated = false;
+    for (const Event& e : robot_.EventsFrom(*c.replay_from, truncated))
+      Reply(c, Notification("event", EventJson(e)));
+    c.replay_from.reset();
+  }
+}
+
+namespace {
+
+bool StringParam(const json& params, const char* key, std::string& out, json& error,
+                 bool required) {
+  if (!params.contains(key)) {
+    if (!required) return true;
+    error = {{"code", rpc::kInvalidParams}, {"message", fmt::format("missing `{}`", key)}};
+    return false;
+  }
+  if (!params[key].is_string()) {
+    error = {{"code", rpc::kInvalidParams}, {"message", fmt::format("`{}` must be a string", key)}};
+    return false;
+  }
+  out = params[key].get<std::string>();
+  return true;
+}
+
+}  // namespace
+
+json PlannerLink::Call(Client& c, const std::string& method, const json& params, bool& is_error) {
+  json error;
+  auto fail = [&](int code, std::string message) {
+    is_error = true;
+    return json{{"code", code}, {"message", std::move(message)}};
+  };
+  auto failed = [&] {
+    is_error = true;
+    return error;
+  };
+  if (method == "auth") {
+    std::string token;
+    if (!StringParam(params, "token", token, error, true)) return failed();
+    if (!tcp_) return json{{"authenticated", true}};
+    if (!SameToken(token, token_)) {
+      c.drop_after_reply = true;
+      return fail(rpc::kNotAuthenticated, "wrong token; closing the connection");
+    }
+    c.authed = true;
+    return json{{"authenticated", true}};
+  }
+  if (!c.authed)
+    return fail(rpc::kNotAuthenticated,
+                "authenticate first: call `auth` with the token from the token file");
+  const bool mutating = method == "feed" || method == "load" || method == "stop" ||
+                        method == "cont" || method == "break";
+  if (mutating && !TakeControl(c, error)) return failed();
+  if (method == "feed") {
+    std::string text;
+    if (!StringParam(params, "line", text, error, true)) return failed();
+    if (text.find('\n') != std::string::npos)
+      return fail(rpc::kInvalidParams, "`line` is one line; send a task with `load`");
+    if (text.size() > limits::kMaxLineBytes)
+      return fail(rpc::kInvalidParams,
+                  fmt::format("line longer than {} bytes", limits::kMaxLineBytes));
+    LineResult r = robot_.Feed(text);
+    json j = LineResultJson(robot_.Session(), r);
+    j["tick"] = robot_.TickCount();
+    return j;
+  }
+  if (method == "load") {
+    std::string text;
+    if (!StringParam(params, "text", text, error, true)) return failed();
+    LineResult r = robot_.Load(text);
+    json j = LineResultJson(robot_.Session(), r);
+    j["tick"] = robot_.TickCount();
+    return j;
+  }
+  if (method == "stop" || method == "cont" || method == "break") {
+    std::string name;
+    if (method == "break" && !StringParam(params, "name", name, error, false)) return failed();
+    ControlResult r = method == "stop"   ? robot_.Stop()
+                      : method == "cont" ? robot_.Cont()
+                                         : robot_.Break(name);
+    if (!r.done) return fail(rpc::kRefused, r.why);
+    return json{{"done", true}, {"tick", robot_.TickCount()}};
+  }
+  if (method == "status") {
+    json j = StatusJson(robot_.Status());
+    j["control"] = controller_ == 0 ? "free" : controller_ == c.id ? "you" : "other";
+    j["client"] = c.id;
+    return j;
+  }
+  if (method == "variables") return json{{"variables", VariablesJson(robot_.Variables())}};
+  if (method == "subscribe") {
+    const uint64_t now = robot_.TickCount();
+    uint64_t from = now;
+    if (params.contains("from_tick")) {
+      if (!params["from_tick"].is_number_unsigned())
+        return fail(rpc::kInvalidParams, "`from_tick` must be a tick number (>= 0)");
+      from = params["from_tick"].get<uint64_t>();
+    }
+    c.events = params.value("events", true);
+    double pose_every = 0.1;
+    if (params.contains("pose_every")) {
+      if (!params["pose_every"].is_number() || params["pose_every"].get<double>() < 0)
+        return fail(rpc::kInvalidParams, "`pose_every` is seconds (>= 0; 0: no pose)");
+      pose_every = params["pose_every"].get<double>();
+    }
+    c.pose_every = pose_every > 0 ? std::max<uint64_t>(
+                                        1, static_cast<uint64_t>(pose_every / robot_.Dt() + 0.5))
+                                  : 0;
+    c.next_pose = now;
+    bool truncated = false;
+    size_t replayed = 0;
+    if (c.events) {
+      replayed = robot_.EventsFrom(from, truncated).size();
+      c.replay_from = from;  // sent after this reply, before any newer event
+    }
+    return json{{"tick", now}, {"replayed", replayed}, {"truncated", truncated}};
+  }
+  if (method == "unsubscribe") {
+    c.events = false;
+    c.pose_every = 0;
+    return json{{"done", true}};
+  }
+  return fail(rpc::kMethodNotFound, fmt::format("no method `{}`", method));
+}
+
+}  // namespace ilmr::live
