@@ -13,6 +13,15 @@ if(LUA54 AND EXISTS /usr/include/lua5.4/lua.h)
   target_compile_definitions(ilmr_vm_bench PRIVATE ILMR_HAVE_LUA=1)
 endif()
 
+# The planner link end to end: a real `ilmr-run --listen` and a socket client.
+if(TARGET ilmr-run)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(ilmr_live_bench live_bench.cpp)
+  target_link_libraries(ilmr_live_bench PRIVATE benchmark::benchmark nlohmann_json::nlohmann_json)
+  target_compile_definitions(ilmr_live_bench PRIVATE ILMR_RUN_PATH="$<TARGET_FILE:ilmr-run>")
+  add_dependencies(ilmr_live_bench ilmr-run)
+endif()
+
 # The seed-experiment reproductions live beside the VM benchmarks.
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt")
   add_subdirectory(experiments)

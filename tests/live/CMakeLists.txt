@@ -23,7 +23,7 @@ if(Python3_Interpreter_FOUND AND TARGET ilmr-run)
     set_tests_properties(live.py.SoakLong PROPERTIES ENVIRONMENT "${env};ILMR_SOAK_SECONDS=30"
                                                      TIMEOUT 300 LABELS soak)
   endif()
-  foreach(t repl_test)
+  foreach(t repl_test docs_example_test)
     add_test(NAME live.py.${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.py -v)
     set_tests_properties(live.py.${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 180)
   endforeach()

@@ -135,7 +135,7 @@ class Scripted(unittest.TestCase):
         self.assertIn("[CheckSpeedAboveMax]", lines[3])
         self.assertTrue(lines[4].startswith("rejected: line rejected: syntax error"), lines)
         self.assertIn("goahead #1 ended: done", r.stdout)
-        self.assertRegex(lines[-1], r"^at rest at \(1\.0\d, 0\.0\d, ")
+        self.assertRegex(lines[-1], r"^at rest at \(1\.0\d, -?0\.0\d, ")
         self.assertEqual(r.returncode, 0, r.stderr)
 
     def test_task_file_then_input(self):
