@@ -40,6 +40,7 @@ class PlannerClient:
         self.sock.close()
 
     def send_raw(self, data: bytes):
+        self.sock.settimeout(self.timeout)  # read_message may have left a short one
         self.sock.sendall(data)
 
     def read_message(self, timeout=None):
