@@ -180,7 +180,7 @@ void BM_FeedToFirstTick(benchmark::State& state) {
     if (r["result"]["status"] != "accepted") return state.SkipWithError("a feed was not accepted");
     want = r["result"]["commands"][0]["id"].get<int64_t>();
     auto is_start = [&](const json& n) {
-      return n["method"] == "event" && n["params"]["kind"] == "command_started" &&
+      return n["method"] == "event" && n["params"]["event"] == "command_started" &&
              n["params"].value("command", -1) == want;
     };
     bool found = std::any_of(early.begin(), early.end(), is_start);

@@ -54,9 +54,9 @@ class Driving(unittest.TestCase):
             c.call("subscribe", pose_every=0)
             r = c.call("feed", line="g = goahead(20)")
             gid = r["commands"][0]["id"]
-            c.wait_for(lambda m, p: p.get("kind") == "command_started" and p.get("command") == gid)
+            c.wait_for(lambda m, p: p.get("event") == "command_started" and p.get("command") == gid)
             self.assertEqual(c.call("break", name="goahead")["done"], True)
-            ended = c.wait_for(lambda m, p: p.get("kind") == "command_ended"
+            ended = c.wait_for(lambda m, p: p.get("event") == "command_ended"
                                and p.get("command") == gid)
             self.assertEqual(ended["outcome"], "broken")
             g = [v for v in c.call("variables")["variables"] if v["name"] == "g"][0]
@@ -125,15 +125,15 @@ class Events(unittest.TestCase):
             r = c.call("feed", line="g = goahead(0.5)")
             gid = r["commands"][0]["id"]
             c.call("subscribe", from_tick=0, pose_every=0.2)
-            c.wait_for(lambda m, p: p.get("kind") == "command_ended" and p.get("command") == gid)
+            c.wait_for(lambda m, p: p.get("event") == "command_ended" and p.get("command") == gid)
             ev = c.events()
-            kinds = [e["kind"] for e in ev if e.get("command") == gid]
+            kinds = [e["event"] for e in ev if e.get("command") == gid]
             self.assertEqual(kinds[0], "command_queued" if "command_queued" in kinds else
                              "command_got_lock")
             for first, then in [("command_got_lock", "command_started"),
                                 ("command_started", "command_ended")]:
                 self.assertLess(kinds.index(first), kinds.index(then), kinds)
-            accepted = [e for e in ev if e["kind"] == "input_accepted"]
+            accepted = [e for e in ev if e["event"] == "input_accepted"]
             self.assertEqual(len(accepted), 1)  # replayed from tick 0
             self.assertLess(ev.index(accepted[0]), ev.index(
                 [e for e in ev if e.get("command") == gid][0]))
@@ -347,12 +347,12 @@ class Soak(unittest.TestCase):
             # acks may trail it, but every line must be answered, in order.
             print(f"{n} lines in {elapsed:.2f} s: {n / elapsed:.0f} lines/s", file=sys.stderr)
             self.assertLess(elapsed, seconds * 3 + 10, "could not keep up with 1,000 lines/s")
-            c.wait_for(lambda m, p: p.get("kind") == "variable_written" and p.get("value") == n,
+            c.wait_for(lambda m, p: p.get("event") == "variable_written" and p.get("value") == n,
                        timeout=30)
-            accepted = [e["detail"] for e in c.events() if e["kind"] == "input_accepted"]
+            accepted = [e["detail"] for e in c.events() if e["event"] == "input_accepted"]
             self.assertEqual(len(accepted), n)
             self.assertEqual(accepted, [f"#{i}: x = {i}" for i in range(1, n + 1)])
-            writes = [e["value"] for e in c.events() if e["kind"] == "variable_written"]
+            writes = [e["value"] for e in c.events() if e["event"] == "variable_written"]
             self.assertEqual(writes, list(range(1, n + 1)))
 
 

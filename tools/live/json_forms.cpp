@@ -81,7 +81,7 @@ nlohmann::json LineResultJson(const LiveSession& session, const LineResult& r) {
 nlohmann::json EventJson(const Event& e) {
   nlohmann::json j;
   j["tick"] = e.tick;
-  j["kind"] = std::string(EventName(e.kind));
+  j["event"] = std::string(EventName(e.kind));  // the field names of --events (vm/trace.h)
   if (e.pos.line != 0) {
     j["line"] = e.pos.line;
     j["col"] = e.pos.col;
