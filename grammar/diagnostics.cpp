@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <nlohmann/json.hpp>
 
 namespace ilmr {
 namespace {
@@ -26,22 +27,37 @@ std::string Location(const SourceManager& sm, SourceRange r) {
   return fmt::format("{}:{}:{}", sm.File(r.file).Name(), lc.line, lc.col);
 }
 
-std::string JsonRange(const SourceManager& sm, SourceRange r) {
-  if (!r.Valid()) return "null";
+// JSON (nlohmann-json, the project's one JSON library), keys in the
+// documented order.
+using OrderedJson = nlohmann::ordered_json;
+
+OrderedJson JsonRange(const SourceManager& sm, SourceRange r) {
+  if (!r.Valid()) return nullptr;
   LineCol b = sm.Begin(r), e = sm.End(r);
-  return fmt::format(R"({{"start":{{"line":{},"col":{}}},"end":{{"line":{},"col":{}}}}})", b.line,
-                     b.col, e.line, e.col);
+  return {{"start", {{"line", b.line}, {"col", b.col}}},
+          {"end", {{"line", e.line}, {"col", e.col}}}};
+}
+
+std::string Dump(const OrderedJson& j) {
+  // Bytes that are not UTF-8 (a binary file read as a task) become U+FFFD
+  // rather than invalid JSON.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace
 
-const DiagInfo& Info(DiagId id) { return kDiagTable.at(static_cast<size_t>(id)); }
+const DiagInfo& Info(DiagId id) {
+  return kDiagTable.at(static_cast<size_t>(id));
+}
 
 std::string_view SeverityName(Severity s) {
   switch (s) {
-    case Severity::Note: return "note";
-    case Severity::Warning: return "warning";
-    case Severity::Error: return "error";
+    case Severity::Note:
+      return "note";
+    case Severity::Warning:
+      return "warning";
+    case Severity::Error:
+      return "error";
   }
   return "error";
 }
@@ -80,48 +96,31 @@ void DiagnosticEngine::Absorb(DiagnosticEngine&& other) {
 std::string FormatText(const SourceManager& sm, const Diagnostic& d) {
   std::string out = fmt::format("{}: {}: {} [{}]", Location(sm, d.range), SeverityName(d.severity),
                                 d.message, Info(d.id).name);
-  for (const auto& n : d.notes) out += fmt::format("\n{}: note: {}", Location(sm, n.range), n.message);
+  for (const auto& n : d.notes)
+    out += fmt::format("\n{}: note: {}", Location(sm, n.range), n.message);
   return out;
 }
 
 std::string JsonEscape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
+  std::string quoted = Dump(OrderedJson(std::string(s)));
+  return quoted.substr(1, quoted.size() - 2);
 }
 
 std::string FormatJson(const SourceManager& sm, const Diagnostic& d) {
-  std::string file = d.range.Valid() ? sm.File(d.range.file).Name() : "";
-  std::string notes;
-  for (const auto& n : d.notes) {
-    if (!notes.empty()) notes += ",";
-    notes += fmt::format(R"({{"range":{},"message":"{}"}})", JsonRange(sm, n.range),
-                         JsonEscape(n.message));
-  }
-  std::string fixit = "null";
-  if (d.fixit) {
-    fixit = fmt::format(R"({{"range":{},"replacement":"{}"}})", JsonRange(sm, d.fixit->range),
-                        JsonEscape(d.fixit->replacement));
-  }
-  return fmt::format(
-      R"({{"file":"{}","range":{},"severity":"{}","id":"{}","message":"{}","notes":[{}],"fixit":{}}})",
-      JsonEscape(file), JsonRange(sm, d.range), SeverityName(d.severity), Info(d.id).name,
-      JsonEscape(d.message), notes, fixit);
+  OrderedJson notes = OrderedJson::array();
+  for (const auto& n : d.notes)
+    notes.push_back({{"range", JsonRange(sm, n.range)}, {"message", n.message}});
+  OrderedJson fixit = nullptr;
+  if (d.fixit)
+    fixit = {{"range", JsonRange(sm, d.fixit->range)}, {"replacement", d.fixit->replacement}};
+  OrderedJson j{{"file", d.range.Valid() ? sm.File(d.range.file).Name() : ""},
+                {"range", JsonRange(sm, d.range)},
+                {"severity", std::string(SeverityName(d.severity))},
+                {"id", std::string(Info(d.id).name)},
+                {"message", d.message},
+                {"notes", std::move(notes)},
+                {"fixit", std::move(fixit)}};
+  return Dump(j);
 }
 
 size_t EditDistance(std::string_view a, std::string_view b) {
