@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 namespace ilmr {
 namespace {
@@ -23,21 +24,6 @@ static_assert(std::size(kEvents) == static_cast<size_t>(EventKind::kCount));
 // Shortest text that reads back as the same double: golden files stay stable.
 std::string Num(double v) {
   return fmt::format("{}", v);
-}
-
-void AppendJsonString(std::string& out, std::string_view s) {
-  out += '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
 }
 
 }  // namespace
@@ -80,30 +66,19 @@ std::string FormatEventText(const Event& e) {
 }
 
 std::string FormatEventJson(const Event& e, const std::vector<std::string>& files) {
-  std::string out = fmt::format("{{\"tick\":{},\"event\":\"{}\"", e.tick, EventName(e.kind));
-  if (e.pos.file < files.size()) {
-    out += ",\"file\":";
-    AppendJsonString(out, files[e.pos.file]);
-  }
-  out += fmt::format(",\"line\":{},\"col\":{},\"fiber\":{}", e.pos.line, e.pos.col, e.fiber);
-  if (!e.subject.empty()) {
-    out += ",\"subject\":";
-    AppendJsonString(out, e.subject);
-  }
-  if (!e.var.empty()) {
-    out += ",\"var\":";
-    AppendJsonString(out, e.var);
-  }
-  if (e.outcome != Outcome::None) out += fmt::format(",\"outcome\":\"{}\"", OutcomeName(e.outcome));
+  // nlohmann-json (the project's JSON library), keys in the documented order.
+  nlohmann::ordered_json j{{"tick", e.tick}, {"event", std::string(EventName(e.kind))}};
+  if (e.pos.file < files.size()) j["file"] = files[e.pos.file];
+  j["line"] = e.pos.line;
+  j["col"] = e.pos.col;
+  j["fiber"] = e.fiber;
+  if (!e.subject.empty()) j["subject"] = e.subject;
+  if (!e.var.empty()) j["var"] = e.var;
+  if (e.outcome != Outcome::None) j["outcome"] = std::string(OutcomeName(e.outcome));
   // JSON has no inf or nan.
-  if (e.has_value)
-    out += ",\"value\":" + (std::isfinite(e.value) ? Num(e.value) : std::string("null"));
-  if (!e.detail.empty()) {
-    out += ",\"detail\":";
-    AppendJsonString(out, e.detail);
-  }
-  out += '}';
-  return out;
+  if (e.has_value) j["value"] = std::isfinite(e.value) ? nlohmann::ordered_json(e.value) : nullptr;
+  if (!e.detail.empty()) j["detail"] = e.detail;
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string FormatTraceText(const std::vector<Event>& events) {
