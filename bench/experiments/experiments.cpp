@@ -518,6 +518,7 @@ struct WallTrial {
   bool ok = false;
   double excess = 0;        // m beyond the desired distance, once reached
   double reached_at = 1e9;  // m travelled when within 5 cm of it
+  double gap = 1e9;         // m, the smallest distance of a front corner from the wall
   std::string why;
 };
 
@@ -528,6 +529,12 @@ WallTrial RunWall(const Robot& robot, double start, double desired, uint64_t see
   auto measure = [&](Stack& s) {
     const hal::Pose p = s.Sim().TruePose();
     const double dist = start - p.y;  // the wall is at y = start in the world
+    const auto& vp = s.Sim().Params();
+    const double front = vp.footprint_offset + vp.length / 2;
+    for (double side : {-1.0, 1.0}) {
+      const double corner_y = p.y + front * std::sin(p.h) + side * vp.width / 2 * std::cos(p.h);
+      w.gap = std::min(w.gap, start - corner_y);
+    }
     if (!reached && std::abs(dist - desired) <= 0.05) {
       reached = true;
       w.reached_at = p.x;
@@ -553,13 +560,13 @@ void Test3(int seeds) {
       "excess = the largest overshoot beyond d once approached (seed: 0.02-0.05 m, d reached "
       "within 3 m)\n",
       seeds);
-  fmt::print("{:<26} | {:>10} {:>10} | {:>12} {:>6}\n", "d, start distance", "excess max", "mean",
-             "reached (m)", "ok");
+  fmt::print("{:<26} | {:>10} {:>10} | {:>12} {:>8} {:>6}\n", "d, start distance", "excess max",
+             "mean", "reached (m)", "gap min", "ok");
   for (double d : {0.5, 1.0, 2.0, 3.0}) {
     for (double off : {1.2, 1.0, 0.4, -0.4}) {
       const double start = d + off;
       if (start < 0.5) continue;
-      double ex_max = 0, ex_mean = 0, reach = 0;
+      double ex_max = 0, ex_mean = 0, reach = 0, gap = 1e9;
       int ok = 0;
       std::string why;
       for (int i = 0; i < seeds; ++i) {
@@ -567,12 +574,13 @@ void Test3(int seeds) {
         ex_max = std::max(ex_max, w.excess);
         ex_mean += w.excess / seeds;
         reach = std::max(reach, w.reached_at);
+        gap = std::min(gap, w.gap);
         ok += w.ok ? 1 : 0;
         if (!w.ok && why.empty()) why = w.why;
       }
-      fmt::print("{:<26} | {:>10.3f} {:>10.3f} | {:>12} {:>3}/{}{}\n",
+      fmt::print("{:<26} | {:>10.3f} {:>10.3f} | {:>12} {:>8.3f} {:>3}/{}{}\n",
                  fmt::format("d={} from {:.1f} m", d, start), ex_max, ex_mean,
-                 reach > 1e8 ? std::string("never") : fmt::format("{:.2f}", reach), ok, seeds,
+                 reach > 1e8 ? std::string("never") : fmt::format("{:.2f}", reach), gap, ok, seeds,
                  why.empty() ? "" : "  (" + why + ")");
     }
   }

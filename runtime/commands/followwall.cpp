@@ -45,6 +45,12 @@ constexpr double kWallSearchMargin = 2.0;  // m
 constexpr double kKeepPlanAhead = 0.5;
 constexpr double kKeepPlanOffset = 0.05;
 constexpr double kKeepPlanHeading = 0.05;
+// The body's front corners keep at least this far (m) off the followed
+// wall's line along a plan; an approach that would bring them closer is
+// stretched kApproachStretch times longer, up to kStretches − 1 times.
+constexpr double kWallClearance = 0.1;
+constexpr double kApproachStretch = 1.25;
+constexpr int kStretches = 5;
 constexpr double kMidBin = 0.25;  // m of x per bin of the middle line
 constexpr int kMinMidBins = 3;
 
@@ -77,6 +83,26 @@ std::optional<WallLine> MiddleLine(const std::vector<motion::Point2>& pts, doubl
   w.offset = (sy - w.slope * sx) / n;
   w.points = n;
   return w;
+}
+
+// How far ahead of the reference point (m) the body's front edge is: the
+// model's `footprint_offset` plus half the length, else the simulator's
+// default offset for the vehicle kind (simulator/vehicle.cpp) — the rear
+// axle a fifth of the length from the rear, the articulated front axle a
+// quarter of the length ahead of the joint, the diffdrive axle centred.
+double FrontAhead(const RobotModel& m) {
+  double offset = 0;
+  if (auto it = m.parameters.find("footprint_offset");
+      it != m.parameters.end() && std::isfinite(it->second)) {
+    offset = it->second;
+  } else if (m.vehicle == VehicleKind::FrontSteered) {
+    offset = 0.3 * m.robot_length;
+  } else if (m.vehicle == VehicleKind::Articulated) {
+    auto a = m.parameters.find("articulation");
+    offset =
+        -(a != m.parameters.end() && std::isfinite(a->second) ? a->second : 0.25 * m.robot_length);
+  }
+  return offset + m.robot_length / 2;
 }
 
 class FollowWall : public PlannedMovement {
@@ -138,9 +164,11 @@ class FollowWall : public PlannedMovement {
     if (!scan.ok()) return std::nullopt;
     const auto pts = ScanPointsInFrame(scan.value(), pose);
     const double range = std::max(kWallSearchRange, distance_ + kWallSearchMargin);
+    wall_.reset();
     if (side_ == 0) return MiddleLine(pts, range);
     auto w = FitWall(pts, side_, range);
     if (!w) return std::nullopt;
+    wall_ = *w;
     w->offset -= side_ * distance_ * std::sqrt(1 + w->slope * w->slope);
     return w;
   }
@@ -159,16 +187,33 @@ class FollowWall : public PlannedMovement {
     double lateral =
         std::clamp(line->offset + line->slope * ahead, -kMaxLateralStep, kMaxLateralStep);
     for (int attempt = 0; attempt < 3; ++attempt, lateral /= 2) {
-      const Pose2 goal = motion::FromFrame(start, {ahead, lateral, heading});
-      Result<Plan> p =
-          motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
+      std::optional<Plan> p, first;
+      Pose2 goal, first_goal;
+      // Towards the wall, an approach whose front corner would come within
+      // kWallClearance of it is stretched (the heading it needs to reach
+      // the line shrinks with the length); the first admissible one is kept
+      // when none clears.
+      double along = ahead;
+      for (int stretch = 0; stretch < kStretches && !p; ++stretch, along *= kApproachStretch) {
+        goal = motion::FromFrame(start, {along, lateral, heading});
+        Result<Plan> r =
+            motion::PlanGotoXY(start, goal.x, goal.y, motion::Rad2Deg(goal.h), false, sign, lim);
+        if (!r) continue;
+        if (sign < 0 || ClearsWall(*r, start, env)) {
+          p = std::move(*r);
+        } else if (!first) {
+          first = std::move(*r);
+          first_goal = goal;
+        }
+      }
+      if (!p && first) p = std::move(first), goal = first_goal;
       if (!p) continue;
       approach_goal_ = goal;
       Result<Plan> beyond = motion::PlanGoahead(p->goal, kBeyond, sign, lim);
-      if (!beyond) return p;
+      if (!beyond) return std::move(*p);
       for (auto& seg : beyond->segments) motion::AppendSegment(*p, std::move(seg));
       p->goal = beyond->goal;
-      return p;
+      return std::move(*p);
     }
     // Too sharp for a Bezier: turn towards the line's direction.
     const double c = motion::kReverseCurvatureFraction * lim.max_curvature;
@@ -176,6 +221,27 @@ class FollowWall : public PlannedMovement {
     if (!turn || std::abs(heading) < 1e-3)
       return motion::PlanGoahead(start, kAhead + kBeyond, sign, lim);
     return turn;
+  }
+
+  // Whether the front corners along the plan stay kWallClearance off the
+  // wall's line (fitted in the frame of `start`); true without a wall.
+  bool ClearsWall(const Plan& plan, const Pose2& start, RuntimeEnv& env) const {
+    if (!wall_) return true;
+    const double front = FrontAhead(env.Model());
+    const double half_width = env.Model().robot_width / 2;
+    const double norm = std::sqrt(1 + wall_->slope * wall_->slope);
+    for (const auto& seg : plan.segments) {
+      for (const auto& q : seg.points) {
+        const Pose2 r = motion::ToFrame(start, {q.x, q.y, q.h});
+        const double c = std::cos(r.h), sn = std::sin(r.h);
+        // The front corner on the wall's side.
+        const double x = r.x + front * c - side_ * half_width * sn;
+        const double y = r.y + front * sn + side_ * half_width * c;
+        const double gap = side_ * (wall_->offset + wall_->slope * x - y) / norm;
+        if (gap < kWallClearance) return false;
+      }
+    }
+    return true;
   }
 
   // Whether the previous approach still leads to the newly planned one: its
@@ -189,6 +255,7 @@ class FollowWall : public PlannedMovement {
   }
 
   std::optional<Pose2> approach_goal_;  // where the current plan's Bezier ends
+  std::optional<WallLine> wall_;        // the followed wall of the last scan, robot's frame
   int side_ = 1;
   double distance_ = 1;
   double replanned_at_ = 0;

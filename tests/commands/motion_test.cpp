@@ -217,5 +217,32 @@ TEST(FollowWall, MiddlePassesTheLabDoorAtLowSpeed) {
   EXPECT_NEAR(rig.Truth().y, 0.0, 0.1);
 }
 
+// followwall(left,0.5) approached from 1.7 m (Table 12's 1.2 m deviation):
+// the first plan's Bezier reached the line at ~15° with MoRo's front corner
+// 0.96 m ahead of the reference point swinging into the wall (3 of 10 seeds
+// collided, 1 cm left on the approach from 1.5 m). The approach is now
+// stretched until the front corners stay 0.1 m off the fitted wall.
+TEST(FollowWall, ApproachesAHalfMetreWallWithoutTouchingIt) {
+  const std::string world = WorldFile("wall17.world", "start 0 0 0\nwall -5 1.7 80 1.7\n");
+  for (uint64_t i = 0; i < 10; ++i) {
+    const uint64_t seed = 1000 * i + 17;  // the experiments' seeds
+    Rig rig("speed(0.3)\nf = followwall(left,0.5)\nwait(30)\nbreak(followwall)\nwait(2)\n", "moro",
+            world, seed);
+    const auto& vp = rig.sim->Params();
+    const double front = vp.footprint_offset + vp.length / 2;
+    double gap = 1e9;
+    rig.vm->Load(rig.program);
+    while (!rig.vm->Finished() && rig.sim->Now() < 45) {
+      rig.Step();
+      const hal::Pose p = rig.sim->TruePose();
+      gap = std::min(gap, 1.7 - (p.y + front * std::sin(p.h) + vp.width / 2 * std::cos(p.h)));
+    }
+    EXPECT_TRUE(rig.vm->Finished()) << "seed " << seed;
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << "seed " << seed << rig.Notes();
+    EXPECT_GT(gap, 0.05) << "seed " << seed;
+    EXPECT_NEAR(1.7 - rig.sim->TruePose().y, 0.5, 0.05) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace ilmr::test
