@@ -19,9 +19,19 @@ namespace {
 constexpr uint8_t kMagic[6] = {'I', 'L', 'M', 'R', 'B', 0};
 
 // The sections in file order; one table, read by the writer and the reader.
-enum class Section : uint8_t { Code, Constants, Strings, Variables, Files, Sites, Blocks, Skills };
-constexpr const char* kSectionTags[] = {"CODE", "KONS", "STRS", "VARS",
-                                        "FILE", "SITE", "BLKS", "SKIL"};
+enum class Section : uint8_t {
+  Code,
+  Constants,
+  Strings,
+  Variables,
+  Files,
+  Sites,
+  Blocks,
+  Skills,
+  Lines
+};
+constexpr const char* kSectionTags[] = {"CODE", "KONS", "STRS", "VARS", "FILE",
+                                        "SITE", "BLKS", "SKIL", "LINE"};
 constexpr size_t kSectionCount = std::size(kSectionTags);
 
 uint32_t Tag(const char* t) {
@@ -118,6 +128,13 @@ void WritePayload(Writer& w, const Program& p, Section s) {
         w.U32(k.block);
       }
       break;
+    case Section::Lines:
+      w.U32(static_cast<uint32_t>(p.lines.size()));
+      for (const LineEntry& l : p.lines) {
+        w.U32(l.pc);
+        w.Pos(l.pos);
+      }
+      break;
   }
 }
 
@@ -125,7 +142,7 @@ void WritePayload(Writer& w, const Program& p, Section s) {
 
 // Minimum encoded size of one item of each section, to bound counts.
 constexpr size_t kMinItemBytes[] = {
-    4, 8, 4, 4, 4, 2 + 1 + 4 + 4 + 12 + 4, 4 + 1 + 4 + 4 + 12 + 1 + 4, 12};
+    4, 8, 4, 4, 4, 2 + 1 + 4 + 4 + 12 + 4, 4 + 1 + 4 + 4 + 12 + 1 + 4, 12, 4 + 12};
 constexpr size_t kArgBytes = 1 + 1 + 4 + 8 + 4;
 
 class Reader {
@@ -263,6 +280,17 @@ void ReadPayload(Reader& r, Program& p, Section s, bool& bad_flag) {
         k.nparams = r.U32();
         k.block = r.U32();
         p.skills.push_back(k);
+      }
+      break;
+    }
+    case Section::Lines: {
+      uint32_t n = r.Count(kMinItemBytes[size_t(Section::Lines)]);
+      p.lines.reserve(n);
+      for (uint32_t i = 0; i < n && !r.Failed(); ++i) {
+        LineEntry l;
+        l.pc = r.U32();
+        l.pos = r.Pos();
+        p.lines.push_back(l);
       }
       break;
     }

@@ -109,6 +109,9 @@ class Lowerer {
   uint32_t Here() const { return static_cast<uint32_t>(p_.code.size()); }
 
   void EmitWork(const Work& w);
+  // A line-table entry: the code from here on belongs to the statement at r.
+  void MarkLine(SourceRange r);
+  void MarkPos(SourcePos pos);
   void EmitForksOfLevel(const ilmr::Level& level, const SkillDef* skill);
   void EmitStmt(const Stmt& s, uint32_t block, const SkillDef* skill);
   void EmitCommand(const Stmt& s, const SkillDef* skill);
@@ -425,7 +428,21 @@ void Lowerer::EmitCommand(const Stmt& s, const SkillDef* skill) {
   Emit(Spec(s.command).blocks_cursor ? OpCode::StartWait : OpCode::Start, site);
 }
 
+void Lowerer::MarkLine(SourceRange r) {
+  MarkPos(Pos(r));
+}
+
+void Lowerer::MarkPos(SourcePos pos) {
+  if (!p_.lines.empty() && p_.lines.back().pos == pos) return;
+  if (!p_.lines.empty() && p_.lines.back().pc == Here()) {
+    p_.lines.back().pos = pos;
+    return;
+  }
+  p_.lines.push_back({Here(), pos});
+}
+
 void Lowerer::EmitStmt(const Stmt& s, uint32_t block, const SkillDef* skill) {
+  MarkLine(s.range);
   switch (s.kind) {
     case StmtKind::Command:
       return EmitCommand(s, skill);
@@ -487,6 +504,13 @@ void Lowerer::EmitWhile(const Work& w) {
 
 void Lowerer::EmitWork(const Work& w) {
   p_.blocks[w.block].entry = Here();
+  // An if's or while's condition is its statement; other blocks start at
+  // their first line.
+  if (w.stmt != nullptr) {
+    MarkLine(w.stmt->range);
+  } else {
+    MarkPos(p_.blocks[w.block].pos);
+  }
   switch (w.what) {
     case Work::Level:
       EmitForksOfLevel(*w.level, w.skill);
@@ -513,6 +537,7 @@ void Lowerer::Drain() {
   }
   for (const PendingExpr& e : exprs_) {
     p_.sites[e.site].args[e.arg].index = Here();
+    MarkPos(p_.sites[e.site].pos);
     EmitValue(*e.expr, e.skill);
     Emit(OpCode::Ret);
   }

@@ -1,7 +1,9 @@
 // The opcode table expanded from opcodes.def: names, operand formats,
 // effects and meanings (Info), instruction widths (InstrWords), decoding a
 // code word (DecodeOp) and the stack effect the verifier interprets (Effect).
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 
 #include "bytecode/program.h"
 
@@ -105,6 +107,13 @@ const char* BlockKindName(BlockKind k) {
       return "skill";
   }
   return "?";
+}
+
+SourcePos PosAt(const Program& p, uint32_t pc, SourcePos fallback) {
+  auto it = std::upper_bound(p.lines.begin(), p.lines.end(), pc,
+                             [](uint32_t v, const LineEntry& e) { return v < e.pc; });
+  if (it == p.lines.begin()) return fallback;
+  return std::prev(it)->pos;
 }
 
 }  // namespace ilmr

@@ -94,6 +94,15 @@ struct SkillInfo {
   bool operator==(const SkillInfo&) const = default;
 };
 
+// The line table: the statement that code from `pc` on (up to the next
+// entry) was lowered from, so the VM's events and errors name the statement
+// that caused them (Lua's lineinfo). Sorted by pc.
+struct LineEntry {
+  uint32_t pc = 0;
+  SourcePos pos;
+  bool operator==(const LineEntry&) const = default;
+};
+
 struct Program {
   static constexpr uint32_t kNoBlock = UINT32_MAX;
   // CallSkill's variable operand when the call is not bound (ISA change 3).
@@ -106,6 +115,7 @@ struct Program {
   std::vector<CallSite> sites;
   std::vector<BlockInfo> blocks;
   std::vector<SkillInfo> skills;
+  std::vector<LineEntry> lines;
   uint32_t main_block = kNoBlock;
   uint64_t model_fingerprint = 0;
   bool operator==(const Program&) const = default;
@@ -118,6 +128,9 @@ struct OpInfo {
   const char* meaning;
 };
 const OpInfo& Info(OpCode op);
+// The position of the statement the code at `pc` belongs to (the line
+// table's last entry at or before pc), or `fallback` when there is none.
+SourcePos PosAt(const Program& p, uint32_t pc, SourcePos fallback);
 // "main", "plain", "if", "while", "skill": for the disassembler and messages.
 const char* BlockKindName(BlockKind k);
 // Number of code words of an instruction (1 + operands).

@@ -99,6 +99,18 @@ std::optional<std::string> Verifier::CheckPools() const {
   if (p_.variables.size() > limits::kMaxVariables) {
     return fmt::format("{} variables; the limit is {}", p_.variables.size(), limits::kMaxVariables);
   }
+  for (size_t i = 0; i < p_.lines.size(); ++i) {
+    const LineEntry& l = p_.lines[i];
+    if (l.pc >= p_.code.size()) {
+      return fmt::format("line table entry {}: code {} is outside the code (size {})", i, l.pc,
+                         p_.code.size());
+    }
+    if (i > 0 && l.pc <= p_.lines[i - 1].pc) {
+      return fmt::format("line table entry {}: code {} does not follow code {}", i, l.pc,
+                         p_.lines[i - 1].pc);
+    }
+    if (auto e = CheckPos(l.pos, fmt::format("line table entry {}", i))) return e;
+  }
   return std::nullopt;
 }
 

@@ -30,10 +30,16 @@ inline constexpr uint32_t kInstructionsPerTick = 10000;
 // rest of it: a binary file must yield a short report, not one per byte.
 inline constexpr size_t kMaxModelWarnings = 100;
 
-// Value-stack depth of one fiber, checked statically by the bytecode
-// verifier: a skill call pushes at most kMaxArguments values and an
-// expression at most kMaxExprDepth + 1, so 512 is ample and bounds a fiber.
+// Value-stack depth of one fiber: the one limit the bytecode verifier checks
+// statically and the VM enforces at run time (a fiber's stack grows up to
+// it), so an image the verifier accepts cannot overflow when it runs. A
+// skill call pushes at most kMaxArguments values and an expression at most
+// kMaxExprDepth + 1, so 512 is ample and bounds a fiber.
 inline constexpr uint32_t kMaxStackDepth = 512;
+// Fibers (running blocks) alive at once in one VM: a runaway loop of forks
+// ends with a runtime error instead of eating memory (a task has a few
+// hundred blocks at most).
+inline constexpr size_t kMaxFibers = 100000;
 // A program image (.ilmrb) is refused beyond this size before it is parsed;
 // a 16 MiB task lowers to far less.
 inline constexpr size_t kMaxImageBytes = 64u << 20;

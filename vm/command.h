@@ -81,7 +81,7 @@ class CommandContext {
   CommandContext(Vm& vm, CommandRecord& rec) : vm_(vm), rec_(rec) {}
 
   uint64_t Tick() const;
-  // Unfrozen virtual time in seconds (stops while the task is stopped).
+  // Virtual time in seconds (it goes on while the task is stopped).
   double Time() const;
   // Seconds per tick.
   double Dt() const;
@@ -127,7 +127,9 @@ class Command {
   // Controlled stop: the command ends now (outcome broken). A movement hands
   // the robot a deceleration within the model's limits, never a jump to zero.
   virtual void Halt(CommandContext& ctx) = 0;
-  // `stop`: come to a controlled standstill but keep state; `cont`: go on.
+  // `stop` (the running movement, actuator and manipulate): come to a
+  // controlled standstill or hold the request, keeping state; not ticked
+  // until `cont` calls Resume (a movement re-plans from where it stands).
   virtual void Suspend(CommandContext&) {}
   virtual void Resume(CommandContext&) {}
   virtual MovementCommand* AsMovement() { return nullptr; }

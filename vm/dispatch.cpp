@@ -44,8 +44,8 @@ uint64_t WaitTicks(double seconds, double hz) {
 
 bool Vm::GrowStack(Fiber& f) {
   size_t n = f.stack.size();
-  if (n >= kMaxStack) return false;
-  f.stack.resize(std::min<size_t>(kMaxStack, n < 8 ? 16 : 2 * n));
+  if (n >= limits::kMaxStackDepth) return false;
+  f.stack.resize(std::min<size_t>(limits::kMaxStackDepth, n < 8 ? 16 : 2 * n));
   return true;
 }
 
@@ -136,8 +136,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         writes_in_pass_ = in_pass_;
         if (Tracing()) {
           SAVE();
-          SourcePos pos = prog_->blocks[f.block].pos;
-          SetVar(A(0), Field::Value, v.Get(Field::Value), pos, f.id);
+          SetVar(A(0), Field::Value, v.Get(Field::Value), StmtPos(f, pc), f.id);
         }
         pc += 2;
         break;
@@ -253,10 +252,16 @@ ExecStatus Vm::Execute(Fiber& f) {
         {
           const uint32_t block = A(0);
           if (block >= prog_->blocks.size()) FAIL("block index {} out of range", block);
-          if (live_.size() >= kMaxFibers) FAIL("more than {} blocks running at once", kMaxFibers);
+          if (live_.size() >= limits::kMaxFibers)
+            FAIL("more than {} blocks running at once", limits::kMaxFibers);
           pc += 2;
           SAVE();
-          NewFiber(f.id, block, prog_->blocks[block].entry);
+          const uint32_t child = NewFiber(f.id, block, prog_->blocks[block].entry);
+          // The blocks of a skill's top level run in place, like the call.
+          if (prog_->blocks[f.block].kind == BlockKind::Skill) {
+            RunInPlace(child);
+            CALLED_OUT();
+          }
         }
         break;
       case OpCode::Join:
@@ -283,13 +288,14 @@ ExecStatus Vm::Execute(Fiber& f) {
         pc += 2;
         if (!vars[code[pc - 1]].Status()) {
           f.wait_var = code[pc - 1];
+          f.wait_pc = pc - 2;
           YIELD(FiberState::WaitVar);
         }
         break;
       case OpCode::SetDone: {
         CHECK_VAR(A(0));
         SAVE();
-        SourcePos pos = prog_->blocks[f.block].pos;
+        const SourcePos pos = StmtPos(f, pc);
         SetVar(A(0), Field::Status, 1, pos, f.id);
         SetVar(A(0), Field::Ok, static_cast<double>(Outcome::Done), pos, f.id);
         pc += 2;
@@ -301,6 +307,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         ClearVar(A(0));
         if (op == OpCode::Clear && Tracing()) {
           Event e = FiberEvent(EventKind::VariableWritten, f);
+          e.pos = StmtPos(f, pc);
           e.subject = prog_->variables[A(0)];
           e.var.clear();
           e.detail = "cleared";
@@ -334,7 +341,8 @@ ExecStatus Vm::Execute(Fiber& f) {
         if (skill >= prog_->skills.size()) FAIL("skill index {} out of range", skill);
         const SkillInfo& si = prog_->skills[skill];
         if (si.block >= prog_->blocks.size()) FAIL("skill block {} out of range", si.block);
-        if (live_.size() >= kMaxFibers) FAIL("more than {} blocks running at once", kMaxFibers);
+        if (live_.size() >= limits::kMaxFibers)
+          FAIL("more than {} blocks running at once", limits::kMaxFibers);
         NEED(nargs);
         if (f.skill_depth + 1 > static_cast<uint32_t>(limits::kMaxSkillDepth))
           FAIL("skill calls nested deeper than {}", limits::kMaxSkillDepth);
@@ -345,12 +353,16 @@ ExecStatus Vm::Execute(Fiber& f) {
         if (binding >= 0) ClearVar(bind);
         uint32_t child = NewFiber(f.id, si.block, prog_->blocks[si.block].entry, binding);
         Fiber& c = *fibers_[child];
+        c.call_pos = StmtPos(f, pc - 4);
         c.locals.assign(stack + sp, stack + sp + nargs);
         c.skill_depth = f.skill_depth + 1;
+        RunInPlace(child);
+        CALLED_OUT();
         break;
       }
       case OpCode::Break:
         FIBER_ONLY();
+        at_pc_ = pc;
         pc += 1;
         SAVE();
         DoBreakAll(f.id);
@@ -359,6 +371,7 @@ ExecStatus Vm::Execute(Fiber& f) {
       case OpCode::BreakName:
         FIBER_ONLY();
         if (A(0) >= prog_->strings.size()) FAIL("string index {} out of range", A(0));
+        at_pc_ = pc;
         pc += 2;
         SAVE();
         DoBreakName(f.id, prog_->strings[code[pc - 1]]);
@@ -370,14 +383,15 @@ ExecStatus Vm::Execute(Fiber& f) {
         pc += 1;
         SAVE();
         if (op == OpCode::Stop) {
-          DoStop();
+          DoStop(StmtPos(f, pc - 1));
         } else {
-          DoCont();
+          DoCont(StmtPos(f, pc - 1));
         }
         CALLED_OUT();
         break;
       case OpCode::Priority:
         FIBER_ONLY();
+        at_pc_ = pc;
         pc += 1;
         SAVE();
         DoPriority(f);

@@ -12,7 +12,7 @@ namespace ilmr {
 namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
-// Initial value stack of a fiber; Execute grows it up to Vm::kMaxStack.
+// Initial value stack of a fiber; Execute grows it up to limits::kMaxStackDepth.
 constexpr uint32_t kStackCapacity = 16;
 
 bool Alive(const CommandRecord& r) {
@@ -49,9 +49,13 @@ void Vm::Load(const Program& program) {
 void Vm::Tick() {
   if (prog_ == nullptr || finished_) return;
   ++tick_;
-  if (!stopped_) ++run_ticks_;
+  ++run_ticks_;
   TickCommands();
   RunFibers();
+  // Guards whose scope has no other work get their last evaluation and are
+  // dropped; what that completes (an iteration, a skill call) goes on in
+  // the same tick.
+  for (uint32_t round = 0; round < kMaxGuardRounds && DropIdleGuards(); ++round) RunFibers();
   GrantLock();
   Compact();
   if (!config_.live) CheckEnd();
@@ -108,6 +112,10 @@ uint32_t Vm::NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t b
   f.stack = std::move(stack);
   f.locals = std::move(locals);
   f.locals.clear();
+  // A skill's parameters are visible to every block nested in its call (the
+  // call's own fiber gets them in CallSkill, after this copy).
+  if (parent != kNone)
+    f.locals.assign(fibers_[parent]->locals.begin(), fibers_[parent]->locals.end());
   f.id = id;
   f.gen = gen;
   f.parent = parent;
@@ -135,7 +143,8 @@ void Vm::MarkEntered(uint32_t block) {
 bool Vm::Ready(Fiber& f) {
   switch (f.state) {
     case FiberState::Runnable:
-      return true;
+      // A loop that used up its instruction budget goes on next tick.
+      return f.budget_tick != tick_ || f.budget_used < config_.instructions_per_tick;
     case FiberState::Poll:
       return true;
     case FiberState::WaitTime:
@@ -158,6 +167,14 @@ void Vm::RunFiber(Fiber& f) {
     f.budget_used = 0;
   }
   if (Execute(f) == ExecStatus::Error) FiberError(f, std::move(exec_error_));
+}
+
+// A skill call expands in place (notes, "Skills"): the call's fiber and the
+// blocks of the skill's top level run at once, before the caller's cursor
+// moves on, so what they start comes before what follows the call.
+void Vm::RunInPlace(uint32_t id) {
+  Fiber& c = *fibers_[id];
+  if (Ready(c)) RunFiber(c);
 }
 
 void Vm::RunFibers() {
@@ -205,9 +222,10 @@ void Vm::CompleteFiber(Fiber& f, Outcome outcome) {
   if (binding < 0 && block.kind == BlockKind::While && outcome != Outcome::Done)
     binding = block.binding;
   if (binding >= 0 && static_cast<size_t>(binding) < vars_.size()) {
-    SetVar(static_cast<uint32_t>(binding), Field::Status, 1, block.pos, f.id);
-    SetVar(static_cast<uint32_t>(binding), Field::Ok, static_cast<double>(outcome), block.pos,
-           f.id);
+    // A skill call's variable is written at the calling statement.
+    const SourcePos at = f.call_pos.line != 0 ? f.call_pos : block.pos;
+    SetVar(static_cast<uint32_t>(binding), Field::Status, 1, at, f.id);
+    SetVar(static_cast<uint32_t>(binding), Field::Ok, static_cast<double>(outcome), at, f.id);
   }
   if (Tracing()) {
     Event e = FiberEvent(EventKind::BlockEnded, f);
@@ -267,6 +285,7 @@ void Vm::KillFiber(Fiber& f, Outcome outcome) {
 
 void Vm::FiberError(Fiber& f, std::string detail) {
   Event e = FiberEvent(EventKind::RuntimeError, f);
+  e.pos = StmtPos(f, f.pc);
   e.outcome = Outcome::Failed;
   e.detail = std::move(detail);
   Emit(std::move(e));
@@ -286,6 +305,73 @@ uint32_t Vm::EnclosingWhile(uint32_t fiber) const {
     if (prog_->blocks[fibers_[p]->block].kind == BlockKind::While) return p;
   }
   return kNone;
+}
+
+// ---- guard scope (notes, "if / while") ---------------------------------------
+
+bool Vm::IsScope(const Fiber& f) const {
+  if (f.parent == kNone) return true;  // the task
+  BlockKind k = prog_->blocks[f.block].kind;
+  return k == BlockKind::While || prog_->blocks[f.first_block].kind == BlockKind::Skill;
+}
+
+bool Vm::IsUnfiredGuard(const Fiber& f) const {
+  return f.state == FiberState::Poll && !f.guard_fired &&
+         prog_->blocks[f.first_block].kind == BlockKind::If;
+}
+
+// One pass over the fibers (creation order: parents first) gives each its
+// scope, and marks a scope busy when something in it other than an unfired
+// guard is pending: a cursor not past its end, a nested scope, a command
+// running or queued. An unfired guard in a scope that is not busy is
+// evaluated once more (it may fire: its body is new work) and otherwise
+// dropped. Returns whether anything changed.
+bool Vm::DropIdleGuards() {
+  bool any = false;
+  for (uint32_t id : live_) {
+    if (IsUnfiredGuard(*fibers_[id])) {
+      any = true;
+      break;
+    }
+  }
+  if (!any) return false;
+  scope_of_.assign(fibers_.size(), kNone);
+  scope_busy_.assign(fibers_.size(), 0);
+  for (uint32_t id : live_) {
+    const Fiber& f = *fibers_[id];
+    if (f.state == FiberState::Complete || f.parent == kNone) continue;
+    const Fiber& p = *fibers_[f.parent];
+    const uint32_t scope = IsScope(p) ? p.id : scope_of_[p.id];
+    scope_of_[id] = scope;
+    if (scope == kNone || IsUnfiredGuard(f)) continue;
+    if (IsScope(f) || f.state != FiberState::CursorDone) scope_busy_[scope] = 1;
+  }
+  for (const auto& r : cmds_) {
+    if (!Alive(*r)) continue;
+    const Fiber& owner = *fibers_[r->fiber];
+    const uint32_t scope = IsScope(owner) ? owner.id : scope_of_[owner.id];
+    if (scope != kNone) scope_busy_[scope] = 1;
+  }
+  bool changed = false;
+  in_pass_ = true;
+  for (size_t i = 0; i < live_.size(); ++i) {
+    Fiber& g = *fibers_[live_[i]];
+    if (!IsUnfiredGuard(g) || g.id >= scope_of_.size()) continue;
+    const uint32_t scope = scope_of_[g.id];
+    if (scope == kNone || scope_busy_[scope] != 0) continue;
+    if (config_.live && scope == main_fiber_) continue;  // a live VM keeps watching
+    changed = true;
+    RunFiber(g);  // the last evaluation
+    if (!IsUnfiredGuard(g)) continue;
+    if (Tracing()) {
+      Event e = FiberEvent(EventKind::GuardDropped, g);
+      e.detail = "never fired; nothing else pending in its scope";
+      Emit(std::move(e));
+    }
+    CompleteFiber(g, Outcome::None);
+  }
+  in_pass_ = false;
+  return changed;
 }
 
 // ---- commands ---------------------------------------------------------------
@@ -316,7 +402,7 @@ void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
     rec.state = CommandState::Queued;
     lock_queue_.push_back(&rec);
     if (Tracing()) Emit(CommandEvent(EventKind::CommandQueued, rec));
-  } else if (stopped_) {
+  } else if (stopped_ && Held(rec)) {
     rec.state = CommandState::PendingStart;
     if (Tracing()) Emit(CommandEvent(EventKind::CommandQueued, rec));
   } else {
@@ -441,7 +527,6 @@ void Vm::TryLink(CommandRecord& running) {
 }
 
 void Vm::TickCommands() {
-  if (stopped_) return;
   size_t n = cmds_.size();
   for (size_t i = 0; i < n; ++i) {
     CommandRecord& rec = *cmds_[i];
@@ -512,7 +597,10 @@ void Vm::DoBreakAll(uint32_t by_fiber) {
   Event e;
   e.tick = tick_;
   e.kind = EventKind::Break;
-  if (by_fiber != kNone) e = FiberEvent(EventKind::Break, *fibers_[by_fiber]);
+  if (by_fiber != kNone) {
+    e = FiberEvent(EventKind::Break, *fibers_[by_fiber]);
+    e.pos = StmtPos(*fibers_[by_fiber], at_pc_);
+  }
   e.detail = "protective stop";
   Emit(std::move(e));
   if (main_fiber_ == kNone) return;
@@ -559,6 +647,7 @@ void Vm::DoBreakName(uint32_t by_fiber, std::string_view name) {
     }
   }
   Event e = by_fiber != kNone ? FiberEvent(EventKind::Break, *fibers_[by_fiber]) : Event{};
+  if (by_fiber != kNone) e.pos = StmtPos(*fibers_[by_fiber], at_pc_);
   e.kind = EventKind::Break;
   e.tick = tick_;
   e.subject = std::string(name);
@@ -572,28 +661,41 @@ void Vm::DoBreakName(uint32_t by_fiber, std::string_view name) {
   GrantLock();
 }
 
-void Vm::DoStop() {
+// `stop` pauses the robot's operation (notes, "Stopping things"): the
+// running movement is suspended (a controlled standstill) and actuator and
+// manipulate requests in progress are held; queued movements stay queued and
+// new held requests wait. Everything else goes on: cursors, timers, guards,
+// sensors, variables.
+bool Vm::Held(const CommandRecord& rec) const {
+  const CommandId id = prog_->sites[rec.site].command;
+  return rec.is_movement || id == CommandId::Actuator || id == CommandId::Manipulate;
+}
+
+void Vm::DoStop(SourcePos pos) {
   if (stopped_) return;
   stopped_ = true;
+  stop_pos_ = pos;
   Event e;
   e.tick = tick_;
   e.kind = EventKind::Stop;
+  e.pos = pos;
   Emit(std::move(e));
   for (size_t i = 0; i < cmds_.size(); ++i) {
     CommandRecord& r = *cmds_[i];
-    if (r.state != CommandState::Running) continue;
+    if (r.state != CommandState::Running || !Held(r)) continue;
     r.state = CommandState::Suspended;
     CommandContext ctx(*this, r);
     r.cmd->Suspend(ctx);
   }
 }
 
-void Vm::DoCont() {
+void Vm::DoCont(SourcePos pos) {
   if (!stopped_) return;
   stopped_ = false;
   Event e;
   e.tick = tick_;
   e.kind = EventKind::Cont;
+  e.pos = pos;
   Emit(std::move(e));
   for (size_t i = 0; i < cmds_.size(); ++i) {
     CommandRecord& r = *cmds_[i];
@@ -612,7 +714,9 @@ void Vm::DoPriority(Fiber& f) {
   if (f.priority) return;
   f.priority = true;
   priority_fiber_ = f.id;
-  Emit(FiberEvent(EventKind::Priority, f));
+  Event pe = FiberEvent(EventKind::Priority, f);
+  pe.pos = StmtPos(f, at_pc_);
+  Emit(std::move(pe));
   ++killing_;
   for (size_t i = 0; i < live_.size(); ++i) {
     Fiber& g = *fibers_[live_[i]];
@@ -693,33 +797,58 @@ void Vm::CheckEnd() {
     Emit(std::move(e));
     return;
   }
-  if (writes_in_pass_ || ActiveCommands() > 0) return;
-  for (uint32_t id : live_) {
-    FiberState s = fibers_[id]->state;
-    if (s == FiberState::Runnable || s == FiberState::WaitTime || s == FiberState::WaitCmd) return;
+  // A stall: nothing can change any more (no variable written in this
+  // tick's pass, no command that can make progress, no cursor that can go
+  // on or is on a timer or an init) while a cursor waits on a variable.
+  if (writes_in_pass_) return;
+  for (const auto& r : cmds_) {
+    if (!Alive(*r)) continue;
+    // While stopped, a suspended movement and held requests wait for a
+    // `cont` that nothing left can give; anything else still runs.
+    if (!stopped_ || (!r->is_movement && r->state == CommandState::Running && !Held(*r))) return;
   }
-  ReportUnfiredGuards();
-  finished_ = true;
-  Event e;
-  e.tick = tick_;
-  e.kind = EventKind::TaskEnded;
-  e.detail = "only unfired guards remain";
-  Emit(std::move(e));
-}
-
-void Vm::ReportUnfiredGuards() {
+  const Fiber* waiting = nullptr;
   for (uint32_t id : live_) {
     const Fiber& f = *fibers_[id];
-    bool guard = f.state == FiberState::Poll && prog_->blocks[f.block].kind == BlockKind::If;
-    if (guard || f.state == FiberState::WaitVar) {
-      Event e = FiberEvent(EventKind::GuardNeverFired, f);
-      if (f.state == FiberState::WaitVar) {
-        e.subject = "wait";
-        e.var = prog_->variables[f.wait_var];
-      }
-      Emit(std::move(e));
+    switch (f.state) {
+      case FiberState::Runnable:
+      case FiberState::WaitTime:
+      case FiberState::Dying:
+        return;
+      case FiberState::WaitCmd:
+        if (!stopped_) return;
+        break;
+      case FiberState::Join:
+        if (f.pending == 0) return;
+        break;
+      case FiberState::WaitVar:
+        if (waiting == nullptr) waiting = &f;
+        break;
+      default:
+        break;
     }
   }
+  if (waiting == nullptr && !stopped_) return;  // only guards left: dropped next tick
+  finished_ = true;
+  stalled_ = true;
+  Event e;
+  if (waiting != nullptr) {
+    e = FiberEvent(EventKind::TaskStalled, *waiting);
+    e.pos = PosAt(*prog_, waiting->wait_pc, e.pos);
+    e.subject = "wait";
+    e.var = prog_->variables[waiting->wait_var];
+    e.detail = fmt::format("wait({}) waits for `{}`, which nothing running or armed can set", e.var,
+                           e.var);
+    if (stopped_) e.detail += "; the task is stopped and nothing left can `cont`";
+  } else {
+    e.kind = EventKind::TaskStalled;
+    e.pos = stop_pos_;
+    e.subject = "stop";
+    e.detail = "the task is stopped and nothing left can `cont`";
+  }
+  stall_pos_ = e.pos;
+  stall_detail_ = e.detail;
+  Emit(std::move(e));
 }
 
 // ---- incremental programs and outside control -----------------------------
@@ -778,6 +907,10 @@ void Vm::Emit(Event e) {
   if (trace_ == nullptr) return;
   e.tick = tick_;
   trace_->OnEvent(e);
+}
+
+SourcePos Vm::StmtPos(const Fiber& f, uint32_t pc) const {
+  return PosAt(*prog_, pc, prog_->blocks[f.block].pos);
 }
 
 std::string Vm::BlockLabel(uint32_t block) const {

@@ -4,25 +4,35 @@
 // same program, registry and inputs give the same trace bit for bit.
 //
 // One tick, in this fixed order:
-//   1. the tick counter advances; unless stopped, so does the unfrozen time
-//      that timers (wait(seconds)) and commands see;
-//   2. unless stopped, every active command is ticked once, in the order the
-//      commands were started; before the running movement is ticked the
-//      linking hook runs (see MovementCommand); a command that ends writes
-//      its bound variable (status 1, ok) and a freed movement lock is
-//      granted to the head of the queue at once;
+//   1. the tick counter and the virtual time that timers (wait(seconds)) and
+//      commands see advance (also while the task is stopped);
+//   2. every running command is ticked once, in the order the commands were
+//      started (a suspended one is not); before the running movement is
+//      ticked the linking hook runs (see MovementCommand); a command that
+//      ends writes its bound variable (status 1, ok) and a freed movement
+//      lock is granted to the head of the queue at once (unless stopped);
 //   3. every fiber that can go on runs, in the order the fibers were created
 //      (children forked during the pass run later in the same pass; a parent
 //      whose children all completed during the pass runs again after it),
 //      each until its cursor stops: wait, init, a join, a guard that is false
 //      (PollF: re-evaluated next tick), its end, or the per-tick instruction
-//      budget (a loop then goes on next tick);
-//   4. unless stopped, the movement lock is granted to the head of the queue
+//      budget (a loop then goes on next tick). A skill call runs in place:
+//      the call's fiber and its top-level blocks run at once, before the
+//      caller's cursor moves on;
+//   4. the guard rule: an unfired guard whose scope (innermost while
+//      iteration, skill call, else the task) has nothing else pending gets
+//      one last evaluation and is dropped (event guard_dropped); what that
+//      completes runs on in this tick (step 3 again);
+//   5. unless stopped, the movement lock is granted to the head of the queue
 //      when it is free;
-//   5. the end rule: the task ends when its main block is complete, or when
-//      only unfired guards (and waits nothing can satisfy) remain while no
-//      command runs or is queued and no cursor waits on a timer. A live VM
-//      (VmConfig::live) never ends by itself.
+//   6. the end rule: the task ends when its main block is complete; it
+//      stalls (Stalled(), event task_stalled) when nothing can change any
+//      more — no variable written in the pass, no command that can make
+//      progress, no cursor runnable, on a timer or an init — while a cursor
+//      waits on wait(var), or the task is stopped with nothing left to
+//      `cont`. A live VM (VmConfig::live) never ends by itself.
+// `stop` suspends the running movement and holds actuator and manipulate
+// commands (running ones get Suspend, new ones wait); everything else runs.
 // Commands started during a tick are started (Start) at once and first
 // ticked on the next tick. Errors never throw across Tick: a runtime error
 // ends its command or fiber with outcome failed and a runtime_error event.
@@ -84,6 +94,8 @@ struct Fiber {
   bool queued_again = false;
   uint64_t wake_tick = 0;  // WaitTime: unfrozen tick to go on at
   uint32_t wait_var = 0;
+  uint32_t wait_pc = 0;  // WaitVar: the instruction (its statement is the stall's line)
+  SourcePos call_pos;    // a skill call's fiber: the calling statement
   CommandRecord* wait_cmd = nullptr;
   uint64_t budget_tick = UINT64_MAX;
   uint32_t budget_used = 0;
@@ -114,12 +126,11 @@ enum class ExecStatus : uint8_t { Yield, Returned, Error };
 
 class Vm {
  public:
-  // Value stacks start small and grow up to kMaxStack: the deepest
-  // expression (limits::kMaxExprDepth) plus a skill call's arguments.
-  static constexpr size_t kMaxStack = 2 * limits::kMaxExprDepth + limits::kMaxArguments + 8;
-  // Fibers alive at once: a runaway loop of forks ends with a runtime error
-  // instead of eating memory (a task has a few hundred blocks at most).
-  static constexpr size_t kMaxFibers = 100000;
+  // Value stacks start small and grow up to limits::kMaxStackDepth (the
+  // verifier's limit); fibers are bounded by limits::kMaxFibers.
+  // Rounds of "drop idle guards, run what that completed" in one tick; a
+  // loop body of nothing but unfired guards iterates this often per tick.
+  static constexpr uint32_t kMaxGuardRounds = 1000;
 
   explicit Vm(const CommandRegistry& registry, VmConfig config = {});
   ~Vm();
@@ -134,6 +145,11 @@ class Vm {
   // Ticks until Finished() or `max_ticks` ticks; returns whether it finished.
   bool Run(uint64_t max_ticks);
   bool Finished() const { return finished_; }
+  // Finished because the task stalled (the end rule, notes "if / while"):
+  // a cursor waits for what nothing running or armed can do. Where and why.
+  bool Stalled() const { return stalled_; }
+  SourcePos StallPos() const { return stall_pos_; }
+  const std::string& StallDetail() const { return stall_detail_; }
 
   uint64_t TickCount() const { return tick_; }
   double Time() const { return static_cast<double>(run_ticks_) * dt_; }
@@ -181,6 +197,10 @@ class Vm {
   // fibers
   uint32_t NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t binding = -1);
   void RunFibers();
+  void RunInPlace(uint32_t id);
+  bool IsScope(const Fiber& f) const;
+  bool IsUnfiredGuard(const Fiber& f) const;
+  bool DropIdleGuards();
   void MarkEntered(uint32_t block);
   bool Ready(Fiber& f);
   void RunFiber(Fiber& f);
@@ -207,14 +227,14 @@ class Vm {
   // control
   void DoBreakAll(uint32_t by_fiber);
   void DoBreakName(uint32_t by_fiber, std::string_view name);
-  void DoStop();
-  void DoCont();
+  bool Held(const CommandRecord& rec) const;
+  void DoStop(SourcePos pos = {});
+  void DoCont(SourcePos pos = {});
   void DoPriority(Fiber& f);
   void ClearVar(uint32_t v);
   void SetVar(uint32_t v, Field field, double value, SourcePos pos, uint32_t fiber);
   bool VarsEqual(uint32_t a, uint32_t b) const;
   void CheckEnd();
-  void ReportUnfiredGuards();
 
   // trace
   bool Tracing() const { return trace_ != nullptr; }
@@ -222,6 +242,8 @@ class Vm {
   Event FiberEvent(EventKind kind, const Fiber& f) const;
   Event CommandEvent(EventKind kind, const CommandRecord& rec) const;
   std::string BlockLabel(uint32_t block) const;
+  // The statement the code at `pc` of f belongs to (the line table).
+  SourcePos StmtPos(const Fiber& f, uint32_t pc) const;
 
   const CommandRegistry& registry_;
   VmConfig config_;
@@ -233,6 +255,9 @@ class Vm {
   uint64_t run_ticks_ = 0;  // unfrozen ticks
   bool stopped_ = false;
   bool finished_ = false;
+  bool stalled_ = false;
+  SourcePos stall_pos_, stop_pos_;
+  std::string stall_detail_;
   uint32_t main_fiber_ = UINT32_MAX;
   uint32_t priority_fiber_ = UINT32_MAX;
 
@@ -243,6 +268,8 @@ class Vm {
   std::vector<uint32_t> again_;      // woken during this tick's pass
   std::vector<uint32_t> woken_;      // the batch of again_ being run
   std::vector<bool> block_entered_;  // live: blocks some fiber has run
+  std::vector<uint32_t> scope_of_;   // DropIdleGuards: each fiber's guard scope
+  std::vector<uint8_t> scope_busy_;  // DropIdleGuards: scope has other pending work
   bool in_pass_ = false;
   std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order
   std::deque<CommandRecord*> lock_queue_;
@@ -254,6 +281,7 @@ class Vm {
   size_t ended_since_compact_ = 0;
   Fiber scratch_;  // evaluates argument expressions
   double ret_value_ = 0;
+  uint32_t at_pc_ = 0;  // the instruction calling out (break, priority): its statement
   std::string exec_error_;
 };
 

@@ -99,7 +99,76 @@ TEST(RunSession, MaxTimeReachedIsAFailure) {
   RunSummary s = RunLib(o);
   EXPECT_FALSE(s.completed);
   EXPECT_NE(s.why.find("--max-time"), std::string::npos) << s.why;
-  EXPECT_NEAR(s.sim_time, 5, 0.02);
+  // Then a controlled stop: the summary is taken with the robot at rest.
+  EXPECT_GT(s.sim_time, 5.05);
+  EXPECT_LT(s.sim_time, 5 + 5);
+  EXPECT_NEAR(s.final_speed, 0, 1e-3);
+}
+
+// Issue 7, item 6: the run ends with the robot at rest; the final pose is the
+// pose where it stands.
+TEST(RunSession, EndsAtRestAfterTheLastMovement) {
+  RunOptions o;
+  o.task = Write("rest.ilmr", "speed(0.5)\ngoahead(2)\n");
+  RunSummary s = RunLib(o);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_speed, 0, 1e-3);
+  EXPECT_NEAR(s.final_pose.x, 2, 0.15);
+  EXPECT_NEAR(s.distance, 2, 0.15);
+}
+
+TEST(RunSession, EndsAtRestAfterABreak) {
+  RunOptions o;
+  o.task = Write("brk.ilmr", "speed(0.5)\ngoahead(10)\nwait(3)\nbreak\n");
+  RunSummary s = RunLib(o);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_speed, 0, 1e-3);
+  // The break came at 3 s; the controlled stop takes a moment beyond it.
+  EXPECT_GT(s.sim_time, 3.05);
+  EXPECT_LT(s.final_pose.x, 2.5);
+}
+
+// Item 5: a cursor waiting for what nothing can set is a stall, never
+// "completed"; the CLI exits 1 naming the line.
+TEST(RunSession, StallIsAFailureNamingTheLine) {
+  const std::string task = Write("stall.ilmr",
+                                 "x = sensor(battery)\n"
+                                 "if(x < 1)\n"
+                                 "  low = 1\n"
+                                 "endif\n"
+                                 "wait(low)\n"
+                                 "goahead(1)\n");
+  RunOptions o;
+  o.task = task;
+  RunSummary s = RunLib(o);
+  EXPECT_FALSE(s.completed);
+  EXPECT_TRUE(s.stalled);
+  EXPECT_NE(s.why.find("stalled at 5:1"), std::string::npos) << s.why;
+  EXPECT_NE(s.why.find("`low`"), std::string::npos) << s.why;
+  EXPECT_LT(s.sim_time, 5);  // not at --max-time
+  Exec e = RunCli(task);
+  EXPECT_EQ(e.code, 1) << e.out;
+  EXPECT_EQ(e.out.find("completed\n"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("not completed: stalled at 5:1"), std::string::npos) << e.out;
+}
+
+// Item 4 in the simulator: stop / wait(3) / cont pauses the movement three
+// seconds and the movement then finishes from where the robot stood.
+TEST(RunSession, StopWaitContPausesAndResumes) {
+  RunOptions plain;
+  plain.task = Write("go.ilmr", "speed(0.5)\ng = goahead(3)\nwait(g)\n");
+  RunSummary a = RunLib(plain);
+  RunOptions paused;
+  paused.task =
+      Write("pause.ilmr", "speed(0.5)\ng = goahead(3)\nwait(2)\nstop\nwait(3)\ncont\nwait(g)\n");
+  RunSummary b = RunLib(paused);
+  ASSERT_TRUE(a.completed) << a.why;
+  ASSERT_TRUE(b.completed) << b.why;
+  EXPECT_NEAR(b.final_pose.x, 3, 0.15);
+  EXPECT_NEAR(b.distance, 3, 0.15);
+  // Three seconds standing plus a deceleration and an acceleration.
+  EXPECT_GT(b.sim_time, a.sim_time + 2.5);
+  EXPECT_LT(b.sim_time, a.sim_time + 6);
 }
 
 TEST(RunSession, RuntimeRefusalIsAFailureSayingWhy) {

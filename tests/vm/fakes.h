@@ -36,6 +36,9 @@ struct Script {
   std::map<std::string, FakeSpec> by_text;  // the call site's lowercase source text
   std::map<std::string, FakeSpec> by_name;  // command name
   std::vector<std::string> log;             // "12 tick goahead(3)" ...
+  // The numeric arguments each movement started with, by source text (the
+  // last start of that text): what a skill's parameters arrived as.
+  std::map<std::string, std::vector<double>> started_with;
 
   FakeSpec Find(const CommandContext& ctx) const {
     auto t = by_text.find(std::string(ctx.SourceText()));
@@ -53,6 +56,10 @@ class FakeMove : public MovementCommand {
   explicit FakeMove(Script& s) : script_(s) {}
   CommandStatus Start(CommandContext& ctx) override {
     spec_ = script_.Find(ctx);
+    std::vector<double>& numbers = script_.started_with[std::string(ctx.SourceText())];
+    numbers.clear();
+    for (const ArgValue& v : ctx.Args())
+      if (v.kind == ArgValue::Kind::Number) numbers.push_back(v.number);
     const ArgValue* a = ctx.Arg(0);
     // goahead(d) goes d metres unless the script says otherwise.
     if (ctx.Id() == CommandId::Goahead && a != nullptr && a->kind == ArgValue::Kind::Number &&

@@ -80,7 +80,7 @@ TEST(GoldenTrace, Figure20BringTwoBoxes) {
       5000);
   EXPECT_TRUE(h->vm->Finished());
   EXPECT_EQ(h->Value("turns"), 2);
-  EXPECT_EQ(h->Count(EventKind::GuardNeverFired), 1);  // the battery watch
+  EXPECT_EQ(h->Count(EventKind::GuardDropped), 1);  // the battery watch
   EXPECT_EQ(h->Count(EventKind::Priority), 0);
   ExpectGolden("fig20_bring_two_boxes", h->Text());
 }
@@ -107,42 +107,41 @@ TEST(GoldenTrace, Figure20BatteryLowTakesPriority) {
 }
 
 void Figure27World(Harness& hh) {
-  FakeSpec doors = After(0, 3, 1);
-  doors.every = 30;
-  ByTextContaining(hh, "forever", doors);
+  // A door every 30 ticks of looking (each sensor start finds the next one).
+  ByTextContaining(hh, "sensor(scanner,door,left)", After(30, 3, 1));
   ByTextContaining(hh, "followwall(middle)", Long(100));
+  // One reading at its start, as the runtime's sensor(battery) gives: 30 V.
   FakeSpec battery;
   battery.start_value = 30;
+  battery.report_after = 1;
+  battery.value = 30;
   ByTextContaining(hh, "sensor(battery)", battery);
 }
 
-// The example as written: its `if(doors == 5)` inside the loop body keeps
-// the first iteration incomplete (notes, "if / while"), so the loop stays in
-// iteration one while followwall goes on; gotoxy(door) waits for the lock.
-TEST(GoldenTrace, Figure27AsWrittenStallsInItsFirstIteration) {
-  auto h = RunExample("fig27_concurrent_doors.ilmr", Figure27World, 600);
-  EXPECT_FALSE(h->vm->Finished());
-  EXPECT_EQ(h->Value("doors"), 1);
-  EXPECT_FALSE(h->Var("loop").Status());
-  EXPECT_EQ(h->Count(EventKind::BlockStarted, "clap"), 1);
-  EXPECT_EQ(h->Count(EventKind::BlockStarted, "shake"), 1);  // past 10 m all the same
-  EXPECT_EQ(h->Count(EventKind::CommandGotLock, "gotoxy"), 0);
-  ExpectGolden("fig27_as_written", h->Text());
-}
-
-// Figure 27's described flow with the fifth-door watch beside the loop.
-TEST(GoldenTrace, Figure27ConcurrentDoors) {
-  auto h = RunExample("tests/vm/tasks/fig27_watch_outside_loop.ilmr", Figure27World, 1500);
+// Figure 27 as written in grammar/examples/valid/: the `if(doors == 5)` in
+// the loop body is dropped at the end of iterations 1-4 (nothing else pending
+// in the iteration once its clap is over) and fires in the fifth, which ends
+// followwall and the loop with everything inside it; gotoxy(door) then gets
+// the lock, and the task ends after the bow with the battery watch dropped.
+TEST(GoldenTrace, Figure27AsWritten) {
+  auto h = RunExample("fig27_concurrent_doors.ilmr", Figure27World, 3000);
+  EXPECT_TRUE(h->vm->Finished());
+  EXPECT_FALSE(h->vm->Stalled());
   EXPECT_EQ(h->Value("doors"), 5);
-  // doors = 5 fires the watch while the fifth clap still runs: break(loop).
   EXPECT_EQ(h->Var("loop").Ok(), Outcome::Broken);
   EXPECT_EQ(h->Var("dist").Ok(), Outcome::Broken);
-  EXPECT_EQ(h->Count(EventKind::BlockStarted, "shake"), 1);  // past 10 m
+  EXPECT_EQ(h->Count(EventKind::CommandStarted, "sensor"), 6);  // five doors and the battery
   EXPECT_EQ(h->Count(EventKind::BlockStarted, "clap"), 5);
+  EXPECT_EQ(h->Count(EventKind::GuardFired), 2);             // doors == 5 and dist > 10
+  EXPECT_EQ(h->Count(EventKind::GuardDropped), 5);           // iterations 1-4, the battery watch
+  EXPECT_EQ(h->Count(EventKind::BlockStarted, "shake"), 1);  // past 10 m
   EXPECT_EQ(h->Count(EventKind::BlockStarted, "bow"), 1);
+  EXPECT_EQ(h->Count(EventKind::Priority), 0);
   EXPECT_LE(h->TickOf(EventKind::CommandEnded, "followwall"),
             h->TickOf(EventKind::CommandGotLock, "gotoxy"));
-  ExpectGolden("fig27_concurrent_doors", h->Text());
+  EXPECT_LE(h->TickOf(EventKind::CommandEnded, "gotoxy"),
+            h->TickOf(EventKind::BlockStarted, "bow"));
+  ExpectGolden("fig27_as_written", h->Text());
 }
 
 TEST(GoldenTrace, While455) {

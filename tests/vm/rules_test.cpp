@@ -4,6 +4,7 @@
 // which something happens, so it fails if its rule breaks.
 #include <gtest/gtest.h>
 
+#include "bytecode/verify.h"
 #include "tests/vm/asm_helper.h"
 #include "tests/vm/harness.h"
 
@@ -239,7 +240,7 @@ TEST(IfRule, UnfiredGuardAloneEndsTheTaskAndIsReported) {
   Harness h(a.Finish());
   EXPECT_TRUE(h.Run(1000));
   EXPECT_EQ(h.vm->TickCount(), 11u);
-  EXPECT_EQ(h.Count(EventKind::GuardNeverFired), 1);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 1);
 }
 
 TEST(IfRule, UnfiredGuardWaitsWhileATimerRuns) {
@@ -267,7 +268,7 @@ TEST(IfRule, GuardThatAnotherBlockMakesTrueLaterInTheTickStillFires) {
   Harness h(a.Finish());
   EXPECT_TRUE(h.Run(100));
   EXPECT_EQ(h.Value("fired"), 1);
-  EXPECT_EQ(h.Count(EventKind::GuardNeverFired), 0);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 0);
 }
 
 TEST(WhileRule, LoopsUntilFalseThenSetsItsVariable) {
@@ -513,32 +514,7 @@ TEST(BreakRule, BreakWhileEndsTheWhileAndAllInside) {
   EXPECT_EQ(h.Value("after"), 1);
 }
 
-TEST(StopRule, StopSuspendsCommandsAndFreezesTimersUntilCont) {
-  Asm a;
-  uint32_t b1 = a.TopBlock(1);
-  a.Cmd(b1, C::Goahead, 1, "g", {Asm::Num(0, 1)}, "g=goahead(1)");
-  a.WaitT(b1, 0.03);
-  a.Op(b1, OpCode::Stop);
-  a.End(b1);
-  uint32_t b2 = a.TopBlock(5);
-  a.WaitT(b2, 0.1);
-  a.Assign(b2, "z", 1);
-  a.End(b2);
-  Harness h(a.Finish());
-  h.Run(4);
-  ASSERT_TRUE(h.vm->Stopped());
-  EXPECT_TRUE(h.Logged("4 suspend g=goahead(1)"));
-  double dist = h.Var("g").Get(Field::Dist);
-  h.Run(50);  // ticks 5..54: nothing moves, no timer runs
-  EXPECT_EQ(h.Var("g").Get(Field::Dist), dist);
-  EXPECT_EQ(h.Value("z"), 0);
-  h.vm->OutsideCont();
-  EXPECT_TRUE(h.Logged("54 resume g=goahead(1)"));
-  EXPECT_TRUE(h.Run());
-  // z's timer ran 3 ticks before the stop and 7 after: tick 61.
-  EXPECT_EQ(h.TickOf(EventKind::VariableWritten, "z"), 61u);
-  EXPECT_EQ(h.Var("g").Ok(), Outcome::Done);
-}
+// stop / cont: tests/vm/semantics_test.cpp (StopRule).
 
 TEST(PriorityRule, EndsEveryOtherBlockAndRefusesInputUntilDone) {
   Asm a;
@@ -734,10 +710,11 @@ TEST(Trace, JsonLinesFormHasTheFields) {
 namespace ilmr::test {
 namespace {
 
-// The value stack starts small and grows to Vm::kMaxStack; one push past it
-// is a runtime error, not a crash.
+// The value stack starts small and grows to limits::kMaxStackDepth, the
+// verifier's limit too: what the verifier accepts runs; one push past it is
+// refused by the verifier and, run unverified, a runtime error, not a crash.
 TEST(Limits, ValueStackGrowsToItsLimitAndNoFurther) {
-  for (size_t depth : {Vm::kMaxStack, Vm::kMaxStack + 1}) {
+  for (size_t depth : {size_t{limits::kMaxStackDepth}, size_t{limits::kMaxStackDepth} + 1}) {
     Asm a;
     uint32_t b = a.TopBlock(1);
     uint32_t one = a.K(1);
@@ -746,8 +723,9 @@ TEST(Limits, ValueStackGrowsToItsLimitAndNoFurther) {
     a.Op(b, OpCode::StoreV, {a.Var("sum")});
     a.End(b);
     Harness h(a.Finish());
+    EXPECT_EQ(Verify(h.program).ok(), depth == limits::kMaxStackDepth) << depth;
     EXPECT_TRUE(h.Run(5));
-    if (depth == Vm::kMaxStack) {
+    if (depth == limits::kMaxStackDepth) {
       EXPECT_EQ(h.Value("sum"), static_cast<double>(depth));
       EXPECT_EQ(h.Count(EventKind::RuntimeError), 0);
     } else {

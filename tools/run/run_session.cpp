@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -31,6 +32,10 @@ constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines 
 constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
 constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
 constexpr double kDegPerRad = 180.0 / 3.141592653589793;
+// The run ends with the robot at rest: below this speed (m/s), after the
+// controlled stop, it stands; the stop is given at most kMaxSettle s.
+constexpr double kAtRest = 1e-3;
+constexpr double kMaxSettle = 30.0;
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -63,8 +68,10 @@ class EventSink : public TraceSink {
         ++runtime_errors;
         if (first_failure.empty()) first_failure = Where(e) + " runtime error: " + e.detail;
         break;
-      case EventKind::GuardNeverFired:
-        unfired.push_back(Where(e));
+      case EventKind::GuardDropped:
+        // Once per guard statement (a guard in a loop is dropped per iteration).
+        if (std::find(unfired.begin(), unfired.end(), Where(e)) == unfired.end())
+          unfired.push_back(Where(e));
         break;
       default:
         break;
@@ -180,6 +187,8 @@ class Session {
   void Progress(std::ostream& err, bool final);
   std::string Active() const;
   void WritePlot();
+  void Step();
+  void SettleAtRest(std::ostream& err);
 
   const RunOptions& opts_;
   Loaded& loaded_;
@@ -193,6 +202,7 @@ class Session {
   std::unique_ptr<sim::TraceWriter> trace_;
   std::vector<sim::Vec2> driven_;
   double next_traj_ = 0, next_progress_ = 0;
+  bool settled_ = false;
 };
 
 void Session::OpenOutputs() {
@@ -270,6 +280,32 @@ void Session::WritePlot() {
   (void)plot.Save(opts_.plot_svg);
 }
 
+// One tick of everything but the VM: the runtime, the simulated robot, and
+// what is recorded.
+void Session::Step() {
+  env_.Tick();
+  sim_.Advance(vm_->Dt());
+  TraceRow();
+  if (sim_.Now() + 1e-9 >= next_traj_) {
+    driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
+    next_traj_ = sim_.Now() + kTrajectoryEvery;
+  }
+}
+
+// However the run ended (the task completed, stalled or failed, a collision,
+// --max-time), the robot is brought to a controlled stop: the environment's
+// ramp within max_accel, no jump to zero. The summary is taken at rest.
+void Session::SettleAtRest(std::ostream& err) {
+  const double until = sim_.Now() + kMaxSettle;
+  env_.BeginStop();
+  while (sim_.Now() < until) {
+    if (std::fabs(sim_.Truth().speed) < kAtRest && !env_.Stopping()) break;
+    Step();
+    Progress(err, false);
+  }
+  settled_ = std::fabs(sim_.Truth().speed) < kAtRest;
+}
+
 RunSummary Session::Run(std::ostream& err) {
   OpenOutputs();
   vm_->Load(loaded_.program);
@@ -279,22 +315,21 @@ RunSummary Session::Run(std::ostream& err) {
   s.loaded = true;
   while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
     vm_->Tick();
-    env_.Tick();
-    sim_.Advance(vm_->Dt());
-    TraceRow();
-    if (sim_.Now() + 1e-9 >= next_traj_) {
-      driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
-      next_traj_ = sim_.Now() + kTrajectoryEvery;
-    }
+    Step();
     Progress(err, false);
     if (pacer) pacer->Pace(sim_.Now());
     if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
   }
+  SettleAtRest(err);
   Progress(err, true);
   driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
   s.sim_time = sim_.Now();
   s.distance = sim_.TrueDistance();
   s.final_pose = sim_.TruePose();
+  s.final_speed = sim_.Truth().speed;
+  if (!settled_)
+    s.notes.push_back(
+        fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
   s.collisions = sim_.CollisionCount();
   s.max_deviation = env_.MaxTrueDeviation();
   s.max_estimated_deviation = env_.MaxDeviation();
@@ -313,6 +348,10 @@ RunSummary Session::Run(std::ostream& err) {
     }
   } else if (!sink_->first_failure.empty()) {
     s.why = sink_->first_failure;
+  } else if (vm_->Stalled()) {
+    s.stalled = true;
+    s.why = fmt::format("stalled at {}:{}: {}", vm_->StallPos().line, vm_->StallPos().col,
+                        vm_->StallDetail());
   } else if (!vm_->Finished()) {
     s.why = fmt::format("--max-time {} s reached", opts_.max_time);
   } else {
@@ -371,18 +410,21 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   for (const auto& n : s.notes) notes += (notes.empty() ? "" : ", ") + JsonString(n);
   for (const auto& g : s.unfired_guards) guards += (guards.empty() ? "" : ", ") + JsonString(g);
   return fmt::format(
-      "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n  \"world\": "
+      "{{\n  \"completed\": {},\n  \"stalled\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": "
+      "{},\n  \"world\": "
       "{},\n"
       "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
-      "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n  \"collisions\": "
+      "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
+      "  \"final_speed_mps\": {:.4f},\n  \"collisions\": "
       "{},\n"
       "  \"max_deviation_m\": {:.4f},\n  \"max_estimated_deviation_m\": {:.4f},\n"
       "  \"commands_started\": {},\n  \"commands_ended\": {},\n"
       "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
-      s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task), JsonString(s.robot),
-      JsonString(s.world), opts.seed, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
-      s.final_pose.h * kDegPerRad, s.collisions, s.max_deviation, s.max_estimated_deviation,
-      s.commands_started, s.commands_ended, s.commands_failed, notes, guards);
+      s.completed ? "true" : "false", s.stalled ? "true" : "false", JsonString(s.why),
+      JsonString(opts.task), JsonString(s.robot), JsonString(s.world), opts.seed, s.sim_time,
+      s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.final_speed,
+      s.collisions, s.max_deviation, s.max_estimated_deviation, s.commands_started,
+      s.commands_ended, s.commands_failed, notes, guards);
 }
 
 }  // namespace ilmr::tools

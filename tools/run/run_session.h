@@ -2,8 +2,9 @@
 // load the task (source, checked and lowered, or a verified .ilmrb image),
 // the robot model and the world; build simulator → HAL → runtime env → VM
 // with the runtime's commands; tick VM, env and simulator in lock-step on
-// virtual time until the task ends, something fails (a collision, a failed
-// command, a runtime error) or the time limit is reached; and collect what
+// virtual time until the task ends (completed or stalled), something fails
+// (a collision, a failed command, a runtime error) or the time limit is
+// reached; then bring the robot to a controlled stop and collect, at rest, what
 // the summary, the report, the per-tick trace, the SVG plot and the event
 // log need. Deterministic for a seed: nothing here reads a clock except the
 // optional realtime pacer.
@@ -36,11 +37,14 @@ struct RunSummary {
   bool loaded = false;  // false: usage or input error (exit 2), see `error`
   std::string error;
   bool completed = false;
+  // The task's cursor waited for what nothing could do (Vm::Stalled).
+  bool stalled = false;
   std::string why;  // why not completed
   std::string robot, world;
   double sim_time = 0;
   double distance = 0;
-  hal::Pose final_pose;  // world frame, true pose
+  hal::Pose final_pose;    // world frame, true pose, at rest (the run ends after a controlled stop)
+  double final_speed = 0;  // m/s when the summary was taken (0 at rest)
   size_t collisions = 0;
   // From the reference path: of the true pose (the simulator's), and of the
   // estimated pose the controller steered by.

@@ -1,0 +1,367 @@
+// The rules of issue 7 (ILMR-NOTES.md, the sections marked "revised") from
+// source text: Parse → Check → Lower → run on the VM with the scripted
+// doubles of fakes.h. Each test asserts what the rule says happens (a tick,
+// a value, an event), so it fails if the rule breaks.
+#include <gtest/gtest.h>
+
+#ifdef ILMR_HAVE_LIVE
+
+#include <string>
+
+#include "bytecode/compile.h"
+#include "tests/vm/harness.h"
+
+namespace ilmr::test {
+namespace {
+
+Program CompileText(const std::string& text) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  CompileOptions opt;
+  opt.skill_dirs = {std::string(ILMR_SOURCE_DIR) + "/stdlib_skills"};
+  FileId f = sm.Add("t.ilmr", text);
+  auto p = CompileSource(f, opt, sm, diags);
+  std::string all;
+  for (const Diagnostic& d : diags.All()) all += FormatText(sm, d) + "\n";
+  EXPECT_TRUE(p.ok()) << (p.ok() ? "" : p.error()) << "\n" << all;
+  return p.ok() ? std::move(p.value()) : Program{};
+}
+
+FakeSpec SensorAfter(uint64_t ticks, double value = 1) {
+  FakeSpec s;
+  s.report_after = ticks;
+  s.value = value;
+  return s;
+}
+
+// Index of the first log line that starts with `tick what text`-ish `needle`
+// as a substring; SIZE_MAX when none.
+size_t LogIndex(const Harness& h, const std::string& needle) {
+  for (size_t i = 0; i < h.script.log.size(); ++i)
+    if (h.script.log[i].find(needle) != std::string::npos) return i;
+  return SIZE_MAX;
+}
+
+// ---- 1. skill parameters are bound at the call --------------------------------
+
+TEST(SkillParameters, ReachEveryStatementOfTheBodyIncludingMovements) {
+  Harness h(
+      CompileText("t = Turn_by(90, 0.5)\n"
+                  "wait(t)\n"
+                  "\n"
+                  "Turn_by(a, c):\n"
+                  "speed(0.3)\n"
+                  "r = turn(d=a, c=c)\n"
+                  "wait(r)\n"));
+  ASSERT_TRUE(h.Run(1000));
+  ASSERT_EQ(h.script.started_with.count("r = turn(d=a, c=c)"), 1u);
+  EXPECT_EQ(h.script.started_with["r = turn(d=a, c=c)"], (std::vector<double>{90, 0.5}));
+  EXPECT_EQ(h.Var("t").Ok(), Outcome::Done);
+}
+
+TEST(SkillParameters, AQueuedMovementReadsItsParameterWhenItGetsTheLock) {
+  // The skill's goahead waits behind the caller's first movement; when it
+  // gets the lock its argument is still the call's value.
+  Harness h(
+      CompileText("goahead(1)\n"
+                  "g = Go(1.5)\n"
+                  "wait(g)\n"
+                  "\n"
+                  "Go(len):\n"
+                  "m = goahead(len)\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.script.started_with["m = goahead(len)"], (std::vector<double>{1.5}));
+  EXPECT_NEAR(h.Var("m").Get(Field::Dist), 1.5, 1e-9);
+  EXPECT_GT(h.TickOf(EventKind::CommandGotLock, "goahead", 1), 1u);
+}
+
+TEST(SkillParameters, AreVisibleInNestedIfAndWhileAndInExpressions) {
+  Harness h(
+      CompileText("Count(3, 2)\n"
+                  "\n"
+                  "Count(n, k):\n"
+                  "i = 0\n"
+                  "while(i < n)\n"
+                  "i = i + 1\n"
+                  "endwhile\n"
+                  "if(k == 2)\n"
+                  "seen = k * 10\n"
+                  "endif\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("i"), 3);
+  EXPECT_EQ(h.Value("seen"), 20);
+  EXPECT_EQ(h.Count(EventKind::RuntimeError), 0);
+}
+
+// ---- 2. a skill call expands in place -----------------------------------------
+
+TEST(SkillCallInPlace, TheSkillsMovementQueuesBeforeTheCallersNextMovement) {
+  Harness h(
+      CompileText("Back\n"
+                  "f = goahead(2)\n"
+                  "\n"
+                  "Back:\n"
+                  "speed(-0.4)\n"
+                  "b = goahead(-0.5)\n"));
+  ASSERT_TRUE(h.Run(1000));
+  // The skill's goahead takes the lock at tick 1; the caller's goahead, written
+  // after the call, is queued behind it.
+  const size_t skill = LogIndex(h, "start b = goahead(-0.5)");
+  const size_t caller = LogIndex(h, "start f = goahead(2)");
+  ASSERT_NE(skill, SIZE_MAX);
+  ASSERT_NE(caller, SIZE_MAX);
+  EXPECT_LT(skill, caller);
+  EXPECT_EQ(h.script.log[skill].rfind("1 ", 0), 0u) << h.script.log[skill];
+  EXPECT_EQ(h.TickOf(EventKind::CommandQueued, "goahead"), 1u);
+}
+
+TEST(SkillCallInPlace, NestedSkillsExpandInPlaceToo) {
+  Harness h(
+      CompileText("Outer\n"
+                  "last = goahead(1)\n"
+                  "\n"
+                  "Outer:\n"
+                  "Inner\n"
+                  "mid = goahead(2)\n"
+                  "\n"
+                  "Inner:\n"
+                  "first = goahead(3)\n"));
+  ASSERT_TRUE(h.Run(1000));
+  const size_t first = LogIndex(h, "start first = goahead(3)");
+  const size_t mid = LogIndex(h, "start mid = goahead(2)");
+  const size_t last = LogIndex(h, "start last = goahead(1)");
+  ASSERT_NE(last, SIZE_MAX);
+  EXPECT_LT(first, mid);
+  EXPECT_LT(mid, last);
+}
+
+// ---- 3. guard scope --------------------------------------------------------------
+
+TEST(GuardScope, AnUnfiredGuardInALoopBodyDoesNotHoldTheIteration) {
+  Harness h(
+      CompileText("n = 0\n"
+                  "loop = while(n < 3)\n"
+                  "  n = n + 1\n"
+                  "  if(n == 3)\n"
+                  "    hit = 1\n"
+                  "  endif\n"
+                  "endwhile\n"
+                  "wait(loop)\n"
+                  "after = 1\n"));
+  ASSERT_TRUE(h.Run(100));
+  EXPECT_FALSE(h.vm->Stalled());
+  EXPECT_EQ(h.Value("n"), 3);
+  EXPECT_EQ(h.Value("hit"), 1);
+  EXPECT_EQ(h.Value("after"), 1);
+  EXPECT_EQ(h.Var("loop").Ok(), Outcome::Done);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 2);  // iterations 1 and 2
+  EXPECT_EQ(h.Count(EventKind::GuardFired), 1);
+  // Iterations that complete within a tick go on in the same tick.
+  EXPECT_EQ(h.TickOf(EventKind::BlockEnded, "while"), 1u);
+}
+
+TEST(GuardScope, AGuardStaysArmedWhileItsIterationHasACommandRunning) {
+  // The 4.5.5 shape: the iteration's sensor runs 10 ticks, then the guard fires.
+  Harness h(
+      CompileText("cnt = 0\n"
+                  "loop = while(cnt < 3)\n"
+                  "  door = sensor(scanner,door,left)\n"
+                  "  if(door)\n"
+                  "    cnt = cnt + 1\n"
+                  "  endif\n"
+                  "endwhile\n"));
+  h.script.by_name["sensor"] = SensorAfter(10);
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("cnt"), 3);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 0);
+  EXPECT_EQ(h.TickOf(EventKind::GuardFired, "", 2), 31u);
+}
+
+TEST(GuardScope, ATopLevelGuardWatchesAsLongAsTheTaskHasWork) {
+  Harness h(
+      CompileText("if(x == 1)\n"
+                  "  seen = 1\n"
+                  "endif\n"
+                  "if(x == 2)\n"
+                  "  never = 1\n"
+                  "endif\n"
+                  "\n"
+                  "wait(0.5)\n"
+                  "x = 1\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.TickOf(EventKind::GuardFired), 51u);
+  EXPECT_EQ(h.Value("seen"), 1);
+  // The other one is dropped when nothing else is left: at the end.
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 1);
+  EXPECT_EQ(h.TickOf(EventKind::GuardDropped), 51u);
+  EXPECT_EQ(h.Value("never"), 0);
+}
+
+TEST(GuardScope, TheLastEvaluationSeesWhatEndedInTheSameTick) {
+  // The guard's scope (the iteration) runs out of work in the tick the
+  // sensor ends; the last evaluation comes after the commands ran, so it fires.
+  Harness h(
+      CompileText("loop = while(k < 1)\n"
+                  "  s = sensor(scanner,door,left)\n"
+                  "  if(s.value == 7)\n"
+                  "    k = 1\n"
+                  "  endif\n"
+                  "endwhile\n"));
+  h.script.by_name["sensor"] = SensorAfter(5, 7);
+  ASSERT_TRUE(h.Run(100));
+  EXPECT_EQ(h.Value("k"), 1);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 0);
+}
+
+TEST(GuardScope, AGuardInASkillLivesAsLongAsTheCall) {
+  Harness h(
+      CompileText("o = Watch\n"
+                  "wait(o)\n"
+                  "after = 1\n"
+                  "\n"
+                  "Watch:\n"
+                  "m = goahead(1)\n"
+                  "if(m)\n"
+                  "  arrived = 1\n"
+                  "endif\n"
+                  "if(m.dist > 5)\n"
+                  "  far = 1\n"
+                  "endif\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("arrived"), 1);
+  EXPECT_EQ(h.Value("far"), 0);
+  EXPECT_EQ(h.Value("after"), 1);
+  EXPECT_EQ(h.Var("o").Ok(), Outcome::Done);
+  EXPECT_EQ(h.Count(EventKind::GuardDropped), 1);
+}
+
+// ---- 4. stop / cont ----------------------------------------------------------------
+
+TEST(StopRule, StopPausesTheMovementWhileTimersSensorsAndCursorsGoOn) {
+  Harness h(
+      CompileText("g = goahead(1)\n"
+                  "wait(0.03)\n"
+                  "stop\n"
+                  "wait(0.06)\n"
+                  "cont\n"
+                  "\n"
+                  "wait(0.1)\n"
+                  "z = 1\n"
+                  "\n"
+                  "s = sensor(scanner,door,left)\n"
+                  "\n"
+                  "wait(0.05)\n"
+                  "a = actuator(brake,on)\n"));
+  h.script.by_name["sensor"] = SensorAfter(5);
+  h.Run(4);
+  ASSERT_TRUE(h.vm->Stopped());
+  EXPECT_TRUE(h.Logged("4 suspend g = goahead(1)"));
+  const double dist = h.Var("g").Get(Field::Dist);
+  h.Run(5);                                      // ticks 5..9: stopped
+  EXPECT_EQ(h.Var("g").Get(Field::Dist), dist);  // the movement stands
+  EXPECT_TRUE(h.Var("s").Status());              // the sensor went on (tick 6)
+  EXPECT_FALSE(h.Var("a").Status());             // the actuator request is held
+  ASSERT_TRUE(h.Run());
+  EXPECT_TRUE(h.Logged("10 resume g = goahead(1)"));  // wait(0.06) was not frozen
+  EXPECT_TRUE(h.Logged("10 start a = actuator(brake,on)"));
+  EXPECT_EQ(h.TickOf(EventKind::VariableWritten, "z"), 11u);  // its timer ran through the stop
+  EXPECT_EQ(h.Var("g").Ok(), Outcome::Done);
+  EXPECT_NEAR(h.Var("g").Get(Field::Dist), 1.0, 1e-9);
+  EXPECT_EQ(h.TickOf(EventKind::CommandEnded, "goahead"), 17u);  // 3 ticks + 7 after cont
+}
+
+TEST(StopRule, QueuedMovementsWaitForCont) {
+  Harness h(
+      CompileText("stop\n"
+                  "g = goahead(1)\n"
+                  "wait(0.2)\n"
+                  "cont\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.TickOf(EventKind::CommandGotLock, "goahead"), 21u);
+  EXPECT_EQ(h.Var("g").Ok(), Outcome::Done);
+}
+
+TEST(StopRule, AStopThatNothingCanContIsAStall) {
+  Harness h(
+      CompileText("goahead(1)\n"
+                  "wait(0.05)\n"
+                  "stop\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_TRUE(h.vm->Stalled());
+  EXPECT_EQ(h.vm->StallPos().line, 3u);
+  EXPECT_NE(h.vm->StallDetail().find("stopped"), std::string::npos) << h.vm->StallDetail();
+  EXPECT_EQ(h.Count(EventKind::TaskEnded), 0);
+}
+
+// ---- 5. a stall is a failure, not a success ------------------------------------------
+
+TEST(StallRule, AWaitOnAVariableNothingCanSetStallsTheTask) {
+  Harness h(
+      CompileText("x = sensor(battery)\n"
+                  "if(x < 10)\n"
+                  "  low = 1\n"
+                  "endif\n"
+                  "wait(low)\n"
+                  "goahead(1)\n"));
+  FakeSpec battery = SensorAfter(3, 30);
+  battery.start_value = 30;  // a first reading at start, as the runtime's sensor gives
+  h.script.by_name["sensor"] = battery;
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_TRUE(h.vm->Stalled());
+  EXPECT_EQ(h.vm->TickCount(), 4u);  // the sensor ended at tick 4: nothing can set `low` now
+  EXPECT_EQ(h.vm->StallPos().line, 5u);
+  EXPECT_NE(h.vm->StallDetail().find("`low`"), std::string::npos) << h.vm->StallDetail();
+  EXPECT_EQ(h.Count(EventKind::TaskStalled), 1);
+  EXPECT_EQ(h.Count(EventKind::TaskEnded), 0);
+  EXPECT_EQ(h.Count(EventKind::CommandStarted, "goahead"), 0);
+}
+
+TEST(StallRule, NoStallWhileATimerOrACommandCanStillSetIt) {
+  Harness h(
+      CompileText("wait(v)\n"
+                  "w = 1\n"
+                  "wait(u)\n"
+                  "done = 1\n"
+                  "\n"
+                  "wait(0.5)\n"
+                  "v = 1\n"
+                  "\n"
+                  "u = goahead(2)\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_FALSE(h.vm->Stalled());
+  EXPECT_EQ(h.Value("done"), 1);
+  // v is set at tick 51 after the first block's cursor was visited: it
+  // goes on at tick 52.
+  EXPECT_EQ(h.TickOf(EventKind::TaskEnded), 52u);
+}
+
+// ---- 7. every event carries its statement's location -----------------------------------
+
+TEST(EventLocations, VariableWritesBreaksAndErrorsNameTheirStatement) {
+  Harness h(
+      CompileText("f = followwall(middle)\n"
+                  "\n"
+                  "a = 1\n"
+                  "b = 2\n"
+                  "wait(0.02)\n"
+                  "c = 0\n"
+                  "break(followwall)\n"
+                  "d = 1 / c\n"));
+  h.script.by_name["followwall"].metres = 100;
+  ASSERT_TRUE(h.Run(100));
+  auto line_of = [&](EventKind kind, const std::string& subject) -> uint32_t {
+    for (const Event& e : h.trace.Events())
+      if (e.kind == kind && (subject.empty() || e.subject == subject)) return e.pos.line;
+    return 0;
+  };
+  EXPECT_EQ(line_of(EventKind::VariableWritten, "a"), 3u);
+  EXPECT_EQ(line_of(EventKind::VariableWritten, "b"), 4u);
+  EXPECT_EQ(line_of(EventKind::VariableWritten, "c"), 6u);
+  EXPECT_EQ(line_of(EventKind::Break, ""), 7u);
+  EXPECT_EQ(line_of(EventKind::RuntimeError, ""), 8u);
+}
+
+}  // namespace
+}  // namespace ilmr::test
+
+#endif  // ILMR_HAVE_LIVE
