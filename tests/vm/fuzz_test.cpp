@@ -5,8 +5,6 @@
 // Run under ILMR_SANITIZE=ON for the full value of this test.
 #include <gtest/gtest.h>
 
-#ifdef ILMR_HAVE_LIVE
-
 #include <random>
 
 #include "bytecode/compile.h"
@@ -62,4 +60,3 @@ TEST(Fuzz, MutatedCodeRunsOrFailsCleanly) {
 }  // namespace
 }  // namespace ilmr::test
 
-#endif  // ILMR_HAVE_LIVE

@@ -7,8 +7,6 @@
 // file cannot hide a broken rule.
 #include <gtest/gtest.h>
 
-#ifdef ILMR_HAVE_LIVE
-
 #include <functional>
 
 #include "bytecode/compile.h"
@@ -190,4 +188,3 @@ TEST(GoldenTrace, Figure58AbstractTask) {
 }  // namespace
 }  // namespace ilmr::test
 
-#endif  // ILMR_HAVE_LIVE

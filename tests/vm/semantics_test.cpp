@@ -4,8 +4,6 @@
 // a value, an event), so it fails if the rule breaks.
 #include <gtest/gtest.h>
 
-#ifdef ILMR_HAVE_LIVE
-
 #include <string>
 
 #include "bytecode/compile.h"
@@ -364,4 +362,3 @@ TEST(EventLocations, VariableWritesBreaksAndErrorsNameTheirStatement) {
 }  // namespace
 }  // namespace ilmr::test
 
-#endif  // ILMR_HAVE_LIVE
