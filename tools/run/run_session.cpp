@@ -327,9 +327,6 @@ RunSummary Session::Run(std::ostream& err) {
   s.distance = sim_.TrueDistance();
   s.final_pose = sim_.TruePose();
   s.final_speed = sim_.Truth().speed;
-  if (!settled_)
-    s.notes.push_back(
-        fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
   s.collisions = sim_.CollisionCount();
   s.max_deviation = env_.MaxTrueDeviation();
   s.max_estimated_deviation = env_.MaxDeviation();
@@ -337,6 +334,9 @@ RunSummary Session::Run(std::ostream& err) {
   s.commands_ended = sink_->ended;
   s.commands_failed = sink_->failed;
   s.notes = sink_->notes;
+  if (!settled_)
+    s.notes.push_back(
+        fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
   s.unfired_guards = sink_->unfired;
   if (s.collisions > 0) {
     s.why = "collision";
