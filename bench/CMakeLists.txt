@@ -26,3 +26,10 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt")
   add_subdirectory(experiments)
 endif()
+
+# The language server's latency (diagnostics after a one-character edit).
+if(TARGET ilmr_lsp)
+  add_executable(ilmr_lsp_bench lsp_bench.cpp)
+  target_link_libraries(ilmr_lsp_bench PRIVATE ilmr_lsp benchmark::benchmark)
+  target_compile_definitions(ilmr_lsp_bench PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
+endif()

@@ -397,41 +397,51 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
   // Point at the value, not at a `c=` key in front of it.
   SourceRange at = arg.value ? arg.value->range : arg.range;
   auto out = [&](double lo, double hi) { return v < lo || v > hi; };
+  // The fix-it of an out-of-range value: the nearest value the robot allows.
+  auto clamp = [&](Diagnostic& d, double lo, double hi) {
+    d.fixit = FixIt{at, fmt::format("{}", v < lo ? lo : hi)};
+  };
   switch (p.range) {
     case RangeKind::None:
       break;
     case RangeKind::Speed:
       if (std::fabs(v) > model_.max_speed)
-        diags_.Emit(DiagId::CheckSpeedAboveMax, at, v, model_.max_speed);
+        clamp(diags_.Emit(DiagId::CheckSpeedAboveMax, at, v, model_.max_speed), -model_.max_speed,
+              model_.max_speed);
       break;
     case RangeKind::Curvature:
       if (std::fabs(v) > model_.max_curvature)
-        diags_.Emit(DiagId::CheckCurvatureAboveMax, at, v, model_.max_curvature);
+        clamp(diags_.Emit(DiagId::CheckCurvatureAboveMax, at, v, model_.max_curvature),
+              -model_.max_curvature, model_.max_curvature);
       break;
     case RangeKind::HeadingDeg:
-      if (out(-180, 180)) diags_.Emit(DiagId::CheckHeadingOutOfRange, at, v);
+      if (out(-180, 180)) clamp(diags_.Emit(DiagId::CheckHeadingOutOfRange, at, v), -180, 180);
       break;
     case RangeKind::BodyRoll:
       if (out(model_.body_roll_min, model_.body_roll_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "roll", v, model_.body_roll_min,
-                    model_.body_roll_max, p.unit);
+        clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "roll", v, model_.body_roll_min,
+                          model_.body_roll_max, p.unit),
+              model_.body_roll_min, model_.body_roll_max);
       break;
     case RangeKind::BodyPitch:
       if (out(model_.body_pitch_min, model_.body_pitch_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "pitch", v, model_.body_pitch_min,
-                    model_.body_pitch_max, p.unit);
+        clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "pitch", v, model_.body_pitch_min,
+                          model_.body_pitch_max, p.unit),
+              model_.body_pitch_min, model_.body_pitch_max);
       break;
     case RangeKind::Clearance:
       if (out(model_.clearance_min, model_.clearance_max))
-        diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "clearance", v, model_.clearance_min,
-                    model_.clearance_max, p.unit);
+        clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "clearance", v, model_.clearance_min,
+                          model_.clearance_max, p.unit),
+              model_.clearance_min, model_.clearance_max);
       break;
     case RangeKind::ActuatorValue:
       for (const Arg& other : s.args) {
         if (other.role != ArgRole::Sensor) continue;
         const DeviceSpec* dev = model_.FindDeviceById(other.device_id);
         if (dev && out(dev->min, dev->max))
-          diags_.Emit(DiagId::CheckActuatorOutOfRange, at, v, dev->name, dev->min, dev->max);
+          clamp(diags_.Emit(DiagId::CheckActuatorOutOfRange, at, v, dev->name, dev->min, dev->max),
+                dev->min, dev->max);
       }
       break;
     case RangeKind::Positive:
@@ -442,9 +452,10 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
     case RangeKind::NonNegative:
       if (v >= 0) break;
       if (spec.id == CommandId::Wait) {
-        diags_.Emit(DiagId::CheckNegativeWait, at, Trim(sm_.Text(arg.range)));
+        clamp(diags_.Emit(DiagId::CheckNegativeWait, at, Trim(sm_.Text(arg.range))), 0, 0);
       } else {
-        diags_.Emit(DiagId::CheckValueOutOfRange, at, p.name, v, spec.name, 0, "∞", p.unit);
+        clamp(diags_.Emit(DiagId::CheckValueOutOfRange, at, p.name, v, spec.name, 0, "∞", p.unit),
+              0, 0);
       }
       break;
   }

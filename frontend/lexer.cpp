@@ -68,6 +68,18 @@ std::string Printable(char c) {
   return std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
 }
 
+// Bytes of the well-formed UTF-8 sequence that `s` starts with; 1 for
+// ASCII or a malformed sequence.
+uint32_t Utf8Length(std::string_view s) {
+  auto lead = static_cast<unsigned char>(s[0]);
+  uint32_t n = lead >= 0xF0 && lead < 0xF8 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 ? 2 : 1;
+  if (lead < 0x80 || n > s.size()) return 1;
+  for (uint32_t k = 1; k < n; ++k) {
+    if ((static_cast<unsigned char>(s[k]) & 0xC0) != 0x80) return 1;
+  }
+  return n;
+}
+
 class Lexer {
  public:
   Lexer(const SourceManager& sm, FileId file, DiagnosticEngine& diags)
@@ -257,7 +269,10 @@ uint32_t Lexer::LexOperator(uint32_t i, uint32_t end) {
       return j;
     }
   }
-  diags_.Emit(DiagId::LexUnexpectedChar, {file_, i, i + 1}, Printable(text_[i]));
+  // A multi-byte UTF-8 character is covered whole, so editors underline it
+  // (and never split it); the message shows its first byte escaped.
+  diags_.Emit(DiagId::LexUnexpectedChar, {file_, i, i + Utf8Length(text_.substr(i, end - i))},
+              Printable(text_[i]));
   ErrorRest(i, end);
   return end;
 }

@@ -1,6 +1,7 @@
 # tools/: the user-facing programs. ilmrc (check, ast, compile, disasm task
 # files) and, with the simulator, ilmr-run; live/ is the live interpreter
-# library ilmr-run's --live and --listen use. They sit on top of every layer.
+# library ilmr-run's --live and --listen use; lsp/ is ilmr-lsp, the language
+# server, with the editor support. They sit on top of every layer.
 add_library(ilmr_driver STATIC ilmrc_driver.cpp)
 target_link_libraries(ilmr_driver PUBLIC ilmr_bytecode)
 target_compile_definitions(ilmr_driver PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
@@ -8,6 +9,7 @@ target_compile_definitions(ilmr_driver PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
 add_executable(ilmrc ilmrc.cpp ilmrc_image.cpp)
 target_link_libraries(ilmrc PRIVATE ilmr_driver ilmr_bytecode CLI11::CLI11)
 add_subdirectory(live)
+add_subdirectory(lsp)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt")
   add_subdirectory(run)
 endif()

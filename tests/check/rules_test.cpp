@@ -282,6 +282,28 @@ TEST(CheckRules, UnknownCommandSuggestsAndFixes) {
   EXPECT_EQ(far->diags.All()[0].message, "unknown command or skill `xyzzyplugh`");
 }
 
+// An out-of-range literal gets a fix-it to the nearest value the robot
+// allows (the language server's quick fix), pointing at the value only.
+TEST(CheckRules, OutOfRangeValuesFixToTheLimit) {
+  struct Case {
+    const char* text;
+    const char* value;
+    const char* fix;
+  };
+  for (const Case& k : {Case{"speed(1.5)\n", "1.5", "0.8"}, Case{"speed(-2)\n", "-2", "-0.8"},
+                        Case{"turn(d=90, c=3)\n", "3", "1.333"},
+                        Case{"locate(0,0,181)\n", "181", "180"},
+                        Case{"bodypose(r=45)\n", "45", "30"}, Case{"wait(-1)\n", "-1", "0"},
+                        Case{"advancestop(-0.5)\n", "-0.5", "0"}}) {
+    auto c = CheckText(k.text);
+    ASSERT_EQ(c->diags.All().size(), 1u) << k.text;
+    const Diagnostic& d = c->diags.All()[0];
+    ASSERT_TRUE(d.fixit.has_value()) << k.text;
+    EXPECT_EQ(c->sm.Text(d.fixit->range), k.value) << k.text;
+    EXPECT_EQ(d.fixit->replacement, k.fix) << k.text;
+  }
+}
+
 TEST(CheckRules, SkillNamesAreSuggestedToo) {
   auto c = CheckText("Go_Chager\n");
   ASSERT_EQ(c->diags.All().size(), 1u);

@@ -144,6 +144,12 @@ TEST(Lexer, NonAsciiByteIsShownEscaped) {
   auto l = LexText("goahead(1) \xc3\xa4\n");
   ASSERT_EQ(l->diags.All().size(), 1u);
   EXPECT_NE(l->diags.All()[0].message.find("\\xc3"), std::string::npos);
+  // The range covers the whole character (what editors underline).
+  EXPECT_EQ(l->sm.Text(l->diags.All()[0].range), "\xc3\xa4");
+  auto emoji = LexText("goahead(1) \xf0\x9f\xa4\x96x\n");
+  EXPECT_EQ(emoji->sm.Text(emoji->diags.All()[0].range), "\xf0\x9f\xa4\x96");
+  auto broken = LexText("goahead(1) \xf0\x9f\n");
+  EXPECT_EQ(broken->sm.Text(broken->diags.All()[0].range), "\xf0");
 }
 
 TEST(Lexer, BadNumbers) {
