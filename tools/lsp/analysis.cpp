@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "bytecode/compile.h"
 #include "frontend/parser.h"
 
 namespace ilmr::lsp {
@@ -201,10 +202,22 @@ std::unique_ptr<Analysis> Analyze(AnalysisInput input) {
   // Problems inside library files are that file's business (shown when it is
   // open); duplicates with the task's own skills are reported by Check.
   a->file = a->sm.Add(input.path, std::string(input.text));
-  a->ast = Parse(a->sm, a->file, a->diags);
-  if (a->model) {
-    a->check = Check(a->ast, a->skills, *a->model, a->sm, a->diags);
-    a->checked = true;
+  if (!a->model) {
+    a->ast = Parse(a->sm, a->file, a->diags);
+  } else {
+    // The compile pipeline's parse-and-check stage, as `ilmrc check` runs it:
+    // a file with syntax errors is checked too, so one pass reports all.
+    TaskSetup setup{std::move(*a->model), std::move(a->skills)};
+    CompileOptions options;
+    options.stage = Stage::Check;
+    options.check_after_syntax_errors = true;
+    CheckedSource source = ParseAndCheck(a->file, setup, options, a->sm, a->diags);
+    // Moving keeps the skill table's pointers into the AST's skills valid.
+    a->model = std::move(setup.model);
+    a->skills = std::move(setup.skills);
+    a->ast = std::move(source.ast);
+    a->check = std::move(source.check);
+    a->checked = source.checked;
   }
   Indexer(*a).Run();
   return a;

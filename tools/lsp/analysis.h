@@ -1,5 +1,6 @@
 // One analysis of one open document: the document's text run through the
-// frontend's parse and check against the robot model and skill library the
+// compile pipeline's parse and check (bytecode/compile.h ParseAndCheck, the
+// stage `ilmrc check` runs) against the robot model and skill library the
 // workspace chose for it, kept alive for the requests that follow (hover,
 // completion, definition…) until the next edit. Besides the AST and the
 // diagnostics it holds an index of every name in the document (commands,
@@ -91,8 +92,8 @@ struct Analysis {
   std::string_view Text(SourceRange r) const { return sm.Text(r); }
 };
 
-// Parses and checks the input's text (the frontend's Parse and Check, the
-// same as `ilmrc check`) and indexes it.
+// Parses and checks the input's text through ParseAndCheck (the same as
+// `ilmrc check`) and indexes it.
 std::unique_ptr<Analysis> Analyze(AnalysisInput input);
 
 }  // namespace ilmr::lsp

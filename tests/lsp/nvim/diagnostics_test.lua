@@ -15,21 +15,23 @@ local ok, err = pcall(function()
   vim.fn.mkdir(dir, 'p')
   local path = dir .. '/task.ilmr'
   -- Line 2: the raw text of break() holds a 4-byte emoji (2 UTF-16 units),
-  -- so the trailing `x` is at UTF-16 column 9 but byte column 11.
+  -- so the trailing `x` is at UTF-16 column 10 but byte column 12; the
+  -- server sends 10 and Neovim's byte column is 12 only if that was UTF-16.
   vim.fn.writefile({ '// Größe: 🤖', 'break(🤖) x', 'speed(1.5)' }, path)
   vim.cmd('edit ' .. path)
   if vim.bo.filetype ~= 'ilmr' then fail('filetype is ' .. vim.bo.filetype) end
-  local got = vim.wait(20000, function() return #vim.diagnostic.get(0) >= 2 end, 50)
+  local got = vim.wait(20000, function() return #vim.diagnostic.get(0) >= 3 end, 50)
   if not got then fail('no diagnostics within 20 s') end
   local diags = vim.diagnostic.get(0)
-  table.sort(diags, function(a, b) return a.lnum < b.lnum end)
-  local d1, d2 = diags[1], diags[2]
   local function code(d) return d.code or (d.user_data and d.user_data.lsp and d.user_data.lsp.code) end
-  if d1.lnum ~= 1 or d1.col ~= 11 or d1.end_col ~= 12 then
-    fail(string.format('trailing-token diagnostic at %d:%d-%d, want 1:11-12', d1.lnum, d1.col, d1.end_col))
+  local by = {}
+  for _, d in ipairs(diags) do by[code(d)] = d end
+  local d1, d2 = by.ParseTrailingTokens, by.CheckSpeedAboveMax
+  if not d1 or not d2 then fail('diagnostics: ' .. vim.inspect(diags)) end
+  if d1.lnum ~= 1 or d1.col ~= 12 or d1.end_col ~= 13 then
+    fail(string.format('trailing-token diagnostic at %d:%d-%d, want 1:12-13', d1.lnum, d1.col, d1.end_col))
   end
-  if code(d1) ~= 'ParseTrailingTokens' then fail('code ' .. tostring(code(d1))) end
-  if d2.lnum ~= 2 or d2.col ~= 6 or code(d2) ~= 'CheckSpeedAboveMax' then
+  if d2.lnum ~= 2 or d2.col ~= 6 then
     fail(string.format('speed diagnostic at %d:%d code %s', d2.lnum, d2.col, tostring(code(d2))))
   end
   if not d2.message:find("beyond the robot's limit of ±0.8 m/s", 1, true) then fail('message ' .. d2.message) end
