@@ -130,6 +130,13 @@ TEST(LspServer, RobotIniPathRelativeToTheDocument) {
   ASSERT_EQ(items.size(), 1u) << items.dump();
   EXPECT_EQ(items[0]["code"], "CheckSpeedAboveMax");
   EXPECT_NE(items[0]["message"].get<std::string>().find("±0.2"), std::string::npos);
+  // The ROBO.INI changes on disk: the watched-file event re-checks with it.
+  std::ofstream(dir + "/slow.ini") << "[PARAMETERS]\nmax_speed 0.4\ndefault_speed 0.1\n[END]\n";
+  EXPECT_EQ(h.Pull()["items"].size(), 1u);  // cached until told
+  h.Notify(
+      "workspace/didChangeWatchedFiles",
+      Json::parse(R"({"changes": [{"uri": "file:///tmp/ilmr-lsp-unit/slow.ini", "type": 2}]})"));
+  EXPECT_TRUE(h.Codes().empty());
 }
 
 TEST(LspServer, HoverOnParameterWordsSensorsAndKeywords) {

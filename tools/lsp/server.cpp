@@ -275,8 +275,11 @@ void Server::DidChange(const Json& params) {
     d->doc.Replace(pos(r.at("start")), pos(r.at("end")), text, enc_);
   }
   if (td.contains("version") && td["version"].is_number_integer()) d->doc.SetVersion(td["version"]);
-  // A skill file's edit changes what its callers mean.
-  ws_.InvalidateAll();
+  // A skill file's edit changes what its callers mean; any other edit only
+  // its own document.
+  d->analysis.reset();
+  d->published = false;
+  if (ws_.InSkillFolder(Workspace::DocPath(uri))) ws_.InvalidateAll();
 }
 
 void Server::DidClose(const Json& params) {

@@ -15,7 +15,10 @@ namespace {
 std::string Absolute(const std::string& path, const std::string& base) {
   fs::path p(path);
   if (p.is_relative() && !base.empty()) p = fs::path(base) / p;
-  return p.lexically_normal().string();
+  p = p.lexically_normal();
+  // `skills/` and `skills` are one folder.
+  if (!p.has_filename() && p.has_parent_path()) p = p.parent_path();
+  return p.string();
 }
 
 }  // namespace
@@ -61,6 +64,14 @@ std::vector<std::string> Workspace::SkillFolders() const {
   }
   for (const auto& f : settings.skill_folders) out.push_back(Absolute(f, root));
   return out;
+}
+
+bool Workspace::InSkillFolder(const std::string& path) const {
+  std::string dir = fs::path(path).lexically_normal().parent_path().string();
+  for (const auto& f : SkillFolders()) {
+    if (f == dir) return true;
+  }
+  return false;
 }
 
 const std::vector<std::string>& Workspace::FolderFiles(const std::string& folder) {

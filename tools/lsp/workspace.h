@@ -49,6 +49,8 @@ class Workspace {
   // A file changed on disk: forget what was cached of it.
   void FileChanged(const std::string& path);
 
+  // True when `path` is a `.ilmr` file directly inside one of the skill folders.
+  bool InSkillFolder(const std::string& path) const;
   // The skill folders in load order (stdlib first), absolute.
   std::vector<std::string> SkillFolders() const;
   // The path of a document's URI, or the URI itself for untitled documents.
