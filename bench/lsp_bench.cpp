@@ -2,9 +2,12 @@
 // one-character edit, through the server's real path (an incremental
 // textDocument/didChange, then the idle step that re-parses, re-checks with
 // the stdlib skills loaded and builds the publishDiagnostics message), with
-// p50/p99 over the iterations as counters. Also the pull form and a hover.
+// p50/p99 over the iterations as counters (wall clock, and this thread's CPU
+// time, which a shared machine does not inflate). Also the pull form and a
+// hover.
 //   build/bench/ilmr_lsp_bench --benchmark_repetitions=1
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -69,35 +72,51 @@ struct Fixture {
   }
 };
 
-void Percentiles(benchmark::State& state, std::vector<double>& ms) {
-  std::sort(ms.begin(), ms.end());
-  state.counters["p50_ms"] = ms[ms.size() / 2];
-  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+// This thread's CPU time in ms: on a shared machine the wall clock also
+// counts the time other processes had the core.
+double CpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) / 1e6;
+}
+
+void Percentiles(benchmark::State& state, std::vector<double>& ms, std::vector<double>& cpu) {
+  auto at = [](std::vector<double>& v, size_t pct) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, v.size() * pct / 100)];
+  };
+  state.counters["p50_ms"] = at(ms, 50);
+  state.counters["p99_ms"] = at(ms, 99);
+  state.counters["cpu_p50_ms"] = at(cpu, 50);
+  state.counters["cpu_p99_ms"] = at(cpu, 99);
 }
 
 void BM_DiagnosticsAfterOneCharEdit(benchmark::State& state) {
   Fixture f(false);
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   int version = 2;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = CpuMs();
     f.Edit(version++);
     f.server.Idle();
     benchmark::DoNotOptimize(f.out.back());
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(CpuMs() - c0);
     f.out.clear();
   }
-  Percentiles(state, ms);
+  Percentiles(state, ms, cpu);
 }
 BENCHMARK(BM_DiagnosticsAfterOneCharEdit)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_PullDiagnosticsAfterOneCharEdit(benchmark::State& state) {
   Fixture f(true);
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   int version = 2;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = CpuMs();
     f.Edit(version++);
     f.server.Handle(Json{{"jsonrpc", "2.0"},
                          {"id", version},
@@ -107,9 +126,10 @@ void BM_PullDiagnosticsAfterOneCharEdit(benchmark::State& state) {
     benchmark::DoNotOptimize(f.out.back());
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(CpuMs() - c0);
     f.out.clear();
   }
-  Percentiles(state, ms);
+  Percentiles(state, ms, cpu);
 }
 BENCHMARK(BM_PullDiagnosticsAfterOneCharEdit)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
