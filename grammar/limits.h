@@ -55,11 +55,4 @@ inline constexpr size_t kMaxRpcClients = 16;
 // VM events kept for `subscribe` from an earlier tick.
 inline constexpr size_t kLiveEventHistory = 65536;
 
-// Language server (tools/lsp): one header line or block of a message, and one
-// message body. A didOpen carries a whole document JSON-escaped, so the body
-// limit is four times the source limit; beyond it the message is skipped and
-// answered with an error, never held in memory.
-inline constexpr size_t kMaxLspHeaderBytes = 8192;
-inline constexpr size_t kMaxLspMessageBytes = 4 * kMaxSourceBytes;
-
 }  // namespace ilmr::limits

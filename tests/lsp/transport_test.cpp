@@ -8,7 +8,6 @@
 
 #include <string>
 
-#include "grammar/limits.h"
 
 namespace ilmr::lsp {
 namespace {
@@ -59,7 +58,7 @@ TEST(LspTransport, BadHeadersAreErrorsAndReadingGoesOn) {
 
 TEST(LspTransport, OversizedBodyIsAnsweredThenSkipped) {
   Pipe p;
-  size_t n = limits::kMaxLspMessageBytes + 1;
+  size_t n = kMaxLspMessageBytes + 1;
   p.Write("Content-Length: " + std::to_string(n) + "\r\n\r\n");
   Transport t(p.fds[0], -1);
   auto f = t.Read();
@@ -75,7 +74,7 @@ TEST(LspTransport, OversizedBodyIsAnsweredThenSkipped) {
 
 TEST(LspTransport, HeaderLineBeyondTheLimit) {
   Pipe p;
-  p.Write("X-Long: " + std::string(limits::kMaxLspHeaderBytes + 10, 'a') +
+  p.Write("X-Long: " + std::string(kMaxLspHeaderBytes + 10, 'a') +
           "\r\nContent-Length: 2\r\n\r\n{}Content-Length: 2\r\n\r\nok");
   p.Close();
   Transport t(p.fds[0], -1);

@@ -9,7 +9,12 @@
 
 #include "grammar/limits.h"
 
+
 namespace ilmr::lsp {
+
+static_assert(kMaxLspMessageBytes == 4 * limits::kMaxSourceBytes,
+              "the body limit follows the source limit (transport.h)");
+
 namespace {
 
 bool StartsWithNoCase(std::string_view s, std::string_view prefix) {
@@ -54,7 +59,7 @@ std::optional<std::string> Transport::ReadLine(bool& too_long) {
     size_t nl = buf_.find('\n', pos_);
     size_t end = nl == std::string::npos ? buf_.size() : nl;
     if (!too_long) line.append(buf_, pos_, end - pos_);
-    if (line.size() > limits::kMaxLspHeaderBytes) {
+    if (line.size() > kMaxLspHeaderBytes) {
       too_long = true;
       line.clear();
     }
@@ -100,7 +105,7 @@ std::optional<Frame> Transport::Read() {
     }
     saw_header = true;
     header_bytes += line->size();
-    if (header_bytes > limits::kMaxLspHeaderBytes) error = "header block longer than the limit";
+    if (header_bytes > kMaxLspHeaderBytes) error = "header block longer than the limit";
     if (StartsWithNoCase(*line, "content-length:")) {
       std::string_view v = Trim(std::string_view(*line).substr(15));
       size_t n = 0;
@@ -119,10 +124,10 @@ std::optional<Frame> Transport::Read() {
     f.error = error.empty() ? "message without a Content-Length header" : error;
     return f;
   }
-  if (*length > limits::kMaxLspMessageBytes) {
+  if (*length > kMaxLspMessageBytes) {
     f.skip = *length;
     f.error = "message of " + std::to_string(*length) + " bytes is beyond the limit of " +
-              std::to_string(limits::kMaxLspMessageBytes);
+              std::to_string(kMaxLspMessageBytes);
     return f;
   }
   f.body.reserve(*length);

@@ -2,6 +2,7 @@
 // header block over a byte stream (stdin/stdout). Reading never trusts the
 // peer: a header block without a length, an unreadable length, a header
 // longer than kMaxLspHeaderBytes or a body longer than kMaxLspMessageBytes
+// (below)
 // gives a Frame with an error (the server replies with a JSON-RPC error and
 // reads on); an oversized body is then skipped in bounded chunks, never held.
 #pragma once
@@ -12,6 +13,13 @@
 #include <string_view>
 
 namespace ilmr::lsp {
+
+// The server's input limits. One header line or block of a message; and one
+// message body: a didOpen carries a whole document JSON-escaped, so the body
+// limit is four times the frontend's source limit (limits::kMaxSourceBytes).
+// Beyond it the message is skipped and answered with an error, never held.
+inline constexpr size_t kMaxLspHeaderBytes = 8192;
+inline constexpr size_t kMaxLspMessageBytes = 4 * (16u << 20);
 
 struct Frame {
   std::string body;   // the JSON text, when error is empty
