@@ -54,5 +54,13 @@ inline constexpr int kRpcPartialMessageMs = 2000;
 inline constexpr size_t kMaxRpcClients = 16;
 // VM events kept for `subscribe` from an earlier tick.
 inline constexpr size_t kLiveEventHistory = 65536;
+// ROS map_server maps read as worlds (simulator/occupancy_map.h). A
+// 4096 x 4096 grid is a 200 m square at 5 cm; bigger input is refused whole.
+inline constexpr size_t kMaxMapCells = size_t{4096} * 4096;
+// The map image file, before it is parsed (a binary 4096² PGM is 16 MiB).
+inline constexpr size_t kMaxMapFileBytes = 64u << 20;
+// Wall segments an occupancy grid may turn into: the scanner ray-casts
+// every beam against every segment, so more would make the simulator crawl.
+inline constexpr size_t kMaxMapSegments = 50000;
 
 }  // namespace ilmr::limits

@@ -74,6 +74,9 @@ bool AllFinite(const LaserScan& v) {
   for (double r : v.ranges) {
     if (!std::isfinite(r)) return false;
   }
+  for (float i : v.intensity) {
+    if (!std::isfinite(i)) return false;
+  }
   return Finite(v.origin) && std::isfinite(v.max_range);
 }
 bool AllFinite(const NavFix& v) {

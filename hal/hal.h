@@ -56,12 +56,17 @@ struct Odometry {
 // A 2D laser scan (Sick LMS 291 as in the seed): kBeams beams from −90° (right)
 // to +90° (left) of the heading, kBeams−1 steps of 0.5°. A range equal to
 // `max_range` means no echo. `origin` is the scanner's pose in the
-// dead-reckoning frame when the scan was taken.
+// dead-reckoning frame when the scan was taken. `intensity` is each echo's
+// reflectivity, 0…1 (ROS sensor_msgs/LaserScan intensities): a
+// retro-reflector (the LMS 291's reflector marking, e.g. on a charging
+// station) reads at least kReflector, other surfaces less, no echo 0.
 struct LaserScan {
   static constexpr int kBeams = 361;
   static constexpr double kFirstAngle = -1.5707963267948966;  // −π/2
   static constexpr double kStep = 3.141592653589793 / (kBeams - 1);
+  static constexpr float kReflector = 0.8f;
   std::array<double, kBeams> ranges{};
+  std::array<float, kBeams> intensity{};
   double max_range = 30;
   Pose origin;
   static double BeamAngle(int i) { return kFirstAngle + i * kStep; }

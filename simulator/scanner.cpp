@@ -20,13 +20,21 @@ double CastRay(Vec2 origin, double angle, std::span<const Segment> segments,
 }
 
 hal::LaserScan Scan(const hal::Pose& origin, std::span<const Segment> segments,
-                    std::span<const Circle> circles, double max_range, double sigma, Rng* noise) {
+                    std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
+                    std::span<const Segment> reflectors) {
   hal::LaserScan scan;
   scan.max_range = max_range;
   scan.origin = origin;
   const Vec2 o{origin.x, origin.y};
   for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
-    double r = CastRay(o, origin.h + hal::LaserScan::BeamAngle(i), segments, circles, max_range);
+    const double angle = origin.h + hal::LaserScan::BeamAngle(i);
+    double r = CastRay(o, angle, segments, circles, max_range);
+    float intensity = r < max_range ? kPlainIntensity : 0.0f;
+    if (!reflectors.empty() && r < max_range &&
+        CastRay(o, angle, reflectors, {}, max_range) <= r + 1e-9) {
+      intensity = kReflectorIntensity;
+    }
+    scan.intensity[static_cast<size_t>(i)] = intensity;
     if (r < max_range && noise != nullptr && sigma > 0) {
       r = std::clamp(r + noise->Normal(0, sigma), 0.0, max_range);
     }

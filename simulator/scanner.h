@@ -21,8 +21,16 @@ struct Circle {
 double CastRay(Vec2 origin, double angle, std::span<const Segment> segments,
                std::span<const Circle> circles, double max_range);
 
+// Echo intensities (hal::LaserScan::intensity) of ordinary surfaces and of
+// retro-reflectors.
+inline constexpr float kPlainIntensity = 0.3f;
+inline constexpr float kReflectorIntensity = 1.0f;
+
 // A full scan from `origin` (x, y, heading). `noise` may be null (exact).
+// Beams whose nearest hit lies on one of `reflectors` (segments that are
+// also among `segments`) read kReflectorIntensity.
 hal::LaserScan Scan(const hal::Pose& origin, std::span<const Segment> segments,
-                    std::span<const Circle> circles, double max_range, double sigma, Rng* noise);
+                    std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
+                    std::span<const Segment> reflectors = {});
 
 }  // namespace ilmr::sim

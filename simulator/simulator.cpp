@@ -67,7 +67,9 @@ Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
       model_(model),
       params_(VehicleParams::FromModel(model)),
       config_(config),
+      base_params_(params_),
       obstacles_(world_.Obstacles()),
+      reflectors_(world_.Reflectors()),
       odo_rng_(Rng::Stream(config.seed, 0)),
       scan_rng_(Rng::Stream(config.seed, 1)),
       fix_rng_(Rng::Stream(config.seed, 2)),
@@ -179,6 +181,9 @@ void Simulator::PublishFix() {
   p.x += fix_rng_.Normal(0, config_.fix_sigma_xy);
   p.y += fix_rng_.Normal(0, config_.fix_sigma_xy);
   p.h = Wrap(p.h + fix_rng_.Normal(0, config_.fix_sigma_h));
+  // Before fix_startup the navigation subsystem has no fix yet (the noise
+  // is drawn all the same, so the fixes after it do not depend on it).
+  if (Now() + 1e-9 < config_.fix_startup) return;
   const bool frozen = Faulted(hal::SensorId::NavFix, FaultKind::Freeze) ||
                       Faulted(hal::SensorId::NavFix, FaultKind::NonFinite);
   if (step_ > 0 && locmode_ != hal::LocMode::Odo && !frozen) dr_pose_ = p;
@@ -194,7 +199,7 @@ hal::LaserScan Simulator::CastScan(Rng* noise) const {
   std::vector<Circle> circles;
   for (const Target& t : world_.targets) circles.push_back({t.PositionAt(Now()), t.radius});
   hal::LaserScan s = Scan(ScannerPose(truth_.pose), obstacles_, circles, model_.scanner_range,
-                          model_.scanner_noise, noise);
+                          model_.scanner_noise, noise, reflectors_);
   s.origin = ScannerPose(dr_pose_);
   return s;
 }
@@ -225,9 +230,10 @@ void Simulator::PublishTargets() {
 
 void Simulator::StepBattery(double ds) {
   voltage_ -= config_.battery_per_m * ds + config_.battery_per_s * config_.dt;
+  const Vec2 front = FrontPoint();
   const bool docked = world_.charger &&
-                      std::hypot(truth_.pose.x - world_.charger->x,
-                                 truth_.pose.y - world_.charger->y) <= config_.charger_radius &&
+                      std::hypot(front.x - world_.charger->x, front.y - world_.charger->y) <=
+                          config_.charger_radius &&
                       std::abs(truth_.speed) < 0.01;
   if (docked && !charging_)
     events_.push_back({SimEvent::Kind::Charging, Now(), truth_.pose, "charger"});
@@ -304,7 +310,7 @@ void Simulator::Submit(hal::RequestId id, const hal::Request& request) {
   pending_.push_back({id, request, Now() + kAckDelay[static_cast<int>(request.kind)]});
 }
 
-void Simulator::Apply(const hal::Request& r) {
+std::string Simulator::Apply(const hal::Request& r) {
   switch (r.kind) {
     case hal::RequestKind::Actuator:
       devices_[r.name] = {r.value, Now(), ++seq_};
@@ -313,16 +319,163 @@ void Simulator::Apply(const hal::Request& r) {
       locmode_ = hal::LocModeFromName(r.name).value_or(hal::LocMode::Automatic);
       break;
     case hal::RequestKind::MoveMode:
-      movemode_ = r.name;
-      break;
+      return ApplyMoveMode(r.name);
     case hal::RequestKind::BodyPose:
       if (r.roll_deg) devices_["roll"] = {*r.roll_deg, Now(), ++seq_};
       if (r.pitch_deg) devices_["pitch"] = {*r.pitch_deg, Now(), ++seq_};
-      if (r.clearance_m) devices_["clearance"] = {*r.clearance_m, Now(), ++seq_};
+      if (r.clearance_m) ApplyClearance(*r.clearance_m);
       break;
     case hal::RequestKind::Manipulate:
-      break;
+      return ApplyManipulate(r.name);
   }
+  return {};
+}
+
+Vec2 Simulator::FrontPoint() const {
+  const double ahead = params_.footprint_offset + params_.length / 2;
+  return {truth_.pose.x + ahead * std::cos(truth_.pose.h),
+          truth_.pose.y + ahead * std::sin(truth_.pose.h)};
+}
+
+void Simulator::RebuildObstacles() {
+  obstacles_ = world_.Obstacles();
+  reflectors_ = world_.Reflectors();
+}
+
+namespace {
+// The modes of the simulated vehicles (seed 4.5.1 movemode: Workpartner's
+// wheels, rolking and parking). A mode's speed limit is a fraction of the
+// model's max_speed; `skid`: the articulation is held straight and the body
+// turns on its legs (the vehicle steers like a differential drive); `locked`:
+// all joints and actuators are locked, the robot does not move.
+struct ModeSpec {
+  std::string_view name;
+  double speed_fraction;
+  bool skid;
+  bool locked;
+};
+constexpr ModeSpec kModes[] = {
+    {"wheels", 1.0, false, false},
+    {"rolking", 0.25, true, false},  // the legs slide along the ground: a quarter of the speed
+    {"parking", 0.0, false, true},
+};
+
+// How much wider (fraction of robot_width) the footprint of a robot with an
+// adjustable body gets at its lowest clearance than at mid clearance: its
+// legs splay outwards to lower the body, and draw in to raise it.
+constexpr double kLegSplay = 0.4;
+}  // namespace
+
+std::string Simulator::ApplyMoveMode(const std::string& mode) {
+  const ModeSpec* spec = nullptr;
+  for (const ModeSpec& m : kModes) {
+    if (m.name == mode) spec = &m;
+  }
+  if (spec == nullptr) return fmt::format("the simulated vehicle has no movement mode `{}`", mode);
+  if (std::abs(truth_.speed) > 0.01) return "the mode cannot change while the robot moves";
+  const double width = params_.width;
+  params_ = base_params_;
+  params_.width = width;
+  params_.max_speed = base_params_.max_speed * spec->speed_fraction;
+  if (spec->skid) params_.kind = VehicleKind::DiffDrive;
+  // The steering variable changes meaning: start it straight.
+  truth_.steer = SteerOfCurvature(params_, truth_.curvature);
+  movemode_ = mode == "wheels" ? std::string() : mode;
+  devices_["speed_limit"] = {params_.max_speed, Now(), ++seq_};
+  return {};
+}
+
+void Simulator::ApplyClearance(double clearance) {
+  devices_["clearance"] = {clearance, Now(), ++seq_};
+  const double lo = model_.clearance_min, hi = model_.clearance_max;
+  if (!(hi > lo)) return;
+  const double mid = (lo + hi) / 2;
+  params_.width = base_params_.width * (1 + kLegSplay * (mid - clearance) / (hi - lo));
+  devices_["footprint_width"] = {params_.width, Now(), ++seq_};
+}
+
+std::string Simulator::ApplyManipulate(const std::string& what) {
+  const Vec2 front = FrontPoint();
+  const double h = truth_.pose.h;
+  const Vec2 ahead{std::cos(h), std::sin(h)};
+  auto in_reach = [&](Vec2 nearest) {
+    const Vec2 d = nearest - front;
+    const double dist = Norm(d);
+    if (dist > config_.manipulate_reach) return false;
+    return dist < 1e-6 ||
+           std::abs(std::atan2(Cross(ahead, d), Dot(ahead, d))) <= config_.manipulate_cone;
+  };
+  auto free_at = [&](const Rect& r) {
+    for (const Segment& s : obstacles_) {
+      if (RectTouchesSegment(r, s)) return false;
+    }
+    return true;
+  };
+  if (what == "take") {
+    if (carried_boxes_.size() >= kMaxCarriedBoxes) {
+      return fmt::format("the load platform is full ({} boxes)", kMaxCarriedBoxes);
+    }
+    size_t best = world_.boxes.size();
+    double best_d = 1e9;
+    for (size_t i = 0; i < world_.boxes.size(); ++i) {
+      double d = 1e9;
+      Vec2 nearest = world_.boxes[i].center;
+      for (const Segment& e : world_.boxes[i].Edges()) {
+        const Vec2 ed = e.b - e.a;
+        const double len2 = Dot(ed, ed);
+        const double u = len2 > 0 ? std::clamp(Dot(front - e.a, ed) / len2, 0.0, 1.0) : 0;
+        const Vec2 q = e.a + u * ed;
+        if (Norm(q - front) < d) d = Norm(q - front), nearest = q;
+      }
+      if (in_reach(nearest) && d < best_d) best = i, best_d = d;
+    }
+    if (best == world_.boxes.size()) {
+      return fmt::format("no box within reach ({:.1f} m in front of the robot)",
+                         config_.manipulate_reach);
+    }
+    carried_boxes_.push_back(world_.boxes[best]);
+    world_.boxes.erase(world_.boxes.begin() + static_cast<std::ptrdiff_t>(best));
+    RebuildObstacles();
+    devices_["carrying"] = {static_cast<double>(carried_boxes_.size()), Now(), ++seq_};
+    return {};
+  }
+  if (what == "leave") {
+    if (carried_boxes_.empty()) return "the robot carries no box";
+    Rect put = carried_boxes_.back();
+    put.h = h;
+    put.center = front + (put.half_length + 0.05) * ahead;
+    if (!free_at(put)) return "no room in front of the robot to put the box down";
+    world_.boxes.push_back(put);
+    carried_boxes_.pop_back();
+    RebuildObstacles();
+    devices_["carrying"] = {static_cast<double>(carried_boxes_.size()), Now(), ++seq_};
+    return {};
+  }
+  if (what == "getball") {
+    if (carried_ball_) return "the robot already holds a ball";
+    for (size_t i = 0; i < world_.targets.size(); ++i) {
+      const Target& t = world_.targets[i];
+      if (!t.path.empty() && t.speed > 0) continue;  // a moving target is no ball to pick up
+      const Vec2 d = t.position - front;
+      const double n = Norm(d);
+      const Vec2 surface = n > t.radius ? t.position - (t.radius / n) * d : front;
+      if (!in_reach(surface)) continue;
+      carried_ball_ = t;
+      world_.targets.erase(world_.targets.begin() + static_cast<std::ptrdiff_t>(i));
+      return {};
+    }
+    return fmt::format("no ball within reach ({:.1f} m in front of the robot)",
+                       config_.manipulate_reach);
+  }
+  if (what == "giveball") {
+    if (!carried_ball_) return "the robot holds no ball";
+    Target t = *carried_ball_;
+    t.position = front + (t.radius + 0.05) * ahead;
+    world_.targets.push_back(t);
+    carried_ball_.reset();
+    return {};
+  }
+  return fmt::format("the manipulator has no task `{}`", what);
 }
 
 void Simulator::ServeRequests() {
@@ -331,8 +484,8 @@ void Simulator::ServeRequests() {
       ++it;
       continue;
     }
-    Apply(it->request);
-    acks_[it->id] = {it->id, true, "", Now()};
+    std::string why = Apply(it->request);
+    acks_[it->id] = {it->id, why.empty(), std::move(why), Now()};
     it = pending_.erase(it);
   }
 }

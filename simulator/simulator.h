@@ -50,7 +50,14 @@ struct SimConfig {
   double battery_per_m = 0.01;    // V/m
   double battery_per_s = 0.0005;  // V/s
   double battery_charge = 0.05;   // V/s
-  double charger_radius = 0.3;    // m, how close counts as docked
+  double charger_radius = 0.3;    // m, robot front to the charger's face centre when docked
+  // The navigation subsystem publishes its first fix this long after start
+  // (init(navi) waits for it); dead reckoning runs from the start.
+  double fix_startup = 1.0;  // s
+  // manipulate(take): a box whose nearest point is within this of the
+  // robot's front and within ±manipulate_cone of its heading can be taken.
+  double manipulate_reach = 0.8;   // m
+  double manipulate_cone = 0.785;  // rad (45°)
   // A colliding robot stops where it touched (speed 0) instead of passing
   // through.
   bool stop_on_collision = true;
@@ -99,6 +106,15 @@ class Simulator : public hal::RobotBackend {
   const std::vector<SimEvent>& Events() const { return events_; }
   size_t CollisionCount() const;
   bool InContact() const { return in_contact_; }
+  // What manipulate(take|getball) holds: boxes on the load platform (at
+  // most kMaxCarriedBoxes, the last taken on top) and a ball.
+  static constexpr size_t kMaxCarriedBoxes = 4;
+  const std::vector<Rect>& CarriedBoxes() const { return carried_boxes_; }
+  const std::optional<Target>& CarriedBall() const { return carried_ball_; }
+  // The current movemode (empty: the robot's normal mode) and body clearance.
+  const std::string& MoveMode() const { return movemode_; }
+  // The robot's front centre (the scanner sits 5 cm behind it), world frame.
+  Vec2 FrontPoint() const;
   double BatteryVoltage() const { return voltage_; }
   hal::LocMode CurrentLocMode() const { return locmode_; }
   const hal::DriveCommand& Drive() const { return drive_; }
@@ -146,7 +162,12 @@ class Simulator : public hal::RobotBackend {
   void CheckCollision(const VehicleState& before);
   const Segment* Touching(const Rect& footprint) const;
   void ServeRequests();
-  void Apply(const hal::Request& r);
+  // The request's effect; an error is the robot's reason for refusing it.
+  std::string Apply(const hal::Request& r);
+  std::string ApplyManipulate(const std::string& what);
+  std::string ApplyMoveMode(const std::string& mode);
+  void ApplyClearance(double clearance);
+  void RebuildObstacles();
   hal::Pose ScannerPose(const hal::Pose& ref) const;
   template <typename T>
   void Publish(std::optional<hal::Reading<T>>& slot, T value, hal::SensorId s);
@@ -155,7 +176,11 @@ class Simulator : public hal::RobotBackend {
   RobotModel model_;
   VehicleParams params_;
   SimConfig config_;
+  VehicleParams base_params_;  // the robot model's, before movemode and bodypose
   std::vector<Segment> obstacles_;
+  std::vector<Segment> reflectors_;
+  std::vector<Rect> carried_boxes_;
+  std::optional<Target> carried_ball_;
   uint64_t step_ = 0;
   VehicleState truth_;
   hal::DriveCommand drive_;

@@ -124,10 +124,10 @@ std::string SvgPlot::Render() const {
           "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"{}\" stroke=\"black\"/>\n",
           X(t.position.x), Y(t.position.y), std::max(2.0, t.radius * k), Escape(t.color));
     }
-    if (world_->charger) {
-      out += fmt::format(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"10\" height=\"10\" fill=\"#17becf\"/>\n",
-          X(world_->charger->x) - 5, Y(world_->charger->y) - 5);
+    if (auto body = world_->ChargerBody()) {
+      std::string pts;
+      for (Vec2 c : body->Corners()) pts += fmt::format("{:.1f},{:.1f} ", X(c.x), Y(c.y));
+      out += fmt::format("<polygon points=\"{}\" fill=\"#17becf\" stroke=\"#0b6e78\"/>\n", pts);
     }
   }
   for (const Line& l : lines_) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hal/body.h"
+
 namespace ilmr::sim {
 
 namespace {
@@ -40,23 +42,7 @@ VehicleParams VehicleParams::FromModel(const RobotModel& m) {
   p.wheelbase = Param(m, "wheelbase", 0.65 * m.robot_length);
   p.half_articulated = Param(m, "articulation", 0.25 * m.robot_length);
   p.track = Param(m, "track", 0.8 * m.robot_width);
-  double offset = 0;
-  switch (m.vehicle) {
-    // The rear axle sits a fifth of the length from the rear.
-    case VehicleKind::FrontSteered:
-      offset = 0.3 * m.robot_length;
-      break;
-    // The front axle is half an articulated length ahead of the joint, the
-    // centre of the vehicle.
-    case VehicleKind::Articulated:
-      offset = -p.half_articulated;
-      break;
-    case VehicleKind::DiffDrive:
-      offset = 0;
-      break;
-  }
-  auto it = m.parameters.find("footprint_offset");
-  p.footprint_offset = it != m.parameters.end() && std::isfinite(it->second) ? it->second : offset;
+  p.footprint_offset = hal::FootprintOffset(m);
   return p;
 }
 

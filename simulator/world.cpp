@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <span>
 #include <utility>
 
 #include "grammar/result.h"
+#include "simulator/occupancy_map.h"
 
 namespace ilmr::sim {
 
@@ -36,7 +38,12 @@ constexpr WorldElementSpec kWorldElements[] = {
     {"target", "target NAME COLOR X Y [RADIUS] [path SPEED X Y ...]",
      "a coloured round target (radius 0.15 m by default); with a path it moves back and forth "
      "along start point and path points at SPEED"},
-    {"charger", "charger X Y H_DEG", "the charging station: standing within 0.3 m of it charges"},
+    {"charger", "charger X Y H_DEG [WIDTH DEPTH]",
+     "the charging station: the centre of its docking face, looking along H_DEG; its body "
+     "(0.5 x 0.3 m by default) is an obstacle with retro-reflectors; a robot whose front stands "
+     "still within 0.3 m of the face centre charges"},
+    {"map", "map FILE.yaml",
+     "the walls of a ROS map_server map (YAML + PGM occupancy grid), relative to this file"},
 };
 
 struct Token {
@@ -47,7 +54,7 @@ struct Token {
 // State of one parse: the tokens of the current line and where to report.
 class WorldParser {
  public:
-  WorldParser(const SourceManager& sm, FileId file, DiagnosticEngine& diags)
+  WorldParser(SourceManager& sm, FileId file, DiagnosticEngine& diags)
       : sm_(sm), file_(file), diags_(diags) {}
   World Run();
 
@@ -63,6 +70,7 @@ class WorldParser {
   bool ParseBox();
   bool ParseTarget();
   bool ParseCharger();
+  bool ParseMap();
 
   void Tokenize(std::string_view line, uint32_t offset);
   void ParseLine();
@@ -73,7 +81,7 @@ class WorldParser {
   SourceRange LineRange() const;
   void CutDoors();
 
-  const SourceManager& sm_;
+  SourceManager& sm_;
   FileId file_;
   DiagnosticEngine& diags_;
   World world_;
@@ -87,7 +95,7 @@ class WorldParser {
 const WorldParser::ParseFn WorldParser::kParsers[] = {
     &WorldParser::ParseName,    &WorldParser::ParseStart, &WorldParser::ParseWall,
     &WorldParser::ParseDoor,    &WorldParser::ParseBox,   &WorldParser::ParseTarget,
-    &WorldParser::ParseCharger,
+    &WorldParser::ParseCharger, &WorldParser::ParseMap,
 };
 static_assert(std::size(WorldParser::kParsers) == std::size(kWorldElements));
 
@@ -235,13 +243,32 @@ bool WorldParser::ParseTarget() {
   return true;
 }
 
-// charger = "charger" X Y H_DEG
+// charger = "charger" X Y H_DEG [ WIDTH DEPTH ]
 bool WorldParser::ParseCharger() {
-  double v[3];
-  if (tokens_.size() != 4) return Fail(current_->syntax);
-  if (!Numbers(1, 3, v)) return false;
+  double v[5] = {0, 0, 0, 0.5, 0.3};
+  if (tokens_.size() != 4 && tokens_.size() != 6) return Fail(current_->syntax);
+  if (!Numbers(1, tokens_.size() - 1, v)) return false;
   if (world_.charger && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "charger");
+  if (v[3] < 0.1 || v[3] > 2 || v[4] < 0.1 || v[4] > 2) {
+    if (Budget()) diags_.Emit(DiagId::WorldChargerSize, LineRange(), v[3], v[4]);
+    v[3] = 0.5, v[4] = 0.3;
+  }
   world_.charger = hal::Pose{v[0], v[1], Rad(v[2])};
+  world_.charger_width = v[3];
+  world_.charger_depth = v[4];
+  return true;
+}
+
+// map = "map" FILE
+bool WorldParser::ParseMap() {
+  if (tokens_.size() != 2) return Fail(current_->syntax);
+  std::filesystem::path p(std::string(tokens_[1].text));
+  if (p.is_relative()) p = std::filesystem::path(sm_.File(file_).Name()).parent_path() / p;
+  const SourceRange where = LineRange();
+  auto grid = LoadOccupancyMap(p.string(), sm_, diags_);
+  if (!grid) return false;
+  for (const Segment& s : GridWalls(*grid, diags_, where)) world_.walls_from_map.push_back(s);
+  world_.map_source = p.string();
   return true;
 }
 
@@ -291,6 +318,9 @@ void WorldParser::CutDoors() {
     }
   }
   world_.walls = raw_walls_;
+  world_.walls.insert(world_.walls.end(), world_.walls_from_map.begin(),
+                      world_.walls_from_map.end());
+  world_.walls_from_map.clear();
 }
 
 World WorldParser::Run() {
@@ -326,11 +356,27 @@ Vec2 Target::PositionAt(double t) const {
   return pts.back();
 }
 
+std::optional<Rect> World::ChargerBody() const {
+  if (!charger) return std::nullopt;
+  const Vec2 n{std::cos(charger->h), std::sin(charger->h)};
+  const Vec2 c = Vec2{charger->x, charger->y} - (charger_depth / 2) * n;
+  return Rect{c, charger->h, charger_depth / 2, charger_width / 2};
+}
+
+std::vector<Segment> World::Reflectors() const {
+  std::vector<Segment> out;
+  if (auto body = ChargerBody()) {
+    for (const Segment& e : body->Edges()) out.push_back(e);
+  }
+  return out;
+}
+
 std::vector<Segment> World::Obstacles() const {
   std::vector<Segment> out = walls;
   for (const Rect& b : boxes) {
     for (const Segment& e : b.Edges()) out.push_back(e);
   }
+  for (const Segment& e : Reflectors()) out.push_back(e);
   return out;
 }
 
@@ -350,8 +396,25 @@ void World::Bounds(Vec2* lo, Vec2* hi) const {
   if (charger) grow({charger->x, charger->y});
 }
 
-World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
+World ParseWorld(SourceManager& sm, FileId file, DiagnosticEngine& diags) {
   return WorldParser(sm, file, diags).Run();
+}
+
+std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& sm,
+                                  DiagnosticEngine& diags) {
+  auto grid = LoadOccupancyMap(yaml_path, sm, diags);
+  if (!grid) return std::nullopt;
+  World w;
+  w.name = std::filesystem::path(yaml_path).stem().string();
+  w.source = yaml_path;
+  w.map_source = yaml_path;
+  w.walls = GridWalls(*grid, diags, SourceRange{});
+  w.has_start = true;
+  int col = 0, row = 0;
+  if (!grid->CellOf({0, 0}, &col, &row) || grid->At(col, row) != OccupancyGrid::kFree) {
+    diags.Emit(DiagId::WorldMapStartNotFree, SourceRange{}, 0, 0);
+  }
+  return w;
 }
 
 std::span<const WorldElementSpec> WorldElements() {
@@ -388,6 +451,9 @@ std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
       list += (list.empty() ? "" : ", ") + std::string(n);
     diags.Emit(DiagId::WorldUnknown, SourceRange{}, name_or_file, list);
     return std::nullopt;
+  }
+  if (name_or_file.size() > 5 && name_or_file.substr(name_or_file.size() - 5) == ".yaml") {
+    return LoadMapWorld(std::string(name_or_file), sm, diags);
   }
   Result<std::string> text = ReadFile(std::string(name_or_file));
   if (!text) {

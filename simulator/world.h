@@ -61,10 +61,25 @@ struct World {
   std::vector<Door> doors;
   std::vector<Rect> boxes;
   std::vector<Target> targets;
+  // The charging station: `charger` is the centre of its docking face, its
+  // heading the direction the face looks (towards a docking robot); the body
+  // (charger_width along the face, charger_depth behind it) is an obstacle
+  // whose edges carry retro-reflectors for the scanner.
   std::optional<hal::Pose> charger;
+  double charger_width = 0.5;
+  double charger_depth = 0.3;
+  // Where the walls of an occupancy-grid map came from (`map` element or a
+  // map_server YAML), empty when none.
+  std::string map_source;
+  // Map walls while parsing (doors do not cut them); empty afterwards.
+  std::vector<Segment> walls_from_map;
 
-  // Walls and the edges of boxes: what the scanner sees and the robot hits.
+  // Walls, the edges of boxes and the charger: what the scanner sees and the
+  // robot hits.
   std::vector<Segment> Obstacles() const;
+  // The edges the scanner sees as retro-reflectors (the charger's).
+  std::vector<Segment> Reflectors() const;
+  std::optional<Rect> ChargerBody() const;
   // The bounding box of everything in the world, at least the start pose.
   void Bounds(Vec2* lo, Vec2* hi) const;
 };
@@ -79,13 +94,22 @@ struct WorldElementSpec {
 };
 std::span<const WorldElementSpec> WorldElements();
 
-World ParseWorld(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
+// A `map FILE.yaml` line loads a map_server map (relative to the world
+// file's folder) into `sm`, so its diagnostics point into it.
+World ParseWorld(SourceManager& sm, FileId file, DiagnosticEngine& diags);
+
+// A map_server map (`.yaml`) as a world of its own: the occupied cells'
+// walls, the start at (0, 0) heading 0 (WorldMapStartNotFree when that cell
+// is not free). nullopt after an error.
+std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& sm,
+                                  DiagnosticEngine& diags);
 
 // The names of the bundled worlds: office, open, yard.
 std::vector<std::string_view> BundledWorldNames();
 std::optional<std::string_view> BundledWorldText(std::string_view name);
 
-// `--world NAME|FILE`: a bundled name, else a file path. An unknown bare name
+// `--world NAME|FILE`: a bundled name, else a file path (`.yaml`: a
+// map_server map, else a `.world` file). An unknown bare name
 // gives WorldUnknown, an unreadable file WorldFileMissing; both nullopt.
 std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
                                DiagnosticEngine& diags);

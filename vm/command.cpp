@@ -84,6 +84,14 @@ void CommandContext::SetPose(const Pose& p) {
   Write(Field::H, p.h);
 }
 
+bool CommandContext::SetVariablePose(std::string_view name, const Pose& p) {
+  if (!vm_.WriteNamed(rec_, name, Field::X, p.x)) return false;
+  vm_.WriteNamed(rec_, name, Field::Y, p.y);
+  vm_.WriteNamed(rec_, name, Field::H, p.h);
+  vm_.WriteNamed(rec_, name, Field::Status, 1);
+  return true;
+}
+
 void CommandContext::Note(std::string text) {
   vm_.CommandNote(rec_, std::move(text));
 }

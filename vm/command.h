@@ -106,6 +106,9 @@ class CommandContext {
   void SetValue(double v) { Write(Field::Value, v); }
   void SetDist(double d) { Write(Field::Dist, d); }
   void SetPose(const Pose& p);
+  // Writes x, y, h and status 1 into the global variable `name` (lowercase),
+  // as savepos(name) does; false when the program has no such variable.
+  bool SetVariablePose(std::string_view name, const Pose& p);
   // A line for the trace (why a command failed or refused its arguments).
   void Note(std::string text);
 

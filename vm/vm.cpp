@@ -673,6 +673,18 @@ void Vm::WriteField(CommandRecord& rec, Field field, double value) {
   }
 }
 
+bool Vm::WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value) {
+  const auto& names = prog_->variables;
+  for (size_t i = 0; i < names.size() && i < vars_.size(); ++i) {
+    if (names[i] != name) continue;
+    const auto v = static_cast<uint32_t>(i);
+    if (field == Field::X || field == Field::Y || field == Field::H) vars_[v].has_pose = true;
+    SetVar(v, field, value, prog_->sites[rec.site].pos, rec.fiber);
+    return true;
+  }
+  return false;
+}
+
 void Vm::CommandNote(CommandRecord& rec, std::string text) {
   if (!Tracing()) return;
   Event e = CommandEvent(EventKind::CommandNote, rec);

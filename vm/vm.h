@@ -170,6 +170,9 @@ class Vm {
 
   // For CommandContext.
   void WriteField(CommandRecord& rec, Field field, double value);
+  // A command writes a global variable it names in an argument
+  // (savepos(name)); false when the program has no variable of that name.
+  bool WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value);
   void CommandNote(CommandRecord& rec, std::string text);
   const CallSite& SiteOf(const CommandRecord& rec) const { return prog_->sites[rec.site]; }
 

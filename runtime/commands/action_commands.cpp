@@ -1,10 +1,11 @@
 // The action commands (seed 4.5.4): sensor (battery, scanner ranges, door
 // finding on a side, any other device; `forever` keeps it reading), findtarget
-// (a door by scanner, a coloured object by camera, within the model's
+// (a door by scanner, a box or charger by its shape in the scan, a coloured
+// object by camera, turning the robot to search, within the model's
 // max_time_to_search), actuator (values outside the device's range refused),
-// manipulate (a request and its acknowledgement) and init (done once the robot
-// publishes odometry). Stale or non-finite readings fail the command with the
-// HAL's diagnostic.
+// manipulate (a request and its acknowledgement: the robot takes or leaves a
+// box) and init (done once the named sensors and services publish). Stale or non-finite readings
+// fail the command with the HAL's diagnostic.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -104,7 +105,13 @@ class SensorCmd : public Poller {
     const std::string name = DeviceArg(ctx, 0, env.Model());
     const bool forever = HasWord(ctx, "forever");
     CommandStatus s = Read(ctx, env, name);
-    return (forever && s == CommandStatus::Done) ? CommandStatus::Running : s;
+    if (forever && s == CommandStatus::Done) {
+      // Seed 4.5.4: the variable turns true with each reading (each door
+      // found) and keeps the latest; clear(v) resets it for the next one.
+      ctx.Write(Field::Status, 1);
+      return CommandStatus::Running;
+    }
+    return s;
   }
 
   CommandStatus Read(CommandContext& ctx, RuntimeEnv& env, const std::string& name) {
@@ -175,42 +182,209 @@ class SensorCmd : public Poller {
   uint64_t last_seq_ = UINT64_MAX;
 };
 
-// findtarget(sensor, object)
+// findtarget(sensor, object): a door by the scanner's gaps; an object of
+// [OBJECTS] with sizes by its shape in the scan (box, charger); an object
+// with a colour by the camera (user, ball). It writes the point of the
+// object's surface facing the robot (x, y; h across that face into the
+// object, or the camera's bearing), its width
+// (value) and the distance from the robot's front to it (dist). When the
+// object is not in view and no movement drives, it searches: the robot
+// turns on its tightest circle (at kSearchSpeed) until the object comes
+// into view, it has turned a full circle (failed), or the way ahead is
+// blocked (failed); within max_time_to_search in any case.
+constexpr double kSearchSpeed = 0.2;       // m/s
+constexpr double kSearchStartAfter = 0.5;  // s of looking before turning
+constexpr double kSearchClearance = 0.4;   // m free ahead of the front while turning
+constexpr double kSearchFullTurn = 2 * 3.141592653589793;
+
 class FindTargetCmd : public Poller {
+ public:
+  void Halt(CommandContext& ctx) override {
+    if (RuntimeEnv* env = EnvOf(ctx)) StopSearch(*env);
+  }
+
+ private:
   CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
+    const std::string sensor = DeviceArg(ctx, 0, env.Model());
     const std::string object = WordArg(ctx, 1);
     std::optional<motion::Pose2> found;
+    if (stopping_) return Settle(ctx, env);
     if (object == "door") {
       auto scan = env.Hal().ReadScan();
-      if (Faulty(scan)) return Fail(ctx, FaultNote(scan, "scanner"));
+      if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
       if (scan.ok()) {
-        if (auto d = NextDoor(env, scan.value(), 0, false)) found = DoorGoal(env, d->pose);
+        if (auto d = NextDoor(env, scan.value(), 0, false)) {
+          found = DoorGoal(env, d->pose);
+          ctx.SetValue(d->width);
+          ctx.SetDist(d->distance);
+        }
       }
     } else {
       SensorFault fault;
-      found = env.SeeObject(object, &fault);
-      if (!fault.message.empty()) return Fail(ctx, fault.message);
+      std::string why;
+      auto fix = env.LocateObject(sensor, object, &fault, &why);
+      if (!fault.message.empty()) return Fail(ctx, env, fault.message);
+      if (!why.empty()) return Fail(ctx, env, why);
+      if (fix) {
+        found = fix->surface;
+        ctx.SetValue(fix->width);
+        ctx.SetDist(fix->distance);
+      }
     }
+    if (stopping_) return Settle(ctx, env);
     if (found) {
       ctx.SetPose({found->x, found->y, found->h});
-      ctx.SetValue(1);
-      return CommandStatus::Done;
+      if (!searching_) return CommandStatus::Done;
+      // Found while turning: done once the robot stands (a controlled stop).
+      StopSearch(env);
+      stopping_ = true;
+      return Settle(ctx, env);
     }
     if (env.Now() - started_ > env.Model().max_time_to_search) {
-      return Fail(ctx, fmt::format("`{}` was not found within max_time_to_search ({} s)", object,
-                                   env.Model().max_time_to_search));
+      return Fail(ctx, env,
+                  fmt::format("`{}` was not found within max_time_to_search ({} s)", object,
+                              env.Model().max_time_to_search));
     }
+    return Search(ctx, env, object);
+  }
+
+  // Fails; while the search turns, only once the robot stands.
+  CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
+    if (searching_ && env.OwnsMotion(this)) {
+      StopSearch(env);
+      stopping_ = true;
+      pending_failure_ = std::move(note);
+      return Settle(ctx, env);
+    }
+    StopSearch(env);
+    return Poller::Fail(ctx, std::move(note));
+  }
+
+  void StopSearch(RuntimeEnv& env) {
+    if (searching_ && env.OwnsMotion(this)) env.BeginStop();
+    searching_ = false;
+  }
+
+  // After a search turn found the object: done when the robot stands.
+  CommandStatus Settle(CommandContext& ctx, RuntimeEnv& env) {
+    const auto& odo = env.LastOdometry();
+    const bool still = odo && std::abs(odo->speed) < 0.01 && !env.Stopping();
+    if (!still) return CommandStatus::Running;
+    if (!pending_failure_.empty()) return Poller::Fail(ctx, pending_failure_);
+    return CommandStatus::Done;
+  }
+
+  // One step of the search turn (see the class comment).
+  CommandStatus Search(CommandContext& ctx, RuntimeEnv& env, const std::string& object) {
+    if (searching_ && !env.OwnsMotion(this)) searching_ = false;  // a movement took over
+    const auto& odo = env.LastOdometry();
+    if (!odo) return CommandStatus::Running;
+    if (!searching_) {
+      if (env.Now() - started_ < kSearchStartAfter || env.MovementActive() || env.Stopping() ||
+          turned_ >= kSearchFullTurn) {
+        return CommandStatus::Running;
+      }
+      env.TakeMotion(this);
+      searching_ = true;
+      last_h_ = odo->pose.h;
+    }
+    turned_ += std::abs(motion::WrapAngle(odo->pose.h - last_h_));
+    last_h_ = odo->pose.h;
+    if (turned_ >= kSearchFullTurn) {
+      return Fail(ctx, env,
+                  fmt::format("`{}` was not found after a full turn on the spot", object));
+    }
+    auto scan = env.Hal().ReadScan();
+    if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
+    if (scan.ok()) {
+      const auto& r = scan.value().ranges;
+      for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+        const double a = hal::LaserScan::BeamAngle(i);
+        if (std::abs(a) > 0.8 || r[static_cast<size_t>(i)] >= scan.value().max_range) continue;
+        const double ahead = r[static_cast<size_t>(i)] * std::cos(a),
+                     side = r[static_cast<size_t>(i)] * std::sin(a);
+        if (ahead < kSearchClearance && std::abs(side) < env.Model().robot_width / 2 + 0.1) {
+          return Fail(ctx, env,
+                      fmt::format("`{}` is not in view and there is no room to turn and look "
+                                  "for it (an obstacle {:.2f} m ahead)",
+                                  object, ahead));
+        }
+      }
+    }
+    // Up to the search speed within max_accel (per tick of the caller).
+    const double target = std::min(kSearchSpeed, env.Model().max_speed);
+    const double now = env.Now();
+    const double dt = last_drive_ < 0 ? 0 : now - last_drive_;
+    last_drive_ = now;
+    const double v = std::min(target, env.Hal().LastDrive().speed + env.Model().max_accel * dt);
+    if (!env.Hal().Drive(std::max(0.0, v), env.Model().max_curvature)) env.Hal().Stop();
     return CommandStatus::Running;
   }
+
+  bool searching_ = false;
+  bool stopping_ = false;
+  std::string pending_failure_;
+  double last_drive_ = -1;
+  double turned_ = 0;
+  double last_h_ = 0;
 };
 
-// init([subsystem, ...]): the robot is ready once it publishes odometry.
+// init([subsystem, ...]): each named sensor or service is ready — odometry
+// always; `navi` (and gps) a navigation fix, `scanner` a scan, `camera` a
+// camera reading, `battery` a battery reading, any other device a reading
+// of it. Without arguments: odometry, a fix, a scan and the battery. The
+// task does not go on until it is done (notes: init stops the cursor);
+// failed with a note after max_time_to_search.
 class InitCmd : public Poller {
   CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
     if (!fault.message.empty()) return Fail(ctx, fault.message);
-    return s ? CommandStatus::Done : CommandStatus::Running;
+    std::vector<std::string> wanted;
+    for (const ArgValue& a : ctx.Args()) {
+      if (a.kind == ArgValue::Kind::Device) {
+        const DeviceSpec* d = env.Model().FindDeviceById(a.device);
+        if (d != nullptr) wanted.push_back(d->name);
+      } else if (a.kind == ArgValue::Kind::Word) {
+        wanted.push_back(Lower(ctx.Word(a)));
+      }
+    }
+    if (wanted.empty()) wanted = {"navi", "scanner", "battery"};
+    bool ready = s.has_value();
+    std::string waiting = ready ? "" : "odometry";
+    for (const std::string& w : wanted) {
+      if (!ready) break;
+      if (w == "navi" || w == "gps" || w == "navigation") {
+        auto f = env.Hal().ReadFix();
+        if (Faulty(f)) return Fail(ctx, FaultNote(f, "navigation fix"));
+        if (!f.ok()) ready = false, waiting = "a navigation fix";
+      } else if (w == "scanner") {
+        auto sc = env.Hal().ReadScan();
+        if (Faulty(sc)) return Fail(ctx, FaultNote(sc, "scanner"));
+        if (!sc.ok()) ready = false, waiting = "a scan";
+      } else if (w == "battery") {
+        auto b = env.Hal().ReadBattery();
+        if (Faulty(b)) return Fail(ctx, FaultNote(b, "battery"));
+        if (!b.ok()) ready = false, waiting = "a battery reading";
+      } else if (w == "camera") {
+        auto c = env.Hal().ReadTargets();
+        if (Faulty(c)) return Fail(ctx, FaultNote(c, "camera"));
+        if (!c.ok()) ready = false, waiting = "a camera reading";
+      } else if (w != "odometry" && w != "gyro") {
+        auto d = env.Hal().ReadDevice(w);
+        if (Faulty(d)) return Fail(ctx, FaultNote(d, w));
+        if (!d.ok()) ready = false, waiting = fmt::format("a reading of `{}`", w);
+      }
+    }
+    if (ready) {
+      ctx.SetValue(env.Now() - started_);
+      return CommandStatus::Done;
+    }
+    if (env.Now() - started_ > env.Model().max_time_to_search) {
+      return Fail(ctx, fmt::format("init: no {} within max_time_to_search ({} s)", waiting,
+                                   env.Model().max_time_to_search));
+    }
+    return CommandStatus::Running;
   }
 };
 

@@ -151,7 +151,10 @@ class SavePosCmd : public Instant {
       const double r = scan.value().ranges[hal::LaserScan::kBeams / 2];
       p = motion::AdvanceOnArc(p, 0, r);
     }
-    env.SavePosition(WordArg(ctx, 0), p);
+    const std::string name = WordArg(ctx, 0);
+    env.SavePosition(name, p);
+    // `name` becomes a pose variable: gotoxy(name), turn(name), approach(name).
+    ctx.SetVariablePose(name, {p.x, p.y, p.h});
     ctx.SetPose({p.x, p.y, p.h});
     return CommandStatus::Done;
   }
@@ -179,7 +182,27 @@ class CreatePathCmd : public Instant {
   }
 };
 
-// movemode(mode): the identifier's name and value.
+// movemode(mode): the identifier's name and value. When the robot has
+// acknowledged, the speed limit it publishes for the new mode (device
+// `speed_limit`) caps the speed of the movements that follow.
+class MoveModeCmd : public RequestCommand {
+ public:
+  using RequestCommand::RequestCommand;
+  CommandStatus Tick(CommandContext& ctx) override {
+    const CommandStatus s = RequestCommand::Tick(ctx);
+    RuntimeEnv* env = EnvOf(ctx);
+    if (s != CommandStatus::Done || env == nullptr) return s;
+    auto limit = env->Hal().ReadDevice("speed_limit");
+    if (limit.ok() && std::isfinite(limit.value()) && limit.value() >= 0) {
+      env->SetSpeedCap(std::min(limit.value(), env->Model().max_speed));
+      if (std::abs(env->SetSpeedValue()) > env->SpeedCap()) {
+        ctx.Note(fmt::format("speed {:.2f} m/s is limited to {:.2f} m/s in this mode",
+                             env->SetSpeedValue(), env->SpeedCap()));
+      }
+    }
+    return s;
+  }
+};
 hal::Request MoveModeRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::MoveMode;
@@ -236,7 +259,7 @@ std::unique_ptr<Command> MakeCreatePath(const CallSite&) {
   return std::make_unique<CreatePathCmd>();
 }
 std::unique_ptr<Command> MakeMoveMode(const CallSite&) {
-  return std::make_unique<RequestCommand>(RequestCommand::Builder(MoveModeRequest));
+  return std::make_unique<MoveModeCmd>(RequestCommand::Builder(MoveModeRequest));
 }
 std::unique_ptr<Command> MakeLocMode(const CallSite&) {
   return std::make_unique<RequestCommand>(RequestCommand::Builder(LocModeRequest));

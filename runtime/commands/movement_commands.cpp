@@ -6,6 +6,7 @@
 // diagnostics (RunCurvatureAboveMax), before anything moves.
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 
 #include "runtime/commands/args.h"
@@ -48,7 +49,9 @@ class Goahead : public PlannedMovement {
 Result<Pose2> VariableGoal(const CommandContext& ctx, uint8_t param) {
   const ArgValue* v = VariableArg(ctx, param);
   if (v == nullptr) return Error{"no target variable was given"};
-  auto p = PoseOf(v->var);
+  // The variable's current fields: a savepos() or sensor that wrote it
+  // after this movement was queued counts.
+  auto p = PoseOf(ctx.Variable(v->index));
   if (!p)
     return Error{
         "the target variable holds no pose (no command wrote x, y, h into it); the movement is "
@@ -145,37 +148,61 @@ class FollowPath : public PlannedMovement {
   }
 };
 
-// Where the target of approach/followtarget is now: a variable's pose (its
-// current fields, so a target updated by a sensor is followed) or an object
-// the camera sees.
-std::optional<Pose2> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string* why) {
+// Where the target of approach/followtarget is now, measured from the
+// robot's front: a variable's pose (its current fields, so a target updated
+// by a sensor is followed; findtarget writes the surface point facing the
+// robot) or an object the robot sees (camera by colour, scanner by shape).
+struct TargetFix {
+  Pose2 surface;
+  double front_to_surface = 0;
+  // Arrive along surface.h (a variable's heading: findtarget's face normal),
+  // not along the bearing from the start.
+  bool along_heading = false;
+};
+std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string* why) {
   if (const ArgValue* v = VariableArg(ctx, 0)) {
     auto p = PoseOf(ctx.Variable(v->index));
-    if (!p) *why = "the target variable holds no pose";
-    return p;
+    if (!p) {
+      *why = "the target variable holds no pose";
+      return std::nullopt;
+    }
+    auto front = env.Front();
+    const double d = front ? motion::Distance(front->x, front->y, p->x, p->y) : 0;
+    return TargetFix{*p, d, true};
   }
   const std::string object = WordArg(ctx, 0);
+  const ObjectSpec* spec = env.Model().FindObject(object);
+  // An object with a size is the scanner's; anything else the camera's.
+  const bool sized = spec != nullptr && spec->params.size() >= 2 && !spec->params[0].empty() &&
+                     (std::isdigit(static_cast<unsigned char>(spec->params[0][0])) != 0);
   SensorFault fault;
-  auto p = env.SeeObject(object, &fault);
-  if (!p)
-    *why =
-        fault.message.empty() ? fmt::format("the camera does not see `{}`", object) : fault.message;
-  return p;
+  std::string cannot;
+  auto fix = env.LocateObject(sized ? "scanner" : "camera", object, &fault, &cannot);
+  if (!fix) {
+    *why = !fault.message.empty() ? fault.message
+           : !cannot.empty()      ? cannot
+                                  : fmt::format("the robot does not see `{}`", object);
+    return std::nullopt;
+  }
+  // The scanner gives the face's normal: arrive square to it.
+  return TargetFix{fix->surface, fix->distance, sized};
 }
 
-// A plan that ends `distance` short of `target`, facing it.
+// A plan that ends with the robot's front `distance` short of the surface
+// point `target`, facing it: arriving along target.h when `along` (square to
+// the face findtarget saw), else along the bearing from the start.
 Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distance, int sign,
-                         const motion::PlanLimits& lim) {
+                         const motion::PlanLimits& lim, double front, bool along = false) {
   const double dx = target.x - start.x, dy = target.y - start.y;
   const double len = std::hypot(dx, dy);
-  if (len <= distance + motion::kGoalTolerance) {
+  const double reach = distance + front;
+  if (len <= reach + motion::kGoalTolerance) {
     Plan stay;
     stay.goal = start;
     return stay;
   }
-  const double bearing = std::atan2(dy, dx);
-  const double gx = target.x - distance * std::cos(bearing),
-               gy = target.y - distance * std::sin(bearing);
+  const double bearing = along ? target.h : std::atan2(dy, dx);
+  const double gx = target.x - reach * std::cos(bearing), gy = target.y - reach * std::sin(bearing);
   Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
   if (p) return p;
   return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
@@ -192,7 +219,8 @@ class Approach : public PlannedMovement {
     std::string why;
     auto target = TargetNow(ctx, env, &why);
     if (!target) return Error{fmt::format("approach: {}; the movement is refused", why)};
-    return PlanTowards(start, *target, d, SpeedSign(env), Limits(env));
+    return PlanTowards(start, target->surface, d, SpeedSign(env), Limits(env), env.FrontOffset(),
+                       target->along_heading);
   }
 };
 
@@ -212,7 +240,8 @@ class FollowTarget : public PlannedMovement {
       stay.goal = start;
       return stay;
     }
-    return PlanTowards(start, *target, distance_, SpeedSign(env), Limits(env));
+    return PlanTowards(start, target->surface, distance_, SpeedSign(env), Limits(env),
+                       env.FrontOffset());
   }
   bool OpenEnded() const override { return true; }
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
@@ -222,7 +251,8 @@ class FollowTarget : public PlannedMovement {
     std::string why;
     auto target = TargetNow(ctx, env, &why);
     if (!target) return std::nullopt;
-    Result<Plan> p = PlanTowards(s.pose, *target, distance_, SpeedSign(env), Limits(env));
+    Result<Plan> p = PlanTowards(s.pose, target->surface, distance_, SpeedSign(env), Limits(env),
+                                 env.FrontOffset());
     if (!p) return std::nullopt;
     return std::move(*p);
   }

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hal/body.h"
+#include "runtime/commands/scan_objects.h"
+
 namespace ilmr::runtime {
 
 std::string RefusalNote(DiagId id, const std::string& message) {
@@ -18,7 +21,7 @@ RuntimeEnv* EnvOf(CommandContext& ctx) {
 }
 
 RuntimeEnv::RuntimeEnv(hal::Hal& hal, const RobotModel& model)
-    : hal_(hal), model_(model), speed_(model.default_speed) {}
+    : hal_(hal), model_(model), speed_(model.default_speed), speed_cap_(model.max_speed) {}
 
 motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
   motion::FollowerConfig c = motion::FollowerConfigFrom(model_);
@@ -198,6 +201,92 @@ std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, Sens
     if (!match) continue;
     const hal::Pose& r = last_odo_->pose;
     return motion::Pose2{t.x, t.y, std::atan2(t.y - r.y, t.x - r.x)};
+  }
+  return std::nullopt;
+}
+
+double RuntimeEnv::FrontOffset() const {
+  return hal::FrontOffset(model_);
+}
+
+std::optional<motion::Point2> RuntimeEnv::Front() const {
+  if (!last_odo_) return std::nullopt;
+  const hal::Pose& r = last_odo_->pose;
+  const double f = FrontOffset();
+  return motion::Point2{r.x + f * std::cos(r.h), r.y + f * std::sin(r.h)};
+}
+
+namespace {
+template <typename T>
+bool ReadFault(const hal::SensorRead<T>& r, std::string_view sensor, SensorFault* fault) {
+  if (r.status != hal::ReadStatus::Stale && r.status != hal::ReadStatus::NonFinite) return false;
+  const bool stale = r.status == hal::ReadStatus::Stale;
+  const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
+  if (fault != nullptr) {
+    fault->id = id;
+    fault->message =
+        stale ? Refusal(id, sensor, fmt::format("{:.2f}", r.age)) : Refusal(id, sensor);
+  }
+  return true;
+}
+}  // namespace
+
+std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view sensor,
+                                                              std::string_view object,
+                                                              SensorFault* fault,
+                                                              std::string* why) {
+  const ObjectSpec* spec = model_.FindObject(object);
+  auto front = Front();
+  if (sensor == "camera") {
+    const auto seen = hal_.ReadTargets();
+    if (ReadFault(seen, "camera", fault)) {
+      BeginStop();
+      return std::nullopt;
+    }
+    if (!seen.ok() || !front || !last_odo_) return std::nullopt;
+    for (const hal::TargetSighting& t : seen.value()) {
+      const bool match = t.color == object ||
+                         (spec != nullptr && !spec->params.empty() && spec->params[0] == t.color);
+      if (!match) continue;
+      const double dx = t.x - front->x, dy = t.y - front->y;
+      const double d = std::hypot(dx, dy);
+      const double rad = t.width / 2;
+      const double k = d > 1e-9 ? std::max(0.0, d - rad) / d : 0;
+      const hal::Pose& r = last_odo_->pose;
+      const motion::Point2 surf{front->x + k * dx, front->y + k * dy};
+      return ObjectFix{{surf.x, surf.y, std::atan2(surf.y - r.y, surf.x - r.x)},
+                       t.width,
+                       std::max(0.0, d - rad)};
+    }
+    return std::nullopt;
+  }
+  // The scanner: the object's size from the model.
+  std::optional<ObjectSize> size;
+  if (spec != nullptr) size = ObjectSizeOf(*spec);
+  if (!size) {
+    if (why != nullptr) {
+      *why = spec == nullptr
+                 ? fmt::format("the robot model has no object `{}` in [OBJECTS]", object)
+                 : fmt::format(
+                       "`{}` is described by colour, which the scanner cannot see; use "
+                       "findtarget(camera,{})",
+                       object, object);
+    }
+    return std::nullopt;
+  }
+  const auto scan = hal_.ReadScan();
+  if (ReadFault(scan, "scanner", fault)) {
+    BeginStop();
+    return std::nullopt;
+  }
+  if (!scan.ok() || !front || !last_odo_) return std::nullopt;
+  for (const ScanObject& o : FindScanObjects(scan.value(), model_.scanner_noise)) {
+    if (!MatchesObject(o, object, *size)) continue;
+    const hal::Pose& r = last_odo_->pose;
+    (void)r;
+    return ObjectFix{{o.surface.x, o.surface.y, o.facing},
+                     o.width,
+                     motion::Distance(front->x, front->y, o.surface.x, o.surface.y)};
   }
   return std::nullopt;
 }

@@ -10,6 +10,7 @@
 // Tick() once per VM tick, after Vm::Tick() and before the robot advances.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <map>
@@ -58,7 +59,12 @@ class RuntimeEnv : public CommandEnv {
   void Tick();
 
   // ---- speed ----
-  double Speed() const { return speed_; }
+  // The set speed, within the vehicle's current mode's limit (movemode).
+  double Speed() const { return std::clamp(speed_, -speed_cap_, speed_cap_); }
+  double SetSpeedValue() const { return speed_; }
+  // movemode: the robot reported a new speed limit for its mode.
+  void SetSpeedCap(double cap) { speed_cap_ = cap; }
+  double SpeedCap() const { return speed_cap_; }
   void SetSpeed(double v) { speed_ = v; }
   void SetSpeedAfterMovement(double v) { pending_speed_ = v; }
   // A movement ended (done, linked or halted): `speed(v,w)` takes effect.
@@ -100,6 +106,27 @@ class RuntimeEnv : public CommandEnv {
   // whose colour is the object's name or its first parameter. Position in
   // the dead-reckoning frame, heading the bearing from the robot to it.
   std::optional<motion::Pose2> SeeObject(std::string_view object, SensorFault* fault);
+
+  // An object of the model found by `sensor` (scanner: by its shape and
+  // size, scan_objects.h; camera: by its colour), measured from the robot's
+  // front: `surface` is the point of its surface facing the robot — its
+  // heading the direction into the object across that face (scanner: the
+  // face's inward normal; camera: the bearing from the robot) — and
+  // `distance` front to surface.
+  struct ObjectFix {
+    motion::Pose2 surface;
+    double width = 0;
+    double distance = 0;
+  };
+  // nullopt when not in view; `fault` set for a stale or non-finite
+  // reading, `why` when the sensor cannot see such an object at all.
+  std::optional<ObjectFix> LocateObject(std::string_view sensor, std::string_view object,
+                                        SensorFault* fault, std::string* why);
+  // The front of the body ahead of the reference point (hal/body.h).
+  double FrontOffset() const;
+  // The robot's front centre now (dead-reckoning frame), or nullopt before
+  // the first odometry.
+  std::optional<motion::Point2> Front() const;
 
   // ---- paths and positions ----
   void StartRecording(std::string name);
@@ -157,6 +184,7 @@ class RuntimeEnv : public CommandEnv {
   hal::Hal& hal_;
   RobotModel model_;
   double speed_;
+  double speed_cap_;
   std::optional<double> pending_speed_;
   bool use_goalpos_ = false;
   std::optional<motion::Pose2> last_goal_;

@@ -47,12 +47,14 @@ struct Rig {
   std::vector<double> commanded;  // the HAL's drive speed after each tick
 
   explicit Rig(const std::string& source, const std::string& robot = "moro",
-               const std::string& world = "open", uint64_t seed = 1) {
+               const std::string& world = "open", uint64_t seed = 1,
+               std::vector<std::string> skill_dirs = {}) {
     model = Robot(robot);
     SourceManager sm;
     DiagnosticEngine diags;
     CompileOptions opts;
     opts.robot = robot;
+    opts.skill_dirs = std::move(skill_dirs);
     auto p = CompileSource(sm.Add("task.ilmr", source), opts, sm, diags);
     for (const auto& d : diags.All()) ADD_FAILURE() << FormatText(sm, d);
     if (p) program = *p;

@@ -4,3 +4,8 @@ ilmr_add_test_suite(run ilmr_run_session)
 if(TARGET run_tests)
   add_dependencies(run_tests ilmr-run)
 endif()
+# The seed examples' test reads the VM's JSON-lines trace.
+find_package(nlohmann_json 3 REQUIRED)
+if(TARGET run_tests)
+  target_link_libraries(run_tests PRIVATE nlohmann_json::nlohmann_json)
+endif()

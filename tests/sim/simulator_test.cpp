@@ -47,7 +47,7 @@ TEST(Simulator, TimeIsVirtualAndStepped) {
 }
 
 TEST(Simulator, ReadingsArriveAtTheirRates) {
-  Simulator sim(BundledWorld("open"), Robot("moro"), {.seed = 1});
+  Simulator sim(BundledWorld("open"), Robot("moro"), {.seed = 1, .fix_startup = 0});
   sim.Advance(0.05);
   EXPECT_DOUBLE_EQ(sim.LatestOdometry()->stamp, 0);
   sim.Advance(0.05);
@@ -56,6 +56,15 @@ TEST(Simulator, ReadingsArriveAtTheirRates) {
   sim.Advance(0.4);
   EXPECT_NEAR(sim.LatestFix()->stamp, 0.5, 1e-12);   // 2 Hz
   EXPECT_NEAR(sim.LatestScan()->stamp, 0.4, 1e-12);  // 5 Hz
+}
+
+TEST(Simulator, TheFirstNavigationFixComesAfterTheStartup) {
+  Simulator sim(BundledWorld("open"), Robot("moro"), {.seed = 1});
+  sim.Advance(0.95);
+  EXPECT_FALSE(sim.LatestFix().has_value());
+  sim.Advance(0.1);
+  ASSERT_TRUE(sim.LatestFix().has_value());
+  EXPECT_NEAR(sim.LatestFix()->stamp, sim.Config().fix_startup, 1e-12);
 }
 
 TEST(Simulator, DeadReckoningDriftsAndFixesCorrectIt) {
@@ -130,7 +139,7 @@ TEST(Simulator, BatteryDrainsWithDistanceAndTime) {
 TEST(Simulator, LowBatteryAndCharging) {
   SimConfig cfg{.seed = 1};
   cfg.battery_per_s = 1.0;
-  Simulator sim(Text("start 0 0 0\ncharger 0 0 0\n"), Robot("moro"), cfg);
+  Simulator sim(Text("start 0 0 0\ncharger 1.06 0 180\n"), Robot("moro"), cfg);
   sim.SetDrive({0.3, 0});
   sim.Advance(4);
   bool low = false;
@@ -138,14 +147,15 @@ TEST(Simulator, LowBatteryAndCharging) {
   EXPECT_TRUE(low);
   // Back on the charger and standing still, it charges.
   cfg.battery_per_s = 0;
-  Simulator dock(Text("start 0 0 0\ncharger 0 0 0\n"), Robot("moro"), cfg);
+  Simulator dock(Text("start 0 0 0\ncharger 1.06 0 180\n"), Robot("moro"), cfg);
   dock.Advance(1);
   EXPECT_TRUE(dock.LatestBattery()->value.charging);
   EXPECT_EQ(dock.Events().back().kind, SimEvent::Kind::Charging);
 }
 
 TEST(Simulator, RequestsAreAcknowledgedLater) {
-  Simulator sim(BundledWorld("open"), Robot("workpartner"), {.seed = 1});
+  // A box just in front of Workpartner's front (0.55 m ahead of its front axle).
+  Simulator sim(Text("start 0 0 0\nbox 1.3 0 0.4 0.4\n"), Robot("workpartner"), {.seed = 1});
   hal::Request r{hal::RequestKind::Manipulate, "take", 0, {}, {}, {}};
   sim.Submit(7, r);
   EXPECT_FALSE(sim.TakeAck(7).has_value());

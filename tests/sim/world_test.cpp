@@ -16,10 +16,14 @@ using testing::WorldFromText;
 
 TEST(World, BundledNames) {
   const auto names = BundledWorldNames();
-  ASSERT_EQ(names.size(), 3u);
-  EXPECT_EQ(names[0], "office");
-  EXPECT_EQ(names[1], "open");
-  EXPECT_EQ(names[2], "yard");
+  ASSERT_EQ(names.size(), 7u);
+  EXPECT_EQ(names[0], "boxroom");
+  EXPECT_EQ(names[1], "corridor");
+  EXPECT_EQ(names[2], "dock");
+  EXPECT_EQ(names[3], "hall");
+  EXPECT_EQ(names[4], "office");
+  EXPECT_EQ(names[5], "open");
+  EXPECT_EQ(names[6], "yard");
 }
 
 TEST(World, OpenIsEmpty) {

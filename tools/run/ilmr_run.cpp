@@ -19,6 +19,7 @@
 #include <iostream>
 
 #include "tools/live/live_host.h"
+#include "simulator/world.h"
 #include "tools/run/run_session.h"
 
 namespace {
@@ -43,9 +44,13 @@ int main(int argc, char** argv) {
       "--robot", opts.robot,
       "robot model: moro, workpartner, diffdrive or a ROBO.INI file; default: the task's "
       "`// robot: NAME` comment, else moro");
+  std::string bundled;
+  for (std::string_view w : ilmr::sim::BundledWorldNames())
+    bundled += (bundled.empty() ? "" : ", ") + std::string(w);
   app.add_option("--world", opts.world,
-                 "world: open, office, yard or a .world file; default: the task's `// world: NAME` "
-                 "comment, else open");
+                 "world: " + bundled +
+                     ", a .world file or a ROS map_server map (.yaml); default: the task's "
+                     "`// world: NAME` comment, else open");
   app.add_option("--skills", opts.skill_dirs,
                  "a folder of skill files to load after stdlib_skills/; repeatable")
       ->allow_extra_args(false);

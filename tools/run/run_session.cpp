@@ -303,6 +303,9 @@ RunSummary Session::Run(std::ostream& err) {
   s.commands_failed = sink_->failed;
   s.notes = sink_->notes;
   s.unfired_guards = sink_->unfired;
+  s.sim_events = sim_.Events();
+  for (const sim::Rect& b : sim_.GetWorld().boxes) s.boxes.push_back(b.center);
+  s.boxes_carried = sim_.CarriedBoxes().size();
   if (s.collisions > 0) {
     s.why = "collision";
     for (const auto& e : sim_.Events()) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hal/hal.h"
+#include "simulator/simulator.h"
 
 namespace ilmr::tools {
 
@@ -49,6 +50,12 @@ struct RunSummary {
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
   std::vector<std::string> notes;  // command notes, `line:col cmd: text`
   std::vector<std::string> unfired_guards;
+  // What the simulator saw: its events (collisions, low battery, charging),
+  // the boxes standing in the world at the end (centres, world frame) and
+  // how many the robot carries.
+  std::vector<sim::SimEvent> sim_events;
+  std::vector<sim::Vec2> boxes;
+  size_t boxes_carried = 0;
 };
 
 // `// world: NAME` in the leading comment lines of a task, or empty

@@ -1,0 +1,132 @@
+// The seed's tasks end to end (issue 8 item 7): each example of examples/
+// runs in ilmr-run's session (RunTask, the code path of the tool) in the
+// world its directive names, and the test asserts what the seed describes —
+// the outcome and its key figure — not just the exit code. The seed's own
+// figures are quoted beside each bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tools/run/run_session.h"
+
+namespace ilmr::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDeg = 180.0 / 3.141592653589793;
+
+std::string Example(const std::string& name) {
+  return std::string(ILMR_SOURCE_DIR) + "/examples/" + name;
+}
+
+fs::path Temp(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("ilmr_seed_examples_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+struct ExampleRun {
+  RunSummary s;
+  std::vector<nlohmann::json> events;      // the VM's trace (--events)
+  std::vector<std::vector<double>> trace;  // t,x,y,h,v,curvature,... per tick (--trace)
+};
+
+ExampleRun RunExample(const std::string& name) {
+  RunOptions o;
+  o.task = Example(name);
+  o.events_jsonl = Temp(name + ".jsonl").string();
+  o.trace_csv = Temp(name + ".csv").string();
+  std::ostringstream err;
+  ExampleRun r;
+  r.s = RunTask(o, err);
+  EXPECT_TRUE(r.s.loaded) << err.str();
+  std::ifstream ev(o.events_jsonl);
+  for (std::string line; std::getline(ev, line);) r.events.push_back(nlohmann::json::parse(line));
+  std::ifstream tr(o.trace_csv);
+  std::string line;
+  std::getline(tr, line);  // header
+  while (std::getline(tr, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) {
+      row.push_back(cell.empty() || cell == "nan" ? std::nan("") : std::stod(cell));
+    }
+    r.trace.push_back(std::move(row));
+  }
+  return r;
+}
+
+int Started(const ExampleRun& r, const std::string& command) {
+  int n = 0;
+  for (const auto& e : r.events) {
+    if (e.value("event", "") == "command_started" && e.value("subject", "") == command) ++n;
+  }
+  return n;
+}
+
+std::string Why(const ExampleRun& r) {
+  std::string out = r.s.why;
+  for (const auto& n : r.s.notes) out += "\n  " + n;
+  return out;
+}
+
+// Test 1 (5.6.1, Table 10): turn(d=90,c=0.6) on MoRo; the seed's maximum
+// deviation over 8 trials was 0.08 m.
+TEST(SeedExamples, Test1TurnTracksWithinTheSeedsBound) {
+  ExampleRun r = RunExample("test1_turn.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_LE(r.s.max_deviation, 0.08);
+  EXPECT_NEAR(r.s.final_pose.x, 1 / 0.6, 0.15);
+  EXPECT_NEAR(r.s.final_pose.y, 1 / 0.6, 0.15);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 8);
+  RecordProperty("max_deviation_m", std::to_string(r.s.max_deviation));
+}
+
+// Test 3 (5.6.2, Table 12): followwall(left,1) from 2 m beside the wall;
+// the seed reached the desired distance within three metres and then kept
+// it within 0.02–0.05 m.
+TEST(SeedExamples, Test3FollowwallReachesTheDistanceWithinThreeMetres) {
+  ExampleRun r = RunExample("test3_followwall.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  ASSERT_FALSE(r.trace.empty());
+  double worst = 0;
+  for (const auto& row : r.trace) {
+    const double x = row[1], y = row[2];
+    // The wall is at y = 2: 1 m from it is y = 1.
+    if (x > 3.5 && x < 12) worst = std::max(worst, std::abs(y - 1.0));
+  }
+  EXPECT_LT(worst, 0.1) << "deviation from 1 m after 3 m of driving";
+  EXPECT_GT(r.s.final_pose.x, 11);
+  RecordProperty("deviation_after_3m_m", std::to_string(worst));
+}
+
+// 5.6.7 on the diffdrive robot: a box found by the scanner's shapes, taken
+// onto the robot (it leaves the world) and carried to the charger, where the
+// robot docks (Go_Charger) and charges.
+TEST(SeedExamples, TakeBoxCarriesTheBoxAndDocks) {
+  ExampleRun r = RunExample("take_box.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.boxes_carried, 1u);
+  EXPECT_TRUE(r.s.boxes.empty());
+  EXPECT_EQ(Started(r, "manipulate"), 1);
+  bool charging = false;
+  for (const auto& e : r.s.sim_events) charging |= e.kind == sim::SimEvent::Kind::Charging;
+  EXPECT_TRUE(charging);
+  // Docked square to the charger's face at (9.7, 2.5): the front (0.225 m
+  // ahead of the axle) 0.1 m from it, facing it.
+  EXPECT_NEAR(r.s.final_pose.x, 9.7 - 0.225 - 0.1, 0.1);
+  EXPECT_NEAR(r.s.final_pose.y, 2.5, 0.1);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 0, 10);
+}
+
+}  // namespace
+}  // namespace ilmr::tools
