@@ -66,6 +66,8 @@ constexpr ParameterSpec kParameters[] = {
      "smallest road clearance bodypose(rc=…) may ask"},
     {"clearance_max", "", &M::clearance_max, "m", 0, 10,
      "largest road clearance bodypose(rc=…) may ask"},
+    {"stall_timeout", "", &M::stall_timeout, "s", 0.1, 86400,
+     "a movement held longer than this (obstacle avoidance, a missing reading) fails with a note"},
 };
 
 std::string Lower(std::string_view s) {

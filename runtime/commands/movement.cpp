@@ -1,8 +1,11 @@
 // The shared life of a movement command (see movement.h).
 #include "runtime/commands/movement.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace ilmr::runtime {
 
@@ -38,6 +41,7 @@ void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv
   follower_.emplace(std::move(plan), cfg, std::abs(initial_speed), env.Hal().LastDrive().curvature);
   follower_->SetSpeed(std::abs(env.Speed()));
   stepped_ = false;
+  replanned_ = true;
   env.TakeMotion(this);
   next_control_ = env.Now();
 }
@@ -88,7 +92,15 @@ CommandStatus PlannedMovement::Tick(CommandContext& ctx) {
     SensorFault fault;
     auto s = env->ReadState(&fault);
     if (!fault.message.empty()) return Fail(ctx, *env, fault.message);
-    return s ? Begin(ctx, *env, *s) : CommandStatus::Running;
+    if (s) return Begin(ctx, *env, *s);
+    if (waiting_since_ < 0) waiting_since_ = env->Now();
+    if (env->Now() - waiting_since_ >= env->Model().stall_timeout) {
+      return Fail(
+          ctx, *env,
+          Refusal(DiagId::RunMovementStalled, fmt::format("{:.1f}", env->Now() - waiting_since_),
+                  "a missing odometry reading"));
+    }
+    return CommandStatus::Running;
   }
   if (env->Now() + 1e-9 < next_control_) return CommandStatus::Running;
   next_control_ = env->Now() + kControlPeriod;
@@ -103,21 +115,31 @@ void PlannedMovement::UpdateDistance(CommandContext& ctx, RuntimeEnv& env) {
   ctx.SetValue(travelled_);
 }
 
-// The obstacle check of obsavoid: stop in front, go on when the way is free.
-bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s) {
-  const auto& segs = follower_->plan().segments;
-  const int dir =
-      segs.empty() ? 1 : segs[std::min(follower_->segment(), segs.size() - 1)].direction;
-  const bool obstacle = env.ObstacleAhead(dir);
-  if (obstacle && !blocked_) {
-    blocked_ = true;
-    ctx.Note("obstacle within the security distance ahead; stopping until the way is free");
-    env.BeginStop();
-  } else if (!obstacle && blocked_) {
-    blocked_ = false;
-    Follow(follower_->Rest(), s.speed, env);
+// Obstacle avoidance (RuntimeEnv::Subsume) may suppress this movement's
+// output: while it drives around an obstacle or holds the robot the movement
+// waits; when it hands back, the movement re-plans from where the robot
+// stands back to the rest of its path.
+bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s,
+                              CommandStatus* status) {
+  const RuntimeEnv::Subsumed g = env.Subsume(this, s, *follower_, std::exchange(replanned_, false));
+  using Kind = RuntimeEnv::Subsumed::Kind;
+  if (g.kind == Kind::Fail) {
+    *status = Fail(ctx, env, g.note);
+    return true;
   }
-  return blocked_;
+  if (!g.note.empty()) ctx.Note(g.note);
+  if (g.kind == Kind::Held) return true;
+  if (g.kind == Kind::Rejoin) {
+    Result<motion::Plan> back =
+        motion::RejoinPlan(s.pose, follower_->Rest(), SpeedSign(env), Limits(env));
+    if (!back) {
+      *status = Fail(ctx, env, back.error());
+      return true;
+    }
+    env.AddPlan(*back);
+    Follow(std::move(*back), s.speed, env);
+  }
+  return false;
 }
 
 CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env) {
@@ -131,7 +153,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
     env.AddPlan(*p);
     Follow(std::move(*p), s->speed, env);
   }
-  if (Blocked(ctx, env, *s)) return CommandStatus::Running;
+  if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) return st;
   if (!env.OwnsMotion(this)) env.TakeMotion(this);
   follower_->SetSpeed(std::abs(env.Speed()));
   const motion::MotionCommand cmd = follower_->Tick(*s);

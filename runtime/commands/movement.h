@@ -70,7 +70,8 @@ class PlannedMovement : public MovementCommand {
   CommandStatus Finish(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s);
   void Follow(motion::Plan plan, double initial_speed, RuntimeEnv& env);
   void UpdateDistance(CommandContext& ctx, RuntimeEnv& env);
-  bool Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s);
+  bool Blocked(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s,
+               CommandStatus* status);
 
   std::optional<motion::PathFollower> follower_;
   std::optional<motion::Plan> link_plan_;  // planned in CanLinkFrom
@@ -83,7 +84,8 @@ class PlannedMovement : public MovementCommand {
   double max_deviation_ = 0;
   bool stepped_ = false;  // the follower ran at least one period
   bool suspended_ = false;
-  bool blocked_ = false;
+  bool replanned_ = false;     // a new plan since the last obstacle check
+  double waiting_since_ = -1;  // waiting for a first odometry reading since
   bool halted_ = false;
 };
 

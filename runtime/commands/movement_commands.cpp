@@ -6,11 +6,14 @@
 // diagnostics (RunCurvatureAboveMax), before anything moves.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "runtime/avoidance.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/movement.h"
+#include "runtime/commands/scan_features.h"
 
 namespace ilmr::runtime {
 namespace {
@@ -20,7 +23,10 @@ using motion::Pose2;
 
 // turn(left|right): a quarter turn at this fraction of the maximum curvature.
 constexpr double kSideTurnCurvatureFraction = 0.9;
-constexpr double kSideTurnAngle = 90;  // deg
+// turn(left|right) looks this far ahead for room (m) and gives up after
+// searching this far (m).
+constexpr double kTurnLookAhead = 6.0;
+constexpr double kMaxTurnSearch = 20.0;
 // followtarget: re-plan towards the target this often (s).
 constexpr double kFollowTargetReplan = 0.5;
 
@@ -56,7 +62,7 @@ Result<Pose2> VariableGoal(const CommandContext& ctx, uint8_t param) {
   return *p;
 }
 
-// turn(d=angle, c=curvature) | turn(left|right) | turn(variable)
+// turn(d=angle, c=curvature) | turn(variable) (turn(left|right): SideTurn)
 class Turn : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
@@ -70,11 +76,6 @@ class Turn : public PlannedMovement {
         }
         return motion::PlanTurn(start, d, c, SpeedSign(env), Limits(env));
       }
-      case 1: {
-        const double angle = WordArg(ctx, 0) == "right" ? -kSideTurnAngle : kSideTurnAngle;
-        return motion::PlanTurn(start, angle, kSideTurnCurvatureFraction * cmax, SpeedSign(env),
-                                Limits(env));
-      }
       default: {
         Result<Pose2> goal = VariableGoal(ctx, 0);
         if (!goal) return Error{goal.error()};
@@ -83,6 +84,112 @@ class Turn : public PlannedMovement {
       }
     }
   }
+};
+
+// turn(left|right) (seed 4.5.3, Test 2): over the scanner. Where there is
+// room to the side it turns at once (a quarter turn at 0.9 of the maximum
+// curvature); where there is not, it keeps going straight along the wall,
+// looking at every scan, until there is, and then turns into the opening
+// (motion::PlanSideTurn). It refuses, stopping the robot, when the way
+// ahead is blocked before any room to turn, when no room is found within
+// kMaxTurnSearch metres, or without a usable scan.
+class SideTurn : public PlannedMovement {
+ protected:
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
+    side_word_ = WordArg(ctx, 0) == "right" ? "right" : "left";
+    side_ = side_word_ == "right" ? -1 : 1;
+    searched_from_ = Travelled();
+    auto scan = env.Hal().ReadScan();
+    if (!scan.ok() && scan.status != hal::ReadStatus::Pending) {
+      return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
+                           "the turn needs the scanner: " + ScanFault(scan))};
+    }
+    if (SpeedSign(env) < 0) {
+      return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
+                           "the scanner cannot look for room while reversing")};
+    }
+    if (scan.ok()) {
+      last_seq_ = scan.reading->seq;
+      if (auto p = TryTurn(start, scan.value(), env)) return std::move(*p);
+      if (!note_.empty()) return Error{note_};
+    }
+    committed_ = false;
+    return motion::PlanGoahead(start, std::nullopt, 1, Limits(env));
+  }
+  bool OpenEnded() const override { return !committed_; }
+  bool ExtendsAtEnd() const override { return !committed_; }
+
+  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,
+                             RuntimeEnv& env) override {
+    if (committed_) return std::nullopt;
+    auto scan = env.Hal().ReadScan();
+    if (!scan.ok() || scan.reading->seq == last_seq_ ||
+        env.Now() < last_look_ + motion::kCheckPeriod - 1e-9)
+      return std::nullopt;
+    last_seq_ = scan.reading->seq;
+    last_look_ = env.Now();
+    if (auto p = TryTurn(s.pose, scan.value(), env)) return std::move(*p);
+    if (note_.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
+      note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
+                      fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
+    }
+    return std::nullopt;
+  }
+
+  // A refusal found on the way, or the scanner failing, stops and fails it.
+  std::string SensorFaultNote(RuntimeEnv& env) override {
+    if (!note_.empty()) return note_;
+    if (committed_) return {};
+    auto scan = env.Hal().ReadScan();
+    if (scan.status == hal::ReadStatus::Stale || scan.status == hal::ReadStatus::NonFinite)
+      return ScanFault(scan);
+    return {};
+  }
+
+ private:
+  static std::string ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
+    if (scan.status == hal::ReadStatus::Stale)
+      return Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
+    if (scan.status == hal::ReadStatus::NonFinite)
+      return Refusal(DiagId::RunSensorNonFinite, "scanner");
+    return Refusal(DiagId::RunScanMissing);
+  }
+
+  // The turn from `pose` when the scan shows room for it; otherwise nullopt,
+  // and note_ set when the way ahead is blocked before any room.
+  std::optional<Plan> TryTurn(const Pose2& pose, const hal::LaserScan& scan, RuntimeEnv& env) {
+    const RobotModel& m = env.Model();
+    const motion::Pose2 origin{scan.origin.x, scan.origin.y, scan.origin.h};
+    motion::BodyExtent body;
+    body.front = std::clamp(motion::ToFrame(pose, origin).x + 0.05, 0.0, m.robot_length);
+    body.rear = m.robot_length - body.front;
+    const auto pts = ScanPointsInFrame(scan, {0, 0, 0});
+    const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
+    const motion::SideTurn t =
+        motion::PlanSideTurn(pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body,
+                             half, kTurnLookAhead, Limits(env));
+    if (t.plan) {
+      committed_ = true;
+      return t.plan;
+    }
+    // Room to stop (max_accel) and a margin before what blocks the way.
+    const double v = std::abs(env.Speed());
+    const double stopping = v * v / (2 * m.max_accel) + v * motion::kCheckPeriod + 0.3;
+    if (t.free_ahead < stopping + motion::kTurnStep) {
+      note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
+                      fmt::format("no room to turn {} before the way ahead is blocked {:.2f} m on",
+                                  side_word_, t.free_ahead));
+    }
+    return std::nullopt;
+  }
+
+  std::string side_word_ = "left";
+  int side_ = 1;
+  bool committed_ = true;
+  std::string note_;
+  uint64_t last_seq_ = UINT64_MAX;
+  double last_look_ = -1e9;
+  double searched_from_ = 0;
 };
 
 // gotoxy(x, y[, h][, r]) | gotoxy(variable[, r]); gotorelxy likewise, relative.
@@ -237,7 +344,8 @@ class FollowTarget : public PlannedMovement {
 std::unique_ptr<Command> MakeGoahead(const CallSite&) {
   return std::make_unique<Goahead>();
 }
-std::unique_ptr<Command> MakeTurn(const CallSite&) {
+std::unique_ptr<Command> MakeTurn(const CallSite& site) {
+  if (site.form == 1) return std::make_unique<SideTurn>();
   return std::make_unique<Turn>();
 }
 std::unique_ptr<Command> MakeGotoXY(const CallSite&) {

@@ -7,7 +7,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/commands/scan_features.h"
+
 namespace ilmr::runtime {
+
+// The body ends this far ahead of the scanner (m; the simulator mounts it
+// 5 cm inside the front).
+constexpr double kScannerToFront = 0.05;
 
 std::string RefusalNote(DiagId id, const std::string& message) {
   return fmt::format("{} [{}]", message, Info(id).name);
@@ -127,23 +133,86 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
   return motion::PredictForward({{o.pose.x, o.pose.y, o.pose.h}, o.speed, o.curvature}, age);
 }
 
-bool RuntimeEnv::ObstacleAhead(double speed) {
-  if (obsavoid_ == ObsAvoidMode::Off || std::abs(speed) < 1e-6) return false;
-  const auto scan = hal_.ReadScan();
-  if (!scan.ok()) return false;
-  // The scanner looks forwards; reversing is not watched.
-  if (speed < 0) return false;
-  const hal::LaserScan& s = scan.value();
-  const double reach = model_.bs_security;
-  const double half_width = model_.robot_width / 2 + 0.1;
-  for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
-    const double r = s.ranges[static_cast<size_t>(i)];
-    if (r >= s.max_range) continue;
-    const double a = hal::LaserScan::BeamAngle(i);
-    const double ahead = r * std::cos(a), side = r * std::sin(a);
-    if (ahead > 0 && ahead < reach && std::abs(side) < half_width) return true;
+RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::VehicleState& s,
+                                         const motion::PathFollower& follower, bool plan_changed) {
+  using Kind = Subsumed::Kind;
+  if (obsavoid_ == ObsAvoidMode::Off) {
+    avoid_owner_ = nullptr;
+    return {};
   }
-  return false;
+  if (owner != avoid_owner_) {
+    avoidance_.Reset();
+    avoid_owner_ = owner;
+    plan_changed = true;
+  }
+  motion::AvoidanceBehaviour::Config& cfg = avoidance_.Settings();
+  cfg.follower = FollowerConfig();
+  cfg.robot_width = model_.robot_width;
+  cfg.max_curvature = model_.max_curvature;
+  cfg.stall_timeout = model_.stall_timeout;
+  cfg.drive_around = obsavoid_ == ObsAvoidMode::On;
+
+  // The laser map: every new scan enters it. No usable scan is never "no
+  // obstacle" (fail closed).
+  const auto scan = hal_.ReadScan();
+  motion::ScanState state = motion::ScanState::Ok;
+  std::string why;
+  bool new_map = false;
+  switch (scan.status) {
+    case hal::ReadStatus::Pending:
+      state = motion::ScanState::Missing;
+      why = Refusal(DiagId::RunScanMissing);
+      break;
+    case hal::ReadStatus::Stale:
+      state = motion::ScanState::Stale;
+      why = Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
+      break;
+    case hal::ReadStatus::NonFinite:
+      state = motion::ScanState::NonFinite;
+      why = Refusal(DiagId::RunSensorNonFinite, "scanner");
+      break;
+    case hal::ReadStatus::Ok:
+      if (scan.reading->seq != map_seq_) {
+        map_seq_ = scan.reading->seq;
+        const hal::LaserScan& ls = scan.value();
+        const motion::Pose2 origin{ls.origin.x, ls.origin.y, ls.origin.h};
+        // The scanner sits at the front: the body reaches a little beyond it.
+        const double front = motion::ToFrame(s.pose, origin).x + kScannerToFront;
+        cfg.body.front = std::clamp(front, 0.0, model_.robot_length);
+        cfg.body.rear = model_.robot_length - cfg.body.front;
+        const auto echoes = ScanPointsInFrame(ls, {0, 0, 0});
+        avoidance_.Map().Update(echoes, origin, std::min(ls.max_range, motion::kMapRange), s.pose);
+        new_map = true;
+      }
+      break;
+  }
+  const motion::Plan rest = follower.Rest();
+  const auto d =
+      avoidance_.Step(Now(), s, rest, plan_changed, state, new_map, std::abs(speed_), why);
+  switch (d.out) {
+    case motion::AvoidanceBehaviour::Output::Pass:
+      return {Kind::Drive, d.note};
+    case motion::AvoidanceBehaviour::Output::Drive: {
+      TakeMotion(owner);
+      const hal::Verdict v = hal_.Drive(d.cmd.speed, d.cmd.curvature);
+      if (!v) {
+        BeginStop();
+        return {Kind::Fail, RefusalNote(v.id, v.reason)};
+      }
+      return {Kind::Held, d.note};
+    }
+    case motion::AvoidanceBehaviour::Output::Stop:
+      BeginStop();
+      return {Kind::Held, d.note};
+    case motion::AvoidanceBehaviour::Output::HandBack:
+      return {Kind::Rejoin, d.note};
+    case motion::AvoidanceBehaviour::Output::Fail:
+      BeginStop();
+      return {Kind::Fail,
+              Refusal(DiagId::RunMovementStalled, fmt::format("{:.1f}", avoidance_.HeldFor()),
+                      "obstacle avoidance: " + d.note)};
+  }
+  return {};
 }
 
 hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {

@@ -20,6 +20,7 @@
 
 #include "hal/hal.h"
 #include "hal/robot_model.h"
+#include "runtime/avoidance.h"
 #include "runtime/path_follower.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
@@ -92,9 +93,27 @@ class RuntimeEnv : public CommandEnv {
   // stamp to now on its speed and curvature; nullopt while none is published
   // yet. A stale or non-finite reading sets `fault` and starts the stop.
   std::optional<motion::VehicleState> ReadState(SensorFault* fault);
-  // True when an obstacle is within the security distance in the driving
-  // direction (obsavoid on/stop; always false when off or without a scan).
-  bool ObstacleAhead(double speed);
+
+  // ---- obstacle avoidance: the subsumption layer (runtime/avoidance.h) ----
+  // What the running movement does this controller period.
+  struct Subsumed {
+    enum class Kind : uint8_t {
+      Drive,   // obsavoid off or the way is free: the movement drives
+      Held,    // the behaviour drives or holds the robot: the movement waits
+      Rejoin,  // the behaviour hands back: re-plan from where the robot stands
+      Fail,    // held beyond stall_timeout: the movement fails with `note`
+    };
+    Kind kind = Kind::Drive;
+    std::string note;  // for the trace, when something changed
+  };
+  // Called by the movement `owner` every controller period before it drives,
+  // with the measured state and its follower; `plan_changed` after it
+  // (re)planned. The behaviour checks the path ahead against the laser map
+  // (fail closed: no usable scan is a controlled stop), and while it holds
+  // or drives the robot the movement's own output is suppressed.
+  Subsumed Subsume(const void* owner, const motion::VehicleState& s,
+                   const motion::PathFollower& follower, bool plan_changed);
+  const motion::AvoidanceBehaviour& Avoidance() const { return avoidance_; }
 
   // Where the camera sees an object of the model ([OBJECTS]): a sighting
   // whose colour is the object's name or its first parameter. Position in
@@ -180,6 +199,9 @@ class RuntimeEnv : public CommandEnv {
   std::optional<hal::Odometry> last_odo_;
   std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
   std::vector<motion::Plan> plans_;
+  motion::AvoidanceBehaviour avoidance_;
+  const void* avoid_owner_ = nullptr;
+  uint64_t map_seq_ = UINT64_MAX;
   ControlSample sample_;
   double max_deviation_ = 0;
   TruthProbe truth_;

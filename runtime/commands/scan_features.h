@@ -1,8 +1,10 @@
 // Features the runtime reads from a laser scan (pure functions, testable
 // without a robot): the wall beside the robot as a line (followwall), and
-// door openings — a gap of a door's width (0.8–1.2 m, the model's `door`
-// object) between two wall points, the beams between them reaching farther
-// (sensor(scanner,door,left|right), findtarget(scanner,door)).
+// door openings — two jambs a door's width apart (0.8–1.2 m, the model's
+// `door` object) in one straight wall that goes on beside both, every beam
+// between them passing through the opening (sensor(scanner,door,left|right),
+// findtarget(scanner,door)). Openings are found wherever the robot stands,
+// head-on, oblique or beside it, whatever lies behind them.
 #pragma once
 
 #include <optional>
@@ -19,8 +21,6 @@ inline constexpr double kWallSearchRange = 4.0;
 // Wall points are looked for from this far behind to this far ahead (m).
 inline constexpr double kWallBehind = 1.0;
 inline constexpr double kWallAhead = 4.0;
-// A range jump larger than this (m) starts or ends a gap.
-inline constexpr double kGapJump = 0.3;
 // Doors are reported up to this far from the robot (m).
 inline constexpr double kDoorSearchRange = 5.0;
 
@@ -43,7 +43,9 @@ std::optional<WallLine> FitWall(const std::vector<motion::Point2>& pts, int side
 struct DoorSighting {
   motion::Pose2 pose;  // centre of the opening (dead-reckoning frame), facing through it
   double width = 0;
-  int side = 0;         // +1 left of the robot, −1 right
+  // +1: in a wall along the robot's way, opening to its left (facing within
+  // 45° of its left); −1 the same to the right; 0 ahead or behind.
+  int side = 0;
   double distance = 0;  // from the robot to the centre
 };
 // The openings between `min_width` and `max_width` in the scan, as seen

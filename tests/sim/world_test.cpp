@@ -16,10 +16,12 @@ using testing::WorldFromText;
 
 TEST(World, BundledNames) {
   const auto names = BundledWorldNames();
-  ASSERT_EQ(names.size(), 3u);
-  EXPECT_EQ(names[0], "office");
-  EXPECT_EQ(names[1], "open");
-  EXPECT_EQ(names[2], "yard");
+  ASSERT_EQ(names.size(), 5u);
+  EXPECT_EQ(names[0], "boxpath");
+  EXPECT_EQ(names[1], "lcorridor");
+  EXPECT_EQ(names[2], "office");
+  EXPECT_EQ(names[3], "open");
+  EXPECT_EQ(names[4], "yard");
 }
 
 TEST(World, OpenIsEmpty) {

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "simulator/world.h"
 #include "tools/live/live_host.h"
 #include "tools/run/run_session.h"
 
@@ -43,9 +44,13 @@ int main(int argc, char** argv) {
       "--robot", opts.robot,
       "robot model: moro, workpartner, diffdrive or a ROBO.INI file; default: the task's "
       "`// robot: NAME` comment, else moro");
+  std::string worlds;
+  for (std::string_view w : ilmr::sim::BundledWorldNames())
+    worlds += fmt::format("{}{}", worlds.empty() ? "" : ", ", w);
   app.add_option("--world", opts.world,
-                 "world: open, office, yard or a .world file; default: the task's `// world: NAME` "
-                 "comment, else open");
+                 fmt::format("world: {} or a .world file; default: the task's `// world: NAME` "
+                             "comment, else open",
+                             worlds));
   app.add_option("--skills", opts.skill_dirs,
                  "a folder of skill files to load after stdlib_skills/; repeatable")
       ->allow_extra_args(false);

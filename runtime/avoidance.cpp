@@ -1,0 +1,576 @@
+// Obstacle avoidance: the map, the check area along the path, detours,
+// rejoining and the behaviour's state machine (see avoidance.h).
+#include "runtime/avoidance.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ilmr::motion {
+namespace {
+
+// A plan's reference points in driving order, arc length counted over all
+// segments.
+struct Sample {
+  double x, y, s;
+  double h = 0;  // vehicle heading
+};
+std::vector<Sample> Flatten(const Plan& plan) {
+  std::vector<Sample> out;
+  double base = 0;
+  for (const RefPath& seg : plan.segments) {
+    if (seg.points.empty()) continue;
+    const double s0 = seg.points.front().s;
+    for (const RefPoint& p : seg.points) {
+      const double s = base + p.s - s0;
+      if (!out.empty() && s - out.back().s < 1e-9 &&
+          Distance(out.back().x, out.back().y, p.x, p.y) < 1e-9)
+        continue;
+      out.push_back({p.x, p.y, s, p.h});
+    }
+    base += seg.Length();
+  }
+  return out;
+}
+
+double PlanLength(const Plan& plan) {
+  double l = 0;
+  for (const RefPath& seg : plan.segments) l += seg.Length();
+  return l;
+}
+
+// The arc length already driven of a plan a follower walks.
+double Progress(const PathFollower& f) {
+  const auto& segs = f.plan().segments;
+  double s = 0;
+  for (size_t i = 0; i < f.segment() && i < segs.size(); ++i) s += segs[i].Length();
+  return s + f.progress().s;
+}
+
+// The travel direction of the samples at index i.
+double TravelHeading(const std::vector<Sample>& pts, size_t i) {
+  const size_t a = i == 0 ? 0 : i - 1;
+  const size_t b = std::min(i + 1, pts.size() - 1);
+  return std::atan2(pts[b].y - pts[a].y, pts[b].x - pts[a].x);
+}
+
+// The index of the first sample at arc length ≥ s (the last one beyond).
+size_t IndexAt(const std::vector<Sample>& pts, double s) {
+  auto it = std::lower_bound(pts.begin(), pts.end(), s,
+                             [](const Sample& p, double v) { return p.s < v; });
+  return it == pts.end() ? pts.size() - 1 : static_cast<size_t>(it - pts.begin());
+}
+
+// The sample (point, heading) at arc length s, shifted `offset` to the left.
+Pose2 OffsetAt(const std::vector<Sample>& pts, double s, double offset) {
+  const size_t i = IndexAt(pts, s);
+  const double h = TravelHeading(pts, i);
+  return {pts[i].x - offset * std::sin(h), pts[i].y + offset * std::cos(h), h};
+}
+
+// Where map points lie relative to the plan: arc length of the projection and
+// signed lateral distance (left positive), for points within `reach`.
+struct Projected {
+  double s, lateral;
+};
+std::vector<Projected> ProjectAll(const std::vector<Sample>& pts, double from, double to,
+                                  double reach, std::span<const Point2> map) {
+  std::vector<Projected> out;
+  if (pts.size() < 2) return out;
+  for (const Point2& p : map) {
+    double best = reach, bs = 0, side = 0;
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+      const Sample &a = pts[i], &b = pts[i + 1];
+      if (b.s < from || a.s > to) continue;
+      const SegmentProjection pr = ProjectOnSegment(p.x, p.y, a.x, a.y, b.x, b.y);
+      if (pr.distance < best) {
+        best = pr.distance;
+        bs = a.s + pr.u * (b.s - a.s);
+        side = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+      }
+    }
+    if (best < reach) out.push_back({bs, side >= 0 ? best : -best});
+  }
+  return out;
+}
+
+std::optional<PathHit> FirstHitIn(const std::vector<Sample>& pts, double from, double to,
+                                  double half_width, std::span<const Point2> map) {
+  if (pts.size() < 2 || map.empty()) return std::nullopt;
+  // Only map points near the samples in [from, to] can hit.
+  double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+  for (const Sample& q : pts) {
+    if (q.s < from - 0.1 || q.s > to + 0.1) continue;
+    lx = std::min(lx, q.x);
+    ly = std::min(ly, q.y);
+    hx = std::max(hx, q.x);
+    hy = std::max(hy, q.y);
+  }
+  std::vector<Point2> near;
+  for (const Point2& p : map) {
+    if (p.x >= lx - half_width && p.x <= hx + half_width && p.y >= ly - half_width &&
+        p.y <= hy + half_width)
+      near.push_back(p);
+  }
+  if (near.empty()) return std::nullopt;
+  // Each point's foot on the path (its nearest point); a hit lies within
+  // half_width of the path with its foot inside [from, to], not beyond the
+  // path's ends.
+  std::optional<PathHit> best;
+  const size_t last = pts.size() - 2;
+  for (const Point2& p : near) {
+    double dist = std::numeric_limits<double>::max(), foot = 0;
+    bool beyond = false;
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+      const Sample &a = pts[i], &b = pts[i + 1];
+      if (b.s < from - half_width || a.s > to + half_width) continue;
+      const SegmentProjection pr = ProjectOnSegment(p.x, p.y, a.x, a.y, b.x, b.y);
+      if (pr.distance < dist) {
+        dist = pr.distance;
+        foot = a.s + pr.u * (b.s - a.s);
+        beyond = (i == 0 && pr.u <= 0) || (i == last && pr.u >= 1);
+      }
+    }
+    if (dist >= half_width || beyond || foot < from - 1e-9 || foot > to + 1e-9) continue;
+    if (!best || foot < best->s) best = PathHit{foot, p};
+  }
+  return best;
+}
+
+// The body swept along the plan: the first pose (arc length in [from, to],
+// one every kSweepStep) whose footprint — `front` ahead of and `rear` behind
+// the reference point, `half_width` either side — holds a map point. In a
+// curve this covers what the front and rear sweep outside the path.
+constexpr double kSweepStep = 0.1;
+std::optional<PathHit> SweepHit(const std::vector<Sample>& pts, double from, double to,
+                                const BodyExtent& body, double half_width,
+                                std::span<const Point2> map) {
+  if (pts.empty() || map.empty()) return std::nullopt;
+  const double reach = std::max(body.front, body.rear) + half_width;
+  double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+  for (const Sample& q : pts) {
+    if (q.s < from - 1e-9 || q.s > to + 1e-9) continue;
+    lx = std::min(lx, q.x);
+    ly = std::min(ly, q.y);
+    hx = std::max(hx, q.x);
+    hy = std::max(hy, q.y);
+  }
+  std::vector<Point2> near;
+  for (const Point2& p : map) {
+    if (p.x >= lx - reach && p.x <= hx + reach && p.y >= ly - reach && p.y <= hy + reach)
+      near.push_back(p);
+  }
+  if (near.empty()) return std::nullopt;
+  double next = from;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Sample& q = pts[i];
+    if (q.s > to + 1e-9) break;
+    const bool last = i + 1 == pts.size() || pts[i + 1].s > to + 1e-9;
+    if (q.s + 1e-9 < next && !last) continue;
+    if (q.s + 1e-9 < from) continue;
+    next = q.s + kSweepStep;
+    const double c = std::cos(q.h), sn = std::sin(q.h);
+    for (const Point2& p : near) {
+      const double dx = p.x - q.x, dy = p.y - q.y;
+      const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
+      if (ax <= body.front && ax >= -body.rear && std::abs(ay) < half_width) return PathHit{q.s, p};
+    }
+  }
+  return std::nullopt;
+}
+
+// The rest of `plan` from the point nearest to the robot on its first
+// segment (a movement's rest is from where its follower last looked).
+Plan RestFromRobot(const Plan& plan, const Pose2& robot) {
+  if (plan.segments.empty()) return plan;
+  const RefPath& seg = plan.segments.front();
+  double best = std::numeric_limits<double>::max(), bs = 0;
+  for (size_t i = 0; i + 1 < seg.points.size(); ++i) {
+    const RefPoint &a = seg.points[i], &b = seg.points[i + 1];
+    const SegmentProjection pr = ProjectOnSegment(robot.x, robot.y, a.x, a.y, b.x, b.y);
+    if (pr.distance < best) {
+      best = pr.distance;
+      bs = a.s + pr.u * (b.s - a.s);
+    }
+  }
+  Plan out;
+  out.goal = plan.goal;
+  out.reverses_first = plan.reverses_first;
+  AppendSegment(out, Tail(seg, bs));
+  for (size_t i = 1; i < plan.segments.size(); ++i) AppendSegment(out, plan.segments[i]);
+  out.goal = plan.goal;
+  return out;
+}
+
+}  // namespace
+
+CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width) {
+  CheckArea a;
+  const double radius = max_curvature > 0 ? 1.0 / max_curvature : 0;
+  a.length = std::max(radius + kCheckSpeedFactor * std::abs(speed), kCheckMinLength);
+  a.width = kCheckWidthFactor * robot_width;
+  return a;
+}
+
+void ObstacleMap::Update(std::span<const Point2> echoes, const Pose2& scanner, double range,
+                         const Pose2& robot) {
+  std::erase_if(points_, [&](const Point2& p) {
+    if (Distance(p.x, p.y, robot.x, robot.y) > kMapKeep) return true;
+    const Pose2 r = ToFrame(scanner, {p.x, p.y, 0});
+    return r.x > 0 && std::hypot(r.x, r.y) < range;  // seen again by the new scan
+  });
+  for (const Point2& e : echoes) {
+    if (!std::isfinite(e.x) || !std::isfinite(e.y)) continue;
+    if (Distance(e.x, e.y, scanner.x, scanner.y) <= kMapRange) points_.push_back(e);
+  }
+}
+
+std::optional<PathHit> FirstHit(const Plan& plan, double from, double to, double half_width,
+                                std::span<const Point2> map) {
+  return FirstHitIn(Flatten(plan), from, to, half_width, map);
+}
+
+std::optional<PathHit> CheckPath(const Plan& plan, const CheckArea& area, const BodyExtent& body,
+                                 std::span<const Point2> map) {
+  // The robot's body swept from where it stands until its front has gone
+  // area.length further (at most to the plan's end).
+  auto hit = SweepHit(Flatten(plan), 0, area.length, body, area.width / 2, map);
+  if (hit) hit->s += body.front;  // where along the path the obstacle meets the front
+  return hit;
+}
+
+std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const PathHit& hit_in,
+                                 std::span<const Point2> map, const DetourConfig& cfg) {
+  if (cfg.speed_sign < 0) return std::nullopt;  // the scanner looks forwards
+  const Plan rest = RestFromRobot(rest_in, robot);
+  if (rest.segments.empty() || rest.segments.front().direction < 0) return std::nullopt;
+  const std::vector<Sample> pts = Flatten(rest);
+  if (pts.size() < 2) return std::nullopt;
+  const double length = pts.back().s;
+  auto first = FirstHitIn(pts, 0, length, cfg.half_width, map);
+  const PathHit hit = first ? *first : hit_in;
+  // The obstacle's extent along the path: blocking points closer together
+  // than the robot's length (plus a gap) are one obstacle.
+  const double body_len = cfg.body.front + cfg.body.rear;
+  std::vector<Projected> blocking =
+      ProjectAll(pts, hit.s - 0.5, hit.s + kMaxObstacleExtent, cfg.half_width, map);
+  std::sort(blocking.begin(), blocking.end(),
+            [](const Projected& a, const Projected& b) { return a.s < b.s; });
+  double s_end = hit.s, side_sum = 0;
+  for (const Projected& b : blocking) {
+    if (b.s < hit.s - 0.5) continue;
+    if (b.s > s_end + body_len + kObstacleGap) break;
+    s_end = std::max(s_end, b.s);
+    side_sum += b.lateral;
+  }
+  const double s_a = hit.s - cfg.body.front - kDetourMargin;
+  const double s_b = s_end + cfg.body.rear + kDetourMargin;
+  // The goal lies in or right behind the obstacle: no way around it.
+  if (s_b > length - 0.05) return std::nullopt;
+  // Go round on the side away from the obstacle's blocking points first.
+  const double first_side = side_sum > 0 ? -1 : 1;
+  const int steps = static_cast<int>(std::floor(cfg.max_offset / kDetourStep + 1e-9));
+  // One candidate: a Bezier from the robot to the shifted path at arc length
+  // `join` (with reversing when `reverse`), then along it past the obstacle.
+  auto candidate = [&](double offset, double join, bool reverse) -> std::optional<Detour> {
+    const Pose2 pa = OffsetAt(pts, join, offset);
+    const Pose2 pb = OffsetAt(pts, s_b, offset);
+    Result<Plan> in =
+        PlanGotoXY(robot, pa.x, pa.y, Rad2Deg(pa.h), reverse, cfg.speed_sign, cfg.limits);
+    if (!in) return std::nullopt;
+    std::vector<Point2> along{{pa.x, pa.y}};
+    for (double s = join + 0.2; s < s_b; s += 0.2) {
+      const Pose2 q = OffsetAt(pts, s, offset);
+      along.push_back({q.x, q.y});
+    }
+    along.push_back({pb.x, pb.y});
+    RefPath mid = PolylinePath(along, 1, cfg.limits.spacing);
+    if (mid.points.size() < 2 || mid.MaxAbsCurvature() > cfg.limits.max_curvature)
+      return std::nullopt;
+    Detour d;
+    d.plan = std::move(*in);
+    d.offset = offset;
+    AppendSegment(d.plan, std::move(mid));
+    d.hand_back = PlanLength(d.plan);
+    // A straight on beyond the hand-back point, so the follower does not
+    // slow down for an end it never reaches.
+    AppendSegment(d.plan, ArcPath(pb, 0, 2.0, 1, cfg.limits.spacing));
+    d.plan.goal = rest.goal;
+    if (SweepHit(Flatten(d.plan), 0, d.hand_back, cfg.body, cfg.half_width, map))
+      return std::nullopt;
+    return d;
+  };
+  // Smallest offset first; for each, the gentlest way in that clears the
+  // obstacle (joining the shifted path beside it rather than before it when
+  // the robot is close), reversing only as the last resort.
+  for (bool reverse : {false, true}) {
+    for (int k = 1; k <= steps; ++k) {
+      for (const double side : {first_side, -first_side}) {
+        const double offset = side * k * kDetourStep;
+        if (reverse) {
+          if (auto d = candidate(offset, std::max(s_a, 0.1), true)) return d;
+          continue;
+        }
+        for (double join = std::max(s_a, 0.3); join < s_b - 0.3; join += 0.25) {
+          if (auto d = candidate(offset, join, false)) return d;
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest_in, int speed_sign,
+                        const PlanLimits& lim) {
+  if (rest_in.segments.empty()) return Error{"nothing left of the path to rejoin"};
+  const Plan rest = RestFromRobot(rest_in, robot);
+  const RefPath& seg = rest.segments.front();
+  auto with_tail = [&](Plan head, double s) {
+    AppendSegment(head, Tail(seg, s));
+    for (size_t i = 1; i < rest.segments.size(); ++i) AppendSegment(head, rest.segments[i]);
+    head.goal = rest.goal;
+    return head;
+  };
+  if (!seg.points.empty() && seg.direction == (speed_sign < 0 ? -1 : 1)) {
+    const RefPoint& p0 = seg.points.front();
+    const double dev = Distance(robot.x, robot.y, p0.x, p0.y);
+    if (dev < 0.05 && std::abs(WrapAngle(robot.h - p0.h)) < 0.1) return rest;
+    // The nearest point ahead that a Bezier within the curvature limit reaches.
+    for (double s = std::max(0.3, 1.5 * dev); s < seg.Length() - 0.05; s += 0.1) {
+      const RefPoint q = PointAt(seg, s);
+      Result<Plan> head = PlanGotoXY(robot, q.x, q.y, Rad2Deg(q.h), false, speed_sign, lim);
+      if (head) return with_tail(std::move(*head), s);
+    }
+  }
+  const Pose2& g = rest.goal;
+  if (Distance(robot.x, robot.y, g.x, g.y) < 0.05) {
+    Plan stay;
+    stay.goal = g;
+    return stay;
+  }
+  return PlanGotoXY(robot, g.x, g.y, Rad2Deg(g.h), true, speed_sign, lim);
+}
+
+SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
+                      const BodyExtent& body, double half_width, double look_ahead,
+                      const PlanLimits& lim) {
+  SideTurn out;
+  const Pose2 far = AdvanceOnArc(start, 0, look_ahead + body.front);
+  Plan ahead;
+  AppendSegment(ahead, ArcPath(start, 0, look_ahead, 1, lim.spacing));
+  ahead.goal = far;
+  auto block = SweepHit(Flatten(ahead), 0, look_ahead, body, half_width, map);
+  out.free_ahead = block ? block->s : look_ahead;
+  auto free_at = [&](double d) {
+    const Pose2 p = AdvanceOnArc(start, 0, d);
+    Plan cand;
+    RefPath arc =
+        ArcPath(p, side * std::abs(curvature), kPi / 2 / std::abs(curvature), 1, lim.spacing);
+    const Pose2 end = arc.End();
+    AppendSegment(cand, std::move(arc));
+    AppendSegment(cand, ArcPath(end, 0, kTurnExit, 1, lim.spacing));
+    // The whole body swept along the arc and the straight after it.
+    return !SweepHit(Flatten(cand), 0, cand.Length(), body, half_width, map).has_value();
+  };
+  std::optional<double> first, last;
+  bool closed = false;  // the free stretch ended (blocked, or long enough)
+  for (double d = 0; d <= out.free_ahead + 1e-9; d += kTurnStep) {
+    const bool ok = free_at(d);
+    if (ok && !first) first = d;
+    if (ok) last = d;
+    if (first && (!ok || d - *first >= kTurnOpening)) {
+      closed = true;
+      break;
+    }
+  }
+  if (!first) return out;
+  // A stretch that runs on to the edge of what the scan shows may go on
+  // beyond it: wait until its end is in view (unless the way ahead is
+  // blocked there, or there is room at once).
+  if (!closed && *first > 0 && out.free_ahead >= look_ahead - 1e-9) return out;
+  out.turn_at = *first < kTurnStep / 2 ? 0 : (*first + *last) / 2;
+  Plan plan;
+  const Pose2 p = AdvanceOnArc(start, 0, out.turn_at);
+  if (out.turn_at > 0) AppendSegment(plan, ArcPath(start, 0, out.turn_at, 1, lim.spacing));
+  RefPath arc =
+      ArcPath(p, side * std::abs(curvature), kPi / 2 / std::abs(curvature), 1, lim.spacing);
+  plan.goal = arc.End();
+  AppendSegment(plan, std::move(arc));
+  out.plan = std::move(plan);
+  return out;
+}
+
+// ---- the behaviour -------------------------------------------------------
+
+std::string_view AvoidStateName(AvoidanceBehaviour::State s) {
+  switch (s) {
+    case AvoidanceBehaviour::State::Watching:
+      return "watching";
+    case AvoidanceBehaviour::State::Avoiding:
+      return "avoiding";
+    case AvoidanceBehaviour::State::Holding:
+      return "holding";
+    case AvoidanceBehaviour::State::Waiting:
+      return "waiting";
+  }
+  return "?";
+}
+
+void AvoidanceBehaviour::Reset() {
+  state_ = State::Watching;
+  follower_.reset();
+  held_total_ = 0;
+  free_since_ = 0;
+  last_step_ = -1e9;
+  last_check_ = -1e9;
+  reason_.clear();
+  fault_ = false;
+}
+
+CheckArea AvoidanceBehaviour::Area(double speed) const {
+  return CheckAreaFor(cfg_.max_curvature, speed, cfg_.robot_width);
+}
+
+DetourConfig AvoidanceBehaviour::DetourCfg() const {
+  DetourConfig d;
+  d.body = cfg_.body;
+  d.half_width = Area(0).width / 2;
+  d.limits = cfg_.follower.plan;
+  // Margin for the controller: detours use at most 0.8 of the curvature.
+  d.limits.max_curvature *= 0.8;
+  return d;
+}
+
+AvoidanceBehaviour::Decision AvoidanceBehaviour::Hold(std::string note) {
+  Decision d{Output::Stop, {}, {}};
+  follower_.reset();
+  if (state_ != State::Holding || note != reason_) d.note = note;
+  state_ = State::Holding;
+  reason_ = std::move(note);
+  return d;
+}
+
+AvoidanceBehaviour::Decision AvoidanceBehaviour::StartDetour(const VehicleState& s,
+                                                             const Plan& rest, const PathHit& hit,
+                                                             double set_speed) {
+  DetourConfig dc = DetourCfg();
+  dc.speed_sign = 1;
+  auto detour = PlanDetour(s.pose, rest, hit, map_.Points(), dc);
+  if (!detour) return {Output::Stop, {}, {}};
+  FollowerConfig fc = cfg_.follower;
+  fc.open_ended = false;
+  follower_.emplace(std::move(detour->plan), fc, std::abs(s.speed));
+  follower_->SetSpeed(set_speed);
+  hand_back_ = detour->hand_back;
+  state_ = State::Avoiding;
+  reason_.clear();
+  Decision d{Output::Drive, follower_->Tick(s), {}};
+  d.note = fmt::format(
+      "obstacle {:.2f} m ahead on the path; obstacle avoidance drives around it {:.2f} m to the {}",
+      std::max(0.0, hit.s - cfg_.body.front), std::abs(detour->offset),
+      detour->offset > 0 ? "left" : "right");
+  return d;
+}
+
+AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleState& s,
+                                                      const Plan& rest, bool plan_changed,
+                                                      ScanState scan, bool new_map,
+                                                      double set_speed,
+                                                      const std::string& scan_note) {
+  const double dt = std::clamp(now - last_step_, 0.0, 0.5);
+  // A gap in the calls: the movement was stopped and continued, or is new.
+  if (now - last_step_ > 0.5) {
+    follower_.reset();
+    if (state_ == State::Avoiding) state_ = State::Watching;
+    plan_changed = true;
+  }
+  last_step_ = now;
+  if (state_ == State::Holding || state_ == State::Waiting) held_total_ += dt;
+  auto stall = [&](Decision d) {
+    if (held_total_ + 1e-9 < cfg_.stall_timeout) return d;
+    return Decision{Output::Fail, {}, reason_};
+  };
+  if (scan != ScanState::Ok) {
+    fault_ = true;
+    return stall(Hold(scan_note));
+  }
+  const bool due =
+      plan_changed || fault_ || (new_map && now - last_check_ >= cfg_.check_period - 1e-9);
+  fault_ = false;
+  if (due) last_check_ = now;
+  const double v = std::max(std::abs(s.speed), set_speed);
+  switch (state_) {
+    case State::Watching: {
+      // Two seconds of driving freely end a stall.
+      if (now - free_since_ > 2.0) held_total_ = 0;
+      if (!due) return {};
+      auto hit = CheckPath(rest, Area(v), cfg_.body, map_.Points());
+      if (!hit) return {};
+      if (cfg_.drive_around) {
+        Decision d = StartDetour(s, rest, *hit, set_speed);
+        if (d.out == Output::Drive) return d;
+      }
+      return stall(
+          Hold(fmt::format("obstacle {:.2f} m ahead on the path; stopping until the way is free{}",
+                           std::max(0.0, hit->s - cfg_.body.front),
+                           cfg_.drive_around ? " (no way around it)" : "")));
+    }
+    case State::Avoiding: {
+      if (due) {
+        const Plan ahead = follower_->Rest();
+        if (auto hit = CheckPath(ahead, Area(v), cfg_.body, map_.Points())) {
+          return stall(Hold(fmt::format(
+              "obstacle {:.2f} m ahead on the way around; stopping until the way is free",
+              std::max(0.0, hit->s - cfg_.body.front))));
+        }
+      }
+      follower_->SetSpeed(set_speed);
+      Decision d{Output::Drive, follower_->Tick(s), {}};
+      if (follower_->status() == FollowStatus::Failed) {
+        return stall(Hold("the way around the obstacle was lost: " + follower_->failure()));
+      }
+      if (Progress(*follower_) >= hand_back_) {
+        follower_.reset();
+        state_ = State::Watching;
+        free_since_ = now;
+        return {Output::HandBack, {}, "obstacle passed; the movement rejoins its path"};
+      }
+      return d;
+    }
+    case State::Holding: {
+      Decision d{Output::Stop, {}, {}};
+      if (due) {
+        const Plan here = RestFromRobot(rest, s.pose);
+        auto hit = CheckPath(here, Area(v), cfg_.body, map_.Points());
+        if (!hit) {
+          state_ = State::Waiting;
+          free_since_ = now;
+          d.note =
+              fmt::format("the way is free; the movement goes on after a {:.1f} s security wait",
+                          cfg_.security_wait);
+        } else if (cfg_.drive_around && std::abs(s.speed) < 0.02) {
+          Decision det = StartDetour(s, here, *hit, set_speed);
+          if (det.out == Output::Drive) return det;
+        }
+      }
+      return stall(d);
+    }
+    case State::Waiting: {
+      if (due && CheckPath(RestFromRobot(rest, s.pose), Area(v), cfg_.body, map_.Points())) {
+        state_ = State::Holding;
+        return stall({Output::Stop, {}, "the way is blocked again; waiting"});
+      }
+      if (now - free_since_ + 1e-9 >= cfg_.security_wait) {
+        state_ = State::Watching;
+        free_since_ = now;
+        return {Output::HandBack, {}, {}};
+      }
+      return stall({Output::Stop, {}, {}});
+    }
+  }
+  return {};
+}
+
+}  // namespace ilmr::motion

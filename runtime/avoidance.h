@@ -1,0 +1,235 @@
+// Obstacle avoidance as a subsumption behaviour (seed 4.3, 4.5.7, Figures
+// 34–35). Robot-independent: the caller hands in the scans as points in the
+// dead-reckoning frame, the measured state and the running movement's
+// remaining plan, and applies what the behaviour decides (runtime/commands/
+// runtime_env.cpp does this for every movement, so no movement command knows
+// about obstacles).
+//
+// The pieces, each a pure function or a small value type, testable without a
+// robot:
+//   - the environmental map: the points of the latest scans; older points
+//     are kept while they lie outside the new scan's field of view and within
+//     kMapKeep of the robot (the seed keeps points behind the robot "until the
+//     distance has increased over 3 meters");
+//   - the check area of equations (11)–(12): length max(1/R_max + 2v, 0.5)
+//     ahead of the robot's front, width 1.2 × robot_width, laid along the
+//     *curved* reference path the robot is about to drive (a band of that
+//     width around the path, not a fixed rectangle);
+//   - the detour: the path shifted sideways by the smallest offset whose band
+//     is free, reached by a Bezier before the obstacle and left when the rear
+//     of the robot has passed it (Figure 34 C–H);
+//   - the rejoin: from where the robot stands back to the rest of the
+//     movement's path (what a movement does when the behaviour hands back).
+//
+// The state machine (Figure 35): Watching (OBS_CONTROL = 0: the movement
+// drives), Avoiding (OBS_CONTROL = 1: the behaviour's own path follower
+// drives the detour), Holding (stopped: no way around, obsavoid(stop), or no
+// usable scan — the check fails closed), Waiting (the way is free again;
+// the security wait before the movement takes over). Held longer than the
+// stall timeout, it fails the movement with a note saying why.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/path_follower.h"
+#include "runtime/planner.h"
+#include "runtime/pose2.h"
+#include "runtime/ref_path.h"
+
+namespace ilmr::motion {
+
+// Map points farther than this from the robot are dropped (m, seed 4.5.7).
+inline constexpr double kMapKeep = 3.0;
+// Echoes farther than this from the scanner do not enter the map (m): the
+// check area and a detour never reach beyond it.
+inline constexpr double kMapRange = 8.0;
+// Equation (11)'s floor and factor, equation (12)'s factor.
+inline constexpr double kCheckMinLength = 0.5;    // m
+inline constexpr double kCheckSpeedFactor = 2.0;  // s
+inline constexpr double kCheckWidthFactor = 1.2;
+// The check runs when a new scan is there, at most this often (the seed's
+// 2–4 Hz environmental map).
+inline constexpr double kCheckPeriod = 0.25;  // s
+// After the way is free again, this long before the movement drives on.
+inline constexpr double kSecurityWait = 1.0;  // s
+// Detours: lateral offsets tried in steps of kDetourStep up to kMaxDetour.
+inline constexpr double kDetourStep = 0.05;  // m
+inline constexpr double kMaxDetour = 3.0;    // m
+// Margin between the robot's front or rear and the obstacle where a detour
+// begins and ends along the path (m).
+inline constexpr double kDetourMargin = 0.25;
+// Obstacles closer together than this along the path (m, plus the robot's
+// length) are driven around as one.
+inline constexpr double kObstacleGap = 0.3;
+// How far along the path an obstacle's extent is looked for (m).
+inline constexpr double kMaxObstacleExtent = 6.0;
+
+// Equations (11)–(12).
+struct CheckArea {
+  double length = kCheckMinLength;  // m ahead of the robot's front
+  double width = 0;                 // m, the whole band
+};
+CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width);
+
+// The body along the heading, from the reference point whose pose odometry
+// reports: `front` metres ahead of it to `rear` metres behind it.
+struct BodyExtent {
+  double front = 0.96;
+  double rear = 0.24;
+};
+
+// The environmental map of seed 4.5.7: (x, y) points in the dead-reckoning
+// frame.
+class ObstacleMap {
+ public:
+  // A new scan: its echoes (dead-reckoning frame), the scanner's pose when
+  // it was taken and its range. Old points inside the new scan's field of
+  // view (ahead of the scanner, within its range) are replaced by it; old
+  // points farther than kMapKeep from `robot` are dropped.
+  void Update(std::span<const Point2> echoes, const Pose2& scanner, double range,
+              const Pose2& robot);
+  void Clear() { points_.clear(); }
+  const std::vector<Point2>& Points() const { return points_; }
+
+ private:
+  std::vector<Point2> points_;
+};
+
+// A map point inside the band of half-width `half_width` around the plan,
+// at arc length `s` of the plan (all segments counted in driving order).
+struct PathHit {
+  double s = 0;
+  Point2 point;
+};
+// The first map point (smallest s) within `half_width` of the plan between
+// arc lengths `from` and `to`.
+std::optional<PathHit> FirstHit(const Plan& plan, double from, double to, double half_width,
+                                std::span<const Point2> map);
+// The first hit in the check area: from the reference point to
+// front + area.length along the plan.
+std::optional<PathHit> CheckPath(const Plan& plan, const CheckArea& area, const BodyExtent& body,
+                                 std::span<const Point2> map);
+
+// A detour around the obstacle `hit` on `rest` (the movement's remaining
+// plan, starting at the robot): the plan to follow and where (arc length of
+// that plan) control goes back to the movement.
+struct Detour {
+  Plan plan;
+  double offset = 0;  // m, positive left of the path
+  double hand_back = 0;
+};
+struct DetourConfig {
+  BodyExtent body;
+  double half_width = 0.36;
+  PlanLimits limits;
+  int speed_sign = 1;
+  double max_offset = kMaxDetour;
+};
+// The smallest lateral offset (both sides tried, nearest first) whose path
+// keeps the band free of map points; nullopt when there is none.
+std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest, const PathHit& hit,
+                                 std::span<const Point2> map, const DetourConfig& cfg);
+
+// Back to the movement's path from `robot`: a Bezier to the nearest point
+// ahead on `rest` that can be reached within the curvature limit, then the
+// rest of the path from there; the rest itself when the robot is on it; a
+// reverse-and-turn to the goal as the last resort.
+Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest, int speed_sign,
+                        const PlanLimits& lim);
+
+// turn(left|right) over the scanner (seed 4.5.3, Test 2): where along the
+// straight ahead of `start` a quarter turn to `side` (+1 left, −1 right) at
+// `curvature` has room — the band of `half_width` around the arc and a
+// straight beyond it free of map points — and the plan: the straight to
+// there, then the arc. Where the free stretch is short (an opening in a
+// wall) the turn begins in its middle, so the robot turns into the opening
+// centred; where there is room at once it turns at once.
+struct SideTurn {
+  std::optional<Plan> plan;
+  double turn_at = 0;     // m of straight before the arc
+  double free_ahead = 0;  // m the robot's front may still go straight
+};
+// Turn candidates are this far apart along the straight (m)...
+inline constexpr double kTurnStep = 0.1;
+// ...and a free stretch longer than this counts as open (m): the turn then
+// begins this far into it at most, halfway.
+inline constexpr double kTurnOpening = 2.5;
+// The arc is checked together with this much straight after it (m).
+inline constexpr double kTurnExit = 1.5;
+SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
+                      const BodyExtent& body, double half_width, double look_ahead,
+                      const PlanLimits& lim);
+
+// What the behaviour's caller tells it about the scanner this period.
+enum class ScanState : uint8_t { Ok, Missing, Stale, NonFinite };
+
+class AvoidanceBehaviour {
+ public:
+  enum class State : uint8_t { Watching, Avoiding, Holding, Waiting };
+  enum class Output : uint8_t {
+    Pass,      // the movement drives (OBS_CONTROL = 0)
+    Drive,     // the behaviour drives: send `cmd`
+    Stop,      // a controlled stop; the movement is held
+    HandBack,  // the movement takes over again from where the robot stands
+    Fail,      // held longer than the stall timeout: the movement fails
+  };
+  struct Decision {
+    Output out = Output::Pass;
+    MotionCommand cmd;
+    std::string note;  // set when something changed (for the trace)
+  };
+  struct Config {
+    FollowerConfig follower;
+    BodyExtent body;
+    double robot_width = 0.6;
+    double max_curvature = 1.333;
+    bool drive_around = true;  // obsavoid(on); false: obsavoid(stop)
+    double stall_timeout = 30;
+    double security_wait = kSecurityWait;
+    double check_period = kCheckPeriod;
+  };
+
+  void Configure(const Config& cfg) { cfg_ = cfg; }
+  Config& Settings() { return cfg_; }
+  // Forgets the running movement (a new one, a halt, obsavoid off).
+  void Reset();
+  ObstacleMap& Map() { return map_; }
+  State GetState() const { return state_; }
+
+  // One controller period of the running movement. `rest` is what is left
+  // of its plan; `plan_changed` when the movement has just (re)planned;
+  // `new_map` when a new scan entered the map; `set_speed` the speed
+  // setting's magnitude; `scan_note` the reason when the scan is unusable.
+  Decision Step(double now, const VehicleState& s, const Plan& rest, bool plan_changed,
+                ScanState scan, bool new_map, double set_speed, const std::string& scan_note);
+
+  // Seconds the movement has been held (stopped or waiting) since it last
+  // drove freely for a while.
+  double HeldFor() const { return held_total_; }
+
+ private:
+  Decision Hold(std::string note);
+  Decision StartDetour(const VehicleState& s, const Plan& rest, const PathHit& hit,
+                       double set_speed);
+  CheckArea Area(double speed) const;
+  DetourConfig DetourCfg() const;
+
+  Config cfg_;
+  ObstacleMap map_;
+  State state_ = State::Watching;
+  std::optional<PathFollower> follower_;
+  double hand_back_ = 0;
+  double last_check_ = -1e9;
+  double held_total_ = 0;
+  double free_since_ = 0;
+  double last_step_ = -1e9;
+  std::string reason_;  // why the movement is held
+  bool fault_ = false;  // held for an unusable scan
+};
+
+std::string_view AvoidStateName(AvoidanceBehaviour::State s);
+
+}  // namespace ilmr::motion

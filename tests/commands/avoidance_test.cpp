@@ -1,0 +1,169 @@
+// Obstacle avoidance as a subsumption behaviour on the simulator (seed 4.3,
+// 4.5.7, Test 4): it drives around a box and reaches the goal, passes a door
+// approached off centre, holds and then fails a movement that stays blocked
+// (the stall watchdog), and fails closed: a frozen or NaN scanner is a
+// controlled stop, never "no obstacle" (issue 10, defect 1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "tests/commands/rig.h"
+
+namespace ilmr::test {
+namespace {
+
+sim::World WorldText(const std::string& text) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  sim::World w = sim::ParseWorld(sm, sm.Add("w.world", text), diags);
+  for (const auto& d : diags.All()) ADD_FAILURE() << FormatText(sm, d);
+  return w;
+}
+
+// The rig on another world and (optionally) a changed model.
+void Rebuild(Rig& rig, const sim::World& world, uint64_t seed = 1,
+             const std::function<void(RobotModel&)>& tweak = {}) {
+  if (tweak) tweak(rig.model);
+  rig.vm->SetTrace(nullptr);
+  rig.sim = std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = seed});
+  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
+  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
+  rig.vm->SetTrace(&rig.trace);
+}
+
+constexpr const char* kWallAhead = "name w\nstart 0 0 0\nwall 4 -3 4 3\n";
+
+TEST(FailClosed, FrozenScannerFromOneSecondNeverDrivesIntoTheWall) {
+  // Issue 10's reproducer: the robot drove into the wall in 20 of 20 runs.
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    Rig rig("obsavoid(on)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n", "moro");
+    Rebuild(rig, WorldText(kWallAhead), seed);
+    rig.sim->InjectFault({hal::SensorId::Scanner, sim::FaultKind::Freeze, 1.0, 1e9});
+    rig.Run(12);
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << "seed " << seed;
+    EXPECT_LT(rig.Truth().x + 0.96, 4.0) << "seed " << seed;
+    EXPECT_LT(std::abs(rig.speeds.back()), 1e-3) << "seed " << seed;
+    EXPECT_NE(rig.Notes().find("[RunSensorStale]"), std::string::npos) << rig.Notes();
+    rig.ExpectControlledStop();
+  }
+}
+
+TEST(FailClosed, NaNScannerFromOneSecondNeverDrivesIntoTheWall) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    Rig rig("obsavoid(on)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n", "moro");
+    Rebuild(rig, WorldText(kWallAhead), seed);
+    rig.sim->InjectFault({hal::SensorId::Scanner, sim::FaultKind::NonFinite, 1.0, 1e9});
+    rig.Run(12);
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << "seed " << seed;
+    // Stopped within a ramp of where the NaN came: well short of the wall.
+    EXPECT_LT(rig.Truth().x, 1.5) << "seed " << seed;
+    EXPECT_LT(std::abs(rig.speeds.back()), 1e-3);
+    EXPECT_NE(rig.Notes().find("[RunSensorNonFinite]"), std::string::npos) << rig.Notes();
+    rig.ExpectControlledStop();
+  }
+}
+
+TEST(FailClosed, AFrozenScannerPastTheStallTimeoutFailsTheMovementWithANote) {
+  Rig rig("obsavoid(on)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n", "moro");
+  Rebuild(rig, WorldText(kWallAhead));
+  rig.sim->InjectFault({hal::SensorId::Scanner, sim::FaultKind::Freeze, 1.0, 1e9});
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  const std::string notes = rig.Notes();
+  EXPECT_NE(notes.find("[RunMovementStalled]"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("scanner"), std::string::npos) << notes;
+  // The default stall_timeout is 30 s: held from ~2.5 s (scan stale).
+  EXPECT_GT(rig.vm->Time(), 30.0);
+  EXPECT_LT(rig.vm->Time(), 36.0);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+}
+
+TEST(FailClosed, AScannerThatRecoversWithinTheStallTimeoutLetsTheMovementGoOn) {
+  Rig rig("obsavoid(on)\nspeed(0.4)\ng = goahead(4)\nwait(g)\n", "moro", "open");
+  rig.sim->InjectFault({hal::SensorId::Scanner, sim::FaultKind::NonFinite, 1.0, 4.0});
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
+  EXPECT_NEAR(rig.Truth().x, 4.0, 0.1);
+  EXPECT_NE(rig.Notes().find("security wait"), std::string::npos) << rig.Notes();
+}
+
+TEST(StallWatchdog, AWayThatNeverClearsFailsTheMovementAfterStallTimeout) {
+  Rig rig("obsavoid(stop)\ng = goahead(6)\nwait(g)\n", "moro");
+  Rebuild(rig, WorldText(kWallAhead), 1, [](RobotModel& m) { m.stall_timeout = 5; });
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  const std::string notes = rig.Notes();
+  EXPECT_NE(notes.find("[RunMovementStalled]"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("obstacle"), std::string::npos) << notes;
+  EXPECT_LT(rig.vm->Time(), 15.0);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  rig.ExpectControlledStop();
+}
+
+TEST(StallWatchdog, TheModelParameterIsReadFromRoboIni) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  RobotModel m = ParseRobotModel(
+      sm, sm.Add("r.ini", "[ROBOT]\nname r\n[PARAMETERS]\nstall_timeout 12.5\n[END]\n"), diags);
+  EXPECT_DOUBLE_EQ(m.stall_timeout, 12.5);
+  EXPECT_DOUBLE_EQ(DefaultRobotModel().stall_timeout, 30.0);
+}
+
+// Test 4 (5.6.3): obsavoid(on) and goahead(5) with a box on the path.
+TEST(Test4, DrivesAroundTheBoxAndReachesTheGoalOnEveryVehicleWhereItFits) {
+  for (const char* robot : {"moro", "diffdrive"}) {
+    Rig rig("obsavoid(on)\nspeed(0.3)\ng = goahead(5)\nwait(g)\n", robot, "boxpath");
+    ASSERT_TRUE(rig.Run(120)) << robot << "\n" << rig.Notes();
+    EXPECT_EQ(rig.Ok("g"), Outcome::Done) << robot << "\n" << rig.Notes();
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << robot;
+    EXPECT_NEAR(rig.Truth().x, 5.0, 0.15) << robot;
+    EXPECT_NEAR(rig.Truth().y, 0.0, 0.15) << robot;
+    EXPECT_NE(rig.Notes().find("drives around"), std::string::npos) << robot << rig.Notes();
+    // It left the straight to pass the box (0.5 m wide): the reference paths
+    // it followed reach beside it.
+    double widest = 0;
+    for (const motion::Plan& p : rig.env->Plans())
+      for (const motion::RefPath& seg : p.segments)
+        for (const motion::RefPoint& q : seg.points) widest = std::max(widest, std::abs(q.y));
+    EXPECT_GT(widest, 0.25 + rig.model.robot_width / 2) << robot;
+  }
+}
+
+TEST(Test4, WithoutObstacleAvoidanceTheRobotHitsTheBox) {
+  Rig rig("speed(0.3)\ng = goahead(5)\nwait(g)\n", "moro", "boxpath");
+  rig.Run(60);
+  EXPECT_GT(rig.sim->CollisionCount(), 0u);
+}
+
+TEST(ObsAvoid, AOneMetreDoorApproachedOffCentreIsPassed) {
+  // A wall across the way at x = 3 with a 1 m door; the path runs 0.15 m
+  // off the door's centre line.
+  for (const char* robot : {"moro", "diffdrive"}) {
+    Rig rig("obsavoid(on)\nspeed(0.3)\ng = goahead(6)\nwait(g)\n", robot);
+    Rebuild(rig, WorldText("name d\nstart 0 0.15 0\nwall 3 -4 3 4\ndoor 3 -0.5 3 0.5 d\n"));
+    ASSERT_TRUE(rig.Run(60)) << robot << rig.Notes();
+    EXPECT_EQ(rig.Ok("g"), Outcome::Done) << robot << rig.Notes();
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << robot;
+    EXPECT_GT(rig.Truth().x, 5.8) << robot;
+    // Never stopped on the way: the door is no obstacle to stop for.
+    const size_t from = 300, to = rig.speeds.size() - 300;
+    for (size_t i = from; i < to; ++i) ASSERT_GT(rig.speeds[i], 0.15) << robot << " tick " << i;
+    EXPECT_EQ(rig.Notes().find("stopping"), std::string::npos) << robot << rig.Notes();
+  }
+}
+
+TEST(ObsAvoid, StopModeHoldsAndGoesOnWhenTheWayClears) {
+  // The wall is there for 6 s only (a scanner blind spot would be a fault:
+  // instead the scanner sees a box that is taken away): modelled by a NaN-free
+  // world change is not possible, so obsavoid(stop) with a target crossing.
+  Rig rig("obsavoid(stop)\nspeed(0.3)\ng = goahead(4)\nwait(g)\n", "moro");
+  Rebuild(rig, WorldText("name c\nstart 0 0 0\ntarget p red 2.5 -3 0.3 path 0.25 2.5 3\n"));
+  ASSERT_TRUE(rig.Run(120)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
+  EXPECT_NEAR(rig.Truth().x, 4.0, 0.1);
+}
+
+}  // namespace
+}  // namespace ilmr::test

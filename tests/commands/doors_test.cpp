@@ -1,0 +1,143 @@
+// Doors over the scanner (issue 8 item 3): sensor(scanner,door) finds the
+// door openings of the bundled worlds from any pose that has them in view —
+// head-on, oblique, beside the robot, from either side — and Turn(Door) and
+// Gotoxy(Door) drive into the door found (seed Figure 20 from the lab start).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tests/commands/rig.h"
+
+namespace ilmr::test {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// The rig with the robot placed at `start` in `world`.
+void PlaceAt(Rig& rig, sim::World world, const hal::Pose& start) {
+  world.start = start;
+  world.has_start = true;
+  rig.vm->SetTrace(nullptr);
+  rig.sim = std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = 3});
+  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
+  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
+  rig.vm->SetTrace(&rig.trace);
+}
+
+// The opening's centre from a door variable (written half a robot length
+// through the opening, facing through it).
+sim::Vec2 DoorCentre(const Rig& rig, const std::string& var) {
+  const VarFields& v = rig.Var(var);
+  const double d = 0.5 * rig.model.robot_length, h = v.Get(Field::H);
+  return {v.Get(Field::X) - d * std::cos(h), v.Get(Field::Y) - d * std::sin(h)};
+}
+
+TEST(Doors, FoundFromEveryViewOfEveryDoorInTheBundledWorlds) {
+  int poses = 0, intended = 0;
+  for (const char* name : {"office", "yard"}) {
+    const sim::World world = World(name);
+    for (const sim::Door& door : world.doors) {
+      const sim::Vec2 c = door.Center();
+      const sim::Vec2 along = (1.0 / door.Width()) * (door.opening.b - door.opening.a);
+      const sim::Vec2 normal{-along.y, along.x};
+      // Either side of the wall: 0.7 m off it (corridors are 2 m wide) and
+      // 2.5 m off it; facing the door, 30° askew, and along the wall with the
+      // door ahead at the side (both jambs in the scanner's 180° view).
+      for (double side : {1.0, -1.0}) {
+        for (double dist : {0.7, 2.5}) {
+          const sim::Vec2 at = c + (side * dist) * normal;
+          const double facing = std::atan2(-side * normal.y, -side * normal.x);
+          for (double turn : {0.0, 0.5236, -0.5236, kPi / 2}) {
+            // Along the wall: the door's centre 1.2 m ahead.
+            sim::Vec2 p = at;
+            if (turn == kPi / 2) p = at - 1.2 * along;
+            const hal::Pose start{p.x, p.y,
+                                  turn == kPi / 2 ? std::atan2(along.y, along.x) : facing + turn};
+            // Only where the door is in sight (no wall between).
+            const sim::Vec2 to = c - p;
+            const double len = sim::Norm(to);
+            bool hidden = false;
+            for (const sim::Segment& w : world.Obstacles()) {
+              auto t = sim::RaySegment(p, (1 / len) * to, w);
+              hidden = hidden || (t && *t < len - 0.05);
+            }
+            if (hidden) continue;
+            Rig rig("d = sensor(scanner,door)\nwait(d)\n", "diffdrive");
+            PlaceAt(rig, world, start);
+            if (rig.sim->CollisionCount() > 0) continue;  // no room to stand there
+            ++poses;
+            ASSERT_TRUE(rig.Run(3)) << name << " " << door.name << " from " << start.x << ","
+                                    << start.y << "," << start.h << "\n"
+                                    << rig.Notes();
+            // A real door of the world (the one looked at, or a nearer one
+            // in view through it), with its width.
+            const sim::Vec2 found = DoorCentre(rig, "d");
+            const sim::Door* truth = &door;
+            for (const sim::Door& o : world.doors)
+              if (sim::Norm(o.Center() - found) < sim::Norm(truth->Center() - found)) truth = &o;
+            EXPECT_LT(sim::Norm(found - truth->Center()), 0.2)
+                << name << " " << door.name << " from (" << start.x << ", " << start.y << ", "
+                << start.h << "): found (" << found.x << ", " << found.y << ")";
+            EXPECT_NEAR(rig.Var("d").Get(Field::Value), truth->Width(), 0.15) << truth->name;
+            intended += truth == &door;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(poses, 100);
+  EXPECT_GT(intended, poses * 9 / 10);
+  std::printf("doors: %d poses in view, %d found the door looked at, the rest a nearer one\n",
+              poses, intended);
+}
+
+TEST(Doors, SidedSearchIgnoresTheDoorAhead) {
+  // From the lab start the lab door is ahead: neither left nor right.
+  Rig rig(
+      "l = sensor(scanner,door,left)\nr = sensor(scanner,door,right)\n"
+      "a = sensor(scanner,door)\n",
+      "moro", "office");
+  EXPECT_FALSE(rig.Run(3));  // the sided searches look on
+  EXPECT_EQ(rig.Var("l").Get(Field::Status), 0);
+  EXPECT_EQ(rig.Var("r").Get(Field::Status), 0);
+  EXPECT_EQ(rig.Ok("a"), Outcome::Done);
+}
+
+TEST(Doors, Figure20FindsTheLabDoorFromTheStartAndGotoxyDrivesIntoIt) {
+  // Figure 20's `MyDoor=sensor(scanner,door)` never fired from the lab start.
+  Rig rig(
+      "obsavoid(on)\nMyDoor = sensor(scanner,door)\nwait(MyDoor)\n"
+      "g = gotoxy(MyDoor)\nwait(g)\n",
+      "moro", "office");
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("mydoor"), Outcome::Done);
+  const sim::Vec2 c = DoorCentre(rig, "mydoor");
+  EXPECT_NEAR(c.x, 0.0, 0.1);
+  EXPECT_NEAR(c.y, 0.0, 0.1);
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  // In the door: the pose of the door variable, heading through it.
+  EXPECT_NEAR(rig.Truth().x, rig.Var("mydoor").Get(Field::X), 0.1);
+  EXPECT_NEAR(rig.Truth().y, rig.Var("mydoor").Get(Field::Y), 0.1);
+  EXPECT_NEAR(rig.Truth().h, 0.0, 0.1);
+}
+
+TEST(Doors, TurnToADoorOnTheLeftDrivesIntoIt) {
+  // In the corridor with left2 (x 10–11 on y = 1) ahead on the left:
+  // turn(d) turns into it.
+  Rig rig("d = sensor(scanner,door,left)\nwait(d)\nt = turn(d)\nwait(t)\n", "moro");
+  PlaceAt(rig, World("office"), {8.0, 0, 0});
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  const sim::Vec2 c = DoorCentre(rig, "d");
+  EXPECT_NEAR(c.x, 10.5, 0.1);
+  EXPECT_NEAR(c.y, 1.0, 0.1);
+  EXPECT_EQ(rig.Ok("t"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  EXPECT_GT(rig.Truth().y, 1.0);
+  EXPECT_NEAR(rig.Truth().h, kPi / 2, 0.15);
+}
+
+}  // namespace
+}  // namespace ilmr::test

@@ -1,0 +1,179 @@
+// The math of obstacle avoidance without a robot (runtime/avoidance.h): the
+// check area of equations (11)–(12) laid along the curved path, the map,
+// detours, rejoining, and the behaviour's states (fail closed, stall).
+#include "runtime/avoidance.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ilmr::motion {
+namespace {
+
+PlanLimits Lim() {
+  return PlanLimits{1.333, kRefSpacing};
+}
+
+Plan Straight(double len) {
+  return *PlanGoahead({0, 0, 0}, len, 1, Lim());
+}
+
+TEST(CheckArea, EquationsElevenAndTwelve) {
+  // MoRo: R_max = 1.333 1/m, 0.6 m wide.
+  CheckArea a = CheckAreaFor(1.333, 0.3, 0.6);
+  EXPECT_NEAR(a.length, 1 / 1.333 + 2 * 0.3, 1e-9);
+  EXPECT_NEAR(a.width, 0.72, 1e-9);
+  // The floor of 0.5 m (a robot that turns on the spot, standing).
+  EXPECT_NEAR(CheckAreaFor(5, 0, 0.4).length, 0.5, 1e-9);
+  // Workpartner: 1/0.25 + 2·0.4.
+  EXPECT_NEAR(CheckAreaFor(0.25, -0.4, 1.0).length, 4.8, 1e-9);
+}
+
+TEST(CheckArea, FollowsTheCurvedPathNotARectangle) {
+  // A quarter turn left of radius 1: a point on the arc ahead-left is in the
+  // area, a point straight ahead (inside a fixed rectangle) is not.
+  Plan turn = *PlanTurn({0, 0, 0}, 90, 1.0, 1, Lim());
+  const CheckArea area = CheckAreaFor(1.0, 0.3, 0.6);  // 1.6 m + front
+  BodyExtent body{0.5, 0.5};
+  const Point2 on_arc{std::sin(1.0), 1 - std::cos(1.0)};  // 1 m along the arc
+  const Point2 straight_ahead{1.5, 0.0};
+  std::vector<Point2> a{on_arc}, b{straight_ahead};
+  ASSERT_TRUE(CheckPath(turn, area, body, a).has_value());
+  EXPECT_NEAR(CheckPath(turn, area, body, a)->s, 1.0, 0.12);
+  EXPECT_FALSE(CheckPath(turn, area, body, b).has_value());
+  // On a straight the same point straight ahead is an obstacle.
+  EXPECT_TRUE(CheckPath(Straight(5), area, body, b).has_value());
+}
+
+TEST(CheckArea, LengthAndWidthBoundTheBand) {
+  const CheckArea area = CheckAreaFor(1.333, 0.3, 0.6);  // 1.35 m, 0.72 m
+  BodyExtent body{0.96, 0.24};
+  const Plan p = Straight(10);
+  auto hit = [&](double x, double y) {
+    std::vector<Point2> m{{x, y}};
+    return CheckPath(p, area, body, m).has_value();
+  };
+  EXPECT_TRUE(hit(0.96 + 1.3, 0));
+  EXPECT_FALSE(hit(0.96 + 1.4, 0));  // beyond the length
+  EXPECT_TRUE(hit(1.5, 0.35));
+  EXPECT_FALSE(hit(1.5, 0.37));  // beyond half the width
+  EXPECT_FALSE(hit(1.5, -0.37));
+}
+
+TEST(Map, KeepsPointsBesideAndBehindAndDropsFarOnes) {
+  ObstacleMap map;
+  std::vector<Point2> first{{2, 0.5}, {2, -3.5}};
+  map.Update(first, {0, 0, 0}, 8, {0, 0, 0});
+  ASSERT_EQ(map.Points().size(), 2u);
+  // Driven on 2.5 m: the first point is behind the scanner now (kept), the
+  // second is more than 3 m away (dropped).
+  map.Update({}, {2.5, 0, 0}, 8, {2.5, 0, 0});
+  ASSERT_EQ(map.Points().size(), 1u);
+  EXPECT_DOUBLE_EQ(map.Points()[0].x, 2);
+  // A point in the new scan's view that the new scan does not see is gone.
+  map.Update({}, {1.0, 0, 0}, 8, {1.0, 0, 0});
+  EXPECT_TRUE(map.Points().empty());
+}
+
+TEST(Detour, GoesRoundABoxOnTheFreeSideAndComesBackPastIt) {
+  // A 0.5 m box at 3 m on a straight; MoRo-like body.
+  std::vector<Point2> box;
+  for (double t = -0.25; t <= 0.25; t += 0.05) {
+    box.push_back({2.75, t});
+    box.push_back({3.25, t});
+    box.push_back({3 + t, 0.25});
+    box.push_back({3 + t, -0.25});
+  }
+  // A wall on the left at y = 0.9 leaves no room there.
+  for (double x = 0; x < 8; x += 0.1) box.push_back({x, 0.9});
+  const Plan rest = Straight(8);
+  DetourConfig cfg;
+  cfg.body = {0.6, 0.2};
+  cfg.half_width = 0.36;
+  cfg.limits = {2.0, kRefSpacing};
+  auto hit = FirstHit(rest, 0, 8, cfg.half_width, box);
+  ASSERT_TRUE(hit.has_value());
+  auto d = PlanDetour({0, 0, 0}, rest, *hit, box, cfg);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_LT(d->offset, -0.6);  // to the right, clear of the box
+  EXPECT_GT(d->offset, -0.8);
+  // Its band is free up to the hand-back point, which is past the box.
+  EXPECT_FALSE(FirstHit(d->plan, 0, d->hand_back, cfg.half_width, box).has_value());
+  // Every point of the plan up to there stays within the curvature limit.
+  for (const RefPath& seg : d->plan.segments) EXPECT_LE(seg.MaxAbsCurvature(), 2.0 + 1e-6);
+}
+
+TEST(Detour, NoneWhenTheGoalIsBlocked) {
+  std::vector<Point2> wall;
+  for (double y = -4; y <= 4; y += 0.05) wall.push_back({3, y});
+  const Plan rest = Straight(3.5);
+  DetourConfig cfg;
+  auto hit = FirstHit(rest, 0, 3.5, cfg.half_width, wall);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_FALSE(PlanDetour({0, 0, 0}, rest, *hit, wall, cfg).has_value());
+}
+
+TEST(Rejoin, FromBesideThePathBackOntoIt) {
+  const Plan rest = Straight(10);
+  auto p = RejoinPlan({3, -0.7, 0}, rest, 1, Lim());
+  ASSERT_TRUE(static_cast<bool>(p)) << p.error();
+  const RefPath& last = p->segments.back();
+  EXPECT_NEAR(last.points.back().x, 10, 0.05);
+  EXPECT_NEAR(last.points.back().y, 0, 0.05);
+  EXPECT_NEAR(p->segments.front().points.front().y, -0.7, 0.01);
+  for (const RefPath& seg : p->segments) EXPECT_LE(seg.MaxAbsCurvature(), 1.333 + 1e-6);
+  // On the path: the rest itself from the robot.
+  auto on = RejoinPlan({2, 0, 0}, rest, 1, Lim());
+  ASSERT_TRUE(static_cast<bool>(on));
+  EXPECT_NEAR(on->Length(), 8, 0.06);
+}
+
+AvoidanceBehaviour Behaviour(bool around, double stall = 30) {
+  AvoidanceBehaviour b;
+  AvoidanceBehaviour::Config c;
+  c.follower = FollowerConfigFrom(RobotModel{});
+  c.drive_around = around;
+  c.stall_timeout = stall;
+  b.Configure(c);
+  return b;
+}
+
+TEST(Behaviour, AnUnusableScanIsAStopNeverAPass) {
+  for (ScanState bad : {ScanState::Missing, ScanState::Stale, ScanState::NonFinite}) {
+    AvoidanceBehaviour b = Behaviour(true);
+    const Plan rest = Straight(10);
+    auto d = b.Step(0, {{0, 0, 0}, 0.3, 0}, rest, true, bad, false, 0.3, "why");
+    EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+    EXPECT_EQ(d.note, "why");
+    // ...every period, and past the stall timeout it fails.
+    AvoidanceBehaviour::Decision last;
+    for (double t = 0.1; t < 31; t += 0.1) {
+      last = b.Step(t, {{0, 0, 0}, 0, 0}, rest, false, bad, false, 0.3, "why");
+      if (last.out != AvoidanceBehaviour::Output::Stop) break;
+    }
+    EXPECT_EQ(last.out, AvoidanceBehaviour::Output::Fail);
+    EXPECT_NEAR(b.HeldFor(), 30, 0.15);
+  }
+}
+
+TEST(Behaviour, StopModeHoldsThenHandsBackAfterTheSecurityWait) {
+  AvoidanceBehaviour b = Behaviour(false);
+  const Plan rest = Straight(10);
+  std::vector<Point2> box{{1.5, 0}};
+  b.Map().Update(box, {0.96, 0, 0}, 8, {0, 0, 0});
+  auto d = b.Step(0, {{0, 0, 0}, 0, 0}, rest, true, ScanState::Ok, true, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  EXPECT_NE(d.note.find("obstacle"), std::string::npos);
+  // The box is taken away: free, then the security wait, then hand back.
+  b.Map().Update({}, {0.96, 0, 0}, 8, {0, 0, 0});
+  d = b.Step(0.3, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  EXPECT_EQ(b.GetState(), AvoidanceBehaviour::State::Waiting);
+  d = b.Step(0.8, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, false, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  d = b.Step(1.31, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, false, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::HandBack);
+}
+
+}  // namespace
+}  // namespace ilmr::motion
