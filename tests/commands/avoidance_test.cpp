@@ -167,3 +167,32 @@ TEST(ObsAvoid, StopModeHoldsAndGoesOnWhenTheWayClears) {
 
 }  // namespace
 }  // namespace ilmr::test
+
+namespace ilmr::test {
+namespace {
+
+// A robot whose scanner never publishes (the HAL reads Pending).
+class NoScanner : public sim::Simulator {
+ public:
+  using sim::Simulator::Simulator;
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return std::nullopt; }
+};
+
+TEST(FailClosed, NoScanAtAllHoldsTheRobotAndFailsAfterTheStallTimeout) {
+  Rig rig("obsavoid(on)\ng = goahead(3)\nwait(g)\n", "moro");
+  rig.model.stall_timeout = 3;
+  rig.vm->SetTrace(nullptr);
+  rig.sim = std::make_unique<NoScanner>(World("open"), rig.model, sim::SimConfig{.seed = 1});
+  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
+  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
+  rig.vm->SetTrace(&rig.trace);
+  ASSERT_TRUE(rig.Run(20)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  EXPECT_NE(rig.Notes().find("[RunScanMissing]"), std::string::npos) << rig.Notes();
+  EXPECT_NE(rig.Notes().find("[RunMovementStalled]"), std::string::npos) << rig.Notes();
+  EXPECT_LT(rig.sim->TrueDistance(), 0.05);  // it never drove off
+}
+
+}  // namespace
+}  // namespace ilmr::test
