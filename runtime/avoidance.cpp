@@ -304,18 +304,13 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
   };
   // Smallest offset first; for each, the gentlest way in that clears the
   // obstacle (joining the shifted path beside it rather than before it when
-  // the robot is close), reversing only as the last resort.
-  for (bool reverse : {false, true}) {
-    for (int k = 1; k <= steps; ++k) {
-      for (const double side : {first_side, -first_side}) {
-        const double offset = side * k * kDetourStep;
-        if (reverse) {
-          if (auto d = candidate(offset, std::max(s_a, 0.1), true)) return d;
-          continue;
-        }
-        for (double join = std::max(s_a, 0.3); join < s_b - 0.3; join += 0.25) {
-          if (auto d = candidate(offset, join, false)) return d;
-        }
+  // the robot is close). A detour never reverses: the scanner cannot see
+  // behind the robot, so space there is unknown, never free.
+  for (int k = 1; k <= steps; ++k) {
+    for (const double side : {first_side, -first_side}) {
+      const double offset = side * k * kDetourStep;
+      for (double join = std::max(s_a, 0.3); join < s_b - 0.3; join += 0.25) {
+        if (auto d = candidate(offset, join, false)) return d;
       }
     }
   }

@@ -131,6 +131,16 @@ TEST(Test4, DrivesAroundTheBoxAndReachesTheGoalOnEveryVehicleWhereItFits) {
   }
 }
 
+TEST(Test4, WorkpartnerWhereNoDetourFitsHoldsAndFailsWithoutACollision) {
+  // 2.2 m long, an 8 m turning circle: no way round the box within the
+  // scanner's view. It must not reverse into space it never saw.
+  Rig rig("obsavoid(on)\nspeed(0.3)\ng = goahead(5)\nwait(g)\n", "workpartner", "boxpath");
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  EXPECT_NE(rig.Notes().find("[RunMovementStalled]"), std::string::npos) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+}
+
 TEST(Test4, WithoutObstacleAvoidanceTheRobotHitsTheBox) {
   Rig rig("speed(0.3)\ng = goahead(5)\nwait(g)\n", "moro", "boxpath");
   rig.Run(60);
