@@ -18,8 +18,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "tools/live/live_host.h"
 #include "simulator/world.h"
+#include "tools/live/live_host.h"
 #include "tools/run/run_session.h"
 
 namespace {
