@@ -184,6 +184,11 @@ Verdict Hal::Drive(double speed, double curvature) {
     return Refuse(DiagId::RunCurvatureAboveMax,
                   Fill(DiagId::RunCurvatureAboveMax, curvature, model_.max_curvature));
   }
+  const bool slows = speed == 0 || (std::abs(speed) < std::abs(last_drive_.speed) - 1e-9 &&
+                                    std::signbit(speed) == std::signbit(last_drive_.speed));
+  if (!slows) {
+    if (auto block = backend_.MotionBlocked()) return Refuse(block->id, block->reason);
+  }
   last_drive_ = {speed, curvature};
   backend_.SetDrive(last_drive_);
   return Verdict::Accept();

@@ -126,6 +126,13 @@ struct Ack {
   double stamp = 0;
 };
 
+// Why a robot will not move now (a real robot's own watchdog: stale or
+// jumping sensors, another controller on its bus), with the diagnostic.
+struct MotionBlock {
+  DiagId id{};
+  std::string reason;
+};
+
 // What a robot implements. All reads are cheap and never block; nullopt means
 // "nothing published yet". Writes are latched or queued and never block.
 class RobotBackend {
@@ -148,6 +155,11 @@ class RobotBackend {
   virtual void Submit(RequestId id, const Request& request) = 0;
   // The acknowledgement of `id` once it is there (then it is consumed).
   virtual std::optional<Ack> TakeAck(RequestId id) = 0;
+  // The robot's own reason to refuse motion now, or nullopt (the simulator
+  // has none; hal/ros2 does). While it is set, Hal::Drive refuses every
+  // command that does not slow the robot down, so a controlled stop still
+  // ramps to zero.
+  virtual std::optional<MotionBlock> MotionBlocked() const { return std::nullopt; }
 };
 
 // Which reading a check is about (names as the diagnostics print them).
@@ -219,7 +231,9 @@ class Hal {
   SensorRead<double> ReadDevice(std::string_view name);
 
   // Speed within ±max_speed and |curvature| within max_curvature, both
-  // finite; a refused command leaves the previous one in force.
+  // finite, and, while the backend blocks motion, zero or slower than the
+  // last command in the same direction; a refused command leaves the previous one
+  // in force.
   Verdict Drive(double speed, double curvature);
   // A controlled stop: speed 0, curvature kept (the backend decelerates).
   void Stop();

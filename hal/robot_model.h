@@ -78,6 +78,7 @@ struct RobotModel {
   double body_roll_min = -30, body_roll_max = 30;    // deg
   double body_pitch_min = -30, body_pitch_max = 30;  // deg
   double clearance_min = 0, clearance_max = 1;       // m
+  double sensor_timeout = 0.5;                       // s, staleness that stops a real robot
 
   const DeviceSpec* FindDevice(std::string_view name) const;
   const DeviceSpec* FindDeviceById(int id) const;

@@ -66,6 +66,8 @@ constexpr ParameterSpec kParameters[] = {
      "smallest road clearance bodypose(rc=…) may ask"},
     {"clearance_max", "", &M::clearance_max, "m", 0, 10,
      "largest road clearance bodypose(rc=…) may ask"},
+    {"sensor_timeout", "", &M::sensor_timeout, "s", 0.05, 10,
+     "no odometry or scan for this long stops a real robot (ROS 2 bus)"},
 };
 
 std::string Lower(std::string_view s) {

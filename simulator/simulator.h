@@ -125,6 +125,8 @@ class Simulator : public hal::RobotBackend {
   void Submit(hal::RequestId id, const hal::Request& request) override;
   std::optional<hal::Ack> TakeAck(hal::RequestId id) override;
 
+  // The scanner's pose on the vehicle (relative to the reference point).
+  hal::Pose ScannerMount() const { return ScannerPose({}); }
   // A scan from the true pose now, without publishing it (tests, plots).
   hal::LaserScan CastScan(Rng* noise) const;
 

@@ -1,7 +1,8 @@
-// ilmr-run: run an ILMR task on the simulated robot.
+// ilmr-run: run an ILMR task on the simulated robot, or on a ROS 2 robot.
 //   ilmr-run [--robot NAME|FILE] [--world NAME|FILE] [--skills DIR].. [--seed N]
 //            [--max-time S] [--realtime] [--trace out.csv] [--plot out.svg]
-//            [--events out.jsonl] [--report out.json] TASK
+//            [--events out.jsonl] [--report out.json]
+//            [--robot-bus sim|ros2] [--domain N] [--ros2 KEY=VALUE].. TASK
 //   ilmr-run --live [--task FILE] [--listen ADDR] [--robot ..] [--world ..]
 //   ilmr-run --listen unix:PATH|tcp:HOST:PORT [--task FILE] ...
 // TASK is a source file (.ilmr) or a program image (.ilmrb). Exit status: 0
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "tools/live/live_host.h"
 #include "tools/run/run_session.h"
@@ -60,6 +62,18 @@ int main(int argc, char** argv) {
                  "write the world, reference paths and driven trajectory as SVG");
   app.add_option("--events", opts.events_jsonl, "write the VM's trace as JSON lines");
   app.add_option("--report", opts.report_json, "write the summary as JSON");
+  app.add_option("--robot-bus", opts.robot_bus,
+                 "sim: the in-process simulator (default); ros2: a ROS 2 robot over DDS (wall "
+                 "clock; /odom, /scan in, /cmd_vel out; docs/ROS2.md)")
+      ->check(CLI::IsMember({"sim", "ros2"}));
+  std::optional<uint32_t> domain;
+  app.add_option("--domain", domain,
+                 "ROS 2 domain id with --robot-bus ros2 (default: ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--ros2", opts.ros2_options,
+                 "a ROS 2 bus option KEY=VALUE (topics, frames, QoS, cmd_vel_stamped, ...; "
+                 "docs/ROS2.md); repeatable")
+      ->allow_extra_args(false);
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
   bool live = false;
@@ -86,7 +100,18 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? 0 : kExitUsage;
   }
+  if (domain) opts.ros2_options.push_back(fmt::format("domain={}", *domain));
+  if (opts.robot_bus != "ros2" && !opts.ros2_options.empty()) {
+    fmt::print(stderr, "ilmr-run: --domain and --ros2 need --robot-bus ros2\n");
+    return kExitUsage;
+  }
   if (live || !listen.empty()) {
+    if (opts.robot_bus != "sim") {
+      fmt::print(
+          stderr,
+          "ilmr-run: --live and --listen run on the simulator only (not with --robot-bus ros2)\n");
+      return kExitUsage;
+    }
     if (!opts.task.empty()) {
       fmt::print(stderr, "ilmr-run: with --live or --listen give the task as --task FILE\n");
       return kExitUsage;

@@ -4,16 +4,21 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <memory>
 #include <ostream>
+#include <thread>
 
 #include "bytecode/compile.h"
 #include "bytecode/lower.h"
 #include "bytecode/verify.h"
 #include "frontend/lexer_directive.h"
+#include "hal/ros2/ros2_backend.h"
 #include "runtime/commands/commands.h"
 #include "simulator/pacer.h"
 #include "simulator/simulator.h"
@@ -327,6 +332,215 @@ std::string JsonString(std::string_view s) {
   return "\"" + JsonEscape(s) + "\"";
 }
 
+// ---- a ROS 2 robot (--robot-bus ros2) --------------------------------------
+// The same runtime and VM on a Ros2Backend, ticked on the wall clock. There
+// is no ground truth: the trace, plot and summary show the odometry.
+
+std::atomic<int> g_bus_signal{0}, g_bus_signals{0};
+extern "C" void OnBusSignal(int sig) {
+  g_bus_signal = sig;
+  ++g_bus_signals;
+}
+
+class BusSession {
+ public:
+  BusSession(const RunOptions& o, Loaded& l, ros2::Ros2Backend& bus)
+      : opts_(o), loaded_(l), bus_(bus), hal_(bus, l.model, Config(bus)), env_(hal_, l.model) {
+    runtime::RegisterRuntimeCommands(registry_);
+    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
+  }
+  ~BusSession() {
+    if (vm_) vm_->SetTrace(nullptr);
+  }
+  RunSummary Run(std::ostream& err);
+
+ private:
+  static hal::HalConfig Config(const ros2::Ros2Backend& bus) {
+    hal::HalConfig c;
+    c.max_odometry_age = bus.SensorTimeout();
+    c.max_scan_age = bus.SensorTimeout();
+    return c;
+  }
+  void RampToStop();
+
+  const RunOptions& opts_;
+  Loaded& loaded_;
+  ros2::Ros2Backend& bus_;
+  hal::Hal hal_;
+  runtime::RuntimeEnv env_;
+  CommandRegistry registry_;
+  std::unique_ptr<Vm> vm_;
+};
+
+// The controlled stop after the VM stopped ticking: speed falls by max_accel
+// per control period (Hal lets a slowing command through any motion block).
+void BusSession::RampToStop() {
+  const double dt = runtime::kControlPeriod;
+  double v = hal_.LastDrive().speed;
+  while (v != 0 && g_bus_signals < 2) {
+    const double mag = std::max(0.0, std::abs(v) - loaded_.model.max_accel * dt);
+    v = std::copysign(mag, v);
+    if (!hal_.Drive(mag == 0 ? 0 : v, hal_.LastDrive().curvature)) hal_.Stop();
+    std::this_thread::sleep_for(std::chrono::duration<double>(dt));
+  }
+  bus_.StopNow();
+}
+
+RunSummary BusSession::Run(std::ostream& err) {
+  std::unique_ptr<std::ofstream> events_file, trace_file;
+  if (!opts_.events_jsonl.empty())
+    events_file = std::make_unique<std::ofstream>(opts_.events_jsonl);
+  EventSink sink(loaded_.program, events_file.get());
+  vm_->SetTrace(&sink);
+  std::unique_ptr<sim::TraceWriter> trace;
+  if (!opts_.trace_csv.empty()) {
+    trace_file = std::make_unique<std::ofstream>(opts_.trace_csv);
+    trace = std::make_unique<sim::TraceWriter>(
+        *trace_file,
+        std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
+  }
+  vm_->Load(loaded_.program);
+  g_bus_signal = 0;
+  g_bus_signals = 0;
+  auto old_int = std::signal(SIGINT, OnBusSignal);
+  auto old_term = std::signal(SIGTERM, OnBusSignal);
+  RunSummary s;
+  s.loaded = true;
+  s.has_truth = false;
+  s.robot_bus = "ros2";
+  std::vector<sim::Vec2> driven;
+  const double t0 = bus_.Now();
+  double next = t0, next_progress = t0, next_traj = t0;
+  while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
+    vm_->Tick();
+    env_.Tick();
+    const double now = bus_.Now();
+    const auto odo = bus_.LatestOdometry();
+    if (odo && now >= next_traj) {
+      driven.push_back({odo->value.pose.x, odo->value.pose.y});
+      next_traj = now + kTrajectoryEvery;
+    }
+    if (trace && odo) {
+      const auto& sm = env_.Sample();
+      const double nan = std::nan("");
+      double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
+      if (sm.active) {
+        extra[0] = sm.ref.x;
+        extra[1] = sm.ref.y;
+        extra[2] = sm.ref.h * kDegPerRad;
+        extra[3] = sm.deviation;
+      }
+      trace->Row(now - t0, odo->value.pose, odo->value.speed, odo->value.curvature, extra);
+    }
+    if (opts_.progress != RunOptions::Progress::None && now >= next_progress) {
+      next_progress = now + (opts_.progress == RunOptions::Progress::InPlace ? kProgressInPlace
+                                                                             : kProgressEvery);
+      const hal::Pose p = odo ? odo->value.pose : hal::Pose{};
+      const ros2::BusStats st = bus_.Stats();
+      std::string line = fmt::format(
+          "t={:7.1f}s  odometry x={:7.2f} y={:7.2f} h={:7.1f}°  cmd v={:5.2f}  {} active  "
+          "[odom {} scan {} cmd {}]",
+          now - t0, p.x, p.y, p.h * kDegPerRad, hal_.LastDrive().speed, vm_->ActiveCommands(),
+          st.odometry, st.scans, st.cmd_sent);
+      if (opts_.progress == RunOptions::Progress::InPlace) {
+        err << '\r' << line << "\x1b[K" << std::flush;
+      } else {
+        err << line << '\n';
+      }
+    }
+    if (!sink.first_failure.empty()) break;
+    next += vm_->Dt();
+    const double behind = bus_.Now() - next;
+    if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up
+    if (behind < 0) std::this_thread::sleep_for(std::chrono::duration<double>(-behind));
+  }
+  if (opts_.progress == RunOptions::Progress::InPlace) err << '\n';
+  const int sig = g_bus_signal;
+  // A second signal during the ramp stops at once.
+  RampToStop();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  const auto odo = bus_.LatestOdometry();
+  if (odo) driven.push_back({odo->value.pose.x, odo->value.pose.y});
+  s.sim_time = bus_.Now() - t0;
+  s.distance = odo ? odo->value.distance : 0;
+  s.final_pose = odo ? odo->value.pose : hal::Pose{};
+  s.max_deviation = env_.MaxDeviation();
+  s.commands_started = sink.started;
+  s.commands_ended = sink.ended;
+  s.commands_failed = sink.failed;
+  s.notes = sink.notes;
+  for (const std::string& w : bus_.Warnings()) s.notes.push_back("ros2: " + w);
+  s.unfired_guards = sink.unfired;
+  if (sig != 0) {
+    s.why = fmt::format("interrupted by {}; the robot was stopped",
+                        sig == SIGINT ? "SIGINT" : "SIGTERM");
+  } else if (!sink.first_failure.empty()) {
+    s.why = sink.first_failure;
+  } else if (!vm_->Finished()) {
+    s.why = fmt::format("--max-time {} s reached", opts_.max_time);
+  } else {
+    s.completed = true;
+  }
+  if (trace_file) trace_file->flush();
+  if (!opts_.plot_svg.empty()) {
+    sim::SvgPlot plot(fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name));
+    bool first = true;
+    for (const motion::Plan& plan : env_.Plans()) {
+      for (const motion::RefPath& seg : plan.segments) {
+        std::vector<sim::Vec2> pts;
+        for (const motion::RefPoint& q : seg.points) pts.push_back({q.x, q.y});
+        plot.AddReference(std::move(pts), first ? "reference" : "");
+        first = false;
+      }
+    }
+    plot.AddTrajectory(driven, "driven (odometry)");
+    if (!driven.empty()) {
+      plot.AddMarker(driven.front(), "start", "#2ca02c");
+      plot.AddMarker(driven.back(), "end", "#1f77b4");
+    }
+    (void)plot.Save(opts_.plot_svg);
+  }
+  return s;
+}
+
+RunSummary RunOnBus(const RunOptions& opts, Loaded& l, std::ostream& err) {
+  RunSummary fail;
+  ros2::Ros2Options ro;
+  if (const char* env = std::getenv("ROS_DOMAIN_ID"); env != nullptr && *env != '\0') {
+    if (!ros2::SetOption(ro, std::string("domain=") + env, &fail.error)) {
+      fail.error = "ROS_DOMAIN_ID: " + fail.error;
+      return fail;
+    }
+  }
+  for (const std::string& kv : opts.ros2_options) {
+    if (!ros2::SetOption(ro, kv, &fail.error)) return fail;
+  }
+  try {
+    ros2::Ros2Backend bus(l.model, ro);
+    std::string missing;
+    constexpr double kWaitForRobot = 10;  // s
+    if (!bus.WaitForRobot(kWaitForRobot, &missing)) {
+      const bool odo = missing.rfind("odometry", 0) == 0;
+      fail.error = fmt::format(
+          "{} [{}]",
+          fmt::format(fmt::runtime(Info(DiagId::RosNoRobot).tmpl), odo ? "odometry" : "scan",
+                      ros2::DdsTopicName(odo ? ro.odom_topic : ro.scan_topic), kWaitForRobot,
+                      ro.domain),
+          Info(DiagId::RosNoRobot).name);
+      return fail;
+    }
+    BusSession session(opts, l, bus);
+    RunSummary s = session.Run(err);
+    s.robot = l.model.name;
+    s.world = fmt::format("ROS 2 domain {}", ro.domain);
+    return s;
+  } catch (const ros2::DdsError& e) {
+    fail.error = e.what();
+    return fail;
+  }
+}
+
 }  // namespace
 
 std::string WorldComment(std::string_view text) {
@@ -338,6 +552,7 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   Loaded l;
   std::string world_name = opts.world;
   if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
+  if (opts.robot_bus == "ros2") return RunOnBus(opts, l, err);
   if (world_name.empty()) world_name = "open";
   if (!LoadWorldNamed(world_name, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
@@ -352,6 +567,20 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
 
 std::string FormatSummary(const RunSummary& s) {
   std::string out = s.completed ? "completed" : "not completed: " + s.why;
+  if (!s.has_truth) {
+    out += fmt::format(
+        "\n  robot {} over {} (no ground truth: odometry figures, collisions not known)\n"
+        "  time {:.2f} s, odometry distance {:.2f} m, final odometry pose ({:.2f}, {:.2f}, "
+        "{:.1f}°)\n"
+        "  max deviation from the reference path {:.3f} m (odometry)\n"
+        "  commands started {}, ended {} ({} failed)\n",
+        s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
+        s.final_pose.h * kDegPerRad, s.max_deviation, s.commands_started, s.commands_ended,
+        s.commands_failed);
+    for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
+    for (const auto& n : s.notes) out += "  note " + n + "\n";
+    return out;
+  }
   out += fmt::format(
       "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
       "{:.2f}, {:.1f}°)\n"
@@ -370,6 +599,21 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   std::string notes, guards;
   for (const auto& n : s.notes) notes += (notes.empty() ? "" : ", ") + JsonString(n);
   for (const auto& g : s.unfired_guards) guards += (guards.empty() ? "" : ", ") + JsonString(g);
+  if (!s.has_truth) {
+    // A real robot: what needs the truth (collisions, true distance and
+    // pose) is absent; the odometry's figures are named as such.
+    return fmt::format(
+        "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n"
+        "  \"robot_bus\": {},\n  \"bus\": {},\n  \"time_s\": {:.3f},\n"
+        "  \"odometry_distance_m\": {:.4f},\n"
+        "  \"odometry_final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
+        "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": {},\n"
+        "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
+        s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task),
+        JsonString(s.robot), JsonString(s.robot_bus), JsonString(s.world), s.sim_time, s.distance,
+        s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.max_deviation,
+        s.commands_started, s.commands_ended, s.commands_failed, notes, guards);
+  }
   return fmt::format(
       "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n  \"world\": "
       "{},\n"

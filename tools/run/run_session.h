@@ -30,6 +30,10 @@ struct RunOptions {
   std::string trace_csv, plot_svg, events_jsonl, report_json;
   // Progress lines on stderr: none, one per 10 sim-seconds, or in place (TTY).
   enum class Progress { None, Lines, InPlace } progress = Progress::None;
+  // The robot: the in-process simulator ("sim") or a ROS 2 robot over DDS
+  // ("ros2", wall-clock time; docs/ROS2.md) with its KEY=VALUE options.
+  std::string robot_bus = "sim";
+  std::vector<std::string> ros2_options;
 };
 
 struct RunSummary {
@@ -49,6 +53,10 @@ struct RunSummary {
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
   std::vector<std::string> notes;  // command notes, `line:col cmd: text`
   std::vector<std::string> unfired_guards;
+  // false on a real robot (--robot-bus ros2): distance and final pose are
+  // the odometry's, and collisions are not known (absent from the report).
+  bool has_truth = true;
+  std::string robot_bus = "sim";
 };
 
 // `// world: NAME` in the leading comment lines of a task, or empty

@@ -1,0 +1,404 @@
+// Ros2Backend against a fake robot over real DDS on loopback (each test runs
+// in its own network namespace: tests/ros2/netns.sh is this suite's
+// emulator). The fake robot publishes odometry and scans as a ROS 2 driver
+// would and reads /cmd_vel; the tests check the values, frames and wire
+// types, and every safety rule of the backend.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "hal/hal.h"
+#include "hal/robot_model.h"
+#include "hal/ros2/convert.h"
+#include "hal/ros2/dds.h"
+#include "hal/ros2/ros2_backend.h"
+
+namespace ilmr::ros2 {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A ROS 2 robot driver in miniature: /odom at 20 Hz, /scan at 10 Hz, and
+// every /cmd_vel sample it receives.
+class FakeRobot {
+ public:
+  explicit FakeRobot(bool stamped = false) : stamped_(stamped), p_(MakeParticipant(0)) {
+    odom_w_ = MakeWriter(p_.get(), MakeTopic(p_.get(), &nav_msgs_msg_dds__Odometry__desc, "/odom"),
+                         {true, false, 10});
+    scan_w_ =
+        MakeWriter(p_.get(), MakeTopic(p_.get(), &sensor_msgs_msg_dds__LaserScan__desc, "/scan"),
+                   {false, false, 5});
+    cmd_r_ = MakeReader(p_.get(),
+                        MakeTopic(p_.get(),
+                                  stamped ? &geometry_msgs_msg_dds__TwistStamped__desc
+                                          : &geometry_msgs_msg_dds__Twist__desc,
+                                  "/cmd_vel"),
+                        {true, false, 100});
+    thread_ = std::thread([this] { Loop(); });
+  }
+  ~FakeRobot() {
+    quit_ = true;
+    thread_.join();
+  }
+
+  std::atomic<bool> publish_odom{true}, publish_scan{true}, nan_scan{false};
+  std::atomic<double> x{1}, y{2}, yaw{0.5}, v{0.2}, omega{0.1};
+
+  struct Cmd {
+    double t, v, omega;
+    std::string frame;
+  };
+  std::vector<Cmd> Commands() {
+    std::lock_guard lock(mu_);
+    return cmds_;
+  }
+  void ClearCommands() {
+    std::lock_guard lock(mu_);
+    cmds_.clear();
+  }
+  // Waits until a command satisfies `pred` (at most `timeout`).
+  template <typename P>
+  bool WaitFor(P pred, std::chrono::duration<double> timeout = 2s) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      for (const Cmd& c : Commands()) {
+        if (pred(c)) return true;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    return false;
+  }
+
+ private:
+  void Loop() {
+    int tick = 0;
+    while (!quit_) {
+      if (publish_odom) {
+        OdometryMsg m{};
+        m.header.stamp = TimeOf(RosNow());
+        m.header.frame_id = const_cast<char*>("odom");
+        m.child_frame_id = const_cast<char*>("base_link");
+        m.pose.pose.position = {x, y, 0};
+        m.pose.pose.orientation = QuaternionOfYaw(yaw);
+        m.twist.twist.linear.x = v;
+        m.twist.twist.angular.z = omega;
+        dds_write(odom_w_, &m);
+      }
+      if (publish_scan && tick % 2 == 0) {
+        std::vector<float> r(361, 4.0f);
+        r[10] = std::numeric_limits<float>::infinity();
+        if (nan_scan) r[20] = std::numeric_limits<float>::quiet_NaN();
+        LaserScanMsg s{};
+        s.header.stamp = TimeOf(RosNow());
+        s.header.frame_id = const_cast<char*>("base_link");
+        s.angle_min = static_cast<float>(hal::LaserScan::kFirstAngle);
+        s.angle_increment = static_cast<float>(hal::LaserScan::kStep);
+        s.range_min = 0.05f;
+        s.range_max = 30;
+        s.ranges._length = s.ranges._maximum = 361;
+        s.ranges._buffer = r.data();
+        dds_write(scan_w_, &s);
+      }
+      void* samples[16] = {};
+      dds_sample_info_t infos[16];
+      const int n = dds_take(cmd_r_, samples, infos, 16, 16);
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        Cmd c{RosNow(), 0, 0, ""};
+        if (stamped_) {
+          const auto* t = static_cast<const TwistStampedMsg*>(samples[i]);
+          c = {c.t, t->twist.linear.x, t->twist.angular.z, t->header.frame_id};
+        } else {
+          const auto* t = static_cast<const TwistMsg*>(samples[i]);
+          c = {c.t, t->linear.x, t->angular.z, ""};
+        }
+        std::lock_guard lock(mu_);
+        cmds_.push_back(c);
+      }
+      if (n > 0) dds_return_loan(cmd_r_, samples, n);
+      ++tick;
+      std::this_thread::sleep_for(50ms);
+    }
+  }
+
+  bool stamped_;
+  Entity p_;
+  dds_entity_t odom_w_ = 0, scan_w_ = 0, cmd_r_ = 0;
+  std::mutex mu_;
+  std::vector<Cmd> cmds_;
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+RobotModel Model() {
+  return DefaultRobotModel();  // moro: max_speed 0.8, sensor_timeout 0.5
+}
+
+// Refreshes the drive command every control period for `d` (as the runtime
+// does while a movement runs).
+void Drive(Ros2Backend& b, hal::DriveCommand cmd, std::chrono::duration<double> d) {
+  const auto until = std::chrono::steady_clock::now() + d;
+  while (std::chrono::steady_clock::now() < until) {
+    b.SetDrive(cmd);
+    std::this_thread::sleep_for(100ms);
+  }
+}
+
+TEST(Ros2Bus, OdometryScanAndLocate) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  std::this_thread::sleep_for(200ms);
+  auto o = bus.LatestOdometry();
+  ASSERT_TRUE(o);
+  EXPECT_NEAR(o->value.pose.x, 1, 1e-9);
+  EXPECT_NEAR(o->value.pose.y, 2, 1e-9);
+  EXPECT_NEAR(o->value.pose.h, 0.5, 1e-9);
+  EXPECT_NEAR(o->value.speed, 0.2, 1e-9);
+  EXPECT_NEAR(o->value.curvature, 0.5, 1e-9);  // ω / v
+  EXPECT_LT(bus.Now() - o->stamp, 0.2);
+  auto s = bus.LatestScan();
+  ASSERT_TRUE(s);
+  EXPECT_FLOAT_EQ(s->value.ranges[0], 4.0f);
+  EXPECT_EQ(s->value.ranges[10], s->value.max_range);  // +inf: no echo
+  EXPECT_NEAR(s->value.origin.x, 1, 1e-9);             // the scan is in base_link
+  EXPECT_TRUE(bus.Warnings().empty());
+  EXPECT_FALSE(bus.MotionBlocked());
+
+  // locate(0, 0, 0): the runtime's frame moves; odometry continues in it.
+  bus.SetPose({0, 0, 0});
+  robot.x = 1 + 0.1 * std::cos(0.5);
+  robot.y = 2 + 0.1 * std::sin(0.5);
+  std::this_thread::sleep_for(200ms);
+  o = bus.LatestOdometry();
+  EXPECT_NEAR(o->value.pose.x, 0.1, 1e-6);
+  EXPECT_NEAR(o->value.pose.y, 0, 1e-6);
+  EXPECT_NEAR(o->value.pose.h, 0, 1e-6);
+  EXPECT_NEAR(o->value.distance, 0.1, 1e-6);
+}
+
+TEST(Ros2Bus, CmdVelIsVAndOmegaRepublishedWhileMovingAndZeroAtTheEnd) {
+  FakeRobot robot;
+  std::string missing;
+  {
+    Ros2Backend bus(Model(), {});
+    ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+    Drive(bus, {0.3, 0.5}, 1s);
+    // A command not refreshed is not republished: zero after cmd_hold_s.
+    std::this_thread::sleep_for(600ms);
+    const auto cmds = robot.Commands();
+    size_t moving = 0;
+    for (const auto& c : cmds) {
+      if (c.v != 0) {
+        ++moving;
+        EXPECT_DOUBLE_EQ(c.v, 0.3);
+        EXPECT_DOUBLE_EQ(c.omega, 0.15);  // ω = v·c
+      }
+    }
+    // 20 Hz over 1 s, plus the immediate first command (0.3 s of hold).
+    EXPECT_GE(moving, 18u);
+    EXPECT_LE(moving, 30u);
+    ASSERT_FALSE(cmds.empty());
+    EXPECT_EQ(cmds.back().v, 0);  // the hold ran out: zero was sent
+    robot.ClearCommands();
+    bus.SetDrive({0.2, 0});
+    ASSERT_TRUE(robot.WaitFor([](const auto& c) { return c.v == 0.2; }));
+    robot.ClearCommands();
+  }
+  // Destroyed (exit): zero was sent (and acknowledged by the reader before
+  // the destructor returned); the robot's next poll sees it.
+  ASSERT_TRUE(robot.WaitFor([](const auto& c) { return c.v == 0; }, 500ms));
+  EXPECT_EQ(robot.Commands().back().v, 0);
+}
+
+TEST(Ros2Bus, TwistStampedByOption) {
+  FakeRobot robot(/*stamped=*/true);
+  Ros2Options o;
+  o.cmd_vel_stamped = true;
+  Ros2Backend bus(Model(), o);
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  bus.SetDrive({0.4, -0.5});
+  ASSERT_TRUE(robot.WaitFor([](const auto& c) { return c.v == 0.4; }));
+  const auto c = robot.Commands().back();
+  EXPECT_DOUBLE_EQ(c.omega, -0.2);
+  EXPECT_EQ(c.frame, "base_link");
+}
+
+TEST(Ros2Bus, StaleOdometryBlocksMotionAndZeroesTheCommand) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  robot.publish_odom = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!bus.MotionBlocked() && std::chrono::steady_clock::now() - t0 < 2s)
+    std::this_thread::sleep_for(5ms);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RunSensorStale);
+  EXPECT_NE(block->reason.find("odometry"), std::string::npos);
+  // Blocked within the timeout (0.5 s) after the last message (≤ 50 ms before).
+  EXPECT_GT(after, 0.4);
+  EXPECT_LT(after, 0.6);
+  // Through the Hal: a movement's command is refused.
+  hal::Hal hal(bus, Model());
+  EXPECT_EQ(hal.Drive(0.3, 0).id, DiagId::RunSensorStale);
+  // Odometry gone for twice the timeout: even refreshed commands go out as zero.
+  std::this_thread::sleep_for(600ms);
+  robot.ClearCommands();
+  Drive(bus, {0.3, 0}, 500ms);
+  std::this_thread::sleep_for(100ms);
+  const auto cmds = robot.Commands();
+  EXPECT_FALSE(cmds.empty());
+  for (const auto& c : cmds) EXPECT_EQ(c.v, 0);
+  robot.publish_odom = true;
+  std::this_thread::sleep_for(200ms);
+  EXPECT_FALSE(bus.MotionBlocked());
+}
+
+TEST(Ros2Bus, MissingOrNonFiniteScansBlockMotion) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  EXPECT_FALSE(bus.MotionBlocked());
+  robot.nan_scan = true;
+  std::this_thread::sleep_for(800ms);
+  auto block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RunSensorNonFinite);
+  // The HAL sees the NaN beam and refuses the scan.
+  hal::Hal hal(bus, Model());
+  EXPECT_EQ(hal.ReadScan().status, hal::ReadStatus::NonFinite);
+  robot.nan_scan = false;
+  std::this_thread::sleep_for(300ms);
+  EXPECT_FALSE(bus.MotionBlocked());
+  robot.publish_scan = false;
+  std::this_thread::sleep_for(800ms);
+  block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RunSensorStale);
+  EXPECT_NE(block->reason.find("scanner"), std::string::npos);
+  // Without require_scan a robot without a scanner still moves.
+  Ros2Options o;
+  o.require_scan = false;
+  Ros2Backend no_scan(Model(), o);
+  ASSERT_TRUE(no_scan.WaitForRobot(5, &missing)) << missing;
+  EXPECT_FALSE(no_scan.MotionBlocked());
+}
+
+TEST(Ros2Bus, OdometryJumpBlocksMotionForTheTimeout) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  std::this_thread::sleep_for(100ms);
+  const double before = bus.LatestOdometry()->value.distance;
+  robot.x = robot.x + 1.0;  // 1 m in 50 ms
+  std::this_thread::sleep_for(150ms);
+  auto block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RosOdometryJump);
+  EXPECT_NE(block->reason.find("1.00 m"), std::string::npos) << block->reason;
+  EXPECT_EQ(bus.Stats().jumps, 1u);
+  EXPECT_NEAR(bus.LatestOdometry()->value.distance, before, 1e-9);  // not driven
+  std::this_thread::sleep_for(600ms);
+  EXPECT_FALSE(bus.MotionBlocked());
+}
+
+TEST(Ros2Bus, ASecondCmdVelPublisherBlocksMotion) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  // Our own commands are not someone else's.
+  Drive(bus, {0.3, 0}, 300ms);
+  EXPECT_FALSE(bus.MotionBlocked());
+  EXPECT_EQ(bus.Stats().foreign_cmd, 0u);
+  Entity other = MakeParticipant(0);
+  const dds_entity_t w = MakeWriter(
+      other.get(), MakeTopic(other.get(), &geometry_msgs_msg_dds__Twist__desc, "/cmd_vel"),
+      {true, false, 10});
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!bus.MotionBlocked() && std::chrono::steady_clock::now() - t0 < 3s) {
+    TwistMsg m{};
+    m.linear.x = 0.5;
+    dds_write(w, &m);
+    std::this_thread::sleep_for(50ms);
+  }
+  auto block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RosForeignCommand);
+  EXPECT_NE(block->reason.find("rt/cmd_vel"), std::string::npos);
+}
+
+TEST(Ros2Bus, WireTypesAndQosAreRos2s) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  // What the backend's endpoints announce in Cyclone's discovery data.
+  Entity p = MakeParticipant(0);
+  std::set<std::string> seen;
+  const dds_entity_t pubs =
+      dds_create_reader(p.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  const dds_entity_t subs =
+      dds_create_reader(p.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+  const std::set<std::string> want = {
+      "pub rt/cmd_vel geometry_msgs::msg::dds_::Twist_ reliable",
+      "sub rt/odom nav_msgs::msg::dds_::Odometry_ best_effort",
+      "sub rt/scan sensor_msgs::msg::dds_::LaserScan_ best_effort",
+      "sub rt/battery_state sensor_msgs::msg::dds_::BatteryState_ best_effort",
+      "sub rt/tf_static tf2_msgs::msg::dds_::TFMessage_ reliable",
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto all_seen = [&] {
+    for (const auto& w : want) {
+      if (!seen.count(w)) return false;
+    }
+    return true;
+  };
+  while (!all_seen() && std::chrono::steady_clock::now() - t0 < 3s) {
+    for (auto [reader, kind] : {std::pair{pubs, "pub"}, std::pair{subs, "sub"}}) {
+      void* samples[32] = {};
+      dds_sample_info_t infos[32];
+      const int n = dds_read(reader, samples, infos, 32, 32);
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        dds_reliability_kind_t rel{};
+        dds_duration_t block = 0;
+        dds_qget_reliability(e->qos, &rel, &block);
+        seen.insert(fmt::format("{} {} {} {}", kind, e->topic_name, e->type_name,
+                                rel == DDS_RELIABILITY_RELIABLE ? "reliable" : "best_effort"));
+      }
+      if (n > 0) dds_return_loan(reader, samples, n);
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  for (const auto& w : want) EXPECT_TRUE(seen.count(w)) << w;
+}
+
+TEST(Ros2Bus, RequestsAreRefusedWithAReason) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  bus.Submit(7, {hal::RequestKind::Actuator, "gripper", 1, {}, {}, {}});
+  auto ack = bus.TakeAck(7);
+  ASSERT_TRUE(ack);
+  EXPECT_FALSE(ack->ok);
+  EXPECT_NE(ack->reason.find("no ROS 2 standard"), std::string::npos);
+  EXPECT_FALSE(bus.TakeAck(7));
+}
+
+}  // namespace
+}  // namespace ilmr::ros2
