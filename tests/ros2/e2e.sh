@@ -7,7 +7,8 @@
 # Cases: drive (Test 5's task to completion, compared with the in-process
 # simulator; wire topics and types; cmd_vel rate; zero at the end), kill (the
 # sim node killed mid-run), nan (NaN scan beams), jump (odometry jump),
-# foreign (a second /cmd_vel publisher), sigint (ilmr-run interrupted).
+# foreign (a second /cmd_vel publisher), sigint (ilmr-run interrupted),
+# harmful (a 5 m/s cmd_vel from another tool refused by the sim node's Hal).
 set -uo pipefail
 case_="$1" RUN="$2" NODE="$3" PROBE="$4" OUT="$5"
 rm -rf "$OUT" && mkdir -p "$OUT"
@@ -190,6 +191,21 @@ sigint)
   echo "SIGINT: zero command after $stop s; the simulated robot's final speed $speed m/s"
   check "$stop <= 0.6 + 0.1 + $SLACK" "zero came too late after SIGINT"
   check "$speed == 0" "the robot still moves"
+  ;;
+harmful)
+  # Someone's tool asks the sim node for 5 m/s (moro: max 0.8): the same Hal
+  # checks as ilmr-run's refuse it and the robot does not move.
+  start_node
+  sleep 0.5
+  "$PROBE" publish-cmd 1.5 5.0 0
+  sleep 0.3
+  stop_node
+  refused=$(num refused "$OUT/node.json")
+  dist=$(num true_distance_m "$OUT/node.json")
+  grep -q "RunSpeedAboveMax\|beyond\|refused" "$OUT/node.err" || fail "no refusal reported: $(cat "$OUT/node.err")"
+  echo "harmful cmd_vel: $refused refused, true distance $dist m"
+  check "$refused >= 5" "the harmful commands were not refused"
+  check "$dist < 0.001" "the robot moved"
   ;;
 *)
   fail "unknown case"

@@ -389,6 +389,23 @@ TEST(Ros2Bus, WireTypesAndQosAreRos2s) {
   for (const auto& w : want) EXPECT_TRUE(seen.count(w)) << w;
 }
 
+TEST(Ros2Bus, NoRobotOnTheBus) {
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  EXPECT_FALSE(bus.WaitForRobot(0.3, &missing));
+  EXPECT_EQ(missing, "odometry on rt/odom");
+  auto block = bus.MotionBlocked();
+  ASSERT_TRUE(block);
+  EXPECT_EQ(block->id, DiagId::RosNoRobot);
+  EXPECT_FALSE(bus.LatestOdometry());
+  // Odometry but no scanner: the scan is what is missing.
+  FakeRobot robot;
+  robot.publish_scan = false;
+  Ros2Backend bus2(Model(), {});
+  EXPECT_FALSE(bus2.WaitForRobot(1.0, &missing));
+  EXPECT_EQ(missing, "scan on rt/scan");
+}
+
 TEST(Ros2Bus, RequestsAreRefusedWithAReason) {
   FakeRobot robot;
   Ros2Backend bus(Model(), {});
