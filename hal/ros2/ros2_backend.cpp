@@ -97,7 +97,13 @@ double Ros2Backend::Now() const {
 void Ros2Backend::Loop() {
   const double period = 1.0 / opts_.cmd_rate_hz;
   while (!quit_) {
-    dds_waitset_wait(waitset_, nullptr, 0, DDS_SECS(period / 2));
+    // Wake for data, or when the next republication is due.
+    double wait = period / 2;
+    {
+      std::lock_guard lock(mu_);
+      if (last_sent_ >= 0) wait = std::clamp(last_sent_ + period - Now(), 0.001, period / 2);
+    }
+    dds_waitset_wait(waitset_, nullptr, 0, static_cast<dds_duration_t>(wait * 1e9));
     if (quit_) break;
     TakeOdometry();
     TakeScans();

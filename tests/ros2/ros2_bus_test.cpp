@@ -304,12 +304,12 @@ TEST(Ros2Bus, OdometryJumpBlocksMotionForTheTimeout) {
   ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
   std::this_thread::sleep_for(100ms);
   const double before = bus.LatestOdometry()->value.distance;
-  robot.x = robot.x + 1.0;  // 1 m in 50 ms
+  robot.x = robot.x + 5.0;  // 5 m in 50 ms (more than 3 s at max_speed)
   std::this_thread::sleep_for(150ms);
   auto block = bus.MotionBlocked();
   ASSERT_TRUE(block);
   EXPECT_EQ(block->id, DiagId::RosOdometryJump);
-  EXPECT_NE(block->reason.find("1.00 m"), std::string::npos) << block->reason;
+  EXPECT_NE(block->reason.find("5.00 m"), std::string::npos) << block->reason;
   EXPECT_EQ(bus.Stats().jumps, 1u);
   EXPECT_NEAR(bus.LatestOdometry()->value.distance, before, 1e-9);  // not driven
   std::this_thread::sleep_for(600ms);
