@@ -68,6 +68,8 @@ constexpr ParameterSpec kParameters[] = {
      "largest road clearance bodypose(rc=…) may ask"},
     {"stall_timeout", "", &M::stall_timeout, "s", 0.1, 86400,
      "a movement held longer than this (obstacle avoidance, a missing reading) fails with a note"},
+    {"sensor_timeout", "", &M::sensor_timeout, "s", 0.05, 10,
+     "no odometry or scan for this long stops a real robot (ROS 2 bus)"},
 };
 
 std::string Lower(std::string_view s) {

@@ -32,6 +32,10 @@ struct RunOptions {
   std::string trace_csv, plot_svg, events_jsonl, report_json;
   // Progress lines on stderr: none, one per 10 sim-seconds, or in place (TTY).
   enum class Progress { None, Lines, InPlace } progress = Progress::None;
+  // The robot: the in-process simulator ("sim") or a ROS 2 robot over DDS
+  // ("ros2", wall-clock time; docs/ROS2.md) with its KEY=VALUE options.
+  std::string robot_bus = "sim";
+  std::vector<std::string> ros2_options;
 };
 
 struct RunSummary {
@@ -60,6 +64,10 @@ struct RunSummary {
   std::vector<sim::SimEvent> sim_events;
   std::vector<sim::Vec2> boxes;
   size_t boxes_carried = 0;
+  // false on a real robot (--robot-bus ros2): distance and final pose are
+  // the odometry's, and collisions are not known (absent from the report).
+  bool has_truth = true;
+  std::string robot_bus = "sim";
 };
 
 // `// world: NAME` in the leading comment lines of a task, or empty
