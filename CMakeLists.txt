@@ -16,8 +16,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ILMR_WERROR "Treat warnings as errors" OFF)
-option(ILMR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ILMR_SANITIZE
+       "Build with AddressSanitizer and UBSan (with float-divide-by-zero); any finding aborts" OFF)
 option(ILMR_BUILD_TESTS "Build the test suite" ON)
+option(ILMR_FUZZ "Build the fuzz targets of tests/fuzz (libFuzzer with clang; scripts/fuzz.sh)" OFF)
 option(ILMR_BUILD_BENCH "Build the benchmarks" ON)
 
 # A compiler cache, when the machine has one, makes rebuilds in several
@@ -31,9 +33,20 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(ILMR_WERROR)
   add_compile_options(-Werror)
 endif()
+# No recovery: undefined behaviour stops the program (and fails its test)
+# instead of printing and carrying on. scripts/test.sh --sanitize uses this.
 if(ILMR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  set(ILMR_SANITIZERS -fsanitize=address,undefined,float-divide-by-zero -fno-sanitize-recover=all)
+  add_compile_options(${ILMR_SANITIZERS} -fno-omit-frame-pointer)
+  add_link_options(${ILMR_SANITIZERS})
+endif()
+
+# The fuzz build instruments every library for coverage and runs it under
+# ASan + UBSan; the targets link libFuzzer (tests/fuzz/CMakeLists.txt).
+if(ILMR_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-divide-by-zero
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-divide-by-zero)
 endif()
 
 find_package(fmt REQUIRED)
@@ -61,6 +74,8 @@ if(ILMR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+elseif(ILMR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(ILMR_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
   find_package(benchmark REQUIRED)

@@ -143,18 +143,9 @@ Result<bool> WriteImageFile(const Program& program, const std::string& path) {
 }
 
 Result<Program> ReadImageFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{fmt::format("cannot read image `{}`: cannot open the file", path)};
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0 || static_cast<size_t>(size) > limits::kMaxImageBytes) {
-    return Error{fmt::format("invalid program image `{}`: larger than {} bytes", path,
-                             limits::kMaxImageBytes)};
-  }
-  in.seekg(0);
-  std::vector<uint8_t> bytes(static_cast<size_t>(size));
-  in.read(reinterpret_cast<char*>(bytes.data()), size);
-  if (!in) return Error{fmt::format("cannot read image `{}`: read failed", path)};
+  Result<std::string> text = ReadFile(path, limits::kMaxImageBytes);
+  if (!text) return Error{fmt::format("cannot read image `{}`: {}", path, text.error())};
+  auto bytes = std::span(reinterpret_cast<const uint8_t*>(text->data()), text->size());
   Result<Program> p = ReadImage(bytes);
   if (!p) return Error{fmt::format("invalid program image `{}`: {}", path, p.error())};
   return p;

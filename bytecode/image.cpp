@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <bit>
 #include <cstring>
 #include <optional>
@@ -27,6 +28,20 @@ constexpr size_t kSectionCount = std::size(kSectionTags);
 uint32_t Tag(const char* t) {
   return uint32_t(uint8_t(t[0])) | uint32_t(uint8_t(t[1])) << 8 | uint32_t(uint8_t(t[2])) << 16 |
          uint32_t(uint8_t(t[3])) << 24;
+}
+
+constexpr std::array<uint32_t, 256> kCrcTable = [] {
+  std::array<uint32_t, 256> t{};
+  for (uint32_t i = 0; i < 256; ++i) {
+    uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}();
+
+uint32_t LoadU32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
 
 // ---- writer -------------------------------------------------------------------
@@ -340,7 +355,23 @@ std::vector<uint8_t> WriteImage(const Program& p) {
     WritePayload(w, p, static_cast<Section>(i));
     w.PatchU32(len_at, static_cast<uint32_t>(w.Size() - len_at - 4));
   }
-  return w.Take();
+  std::vector<uint8_t> out = w.Take();
+  const uint32_t crc = Crc32(out);
+  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(crc >> (8 * i)));
+  return out;
+}
+
+uint32_t Crc32(std::span<const uint8_t> bytes) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (uint8_t b : bytes) c = kCrcTable[(c ^ b) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+void SealImage(std::vector<uint8_t>& image) {
+  if (image.size() < kImageTrailerBytes) return;
+  const size_t n = image.size() - kImageTrailerBytes;
+  const uint32_t crc = Crc32(std::span(image).first(n));
+  for (size_t i = 0; i < 4; ++i) image[n + i] = uint8_t(crc >> (8 * i));
 }
 
 Result<Program> ReadImage(std::span<const uint8_t> bytes) {
@@ -349,7 +380,22 @@ Result<Program> ReadImage(std::span<const uint8_t> bytes) {
         fmt::format("image is {} bytes; the limit is {}", bytes.size(), limits::kMaxImageBytes)};
   }
   Program p;
-  if (auto e = ReadSections(bytes, p)) return Error{*e};
+  {
+    // Magic and version first, so a wrong file or an old image says so
+    // rather than "checksum mismatch".
+    Reader r(bytes);
+    if (auto e = ReadHeader(r, p)) return Error{*e};
+  }
+  if (bytes.size() < kImageHeaderBytes + kImageTrailerBytes) return Error{"truncated image"};
+  const auto body = bytes.first(bytes.size() - kImageTrailerBytes);
+  const uint32_t stored = LoadU32(bytes.data() + body.size());
+  const uint32_t actual = Crc32(body);
+  if (stored != actual) {
+    return Error{fmt::format(
+        "checksum mismatch (stored {:08x}, computed {:08x}): the image is corrupt or truncated",
+        stored, actual)};
+  }
+  if (auto e = ReadSections(body, p)) return Error{*e};
   auto v = Verify(p);
   if (!v) return Error{v.error()};
   return p;

@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <functional>
+#include <set>
 
 #include "frontend/checker_impl.h"
 #include "frontend/parser.h"
+#include "grammar/limits.h"
 
 namespace ilmr {
 namespace check {
@@ -88,12 +91,18 @@ void Checker::CheckUnit(const std::vector<UnitPart>& parts, CheckResult* result)
 void Checker::CollectAssigned(const std::vector<UnitPart>& parts) {
   for (const auto& part : parts) {
     skill_ = part.def;
-    auto add = [&](const std::string& name) {
+    auto add = [&](const std::string& name, SourceRange at) {
       if (name.empty() || IsParam(name)) return;
-      if (assigned_.insert(name).second) assigned_order_.push_back(name);
+      if (!assigned_.insert(name).second) return;
+      assigned_order_.push_back(name);
+      // The variable table has limits::kMaxVariables slots; the first name
+      // past them is the error (the verifier would refuse the program).
+      if (assigned_order_.size() == limits::kMaxVariables + 1) {
+        diags_.Emit(DiagId::CheckTooManyVariables, at, name, limits::kMaxVariables);
+      }
     };
     ForEachStmt(*part.level, [&](Stmt& s, const Block&, size_t) {
-      add(s.binding);
+      add(s.binding, s.binding_range);
       if (s.kind == StmtKind::Assign && !s.binding.empty() && !IsParam(s.binding)) {
         bool skill_call =
             s.expr && s.expr->kind == ExprKind::Name && skills_.Find(s.expr->name) >= 0;
@@ -103,7 +112,7 @@ void Checker::CollectAssigned(const std::vector<UnitPart>& parts) {
       if (s.kind == StmtKind::Command && FindCommand(s.callee) == CommandId::SavePos &&
           !s.args.empty() && s.args[0].key.empty() && s.args[0].value &&
           s.args[0].value->kind == ExprKind::Name) {
-        add(s.args[0].value->name);
+        add(s.args[0].value->name, s.args[0].value->range);
       }
     });
   }
@@ -300,6 +309,12 @@ void Checker::CheckExpr(const Expr* e) {
         auto divisor = Fold(e->rhs.get());
         if (divisor && *divisor == 0) diags_.Emit(DiagId::CheckDivisionByZero, e->rhs->range);
       }
+      // Finite operands, infinite result: reported once, where it happens.
+      if (auto v = Fold(e); v && !std::isfinite(*v)) {
+        auto a = Fold(e->lhs.get()), b = Fold(e->rhs.get());
+        if (a && b && std::isfinite(*a) && std::isfinite(*b))
+          diags_.Emit(DiagId::CheckConstantOverflow, e->range);
+      }
       break;
   }
 }
@@ -398,6 +413,30 @@ std::vector<int> PostOrder(const std::vector<CallEdge>& roots,
   return out;
 }
 
+// Skill calls nest at run time as deep as the longest call chain from the
+// task's main level; past limits::kMaxSkillDepth the VM would fail the task,
+// so the checker says so first, at the call in the task that starts the
+// chain. Needs the call graph free of cycles (CheckRecursion found none).
+void CheckSkillDepth(const SkillTable& skills, const std::vector<CallEdge>& main_roots,
+                     const std::vector<std::vector<CallEdge>>& edges, const CheckResult& result,
+                     DiagnosticEngine& diags) {
+  std::vector<size_t> depth(edges.size(), 0);
+  for (int k : result.skills_used) {  // callees before their callers
+    size_t d = 0;
+    for (const CallEdge& e : edges[static_cast<size_t>(k)])
+      d = std::max(d, depth[static_cast<size_t>(e.callee)]);
+    depth[static_cast<size_t>(k)] = d + 1;
+  }
+  std::set<int> reported;
+  for (const CallEdge& r : main_roots) {
+    const size_t d = depth[static_cast<size_t>(r.callee)];
+    if (d <= static_cast<size_t>(limits::kMaxSkillDepth) || !reported.insert(r.callee).second)
+      continue;
+    diags.Emit(DiagId::CheckSkillTooDeep, r.range, skills.At(r.callee).name, d,
+               limits::kMaxSkillDepth);
+  }
+}
+
 }  // namespace check
 
 std::optional<double> ModelConstant(const RobotModel& model, std::string_view name) {
@@ -446,7 +485,9 @@ CheckResult Check(Ast& task, SkillTable& skills, const RobotModel& model, const 
   }
   Checker(skills, model, sm, diags).CheckUnit(task_unit, &result);
   std::vector<bool> relevant = in_task;
+  const size_t errors = diags.ErrorCount();
   CheckRecursion(skills, edges, relevant, diags);
+  if (diags.ErrorCount() == errors) CheckSkillDepth(skills, main_roots, edges, result, diags);
   return result;
 }
 

@@ -4,9 +4,11 @@
 // grammar/ilmr.ebnf.
 #include "frontend/lexer.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <string>
 
 #include "grammar/limits.h"
@@ -68,6 +70,13 @@ std::string Printable(char c) {
   return std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
 }
 
+// A long literal as a message quotes it: its first and last digits.
+std::string Abbreviated(std::string_view s) {
+  if (s.size() <= 24) return std::string(s);
+  return std::string(s.substr(0, 10)) + "…" + std::string(s.substr(s.size() - 10)) + " (" +
+         std::to_string(s.size()) + " characters)";
+}
+
 class Lexer {
  public:
   Lexer(const SourceManager& sm, FileId file, DiagnosticEngine& diags)
@@ -103,11 +112,12 @@ std::vector<Token> Lexer::Run() {
   }
   uint32_t size = static_cast<uint32_t>(text_.size());
   uint32_t begin = 0;
+  // Lines end at `\n`, `\r\n` or a lone `\r` (grammar/source.h).
   while (begin < size) {
-    size_t nl = text_.find('\n', begin);
+    size_t nl = text_.find_first_of("\r\n", begin);
     uint32_t end = nl == std::string_view::npos ? size : static_cast<uint32_t>(nl);
     LexLine(begin, end);
-    begin = end + 1;
+    begin = end + static_cast<uint32_t>(std::max<size_t>(1, LineEndLength(text_, end)));
   }
   Push(TokenKind::Eof, size, size);
   return std::move(tokens_);
@@ -226,8 +236,15 @@ uint32_t Lexer::LexNumber(uint32_t i, uint32_t end) {
     ErrorRest(i, end);
     return end;
   }
+  // Too large for a double (or so small it would silently become 0): an
+  // error at the literal, never an infinite or zero constant.
   double value = 0;
-  std::from_chars(text_.data() + i, text_.data() + j, value);
+  auto [ptr, ec] = std::from_chars(text_.data() + i, text_.data() + j, value);
+  if (ec != std::errc() || ptr != text_.data() + j || !std::isfinite(value)) {
+    diags_.Emit(DiagId::LexNumberOutOfRange, {file_, i, j}, Abbreviated(text_.substr(i, j - i)));
+    ErrorRest(i, end);
+    return end;
+  }
   Push(TokenKind::Number, i, j, value);
   return j;
 }

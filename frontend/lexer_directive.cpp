@@ -3,13 +3,17 @@
 
 #include <cctype>
 
+#include "grammar/source.h"
+
 namespace ilmr {
 
 std::string LeadingDirective(std::string_view text, std::string_view key) {
+  text = SkipByteOrderMark(text);
   while (!text.empty()) {
-    size_t nl = text.find('\n');
+    size_t nl = text.find_first_of("\r\n");
     std::string_view line = text.substr(0, nl);
-    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
+    text = nl == std::string_view::npos ? std::string_view()
+                                        : text.substr(nl + LineEndLength(text, nl));
     size_t i = line.find_first_not_of(" \t\r");
     if (i == std::string_view::npos) continue;
     if (line.substr(i, 2) != "//") break;

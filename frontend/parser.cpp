@@ -341,6 +341,11 @@ bool Parser::ParseSkillHeader(SkillDef& skill) {
   if (Match(TokenKind::LParen) && !Match(TokenKind::RParen)) {
     do {
       if (!At(TokenKind::Identifier)) return false;
+      if (skill.params.size() >= limits::kMaxArguments) {
+        ErrorAt(Peek(), DiagId::ParseTooManyArguments, limits::kMaxArguments);
+        while (!AtLineEnd()) Advance();
+        return true;
+      }
       const Token& p = Advance();
       skill.params.push_back({Lower(p.text), p.range});
     } while (Match(TokenKind::Comma));
@@ -822,15 +827,9 @@ std::span<const std::string_view> VariableFields() {
 Ast Parse(const SourceManager& sm, FileId file, DiagnosticEngine& diags) {
   DiagnosticEngine local;
   Ast ast = Parser(sm, file, local).ParseFile();
-  std::vector<Diagnostic> found = local.All();
-  std::stable_sort(found.begin(), found.end(), [](const Diagnostic& a, const Diagnostic& b) {
-    return a.range.begin < b.range.begin;
-  });
-  for (auto& d : found) {
-    Diagnostic& out = diags.Add(d.id, d.range, std::move(d.message));
-    out.notes = std::move(d.notes);
-    out.fixit = std::move(d.fixit);
-  }
+  // In file order; Absorb keeps the counts of what the cap left out.
+  local.SortByOffset();
+  diags.Absorb(std::move(local));
   return ast;
 }
 

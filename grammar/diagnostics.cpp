@@ -6,6 +6,8 @@
 #include <array>
 #include <cctype>
 
+#include "grammar/limits.h"
+
 namespace ilmr {
 namespace {
 
@@ -35,13 +37,25 @@ std::string JsonRange(const SourceManager& sm, SourceRange r) {
 
 }  // namespace
 
-const DiagInfo& Info(DiagId id) { return kDiagTable.at(static_cast<size_t>(id)); }
+namespace {
+std::string MoreMessage(size_t dropped) {
+  return fmt::format(fmt::runtime(Info(DiagId::CliMoreDiagnostics).tmpl), dropped,
+                     dropped == 1 ? "" : "s", limits::kMaxDiagnostics);
+}
+}  // namespace
+
+const DiagInfo& Info(DiagId id) {
+  return kDiagTable.at(static_cast<size_t>(id));
+}
 
 std::string_view SeverityName(Severity s) {
   switch (s) {
-    case Severity::Note: return "note";
-    case Severity::Warning: return "warning";
-    case Severity::Error: return "error";
+    case Severity::Note:
+      return "note";
+    case Severity::Warning:
+      return "warning";
+    case Severity::Error:
+      return "error";
   }
   return "error";
 }
@@ -59,28 +73,69 @@ Diagnostic& DiagnosticEngine::Add(DiagId id, SourceRange range, std::string mess
   d.severity = Info(id).severity;
   d.range = range;
   d.message = std::move(message);
+  Keep(std::move(d));
+  return dropped_ > 0 ? scratch_ : diags_.back();
+}
+
+void DiagnosticEngine::Keep(Diagnostic d) {
   if (d.severity == Severity::Error) ++errors_;
   if (d.severity == Severity::Warning) ++warnings_;
-  diags_.push_back(std::move(d));
-  return diags_.back();
+  if (dropped_ == 0 && diags_.size() < limits::kMaxDiagnostics) {
+    diags_.push_back(std::move(d));
+    return;
+  }
+  if (dropped_ == 0) {
+    Diagnostic more;
+    more.id = DiagId::CliMoreDiagnostics;
+    more.severity = Info(more.id).severity;
+    diags_.push_back(std::move(more));
+  }
+  ++dropped_;
+  diags_.back().message = MoreMessage(dropped_);
+  scratch_ = std::move(d);
 }
 
 void DiagnosticEngine::Clear() {
   diags_.clear();
-  errors_ = warnings_ = 0;
+  errors_ = warnings_ = dropped_ = 0;
+}
+
+void DiagnosticEngine::SortByOffset() {
+  auto end = diags_.end() - (dropped_ > 0 ? 1 : 0);
+  std::stable_sort(diags_.begin(), end, [](const Diagnostic& a, const Diagnostic& b) {
+    return a.range.begin < b.range.begin;
+  });
 }
 
 void DiagnosticEngine::Absorb(DiagnosticEngine&& other) {
-  for (auto& d : other.diags_) diags_.push_back(std::move(d));
-  errors_ += other.errors_;
-  warnings_ += other.warnings_;
+  const size_t kept = other.diags_.size() - (other.dropped_ > 0 ? 1 : 0);
+  // What `other` only counted stays counted here.
+  size_t errors = other.errors_, warnings = other.warnings_;
+  for (size_t i = 0; i < kept; ++i) {
+    if (other.diags_[i].severity == Severity::Error) --errors;
+    if (other.diags_[i].severity == Severity::Warning) --warnings;
+  }
+  for (size_t i = 0; i < kept; ++i) Keep(std::move(other.diags_[i]));
+  errors_ += errors;
+  warnings_ += warnings;
+  if (other.dropped_ > 0) {
+    if (dropped_ == 0) {
+      Diagnostic more;
+      more.id = DiagId::CliMoreDiagnostics;
+      more.severity = Info(more.id).severity;
+      diags_.push_back(std::move(more));
+    }
+    dropped_ += other.dropped_;
+    diags_.back().message = MoreMessage(dropped_);
+  }
   other.Clear();
 }
 
 std::string FormatText(const SourceManager& sm, const Diagnostic& d) {
   std::string out = fmt::format("{}: {}: {} [{}]", Location(sm, d.range), SeverityName(d.severity),
                                 d.message, Info(d.id).name);
-  for (const auto& n : d.notes) out += fmt::format("\n{}: note: {}", Location(sm, n.range), n.message);
+  for (const auto& n : d.notes)
+    out += fmt::format("\n{}: note: {}", Location(sm, n.range), n.message);
   return out;
 }
 
@@ -89,11 +144,21 @@ std::string JsonEscape(std::string_view s) {
   out.reserve(s.size() + 2);
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));

@@ -58,20 +58,35 @@ class DiagnosticEngine {
   Diagnostic& Emit(DiagId id, SourceRange range, const Args&... args) {
     return Add(id, range, fmt::format(fmt::runtime(Info(id).tmpl), args...));
   }
+  // Keeps at most limits::kMaxDiagnostics; past that a diagnostic is only
+  // counted, and the last entry of All() is one CliMoreDiagnostics note
+  // saying how many were not kept. The returned reference is then a scratch
+  // diagnostic (notes added to it go nowhere).
   Diagnostic& Add(DiagId id, SourceRange range, std::string message);
 
+  // The diagnostics kept, in order of emission (see Add).
   const std::vector<Diagnostic>& All() const { return diags_; }
+  // How many diagnostics were counted but not kept.
+  size_t Dropped() const { return dropped_; }
   size_t ErrorCount() const { return errors_; }
   size_t WarningCount() const { return warnings_; }
   bool HasErrors() const { return errors_ > 0; }
   void Clear();
-  // Moves every diagnostic of `other` into this engine.
+  // Orders the kept diagnostics by their start offset (stable; for the
+  // diagnostics of one file), the closing CliMoreDiagnostics note staying last.
+  void SortByOffset();
+  // Moves every diagnostic of `other` into this engine (the cap applies;
+  // counts include what `other` did not keep).
   void Absorb(DiagnosticEngine&& other);
 
  private:
+  void Keep(Diagnostic d);
+
   std::vector<Diagnostic> diags_;
   size_t errors_ = 0;
   size_t warnings_ = 0;
+  size_t dropped_ = 0;
+  Diagnostic scratch_;
 };
 
 // `file:line:col: error: message [Id]` followed by its notes, one per line.

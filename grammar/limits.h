@@ -29,6 +29,11 @@ inline constexpr uint32_t kInstructionsPerTick = 10000;
 // Warnings one ROBO.INI file may produce before the loader gives up on the
 // rest of it: a binary file must yield a short report, not one per byte.
 inline constexpr size_t kMaxModelWarnings = 100;
+// Diagnostics one run of a tool keeps (clang's -ferror-limit, the ROBO.INI
+// rule above): 10^5 stray `endif` must give a short report, not 10^5 lines.
+// Past it they are still counted (ErrorCount) and one closing note says how
+// many more there were.
+inline constexpr size_t kMaxDiagnostics = 100;
 
 // Value-stack depth of one fiber, checked statically by the bytecode
 // verifier: a skill call pushes at most kMaxArguments values and an

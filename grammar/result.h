@@ -2,6 +2,7 @@
 // boundary (file I/O, image loading). Exceptions are for programmer errors.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <variant>
@@ -29,7 +30,11 @@ class Result {
   std::variant<T, Error> v_;
 };
 
-// Reads a whole file; the error names the file and the reason.
+// Reads a whole regular file of at most limits::kMaxSourceBytes; the error
+// says why not (missing, too large, or a directory, FIFO or device, which
+// are refused without reading: a FIFO would block, /dev/zero never ends).
 Result<std::string> ReadFile(const std::string& path);
+// The same with another size limit (program images: kMaxImageBytes).
+Result<std::string> ReadFile(const std::string& path, size_t max_bytes);
 
 }  // namespace ilmr

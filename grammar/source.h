@@ -35,6 +35,18 @@ struct LineCol {
   uint32_t col = 0;
 };
 
+// The UTF-8 byte-order mark some editors put first in a text file. Every
+// text input (task, skill, ROBO.INI, world) skips it: SourceFile drops it on
+// construction, so offsets and columns count from the first real character.
+inline constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+// `text` without a leading byte-order mark.
+std::string_view SkipByteOrderMark(std::string_view text);
+// Line ends are `\n`, `\r\n` and a lone `\r` (old Mac files), in every text
+// input. The length of the line end starting at `text[i]` (1 or 2), or 0
+// when there is none.
+size_t LineEndLength(std::string_view text, size_t i);
+
+// A file's text and line table. A leading byte-order mark is dropped.
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);

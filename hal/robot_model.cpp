@@ -147,6 +147,7 @@ class Parser {
   void SetRobotKey(const Token& key, const Token& value);
   void SetParameter(const Token& name, const Token& value);
   void SetKnown(const ParameterSpec& spec, const Token& name, const Token& value);
+  void SetOptional(const OptionalParameterSpec& spec, const Token& name, const Token& value);
   void SetNamedNumber(std::map<std::string, double>& map, const Token& name, const Token& value);
   void AddDevice(DeviceSpec d, const Token& name);
   double DeviceNumber(const Token& t, double assumed);
@@ -463,8 +464,13 @@ void Parser::SetParameter(const Token& name, const Token& value) {
     SetKnown(*spec, name, value);
     return;
   }
+  if (const OptionalParameterSpec* spec = FindOptionalParameter(name.text)) {
+    SetOptional(*spec, name, value);
+    return;
+  }
   std::vector<std::string_view> known;
   for (const auto& p : KnownParameters()) known.push_back(p.name);
+  for (const auto& p : OptionalParameters()) known.push_back(p.name);
   std::string n = Lower(name.text);
   Warn(DiagId::ModelUnknownParameter, Range(name), n, DidYouMean(n, known));
   SetNamedNumber(m_.parameters, name, value);
@@ -484,6 +490,22 @@ void Parser::SetKnown(const ParameterSpec& spec, const Token& name, const Token&
     field = *v;
   }
   m_.parameters[n] = field;
+}
+
+void Parser::SetOptional(const OptionalParameterSpec& spec, const Token& name, const Token& value) {
+  std::string n = Lower(name.text);
+  if (m_.parameters.count(n)) Warn(DiagId::ModelDuplicateName, Range(name), n);
+  const std::string assumed = fmt::format("{} (derived)", spec.derived);
+  auto v = ToNumber(value.text);
+  if (!v) {
+    Warn(DiagId::ModelBadNumber, Range(value), value.text, assumed);
+  } else if (!std::isfinite(*v) || *v < spec.min || *v > spec.max) {
+    Warn(DiagId::ModelValueOutOfRange, Range(value), n, value.text, spec.min, spec.max, assumed);
+  } else {
+    m_.parameters[n] = *v;
+    return;
+  }
+  m_.parameters.erase(n);
 }
 
 // default_speed must not exceed max_speed; it is clamped.

@@ -108,6 +108,23 @@ std::span<const ParameterSpec> KnownParameters();
 // The spec whose name or alias is `name` (case-insensitive), or nullptr.
 const ParameterSpec* FindKnownParameter(std::string_view name);
 
+// Vehicle geometry the simulator reads from [PARAMETERS] when a file gives
+// it, and otherwise derives from robot_length, robot_width and max_accel
+// (docs/SIMULATOR.md). No RobotModel field: a valid value stays in
+// `parameters`; one out of range or not a number is dropped with a warning,
+// so the derived value applies. Not "unknown": the loader does not warn.
+struct OptionalParameterSpec {
+  std::string_view name;
+  std::string_view unit;
+  double min;
+  double max;
+  std::string_view derived;  // what applies when the file does not give it
+  std::string_view help;
+};
+std::span<const OptionalParameterSpec> OptionalParameters();
+// The spec named `name` (case-insensitive), or nullptr.
+const OptionalParameterSpec* FindOptionalParameter(std::string_view name);
+
 // The canonical ROBO.INI text of a model: sections in a fixed order, rows
 // sorted by name, every known parameter. Parsing it gives the same model;
 // Fingerprint() hashes it.

@@ -68,6 +68,18 @@ constexpr ParameterSpec kParameters[] = {
      "largest road clearance bodypose(rc=…) may ask"},
 };
 
+// The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).
+constexpr OptionalParameterSpec kOptionalParameters[] = {
+    {"wheelbase", "m", 0.01, 100, "0.65 × robot_length",
+     "front_steered: rear axle to front wheel (simulator)"},
+    {"articulation", "m", 0.01, 100, "0.25 × robot_length",
+     "articulated: joint to each axle (simulator)"},
+    {"track", "m", 0.01, 100, "0.8 × robot_width", "distance of the odometry wheels (simulator)"},
+    {"footprint_offset", "m", -100, 100, "by vehicle: 0.3 × length, −articulation, 0",
+     "footprint centre ahead of the reference point (simulator)"},
+    {"max_decel", "m/s²", 0.01, 100, "1.5 × max_accel", "braking limit (simulator)"},
+};
+
 std::string Lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -133,6 +145,18 @@ const ParameterSpec* FindKnownParameter(std::string_view name) {
   std::string n = Lower(name);
   for (const auto& p : kParameters) {
     if (p.name == n || (!p.alias.empty() && p.alias == n)) return &p;
+  }
+  return nullptr;
+}
+
+std::span<const OptionalParameterSpec> OptionalParameters() {
+  return kOptionalParameters;
+}
+
+const OptionalParameterSpec* FindOptionalParameter(std::string_view name) {
+  std::string n = Lower(name);
+  for (const auto& p : kOptionalParameters) {
+    if (p.name == n) return &p;
   }
   return nullptr;
 }

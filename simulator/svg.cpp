@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 namespace ilmr::sim {
@@ -170,10 +172,15 @@ std::string SvgPlot::Render() const {
 
 Result<size_t> SvgPlot::Save(const std::string& path) const {
   const std::string text = Render();
+  // Closed before the check: a full disk shows only when the buffer is written.
+  errno = 0;
   std::ofstream f(path, std::ios::binary);
-  if (!f) return Error{fmt::format("cannot write `{}`", path)};
   f << text;
-  if (!f) return Error{fmt::format("cannot write `{}`", path)};
+  f.close();
+  if (!f) {
+    return Error{fmt::format("cannot write `{}`: {}", path,
+                             errno != 0 ? std::strerror(errno) : "write failed")};
+  }
   return text.size();
 }
 

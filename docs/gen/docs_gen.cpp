@@ -242,6 +242,10 @@ std::string ParameterReference() {
     out += fmt::format("| {} | {} | {} | {}…{} | {} |\n", name, Cell(p.unit), defaults.*p.field,
                        p.min, p.max, Cell(p.help));
   }
+  for (const auto& p : OptionalParameters()) {
+    out += fmt::format("| `{}` | {} | {} | {}…{} | {} |\n", p.name, Cell(p.unit), Cell(p.derived),
+                       p.min, p.max, Cell(p.help));
+  }
   return out;
 }
 

@@ -1,5 +1,6 @@
 // 10,000 randomly mutated images (bit flips, byte overwrites, truncations,
-// length-field corruptions, splices of two images) with a fixed seed: each is
+// length-field corruptions, splices of two images; most resealed with a
+// matching checksum) with a fixed seed: each is
 // rejected with a message or accepted as a program that verifies and
 // disassembles — never a crash, hang or sanitizer report. Bases are the
 // hand-assembled sample and the compiled golden tasks.
@@ -91,6 +92,9 @@ std::vector<uint8_t> Mutate(const std::vector<std::vector<uint8_t>>& bases, std:
       }
     }
   }
+  // Three in four are resealed, so that the structural checks behind the
+  // checksum are exercised too (the fourth tests the checksum itself).
+  if (rng() % 4 != 0) SealImage(img);
   return img;
 }
 

@@ -64,24 +64,66 @@ TEST(Image, RejectsEveryTruncation) {
   }
 }
 
+// The structural checks behind the checksum: each corruption is resealed
+// (SealImage) so that the parser, not the CRC, has to catch it.
 TEST(Image, RejectsTrailingBytesAndLyingLengths) {
   std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
   auto extra = bytes;
-  extra.push_back(0);
+  extra.insert(extra.end() - kImageTrailerBytes, 0);
+  SealImage(extra);
   EXPECT_THAT(ReadError(extra), HasSubstr("1 bytes after the last section"));
   auto huge = bytes;
   huge[28] = 0xff;  // CODE length
   huge[29] = 0xff;
   huge[30] = 0xff;
   huge[31] = 0x7f;
+  SealImage(huge);
   EXPECT_THAT(ReadError(huge), HasSubstr("section CODE claims"));
   auto count = bytes;
   count[32] = 0xff;  // CODE word count
   count[33] = 0xff;
+  SealImage(count);
   EXPECT_THAT(ReadError(count), HasSubstr("section CODE is truncated or its counts are corrupt"));
   auto tag = bytes;
   tag[24] = 'X';
+  SealImage(tag);
   EXPECT_THAT(ReadError(tag), HasSubstr("expected section CODE"));
+}
+
+// Defect 7 of issue 10: 36.5 % of single-bit flips of a valid image loaded
+// as a different valid program. With the CRC-32 trailer every one of them
+// is refused.
+TEST(Image, EverySingleBitFlipIsRejected) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  ASSERT_TRUE(ReadImage(bytes).ok());
+  size_t accepted = 0;
+  for (size_t i = 0; i < bytes.size() * 8; ++i) {
+    auto flipped = bytes;
+    flipped[i / 8] ^= uint8_t(1u << (i % 8));
+    if (ReadImage(flipped).ok()) ++accepted;
+  }
+  EXPECT_EQ(accepted, 0u) << "of " << bytes.size() * 8 << " flips";
+  auto one = bytes;
+  one[40] ^= 4;
+  EXPECT_THAT(ReadError(one), HasSubstr("checksum mismatch"));
+}
+
+TEST(Image, TrailerIsTheCrc32OfEverythingBefore) {
+  // The standard check value of CRC-32/ISO-HDLC.
+  const std::string check = "123456789";
+  EXPECT_EQ(Crc32(std::span(reinterpret_cast<const uint8_t*>(check.data()), check.size())),
+            0xCBF43926u);
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  const size_t n = bytes.size() - kImageTrailerBytes;
+  const uint32_t stored =
+      bytes[n] | bytes[n + 1] << 8 | bytes[n + 2] << 16 | uint32_t(bytes[n + 3]) << 24;
+  EXPECT_EQ(stored, Crc32(std::span(bytes).first(n)));
+}
+
+TEST(Image, VersionOneImagesAreRefusedByVersion) {
+  std::vector<uint8_t> bytes = WriteImage(testing::SampleProgram());
+  bytes[6] = 1;
+  EXPECT_THAT(ReadError(bytes), HasSubstr("format version 1; this toolchain reads version 2"));
 }
 
 TEST(Image, ReadImageVerifies) {

@@ -9,10 +9,12 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
+#include "tools/cli_checks.h"
 #include "tools/run/run_session.h"
 
 namespace {
@@ -43,10 +45,11 @@ int main(int argc, char** argv) {
   app.add_option("--skills", opts.skill_dirs,
                  "a folder of skill files to load after stdlib_skills/; repeatable")
       ->allow_extra_args(false);
-  app.add_option("--seed", opts.seed, "seed of the simulator's noise (default 1)");
+  app.add_option("--seed", opts.seed, "seed of the simulator's noise, 0…2^64-1 (default 1)")
+      ->check(Unsigned64());
   app.add_option("--max-time", opts.max_time,
-                 "give up after this many simulated seconds (default 600)")
-      ->check(CLI::PositiveNumber);
+                 "give up after this many simulated seconds, finite, > 0 (default 600)")
+      ->check(FiniteNumber(0, 1e9, /*open_lo=*/true));
   app.add_flag("--realtime", opts.realtime, "pace the simulation to the wall clock");
   app.add_option("--trace", opts.trace_csv,
                  "write one CSV row per tick (t,x,y,h,v,curvature,ref_x,ref_y,...)");
@@ -73,13 +76,19 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   fmt::print("{}", FormatSummary(s));
+  // A failed write is an error naming the file (exit 2), never a silent
+  // loss: the report is closed before it is checked (/dev/full fails there).
+  std::string output_error = s.output_error;
   if (!opts.report_json.empty()) {
+    errno = 0;
     std::ofstream out(opts.report_json);
     out << FormatReportJson(s, opts);
-    if (!out) {
-      fmt::print(stderr, "ilmr-run: error: cannot write `{}` [CliIo]\n", opts.report_json);
-      return kExitUsage;
-    }
+    out.close();
+    if (!out && output_error.empty()) output_error = CannotWrite(opts.report_json);
+  }
+  if (!output_error.empty()) {
+    fmt::print(stderr, "ilmr-run: error: {} [CliIo]\n", output_error);
+    return kExitUsage;
   }
   if (!opts.plot_svg.empty()) fmt::print("plot: {}\n", opts.plot_svg);
   return s.completed ? kExitCompleted : kExitFailed;

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <ostream>
@@ -31,6 +33,15 @@ constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines 
 constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
 constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
 constexpr double kDegPerRad = 180.0 / 3.141592653589793;
+
+}  // namespace
+
+std::string CannotWrite(const std::string& path) {
+  return fmt::format("cannot write `{}`: {}", path,
+                     errno != 0 ? std::strerror(errno) : "write failed");
+}
+
+namespace {
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -175,11 +186,14 @@ class Session {
   RunSummary Run(std::ostream& err);
 
  private:
-  void OpenOutputs();
+  // Opens --events and --trace before anything runs; an error names the file.
+  std::string OpenOutputs();
+  // Flushes and closes them; the first failed write, or empty.
+  std::string CloseOutputs();
   void TraceRow();
   void Progress(std::ostream& err, bool final);
   std::string Active() const;
-  void WritePlot();
+  std::string WritePlot();
 
   const RunOptions& opts_;
   Loaded& loaded_;
@@ -195,17 +209,24 @@ class Session {
   double next_traj_ = 0, next_progress_ = 0;
 };
 
-void Session::OpenOutputs() {
-  if (!opts_.events_jsonl.empty())
+std::string Session::OpenOutputs() {
+  sink_ = std::make_unique<EventSink>(loaded_.program, nullptr);
+  if (!opts_.events_jsonl.empty()) {
+    errno = 0;
     events_file_ = std::make_unique<std::ofstream>(opts_.events_jsonl);
-  sink_ = std::make_unique<EventSink>(loaded_.program, events_file_.get());
+    if (!*events_file_) return CannotWrite(opts_.events_jsonl);
+    sink_ = std::make_unique<EventSink>(loaded_.program, events_file_.get());
+  }
   vm_->SetTrace(sink_.get());
   if (!opts_.trace_csv.empty()) {
+    errno = 0;
     trace_file_ = std::make_unique<std::ofstream>(opts_.trace_csv);
+    if (!*trace_file_) return CannotWrite(opts_.trace_csv);
     trace_ = std::make_unique<sim::TraceWriter>(
         *trace_file_,
         std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
   }
+  return {};
 }
 
 void Session::TraceRow() {
@@ -245,8 +266,8 @@ void Session::Progress(std::ostream& err, bool final) {
   }
 }
 
-void Session::WritePlot() {
-  if (opts_.plot_svg.empty()) return;
+std::string Session::WritePlot() {
+  if (opts_.plot_svg.empty()) return {};
   sim::SvgPlot plot(
       fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name));
   plot.SetWorld(loaded_.world);
@@ -267,11 +288,28 @@ void Session::WritePlot() {
   for (const sim::SimEvent& e : sim_.Events()) {
     if (e.kind == sim::SimEvent::Kind::Collision) plot.AddMarker({e.pose.x, e.pose.y}, "collision");
   }
-  (void)plot.Save(opts_.plot_svg);
+  if (auto saved = plot.Save(opts_.plot_svg); !saved) return saved.error();
+  return {};
+}
+
+std::string Session::CloseOutputs() {
+  std::string error;
+  for (auto [file, path] : {std::pair{trace_file_.get(), &opts_.trace_csv},
+                            std::pair{events_file_.get(), &opts_.events_jsonl}}) {
+    if (file == nullptr) continue;
+    errno = 0;
+    file->close();
+    if (!*file && error.empty()) error = CannotWrite(*path);
+  }
+  return error;
 }
 
 RunSummary Session::Run(std::ostream& err) {
-  OpenOutputs();
+  if (std::string e = OpenOutputs(); !e.empty()) {
+    RunSummary failed;
+    failed.error = e;
+    return failed;
+  }
   vm_->Load(loaded_.program);
   std::optional<sim::RealtimePacer> pacer;
   if (opts_.realtime) pacer.emplace(1.0);
@@ -318,8 +356,8 @@ RunSummary Session::Run(std::ostream& err) {
   } else {
     s.completed = true;
   }
-  if (trace_file_) trace_file_->flush();
-  WritePlot();
+  s.output_error = CloseOutputs();
+  if (std::string e = WritePlot(); s.output_error.empty()) s.output_error = e;
   return s;
 }
 

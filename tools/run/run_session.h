@@ -49,7 +49,13 @@ struct RunSummary {
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
   std::vector<std::string> notes;  // command notes, `line:col cmd: text`
   std::vector<std::string> unfired_guards;
+  // A failed write of --trace, --events or --plot after the run (exit 2).
+  std::string output_error;
 };
+
+// "cannot write `PATH`: REASON" (errno's text), the one message of a failed
+// output file.
+std::string CannotWrite(const std::string& path);
 
 // `// world: NAME` in the leading comment lines of a task, or empty
 // (tools::LeadingDirective).

@@ -1,0 +1,7 @@
+# Issue 10's bad inputs (docs/RELIABILITY.md lists each case and its test):
+# each defect's reproducer as a regression test, through the libraries and
+# through the real ilmrc and ilmr-run binaries.
+ilmr_add_test_suite(reliability ilmr_run_session)
+if(TARGET reliability_tests)
+  add_dependencies(reliability_tests ilmrc ilmr-run)
+endif()

@@ -1,0 +1,52 @@
+// Option-value checks shared by the command-line tools (CLI11 validators).
+// CLI11's own PositiveNumber lets `nan` through (nan <= 0 is false) and its
+// unsigned conversion saturates `18446744073709551616` to 2^64 - 1; these
+// refuse both as usage errors (exit 2) with the value in the message.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace ilmr::tools {
+
+// A finite number in [lo, hi] (lo excluded when `open_lo`): `nan`, `inf`
+// and values beyond the range are refused.
+inline CLI::Validator FiniteNumber(double lo, double hi, bool open_lo = false) {
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0;
+        const char* b = s.data();
+        const char* e = s.data() + s.size();
+        if (b != e && *b == '+') ++b;
+        auto [ptr, ec] = std::from_chars(b, e, v);
+        if (ec != std::errc() || ptr != e || b == e) return "`" + s + "` is not a number";
+        if (!std::isfinite(v)) return "`" + s + "` is not a finite number";
+        if (v < lo || v > hi || (open_lo && v == lo)) {
+          return "`" + s + "` is outside " + (open_lo ? "(" : "[") + CLI::detail::to_string(lo) +
+                 ", " + CLI::detail::to_string(hi) + "]";
+        }
+        return {};
+      },
+      "FINITE", "FiniteNumber");
+}
+
+// A whole number 0…2^64-1 written in decimal digits: no sign, no
+// saturation, no wrap-around of `-1`.
+inline CLI::Validator Unsigned64() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        uint64_t v = 0;
+        auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || ec == std::errc::invalid_argument || ptr != s.data() + s.size())
+          return "`" + s + "` is not a whole number 0…18446744073709551615";
+        if (ec == std::errc::result_out_of_range)
+          return "`" + s + "` is larger than 18446744073709551615 (2^64 - 1)";
+        return {};
+      },
+      "UINT64", "Unsigned64");
+}
+
+}  // namespace ilmr::tools
