@@ -483,8 +483,14 @@ TEST(Robustness, OnePastTheWarningLimitTheRestIsIgnored) {
   std::string text = "[PARAMETERS]\n";
   for (size_t i = 0; i < limits::kMaxModelWarnings + 1; ++i) text += "1\n";
   auto p = Parse(text + "max_speed 0.5\n[END]\n");
-  EXPECT_EQ(p->diags.All().size(), limits::kMaxModelWarnings + 1);
-  EXPECT_EQ(p->diags.All().back().id, DiagId::ModelTooManyWarnings);
+  // kMaxModelWarnings warnings and ModelTooManyWarnings; the engine keeps
+  // limits::kMaxDiagnostics of them and counts the rest.
+  EXPECT_EQ(p->diags.WarningCount(), limits::kMaxModelWarnings + 1);
+  if (limits::kMaxDiagnostics > limits::kMaxModelWarnings) {
+    EXPECT_EQ(p->diags.All().back().id, DiagId::ModelTooManyWarnings);
+  } else {
+    EXPECT_EQ(p->diags.All().back().id, DiagId::CliMoreDiagnostics);
+  }
   EXPECT_DOUBLE_EQ(p->model.max_speed, RobotModel{}.max_speed);
 }
 

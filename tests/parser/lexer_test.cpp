@@ -167,10 +167,11 @@ TEST(Lexer, NulByte) {
 }
 
 TEST(Lexer, LineLengthAtAndPastTheLimit) {
-  std::string at = "x = " + std::string(limits::kMaxLineBytes - 4, '1') + "\n";
+  // A name, not a number: 4092 digits would overflow a double.
+  std::string at = "x = " + std::string(limits::kMaxLineBytes - 4, 'a') + "\n";
   ASSERT_EQ(at.size(), limits::kMaxLineBytes + 1);
   EXPECT_FALSE(LexText(at)->diags.HasErrors());
-  std::string past = "x = " + std::string(limits::kMaxLineBytes - 3, '1') + "\n";
+  std::string past = "x = " + std::string(limits::kMaxLineBytes - 3, 'a') + "\n";
   auto l = LexText(past);
   ASSERT_EQ(l->diags.All().size(), 1u);
   EXPECT_EQ(l->diags.All()[0].id, DiagId::LexLineTooLong);

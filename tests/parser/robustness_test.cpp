@@ -76,7 +76,7 @@ std::unique_ptr<test::Parsed> Survive(const std::string& text) {
   EXPECT_FALSE(DumpAst(p->sm, p->ast).empty());
   for (const auto& d : p->diags.All()) {
     EXPECT_LE(d.range.end, text.size());
-    EXPECT_EQ(d.severity, Severity::Error);
+    if (d.id != DiagId::CliMoreDiagnostics) EXPECT_EQ(d.severity, Severity::Error);
   }
   return p;
 }
@@ -261,7 +261,10 @@ TEST(Robustness, LongFlatInputs) {
     EXPECT_TRUE(Survive(sum + "\n")->diags.All().empty());
     std::string strays;
     for (int i = 0; i < 10000; ++i) strays += "endwhile\n";
-    EXPECT_EQ(Count(*Survive(strays), DiagId::ParseUnmatchedClose), 10000);
+    // Every one is counted; the first kMaxDiagnostics are kept.
+    auto many = Survive(strays);
+    EXPECT_EQ(many->diags.ErrorCount(), 10000u);
+    EXPECT_EQ(Count(*many, DiagId::ParseUnmatchedClose), static_cast<int>(limits::kMaxDiagnostics));
   });
 }
 

@@ -262,13 +262,13 @@ TEST(DiagnosticCap, HundredThousandStrayEndifsGiveAShortReport) {
 TEST(DiagnosticCap, AbsorbKeepsTheCountsAndTheCap) {
   DiagnosticEngine a, b;
   for (int i = 0; i < 60; ++i) a.Emit(DiagId::CheckDivisionByZero, {});
-  for (int i = 0; i < 150; ++i) b.Emit(DiagId::CheckUnusedVariable, {}, "x");
+  for (int i = 0; i < 250; ++i) b.Emit(DiagId::CheckUnusedVariable, {}, "x");
   a.Absorb(std::move(b));
   EXPECT_EQ(a.ErrorCount(), 60u);
-  EXPECT_EQ(a.WarningCount(), 150u);
+  EXPECT_EQ(a.WarningCount(), 250u);
   ASSERT_EQ(a.All().size(), limits::kMaxDiagnostics + 1);
-  EXPECT_EQ(a.Dropped(), 110u);
-  EXPECT_EQ(a.All().back().message, "110 more diagnostics not shown; the limit is 100");
+  EXPECT_EQ(a.Dropped(), 210u);
+  EXPECT_EQ(a.All().back().message, "210 more diagnostics not shown; the limit is 100");
   EXPECT_EQ(b.All().size(), 0u);
 }
 
