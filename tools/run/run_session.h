@@ -68,7 +68,13 @@ struct RunSummary {
   // the odometry's, and collisions are not known (absent from the report).
   bool has_truth = true;
   std::string robot_bus = "sim";
+  // A failed write of --trace, --events or --plot after the run (exit 2).
+  std::string output_error;
 };
+
+// "cannot write `PATH`: REASON" (errno's text), the one message of a failed
+// output file.
+std::string CannotWrite(const std::string& path);
 
 // `// world: NAME` in the leading comment lines of a task, or empty
 // (tools::LeadingDirective).
