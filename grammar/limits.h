@@ -33,7 +33,7 @@ inline constexpr size_t kMaxModelWarnings = 100;
 // rule above): 10^5 stray `endif` must give a short report, not 10^5 lines.
 // Past it they are still counted (ErrorCount) and one closing note says how
 // many more there were.
-inline constexpr size_t kMaxDiagnostics = 100;
+inline constexpr size_t kMaxDiagnostics = 200;
 
 // Value-stack depth of one fiber: the one limit the bytecode verifier checks
 // statically and the VM enforces at run time (a fiber's stack grows up to

@@ -381,6 +381,9 @@ TEST(CheckRules, EveryCheckDiagnosticHasARuleTest) {
       "CheckUnknownField",      // sema_test.cpp (the parser rejects bad fields first)
       "CheckNoteDefinedHere",   // DuplicateSkillNotesTheFirstDefinition, recursion
       "CheckNoteOpenedHere",    // PriorityNotFirstNotesTheOpener
+      "CheckTooManyVariables",  // reliability/bad_text_test.cpp: at the limit and one past it
+      "CheckSkillTooDeep",      // reliability/bad_text_test.cpp: at the limit and one past it
+      "CheckConstantOverflow",  // reliability/bad_text_test.cpp: overflowing constant arithmetic
   };
   for (const Rule& r : kRules) {
     for (const auto& w : r.want) covered.insert(w.substr(0, w.find('@')));
