@@ -1,6 +1,7 @@
 // Bad text inputs (tasks, skills, ROBO.INI, worlds) through the libraries,
 // one test per defect of issue 10 from its reproducer; the catalogue IDs of
 // /work/shared/BAD-INPUTS.md (S-02, S-06, M-03, ...) are in the names.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -255,8 +256,10 @@ TEST(DiagnosticCap, HundredThousandStrayEndifsGiveAShortReport) {
   ASSERT_EQ(c->diags.All().size(), limits::kMaxDiagnostics + 1);
   const Diagnostic& last = c->diags.All().back();
   EXPECT_EQ(last.id, DiagId::CliMoreDiagnostics);
-  EXPECT_EQ(last.message, "99900 more diagnostics not shown; the limit is 100");
-  EXPECT_EQ(c->diags.Dropped(), 99900u);
+  const size_t dropped = 100000 - limits::kMaxDiagnostics;
+  EXPECT_EQ(last.message, fmt::format("{} more diagnostics not shown; the limit is {}", dropped,
+                                      limits::kMaxDiagnostics));
+  EXPECT_EQ(c->diags.Dropped(), dropped);
 }
 
 TEST(DiagnosticCap, AbsorbKeepsTheCountsAndTheCap) {
@@ -267,8 +270,10 @@ TEST(DiagnosticCap, AbsorbKeepsTheCountsAndTheCap) {
   EXPECT_EQ(a.ErrorCount(), 60u);
   EXPECT_EQ(a.WarningCount(), 250u);
   ASSERT_EQ(a.All().size(), limits::kMaxDiagnostics + 1);
-  EXPECT_EQ(a.Dropped(), 210u);
-  EXPECT_EQ(a.All().back().message, "210 more diagnostics not shown; the limit is 100");
+  const size_t dropped = 60 + 250 - limits::kMaxDiagnostics;
+  EXPECT_EQ(a.Dropped(), dropped);
+  EXPECT_EQ(a.All().back().message, fmt::format("{} more diagnostics not shown; the limit is {}",
+                                                dropped, limits::kMaxDiagnostics));
   EXPECT_EQ(b.All().size(), 0u);
 }
 
