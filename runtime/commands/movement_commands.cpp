@@ -6,8 +6,8 @@
 // diagnostics (RunCurvatureAboveMax), before anything moves.
 #include <fmt/format.h>
 
-#include <cctype>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "runtime/avoidance.h"

@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "hal/body.h"
-#include "runtime/commands/scan_objects.h"
 #include "runtime/commands/scan_features.h"
+#include "runtime/commands/scan_objects.h"
 
 namespace ilmr::runtime {
 

@@ -290,11 +290,11 @@ TEST(CheckRules, OutOfRangeValuesFixToTheLimit) {
     const char* value;
     const char* fix;
   };
-  for (const Case& k : {Case{"speed(1.5)\n", "1.5", "0.8"}, Case{"speed(-2)\n", "-2", "-0.8"},
-                        Case{"turn(d=90, c=3)\n", "3", "1.333"},
-                        Case{"locate(0,0,181)\n", "181", "180"},
-                        Case{"bodypose(rc=5)\n", "5", "0.1"}, Case{"wait(-1)\n", "-1", "0"},
-                        Case{"advancestop(-0.5)\n", "-0.5", "0"}}) {
+  for (const Case& k :
+       {Case{"speed(1.5)\n", "1.5", "0.8"}, Case{"speed(-2)\n", "-2", "-0.8"},
+        Case{"turn(d=90, c=3)\n", "3", "1.333"}, Case{"locate(0,0,181)\n", "181", "180"},
+        Case{"bodypose(rc=5)\n", "5", "0.1"}, Case{"wait(-1)\n", "-1", "0"},
+        Case{"advancestop(-0.5)\n", "-0.5", "0"}}) {
     auto c = CheckText(k.text);
     ASSERT_EQ(c->diags.All().size(), 1u) << k.text;
     const Diagnostic& d = c->diags.All()[0];

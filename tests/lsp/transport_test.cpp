@@ -8,7 +8,6 @@
 
 #include <string>
 
-
 namespace ilmr::lsp {
 namespace {
 

@@ -59,4 +59,3 @@ TEST(Fuzz, MutatedCodeRunsOrFailsCleanly) {
 
 }  // namespace
 }  // namespace ilmr::test
-

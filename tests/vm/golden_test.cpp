@@ -5,12 +5,13 @@
 // tests/vm/golden/<name>.trace (ILMR_UPDATE_GOLDEN=1 rewrites). Beside the
 // golden text each test asserts the figure's key facts, so a wrong golden
 // file cannot hide a broken rule.
+#include "tests/vm/golden.h"
+
 #include <gtest/gtest.h>
 
 #include <functional>
 
 #include "bytecode/compile.h"
-#include "tests/vm/golden.h"
 #include "tests/vm/harness.h"
 
 namespace ilmr::test {
@@ -187,4 +188,3 @@ TEST(GoldenTrace, Figure58AbstractTask) {
 
 }  // namespace
 }  // namespace ilmr::test
-

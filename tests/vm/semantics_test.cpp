@@ -361,4 +361,3 @@ TEST(EventLocations, VariableWritesBreaksAndErrorsNameTheirStatement) {
 
 }  // namespace
 }  // namespace ilmr::test
-

@@ -9,7 +9,6 @@
 
 #include "grammar/limits.h"
 
-
 namespace ilmr::lsp {
 
 static_assert(kMaxLspMessageBytes == 4 * limits::kMaxSourceBytes,

@@ -22,8 +22,8 @@
 #include <optional>
 
 #include "simulator/world.h"
-#include "tools/live/live_host.h"
 #include "tools/cli_checks.h"
+#include "tools/live/live_host.h"
 #include "tools/run/run_session.h"
 
 namespace {
