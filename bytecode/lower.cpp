@@ -485,8 +485,35 @@ void Lowerer::EmitIf(const Work& w) {
   Emit(OpCode::End);
 }
 
+// A while body that only computes: every statement of every block is an
+// assignment of an expression (or emits nothing: a check region, an error).
+// No command (break, stop, clear and wait are commands too), no guard, no
+// nested while, no skill call, no `priority`: nothing in it can wait, start
+// anything, be ended by name or end a scope, so running it in the while's own
+// fiber behaves as forking it (its blocks run one after another, in order,
+// in the same pass) without a fiber per iteration.
+bool InlineBody(const ilmr::Level& level) {
+  for (const Block& b : level.blocks) {
+    for (const Stmt& s : b.stmts) {
+      switch (s.kind) {
+        case StmtKind::Assign:
+          if (s.assign_is_skill_call || s.expr == nullptr) return false;
+          break;
+        case StmtKind::Check:
+        case StmtKind::Error:
+          break;
+        default:
+          return false;
+      }
+    }
+  }
+  return true;
+}
+
 // [v =] while(cond) body endwhile:
 //   Reset v; L: <cond> JmpF X; Fork body…; Join; Jmp L; X: SetDone v; End
+// and, for a body that only computes (InlineBody), the body in place:
+//   Reset v; L: <cond> JmpF X; body…; Jmp L; X: SetDone v; End
 void Lowerer::EmitWhile(const Work& w) {
   const int32_t bound = p_.blocks[w.block].binding;
   if (bound >= 0) Emit(OpCode::Reset, static_cast<uint32_t>(bound));
@@ -494,8 +521,17 @@ void Lowerer::EmitWhile(const Work& w) {
   EmitCond(*w.stmt->expr, w.skill);
   Emit(OpCode::JmpF, 0);
   const uint32_t patch = Here() - 1;
-  if (w.stmt->body) EmitForksOfLevel(*w.stmt->body, w.skill);
-  Emit(OpCode::Join);
+  if (w.stmt->body && InlineBody(*w.stmt->body)) {
+    for (const Block& b : w.stmt->body->blocks) {
+      for (const Stmt& s : b.stmts) EmitStmt(s, w.block, w.skill);
+    }
+    // The jump back is the condition's statement (a stall or error there
+    // names the while, not the body's last line).
+    MarkLine(w.stmt->range);
+  } else {
+    if (w.stmt->body) EmitForksOfLevel(*w.stmt->body, w.skill);
+    Emit(OpCode::Join);
+  }
   Emit(OpCode::Jmp, head);
   p_.code[patch] = Here();
   if (bound >= 0) Emit(OpCode::SetDone, static_cast<uint32_t>(bound));

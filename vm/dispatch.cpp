@@ -50,6 +50,15 @@ bool Vm::GrowStack(Fiber& f) {
 }
 
 ExecStatus Vm::Execute(Fiber& f) {
+  return trusted_ ? Dispatch<true>(f) : Dispatch<false>(f);
+}
+
+// kTrusted: the program passed the verifier (Vm::Load), so the checks it
+// proves compile away (UNPROVEN below); what it cannot prove stays: division
+// by zero, a value stack that must grow, the fiber limit, skill depth, waits
+// on non-finite times, the instruction budget.
+template <bool kTrusted>
+ExecStatus Vm::Dispatch(Fiber& f) {
   const uint32_t* code = prog_->code.data();
   const auto code_size = static_cast<uint32_t>(prog_->code.size());
   const double* konst = prog_->constants.data();
@@ -62,9 +71,13 @@ ExecStatus Vm::Execute(Fiber& f) {
   const uint32_t budget = config_.instructions_per_tick;
   uint32_t pc = f.pc;
   uint32_t sp = f.sp;
-  uint32_t used = f.budget_used;
+  // The budget is charged to f's account (vm.h, Fiber::budget_fiber); a
+  // call out that runs another fiber of the account in place (a skill call)
+  // charges it too, so `used` is read back after every call out.
+  Fiber& acct = expr_mode ? f : BudgetAccount(f);
+  uint32_t used = acct.budget_used;
 
-#define SAVE() (f.pc = pc, f.sp = sp, f.budget_used = used)
+#define SAVE() (f.pc = pc, f.sp = sp, acct.budget_used = used)
 #define FAIL(...)                           \
   do {                                      \
     SAVE();                                 \
@@ -78,8 +91,10 @@ ExecStatus Vm::Execute(Fiber& f) {
     return ExecStatus::Yield; \
   } while (0)
 #define A(i) code[pc + 1 + (i)]
+// A check the verifier proves for every verified program.
+#define UNPROVEN(cond) (!kTrusted && (cond))
 #define NEED(n) \
-  if (sp < (n)) FAIL("value stack underflow at code {}", pc)
+  if (UNPROVEN(sp < (n))) FAIL("value stack underflow at code {}", pc)
 #define PUSH(v)                                                       \
   do {                                                                \
     if (sp >= cap) {                                                  \
@@ -98,32 +113,34 @@ ExecStatus Vm::Execute(Fiber& f) {
     pc += 1;                  \
   } while (0)
 #define CHECK_VAR(v) \
-  if ((v) >= nvars) FAIL("variable index {} out of range at code {}", (v), pc)
+  if (UNPROVEN((v) >= nvars)) FAIL("variable index {} out of range at code {}", (v), pc)
 #define FIBER_ONLY() \
-  if (expr_mode) FAIL("`{}` inside an argument expression", kOpNames[raw])
+  if (UNPROVEN(expr_mode)) FAIL("`{}` inside an argument expression", kOpNames[raw])
 #define CALLED_OUT()                                                                               \
   do {                                                                                             \
     vars = vars_.data();                                                                           \
+    used = acct.budget_used;                                                                       \
     if (f.state == FiberState::Dying || f.state == FiberState::Complete) return ExecStatus::Yield; \
   } while (0)
 
   for (;;) {
-    if (pc >= code_size) FAIL("code offset {} is outside the program", pc);
+    if (UNPROVEN(pc >= code_size)) FAIL("code offset {} is outside the program", pc);
     const uint32_t raw = code[pc];
-    if (raw >= kOpCount) FAIL("unknown opcode {} at code {}", raw, pc);
-    if (pc + kWords[raw] > code_size) FAIL("truncated instruction at code {}", pc);
+    if (UNPROVEN(raw >= kOpCount)) FAIL("unknown opcode {} at code {}", raw, pc);
+    if (UNPROVEN(pc + kWords[raw] > code_size)) FAIL("truncated instruction at code {}", pc);
     const auto op = static_cast<OpCode>(raw);
     ++used;
     switch (op) {
       // ---- values ----
       case OpCode::PushK:
-        if (A(0) >= nconst) FAIL("constant index {} out of range", A(0));
+        if (UNPROVEN(A(0) >= nconst)) FAIL("constant index {} out of range", A(0));
         PUSH(konst[A(0)]);
         pc += 2;
         break;
       case OpCode::LoadV:
         CHECK_VAR(A(0));
-        if (A(1) >= static_cast<uint32_t>(Field::kCount)) FAIL("field index {} out of range", A(1));
+        if (UNPROVEN(A(1) >= static_cast<uint32_t>(Field::kCount)))
+          FAIL("field index {} out of range", A(1));
         PUSH(vars[A(0)].f[A(1)]);
         pc += 3;
         break;
@@ -134,7 +151,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         v.Set(Field::Value, stack[--sp]);
         v.Set(Field::Status, 1);
         writes_in_pass_ = in_pass_;
-        if (Tracing()) {
+        if (Tracing(EventKind::VariableWritten)) {
           SAVE();
           SetVar(A(0), Field::Value, v.Get(Field::Value), StmtPos(f, pc), f.id);
         }
@@ -198,7 +215,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         break;
       }
       case OpCode::Ret:
-        if (!expr_mode) FAIL("`Ret` outside an argument expression at code {}", pc);
+        if (UNPROVEN(!expr_mode)) FAIL("`Ret` outside an argument expression at code {}", pc);
         NEED(1);
         ret_value_ = stack[--sp];
         SAVE();
@@ -220,6 +237,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         if (target <= pc && used >= budget) {
           if (expr_mode) FAIL("argument expression exceeded the instruction budget");
           pc = target;
+          f.budget_wait = true;
           YIELD(FiberState::Runnable);
         }
         pc = target;
@@ -235,7 +253,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         pc += 2;
         if (!f.guard_fired) {
           f.guard_fired = true;
-          if (Tracing()) Emit(FiberEvent(EventKind::GuardFired, f));
+          if (Tracing(EventKind::GuardFired)) Emit(FiberEvent(EventKind::GuardFired, f));
         }
         break;
       case OpCode::End:
@@ -251,7 +269,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         FIBER_ONLY();
         {
           const uint32_t block = A(0);
-          if (block >= prog_->blocks.size()) FAIL("block index {} out of range", block);
+          if (UNPROVEN(block >= prog_->blocks.size())) FAIL("block index {} out of range", block);
           if (live_.size() >= limits::kMaxFibers)
             FAIL("more than {} blocks running at once", limits::kMaxFibers);
           pc += 2;
@@ -305,7 +323,7 @@ ExecStatus Vm::Execute(Fiber& f) {
       case OpCode::Clear:
         CHECK_VAR(A(0));
         ClearVar(A(0));
-        if (op == OpCode::Clear && Tracing()) {
+        if (op == OpCode::Clear && Tracing(EventKind::VariableWritten)) {
           Event e = FiberEvent(EventKind::VariableWritten, f);
           e.pos = StmtPos(f, pc);
           e.subject = prog_->variables[A(0)];
@@ -321,7 +339,7 @@ ExecStatus Vm::Execute(Fiber& f) {
       case OpCode::StartWait: {
         FIBER_ONLY();
         const uint32_t site = A(0);
-        if (site >= prog_->sites.size()) FAIL("call site {} out of range", site);
+        if (UNPROVEN(site >= prog_->sites.size())) FAIL("call site {} out of range", site);
         pc += 2;
         SAVE();
         const bool wait = op == OpCode::StartWait;
@@ -338,9 +356,10 @@ ExecStatus Vm::Execute(Fiber& f) {
         const uint32_t skill = A(0);
         const uint32_t nargs = A(1);
         const uint32_t bind = A(2);
-        if (skill >= prog_->skills.size()) FAIL("skill index {} out of range", skill);
+        if (UNPROVEN(skill >= prog_->skills.size())) FAIL("skill index {} out of range", skill);
         const SkillInfo& si = prog_->skills[skill];
-        if (si.block >= prog_->blocks.size()) FAIL("skill block {} out of range", si.block);
+        if (UNPROVEN(si.block >= prog_->blocks.size()))
+          FAIL("skill block {} out of range", si.block);
         if (live_.size() >= limits::kMaxFibers)
           FAIL("more than {} blocks running at once", limits::kMaxFibers);
         NEED(nargs);
@@ -370,7 +389,7 @@ ExecStatus Vm::Execute(Fiber& f) {
         break;
       case OpCode::BreakName:
         FIBER_ONLY();
-        if (A(0) >= prog_->strings.size()) FAIL("string index {} out of range", A(0));
+        if (UNPROVEN(A(0) >= prog_->strings.size())) FAIL("string index {} out of range", A(0));
         at_pc_ = pc;
         pc += 2;
         SAVE();
@@ -407,6 +426,7 @@ ExecStatus Vm::Execute(Fiber& f) {
 #undef YIELD
 #undef A
 #undef NEED
+#undef UNPROVEN
 #undef PUSH
 #undef BINARY
 #undef CHECK_VAR

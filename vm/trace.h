@@ -1,7 +1,9 @@
 // The VM's trace: a structured stream of events (trace_events.def) with tick
 // and source location, and its two printed forms: one line of text per event
 // for people and golden tests, and JSON lines for tools. The VM emits events
-// to a TraceSink only when one is set, so an untraced run pays one branch.
+// to a TraceSink only when one is set and only the kinds it asked for
+// (TraceSink::Interest), so an untraced run, or one whose sink wants only
+// command events, builds nothing for a variable write or a block.
 #pragma once
 
 #include <cstdint>
@@ -37,10 +39,26 @@ struct Event {
   std::string detail;
 };
 
+// A set of event kinds, one bit per EventKind.
+using EventMask = uint64_t;
+static_assert(static_cast<unsigned>(EventKind::kCount) <= 64, "EventMask has 64 bits");
+constexpr EventMask EventBit(EventKind k) {
+  return EventMask{1} << static_cast<unsigned>(k);
+}
+inline constexpr EventMask kAllEvents = ~EventMask{0};
+
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void OnEvent(const Event& e) = 0;
+  // The kinds this sink wants (all unless it says otherwise). The VM builds
+  // and delivers only these, and reads the set on every event, so a sink
+  // may narrow or widen it at any time (a client subscribing).
+  EventMask Interest() const { return interest_; }
+  void SetInterest(EventMask m) { interest_ = m; }
+
+ private:
+  EventMask interest_ = kAllEvents;
 };
 
 // Keeps every event (tests, tools that print at the end).

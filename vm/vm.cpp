@@ -28,8 +28,9 @@ Vm::Vm(const CommandRegistry& registry, VmConfig config)
 
 Vm::~Vm() = default;
 
-void Vm::Load(const Program& program) {
+void Vm::Load(const Program& program, ProgramTrust trust) {
   prog_ = &program;
+  trusted_ = trust == ProgramTrust::Verified;
   vars_.assign(program.variables.size(), VarFields{});
   if (program.main_block >= program.blocks.size()) {
     Event e;
@@ -72,11 +73,6 @@ std::optional<uint32_t> Vm::FindVariable(std::string_view name) const {
     if (prog_->variables[i] == name) return i;
   }
   return std::nullopt;
-}
-
-size_t Vm::ActiveCommands() const {
-  return static_cast<size_t>(
-      std::count_if(cmds_.begin(), cmds_.end(), [](const auto& r) { return Alive(*r); }));
 }
 
 std::vector<const CommandRecord*> Vm::CommandList() const {
@@ -128,9 +124,15 @@ uint32_t Vm::NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t b
     Fiber& p = *fibers_[parent];
     ++p.pending;
     f.skill_depth = p.skill_depth;
+    // Inside a while, the work is charged to the outermost enclosing while.
+    const Fiber& acct = BudgetAccount(p);
+    if (&acct != &p || prog_->blocks[p.first_block].kind == BlockKind::While) {
+      f.budget_fiber = acct.id;
+      f.budget_gen = acct.gen;
+    }
   }
   live_.push_back(id);
-  if (Tracing()) Emit(FiberEvent(EventKind::BlockStarted, f));
+  if (Tracing(EventKind::BlockStarted)) Emit(FiberEvent(EventKind::BlockStarted, f));
   return id;
 }
 
@@ -140,11 +142,20 @@ void Vm::MarkEntered(uint32_t block) {
   block_entered_[block] = true;
 }
 
+Fiber& Vm::BudgetAccount(Fiber& f) {
+  if (f.budget_fiber >= fibers_.size()) return f;
+  Fiber& a = *fibers_[f.budget_fiber];
+  return a.gen == f.budget_gen && a.state != FiberState::Complete ? a : f;
+}
+
 bool Vm::Ready(Fiber& f) {
   switch (f.state) {
-    case FiberState::Runnable:
+    case FiberState::Runnable: {
       // A loop that used up its instruction budget goes on next tick.
-      return f.budget_tick != tick_ || f.budget_used < config_.instructions_per_tick;
+      if (!f.budget_wait) return true;
+      const Fiber& a = BudgetAccount(f);
+      return a.budget_tick != tick_ || a.budget_used < config_.instructions_per_tick;
+    }
     case FiberState::Poll:
       return true;
     case FiberState::WaitTime:
@@ -162,9 +173,11 @@ bool Vm::Ready(Fiber& f) {
 
 void Vm::RunFiber(Fiber& f) {
   f.state = FiberState::Runnable;
-  if (f.budget_tick != tick_) {
-    f.budget_tick = tick_;
-    f.budget_used = 0;
+  f.budget_wait = false;
+  Fiber& a = BudgetAccount(f);
+  if (a.budget_tick != tick_) {
+    a.budget_tick = tick_;
+    a.budget_used = 0;
   }
   if (Execute(f) == ExecStatus::Error) FiberError(f, std::move(exec_error_));
 }
@@ -215,6 +228,7 @@ void Vm::CursorDone(Fiber& f) {
 
 void Vm::CompleteFiber(Fiber& f, Outcome outcome) {
   f.state = FiberState::Complete;
+  ++completed_since_compact_;
   const BlockInfo& block = prog_->blocks[f.first_block];
   int32_t binding = f.binding;
   // A while that completes sets its variable itself (SetDone); one that is
@@ -227,7 +241,7 @@ void Vm::CompleteFiber(Fiber& f, Outcome outcome) {
     SetVar(static_cast<uint32_t>(binding), Field::Status, 1, at, f.id);
     SetVar(static_cast<uint32_t>(binding), Field::Ok, static_cast<double>(outcome), at, f.id);
   }
-  if (Tracing()) {
+  if (Tracing(EventKind::BlockEnded)) {
     Event e = FiberEvent(EventKind::BlockEnded, f);
     e.outcome = outcome;
     Emit(std::move(e));
@@ -363,7 +377,7 @@ bool Vm::DropIdleGuards() {
     changed = true;
     RunFiber(g);  // the last evaluation
     if (!IsUnfiredGuard(g)) continue;
-    if (Tracing()) {
+    if (Tracing(EventKind::GuardDropped)) {
       Event e = FiberEvent(EventKind::GuardDropped, g);
       e.detail = "never fired; nothing else pending in its scope";
       Emit(std::move(e));
@@ -383,7 +397,9 @@ void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
   rec.site = site;
   rec.fiber = f.id;
   rec.is_movement = s.command < CommandId::kCount && Spec(s.command).movement;
+  rec.seq = next_seq_++;
   cmds_.push_back(std::move(owned));
+  ++alive_cmds_;
   ++f.pending;
   if (wait) {
     f.state = FiberState::WaitCmd;
@@ -401,10 +417,10 @@ void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
   if (rec.is_movement && (stopped_ || lock_holder_ != nullptr || !lock_queue_.empty())) {
     rec.state = CommandState::Queued;
     lock_queue_.push_back(&rec);
-    if (Tracing()) Emit(CommandEvent(EventKind::CommandQueued, rec));
+    if (Tracing(EventKind::CommandQueued)) Emit(CommandEvent(EventKind::CommandQueued, rec));
   } else if (stopped_ && Held(rec)) {
     rec.state = CommandState::PendingStart;
-    if (Tracing()) Emit(CommandEvent(EventKind::CommandQueued, rec));
+    if (Tracing(EventKind::CommandQueued)) Emit(CommandEvent(EventKind::CommandQueued, rec));
   } else {
     BeginCommand(rec);
   }
@@ -480,9 +496,9 @@ void Vm::BeginCommand(CommandRecord& rec) {
   rec.started_tick = tick_;
   if (rec.is_movement) {
     lock_holder_ = &rec;
-    if (Tracing()) Emit(CommandEvent(EventKind::CommandGotLock, rec));
+    if (Tracing(EventKind::CommandGotLock)) Emit(CommandEvent(EventKind::CommandGotLock, rec));
   }
-  if (Tracing()) Emit(CommandEvent(EventKind::CommandStarted, rec));
+  if (Tracing(EventKind::CommandStarted)) Emit(CommandEvent(EventKind::CommandStarted, rec));
   CommandContext ctx(*this, rec);
   AfterStatus(rec, rec.cmd->Start(ctx));
 }
@@ -516,7 +532,7 @@ void Vm::TryLink(CommandRecord& running) {
   if (!running.movement->HandOver(*next.movement, ctx)) return;
   next.linked = true;
   next.handover = h;
-  if (Tracing()) {
+  if (Tracing(EventKind::CommandLinked)) {
     Event e = CommandEvent(EventKind::CommandLinked, running);
     e.has_value = true;
     e.value = left;
@@ -553,7 +569,9 @@ void Vm::EndCommand(CommandRecord& rec, Outcome outcome, bool halt) {
     if (it != lock_queue_.end()) lock_queue_.erase(it);
   }
   rec.state = CommandState::Ended;
+  --alive_cmds_;
   ++ended_since_compact_;
+  first_ended_seq_ = std::min(first_ended_seq_, rec.seq);
   const CallSite& s = prog_->sites[rec.site];
   if (s.binding >= 0 && static_cast<size_t>(s.binding) < vars_.size()) {
     VarFields& v = vars_[static_cast<size_t>(s.binding)];
@@ -561,7 +579,7 @@ void Vm::EndCommand(CommandRecord& rec, Outcome outcome, bool halt) {
     v.Set(Field::Ok, static_cast<double>(outcome));
     if (in_pass_) writes_in_pass_ = true;
   }
-  if (Tracing()) {
+  if (Tracing(EventKind::CommandEnded)) {
     Event e = CommandEvent(EventKind::CommandEnded, rec);
     e.outcome = outcome;
     Emit(std::move(e));
@@ -575,15 +593,26 @@ void Vm::EndCommand(CommandRecord& rec, Outcome outcome, bool halt) {
   ChildDone(rec.fiber);
 }
 
+// Drops ended command records and completed fibers at the end of a tick,
+// at a cost proportional to what ended: the records are erased from the
+// earliest ended one on (cmds_ is in start order, found by binary search),
+// and only when that tail is short beside what ended or the ended records
+// are a good part of the list (ticking skips ended records until then), so
+// a command ending among 10,000 running ones does not move all of them.
 void Vm::Compact() {
   if (ended_since_compact_ > 0) {
-    std::erase_if(cmds_, [](const auto& r) { return !Alive(*r); });
-    ended_since_compact_ = 0;
+    auto first = std::lower_bound(cmds_.begin(), cmds_.end(), first_ended_seq_,
+                                  [](const auto& r, uint64_t seq) { return r->seq < seq; });
+    const auto tail = static_cast<size_t>(cmds_.end() - first);
+    if (tail <= 8 * ended_since_compact_ || 2 * ended_since_compact_ >= alive_cmds_) {
+      cmds_.erase(std::remove_if(first, cmds_.end(), [](const auto& r) { return !Alive(*r); }),
+                  cmds_.end());
+      ended_since_compact_ = 0;
+      first_ended_seq_ = UINT64_MAX;
+    }
   }
-  bool any = std::any_of(live_.begin(), live_.end(), [this](uint32_t id) {
-    return fibers_[id]->state == FiberState::Complete;
-  });
-  if (!any) return;
+  if (completed_since_compact_ == 0) return;
+  completed_since_compact_ = 0;
   std::erase_if(live_, [this](uint32_t id) {
     if (fibers_[id]->state != FiberState::Complete || id == main_fiber_) return false;
     free_fibers_.push_back(id);
@@ -741,7 +770,7 @@ void Vm::ClearVar(uint32_t v) {
 void Vm::SetVar(uint32_t v, Field field, double value, SourcePos pos, uint32_t fiber) {
   vars_[v].Set(field, value);
   if (in_pass_) writes_in_pass_ = true;
-  if (!Tracing()) return;
+  if (!Tracing(EventKind::VariableWritten)) return;
   Event e;
   e.tick = tick_;
   e.kind = EventKind::VariableWritten;
@@ -790,7 +819,7 @@ bool Vm::WriteNamed(CommandRecord& rec, std::string_view name, Field field, doub
 }
 
 void Vm::CommandNote(CommandRecord& rec, std::string text) {
-  if (!Tracing()) return;
+  if (!Tracing(EventKind::CommandNote)) return;
   Event e = CommandEvent(EventKind::CommandNote, rec);
   e.detail = std::move(text);
   Emit(std::move(e));
@@ -813,6 +842,7 @@ void Vm::CheckEnd() {
   // tick's pass, no command that can make progress, no cursor that can go
   // on or is on a timer or an init) while a cursor waits on a variable.
   if (writes_in_pass_) return;
+  if (!stopped_ && alive_cmds_ > 0) return;
   for (const auto& r : cmds_) {
     if (!Alive(*r)) continue;
     // While stopped, a suspended movement and held requests wait for a
@@ -867,6 +897,7 @@ void Vm::CheckEnd() {
 
 void Vm::ProgramGrew(uint32_t continued, uint32_t main_continued) {
   if (prog_ == nullptr) return;
+  trusted_ = false;  // the new code was not verified
   if (vars_.size() < prog_->variables.size()) vars_.resize(prog_->variables.size());
   for (uint32_t b : {continued, main_continued}) {
     if (b >= prog_->blocks.size() || prog_->blocks[b].next >= prog_->blocks.size()) continue;
@@ -916,7 +947,7 @@ void Vm::EmitInput(bool accepted, std::string detail, SourcePos pos) {
 // ---- trace --------------------------------------------------------------------
 
 void Vm::Emit(Event e) {
-  if (trace_ == nullptr) return;
+  if (!Tracing(e.kind)) return;
   e.tick = tick_;
   trace_->OnEvent(e);
 }

@@ -97,6 +97,14 @@ struct Fiber {
   uint32_t wait_pc = 0;  // WaitVar: the instruction (its statement is the stall's line)
   SourcePos call_pos;    // a skill call's fiber: the calling statement
   CommandRecord* wait_cmd = nullptr;
+  // The instruction budget (VmConfig::instructions_per_tick) is charged to
+  // an account: the outermost enclosing while's fiber for everything run
+  // inside a while (its body blocks, nested whiles, skill calls), else the
+  // fiber itself, so a loop pays for its whole iteration, not only for its
+  // own cursor. Only a backward jump yields for the budget (budget_wait).
+  uint32_t budget_fiber = UINT32_MAX;  // UINT32_MAX: this fiber
+  uint32_t budget_gen = 0;
+  bool budget_wait = false;
   uint64_t budget_tick = UINT64_MAX;
   uint32_t budget_used = 0;
   uint32_t sp = 0;
@@ -119,6 +127,7 @@ struct CommandRecord {
   bool linked = false;
   Handover handover;
   uint64_t started_tick = 0;
+  uint64_t seq = 0;  // start order: cmds_ is sorted by it
 };
 
 // Result of running one fiber's code (dispatch.cpp).
@@ -140,7 +149,15 @@ class Vm {
   void SetTrace(TraceSink* sink) { trace_ = sink; }
   // Starts the program's main block. The Program must outlive the Vm (and
   // may grow between ticks through the incremental interface below).
-  void Load(const Program& program);
+  // ProgramTrust::Verified: the caller ran the verifier (bytecode/verify.h)
+  // on exactly this program and it passed (ilmr-run: the compile pipeline
+  // and ReadImageFile both verify), so the dispatch loop skips what the
+  // verifier proved (pc and opcode range, truncation, operand indices, stack
+  // underflow, ops out of place); anything else runs fully checked. A
+  // program that grows (ProgramGrew: live input, not re-verified) drops back
+  // to the checked loop.
+  enum class ProgramTrust : uint8_t { Unverified, Verified };
+  void Load(const Program& program, ProgramTrust trust = ProgramTrust::Unverified);
   void Tick();
   // Ticks until Finished() or `max_ticks` ticks; returns whether it finished.
   bool Run(uint64_t max_ticks);
@@ -158,7 +175,7 @@ class Vm {
   const Program& Prog() const { return *prog_; }
   const VarFields& Variable(uint32_t index) const { return vars_.at(index); }
   std::optional<uint32_t> FindVariable(std::string_view name) const;
-  size_t ActiveCommands() const;
+  size_t ActiveCommands() const { return alive_cmds_; }
   size_t QueuedMovements() const { return lock_queue_.size(); }
   size_t LiveFibers() const;
   bool Stopped() const { return stopped_; }
@@ -195,6 +212,8 @@ class Vm {
  private:
   friend class DispatchAccess;
   ExecStatus Execute(Fiber& f);  // dispatch.cpp: the one long function
+  template <bool kTrusted>
+  ExecStatus Dispatch(Fiber& f);
   bool GrowStack(Fiber& f);
 
   // fibers
@@ -206,6 +225,7 @@ class Vm {
   bool DropIdleGuards();
   void MarkEntered(uint32_t block);
   bool Ready(Fiber& f);
+  Fiber& BudgetAccount(Fiber& f);
   void RunFiber(Fiber& f);
   void CursorDone(Fiber& f);
   void CompleteFiber(Fiber& f, Outcome outcome);
@@ -240,7 +260,12 @@ class Vm {
   void CheckEnd();
 
   // trace
-  bool Tracing() const { return trace_ != nullptr; }
+  // Whether the sink wants events of this kind (TraceSink::Interest, read
+  // each time: a sink may change it between calls). Nothing is built for an
+  // event no sink wants.
+  bool Tracing(EventKind k) const {
+    return trace_ != nullptr && (trace_->Interest() & EventBit(k)) != 0;
+  }
   void Emit(Event e);
   Event FiberEvent(EventKind kind, const Fiber& f) const;
   Event CommandEvent(EventKind kind, const CommandRecord& rec) const;
@@ -252,6 +277,7 @@ class Vm {
   VmConfig config_;
   double dt_;
   const Program* prog_ = nullptr;
+  bool trusted_ = false;  // Load(…, Verified) and the program has not grown since
   TraceSink* trace_ = nullptr;
 
   uint64_t tick_ = 0;
@@ -281,7 +307,14 @@ class Vm {
   int killing_ = 0;  // inside a kill: the lock is granted afterwards
   bool granting_ = false;
   bool writes_in_pass_ = false;
+  // Kept as things happen, so a tick's bookkeeping costs what changed: the
+  // commands not ended, the ended ones still in cmds_ (and the start number
+  // of the earliest), the fibers completed since the last Compact.
+  size_t alive_cmds_ = 0;
+  uint64_t next_seq_ = 0;
   size_t ended_since_compact_ = 0;
+  uint64_t first_ended_seq_ = UINT64_MAX;
+  size_t completed_since_compact_ = 0;
   Fiber scratch_;  // evaluates argument expressions
   double ret_value_ = 0;
   uint32_t at_pc_ = 0;  // the instruction calling out (break, priority): its statement

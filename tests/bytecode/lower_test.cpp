@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "bytecode/image.h"
 #include "bytecode/verify.h"
 #include "compile_helpers.h"
@@ -81,11 +83,80 @@ TEST(Lower, IfIsAGuardLoopThenItsBody) {
 }
 
 TEST(Lower, BoundWhileResetsLoopsJoinsAndSetsDone) {
-  Program p = CompileText("n = 0\nv = while(n < 2)\nn = n + 1\nendwhile\nwait(v)\n");
+  Program p =
+      CompileText("n = 0\nv = while(n < 2)\ng = goahead(1)\nn = n + 1\nendwhile\nwait(v)\n");
   ASSERT_EQ(p.blocks[2].kind, BlockKind::While);
   EXPECT_EQ(p.variables[p.blocks[2].binding], "v");
   EXPECT_EQ(Ops(p, 2), (std::vector<O>{O::Reset, O::LoadV, O::PushK, O::Lt, O::JmpF, O::Fork,
                                        O::Join, O::Jmp, O::SetDone, O::End}));
+}
+
+// A body that only computes runs in the while's own fiber: cond; JmpF; body;
+// Jmp (no Fork, no Join, no block for the body).
+TEST(Lower, WhileBodyOfAssignmentsIsInline) {
+  Program p = CompileText("i = 0\nv = while(i < 1000000)\ni = i + 1\nj = i * 2\nendwhile\n");
+  ASSERT_EQ(p.blocks.size(), 3u);  // main, the top-level block, the while
+  ASSERT_EQ(p.blocks[2].kind, BlockKind::While);
+  EXPECT_EQ(Ops(p, 2), (std::vector<O>{O::Reset, O::LoadV, O::PushK, O::Lt, O::JmpF, O::LoadV,
+                                       O::PushK, O::Add, O::StoreV, O::LoadV, O::PushK, O::Mul,
+                                       O::StoreV, O::Jmp, O::SetDone, O::End}));
+  // The jump goes back to the condition, the JmpF past the Jmp.
+  const uint32_t e = p.blocks[2].entry;
+  const uint32_t jmpf = e + 2 + 3 + 2 + 1;
+  const uint32_t jmp = jmpf + 2 + 3 + 2 + 1 + 2 + 3 + 2 + 1 + 2;
+  EXPECT_EQ(p.code[jmp + 1], e + 2);
+  EXPECT_EQ(p.code[jmpf + 1], jmp + 2);
+  // The body's statements keep their lines; the jump back is the while's.
+  EXPECT_EQ(PosAt(p, jmpf + 2, {}).line, 3u);
+  EXPECT_EQ(PosAt(p, jmp, {}).line, 2u);
+  auto v = Verify(p);
+  EXPECT_TRUE(v.ok()) << v.error();
+}
+
+// Concurrent blocks of such a body run in order in the while's fiber too;
+// a check region in it emits nothing and keeps it inline.
+TEST(Lower, WhileBodyOfComputingBlocksIsInline) {
+  Program p = CompileText(
+      "i = 0\nwhile(i < 3)\ni = i + 1\n\nk = i\ncheck\ngoahead(1)\ncheckend\nendwhile\n");
+  ASSERT_EQ(p.blocks.size(), 3u);
+  std::vector<O> ops = Ops(p, 2);
+  EXPECT_EQ(std::count(ops.begin(), ops.end(), O::Fork), 0);
+  EXPECT_EQ(std::count(ops.begin(), ops.end(), O::StoreV), 2);
+}
+
+// Every kind of statement that needs a block of its own keeps the forked
+// shape: inlining any of these would change what the loop does (a command
+// runs concurrently and is ended by break, a wait or guard holds only its
+// block, a nested while and a skill call are scopes, priority acts on its
+// block, stop/cont/clear/break are commands).
+TEST(Lower, WhileBodyThatNeedsABlockIsForked) {
+  const char* bodies[] = {
+      "g = goahead(1)\n",
+      "wait(1)\n",
+      "d = sensor(scanner, door)\nwait(d)\n",
+      "if(i > 1)\nk = 1\nendif\n",
+      "m = 0\nwhile(m < 1)\nm = m + 1\nendwhile\n",
+      "Takebox\n",
+      "o = Takebox\n",
+      "break\n",
+      "break(while)\n",
+      "stop\n",
+      "cont\n",
+      "clear(k)\n",
+      "priority = highest\n",
+      "speed(0.3)\n",
+  };
+  for (const char* body : bodies) {
+    SCOPED_TRACE(body);
+    Program p = CompileText(std::string("i = 0\nk = 0\nwhile(i < 3)\n") + body +
+                            "i = i + 1\nendwhile\nwait(k)\n");
+    ASSERT_GT(p.blocks.size(), 3u);
+    ASSERT_EQ(p.blocks[2].kind, BlockKind::While);
+    std::vector<O> ops = Ops(p, 2);
+    EXPECT_EQ(std::count(ops.begin(), ops.end(), O::Fork), 1);
+    EXPECT_EQ(std::count(ops.begin(), ops.end(), O::Join), 1);
+    EXPECT_EQ(std::count(ops.begin(), ops.end(), O::StoreV), 0);
+  }
 }
 
 TEST(Lower, ConditionsOnVariables) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "bytecode/compile.h"
 #include "tests/vm/harness.h"
@@ -357,6 +358,193 @@ TEST(EventLocations, VariableWritesBreaksAndErrorsNameTheirStatement) {
   EXPECT_EQ(line_of(EventKind::VariableWritten, "c"), 6u);
   EXPECT_EQ(line_of(EventKind::Break, ""), 7u);
   EXPECT_EQ(line_of(EventKind::RuntimeError, ""), 8u);
+}
+
+// ---- 8. a while whose body only computes runs inline ---------------------------------
+
+// The variable writes (name, value, tick, line) of a run, without block events
+// and without `z` (which only the forked shape clears).
+std::vector<std::string> Writes(const Harness& h) {
+  std::vector<std::string> out;
+  for (const Event& e : h.trace.Events()) {
+    if (e.kind != EventKind::VariableWritten || e.subject == "z") continue;
+    out.push_back(e.subject + "=" + std::to_string(e.value) + "@" + std::to_string(e.tick) + ":" +
+                  std::to_string(e.pos.line));
+  }
+  return out;
+}
+
+TEST(InlineWhile, BehavesAsTheForkedBodyButForksNoBlock) {
+  // The same loop twice: inline (assignments only), and forked (the body also
+  // clears a variable nothing reads, which is a command, so it needs a block).
+  const std::string head = "z = 0\ni = 0\nj = 0\nloop = while(i < 50)\ni = i + 1\nj = j + i\n";
+  Harness in(CompileText(head + "// (no clear)\nendwhile\nwait(loop)\nafter = j\n"));
+  Harness forked(CompileText(head + "clear(z)\nendwhile\nwait(loop)\nafter = j\n"));
+  ASSERT_TRUE(in.Run(100));
+  ASSERT_TRUE(forked.Run(100));
+  EXPECT_EQ(in.Value("after"), 1275);
+  EXPECT_EQ(forked.Value("after"), 1275);
+  EXPECT_EQ(in.Var("loop").Ok(), Outcome::Done);
+  EXPECT_EQ(in.vm->TickCount(), forked.vm->TickCount());
+  const std::vector<std::string> wi = Writes(in), wf = Writes(forked);
+  EXPECT_EQ(wi.size(), wf.size());
+  for (size_t k = 0; k < std::min(wi.size(), wf.size()); ++k) EXPECT_EQ(wi[k], wf[k]) << k;
+  // 50 iterations: 50 body blocks forked in one shape, none in the other.
+  EXPECT_EQ(forked.Count(EventKind::BlockStarted, "block"), 51);
+  EXPECT_EQ(in.Count(EventKind::BlockStarted, "block"), 1);
+}
+
+// The budget is charged to the work done: a forked body's instructions count
+// against its while, as an inline body's do. With 120 instructions a tick,
+// the forked loop (13 instructions an iteration: cond 3, JmpF, Fork, Join,
+// Jmp, and the body's LoadV PushK Add StoreV Clear End) runs 10 iterations
+// in the first tick (it was 18 when only the while's 7 counted); the inline
+// one (9: cond 3, JmpF, LoadV PushK Add StoreV, Jmp) runs 14.
+TEST(InlineWhile, TheBudgetIsChargedToTheWorkDone) {
+  VmConfig cfg;
+  cfg.instructions_per_tick = 120;
+  Harness in(CompileText("i = 0\nwhile(i < 1000)\ni = i + 1\nendwhile\n"), cfg);
+  Harness forked(CompileText("i = 0\nz = 0\nwhile(i < 1000)\ni = i + 1\nclear(z)\nendwhile\n"),
+                 cfg);
+  in.Run(1);
+  forked.Run(1);
+  EXPECT_EQ(in.Value("i"), 14);
+  EXPECT_EQ(forked.Value("i"), 10);
+  ASSERT_TRUE(in.Run());
+  ASSERT_TRUE(forked.Run());
+  EXPECT_EQ(in.Value("i"), 1000);
+  EXPECT_EQ(forked.Value("i"), 1000);
+  // Nested work is charged to the outermost while: an inner loop in the body
+  // does not get a fresh budget per iteration of the outer one.
+  Harness nested(CompileText("while(i < 100)\ni = i + 1\nk = 0\nwhile(k < 100)\nk = k + 1\n"
+                             "endwhile\nendwhile\n"),
+                 cfg);
+  nested.Run(1);
+  EXPECT_EQ(nested.Value("i"), 1);
+  EXPECT_LT(nested.Value("k"), 14);
+  ASSERT_TRUE(nested.Run());
+  EXPECT_EQ(nested.Value("i"), 100);
+}
+
+// A body that needs a block keeps it: a wait in the body holds the body only
+// (the condition is evaluated after the whole iteration), and a command in it
+// is ended by break(while) together with the loop.
+TEST(InlineWhile, ABodyWithAWaitOrACommandStillRunsAsABlock) {
+  Harness h(
+      CompileText("i = 0\nloop = while(i < 3)\ni = i + 1\nwait(0.1)\nendwhile\n"
+                  "wait(loop)\ndone = i\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("done"), 3);
+  EXPECT_EQ(h.Count(EventKind::BlockStarted, "block"), 4);
+  EXPECT_EQ(h.TickOf(EventKind::BlockEnded, "while"), 31u);
+}
+
+// ---- 9. the tick's bookkeeping follows what changed -------------------------------------
+
+// Commands end at different ticks among others still running; the count of
+// active commands, the command list (start order) and the order commands
+// are ticked in stay right however the ended records are compacted.
+TEST(Bookkeeping, ActiveCountsAndStartOrderSurviveCompaction) {
+  std::string text;
+  const int n = 40;
+  for (int i = 0; i < n; ++i) text += "s" + std::to_string(i) + " = sensor(scanner, door)\n";
+  Harness h(CompileText(text));
+  // s_i reports (and ends) i % 9 ticks after its start; every 9th never does.
+  auto after = [](int i) { return static_cast<uint64_t>(i % 9); };
+  for (int i = 0; i < n; ++i) {
+    FakeSpec spec;
+    spec.report_after = after(i);
+    h.script.by_text["s" + std::to_string(i) + " = sensor(scanner, door)"] = spec;
+  }
+  h.Load();
+  for (uint64_t t = 1; t <= 12; ++t) {
+    h.vm->Tick();
+    // Started in tick 1; s_i with after(i) = k > 0 ends in tick 1 + k.
+    size_t alive = 0;
+    for (int i = 0; i < n; ++i) alive += after(i) == 0 || 1 + after(i) > t;
+    EXPECT_EQ(h.vm->ActiveCommands(), alive) << "tick " << t;
+    std::vector<const CommandRecord*> list = h.vm->CommandList();
+    EXPECT_EQ(list.size(), alive);
+    for (size_t k = 1; k < list.size(); ++k) EXPECT_LT(list[k - 1]->site, list[k]->site);
+  }
+  // Within a tick, the reports come in start order.
+  std::vector<std::string> reports;
+  for (const std::string& l : h.script.log)
+    if (l.rfind("5 report", 0) == 0) reports.push_back(l);
+  ASSERT_EQ(reports.size(), 4u);  // s4, s13, s22, s31
+  EXPECT_NE(reports[0].find("s4 "), std::string::npos);
+  EXPECT_NE(reports[3].find("s31 "), std::string::npos);
+  EXPECT_FALSE(h.vm->Finished());
+}
+
+// ---- 10. events are built only for a sink that wants them ---------------------------
+
+class Picky : public TraceSink {
+ public:
+  void OnEvent(const Event& e) override { kinds.push_back(e.kind); }
+  std::vector<EventKind> kinds;
+};
+
+TEST(TraceInterest, OnlyTheKindsASinkAskedForAreDelivered) {
+  const std::string text =
+      "i = 0\nz = 0\nwhile(i < 5)\ni = i + 1\nclear(z)\nendwhile\ng = goahead(1)\n";
+  Harness all(CompileText(text));
+  ASSERT_TRUE(all.Run(1000));
+  Picky picky;
+  picky.SetInterest(EventBit(EventKind::CommandStarted) | EventBit(EventKind::CommandEnded));
+  Harness some(CompileText(text));
+  some.vm->SetTrace(&picky);
+  ASSERT_TRUE(some.Run(1000));
+  // The same run (same values, same end), only the asked-for kinds.
+  EXPECT_EQ(some.Value("i"), 5);
+  EXPECT_EQ(some.vm->TickCount(), all.vm->TickCount());
+  ASSERT_EQ(picky.kinds.size(), 2u);
+  EXPECT_EQ(picky.kinds[0], EventKind::CommandStarted);
+  EXPECT_EQ(picky.kinds[1], EventKind::CommandEnded);
+  EXPECT_GT(all.Count(EventKind::VariableWritten), 5);
+  EXPECT_GT(all.Count(EventKind::BlockStarted), 5);
+}
+
+TEST(TraceInterest, ASinkMayWidenItsInterestWhileTheTaskRuns) {
+  Harness h(CompileText("wait(0.05)\na = 1\n"));
+  h.trace.SetInterest(EventBit(EventKind::TaskEnded));
+  h.Run(2);
+  EXPECT_EQ(h.trace.Events().size(), 0u);
+  h.trace.SetInterest(kAllEvents);
+  ASSERT_TRUE(h.Run(100));
+  EXPECT_EQ(h.Count(EventKind::VariableWritten, "a"), 1);
+  EXPECT_EQ(h.Count(EventKind::TaskEnded), 1);
+  EXPECT_EQ(h.Count(EventKind::TaskStarted), 0);
+}
+
+// ---- 11. a verified program runs without the checks the verifier proved -----------
+
+TEST(TrustedDispatch, AVerifiedProgramGivesTheSameTraceAsAChecked) {
+  const std::string text =
+      "n = 0\nloop = while(n < 3)\n  d = sensor(scanner, door)\n  if(d)\n    n = n + 1\n"
+      "  endif\nendwhile\nwait(loop)\nm = goahead(n)\nwait(m)\nk = 10 / n\n";
+  Harness checked(CompileText(text));
+  Harness trusted(CompileText(text));
+  checked.script.by_name["sensor"] = SensorAfter(3);
+  trusted.script.by_name["sensor"] = SensorAfter(3);
+  checked.vm->Load(checked.program);
+  trusted.vm->Load(trusted.program, Vm::ProgramTrust::Verified);
+  checked.vm->Tick();
+  trusted.vm->Tick();
+  ASSERT_TRUE(checked.Run(1000));
+  ASSERT_TRUE(trusted.Run(1000));
+  EXPECT_EQ(trusted.Text(), checked.Text());
+  EXPECT_EQ(trusted.Value("k"), 10.0 / 3);
+}
+
+// What the verifier cannot prove is still checked in the trusted loop.
+TEST(TrustedDispatch, DivisionByZeroIsStillARuntimeError) {
+  Harness h(CompileText("z = 0\nk = 1 / z\nafter = 1\n"));
+  h.vm->Load(h.program, Vm::ProgramTrust::Verified);
+  h.vm->Tick();
+  ASSERT_TRUE(h.Run(100));
+  EXPECT_EQ(h.Count(EventKind::RuntimeError), 1);
+  EXPECT_EQ(h.Value("after"), 0);
 }
 
 }  // namespace

@@ -60,7 +60,15 @@ bool EndsWith(std::string_view s, std::string_view suffix) {
 // Counts what the summary needs and writes the JSON lines of --events.
 class EventSink : public TraceSink {
  public:
-  EventSink(const Program& p, std::ostream* jsonl) : prog_(p), out_(jsonl) {}
+  EventSink(const Program& p, std::ostream* jsonl) : prog_(p), out_(jsonl) {
+    // Without --events only what the summary counts is built (issue 15:
+    // an always-on trace halved a loop's speed).
+    if (out_ == nullptr) {
+      SetInterest(EventBit(EventKind::CommandStarted) | EventBit(EventKind::CommandEnded) |
+                  EventBit(EventKind::CommandNote) | EventBit(EventKind::RuntimeError) |
+                  EventBit(EventKind::GuardDropped));
+    }
+  }
   void OnEvent(const Event& e) override {
     if (out_ != nullptr) *out_ << FormatEventJson(e, prog_.files) << '\n';
     switch (e.kind) {
@@ -351,7 +359,8 @@ RunSummary Session::Run(std::ostream& err) {
     failed.error = e;
     return failed;
   }
-  vm_->Load(loaded_.program);
+  // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
+  vm_->Load(loaded_.program, Vm::ProgramTrust::Verified);
   std::optional<sim::RealtimePacer> pacer;
   if (opts_.realtime) pacer.emplace(1.0);
   RunSummary s;
@@ -479,7 +488,8 @@ RunSummary BusSession::Run(std::ostream& err) {
         *trace_file,
         std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
   }
-  vm_->Load(loaded_.program);
+  // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
+  vm_->Load(loaded_.program, Vm::ProgramTrust::Verified);
   g_bus_signal = 0;
   g_bus_signals = 0;
   auto old_int = std::signal(SIGINT, OnBusSignal);
