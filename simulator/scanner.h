@@ -4,7 +4,9 @@
 // max_range exactly (no echo). Pure apart from the noise stream it is given.
 #pragma once
 
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "hal/hal.h"
 #include "simulator/geometry.h"
@@ -21,6 +23,39 @@ struct Circle {
 double CastRay(Vec2 origin, double angle, std::span<const Segment> segments,
                std::span<const Circle> circles, double max_range);
 
+// A uniform grid over a set of segments (the world's walls and box edges),
+// so a ray tests only the segments in the cells it crosses, nearest cells
+// first, and stops at the first cell whose far side lies beyond its nearest
+// hit: a scan's cost grows with what its beams cross, not with every wall.
+// The distance is the brute-force one bit for bit: the same RaySegment on a
+// subset that always holds the nearest segment (a segment is listed in
+// every cell its bounding box, widened by kPad, touches; a ray stops only
+// kPad past a cell's exit). Rebuilt when the segments change.
+class SegmentIndex {
+ public:
+  SegmentIndex() = default;
+  explicit SegmentIndex(std::vector<Segment> segments);
+  std::span<const Segment> Segments() const { return segments_; }
+  // The nearest hit along origin + t·dir (dir a unit vector) below `best`,
+  // else `best`.
+  double Nearest(Vec2 origin, Vec2 dir, double best) const;
+
+  static constexpr double kPad = 1e-6;
+
+ private:
+  std::vector<Segment> segments_;
+  double x0_ = 0, y0_ = 0, cell_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<uint32_t> start_;  // CSR: cell c's segments are items_[start_[c] … start_[c+1])
+  std::vector<uint32_t> items_;
+  mutable std::vector<uint32_t> seen_;  // per segment: the ray that last tested it
+  mutable uint32_t ray_ = 0;
+};
+
+// CastRay through an index (the same distance as over its segments).
+double CastRay(Vec2 origin, double angle, const SegmentIndex& index,
+               std::span<const Circle> circles, double max_range);
+
 // Echo intensities (hal::LaserScan::intensity) of ordinary surfaces and of
 // retro-reflectors.
 inline constexpr float kPlainIntensity = 0.3f;
@@ -30,6 +65,11 @@ inline constexpr float kReflectorIntensity = 1.0f;
 // Beams whose nearest hit lies on one of `reflectors` (segments that are
 // also among `segments`) read kReflectorIntensity.
 hal::LaserScan Scan(const hal::Pose& origin, std::span<const Segment> segments,
+                    std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
+                    std::span<const Segment> reflectors = {});
+// The same scan through an index of the segments: bit-identical ranges and
+// intensities, and the same draws from `noise`.
+hal::LaserScan Scan(const hal::Pose& origin, const SegmentIndex& segments,
                     std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
                     std::span<const Segment> reflectors = {});
 

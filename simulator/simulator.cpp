@@ -69,6 +69,7 @@ Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
       config_(config),
       base_params_(params_),
       obstacles_(world_.Obstacles()),
+      obstacle_index_(obstacles_),
       reflectors_(world_.Reflectors()),
       odo_rng_(Rng::Stream(config.seed, 0)),
       scan_rng_(Rng::Stream(config.seed, 1)),
@@ -198,7 +199,7 @@ hal::Pose Simulator::ScannerPose(const hal::Pose& ref) const {
 hal::LaserScan Simulator::CastScan(Rng* noise) const {
   std::vector<Circle> circles;
   for (const Target& t : world_.targets) circles.push_back({t.PositionAt(Now()), t.radius});
-  hal::LaserScan s = Scan(ScannerPose(truth_.pose), obstacles_, circles, model_.scanner_range,
+  hal::LaserScan s = Scan(ScannerPose(truth_.pose), obstacle_index_, circles, model_.scanner_range,
                           model_.scanner_noise, noise, reflectors_);
   s.origin = ScannerPose(dr_pose_);
   return s;
@@ -339,6 +340,7 @@ Vec2 Simulator::FrontPoint() const {
 
 void Simulator::RebuildObstacles() {
   obstacles_ = world_.Obstacles();
+  obstacle_index_ = SegmentIndex(obstacles_);
   reflectors_ = world_.Reflectors();
 }
 

@@ -23,6 +23,7 @@
 
 #include "hal/hal.h"
 #include "simulator/rng.h"
+#include "simulator/scanner.h"
 #include "simulator/vehicle.h"
 #include "simulator/world.h"
 
@@ -180,6 +181,7 @@ class Simulator : public hal::RobotBackend {
   SimConfig config_;
   VehicleParams base_params_;  // the robot model's, before movemode and bodypose
   std::vector<Segment> obstacles_;
+  SegmentIndex obstacle_index_;  // obstacles_ for the scanner's rays
   std::vector<Segment> reflectors_;
   std::vector<Rect> carried_boxes_;
   std::optional<Target> carried_ball_;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -98,6 +100,68 @@ TEST(Scanner, SimulatorScansFromTheFrontOfTheRobot) {
   EXPECT_NEAR(s.ranges[180], 5 - front, 1e-9);
   ASSERT_TRUE(sim.LatestScan().has_value());
   EXPECT_NEAR(sim.LatestScan()->value.ranges[180], 5 - front, 5 * m.scanner_noise);
+}
+
+// The grid index gives the brute-force scan bit for bit (ranges,
+// intensities, the noise drawn), in every bundled world, from poses inside
+// and outside the walls, at every heading, and for rays that run along grid
+// lines and through segment ends.
+TEST(Scanner, TheIndexedScanIsTheBruteForceScanBitForBit) {
+  size_t beams = 0;
+  for (std::string_view name : BundledWorldNames()) {
+    SCOPED_TRACE(std::string(name));
+    SourceManager sm;
+    DiagnosticEngine d;
+    auto w = LoadWorld(name, sm, d);
+    ASSERT_TRUE(w.has_value());
+    const std::vector<Segment> segs = w->Obstacles();
+    const std::vector<Segment> refl = w->Reflectors();
+    const SegmentIndex index(segs);
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const Segment& s : segs) {
+      x0 = std::min({x0, s.a.x, s.b.x});
+      y0 = std::min({y0, s.a.y, s.b.y});
+      x1 = std::max({x1, s.a.x, s.b.x});
+      y1 = std::max({y1, s.a.y, s.b.y});
+    }
+    Rng pick(17);
+    std::vector<hal::Pose> poses;
+    for (int k = 0; k < 60; ++k) {
+      poses.push_back({x0 - 2 + (x1 - x0 + 4) * pick.Uniform(0, 1),
+                       y0 - 2 + (y1 - y0 + 4) * pick.Uniform(0, 1), pick.Uniform(-3.2, 3.2)});
+    }
+    // Axis-aligned headings, segment end points as origins.
+    for (const Segment& s : segs) {
+      poses.push_back({s.a.x, s.a.y, 0});
+      poses.push_back({s.b.x, s.b.y, std::numbers::pi / 2});
+      if (poses.size() > 200) break;
+    }
+    poses.push_back({w->start.x, w->start.y, w->start.h});
+    for (const hal::Pose& p : poses) {
+      for (double range : {30.0, 4.0}) {
+        Rng a(5), b(5);
+        const Circle ball{{p.x + 1, p.y}, 0.2};
+        const hal::LaserScan brute = Scan(p, segs, {&ball, 1}, range, 0.01, &a, refl);
+        const hal::LaserScan fast = Scan(p, index, {&ball, 1}, range, 0.01, &b, refl);
+        for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+          const auto k = static_cast<size_t>(i);
+          ASSERT_EQ(std::bit_cast<uint64_t>(brute.ranges[k]),
+                    std::bit_cast<uint64_t>(fast.ranges[k]))
+              << "beam " << i << " from " << p.x << "," << p.y << "," << p.h;
+          ASSERT_EQ(brute.intensity[k], fast.intensity[k]);
+        }
+        EXPECT_EQ(a.Uniform(0, 1), b.Uniform(0, 1));  // the same draws
+        beams += hal::LaserScan::kBeams;
+      }
+    }
+  }
+  EXPECT_GT(beams, 100000u);
+}
+
+TEST(Scanner, AnEmptyIndexSeesNothing) {
+  const SegmentIndex none{std::vector<Segment>{}};
+  const hal::LaserScan s = Scan({0, 0, 0}, none, {}, 10, 0, nullptr);
+  for (double r : s.ranges) EXPECT_EQ(r, 10);
 }
 
 }  // namespace
