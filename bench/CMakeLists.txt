@@ -1,7 +1,7 @@
 # bench/: Google Benchmark figures of the VM (bench/README.md records them
 # with the commands that reproduce them). Not run by ctest.
 add_executable(ilmr_vm_bench vm_bench.cpp)
-target_link_libraries(ilmr_vm_bench PRIVATE ilmr_vm benchmark::benchmark)
+target_link_libraries(ilmr_vm_bench PRIVATE ilmr_vm ilmr_bytecode benchmark::benchmark)
 if(TARGET ilmr_live)
   target_link_libraries(ilmr_vm_bench PRIVATE ilmr_live)
   target_compile_definitions(ilmr_vm_bench PRIVATE ILMR_HAVE_LIVE=1)
@@ -13,6 +13,28 @@ if(LUA54 AND EXISTS /usr/include/lua5.4/lua.h)
   target_compile_definitions(ilmr_vm_bench PRIVATE ILMR_HAVE_LUA=1)
 endif()
 
+# The simulator: a scan through the segment index beside brute force, and
+# simulated seconds per CPU second in the office world.
+if(TARGET ilmr_sim)
+  add_executable(ilmr_sim_bench sim_bench.cpp)
+  target_link_libraries(ilmr_sim_bench PRIVATE ilmr_sim benchmark::benchmark)
+endif()
+
+# Instruction counts under callgrind (bench/callgrind.sh runs it).
+if(EXISTS /usr/include/valgrind/callgrind.h)
+  add_executable(ilmr_icount icount.cpp)
+  target_link_libraries(ilmr_icount PRIVATE ilmr_vm ilmr_bytecode)
+  if(TARGET ilmr_live)
+    target_link_libraries(ilmr_icount PRIVATE ilmr_live)
+    target_compile_definitions(ilmr_icount PRIVATE ILMR_HAVE_LIVE=1)
+  endif()
+  if(LUA54 AND EXISTS /usr/include/lua5.4/lua.h)
+    target_include_directories(ilmr_icount PRIVATE /usr/include/lua5.4)
+    target_link_libraries(ilmr_icount PRIVATE ${LUA54})
+    target_compile_definitions(ilmr_icount PRIVATE ILMR_HAVE_LUA=1)
+  endif()
+endif()
+
 # The planner link end to end: a real `ilmr-run --listen` and a socket client.
 if(TARGET ilmr-run)
   find_package(nlohmann_json 3 REQUIRED)
@@ -20,6 +42,17 @@ if(TARGET ilmr-run)
   target_link_libraries(ilmr_live_bench PRIVATE benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(ilmr_live_bench PRIVATE ILMR_RUN_PATH="$<TARGET_FILE:ilmr-run>")
   add_dependencies(ilmr_live_bench ilmr-run)
+endif()
+
+# Whole processes: ilmr-run on bench/tasks/loop.ilmr beside lua5.4 -e.
+find_program(LUA54_EXE lua5.4)
+if(TARGET ilmr-run AND LUA54_EXE)
+  add_executable(ilmr_process_bench process_bench.cpp)
+  target_link_libraries(ilmr_process_bench PRIVATE benchmark::benchmark)
+  target_compile_definitions(
+    ilmr_process_bench PRIVATE ILMR_RUN_PATH="$<TARGET_FILE:ilmr-run>" LUA54_PATH="${LUA54_EXE}"
+                               ILMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(ilmr_process_bench ilmr-run)
 endif()
 
 # The seed-experiment reproductions live beside the VM benchmarks.

@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev libcli11-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev lua5.4 liblua5.4-dev
           nlohmann-json3-dev libedit-dev tmux neovim
-          cyclonedds-dev cyclonedds-tools iproute2 util-linux)
+          cyclonedds-dev cyclonedds-tools iproute2 util-linux
+          valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

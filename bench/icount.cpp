@@ -1,0 +1,156 @@
+// Instruction counts that do not move with the machine's load (issue 15):
+// one row per run, its measured region between CALLGRIND_TOGGLE_COLLECT
+// marks, run by bench/callgrind.sh under `valgrind --tool=callgrind
+// --collect-atstart=no`, which divides the region's instructions (Ir) by
+// the units this program prints. Outside valgrind the marks do nothing.
+//   ilmr_icount tick        100 ticks of 10,000 idle commands  (unit: command-tick)
+//   ilmr_icount floor       100 passes of 10,000 virtual calls (unit: call)
+//   ilmr_icount loop        the compiled while(i < 1e6) loop   (unit: iteration)
+//   ilmr_icount feed        1,000 Feed("speed(0.3)") with 1,000 active (unit: line)
+//   ilmr_icount lua_global  Lua 5.4, i = 0 while i < 1e6 ...   (unit: iteration)
+//   ilmr_icount lua_local   the same with local i              (unit: iteration)
+//   ilmr_icount lua_line    1,000 luaL_loadstring + pcall of speed(0.3) (unit: line)
+#include <valgrind/callgrind.h>
+
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/bench_support.h"
+#include "vm/vm.h"
+#ifdef ILMR_HAVE_LIVE
+#include "tools/live/live_session.h"
+#endif
+#ifdef ILMR_HAVE_LUA
+extern "C" {
+#include <lauxlib.h>
+#include <lua.h>
+#include <lualib.h>
+}
+#endif
+
+namespace ilmr {
+namespace {
+
+struct Tickable {
+  virtual ~Tickable() = default;
+  virtual int Tick() = 0;
+};
+// Two classes mixed at run time and Tick kept out of line, so the compiler
+// can neither devirtualize the call nor fold the loop.
+struct Counting : Tickable {
+  __attribute__((noinline)) int Tick() override {
+    ++g_ticks;
+    return 0;
+  }
+};
+struct Counting2 : Tickable {
+  __attribute__((noinline)) int Tick() override {
+    ++g_ticks;
+    return 1;
+  }
+};
+inline std::unique_ptr<Tickable> MakeTickable(int i) {
+  if ((i ^ static_cast<int>(reinterpret_cast<uintptr_t>(&g_ticks) >> 4)) % 97 == 0)
+    return std::make_unique<Counting2>();
+  return std::make_unique<Counting>();
+}
+
+int Main(const std::string& row) {
+  CommandRegistry reg = BenchRegistry();
+  double units = 0;
+  if (row == "tick") {
+    Program p = Compile(CommandsText(10000));
+    Vm vm(reg);
+    vm.Load(p, Vm::ProgramTrust::Verified);
+    vm.Tick();
+    vm.Tick();
+    CALLGRIND_TOGGLE_COLLECT;
+    for (int i = 0; i < 100; ++i) vm.Tick();
+    CALLGRIND_TOGGLE_COLLECT;
+    if (vm.ActiveCommands() != 10000) return 1;
+    units = 100.0 * 10000;
+  } else if (row == "floor") {
+    std::vector<std::unique_ptr<Tickable>> objs;
+    for (int i = 0; i < 10000; ++i) objs.push_back(MakeTickable(i));
+    int sum = 0;
+    CALLGRIND_TOGGLE_COLLECT;
+    for (int k = 0; k < 100; ++k)
+      for (auto& o : objs) sum += o->Tick();
+    CALLGRIND_TOGGLE_COLLECT;
+    std::printf("# sum %d\n", sum);
+    units = 100.0 * 10000;
+  } else if (row == "loop") {
+    Program p = Compile("i = 0\nwhile(i < 1000000)\ni = i + 1\nendwhile\n");
+    Vm vm(reg);
+    vm.Load(p, Vm::ProgramTrust::Verified);
+    CALLGRIND_TOGGLE_COLLECT;
+    vm.Run(UINT64_MAX);
+    CALLGRIND_TOGGLE_COLLECT;
+    if (vm.Variable(*vm.FindVariable("i")).Get(Field::Value) != 1e6) return 1;
+    units = 1e6;
+#ifdef ILMR_HAVE_LIVE
+  } else if (row == "feed") {
+    SourceManager sm;
+    DiagnosticEngine d;
+    RobotModel moro = LoadRobotModel("moro", sm, d).value_or(RobotModel{});
+    LiveSession live(reg, moro, SkillTable{});
+    for (int i = 0; i < 1000; ++i) live.Feed("sensor(scanner)");
+    live.Tick();
+    for (int i = 0; i < 1000; ++i) {
+      CALLGRIND_TOGGLE_COLLECT;
+      LineResult r = live.Feed("speed(0.3)");
+      CALLGRIND_TOGGLE_COLLECT;
+      if (r.status != LineStatus::Accepted) return 1;
+      live.Tick();
+    }
+    units = 1000;
+#endif
+#ifdef ILMR_HAVE_LUA
+  } else if (row == "lua_global" || row == "lua_local" || row == "lua_line") {
+    lua_State* L = luaL_newstate();
+    luaL_openlibs(L);
+    lua_register(L, "speed", [](lua_State* s) -> int {
+      luaL_checknumber(s, 1);
+      return 0;
+    });
+    if (row == "lua_line") {
+      for (int i = 0; i < 1000; ++i) {
+        CALLGRIND_TOGGLE_COLLECT;
+        int rc = luaL_loadstring(L, "speed(0.3)");
+        if (rc == LUA_OK) rc = lua_pcall(L, 0, 0, 0);
+        CALLGRIND_TOGGLE_COLLECT;
+        if (rc != LUA_OK) return 1;
+      }
+      units = 1000;
+    } else {
+      const char* chunk = row == "lua_global" ? "i = 0 while i < 1000000 do i = i + 1 end"
+                                              : "local i = 0 while i < 1000000 do i = i + 1 end";
+      CALLGRIND_TOGGLE_COLLECT;
+      int rc = luaL_dostring(L, chunk);
+      CALLGRIND_TOGGLE_COLLECT;
+      if (rc != LUA_OK) return 1;
+      units = 1e6;
+    }
+    lua_close(L);
+#endif
+  } else {
+    std::fprintf(stderr, "ilmr_icount: unknown row `%s`\n", row.c_str());
+    return 2;
+  }
+  std::printf("units %.0f\n", units);
+  return 0;
+}
+
+}  // namespace
+}  // namespace ilmr
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: ilmr_icount tick|floor|loop|feed|lua_global|lua_local|lua_line\n");
+    return 2;
+  }
+  return ilmr::Main(argv[1]);
+}
