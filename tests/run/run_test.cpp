@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bytecode/compile.h"
 #include "tools/ilmrc_driver.h"
@@ -324,6 +326,152 @@ TEST(Motion, ReportedDeviationIsTheTruePoses) {
   const std::string r = FormatReportJson(s, o);
   EXPECT_NE(r.find("\"max_estimated_deviation_m\""), std::string::npos) << r;
   EXPECT_NE(FormatSummary(s).find("(true pose; estimated"), std::string::npos);
+}
+
+// ---- issue 17: reaction latency through the whole stack, and the real-time loop ----
+
+// The commanded speed (cmd_v) of every tick of a --trace file, by tick
+// (row k is the state after tick k: t = k × 10 ms).
+std::vector<double> CmdSpeeds(const std::string& csv) {
+  std::vector<double> out{0};
+  std::istringstream in(Slurp(csv));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    out.push_back(cols.size() > 10 && !cols[10].empty() ? std::stod(cols[10]) : 0);
+  }
+  return out;
+}
+
+// The tick of the first event `kind` (with `subject`, if given) in an --events file.
+uint64_t EventTick(const std::string& jsonl, const std::string& kind,
+                   const std::string& subject = "") {
+  std::istringstream in(Slurp(jsonl));
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    if (j.value("event", "") == kind && (subject.empty() || j.value("subject", "") == subject))
+      return j["tick"].get<uint64_t>();
+  }
+  return UINT64_MAX;
+}
+
+struct Traced {
+  RunSummary s;
+  std::vector<double> v;
+  std::string events;
+};
+Traced RunTraced(const std::string& name, const std::string& text) {
+  RunOptions o;
+  o.task = Write(name + ".ilmr", text);
+  o.trace_csv = (TempDir() / (name + ".csv")).string();
+  o.events_jsonl = (TempDir() / (name + ".jsonl")).string();
+  Traced t;
+  t.s = RunLib(o);
+  t.v = CmdSpeeds(o.trace_csv);
+  t.events = o.events_jsonl;
+  return t;
+}
+
+// Protective reactions act within the VM tick they happen in: the HAL's
+// drive command falls in that same tick (the controlled stop's first step
+// is not held for the next 10 Hz controller step). For each path: the
+// robot cruises at 0.5 m/s, the reaction comes at 2.03 s (between two
+// controller steps, which fall on whole tenths), and the commanded speed
+// after that tick is already below the speed before it.
+TEST(ReactionLatency, ProtectiveReactionsSlowTheDriveInTheSameTick) {
+  struct Path {
+    std::string name, reaction, event;
+  } paths[] = {
+      {"break", "break\n", "break"},
+      {"break_name", "break(goahead)\n", "break"},
+      {"stop", "stop\n", "stop"},
+      {"priority", "x = 1\n\nif(x == 1)\npriority = highest\nspeed(0.1)\nendif\n", "priority"},
+  };
+  for (const Path& p : paths) {
+    SCOPED_TRACE(p.name);
+    Traced t = RunTraced("react_" + p.name, "speed(0.5)\ngoahead(20)\n\nwait(2.03)\n" + p.reaction);
+    const uint64_t at = EventTick(t.events, p.event);
+    ASSERT_NE(at, UINT64_MAX);
+    ASSERT_LT(at + 1, t.v.size());
+    EXPECT_GT(t.v[at - 1], 0.45);             // cruising before
+    EXPECT_LT(t.v[at], t.v[at - 1] - 1e-6);   // slower in the same tick
+    EXPECT_LE(t.v[at + 1], t.v[at] + 1e-12);  // and never faster again while stopping
+  }
+}
+
+// A change of a variable to the first output of the command a guard on it
+// starts: the write, the guard and the command's start share one tick (the
+// guard's block runs later in the same pass), and its first drive output
+// comes at the runtime's next controller step, at most 10 ticks (100 ms)
+// later — the bound documented in docs/LANGUAGE.md, "Timing".
+TEST(ReactionLatency, AGuardedMovementStartsInTheTickItsVariableChanges) {
+  Traced t = RunTraced("react_guard", "wait(1)\nx = 1\n\nif(x == 1)\ngoahead(1)\nendif\n");
+  EXPECT_TRUE(t.s.completed) << t.s.why;
+  const uint64_t fired = EventTick(t.events, "guard_fired");
+  const uint64_t started = EventTick(t.events, "command_started", "goahead");
+  ASSERT_NE(fired, UINT64_MAX);
+  EXPECT_EQ(started, fired);
+  uint64_t first = UINT64_MAX;
+  for (uint64_t k = started; k < t.v.size(); ++k) {
+    if (t.v[k] > 0) {
+      first = k;
+      break;
+    }
+  }
+  ASSERT_NE(first, UINT64_MAX);
+  EXPECT_LE(first - started, 10u);
+}
+
+// The real-time loop: --realtime --report carries each tick's lateness
+// against its absolute deadline and the overruns; the run itself is the same
+// in virtual time as an unpaced one.
+TEST(RealtimeLoop, ReportCarriesTickLatenessAndTheRunIsUnchanged) {
+  const std::string task = Write("rt.ilmr", "wait(0.3)\ng = goahead(0.1)\nwait(g)\n");
+  const std::string paced_csv = (TempDir() / "rt_paced.csv").string();
+  const std::string free_csv = (TempDir() / "rt_free.csv").string();
+  const std::string report = (TempDir() / "rt.json").string();
+  Exec r = RunCli("--realtime --report " + report + " --trace " + paced_csv + " " + task);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("realtime: "), std::string::npos) << r.out;
+  auto j = nlohmann::json::parse(Slurp(report));
+  ASSERT_TRUE(j.contains("tick_lateness_us")) << j.dump();
+  const auto& l = j["tick_lateness_us"];
+  EXPECT_GE(l["p50"].get<double>(), 0);
+  EXPECT_LE(l["p50"].get<double>(), l["p99"].get<double>());
+  EXPECT_LE(l["p99"].get<double>(), l["max"].get<double>());
+  EXPECT_GT(j["ticks_paced"].get<int>(), 30);
+  EXPECT_EQ(j["tick_period_us"].get<double>(), 10000);
+  EXPECT_TRUE(j.contains("overruns"));
+  Exec f = RunCli("--report " + report + " --trace " + free_csv + " " + task);
+  ASSERT_EQ(f.code, 0) << f.out;
+  EXPECT_FALSE(nlohmann::json::parse(Slurp(report)).contains("tick_lateness_us"));
+  EXPECT_EQ(Slurp(paced_csv), Slurp(free_csv));  // deterministic in virtual time
+}
+
+// --rt says plainly what it got; without a real-time loop it is a usage error.
+TEST(RealtimeLoop, RtSaysWhatWasGrantedOrRefused) {
+  const std::string task = Write("rt2.ilmr", "wait(0.05)\n");
+  Exec bad = RunCli("--rt " + task);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--rt needs a real-time loop"), std::string::npos) << bad.out;
+  // Without the capabilities (setpriv drops them) the refusal is named.
+  if (std::system("command -v setpriv >/dev/null 2>&1") == 0) {
+    std::string cmd = "setpriv --bounding-set -sys_nice,-ipc_lock --inh-caps=-sys_nice,-ipc_lock " +
+                      std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q --realtime --rt " +
+                      task + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    const int st = pclose(p);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << out;
+    const bool refused = out.find("SCHED_FIFO not permitted (") != std::string::npos;
+    const bool granted = out.find("SCHED_FIFO priority") != std::string::npos;
+    EXPECT_TRUE(refused || granted) << out;
+  }
 }
 
 }  // namespace

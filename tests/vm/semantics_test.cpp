@@ -547,5 +547,40 @@ TEST(TrustedDispatch, DivisionByZeroIsStillARuntimeError) {
   EXPECT_EQ(h.Value("after"), 0);
 }
 
+// ---- 12. reaction latency in ticks (issue 17; docs/LANGUAGE.md, "Timing") ---------
+
+// A reading arrives (the sensor command, ticked before the fibers, writes
+// its variable and ends) → the guard on it fires → the command in its body
+// starts: all in the tick the reading arrived, whatever else is running;
+// the started command gets its first Tick in the next tick.
+TEST(ReactionLatency, ReadingToGuardToStartInOneTick) {
+  for (int others : {0, 1000}) {
+    SCOPED_TRACE(others);
+    std::string text = "d = sensor(scanner, door)\nif(d)\ng = goahead(0.1)\nendif\n";
+    for (int i = 0; i < others; ++i) text += "\nsensor(scanner, door, left)";
+    Harness h(CompileText(text + "\n"));
+    h.script.by_text["d = sensor(scanner, door)"] = SensorAfter(5);
+    h.Run(20);
+    const uint64_t reading = h.TickOf(EventKind::CommandEnded, "sensor");
+    EXPECT_EQ(reading, 6u);
+    EXPECT_EQ(h.TickOf(EventKind::GuardFired), reading);
+    EXPECT_EQ(h.TickOf(EventKind::CommandStarted, "goahead"), reading);
+    EXPECT_TRUE(h.Logged("7 arrive g = goahead(0.1)"));  // 0.1 m: its first tick arrives
+  }
+}
+
+// break, break(name), stop and priority act on the running movement in the
+// tick their statement runs (Halt / Suspend at once, not at a later tick).
+TEST(ReactionLatency, ProtectiveStatementsReachTheMovementInTheirTick) {
+  for (const std::string reaction : {"break", "break(goahead)", "stop"}) {
+    SCOPED_TRACE(reaction);
+    Harness h(CompileText("g = goahead(10)\n\nwait(0.05)\n" + reaction + "\n"));
+    h.script.by_name["goahead"].metres = 100;
+    h.Run(20);
+    const std::string what = reaction == "stop" ? "suspend" : "halt";
+    EXPECT_TRUE(h.Logged("6 " + what + " g = goahead(10)")) << h.Text();
+  }
+}
+
 }  // namespace
 }  // namespace ilmr::test

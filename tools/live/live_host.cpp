@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "simulator/pacer.h"
 #include "tools/live/repl.h"
 
 namespace ilmr::live {
@@ -81,14 +82,18 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
   bool stdin_open = opts.repl;
   uint64_t input_end_tick = 0;
   std::vector<pollfd> fds;
+  // Each tick's start against its absolute deadline (simulator/pacer.h).
+  sim::LatenessRecorder lateness(robot->Dt());
   for (;;) {
     auto now = Clock::now();
     while (now >= next) {
+      lateness.Add(std::chrono::duration<double>(Clock::now() - next).count());
       robot->Tick();
       if (link) link->AfterTick();
       next += dt;
       // Far behind (a suspended process, an overloaded machine): resume
-      // pacing from now instead of running ticks in a burst.
+      // pacing from now instead of running ticks in a burst (the late tick
+      // is counted as an overrun above).
       if (now - next > std::chrono::seconds(1)) next = now + dt;
     }
     if (g_signal != 0) break;
@@ -129,6 +134,11 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
                   st.time, st.collisions, st.collisions == 1 ? "" : "s");
   repl.reset();
   link.reset();
+  const sim::LatenessSummary l = lateness.Summary();
+  fmt::print(
+      "realtime: {} ticks of {:.0f} µs; tick lateness p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} µs; "
+      "{} overrun{} (ticks later than one period)\n",
+      l.ticks, l.period_us, l.p50_us, l.p99_us, l.max_us, l.overruns, l.overruns == 1 ? "" : "s");
   fmt::print("{}\n", end);
   fflush(stdout);
   std::signal(SIGINT, SIG_DFL);

@@ -63,7 +63,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", opts.max_time,
                  "give up after this many simulated seconds, finite, > 0 (default 600)")
       ->check(FiniteNumber(0, 1e9, /*open_lo=*/true));
-  app.add_flag("--realtime", opts.realtime, "pace the simulation to the wall clock");
+  app.add_flag("--realtime", opts.realtime,
+               "pace the simulation to the wall clock (absolute deadlines; the summary and "
+               "--report give the ticks' lateness and overruns)");
+  app.add_flag("--rt", opts.rt,
+               "with --realtime, --live, --listen or --robot-bus ros2: ask for SCHED_FIFO and "
+               "locked memory; says what was granted and what was not permitted");
   app.add_option("--trace", opts.trace_csv,
                  "write one CSV row per tick (t,x,y,h,v,curvature,ref_x,ref_y,...)");
   app.add_option("--plot", opts.plot_svg,
@@ -113,6 +118,17 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "ilmr-run: --domain and --ros2 need --robot-bus ros2\n");
     return kExitUsage;
   }
+  std::string rt;
+  if (opts.rt) {
+    if (!opts.realtime && !live && listen.empty() && opts.robot_bus != "ros2") {
+      fmt::print(stderr,
+                 "ilmr-run: --rt needs a real-time loop: --realtime, --live, --listen or "
+                 "--robot-bus ros2\n");
+      return kExitUsage;
+    }
+    rt = ilmr::tools::RequestRealtime();
+    fmt::print(stderr, "ilmr-run: --rt: {}\n", rt);
+  }
   if (live || !listen.empty()) {
     if (opts.robot_bus != "sim") {
       fmt::print(
@@ -139,6 +155,7 @@ int main(int argc, char** argv) {
         isatty(fileno(stderr)) ? RunOptions::Progress::InPlace : RunOptions::Progress::Lines;
 
   RunSummary s = RunTask(opts, std::cerr);
+  s.rt = rt;
   if (!s.loaded) {
     fmt::print(stderr, "ilmr-run: {}\n", s.error);
     return kExitUsage;

@@ -3,6 +3,8 @@
 #include "tools/run/run_session.h"
 
 #include <fmt/format.h>
+#include <sched.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <atomic>
@@ -362,7 +364,7 @@ RunSummary Session::Run(std::ostream& err) {
   // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
   vm_->Load(loaded_.program, Vm::ProgramTrust::Verified);
   std::optional<sim::RealtimePacer> pacer;
-  if (opts_.realtime) pacer.emplace(1.0);
+  if (opts_.realtime) pacer.emplace(1.0, vm_->Dt());
   RunSummary s;
   s.loaded = true;
   while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
@@ -372,6 +374,7 @@ RunSummary Session::Run(std::ostream& err) {
     if (pacer) pacer->Pace(sim_.Now());
     if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
   }
+  if (pacer) s.tick_lateness = pacer->Lateness().Summary();
   SettleAtRest(err);
   Progress(err, true);
   driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
@@ -501,6 +504,7 @@ RunSummary BusSession::Run(std::ostream& err) {
   std::vector<sim::Vec2> driven;
   const double t0 = bus_.Now();
   double next = t0, next_progress = t0, next_traj = t0;
+  sim::LatenessRecorder lateness(vm_->Dt());
   while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
     vm_->Tick();
     env_.Tick();
@@ -541,9 +545,13 @@ RunSummary BusSession::Run(std::ostream& err) {
     if (!sink.first_failure.empty()) break;
     next += vm_->Dt();
     const double behind = bus_.Now() - next;
-    if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up
     if (behind < 0) std::this_thread::sleep_for(std::chrono::duration<double>(-behind));
+    // How late this tick starts against its deadline (an overrun when later
+    // than one period: reported in the summary, not absorbed).
+    lateness.Add(bus_.Now() - next);
+    if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up (counted above)
   }
+  s.tick_lateness = lateness.Summary();
   if (opts_.progress == RunOptions::Progress::InPlace) err << '\n';
   const int sig = g_bus_signal;
   // A second signal during the ramp stops at once.
@@ -655,6 +663,62 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   return s;
 }
 
+std::string RequestRealtime() {
+  std::string out;
+  sched_param sp{};
+  sp.sched_priority = std::min(50, sched_get_priority_max(SCHED_FIFO));
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+    out = fmt::format("SCHED_FIFO priority {}", sp.sched_priority);
+  } else {
+    out = fmt::format("SCHED_FIFO not permitted ({}): the normal scheduler", std::strerror(errno));
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    out += "; memory locked";
+  } else {
+    out += fmt::format("; memory not locked ({})", std::strerror(errno));
+  }
+  return out;
+}
+
+namespace {
+
+// The real-time lines of the summary, or nothing.
+std::string LatenessLines(const RunSummary& s) {
+  std::string out;
+  if (s.tick_lateness) {
+    const sim::LatenessSummary& l = *s.tick_lateness;
+    out += fmt::format(
+        "  realtime: {} ticks of {:.0f} µs; tick lateness p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} "
+        "µs; {} overrun{} (ticks later than one period)\n",
+        l.ticks, l.period_us, l.p50_us, l.p99_us, l.max_us, l.overruns, l.overruns == 1 ? "" : "s");
+  }
+  if (!s.rt.empty()) out += "  --rt: " + s.rt + "\n";
+  return out;
+}
+
+std::string LatenessJson(const RunSummary& s) {
+  std::string out;
+  if (s.tick_lateness) {
+    const sim::LatenessSummary& l = *s.tick_lateness;
+    out += fmt::format(
+        ",\n  \"tick_lateness_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
+        "  \"ticks_paced\": {},\n  \"tick_period_us\": {:.1f},\n  \"overruns\": {}",
+        l.p50_us, l.p99_us, l.max_us, l.ticks, l.period_us, l.overruns);
+  }
+  if (!s.rt.empty()) out += ",\n  \"rt\": " + JsonString(s.rt);
+  return out;
+}
+
+// Inserts the real-time fields before the closing brace of a report.
+std::string WithLateness(std::string json, const RunSummary& s) {
+  const std::string extra = LatenessJson(s);
+  const size_t close = json.rfind("\n}");
+  if (!extra.empty() && close != std::string::npos) json.insert(close, extra);
+  return json;
+}
+
+}  // namespace
+
 std::string FormatSummary(const RunSummary& s) {
   std::string out = s.completed ? "completed" : "not completed: " + s.why;
   if (!s.has_truth) {
@@ -669,7 +733,7 @@ std::string FormatSummary(const RunSummary& s) {
         s.commands_failed);
     for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
     for (const auto& n : s.notes) out += "  note " + n + "\n";
-    return out;
+    return out + LatenessLines(s);
   }
   out += fmt::format(
       "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
@@ -682,7 +746,7 @@ std::string FormatSummary(const RunSummary& s) {
       s.commands_started, s.commands_ended, s.commands_failed);
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
   for (const auto& n : s.notes) out += "  note " + n + "\n";
-  return out;
+  return out + LatenessLines(s);
 }
 
 std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
@@ -692,34 +756,41 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   if (!s.has_truth) {
     // A real robot: what needs the truth (collisions, true distance and
     // pose) is absent; the odometry's figures are named as such.
-    return fmt::format(
-        "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n"
-        "  \"robot_bus\": {},\n  \"bus\": {},\n  \"time_s\": {:.3f},\n"
-        "  \"odometry_distance_m\": {:.4f},\n"
-        "  \"odometry_final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
-        "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": {},\n"
-        "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
-        s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task),
-        JsonString(s.robot), JsonString(s.robot_bus), JsonString(s.world), s.sim_time, s.distance,
-        s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.max_deviation,
-        s.commands_started, s.commands_ended, s.commands_failed, notes, guards);
+    return WithLateness(
+        fmt::format(
+            "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n"
+            "  \"robot_bus\": {},\n  \"bus\": {},\n  \"time_s\": {:.3f},\n"
+            "  \"odometry_distance_m\": {:.4f},\n"
+            "  \"odometry_final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
+            "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": "
+            "{},\n"
+            "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
+            s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task),
+            JsonString(s.robot), JsonString(s.robot_bus), JsonString(s.world), s.sim_time,
+            s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad,
+            s.max_deviation, s.commands_started, s.commands_ended, s.commands_failed, notes,
+            guards),
+        s);
   }
-  return fmt::format(
-      "{{\n  \"completed\": {},\n  \"stalled\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": "
-      "{},\n  \"world\": "
-      "{},\n"
-      "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
-      "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
-      "  \"final_speed_mps\": {:.4f},\n  \"collisions\": "
-      "{},\n"
-      "  \"max_deviation_m\": {:.4f},\n  \"max_estimated_deviation_m\": {:.4f},\n"
-      "  \"commands_started\": {},\n  \"commands_ended\": {},\n"
-      "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
-      s.completed ? "true" : "false", s.stalled ? "true" : "false", JsonString(s.why),
-      JsonString(opts.task), JsonString(s.robot), JsonString(s.world), opts.seed, s.sim_time,
-      s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.final_speed,
-      s.collisions, s.max_deviation, s.max_estimated_deviation, s.commands_started,
-      s.commands_ended, s.commands_failed, notes, guards);
+  return WithLateness(
+      fmt::format(
+          "{{\n  \"completed\": {},\n  \"stalled\": {},\n  \"why\": {},\n  \"task\": {},\n  "
+          "\"robot\": "
+          "{},\n  \"world\": "
+          "{},\n"
+          "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
+          "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
+          "  \"final_speed_mps\": {:.4f},\n  \"collisions\": "
+          "{},\n"
+          "  \"max_deviation_m\": {:.4f},\n  \"max_estimated_deviation_m\": {:.4f},\n"
+          "  \"commands_started\": {},\n  \"commands_ended\": {},\n"
+          "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
+          s.completed ? "true" : "false", s.stalled ? "true" : "false", JsonString(s.why),
+          JsonString(opts.task), JsonString(s.robot), JsonString(s.world), opts.seed, s.sim_time,
+          s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.final_speed,
+          s.collisions, s.max_deviation, s.max_estimated_deviation, s.commands_started,
+          s.commands_ended, s.commands_failed, notes, guards),
+      s);
 }
 
 }  // namespace ilmr::tools

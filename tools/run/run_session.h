@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hal/hal.h"
+#include "simulator/pacer.h"
 #include "simulator/simulator.h"
 
 namespace ilmr::tools {
@@ -29,6 +30,9 @@ struct RunOptions {
   uint64_t seed = 1;
   double max_time = 600;  // s of virtual time
   bool realtime = false;
+  // --rt: ask for SCHED_FIFO and locked memory (RequestRealtime) for a
+  // real-time loop (--realtime, --live/--listen, --robot-bus ros2).
+  bool rt = false;
   std::string trace_csv, plot_svg, events_jsonl, report_json;
   // Progress lines on stderr: none, one per 10 sim-seconds, or in place (TTY).
   enum class Progress { None, Lines, InPlace } progress = Progress::None;
@@ -70,7 +74,16 @@ struct RunSummary {
   std::string robot_bus = "sim";
   // A failed write of --trace, --events or --plot after the run (exit 2).
   std::string output_error;
+  // A real-time loop (--realtime, --robot-bus ros2): how late its ticks
+  // started against their absolute deadlines; and what --rt obtained.
+  std::optional<sim::LatenessSummary> tick_lateness;
+  std::string rt;
 };
+
+// --rt: asks for SCHED_FIFO (priority 50) and locks memory (mlockall); says
+// in one line what was granted and what was refused and why (e.g. "SCHED_FIFO
+// not permitted (Operation not permitted): the normal scheduler").
+std::string RequestRealtime();
 
 // "cannot write `PATH`: REASON" (errno's text), the one message of a failed
 // output file.
