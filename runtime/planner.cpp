@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -182,6 +183,64 @@ Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool b
   Plan plan;
   AppendSegment(plan, std::move(path));
   return plan;
+}
+
+Result<Plan> JoinPath(const Pose2& start, const Plan& path, const PlanLimits& lim) {
+  if (path.segments.empty() || path.segments.front().points.size() < 2) return path;
+  const RefPath& seg = path.segments.front();
+  const RefPoint& p0 = seg.points.front();
+  if (Distance(start.x, start.y, p0.x, p0.y) < kJoinTolerance &&
+      std::abs(WrapAngle(start.h - p0.h)) < kJoinHeadingTolerance)
+    return path;
+  // The robot's projection on the first segment: joins are looked for ahead of it.
+  double best = std::numeric_limits<double>::max(), from = 0;
+  for (size_t i = 0; i + 1 < seg.points.size(); ++i) {
+    const RefPoint &a = seg.points[i], &b = seg.points[i + 1];
+    const SegmentProjection pr = ProjectOnSegment(start.x, start.y, a.x, a.y, b.x, b.y);
+    if (pr.distance < best) {
+      best = pr.distance;
+      from = a.s + pr.u * (b.s - a.s);
+    }
+  }
+  const int dir = seg.direction;
+  const double c = kJoinCurvatureFraction * lim.max_curvature;
+  // The first point along the path a Bezier from `p` reaches within the limit.
+  auto bezier_on = [&](const Pose2& p) -> std::optional<std::pair<RefPath, double>> {
+    const double last = std::min(seg.points.back().s - kJoinStep, from + kMaxJoinAhead);
+    for (double s = from + kJoinStep; s < last; s += kJoinStep) {
+      const RefPoint q = PointAt(seg, s);
+      RefPath b = BezierPath(p, {q.x, q.y, q.h}, dir, lim);
+      if (Admissible(b, lim) && b.MaxAbsCurvature() <= c) return std::pair{std::move(b), s};
+    }
+    return std::nullopt;
+  };
+  // A Bezier from the start; else an arc at c towards either side first, a
+  // step at a time up to half a circle (at most kMaxJoinArc), then the Bezier (forward arcs: the
+  // way ahead is what the robot sees).
+  const double turn_len = std::min(kPi / c, kMaxJoinArc);
+  const int steps = static_cast<int>(std::ceil(turn_len / kJoinArcStep));
+  for (int i = 0; i <= steps; ++i) {
+    for (const double side : {1.0, -1.0}) {
+      const double len = i * kJoinArcStep;
+      const Pose2 p = AdvanceOnArc(start, side * c, dir * len);
+      auto b = bezier_on(p);
+      if (!b) {
+        if (i == 0) break;  // no arc: one try is enough
+        continue;
+      }
+      Plan plan;
+      if (i > 0) AppendSegment(plan, ArcPath(start, side * c, len, dir, lim.spacing));
+      AppendSegment(plan, std::move(b->first));
+      AppendSegment(plan, Tail(seg, b->second));
+      for (size_t k = 1; k < path.segments.size(); ++k) AppendSegment(plan, path.segments[k]);
+      plan.goal = path.goal;
+      return plan;
+    }
+  }
+  return Error{fmt::format(
+      "the robot is {:.2f} m from the path and no way onto it within the curvature limit was "
+      "found",
+      best)};
 }
 
 Plan LinkPlans(const Plan& rest, const Plan& next) {

@@ -93,6 +93,24 @@ Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::option
 Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
                             int speed_sign, const PlanLimits& lim);
 
+// followpath from where the robot stands (seed Figure 56: after TURN1's
+// reverse turn the robot is metres beside the path's first point): a start
+// within kJoinTolerance of the path's first point, heading along it, drives
+// the path as it is. Otherwise the robot joins the path: a Bezier of
+// equations (2)–(3), or first an arc (to either side, kJoinArcStep at a
+// time up to half a circle or kMaxJoinArc) and then the Bezier, each at no
+// more than kJoinCurvatureFraction of the maximum curvature, onto the first
+// point within kMaxJoinAhead ahead of the robot's projection on the path that
+// it reaches; the path goes on from there. Refused when there is no such way.
+inline constexpr double kJoinTolerance = 0.15;         // m
+inline constexpr double kJoinHeadingTolerance = 0.35;  // rad (20°)
+inline constexpr double kJoinCurvatureFraction = 0.8;
+inline constexpr double kJoinStep = 0.2;       // m between join points on the path
+inline constexpr double kJoinArcStep = 0.4;    // m between arc lengths tried
+inline constexpr double kMaxJoinArc = 16.0;    // m (half of Workpartner's gentle circle)
+inline constexpr double kMaxJoinAhead = 30.0;  // m along the path
+Result<Plan> JoinPath(const Pose2& start, const Plan& path, const PlanLimits& lim);
+
 // Linking: the rest of the running plan with `next` (planned from the rest's
 // end pose) joined after it.
 Plan LinkPlans(const Plan& rest, const Plan& next);

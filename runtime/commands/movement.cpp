@@ -8,6 +8,10 @@
 #include <utility>
 
 namespace ilmr::runtime {
+namespace {
+// Below this speed (m/s) the robot counts as standing for linking.
+constexpr double kCuspSpeed = 0.01;
+}  // namespace
 
 motion::PlanLimits PlannedMovement::Limits(const RuntimeEnv& env) const {
   return env.FollowerConfig().plan;
@@ -233,9 +237,19 @@ bool PlannedMovement::HandOver(const MovementCommand& /*next*/, CommandContext& 
 bool PlannedMovement::CanLinkFrom(const Handover& from, CommandContext& ctx) {
   RuntimeEnv* env = EnvOf(ctx);
   if (env == nullptr) return false;
+  // A robot standing, or a change of direction (it stops there anyway): no
+  // link, so this movement plans from where the robot is at rest, not from
+  // the running one's goal (after Figure 56's reverse turns the two differ by
+  // decimetres).
+  const double v = env->Hal().LastDrive().speed;
+  if (cusp_ || std::abs(v) <= kCuspSpeed) return false;
   const motion::Pose2 start{from.final_pose.x, from.final_pose.y, from.final_pose.h};
   Result<motion::Plan> plan = MakePlan(start, ctx, *env);
   if (!plan || plan->empty()) return false;
+  if (v * plan->segments.front().direction < 0) {
+    cusp_ = true;
+    return false;
+  }
   link_plan_ = std::move(*plan);
   return true;
 }

@@ -242,7 +242,7 @@ std::string FirstArgText(std::string_view text) {
 // followpath(path[, reverse][, backwards])
 class FollowPath : public PlannedMovement {
  protected:
-  Result<Plan> MakePlan(const Pose2& /*start*/, CommandContext& ctx, RuntimeEnv& env) override {
+  Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
     std::string name = WordArg(ctx, 0);
     if (name.empty()) name = FirstArgText(ctx.SourceText());
     const std::vector<motion::Point2>* pts = env.FindPath(name);
@@ -250,8 +250,11 @@ class FollowPath : public PlannedMovement {
       return Error{fmt::format(
           "no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
     }
-    return motion::PlanFollowPath(*pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"),
-                                  SpeedSign(env), Limits(env));
+    Result<Plan> path = motion::PlanFollowPath(
+        *pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"), SpeedSign(env), Limits(env));
+    if (!path) return path;
+    // From an off-path start (Figure 56, after a reverse turn) it joins the path.
+    return motion::JoinPath(start, *path, Limits(env));
   }
 };
 

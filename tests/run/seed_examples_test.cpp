@@ -5,6 +5,7 @@
 // figures are quoted beside each bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -126,6 +127,62 @@ TEST(SeedExamples, TakeBoxCarriesTheBoxAndDocks) {
   EXPECT_NEAR(r.s.final_pose.x, 9.7 - 0.225 - 0.1, 0.1);
   EXPECT_NEAR(r.s.final_pose.y, 2.5, 0.1);
   EXPECT_NEAR(r.s.final_pose.h * kDeg, 0, 10);
+}
+
+// The distance of (x, y) from a polyline.
+double FromPolyline(const std::vector<std::pair<double, double>>& pts, double x, double y) {
+  double best = 1e9;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const auto [ax, ay] = pts[i];
+    const auto [bx, by] = pts[i + 1];
+    const double dx = bx - ax, dy = by - ay;
+    const double u = std::clamp(((x - ax) * dx + (y - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    best = std::min(best, std::hypot(x - ax - u * dx, y - ay - u * dy));
+  }
+  return best;
+}
+
+// Separate visits of the true pose within `r` of (x, y) after time `after`.
+int Visits(const ExampleRun& r, double x, double y, double radius, double after = 0) {
+  int n = 0;
+  bool in = false;
+  for (const auto& row : r.trace) {
+    if (row[0] < after) continue;
+    const bool now = std::hypot(row[1] - x, row[2] - y) < radius;
+    n += now && !in;
+    in = now;
+  }
+  return n;
+}
+
+// Test 6 (5.6.5, Figures 56–57): Workpartner drives the taught path forwards
+// and backwards twice, with the reverse turns TURN1 and TURN2 between; after
+// each reverse turn followpath joins the path from beside it. The seed gives
+// no deviation figure ("the performance in this test was good").
+TEST(SeedExamples, Figure56DrivesTheTaughtPathForwardsAndBackwardsTwice) {
+  ExampleRun r = RunExample("fig56_loop_test.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  EXPECT_EQ(Started(r, "followpath"), 4);
+  EXPECT_EQ(Started(r, "turn"), 4);
+  // The path (createpath(PATH, 0,0, 8,0, 16,2)): both ends reached twice.
+  EXPECT_EQ(Visits(r, 16, 2, 0.3), 2);
+  EXPECT_EQ(Visits(r, 0, 0, 0.3, 20), 2);
+  EXPECT_GT(r.s.distance, 4 * 16.1);
+  // While the reference is on the taught path (not on a join or a turn),
+  // the robot keeps to it.
+  const std::vector<std::pair<double, double>> path{{0, 0}, {8, 0}, {16, 2}};
+  double worst = 0;
+  int on_path = 0;
+  for (const auto& row : r.trace) {
+    if (std::isnan(row[6]) || FromPolyline(path, row[6], row[7]) > 0.02) continue;
+    ++on_path;
+    worst = std::max(worst, row[9]);
+  }
+  EXPECT_GT(on_path, 2000);  // ticks of 0.01 s: most of the 4 × 16 m at 0.4 m/s
+  EXPECT_LT(worst, 0.1);
+  RecordProperty("deviation_on_path_m", std::to_string(worst));
 }
 
 }  // namespace

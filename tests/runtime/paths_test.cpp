@@ -199,6 +199,48 @@ TEST(FollowPath, BackwardsAndReverseFlags) {
   EXPECT_FALSE(PlanFollowPath(std::vector<Point2>{{1, 1}, {1, 1}}, false, false, 1, {}).ok());
 }
 
+TEST(FollowPath, OnThePathStartItIsDrivenAsItIs) {
+  const std::vector<Point2> pts{{0, 0}, {8, 0}, {16, 2}};
+  const PlanLimits lim{0.25, kRefSpacing};
+  Plan path = *PlanFollowPath(pts, false, false, 1, lim);
+  Result<Plan> joined = JoinPath({0.05, 0.02, 0.05}, path, lim);
+  ASSERT_TRUE(joined.ok());
+  ASSERT_EQ(joined->segments.size(), path.segments.size());
+  EXPECT_EQ(joined->segments[0].points.size(), path.segments[0].points.size());
+}
+
+TEST(FollowPath, FromBesideThePathItJoinsItAheadWithinTheCurvatureLimit) {
+  // Figure 56: after TURN1's reverse turn Workpartner (max curvature 0.25)
+  // stands 4 m beside the end of the path, facing north; the path driven
+  // backwards runs west. The join turns onto it and the rest is the path.
+  const std::vector<Point2> pts{{0, 0}, {8, 0}, {16, 2}};
+  const PlanLimits lim{0.25, kRefSpacing};
+  Plan back = *PlanFollowPath(pts, false, true, 1, lim);
+  const Pose2 start{13.1, -2.9, Deg2Rad(104)};
+  Result<Plan> joined = JoinPath(start, back, lim);
+  ASSERT_TRUE(joined.ok()) << joined.error();
+  const RefPath& first = joined->segments.front();
+  EXPECT_NEAR(first.points.front().x, start.x, 1e-6);
+  EXPECT_NEAR(first.points.front().y, start.y, 1e-6);
+  for (const RefPath& seg : joined->segments) {
+    EXPECT_EQ(seg.direction, 1);
+    EXPECT_LE(seg.MaxAbsCurvature(), kJoinCurvatureFraction * 0.25 + 1e-6);
+  }
+  // It ends where the path ends, and its last stretch is the path's own.
+  EXPECT_NEAR(joined->goal.x, 0, 1e-9);
+  EXPECT_NEAR(joined->goal.y, 0, 1e-9);
+  const RefPoint end = joined->segments.back().points.back();
+  EXPECT_NEAR(end.x, 0, 1e-6);
+  EXPECT_NEAR(end.y, 0, 1e-6);
+  // Shorter than driving to the path's first point and all of it.
+  EXPECT_LT(joined->Length(), back.Length() + 4);
+  // Nowhere to join within the limit: refused with the distance.
+  const PlanLimits stiff{0.01, kRefSpacing};
+  Result<Plan> none = JoinPath(start, *PlanFollowPath(pts, false, true, 1, stiff), stiff);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("from the path"), std::string::npos) << none.error();
+}
+
 TEST(Progress, FindsIndexDeviationAndEnd) {
   const RefPath line = ArcPath({0, 0, 0}, 0, 2.0, 1);
   PathProgress p = FindProgress(line, {1.0, 0.1, 0}, 0);
