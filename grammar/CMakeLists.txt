@@ -3,7 +3,8 @@
 # command catalog, the diagnostic registry, named limits, source locations.
 # Depends on fmt (and nlohmann-json for the JSON form of diagnostics);
 # everything else depends on it.
-add_library(ilmr_lang STATIC source.cpp diagnostics.cpp command_catalog.cpp result.cpp)
+add_library(ilmr_lang STATIC source.cpp diagnostics.cpp diagnostic_help.cpp command_catalog.cpp
+                            result.cpp)
 target_include_directories(ilmr_lang PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(ilmr_lang PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json)

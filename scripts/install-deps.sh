@@ -6,7 +6,7 @@ packages=(g++ cmake ninja-build pkg-config libeigen3-dev libcli11-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev lua5.4 liblua5.4-dev
           nlohmann-json3-dev libedit-dev tmux neovim
           cyclonedds-dev cyclonedds-tools iproute2 util-linux
-          valgrind)
+          valgrind libcpp-httplib-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -17,8 +17,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-# Node.js and npm for the language server's client and grammar tests (their
-# packages come from the npm registry by `npm ci` with the committed lockfile).
+# Node.js and npm for the language server's client and grammar tests and
+# ilmr-mcp's MCP client tests (their packages come from the npm registry by
+# `npm ci` with the committed lockfiles).
 # A machine with its own Node (e.g. from NodeSource, which bundles npm) keeps it.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   echo "ilmr: installing nodejs npm"

@@ -1,7 +1,8 @@
 # tools/: the user-facing programs. ilmrc (check, ast, compile, disasm task
 # files) and, with the simulator, ilmr-run; live/ is the live interpreter
 # library ilmr-run's --live and --listen use; lsp/ is ilmr-lsp, the language
-# server, with the editor support. They sit on top of every layer.
+# server, with the editor support; mcp/ is ilmr-mcp, the Model Context
+# Protocol server for agents. They sit on top of every layer.
 add_library(ilmr_driver STATIC ilmrc_driver.cpp)
 target_link_libraries(ilmr_driver PUBLIC ilmr_bytecode)
 target_compile_definitions(ilmr_driver PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
@@ -12,6 +13,9 @@ add_subdirectory(live)
 add_subdirectory(lsp)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt")
   add_subdirectory(run)
+endif()
+if(TARGET ilmr_run_session AND TARGET ilmr_live_host)
+  add_subdirectory(mcp)
 endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_node/CMakeLists.txt")
   add_subdirectory(sim_node)
