@@ -548,6 +548,12 @@ void LiveSessions::EndAllOf(const std::string& owner) {
   }
 }
 
+size_t LiveSessions::CountOf(const std::string& owner) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return static_cast<size_t>(std::count_if(sessions_.begin(), sessions_.end(),
+                                           [&](const auto& p) { return p.second->owner == owner; }));
+}
+
 size_t LiveSessions::Count() {
   std::lock_guard<std::mutex> lock(mu_);
   return sessions_.size();

@@ -103,6 +103,8 @@ class LiveSessions {
   // and ends.
   void EndAllOf(const std::string& owner);
   size_t Count();
+  // The sessions of one client.
+  size_t CountOf(const std::string& owner);
   const LiveOptions& Options() const { return opts_; }
 
  private:

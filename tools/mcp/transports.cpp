@@ -201,7 +201,13 @@ namespace {
 struct HttpClient {
   std::mutex mu;  // one request of a session at a time
   Connection conn;
-  Clock::time_point last_seen = Clock::now();
+  // When the last request came (read by the janitor without `mu`).
+  std::atomic<Clock::rep> last_seen{Clock::now().time_since_epoch().count()};
+  double IdleSeconds() const {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch() -
+                                         Clock::duration(last_seen.load()))
+        .count();
+  }
 };
 
 void JsonReply(httplib::Response& res, int status, const json& body) {
@@ -264,12 +270,30 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
     const bool is_initialize = msg.is_object() && msg.value("method", json()) == "initialize";
     const std::string sid = req.get_header_value("Mcp-Session-Id");
     if (is_initialize && sid.empty()) {
-      std::lock_guard<std::mutex> lock(mu);
+      std::unique_lock<std::mutex> lock(mu);
+      if (clients.size() >= limits::kMaxMcpClients) {
+        // Full: the least recently used session that drives no robot ends
+        // (clients that never DELETE their session must not lock others
+        // out); when every one drives a robot, the new one is refused.
+        auto lru = clients.end();
+        for (auto it = clients.begin(); it != clients.end(); ++it)
+          if (server.Live().CountOf(it->first) == 0 &&
+              (lru == clients.end() ||
+               it->second->last_seen.load() < lru->second->last_seen.load()))
+            lru = it;
+        if (lru != clients.end()) {
+          auto evicted = lru->second;
+          clients.erase(lru);
+          lock.unlock();
+          end_client(evicted);
+          lock.lock();
+        }
+      }
       if (clients.size() >= limits::kMaxMcpClients) {
         JsonReply(res, 503,
                   RpcError(msg.value("id", json()), rpc::kInvalidRequest,
-                           fmt::format("{} MCP sessions are open, the limit "
-                                       "(limits::kMaxMcpClients); DELETE one first",
+                           fmt::format("{} MCP sessions are open and each drives a robot, "
+                                       "the limit (limits::kMaxMcpClients); DELETE one first",
                                        clients.size())));
         return;
       }
@@ -295,7 +319,7 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
     std::optional<json> reply;
     {
       std::lock_guard<std::mutex> lock(client->mu);
-      client->last_seen = Clock::now();
+      client->last_seen = Clock::now().time_since_epoch().count();
       reply = server.Handle(client->conn, msg);
     }
     if (is_initialize && sid.empty()) {
@@ -366,8 +390,7 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
       {
         std::lock_guard<std::mutex> lock(mu);
         for (auto it = clients.begin(); it != clients.end();) {
-          if (std::chrono::duration<double>(Clock::now() - it->second->last_seen).count() >
-              opts.idle_timeout) {
+          if (it->second->IdleSeconds() > opts.idle_timeout) {
             expired.push_back(it->second);
             it = clients.erase(it);
           } else {

@@ -13,8 +13,9 @@
 //     /mcp is 405 (this server sends no messages of its own). A request whose
 //     `Origin` is not a loopback origin is refused with 403 (DNS rebinding);
 //     an `MCP-Protocol-Version` this server does not speak gets 400; a body
-//     over the message limit 413; at most limits::kMaxMcpClients sessions,
-//     one silent for `idle_timeout` seconds is ended.
+//     over the message limit 413; at most limits::kMaxMcpClients sessions
+//     (when full, the least recently used one without a live session ends;
+//     when all have one, 503), one silent for `idle_timeout` seconds is ended.
 // Both end on SIGINT or SIGTERM the same way: every live session is brought
 // to a controlled stop first.
 #pragma once
