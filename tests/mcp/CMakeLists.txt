@@ -7,7 +7,7 @@
 #   mcp_sdk_client    the official TypeScript SDK (@modelcontextprotocol/sdk)
 #                     under node:test, over stdio and over HTTP (client.test.js);
 #   mcp_conformance   the MCP conformance suite's server scenarios
-#                     (@modelcontextprotocol/conformance) against
+#                     (@modelcontextprotocol/conformance 0.1.13: later ones need Node 22) against
 #                     `ilmr-mcp --http` on loopback, with the expected failures
 #                     of conformance-baseline.yml (docs/MCP.md says why each).
 # scripts/install-deps.sh installs node and npm.
@@ -36,6 +36,11 @@ if(ILMR_NODE AND ILMR_NPM)
   set_tests_properties(mcp_sdk_client PROPERTIES FIXTURES_REQUIRED mcp_node TIMEOUT 180
     ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;ILMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};NODE_PATH=${mcp_node_dir}/node_modules")
 
+  add_test(NAME mcp_conformance
+           COMMAND "${ILMR_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/node/conformance.js"
+           WORKING_DIRECTORY "${mcp_node_dir}")
+  set_tests_properties(mcp_conformance PROPERTIES FIXTURES_REQUIRED mcp_node TIMEOUT 240
+    ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;MCP_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/node/conformance-baseline.yml;MCP_NODE_MODULES=${mcp_node_dir}/node_modules")
 else()
   message(WARNING "node/npm not found: the MCP client tests are not registered; "
                   "run scripts/install-deps.sh")

@@ -130,6 +130,10 @@ class SimRobot final : public Robot {
 
 // ---- the robot of an `ilmr-run --listen` -----------------------------------
 
+void SetNonBlocking(int fd) {
+  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
+}
+
 // How long one call on the planner link may take before the link counts as
 // broken (the live host answers between 10 ms ticks).
 constexpr int kLinkReplyMs = 5000;
@@ -150,6 +154,7 @@ class LinkRobot final : public Robot {
       r->fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
       if (connect(r->fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
         return error = fmt::format("cannot connect to `{}`: {}", address, strerror(errno)), nullptr;
+      SetNonBlocking(r->fd_);
     } else if (address.rfind("tcp:", 0) == 0) {
       std::string rest = address.substr(4);
       size_t colon = rest.rfind(':');
@@ -185,6 +190,7 @@ class LinkRobot final : public Robot {
       freeaddrinfo(res);
       if (rc != 0)
         return error = fmt::format("cannot connect to `{}`: {}", address, strerror(errno)), nullptr;
+      SetNonBlocking(r->fd_);
       std::ifstream in(token_file);
       std::string token;
       if (token_file.empty() || !(in >> token))
@@ -205,7 +211,6 @@ class LinkRobot final : public Robot {
                  address),
              nullptr;
     }
-    fcntl(r->fd_, F_SETFL, fcntl(r->fd_, F_GETFL, 0) | O_NONBLOCK);
     json st = r->Call("status", json::object());
     if (!st.contains("result"))
       return error = fmt::format("`{}` did not answer `status`: {}", address, r->broken_), nullptr;
@@ -550,8 +555,8 @@ void LiveSessions::EndAllOf(const std::string& owner) {
 
 size_t LiveSessions::CountOf(const std::string& owner) {
   std::lock_guard<std::mutex> lock(mu_);
-  return static_cast<size_t>(std::count_if(sessions_.begin(), sessions_.end(),
-                                           [&](const auto& p) { return p.second->owner == owner; }));
+  return static_cast<size_t>(std::count_if(
+      sessions_.begin(), sessions_.end(), [&](const auto& p) { return p.second->owner == owner; }));
 }
 
 size_t LiveSessions::Count() {

@@ -303,6 +303,7 @@ ToolResult Simulate(const json& args) {
   std::vector<json> extra;
   auto svg = ReadFile(opts.plot_svg);
   if (svg) {
+    Replace(*svg, opts.task, "task.ilmr");  // the title names the task, not the temp file
     out["plot"] = {{"mimeType", "image/svg+xml"}, {"bytes", svg->size()}};
     extra.push_back({{"type", "image"}, {"data", Base64(*svg)}, {"mimeType", "image/svg+xml"}});
   }

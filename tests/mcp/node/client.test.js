@@ -88,7 +88,9 @@ function protocolSuite(getClient) {
     const image = r.content.find((c) => c.type === 'image');
     assert.ok(image, 'an image content');
     assert.equal(image.mimeType, 'image/svg+xml');
-    assert.match(Buffer.from(image.data, 'base64').toString(), /<svg[^]*driven/);
+    const svg = Buffer.from(image.data, 'base64').toString();
+    assert.match(svg, /<svg[^]*driven/);
+    assert.doesNotMatch(svg, /ilmr-mcp-[A-Za-z0-9]{6}/, 'no temporary path in the plot');
   });
 
   test('runs a live session: lines fed while the robot drives, stop and cont', async () => {
