@@ -40,7 +40,7 @@ class Instant : public Command {
   void Halt(CommandContext&) override {}
 };
 
-CommandRegistry BenchRegistry() {
+[[maybe_unused]] CommandRegistry BenchRegistry() {
   CommandRegistry r;
   for (const CommandSpec& c : Catalog()) {
     if (c.statement) continue;
