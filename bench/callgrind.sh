@@ -23,12 +23,13 @@ count() {  # row -> instructions per unit
   ir[$row]=$(awk -v t="$total" -v u="$units" 'BEGIN{printf "%.2f", t/u}')
 }
 printf '%-34s %14s\n' "row" "instructions"
-for row in tick floor loop lua_global lua_local feed lua_line; do
+for row in tick floor loop loop_checked lua_global lua_local feed lua_line; do
   count "$row"
 done
 printf '%-34s %14s\n' "per command-tick, 10,000 commands" "${ir[tick]}"
 printf '%-34s %14s\n' "per virtual call (the floor)" "${ir[floor]}"
 printf '%-34s %14s\n' "per loop iteration (compiled)" "${ir[loop]}"
+printf '%-34s %14s\n' "per loop iteration, unverified" "${ir[loop_checked]}"
 printf '%-34s %14s\n' "per loop iteration, Lua global" "${ir[lua_global]}"
 printf '%-34s %14s\n' "per loop iteration, Lua local" "${ir[lua_local]}"
 printf '%-34s %14s\n' "per fed line (1,000 active)" "${ir[feed]}"
@@ -40,3 +41,4 @@ printf '  tick / floor             %s\n' "$(ratio "${ir[tick]}" "${ir[floor]}")"
 printf '  loop / Lua global        %s\n' "$(ratio "${ir[loop]}" "${ir[lua_global]}")"
 printf '  loop / Lua local         %s\n' "$(ratio "${ir[loop]}" "${ir[lua_local]}")"
 printf '  feed / Lua line          %s\n' "$(ratio "${ir[feed]}" "${ir[lua_line]}")"
+printf '  loop verified / checked  %s\n' "$(ratio "${ir[loop]}" "${ir[loop_checked]}")"

@@ -6,6 +6,7 @@
 //   ilmr_icount tick        100 ticks of 10,000 idle commands  (unit: command-tick)
 //   ilmr_icount floor       100 passes of 10,000 virtual calls (unit: call)
 //   ilmr_icount loop        the compiled while(i < 1e6) loop   (unit: iteration)
+//   ilmr_icount loop_checked  the same loaded unverified (every check) (unit: iteration)
 //   ilmr_icount feed        1,000 Feed("speed(0.3)") with 1,000 active (unit: line)
 //   ilmr_icount lua_global  Lua 5.4, i = 0 while i < 1e6 ...   (unit: iteration)
 //   ilmr_icount lua_local   the same with local i              (unit: iteration)
@@ -82,10 +83,10 @@ int Main(const std::string& row) {
     CALLGRIND_TOGGLE_COLLECT;
     std::printf("# sum %d\n", sum);
     units = 100.0 * 10000;
-  } else if (row == "loop") {
+  } else if (row == "loop" || row == "loop_checked") {
     Program p = Compile("i = 0\nwhile(i < 1000000)\ni = i + 1\nendwhile\n");
     Vm vm(reg);
-    vm.Load(p, Vm::ProgramTrust::Verified);
+    vm.Load(p, row == "loop" ? Vm::ProgramTrust::Verified : Vm::ProgramTrust::Unverified);
     CALLGRIND_TOGGLE_COLLECT;
     vm.Run(UINT64_MAX);
     CALLGRIND_TOGGLE_COLLECT;
@@ -149,7 +150,7 @@ int Main(const std::string& row) {
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: ilmr_icount tick|floor|loop|feed|lua_global|lua_local|lua_line\n");
+    std::fprintf(stderr, "usage: ilmr_icount tick|floor|loop|loop_checked|feed|lua_global|lua_local|lua_line\n");
     return 2;
   }
   return ilmr::Main(argv[1]);
