@@ -7,9 +7,11 @@
 namespace ilmr::sim {
 
 void LatenessRecorder::Add(double late_s) {
-  const double us = std::max(0.0, late_s) * 1e6;
-  us_.push_back(static_cast<float>(us));
-  max_us_ = std::max(max_us_, us);
+  // Kept as float (6,000 ticks a minute); the maximum is of the same values,
+  // so p50 <= p99 <= max holds exactly.
+  const auto us = static_cast<float>(std::max(0.0, late_s) * 1e6);
+  us_.push_back(us);
+  max_us_ = std::max(max_us_, static_cast<double>(us));
   if (late_s > period_s_) ++overruns_;
 }
 

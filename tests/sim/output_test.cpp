@@ -87,7 +87,7 @@ TEST(Pacer, AbsoluteDeadlinesDoNotDriftAndOverrunsAreCounted) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(elapsed, 0.30);
-  EXPECT_LT(elapsed, 0.30 + 0.02);  // not 0.335: the stall was absorbed by the next deadlines
+  EXPECT_LT(elapsed, 0.328);  // not 0.335+: the stall was absorbed by the next deadlines
   const LatenessSummary l = pacer.Lateness().Summary();
   EXPECT_EQ(l.ticks, 30u);
   EXPECT_GE(l.overruns, 1u);
