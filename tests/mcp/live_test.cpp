@@ -17,14 +17,15 @@ using namespace std::chrono_literals;
 
 class Live : public ::testing::Test {
  protected:
-  explicit Live(double silence = 30) : server_(Options(silence)) {
+  explicit Live(double silence = 30, double max_time = 3600) : server_(Options(silence, max_time)) {
     conn_.id = "client-a";
     Handle(conn_, "initialize", {{"protocolVersion", "2025-06-18"}});
   }
-  static ServerOptions Options(double silence) {
+  static ServerOptions Options(double silence, double max_time) {
     ServerOptions o;
     o.data_dir = ILMR_SOURCE_DIR;
     o.live.silence_timeout = silence;
+    o.live.max_session_time = max_time;
     return o;
   }
   json Handle(Connection& c, const std::string& method, json params) {
@@ -212,6 +213,22 @@ TEST_F(Silence, ASilentAgentsRobotIsBroughtToAControlledStop) {
   ASSERT_EQ(r["notes"].size(), 1u);
   EXPECT_NE(r["notes"][0].get<std::string>().find("silence timeout"), std::string::npos);
   EXPECT_TRUE(HasEvent(r["events"], "stop"));
+}
+
+class TimeLimit : public Live {
+ protected:
+  TimeLimit() : Live(30, 0.5) {}
+};
+
+TEST_F(TimeLimit, ASessionPastItsRobotTimeIsStoppedAndEnded) {
+  const std::string s = Start();
+  Ok("feed", {{"session", s}, {"lines", {"speed(0.5)", "g = goahead(5)"}}});
+  std::this_thread::sleep_for(1500ms);  // 0.5 s of robot time is the limit here
+  EXPECT_EQ(server_.Live().Count(), 0u);
+  const std::string why = Err("status", {{"session", s}});
+  EXPECT_NE(why.find("has ended"), std::string::npos) << why;
+  EXPECT_NE(why.find("kMaxMcpSessionTime"), std::string::npos) << why;
+  EXPECT_EQ(why.find("NOT come to rest"), std::string::npos) << why;
 }
 
 }  // namespace

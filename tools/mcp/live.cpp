@@ -391,9 +391,18 @@ void LiveSessions::TickerLoop() {
             silent, opts_.silence_timeout));
       }
       if (s.robot->RobotTime() > opts_.max_session_time || !s.robot->Broken().empty()) {
-        // Ended without a call to answer: nobody to tell but stderr.
+        // Ended without a call to answer: the owner's next call is told why.
+        std::string why = s.robot->Broken().empty()
+                              ? fmt::format(
+                                    "it ran {:.0f} s of robot time, the limit "
+                                    "(limits::kMaxMcpSessionTime); the robot was brought "
+                                    "to a controlled stop",
+                                    opts_.max_session_time)
+                              : s.robot->Broken();
         s.robot->ForceStop();
-        s.robot->BringToRest(kMaxRestWait);
+        const bool rest = s.robot->BringToRest(kMaxRestWait);
+        if (ended_.size() >= 64) ended_.erase(ended_.begin());
+        ended_[s.id] = why + (rest ? "" : " (it did NOT come to rest)");
         it = sessions_.erase(it);
         continue;
       }
@@ -405,6 +414,8 @@ void LiveSessions::TickerLoop() {
 
 LiveSessions::Session& LiveSessions::Find(const std::string& owner, const std::string& id) {
   auto it = sessions_.find(id);
+  if (auto e = ended_.find(id); it == sessions_.end() && e != ended_.end())
+    throw ToolError{fmt::format("live session `{}` has ended: {}", id, e->second)};
   if (it == sessions_.end() || it->second->owner != owner)
     throw ToolError{
         fmt::format("no live session `{}`; start_session gives one (sessions end on "

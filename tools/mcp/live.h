@@ -117,6 +117,9 @@ class LiveSessions {
   LiveOptions opts_;
   std::mutex mu_;
   std::map<std::string, std::unique_ptr<Session>> sessions_;
+  // Why sessions the server ended itself ended (time limit, a broken link),
+  // for the owner's next call; the last 64.
+  std::map<std::string, std::string> ended_;
   uint64_t next_id_ = 1;
   bool quit_ = false;
   std::condition_variable wake_;

@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
       "expiry)\n"
       "or on SIGINT/SIGTERM. Limits: {} live sessions, {} HTTP clients, task text {} bytes, "
       "message {} bytes, {} s of simulated time per simulate_task, {} s per live session.\n"
-      "Robots and worlds are the bundled ones only: ilmr-mcp reads no file an agent names.\n"
+      "Robots and worlds are the bundled ones only: ilmr-mcp reads no model, world or task file "
+      "an agent names (the one file it reads is `attach`'s token_file, sent only to that "
+      "loopback ilmr-run).\n"
       "Exit status: 0 after a clean end, 2 usage errors or when HTTP cannot listen.",
       limits::kMaxMcpLiveSessions, limits::kMaxMcpClients, limits::kMaxMcpTaskBytes,
       limits::kMaxMcpMessageBytes, limits::kMaxMcpSimTime, limits::kMaxMcpSessionTime)};

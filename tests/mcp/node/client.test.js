@@ -222,6 +222,41 @@ describe('ilmr-mcp over Streamable HTTP on 127.0.0.1', () => {
     assert.equal((await fetch(url, { method: 'GET', headers: sid })).status, 405);
   });
 
+  test('a session silent past --idle-timeout ends', async () => {
+    const idle = spawn(BIN, ['--http', '127.0.0.1:0', '--idle-timeout', '1'], { stdio: ['ignore', 'ignore', 'pipe'] });
+    try {
+      let err = '';
+      const u = await withTimeout(new Promise((resolve) => {
+        idle.stderr.on('data', (d) => {
+          err += d;
+          const m = /listening on (http:\/\/127\.0\.0\.1:\d+\/mcp)/.exec(err);
+          if (m) resolve(m[1]);
+        });
+      }), 10000, 'listen');
+      const init = await fetch(u, {
+        method: 'POST',
+        headers: { 'Content-Type': 'application/json', Accept: 'application/json, text/event-stream' },
+        body: JSON.stringify({ jsonrpc: '2.0', id: 1, method: 'initialize', params: { protocolVersion: '2025-06-18', capabilities: {}, clientInfo: { name: 'idle', version: '1' } } }),
+      });
+      assert.equal(init.status, 200);
+      const id = init.headers.get('mcp-session-id');
+      assert.ok(id);
+      const ping = () => fetch(u, {
+        method: 'POST',
+        headers: { 'Content-Type': 'application/json', 'Mcp-Session-Id': id },
+        body: JSON.stringify({ jsonrpc: '2.0', id: 2, method: 'ping' }),
+      });
+      assert.equal((await ping()).status, 200);
+      await sleep(2500);
+      assert.equal((await ping()).status, 404);
+      assert.match(err, /idle past the timeout/);
+    } finally {
+      const exited = new Promise((r) => idle.on('exit', r));
+      idle.kill('SIGTERM');
+      await withTimeout(exited, 10000, 'exit');
+    }
+  });
+
   test('a deleted session is gone and its live robot stopped', async () => {
     const t2 = new StreamableHTTPClientTransport(new URL(url));
     const c2 = new Client({ name: 'ilmr-node-test-2', version: '1.0.0' });
