@@ -181,6 +181,30 @@ std::optional<PathHit> SweepHit(const std::vector<Sample>& pts, double from, dou
   return std::nullopt;
 }
 
+// The least sideways distance of a map point from the body's centre line
+// while the body (front to rear) sweeps along the plan, every kSweepStep; a
+// large value when no point comes beside the body.
+double SweepClearance(const std::vector<Sample>& pts, const BodyExtent& body,
+                      std::span<const Point2> map, double reach) {
+  double least = reach;
+  double next = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Sample& q = pts[i];
+    if (q.s + 1e-9 < next && i + 1 != pts.size()) continue;
+    next = q.s + kSweepStep;
+    const double c = std::cos(q.h), sn = std::sin(q.h);
+    for (const Point2& p : map) {
+      const double dx = p.x - q.x, dy = p.y - q.y;
+      if (std::abs(dx) > reach + body.front + body.rear ||
+          std::abs(dy) > reach + body.front + body.rear)
+        continue;
+      const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
+      if (ax <= body.front && ax >= -body.rear) least = std::min(least, std::abs(ay));
+    }
+  }
+  return least;
+}
+
 // The rest of `plan` from the point nearest to the robot on its first
 // segment (a movement's rest is from where its follower last looked).
 Plan RestFromRobot(const Plan& plan, const Pose2& robot) {
@@ -204,6 +228,43 @@ Plan RestFromRobot(const Plan& plan, const Pose2& robot) {
   return out;
 }
 
+// The goal lies right behind the obstacle (the jambs of a door the movement
+// drives into): a Bezier of equation (2)
+// with other handle lengths from the robot straight onto the movement's goal:
+// of those whose swept body keeps every map point kOntoMargin outside the
+// band, the one with the most room.
+std::optional<Detour> BezierOntoGoal(const Pose2& robot, const Plan& rest,
+                                     std::span<const Point2> map, const DetourConfig& cfg) {
+  const Pose2& g = rest.goal;
+  const double trajdist = Distance(robot.x, robot.y, g.x, g.y);
+  if (trajdist < 0.3) return std::nullopt;
+  std::optional<Detour> best;
+  double best_clear = cfg.body_half_width + kOntoMargin;
+  for (double k1 = kOntoHandleMax; k1 >= kOntoHandleMin - 1e-9; k1 -= kOntoHandleStep) {
+    for (double k0 = kOntoHandleMin; k0 <= kOntoHandleMax + 1e-9; k0 += kOntoHandleStep) {
+      const CubicBezier b{
+          {{robot.x, robot.y},
+           {robot.x + k0 * trajdist * std::cos(robot.h),
+            robot.y + k0 * trajdist * std::sin(robot.h)},
+           {g.x - k1 * trajdist * std::cos(g.h), g.y - k1 * trajdist * std::sin(g.h)},
+           {g.x, g.y}}};
+      RefPath path = SampleCurves(std::span<const CubicBezier>(&b, 1), 1, cfg.limits.spacing);
+      if (path.points.size() < 2 || path.MaxAbsCurvature() > cfg.limits.max_curvature) continue;
+      Plan plan;
+      AppendSegment(plan, std::move(path));
+      plan.goal = g;
+      const double clear = SweepClearance(Flatten(plan), cfg.body, map, 2 * cfg.half_width);
+      if (clear <= best_clear) continue;
+      best_clear = clear;
+      Detour d;
+      d.hand_back = PlanLength(plan);
+      d.plan = std::move(plan);
+      best = std::move(d);
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width) {
@@ -211,6 +272,7 @@ CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width) {
   const double radius = max_curvature > 0 ? 1.0 / max_curvature : 0;
   a.length = std::max(radius + kCheckSpeedFactor * std::abs(speed), kCheckMinLength);
   a.width = kCheckWidthFactor * robot_width;
+  a.body_width = robot_width;
   return a;
 }
 
@@ -235,9 +297,14 @@ std::optional<PathHit> FirstHit(const Plan& plan, double from, double to, double
 std::optional<PathHit> CheckPath(const Plan& plan, const CheckArea& area, const BodyExtent& body,
                                  std::span<const Point2> map) {
   // The robot's body swept from where it stands until its front has gone
-  // area.length further (at most to the plan's end).
-  auto hit = SweepHit(Flatten(plan), 0, area.length, body, area.width / 2, map);
+  // area.length further (at most to the plan's end), and the seed's band
+  // ahead of the front.
+  const std::vector<Sample> pts = Flatten(plan);
+  const double body_half = std::min(area.body_width / 2 + kBodyMargin, area.width / 2);
+  auto hit = SweepHit(pts, 0, area.length, body, body_half, map);
   if (hit) hit->s += body.front;  // where along the path the obstacle meets the front
+  auto ahead = FirstHitIn(pts, body.front, body.front + area.length, area.width / 2, map);
+  if (ahead && (!hit || ahead->s < hit->s)) return ahead;
   return hit;
 }
 
@@ -267,8 +334,12 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
   }
   const double s_a = hit.s - cfg.body.front - kDetourMargin;
   const double s_b = s_end + cfg.body.rear + kDetourMargin;
-  // The goal lies in or right behind the obstacle: no way around it.
-  if (s_b > length - 0.05) return std::nullopt;
+  // The goal lies in or right behind the obstacle: no way around it, but
+  // perhaps another way onto the goal.
+  // Within a robot's length of the goal there is no room to come back onto
+  // the path behind the obstacle: another way onto the goal is looked for.
+  const bool onto_goal = cfg.onto_goal || length - hit.s < body_len + kDetourMargin;
+  if (s_b > length - 0.05) return onto_goal ? BezierOntoGoal(robot, rest, map, cfg) : std::nullopt;
   // Go round on the side away from the obstacle's blocking points first.
   const double first_side = side_sum > 0 ? -1 : 1;
   const int steps = static_cast<int>(std::floor(cfg.max_offset / kDetourStep + 1e-9));
@@ -314,6 +385,7 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
       }
     }
   }
+  if (onto_goal) return BezierOntoGoal(robot, rest, map, cfg);
   return std::nullopt;
 }
 
@@ -432,6 +504,7 @@ DetourConfig AvoidanceBehaviour::DetourCfg() const {
   DetourConfig d;
   d.body = cfg_.body;
   d.half_width = Area(0).width / 2;
+  d.body_half_width = std::min(cfg_.robot_width / 2 + kBodyMargin, d.half_width);
   d.limits = cfg_.follower.plan;
   // Margin for the controller: detours use at most 0.8 of the curvature.
   d.limits.max_curvature *= 0.8;
@@ -452,6 +525,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::StartDetour(const VehicleState&
                                                              double set_speed) {
   DetourConfig dc = DetourCfg();
   dc.speed_sign = 1;
+
   auto detour = PlanDetour(s.pose, rest, hit, map_.Points(), dc);
   if (!detour) return {Output::Stop, {}, {}};
   FollowerConfig fc = cfg_.follower;
@@ -526,7 +600,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       if (follower_->status() == FollowStatus::Failed) {
         return stall(Hold("the way around the obstacle was lost: " + follower_->failure()));
       }
-      if (Progress(*follower_) >= hand_back_) {
+      if (Progress(*follower_) >= hand_back_ - 1e-6 || follower_->status() == FollowStatus::Done) {
         follower_.reset();
         state_ = State::Watching;
         free_since_ = now;
@@ -545,7 +619,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
           d.note =
               fmt::format("the way is free; the movement goes on after a {:.1f} s security wait",
                           cfg_.security_wait);
-        } else if (cfg_.drive_around && std::abs(s.speed) < 0.02) {
+        } else if (cfg_.drive_around && std::abs(s.speed) < kStandstill) {
           Decision det = StartDetour(s, here, *hit, set_speed);
           if (det.out == Output::Drive) return det;
         }

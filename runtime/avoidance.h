@@ -68,9 +68,17 @@ inline constexpr double kObstacleGap = 0.3;
 inline constexpr double kMaxObstacleExtent = 6.0;
 
 // Equations (11)–(12).
+// The check has two parts: the seed's area, a band `width` wide along the
+// path from the robot's front to `length` ahead of it; and the body itself
+// (`body_width` + kBodyMargin either side, front to rear) swept along the
+// path until its front reaches the area's end, so what a curve's front and
+// rear sweep counts too, but a wall beside or behind the robot outside its
+// own footprint does not block (the jambs of a door it turns into).
+inline constexpr double kBodyMargin = 0.03;  // m either side of the body
 struct CheckArea {
   double length = kCheckMinLength;  // m ahead of the robot's front
   double width = 0;                 // m, the whole band
+  double body_width = 0;            // m, the robot's width
 };
 CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width);
 
@@ -124,12 +132,26 @@ struct Detour {
 struct DetourConfig {
   BodyExtent body;
   double half_width = 0.36;
+  double body_half_width = 0.33;  // robot_width / 2 + kBodyMargin
+  bool onto_goal = false;         // look for another way onto the goal anyway
   PlanLimits limits;
   int speed_sign = 1;
   double max_offset = kMaxDetour;
 };
 // The smallest lateral offset (both sides tried, nearest first) whose path
-// keeps the band free of map points; nullopt when there is none.
+// keeps the band free of map points. When there is none or the goal lies
+// right behind the obstacle, and the obstacle lies within a robot's length
+// (+ kDetourMargin) of the goal or `onto_goal` (the jambs of a door the
+// movement drives into: no room to come back onto the path): a Bezier of equation (2) from the robot onto the goal with other handle
+// lengths (kOntoHandleMin…kOntoHandleMax × trajdist at either end) whose
+// swept band keeps kOntoMargin more room (scan noise), the roomiest; the
+// movement hands back at the goal. nullopt when neither exists.
+inline constexpr double kOntoHandleMin = 0.2;
+inline constexpr double kOntoHandleMax = 0.8;
+inline constexpr double kOntoHandleStep = 0.1;
+inline constexpr double kOntoMargin = 0.02;  // m
+// Below this speed (m/s) the robot stands for the behaviour.
+inline constexpr double kStandstill = 0.02;
 std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest, const PathHit& hit,
                                  std::span<const Point2> map, const DetourConfig& cfg);
 

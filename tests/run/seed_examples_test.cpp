@@ -185,5 +185,32 @@ TEST(SeedExamples, Figure56DrivesTheTaughtPathForwardsAndBackwardsTwice) {
   RecordProperty("deviation_on_path_m", std::to_string(worst));
 }
 
+// Figure 27 (4.3): along the corridor in the middle, a clap at each of the
+// first five doors on the left (left1…left5, 6 m apart from x = 5), a shake
+// past 10 m, at the fifth door followwall and the loop end and the robot
+// drives into that door (left5, centre (29, 1)) and bows.
+TEST(SeedExamples, Figure27ClapsAtFiveDoorsAndGoesIntoTheFifth) {
+  ExampleRun r = RunExample("fig27_concurrent_doors.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  int claps = 0, shakes = 0, bows = 0;
+  for (const auto& e : r.events) {
+    if (e.value("event", "") != "block_started") continue;
+    const std::string subject = e.value("subject", "");
+    claps += subject == "clap";
+    shakes += subject == "shake";
+    bows += subject == "bow";
+  }
+  EXPECT_EQ(claps, 5);
+  EXPECT_EQ(shakes, 1);
+  EXPECT_EQ(bows, 1);
+  // In the fifth door (x 28.5…29.5 on y = 1), heading through it.
+  EXPECT_NEAR(r.s.final_pose.x, 29.0, 0.15);
+  EXPECT_GT(r.s.final_pose.y, 1.0);
+  EXPECT_LT(r.s.final_pose.y, 2.5);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 10);
+}
+
 }  // namespace
 }  // namespace ilmr::tools
