@@ -102,4 +102,25 @@ inline constexpr double kMaxMcpSilenceS = 3600;
 // and the next answer says how many.
 inline constexpr size_t kMaxMcpPendingEvents = 4096;
 
+// ---- reliability and safety (issue 10) -----------------------------------
+// Obstacle segments a `.world` file may give (a wall polyline's segments, 4
+// per box and per charger; a map's walls have kMaxMapSegments of their own).
+// The scanner casts each beam against every segment: with 20,000 walls a
+// simulated second cost ~0.3 s of a core, and a 10^5-point polyline never
+// finished; above the limit the world is refused whole (never a world with
+// some walls silently missing).
+inline constexpr size_t kMaxWorldSegments = 10000;
+// |x| and |y| of anything in a world, metres: a campus is a few km, and a
+// start at 1e12 would make every distance meaningless.
+inline constexpr double kMaxWorldCoordinate = 1e5;
+// Commands one tick may start (all fibers together). A loop that starts a
+// command per iteration started ~1,400 a tick under the instruction budget
+// and a simulated second cost seconds; past the limit the starting fiber
+// yields to the next tick (the run is told once, in the trace and summary).
+// A task's tick starts a few dozen at most.
+inline constexpr uint32_t kMaxCommandStartsPerTick = 256;
+// The most a robot model's defaults allow when no valid file was read
+// (ROBO.INI missing or rejected: the "degraded" model): m/s.
+inline constexpr double kDegradedMaxSpeed = 0.2;
+
 }  // namespace ilmr::limits

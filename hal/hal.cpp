@@ -4,6 +4,7 @@
 // with the registry's diagnostic text.
 #include "hal/hal.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ilmr::hal {
@@ -141,8 +142,105 @@ SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>
 }
 
 SensorRead<Odometry> Hal::ReadOdometry() {
-  return Check(SensorId::Odometry, seen_[static_cast<int>(SensorId::Odometry)],
-               backend_.LatestOdometry(), config_.max_odometry_age, SensorName(SensorId::Odometry));
+  auto r =
+      Check(SensorId::Odometry, seen_[static_cast<int>(SensorId::Odometry)],
+            backend_.LatestOdometry(), config_.max_odometry_age, SensorName(SensorId::Odometry));
+  if (r.ok() && r.is_new) Supervise(*r.reading);
+  return r;
+}
+
+// How far beyond max_speed × Δt (m) the odometry may move between two
+// readings before it counts as a jump: navigation fixes correct the dead
+// reckoning by centimetres.
+constexpr double kJumpSlack = 0.2;
+
+void Hal::Supervise(const Reading<Odometry>& r) {
+  const Odometry& o = r.value;
+  // A locate() moves the pose on purpose: the readings up to the first one
+  // taken after it are not compared.
+  bool located = false;
+  if (located_at_) {
+    located = true;
+    if (r.stamp > *located_at_ + 1e-9) located_at_.reset();
+  }
+  if (last_odometry_ && !located && !protective_ && !backend_.MotionBlocked()) {
+    const Pose& a = last_odometry_->value.pose;
+    const double dt = std::max(r.stamp - last_odometry_->stamp, 0.0);
+    const double moved = std::hypot(o.pose.x - a.x, o.pose.y - a.y);
+    const double possible = model_.max_speed * dt + kJumpSlack;
+    if (moved > possible) {
+      LatchProtectiveStop(DiagId::RunOdometryJump,
+                          Fill(DiagId::RunOdometryJump, fmt::format("{:.2f}", moved),
+                               fmt::format("{:.2f}", dt), fmt::format("{:.2f}", possible)));
+    }
+  }
+  last_odometry_ = r;
+  // The drive watchdog: the command is reached within the acceleration
+  // (and steering-rate) limits, plus drive_follow_time.
+  const double now = r.stamp;
+  const double cmd_v = last_drive_.speed;
+  const bool speed_off =
+      std::abs(o.speed - cmd_v) > config_.drive_tolerance + 0.5 * std::abs(cmd_v);
+  if (!speed_off) speed_off_since_.reset();
+  if (speed_off && !speed_off_since_) speed_off_since_ = now;
+  const double speed_grace =
+      config_.drive_follow_time + std::abs(cmd_v) / std::max(model_.max_accel, 1e-3);
+  const bool curv_off = std::abs(o.speed) > 0.05 && std::abs(last_drive_.speed) > 0.05 &&
+                        std::abs(o.curvature - last_drive_.curvature) > config_.curvature_tolerance;
+  if (!curv_off) curvature_off_since_.reset();
+  if (curv_off && !curvature_off_since_) curvature_off_since_ = now;
+  const double curv_grace = config_.drive_follow_time +
+                            2 * model_.max_curvature / std::max(model_.curinc, 1e-3) +
+                            model_.steering_lag;
+  if (protective_) return;
+  const auto battery = backend_.LatestBattery();
+  const double critical = config_.critical_battery * model_.low_battery;
+  if (battery && std::isfinite(battery->value.voltage) && !battery->value.charging &&
+      battery->value.voltage < critical) {
+    LatchProtectiveStop(
+        DiagId::RunProtectiveStop,
+        fmt::format("the battery is at {:.2f} V, below the critical {:.2f} V "
+                    "({:.0f} % of low_battery)",
+                    battery->value.voltage, critical, 100 * config_.critical_battery));
+  } else if (speed_off_since_ && now - *speed_off_since_ > speed_grace) {
+    LatchProtectiveStop(
+        DiagId::RunDriveNotFollowing,
+        Fill(DiagId::RunDriveNotFollowing, fmt::format("{:.2f}", cmd_v),
+             fmt::format("{:.2f}", o.speed), fmt::format("{:.1f}", now - *speed_off_since_)));
+  } else if (curvature_off_since_ && now - *curvature_off_since_ > curv_grace) {
+    LatchProtectiveStop(
+        DiagId::RunDriveNotFollowing,
+        fmt::format("the steering does not follow its command: commanded curvature {:.2f} 1/m, "
+                    "measured {:.2f} 1/m for {:.1f} s",
+                    last_drive_.curvature, o.curvature, now - *curvature_off_since_));
+  }
+}
+
+void Hal::LatchProtectiveStop(DiagId id, std::string message) {
+  std::string text = Fill(DiagId::RunProtectiveStop, message);
+  reports_.push_back({id, text, Now(), SensorId::Odometry});
+  protective_ = HalReport{id, std::move(text), Now(), SensorId::Odometry};
+}
+
+void Hal::ResetProtectiveStop() {
+  protective_.reset();
+  speed_off_since_.reset();
+  curvature_off_since_.reset();
+  last_odometry_.reset();
+}
+
+std::optional<Ack> Hal::PollAck(RequestId id) {
+  if (auto ack = backend_.TakeAck(id)) {
+    submitted_.erase(id);
+    return ack;
+  }
+  auto it = submitted_.find(id);
+  if (it == submitted_.end() || Now() - it->second <= config_.max_ack_wait) return std::nullopt;
+  submitted_.erase(it);
+  std::string why = fmt::format("{} [{}]", Fill(DiagId::RunRequestTimeout, config_.max_ack_wait),
+                                Info(DiagId::RunRequestTimeout).name);
+  reports_.push_back({DiagId::RunRequestTimeout, why, Now(), SensorId::Device});
+  return Ack{id, false, std::move(why), Now()};
 }
 SensorRead<LaserScan> Hal::ReadScan() {
   return Check(SensorId::Scanner, seen_[static_cast<int>(SensorId::Scanner)], backend_.LatestScan(),
@@ -190,6 +288,7 @@ Verdict Hal::Drive(double speed, double curvature) {
   const bool slows = speed == 0 || (std::abs(speed) < std::abs(last_drive_.speed) - 1e-9 &&
                                     std::signbit(speed) == std::signbit(last_drive_.speed));
   if (!slows) {
+    if (protective_) return Verdict::Refuse(DiagId::RunProtectiveStop, protective_->message);
     if (auto block = backend_.MotionBlocked()) return Refuse(block->id, block->reason);
   }
   last_drive_ = {speed, curvature};
@@ -208,6 +307,7 @@ Verdict Hal::Locate(const Pose& pose) {
                   Fill(DiagId::RunInputRefused, "locate() with a non-finite pose"));
   }
   backend_.SetPose(pose);
+  located_at_ = Now();
   return Verdict::Accept();
 }
 
@@ -288,6 +388,7 @@ Verdict Hal::Submit(const Request& request, RequestId* id) {
   }
   const RequestId rid = next_request_++;
   if (id != nullptr) *id = rid;
+  submitted_[rid] = Now();
   backend_.Submit(rid, request);
   return v;
 }

@@ -197,6 +197,21 @@ struct HalConfig {
   double max_battery_age = 5.0;
   double max_camera_age = 1.5;
   double max_device_age = 2.0;
+  // A request the robot has not acknowledged this long fails
+  // (RunRequestTimeout; the slowest simulated acknowledgement takes 3 s).
+  double max_ack_wait = 10.0;
+  // The drive watchdog (BAD-INPUTS H-11): the odometry's speed may differ
+  // from the command by more than drive_tolerance (m/s, plus half the
+  // command) for this long beyond the time max_accel needs to get there;
+  // its curvature from the command by more than curvature_tolerance (1/m)
+  // for this long beyond a full steering swing at curinc. Then, and on an
+  // odometry jump (H-09), the Hal latches a protective stop.
+  double drive_follow_time = 1.0;
+  double drive_tolerance = 0.05;
+  double curvature_tolerance = 0.25;
+  // Below this fraction of the model's low_battery (and not charging) the
+  // battery is critical: a protective stop (BAD-INPUTS H-07).
+  double critical_battery = 0.9;
 };
 
 // A problem the Hal detected: a stale or non-finite reading, or a refused
@@ -248,8 +263,23 @@ class Hal {
   // Checks the request against the robot model; on success it goes to the
   // backend and `id` is where its acknowledgement will come.
   Verdict Submit(const Request& request, RequestId* id);
-  // nullopt while the robot has not acknowledged yet.
-  std::optional<Ack> PollAck(RequestId id) { return backend_.TakeAck(id); }
+  // nullopt while the robot has not acknowledged yet; a refusal (ok false)
+  // once it has waited longer than max_ack_wait (RunRequestTimeout).
+  std::optional<Ack> PollAck(RequestId id);
+
+  // The protective stop (ISO 3691-4 4.2; BAD-INPUTS H-07, H-09, H-11):
+  // latched when the drive does not follow its command, the odometry jumps
+  // or the battery is critical. The
+  // stop begins at once: from then on Drive refuses every command that does
+  // not slow the robot down (RunProtectiveStop), so the running movement
+  // fails at its next control period and the runtime ramps the robot to a
+  // standstill within max_accel (a halt is never a jump to zero). Only an
+  // explicit ResetProtectiveStop lifts it — nothing restarts by itself. A
+  // backend that blocks motion on its own (hal/ros2's jump check) is left to
+  // say why.
+  bool InProtectiveStop() const { return protective_.has_value(); }
+  const std::optional<HalReport>& ProtectiveStopCause() const { return protective_; }
+  void ResetProtectiveStop();
 
   // Everything detected so far, oldest first. A sensor is reported once when
   // it turns stale or non-finite, and again only after it recovered.
@@ -270,6 +300,9 @@ class Hal {
   Verdict CheckActuator(const Request& r) const;
   Verdict CheckBodyPose(const Request& r) const;
   Verdict CheckMode(const Request& r) const;
+  // The drive watchdog and the odometry jump check, on each new odometry.
+  void Supervise(const Reading<Odometry>& r);
+  void LatchProtectiveStop(DiagId id, std::string message);
 
   RobotBackend& backend_;
   RobotModel model_;
@@ -280,6 +313,13 @@ class Hal {
   // Devices are remembered by name.
   std::map<std::string, Seen, std::less<>> devices_seen_;
   RequestId next_request_ = 1;
+  std::map<RequestId, double> submitted_;  // request → when it was submitted
+  std::optional<HalReport> protective_;
+  // The supervisor's memory: the last new odometry, whether a locate() moved
+  // the pose since, and since when the drive has not followed.
+  std::optional<Reading<Odometry>> last_odometry_;
+  std::optional<double> located_at_;  // locate(): until a reading after it
+  std::optional<double> speed_off_since_, curvature_off_since_;
 };
 
 // Whether every number in a reading is finite (the NaN check of Hal).

@@ -8,6 +8,8 @@
 // loading live in robot_model_tables.cpp.
 #include "hal/robot_model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -154,7 +156,11 @@ class Parser {
   int DeviceInt(const Token& t, std::string_view what, double lo, int assumed);
   void CheckOrder(const ParameterSpec& min, const ParameterSpec& max);
   void CheckDefaultSpeed();
-  void BadRest(std::span<const Token> t);
+  // A row that cannot be read; `syntax` (all but an unknown [ROBOT] key,
+  // which M-07 makes a warning) rejects the file.
+  void BadRest(std::span<const Token> t, bool syntax = true);
+  void SyntaxError(SourceRange r);
+  RobotModel Rejected();
   SourceRange Range(const Token& t) const {
     return {id_, t.begin, t.begin + static_cast<uint32_t>(t.text.size())};
   }
@@ -179,6 +185,10 @@ class Parser {
   bool gave_up_ = false;
   size_t warnings_ = 0;
   bool has_name_ = false;
+  // Syntax errors (ModelBadLine) and where the first was: they reject the
+  // file whole (BAD-INPUTS M-03).
+  size_t syntax_errors_ = 0;
+  SourceRange first_syntax_error_;
   // Where each known parameter was set, for the checks between parameters.
   std::map<std::string_view, SourceRange> set_at_;
 };
@@ -213,10 +223,30 @@ std::optional<size_t> Parser::Skip(std::span<const Token> t, size_t n, bool flat
   return n;
 }
 
-void Parser::BadRest(std::span<const Token> t) {
+void Parser::BadRest(std::span<const Token> t, bool syntax) {
   SourceRange r = LineRange(t);
   std::string_view text = file_.Text().substr(r.begin, r.end - r.begin);
+  if (syntax) SyntaxError(r);
   Warn(DiagId::ModelBadLine, r, text, section_name_);
+}
+
+void Parser::SyntaxError(SourceRange r) {
+  if (syntax_errors_++ == 0) first_syntax_error_ = r;
+}
+
+// A file with a syntax error, or one that gave too many problems, is not
+// used at all: the conservative defaults, with one warning at the first
+// bad line that says so.
+RobotModel Parser::Rejected() {
+  const SourceRange at = syntax_errors_ > 0 ? first_syntax_error_ : SourceRange{id_, 0, 0};
+  const std::string why = syntax_errors_ > 0
+                              ? "a syntax error"
+                              : fmt::format("more than {} problems", limits::kMaxModelWarnings);
+  diags_.Emit(DiagId::ModelFileRejected, at, file_.Name(), why, file_.Position(at.begin).line,
+              limits::kDegradedMaxSpeed);
+  RobotModel m = ConservativeRobotModel();
+  m.source = file_.Name() + " (rejected; built-in defaults, degraded)";
+  return m;
 }
 
 RobotModel Parser::Run() {
@@ -245,6 +275,7 @@ RobotModel Parser::Run() {
     if (end > 0 && file_.Text().back() == '\n') --end;
     Warn(DiagId::ModelMissingEnd, SourceRange{id_, end, end});
   }
+  if (syntax_errors_ > 0 || gave_up_) return Rejected();
   return std::move(m_);
 }
 
@@ -273,6 +304,7 @@ void Parser::ParseLine(uint32_t line) {
 void Parser::EnterSection(const Token& t) {
   std::string_view text = t.text;
   if (text.size() < 2 || text.back() != ']') {
+    SyntaxError(Range(t));
     Warn(DiagId::ModelBadLine, Range(t), text, section_name_);
     section_ = Section::Unknown;
     return;
@@ -442,7 +474,7 @@ void Parser::SetRobotKey(const Token& key, const Token& value) {
          "`front_steered`, `articulated`, `diffdrive`", VehicleKindName(m_.vehicle));
   } else {
     Token row[] = {key, value};
-    BadRest(row);
+    BadRest(row, /*syntax=*/false);
   }
 }
 

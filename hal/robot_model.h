@@ -47,6 +47,10 @@ struct ObjectSpec {
 struct RobotModel {
   std::string name = "moro";
   std::string source;  // file it came from, or "built-in"
+  // No valid file was read (missing, unreadable or rejected whole): these
+  // are ConservativeRobotModel()'s values, speed capped at
+  // limits::kDegradedMaxSpeed (BAD-INPUTS M-01, M-03).
+  bool degraded = false;
   VehicleKind vehicle = VehicleKind::FrontSteered;
 
   std::vector<DeviceSpec> devices;
@@ -137,14 +141,24 @@ std::vector<std::string_view> BundledRobotNames();
 // The ROBO.INI text of a bundled robot, or nullopt.
 std::optional<std::string_view> BundledRobotText(std::string_view name);
 
-// The bundled moro model, parsed once: what a missing file falls back to.
+// The bundled moro model, parsed once (the robot when none is named).
 const RobotModel& DefaultRobotModel();
+// What a missing, unreadable or rejected ROBO.INI falls back to: moro's
+// geometry and sensors with the most conservative envelope — speed at most
+// limits::kDegradedMaxSpeed, default speed 0.1 m/s, max_curvature 1 1/m —
+// named `defaults`, source "built-in (degraded)", `degraded` set. Never
+// "typical" values: a typo in a file can only make the robot slower.
+const RobotModel& ConservativeRobotModel();
 
-// Parses ROBO.INI text. Bad lines become warnings in `diags` (file `file`).
+// Parses ROBO.INI text. Problems in values become warnings in `diags` (file
+// `file`) and the value keeps its default. A syntax error (a line that is no
+// row of its section, a malformed `[TAG`) or more than kMaxModelWarnings
+// problems reject the file whole (ModelFileRejected, no partial merge): the
+// result is ConservativeRobotModel().
 RobotModel ParseRobotModel(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
 // `--robot NAME|FILE`: a bundled name, else a file path. A missing file gives
-// ModelFileMissing and the moro defaults; an unknown bare name (no `/` or
-// `.`) gives ModelUnknownRobot and nullopt.
+// ModelFileMissing and ConservativeRobotModel(); an unknown bare name (no `/`
+// or `.`) gives ModelUnknownRobot and nullopt.
 std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceManager& sm,
                                          DiagnosticEngine& diags);
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "grammar/limits.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 
@@ -257,6 +258,25 @@ const RobotModel& DefaultRobotModel() {
   return model;
 }
 
+const RobotModel& ConservativeRobotModel() {
+  static const RobotModel model = [] {
+    RobotModel m = DefaultRobotModel();
+    m.name = "defaults";
+    m.source = "built-in (degraded)";
+    m.degraded = true;
+    m.max_speed = limits::kDegradedMaxSpeed;
+    m.default_speed = std::min(m.default_speed, 0.1);
+    m.max_curvature = std::min(m.max_curvature, 1.0);
+    for (auto [key, value] :
+         {std::pair{"max_speed", m.max_speed}, std::pair{"default_speed", m.default_speed},
+          std::pair{"max_curvature", m.max_curvature}}) {
+      m.parameters[key] = value;
+    }
+    return m;
+  }();
+  return model;
+}
+
 std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceManager& sm,
                                          DiagnosticEngine& diags) {
   if (auto text = BundledRobotText(name_or_file)) {
@@ -273,8 +293,9 @@ std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceMa
   }
   auto text = ReadFile(std::string(name_or_file));
   if (!text) {
-    diags.Emit(DiagId::ModelFileMissing, SourceRange{}, name_or_file, text.error(), "moro");
-    return DefaultRobotModel();
+    diags.Emit(DiagId::ModelFileMissing, SourceRange{}, name_or_file, text.error(),
+               limits::kDegradedMaxSpeed);
+    return ConservativeRobotModel();
   }
   FileId f = sm.Add(std::string(name_or_file), std::move(*text));
   return ParseRobotModel(sm, f, diags);

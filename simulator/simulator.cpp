@@ -62,6 +62,36 @@ std::string_view SimEventKindName(SimEvent::Kind k) {
   return "?";
 }
 
+std::optional<std::string> StartObstruction(const World& world, const RobotModel& model) {
+  const Rect fp = Footprint(VehicleParams::FromModel(model), world.start);
+  for (const Rect& b : world.boxes) {
+    if (b.Contains(fp.center))
+      return fmt::format("box at ({:.2f}, {:.2f})", b.center.x, b.center.y);
+  }
+  if (auto body = world.ChargerBody(); body && body->Contains(fp.center)) return "the charger";
+  const double reach = std::hypot(fp.half_length, fp.half_width);
+  for (const Segment& s : world.Obstacles()) {
+    if (PointSegmentDistance(fp.center, s) > reach || !RectTouchesSegment(fp, s)) continue;
+    return fmt::format("obstacle ({:.2f}, {:.2f})-({:.2f}, {:.2f})", s.a.x, s.a.y, s.b.x, s.b.y);
+  }
+  return std::nullopt;
+}
+
+std::optional<World> LoadWorldFor(std::string_view name_or_file, const RobotModel& model,
+                                  SourceManager& sm, DiagnosticEngine& diags) {
+  std::optional<World> w = LoadWorld(name_or_file, sm, diags);
+  if (!w) return w;
+  if (auto what = StartObstruction(*w, model)) {
+    const VehicleParams p = VehicleParams::FromModel(model);
+    const Rect fp = Footprint(p, w->start);
+    diags.Emit(DiagId::WorldStartInCollision, w->start_at, w->start.x, w->start.y,
+               fmt::format("{:.1f}", w->start.h * 180 / 3.141592653589793), 2 * fp.half_length,
+               2 * fp.half_width, *what);
+    return std::nullopt;
+  }
+  return w;
+}
+
 Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
     : world_(std::move(world)),
       model_(model),
@@ -105,16 +135,36 @@ bool Simulator::Faulted(hal::SensorId s, FaultKind k) const {
   });
 }
 
+Fault* Simulator::ActiveFault(FaultKind k) {
+  const double t = Now();
+  for (Fault& f : faults_) {
+    if (f.kind == k && t >= f.from && t < f.until) return &f;
+  }
+  return nullptr;
+}
+
 template <typename T>
 void Simulator::Publish(std::optional<hal::Reading<T>>& slot, T value, hal::SensorId s) {
   if (Faulted(s, FaultKind::Freeze)) return;
   if (Faulted(s, FaultKind::NonFinite)) Poison(value);
-  slot = hal::Reading<T>{std::move(value), Now(), ++seq_};
+  double stamp = Now();
+  for (const Fault& f : faults_) {
+    if (f.sensor == s && f.kind == FaultKind::Stale && stamp >= f.from && stamp < f.until)
+      stamp = Now() - f.value;
+  }
+  slot = hal::Reading<T>{std::move(value), stamp, ++seq_};
 }
 
 void Simulator::Step() {
   const VehicleState before = truth_;
-  truth_ = StepVehicle(params_, truth_, drive_, config_.dt);
+  // Robot faults act between the command and the vehicle.
+  hal::DriveCommand drive = drive_;
+  if (ActiveFault(FaultKind::DriveStuck) != nullptr) drive.speed = 0;
+  if (Fault* f = ActiveFault(FaultKind::SteeringStuck)) {
+    if (!f->applied) f->value = truth_.curvature, f->applied = true;
+    drive.curvature = f->value;
+  }
+  truth_ = StepVehicle(params_, truth_, drive, config_.dt);
   CheckCollision(before);
   ++step_;
   StepOdometry(before);
@@ -148,7 +198,8 @@ void Simulator::StepOdometry(const VehicleState& before) {
   const double hm = before.pose.h + Wrap(truth_.pose.h - before.pose.h) / 2;
   const double ds = dx * std::cos(hm) + dy * std::sin(hm);
   const double dh = Wrap(truth_.pose.h - before.pose.h);
-  const double dl = ds - dh * params_.track / 2, dr = ds + dh * params_.track / 2;
+  double dl = ds - dh * params_.track / 2, dr = ds + dh * params_.track / 2;
+  if (const Fault* f = ActiveFault(FaultKind::WheelSlip)) dl *= f->value, dr *= f->value;
   pending_left_ +=
       dl * scale_left_ + odo_rng_.Normal(0, config_.odo_sigma * std::sqrt(std::abs(dl)));
   pending_right_ +=
@@ -162,6 +213,11 @@ void Simulator::PublishOdometry() {
   const double ds = (pending_left_ + pending_right_) / 2;
   const double dh = (pending_right_ - pending_left_) / params_.track;
   pending_left_ = pending_right_ = 0;
+  for (Fault& f : faults_) {
+    if (f.kind != FaultKind::Jump || f.applied || Now() < f.from || Now() >= f.until) continue;
+    dr_pose_.x += f.value;
+    f.applied = true;
+  }
   dr_pose_.h = Wrap(dr_pose_.h + dh);
   dr_pose_.x += std::cos(dr_pose_.h) * ds;
   dr_pose_.y += std::sin(dr_pose_.h) * ds;
@@ -231,6 +287,8 @@ void Simulator::PublishTargets() {
 
 void Simulator::StepBattery(double ds) {
   voltage_ -= config_.battery_per_m * ds + config_.battery_per_s * config_.dt;
+  if (const Fault* f = ActiveFault(FaultKind::BatteryDrop)) voltage_ -= f->value * config_.dt;
+  voltage_ = std::max(voltage_, 0.0);
   const Vec2 front = FrontPoint();
   const bool docked = world_.charger &&
                       std::hypot(front.x - world_.charger->x, front.y - world_.charger->y) <=
@@ -308,6 +366,7 @@ std::optional<hal::Reading<double>> Simulator::LatestDevice(std::string_view nam
 }
 
 void Simulator::Submit(hal::RequestId id, const hal::Request& request) {
+  if (ActiveFault(FaultKind::RequestLost) != nullptr) return;  // never acknowledged
   pending_.push_back({id, request, Now() + kAckDelay[static_cast<int>(request.kind)]});
 }
 

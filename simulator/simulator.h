@@ -73,16 +73,45 @@ struct SimEvent {
 };
 std::string_view SimEventKindName(SimEvent::Kind k);
 
-// A sensor fault to test the HAL's checks: the sensor stops publishing
-// (Freeze, so its reading grows stale) or publishes NaN, from `from` to
-// `until` (virtual seconds).
-enum class FaultKind : uint8_t { Freeze, NonFinite };
+// A fault injected from `from` to `until` (virtual seconds) to test the
+// HAL's checks and the runtime's response (ilmr-run --fault, faults.h has
+// the table of kinds). Sensor faults: the sensor stops publishing (Freeze,
+// so its reading grows stale), publishes NaN (NonFinite), or publishes
+// readings `value` s old (Stale); the odometry's pose jumps `value` m along
+// x once (Jump). Robot faults (`sensor` unused): the drive stops following
+// its speed command (DriveStuck: the wheels stand still), the steering
+// stays where it was (SteeringStuck), requests are never acknowledged
+// (RequestLost), the battery falls `value` V/s (BatteryDrop), the wheels
+// slip so odometry counts `value` times the ground's motion (WheelSlip).
+enum class FaultKind : uint8_t {
+  Freeze,
+  NonFinite,
+  Stale,
+  Jump,
+  DriveStuck,
+  SteeringStuck,
+  RequestLost,
+  BatteryDrop,
+  WheelSlip,
+};
 struct Fault {
   hal::SensorId sensor;
   FaultKind kind;
   double from;
   double until;
+  double value = 0;
+  // Jump: done; SteeringStuck: the curvature it stuck at is `value`.
+  bool applied = false;
 };
+
+// What the robot's footprint at the world's start pose touches or stands
+// inside ("wall (0.00, 2.00)-(10.00, 2.00)", "box at (3.00, 1.00)", "the
+// charger"), or nullopt when the start is clear.
+std::optional<std::string> StartObstruction(const World& world, const RobotModel& model);
+// LoadWorld (world.h), and a start pose in collision refused with
+// WorldStartInCollision at the `start` line (BAD-INPUTS W-05): nullopt.
+std::optional<World> LoadWorldFor(std::string_view name_or_file, const RobotModel& model,
+                                  SourceManager& sm, DiagnosticEngine& diags);
 
 class Simulator : public hal::RobotBackend {
  public:
@@ -156,6 +185,8 @@ class Simulator : public hal::RobotBackend {
 
   bool Due(double hz) const;
   bool Faulted(hal::SensorId s, FaultKind k) const;
+  // The active robot fault of kind `k` (any sensor), or nullptr.
+  Fault* ActiveFault(FaultKind k);
   void StepOdometry(const VehicleState& before);
   void PublishOdometry();
   void PublishFix();

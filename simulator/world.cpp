@@ -12,6 +12,7 @@
 #include <span>
 #include <utility>
 
+#include "grammar/limits.h"
 #include "grammar/result.h"
 #include "simulator/occupancy_map.h"
 
@@ -78,6 +79,9 @@ class WorldParser {
   bool Numbers(size_t from, size_t count, double* out);
   bool Fail(std::string_view syntax);
   bool Budget();
+  // Counts `n` more obstacle segments; false (and the world refused) past
+  // limits::kMaxWorldSegments.
+  bool AddSegments(size_t n);
   SourceRange LineRange() const;
   void CutDoors();
 
@@ -89,6 +93,7 @@ class WorldParser {
   const WorldElementSpec* current_ = nullptr;
   size_t warnings_ = 0;
   bool gave_up_ = false;
+  size_t segments_ = 0;
   std::vector<Segment> raw_walls_;
 };
 
@@ -103,6 +108,15 @@ bool WorldParser::Budget() {
   if (gave_up_) return false;
   if (++warnings_ <= kMaxWorldWarnings) return true;
   diags_.Emit(DiagId::WorldTooManyWarnings, LineRange(), kMaxWorldWarnings);
+  gave_up_ = true;
+  return false;
+}
+
+bool WorldParser::AddSegments(size_t n) {
+  segments_ += n;
+  if (segments_ <= limits::kMaxWorldSegments) return true;
+  diags_.Emit(DiagId::WorldTooManySegments, LineRange(), limits::kMaxWorldSegments,
+              limits::kMaxWorldSegments);
   gave_up_ = true;
   return false;
 }
@@ -145,6 +159,14 @@ bool WorldParser::Number(size_t i, double* out) {
     }
     return false;
   }
+  if (std::abs(*out) > limits::kMaxWorldCoordinate) {
+    diags_.Emit(
+        DiagId::WorldCoordinateTooLarge,
+        SourceRange{file_, tokens_[i].offset, tokens_[i].offset + static_cast<uint32_t>(t.size())},
+        t, limits::kMaxWorldCoordinate);
+    gave_up_ = true;
+    return false;
+  }
   return true;
 }
 
@@ -177,6 +199,7 @@ bool WorldParser::ParseStart() {
   if (world_.has_start && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "start");
   world_.start = {v[0], v[1], Rad(v[2])};
   world_.has_start = true;
+  world_.start_at = LineRange();
   return true;
 }
 
@@ -184,6 +207,7 @@ bool WorldParser::ParseStart() {
 bool WorldParser::ParseWall() {
   const size_t n = tokens_.size() - 1;
   if (n < 4 || n % 2 != 0) return Fail(current_->syntax);
+  if (!AddSegments(n / 2 - 1)) return false;
   std::vector<double> v(n);
   if (!Numbers(1, n, v.data())) return false;
   for (size_t k = 2; k + 1 < n; k += 2) {
@@ -213,6 +237,7 @@ bool WorldParser::ParseBox() {
   if (tokens_.size() != 5 && tokens_.size() != 6) return Fail(current_->syntax);
   if (!Numbers(1, tokens_.size() - 1, v)) return false;
   if (v[2] <= 0 || v[3] <= 0) return Fail(current_->syntax);
+  if (!AddSegments(4)) return false;
   world_.boxes.push_back({{v[0], v[1]}, Rad(v[4]), v[2] / 2, v[3] / 2});
   return true;
 }
@@ -249,6 +274,7 @@ bool WorldParser::ParseCharger() {
   if (tokens_.size() != 4 && tokens_.size() != 6) return Fail(current_->syntax);
   if (!Numbers(1, tokens_.size() - 1, v)) return false;
   if (world_.charger && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "charger");
+  if (!world_.charger && !AddSegments(4)) return false;
   if (v[3] < 0.1 || v[3] > 2 || v[4] < 0.1 || v[4] > 2) {
     if (Budget()) diags_.Emit(DiagId::WorldChargerSize, LineRange(), v[3], v[4]);
     v[3] = 0.5, v[4] = 0.3;
@@ -461,7 +487,11 @@ std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
     return std::nullopt;
   }
   const FileId id = sm.Add(std::string(name_or_file), std::move(*text));
+  const size_t errors = diags.ErrorCount();
   World w = ParseWorld(sm, id, diags);
+  // An error (a limit, a map that did not load) refuses the world whole:
+  // a world with some of its walls missing is never run.
+  if (diags.ErrorCount() > errors) return std::nullopt;
   if (w.name.empty()) w.name = std::string(name_or_file);
   return w;
 }

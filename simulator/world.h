@@ -56,6 +56,7 @@ struct World {
   std::string source;  // file it came from, or "bundled"
   hal::Pose start;
   bool has_start = false;
+  SourceRange start_at;  // the `start` line (for WorldStartInCollision)
   // The walls with the door openings already cut out.
   std::vector<Segment> walls;
   std::vector<Door> doors;
@@ -110,7 +111,10 @@ std::optional<std::string_view> BundledWorldText(std::string_view name);
 
 // `--world NAME|FILE`: a bundled name, else a file path (`.yaml`: a
 // map_server map, else a `.world` file). An unknown bare name
-// gives WorldUnknown, an unreadable file WorldFileMissing; both nullopt.
+// gives WorldUnknown, an unreadable file WorldFileMissing; both nullopt, as
+// is a file with an error (WorldTooManySegments, WorldCoordinateTooLarge, a
+// map that does not load): a world is used whole or not at all.
+// sim::LoadWorldFor (simulator.h) also refuses a start pose in collision.
 std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
                                DiagnosticEngine& diags);
 

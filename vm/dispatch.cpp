@@ -340,6 +340,13 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         FIBER_ONLY();
         const uint32_t site = A(0);
         if (UNPROVEN(site >= prog_->sites.size())) FAIL("call site {} out of range", site);
+        if (!StartAllowed(f, site)) {
+          // The tick's start limit: this start runs first next tick (the
+          // account's budget is spent, as at a backward jump).
+          used = budget;
+          f.budget_wait = true;
+          YIELD(FiberState::Runnable);
+        }
         pc += 2;
         SAVE();
         const bool wait = op == OpCode::StartWait;

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grammar/diagnostics.h"
+
 namespace ilmr {
 namespace {
 
@@ -389,6 +391,35 @@ bool Vm::DropIdleGuards() {
 }
 
 // ---- commands ---------------------------------------------------------------
+
+bool Vm::StartAllowed(const Fiber& f, uint32_t site) {
+  if (starts_tick_ != tick_) {
+    starts_tick_ = tick_;
+    starts_ = 0;
+  }
+  if (starts_ < config_.max_starts_per_tick) {
+    ++starts_;
+    return true;
+  }
+  if (start_limit_tick_ != tick_) {
+    start_limit_tick_ = tick_;
+    if (start_limit_ticks_++ == 0 && Tracing(EventKind::CommandNote)) {
+      const CallSite& s = prog_->sites[site];
+      Event e;
+      e.tick = tick_;
+      e.kind = EventKind::CommandNote;
+      e.pos = s.pos;
+      e.fiber = f.id;
+      e.site = site;
+      e.subject = std::string(Spec(s.command).name);
+      e.detail = fmt::format(fmt::runtime(Info(DiagId::RunCommandStartLimit).tmpl),
+                             config_.max_starts_per_tick) +
+                 " [RunCommandStartLimit]";
+      Emit(std::move(e));
+    }
+  }
+  return false;
+}
 
 void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
   const CallSite& s = prog_->sites[site];

@@ -34,8 +34,10 @@
 // `stop` suspends the running movement and holds actuator and manipulate
 // commands (running ones get Suspend, new ones wait); everything else runs.
 // Commands started during a tick are started (Start) at once and first
-// ticked on the next tick. Errors never throw across Tick: a runtime error
-// ends its command or fiber with outcome failed and a runtime_error event.
+// ticked on the next tick; at most max_starts_per_tick a tick (a fiber at
+// the next start waits for the next tick, as at the instruction budget).
+// Errors never throw across Tick: a runtime error ends its command or fiber
+// with outcome failed and a runtime_error event.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +62,10 @@ struct VmConfig {
   // `==` between two poses (model pose_tolerance).
   double pose_tolerance = 0.5;
   uint32_t instructions_per_tick = limits::kInstructionsPerTick;
+  // Commands all fibers together may start in one tick; past it a fiber
+  // waits at its start instruction for the next tick (RunCommandStartLimit
+  // is noted once per run).
+  uint32_t max_starts_per_tick = limits::kMaxCommandStartsPerTick;
   // A live interpreter keeps its main block open for appended lines.
   bool live = false;
   // Also trace every field a command writes through its context (noisy).
@@ -178,6 +184,8 @@ class Vm {
   size_t ActiveCommands() const { return alive_cmds_; }
   size_t QueuedMovements() const { return lock_queue_.size(); }
   size_t LiveFibers() const;
+  // Ticks in which a start waited for the next tick (max_starts_per_tick).
+  uint64_t StartLimitTicks() const { return start_limit_ticks_; }
   bool Stopped() const { return stopped_; }
   // False while a priority block runs: outside input is refused.
   bool AcceptsInput() const { return priority_fiber_ == UINT32_MAX; }
@@ -236,6 +244,9 @@ class Vm {
   uint32_t EnclosingWhile(uint32_t fiber) const;
 
   // commands
+  // Counts a start against this tick's limit; false (said once) when the
+  // limit is reached and the fiber at `site` must wait for the next tick.
+  bool StartAllowed(const Fiber& f, uint32_t site);
   void StartSite(Fiber& f, uint32_t site, bool wait);
   bool EvalArgs(CommandRecord& rec);
   bool EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& err);
@@ -319,6 +330,10 @@ class Vm {
   double ret_value_ = 0;
   uint32_t at_pc_ = 0;  // the instruction calling out (break, priority): its statement
   std::string exec_error_;
+  uint64_t starts_tick_ = 0;
+  uint32_t starts_ = 0;
+  uint64_t start_limit_ticks_ = 0;
+  uint64_t start_limit_tick_ = 0;
 };
 
 }  // namespace ilmr

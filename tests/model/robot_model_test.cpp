@@ -203,7 +203,10 @@ TEST(Figure39, FlattenedOneLineFormGivesTheSameModel) {
   EXPECT_EQ(b->model.objects[1].params, (std::vector<std::string>{"200", "30"}));
 }
 
-TEST(Figure39, TheTextExtractionsTyposGiveWarningsAndTheRestIsRead) {
+// The typos are reported one by one, and `0.5` where a name belongs is a
+// syntax error that rejects the file whole (BAD-INPUTS M-03): the
+// conservative defaults apply, not a half-read Figure 39.
+TEST(Figure39, TheTextExtractionsTyposAreReportedAndRejectTheFile) {
   // Figure 39 exactly as the seed's text extraction flattens it.
   auto p = Parse(
       "[SENSORSANDACTUATORS] gyro 0 -180 180 1 scanner 1 0 30000 361 laser 2 0 30000 1 ptu 3 0 "
@@ -216,26 +219,29 @@ TEST(Figure39, TheTextExtractionsTyposGiveWarningsAndTheRestIsRead) {
   // `pos interval`: an unknown `pos` whose value is no number; `0.5` is no
   // name; `omax_curvature` is unknown (with a did-you-mean).
   std::vector<DiagId> want = {DiagId::ModelUnknownParameter, DiagId::ModelBadNumber,
-                              DiagId::ModelBadLine, DiagId::ModelUnknownParameter};
+                              DiagId::ModelBadLine, DiagId::ModelUnknownParameter,
+                              DiagId::ModelFileRejected};
   EXPECT_EQ(got, want) << p->Messages();
   EXPECT_NE(p->Messages().find("did you mean `max_curvature`"), std::string::npos);
-  EXPECT_EQ(p->model.devices.size(), 4u);
-  EXPECT_TRUE(p->model.FindIdentifier("qps").has_value());
-  EXPECT_EQ(p->model.colors.count("vellow"), 1u);
-  EXPECT_DOUBLE_EQ(p->model.curinc, 0.8);
-  EXPECT_DOUBLE_EQ(p->model.bs_security, 1.0);
-  EXPECT_DOUBLE_EQ(p->model.robot_length, 2.2);
-  EXPECT_DOUBLE_EQ(p->model.max_curvature, RobotModel{}.max_curvature);
+  EXPECT_TRUE(p->model.degraded);
+  EXPECT_EQ(FormatRobotModel(p->model), FormatRobotModel(ConservativeRobotModel()));
+  EXPECT_FALSE(p->model.FindIdentifier("qps").has_value());
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
 }
 
-TEST(Syntax, ABadRowInAFlattenedLineSkipsOnlyItself) {
-  auto p = Parse("[SENSORSANDACTUATORS] gyro 0 -180 180 1 bad 1 2 scanner 1 0 30000 361 [END]");
-  ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
+// The parser goes on after a bad row (every problem is reported), and the
+// file is then rejected whole.
+TEST(Syntax, ABadRowInAFlattenedLineSkipsOnlyItselfAndRejectsTheFile) {
+  auto p = Parse(
+      "[SENSORSANDACTUATORS] gyro 0 -180 180 1 bad 1 2 scanner 1 0 30000 361 worse 5 laser 2 0 "
+      "30000 1 [END]");
+  ASSERT_EQ(p->diags.All().size(), 3u) << p->Messages();
   EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelBadLine);
-  EXPECT_NE(p->model.FindDevice("gyro"), nullptr);
-  EXPECT_EQ(p->model.FindDevice("bad"), nullptr);
-  ASSERT_NE(p->model.FindDevice("scanner"), nullptr);
-  EXPECT_EQ(p->model.FindDevice("scanner")->count, 361);
+  EXPECT_NE(p->diags.All()[0].message.find("`bad 1 2`"), std::string::npos) << p->Messages();
+  EXPECT_EQ(p->diags.All()[1].id, DiagId::ModelBadLine);
+  EXPECT_NE(p->diags.All()[1].message.find("`worse 5`"), std::string::npos) << p->Messages();
+  EXPECT_EQ(p->diags.All()[2].id, DiagId::ModelFileRejected);
+  EXPECT_TRUE(p->model.degraded);
 }
 
 TEST(Syntax, CommentsCaseAndEqualsSigns) {
@@ -309,9 +315,24 @@ INSTANTIATE_TEST_SUITE_P(Values, OutOfRange,
                                          BadCase{"max_time_to_search 1e999",
                                                  DiagId::ModelBadNumber},
                                          BadCase{"curinc fast", DiagId::ModelBadNumber},
-                                         BadCase{"curinc 0.8.1", DiagId::ModelBadNumber},
-                                         BadCase{"curinc", DiagId::ModelBadLine},
-                                         BadCase{"3curinc 1", DiagId::ModelBadLine}));
+                                         BadCase{"curinc 0.8.1", DiagId::ModelBadNumber}));
+
+class SyntaxError : public testing::TestWithParam<std::string> {};
+
+// M-03: no partial merge; the max_speed of 0.7 above the bad line is not used.
+TEST_P(SyntaxError, RejectsTheFileWholeAtItsLine) {
+  auto p = ParseParam(GetParam());
+  ASSERT_EQ(p->diags.All().size(), 2u) << p->Messages();
+  EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelBadLine) << p->Messages();
+  EXPECT_EQ(p->diags.All()[1].id, DiagId::ModelFileRejected) << p->Messages();
+  EXPECT_EQ(p->Line(0), 3u);
+  EXPECT_EQ(p->Line(1), 3u);
+  EXPECT_TRUE(p->model.degraded);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lines, SyntaxError,
+                         testing::Values("curinc", "3curinc 1", "[PARAMETERS", "\x01\x02"));
 
 TEST(BadLines, NegativeMaxSpeedKeepsTheDefault) {
   auto p = Parse("[PARAMETERS]\nmax_speed -0.8\n[END]\n");
@@ -346,22 +367,29 @@ TEST(BadLines, DeviceRowsProblems) {
       "camera 0 0 1 1\n"       // 4: id taken
       "gyro 7 0 1 1\n"         // 5: name twice
       "wheel 8 0 1.x 1\n"      // 6: bad number
-      "short 9 1\n"            // 7: too few columns
-      "bigcount 10 0 1 0.5\n"  // 8: count not an integer >= 1
+      "bigcount 10 0 1 0.5\n"  // 7: count not an integer >= 1
       "[END]\n");
   std::vector<std::pair<DiagId, uint32_t>> got;
   for (size_t i = 0; i < p->diags.All().size(); ++i)
     got.push_back({p->diags.All()[i].id, p->Line(i)});
-  std::vector<std::pair<DiagId, uint32_t>> want = {
-      {DiagId::ModelDeviceRange, 3},   {DiagId::ModelDuplicateDeviceId, 4},
-      {DiagId::ModelDuplicateName, 5}, {DiagId::ModelBadNumber, 6},
-      {DiagId::ModelBadLine, 7},       {DiagId::ModelValueOutOfRange, 8}};
+  std::vector<std::pair<DiagId, uint32_t>> want = {{DiagId::ModelDeviceRange, 3},
+                                                   {DiagId::ModelDuplicateDeviceId, 4},
+                                                   {DiagId::ModelDuplicateName, 5},
+                                                   {DiagId::ModelBadNumber, 6},
+                                                   {DiagId::ModelValueOutOfRange, 7}};
   EXPECT_EQ(got, want) << p->Messages();
   EXPECT_DOUBLE_EQ(p->model.FindDevice("sonar")->min, 2);
   EXPECT_EQ(p->model.FindDevice("gyro")->id, 7);
   EXPECT_DOUBLE_EQ(p->model.FindDevice("wheel")->max, 0);
-  EXPECT_EQ(p->model.FindDevice("short"), nullptr);
   EXPECT_EQ(p->model.FindDevice("bigcount")->count, 1);
+  // A row with too few columns is a syntax error: the file is rejected.
+  auto s = Parse("[SENSORSANDACTUATORS]\ngyro 0 -180 180 1\nshort 9 1\n[END]\n");
+  ASSERT_EQ(s->diags.All().size(), 2u) << s->Messages();
+  EXPECT_EQ(s->diags.All()[0].id, DiagId::ModelBadLine);
+  EXPECT_EQ(s->Line(0), 3u);
+  EXPECT_EQ(s->diags.All()[1].id, DiagId::ModelFileRejected);
+  EXPECT_EQ(s->model.FindDevice("short"), nullptr);
+  EXPECT_TRUE(s->model.degraded);
 }
 
 TEST(BadLines, SectionsAndRobotKeys) {
@@ -376,13 +404,20 @@ TEST(BadLines, SectionsAndRobotKeys) {
   for (size_t i = 0; i < p->diags.All().size(); ++i)
     got.push_back({p->diags.All()[i].id, p->Line(i)});
   std::vector<std::pair<DiagId, uint32_t>> want = {
-      {DiagId::ModelBadLine, 1},    {DiagId::ModelUnknownSection, 2}, {DiagId::ModelBadKeyword, 5},
-      {DiagId::ModelBadLine, 6},    {DiagId::ModelDuplicateName, 9},  {DiagId::ModelBadLine, 10},
-      {DiagId::ModelMissingEnd, 10}};
+      {DiagId::ModelBadLine, 1},     {DiagId::ModelUnknownSection, 2}, {DiagId::ModelBadKeyword, 5},
+      {DiagId::ModelBadLine, 6},     {DiagId::ModelDuplicateName, 9},  {DiagId::ModelBadLine, 10},
+      {DiagId::ModelMissingEnd, 10}, {DiagId::ModelFileRejected, 1}};
   EXPECT_EQ(got, want) << p->Messages();
-  EXPECT_EQ(p->model.vehicle, VehicleKind::FrontSteered);
-  EXPECT_EQ(p->model.FindIdentifier("on"), 2.0);
+  EXPECT_TRUE(p->model.degraded);
   EXPECT_NE(p->diags.All()[0].message.find("stray 1"), std::string::npos);
+  // Without the syntax errors (lines 1 and 10) the rest is read: an unknown
+  // [ROBOT] key is a warning only (M-07).
+  auto q = Parse(
+      "[WHEELS]\nfoo 1 2 3\n[ROBOT]\nvehicle hovercraft\ncolour red\n"
+      "[IDENTIFIERS]\non 1\non 2\n[END]\n");
+  EXPECT_FALSE(q->model.degraded) << q->Messages();
+  EXPECT_EQ(q->model.vehicle, VehicleKind::FrontSteered);
+  EXPECT_EQ(q->model.FindIdentifier("on"), 2.0);
 }
 
 TEST(BadLines, WarningsNameTheFileAndLine) {
@@ -397,13 +432,16 @@ TEST(BadLines, TextAfterEndIsIgnored) {
   EXPECT_DOUBLE_EQ(p->model.max_speed, 0.5);
 }
 
-TEST(Load, MissingFileFallsBackToMoro) {
+// M-01: moro's sensors with the conservative envelope, flagged degraded.
+TEST(Load, MissingFileFallsBackToTheConservativeDefaults) {
   auto p = Load("/nonexistent/dir/ROBO.INI");
   ASSERT_EQ(p->diags.All().size(), 1u);
   EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelFileMissing);
   EXPECT_FALSE(p->diags.HasErrors());
-  EXPECT_EQ(p->model.name, "moro");
-  EXPECT_EQ(p->model.source, "built-in");
+  EXPECT_EQ(p->model.name, "defaults");
+  EXPECT_EQ(p->model.source, "built-in (degraded)");
+  EXPECT_TRUE(p->model.degraded);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
   EXPECT_NE(p->model.FindDevice("scanner"), nullptr);
 }
 
@@ -464,7 +502,7 @@ TEST(Robustness, RandomBytesAndTruncationsNeverCrash) {
       for (int k = 0; k < 20; ++k) text[rng() % text.size()] = static_cast<char>(rng());
     }
     auto p = Parse(text);
-    EXPECT_LE(p->diags.All().size(), limits::kMaxModelWarnings + 1);
+    EXPECT_LE(p->diags.All().size(), limits::kMaxModelWarnings + 2);
     EXPECT_GT(p->model.max_speed, 0);
     EXPECT_TRUE(std::isfinite(p->model.max_curvature));
     EXPECT_LE(p->model.default_speed, p->model.max_speed);
@@ -473,25 +511,29 @@ TEST(Robustness, RandomBytesAndTruncationsNeverCrash) {
 
 TEST(Robustness, AtTheWarningLimitNothingIsCut) {
   std::string text = "[PARAMETERS]\n";
-  for (size_t i = 0; i < limits::kMaxModelWarnings; ++i) text += "1\n";
+  for (size_t i = 0; i < limits::kMaxModelWarnings; ++i) text += fmt::format("max_sped{} 1\n", i);
   auto p = Parse(text + "max_speed 0.5\n[END]\n");
   EXPECT_EQ(p->diags.All().size(), limits::kMaxModelWarnings);
   EXPECT_DOUBLE_EQ(p->model.max_speed, 0.5);
+  EXPECT_FALSE(p->model.degraded);
 }
 
 TEST(Robustness, OnePastTheWarningLimitTheRestIsIgnored) {
   std::string text = "[PARAMETERS]\n";
-  for (size_t i = 0; i < limits::kMaxModelWarnings + 1; ++i) text += "1\n";
+  for (size_t i = 0; i < limits::kMaxModelWarnings + 1; ++i)
+    text += fmt::format("max_sped{} 1\n", i);
   auto p = Parse(text + "max_speed 0.5\n[END]\n");
-  // kMaxModelWarnings warnings and ModelTooManyWarnings; the engine keeps
-  // limits::kMaxDiagnostics of them and counts the rest.
-  EXPECT_EQ(p->diags.WarningCount(), limits::kMaxModelWarnings + 1);
-  if (limits::kMaxDiagnostics > limits::kMaxModelWarnings) {
-    EXPECT_EQ(p->diags.All().back().id, DiagId::ModelTooManyWarnings);
+  // kMaxModelWarnings warnings, ModelTooManyWarnings and ModelFileRejected
+  // (the file is not used: M-08); the engine keeps limits::kMaxDiagnostics
+  // of them and counts the rest.
+  EXPECT_EQ(p->diags.WarningCount(), limits::kMaxModelWarnings + 2);
+  if (limits::kMaxDiagnostics > limits::kMaxModelWarnings + 1) {
+    EXPECT_EQ(p->diags.All().back().id, DiagId::ModelFileRejected);
   } else {
     EXPECT_EQ(p->diags.All().back().id, DiagId::CliMoreDiagnostics);
   }
-  EXPECT_DOUBLE_EQ(p->model.max_speed, RobotModel{}.max_speed);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+  EXPECT_TRUE(p->model.degraded);
 }
 
 }  // namespace

@@ -16,16 +16,9 @@ using testing::WorldFromText;
 
 TEST(World, BundledNames) {
   const auto names = BundledWorldNames();
-  ASSERT_EQ(names.size(), 9u);
-  EXPECT_EQ(names[0], "boxpath");
-  EXPECT_EQ(names[1], "boxroom");
-  EXPECT_EQ(names[2], "corridor");
-  EXPECT_EQ(names[3], "dock");
-  EXPECT_EQ(names[4], "hall");
-  EXPECT_EQ(names[5], "lcorridor");
-  EXPECT_EQ(names[6], "office");
-  EXPECT_EQ(names[7], "open");
-  EXPECT_EQ(names[8], "yard");
+  const std::vector<std::string_view> want = {"boxpath", "boxroom",   "corridor", "course", "dock",
+                                              "hall",    "lcorridor", "office",   "open",   "yard"};
+  EXPECT_EQ(names, want);
 }
 
 TEST(World, OpenIsEmpty) {

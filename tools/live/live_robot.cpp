@@ -37,10 +37,11 @@ struct LiveRobot::Parts {
 
 namespace {
 
-bool LoadWorldNamed(const std::string& name, sim::World& out, std::ostream& err) {
+bool LoadWorldNamed(const std::string& name, const RobotModel& model, sim::World& out,
+                    std::ostream& err) {
   SourceManager sm;
   DiagnosticEngine diags;
-  auto w = sim::LoadWorld(name, sm, diags);
+  auto w = sim::LoadWorldFor(name, model, sm, diags);
   for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
   if (!w) return false;
   out = std::move(*w);
@@ -88,7 +89,7 @@ std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostre
   if (world_name.empty()) world_name = LeadingDirective(task_text, "world");
   if (world_name.empty()) world_name = "open";
   sim::World world;
-  if (!LoadWorldNamed(world_name, world, err))
+  if (!LoadWorldNamed(world_name, setup->model, world, err))
     return error = fmt::format("cannot load world `{}`", world_name), nullptr;
 
   std::unique_ptr<LiveRobot> robot(new LiveRobot());

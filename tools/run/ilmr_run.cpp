@@ -21,9 +21,11 @@
 #include <iostream>
 #include <optional>
 
+#include "simulator/faults.h"
 #include "simulator/world.h"
 #include "tools/cli_checks.h"
 #include "tools/live/live_host.h"
+#include "tools/run/replay.h"
 #include "tools/run/run_session.h"
 
 namespace {
@@ -31,6 +33,47 @@ namespace {
 constexpr int kExitCompleted = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
+
+// --replay FILE: only the outputs may be given besides it.
+int Replay(const CLI::App& app, const ilmr::tools::RunOptions& opts, const std::string& file,
+           const std::string& record) {
+  using namespace ilmr::tools;
+  for (const char* o : {"--robot", "--world", "--skills", "--seed", "--max-time", "--fault",
+                        "--realtime", "--robot-bus", "TASK"}) {
+    if (app.count(o) > 0 || !record.empty()) {
+      fmt::print(stderr,
+                 "ilmr-run: --replay takes the task and its options from the record; "
+                 "give only --trace, --events, --plot, --report\n");
+      return kExitUsage;
+    }
+  }
+  ReplayResult r = ReplayTask(file, opts, std::cerr);
+  if (!r.ok) {
+    fmt::print(
+        stderr, "ilmr-run: error: {} [CliBadReplay]\n",
+        fmt::format(fmt::runtime(ilmr::Info(ilmr::DiagId::CliBadReplay).tmpl), file, r.error));
+    return kExitUsage;
+  }
+  fmt::print("{}", FormatSummary(r.summary));
+  if (!opts.report_json.empty() && r.summary.output_error.empty()) {
+    errno = 0;
+    std::ofstream out(opts.report_json);
+    out << FormatReportJson(r.summary, r.options);
+    out.close();
+    if (!out) r.summary.output_error = CannotWrite(opts.report_json);
+  }
+  if (!r.summary.output_error.empty()) {
+    fmt::print(stderr, "ilmr-run: error: {} [CliIo]\n", r.summary.output_error);
+    return kExitUsage;
+  }
+  if (!r.identical) {
+    fmt::print("replay: differs from the recording: {}\n", r.difference);
+    return kExitFailed;
+  }
+  fmt::print("replay: identical to the recording ({} trace rows, {} events)\n", r.trace_rows,
+             r.events);
+  return kExitCompleted;
+}
 
 }  // namespace
 
@@ -87,6 +130,20 @@ int main(int argc, char** argv) {
                  "a ROS 2 bus option KEY=VALUE (topics, frames, QoS, cmd_vel_stamped, ...; "
                  "docs/ROS2.md); repeatable")
       ->allow_extra_args(false);
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "inject a fault into the simulated robot: KIND@T[:VALUE][,until=U] (seconds); "
+                 "repeatable; KIND: " +
+                     ilmr::sim::FaultNames() + " (docs/RELIABILITY.md has what each does)")
+      ->allow_extra_args(false);
+  std::string record, replay;
+  app.add_option("--record", record,
+                 "also write FILE (.ilmrlog): the task, robot, world, skills, seed, faults and a "
+                 "hash of every trace row and event, for --replay");
+  app.add_option("--replay", replay,
+                 "run a --record FILE again and check that the trace and events are bit for bit "
+                 "the recorded ones (exit 0), else say where they first differ (exit 1); "
+                 "--trace/--events/--plot/--report may name outputs");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
   bool live = false;
@@ -114,6 +171,20 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitUsage;
   }
   if (domain) opts.ros2_options.push_back(fmt::format("domain={}", *domain));
+  for (const std::string& spec : fault_specs) {
+    auto f = ilmr::sim::ParseFault(spec);
+    if (!f) {
+      fmt::print(stderr, "ilmr-run: error: {} [CliBadFault]\n",
+                 fmt::format(fmt::runtime(ilmr::Info(ilmr::DiagId::CliBadFault).tmpl), spec,
+                             f.error(), ilmr::sim::FaultNames()));
+      return kExitUsage;
+    }
+    opts.faults.push_back(*f);
+  }
+  if (!opts.faults.empty() && opts.robot_bus != "sim") {
+    fmt::print(stderr, "ilmr-run: --fault needs the simulator (not --robot-bus ros2)\n");
+    return kExitUsage;
+  }
   if (opts.robot_bus != "ros2" && !opts.ros2_options.empty()) {
     fmt::print(stderr, "ilmr-run: --domain and --ros2 need --robot-bus ros2\n");
     return kExitUsage;
@@ -146,15 +217,16 @@ int main(int argc, char** argv) {
     if (!listen.empty()) h.link = ilmr::live::LinkOptions{listen, token_file, !keep_on_disconnect};
     return ilmr::live::RunLive(h, std::cerr);
   }
+  if (!quiet)
+    opts.progress =
+        isatty(fileno(stderr)) ? RunOptions::Progress::InPlace : RunOptions::Progress::Lines;
+  if (!replay.empty()) return Replay(app, opts, replay, record);
   if (opts.task.empty()) {
     fmt::print(stderr, "ilmr-run: a TASK is required (or --live / --listen); see --help\n");
     return kExitUsage;
   }
-  if (!quiet)
-    opts.progress =
-        isatty(fileno(stderr)) ? RunOptions::Progress::InPlace : RunOptions::Progress::Lines;
 
-  RunSummary s = RunTask(opts, std::cerr);
+  RunSummary s = record.empty() ? RunTask(opts, std::cerr) : RecordTask(opts, record, std::cerr);
   s.rt = rt;
   if (!s.loaded) {
     fmt::print(stderr, "ilmr-run: {}\n", s.error);

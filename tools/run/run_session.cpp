@@ -169,10 +169,11 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   return true;
 }
 
-bool LoadWorldNamed(const std::string& name, sim::World& out, std::ostream& err) {
+bool LoadWorldNamed(const std::string& name, const RobotModel& model, sim::World& out,
+                    std::ostream& err) {
   SourceManager sm;
   DiagnosticEngine diags;
-  auto w = sim::LoadWorld(name, sm, diags);
+  auto w = sim::LoadWorldFor(name, model, sm, diags);
   for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
   if (!w) return false;
   out = std::move(*w);
@@ -203,6 +204,7 @@ class Session {
     });
     runtime::RegisterRuntimeCommands(registry_);
     vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
+    for (const sim::Fault& f : o.faults) sim_.InjectFault(f);
   }
 
   RunSummary Run(std::ostream& err);
@@ -373,6 +375,11 @@ RunSummary Session::Run(std::ostream& err) {
     Progress(err, false);
     if (pacer) pacer->Pace(sim_.Now());
     if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
+    // A protective stop ends the run: the robot stays stopped. The running
+    // movement is given a control period to fail with the Hal's note.
+    if (hal_.InProtectiveStop() &&
+        sim_.Now() > hal_.ProtectiveStopCause()->stamp + runtime::kControlPeriod + vm_->Dt())
+      break;
   }
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
   SettleAtRest(err);
@@ -393,6 +400,10 @@ RunSummary Session::Run(std::ostream& err) {
     s.notes.push_back(
         fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
   s.unfired_guards = sink_->unfired;
+  if (const auto& p = hal_.ProtectiveStopCause()) {
+    s.protective_stop = p->message;
+    s.protective_stop_t = p->stamp;
+  }
   s.sim_events = sim_.Events();
   for (const sim::Rect& b : sim_.GetWorld().boxes) s.boxes.push_back(b.center);
   s.boxes_carried = sim_.CarriedBoxes().size();
@@ -406,6 +417,9 @@ RunSummary Session::Run(std::ostream& err) {
     }
   } else if (!sink_->first_failure.empty()) {
     s.why = sink_->first_failure;
+  } else if (hal_.InProtectiveStop()) {
+    s.why = fmt::format("{} [{}]", hal_.ProtectiveStopCause()->message,
+                        Info(DiagId::RunProtectiveStop).name);
   } else if (vm_->Stalled()) {
     s.stalled = true;
     s.why = fmt::format("stalled at {}:{}: {}", vm_->StallPos().line, vm_->StallPos().col,
@@ -652,7 +666,7 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
   if (opts.robot_bus == "ros2") return RunOnBus(opts, l, err);
   if (world_name.empty()) world_name = "open";
-  if (!LoadWorldNamed(world_name, l.world, err)) {
+  if (!LoadWorldNamed(world_name, l.model, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
     return fail;
   }

@@ -40,6 +40,8 @@ struct RunOptions {
   // ("ros2", wall-clock time; docs/ROS2.md) with its KEY=VALUE options.
   std::string robot_bus = "sim";
   std::vector<std::string> ros2_options;
+  // Faults the simulator injects (--fault KIND@T[:ARGS], simulator/faults.h).
+  std::vector<sim::Fault> faults;
 };
 
 struct RunSummary {
@@ -78,6 +80,10 @@ struct RunSummary {
   // started against their absolute deadlines; and what --rt obtained.
   std::optional<sim::LatenessSummary> tick_lateness;
   std::string rt;
+  // The Hal latched a protective stop (a drive or odometry fault): why and
+  // when. The run then failed; nothing restarted the robot.
+  std::string protective_stop;
+  double protective_stop_t = 0;
 };
 
 // --rt: asks for SCHED_FIFO (priority 50) and locks memory (mlockall); says

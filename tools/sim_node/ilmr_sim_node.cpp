@@ -423,7 +423,7 @@ int main(int argc, char** argv) {
   SourceManager sm;
   DiagnosticEngine diags;
   auto model = LoadRobotModel(robot, sm, diags);
-  auto world = model ? sim::LoadWorld(world_name, sm, diags) : std::nullopt;
+  auto world = model ? sim::LoadWorldFor(world_name, *model, sm, diags) : std::nullopt;
   for (const auto& d : diags.All()) std::cerr << FormatText(sm, d) << '\n';
   if (!model || !world) return 2;
   std::signal(SIGINT, OnSignal);

@@ -1,0 +1,125 @@
+// The fault table and the --fault syntax (see faults.h).
+#include "simulator/faults.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace ilmr::sim {
+namespace {
+
+using hal::SensorId;
+constexpr double kForever = std::numeric_limits<double>::infinity();
+
+constexpr FaultSpec kFaults[] = {
+    {"scanner-frozen", SensorId::Scanner, FaultKind::Freeze, "", 0,
+     "the laser scanner stops publishing (its last scan grows stale)"},
+    {"scanner-nan", SensorId::Scanner, FaultKind::NonFinite, "", 0, "every scan has a NaN range"},
+    {"scanner-stale", SensorId::Scanner, FaultKind::Stale, "age, s", 2,
+     "scans arrive with a timestamp this old"},
+    {"odometry-frozen", SensorId::Odometry, FaultKind::Freeze, "", 0, "odometry stops publishing"},
+    {"odometry-nan", SensorId::Odometry, FaultKind::NonFinite, "", 0,
+     "odometry publishes a NaN pose"},
+    {"odometry-stale", SensorId::Odometry, FaultKind::Stale, "age, s", 2,
+     "odometry arrives with a timestamp this old"},
+    {"odometry-jump", SensorId::Odometry, FaultKind::Jump, "jump, m", 1,
+     "the dead-reckoning pose jumps this far along x, once"},
+    {"fix-frozen", SensorId::NavFix, FaultKind::Freeze, "", 0,
+     "the navigation subsystem stops publishing fixes"},
+    {"fix-nan", SensorId::NavFix, FaultKind::NonFinite, "", 0, "navigation fixes are NaN"},
+    {"camera-frozen", SensorId::Camera, FaultKind::Freeze, "", 0,
+     "the camera stops publishing sightings"},
+    {"camera-nan", SensorId::Camera, FaultKind::NonFinite, "", 0,
+     "the camera publishes a NaN sighting"},
+    {"battery-nan", SensorId::Battery, FaultKind::NonFinite, "", 0, "the battery reading is NaN"},
+    {"battery-drop", SensorId::Battery, FaultKind::BatteryDrop, "rate, V/s", 1,
+     "the battery voltage falls this fast"},
+    {"drive-stuck", SensorId::Device, FaultKind::DriveStuck, "", 0,
+     "the drive stops following its speed command: the wheels stand still"},
+    {"steering-stuck", SensorId::Device, FaultKind::SteeringStuck, "", 0,
+     "the steering actuator stays at the curvature it had"},
+    {"wheel-slip", SensorId::Device, FaultKind::WheelSlip, "odometry / ground", 1.5,
+     "the wheels slip: odometry counts this many times the ground's motion"},
+    {"request-lost", SensorId::Device, FaultKind::RequestLost, "", 0,
+     "requests (actuator, manipulate, movemode, ...) are never acknowledged"},
+};
+
+bool ToNumber(std::string_view s, double* out) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(*out);
+}
+
+std::string Shortest(double v) {
+  return fmt::format("{}", v);
+}
+
+}  // namespace
+
+std::span<const FaultSpec> FaultSpecs() {
+  return kFaults;
+}
+
+std::string FaultNames() {
+  std::string out;
+  for (const FaultSpec& f : kFaults) out += (out.empty() ? "" : ", ") + std::string(f.name);
+  return out;
+}
+
+Result<Fault> ParseFault(std::string_view spec) {
+  const size_t at = spec.find('@');
+  if (at == std::string_view::npos) return Error{"no `@T`"};
+  const std::string_view name = spec.substr(0, at);
+  const FaultSpec* kind = nullptr;
+  for (const FaultSpec& f : kFaults) {
+    if (f.name == name) kind = &f;
+  }
+  if (kind == nullptr) return Error{fmt::format("unknown fault `{}`", name)};
+  std::string_view rest = spec.substr(at + 1);
+  std::string_view args;
+  if (size_t colon = rest.find(':'); colon != std::string_view::npos) {
+    args = rest.substr(colon + 1);
+    rest = rest.substr(0, colon);
+  }
+  Fault f{kind->sensor, kind->kind, 0, kForever, kind->default_value};
+  if (!ToNumber(rest, &f.from) || f.from < 0)
+    return Error{fmt::format("the time `{}` is not a number of seconds >= 0", rest)};
+  bool has_value = false;
+  while (!args.empty()) {
+    const size_t comma = args.find(',');
+    const std::string_view a = args.substr(0, comma);
+    args = comma == std::string_view::npos ? std::string_view{} : args.substr(comma + 1);
+    if (a.substr(0, 6) == "until=") {
+      if (!ToNumber(a.substr(6), &f.until) || f.until <= f.from)
+        return Error{fmt::format("`{}` is not a time after {}", a, Shortest(f.from))};
+    } else if (!has_value && !kind->arg.empty()) {
+      if (!ToNumber(a, &f.value))
+        return Error{fmt::format("the {} `{}` is not a number", kind->arg, a)};
+      if (kind->kind != FaultKind::Jump && f.value <= 0)
+        return Error{fmt::format("the {} must be > 0", kind->arg)};
+      has_value = true;
+    } else {
+      return Error{kind->arg.empty()
+                       ? fmt::format("`{}` takes no argument but `until=T`", kind->name)
+                       : fmt::format("unexpected `{}`", a)};
+    }
+  }
+  return f;
+}
+
+std::string FormatFault(const Fault& f) {
+  for (const FaultSpec& k : kFaults) {
+    if (k.kind != f.kind || (k.sensor != f.sensor && k.sensor != SensorId::Device)) continue;
+    std::string out = fmt::format("{}@{}", k.name, Shortest(f.from));
+    std::string args;
+    if (!k.arg.empty()) args = Shortest(f.value);
+    if (std::isfinite(f.until))
+      args += (args.empty() ? "" : ",") + fmt::format("until={}", Shortest(f.until));
+    if (!args.empty()) out += ":" + args;
+    return out;
+  }
+  return "?";
+}
+
+}  // namespace ilmr::sim

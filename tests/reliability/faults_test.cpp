@@ -1,0 +1,361 @@
+// Fault injection (issue 10 deliverable 3; BAD-INPUTS E): each fault of the
+// simulator's table injected through ilmr-run's code path (RunOptions::faults,
+// as `--fault` gives them), with the safe behaviour the catalogue expects
+// measured from the per-tick trace: a controlled stop within the reading's
+// timeout and one tick, the command failed with a note naming the
+// diagnostic, a run that ends failed (exit 1), and no automatic restart.
+// docs/RELIABILITY.md's fault table gives the figures these bound.
+#include "simulator/faults.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hal/hal.h"
+#include "tools/run/run_session.h"
+
+namespace ilmr {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Row {
+  double t = 0, x = 0, v = 0, cmd_v = 0;
+};
+
+class FaultInjection : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("ilmr_faults_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  tools::RunSummary Run(const std::string& task, const std::vector<std::string>& faults,
+                        double max_time, const std::string& world = "open", uint64_t seed = 1) {
+    tools::RunOptions o;
+    o.task = Write("task.ilmr", task);
+    o.world = world;
+    o.seed = seed;
+    o.max_time = max_time;
+    o.trace_csv = (dir_ / "trace.csv").string();
+    for (const std::string& f : faults) {
+      auto parsed = sim::ParseFault(f);
+      EXPECT_TRUE(parsed.ok()) << f << ": " << (parsed ? "" : parsed.error());
+      if (parsed) o.faults.push_back(*parsed);
+    }
+    std::ostringstream err;
+    tools::RunSummary s = tools::RunTask(o, err);
+    EXPECT_TRUE(s.loaded) << err.str();
+    rows_ = ReadTrace();
+    return s;
+  }
+  std::vector<Row> ReadTrace() const {
+    std::vector<Row> out;
+    std::ifstream in(dir_ / "trace.csv");
+    std::string line;
+    std::getline(in, line);  // t,x,y,h,v,curvature,ref_x,ref_y,ref_h,deviation,cmd_v,cmd_c
+    while (std::getline(in, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      for (std::string f; std::getline(ss, f, ',');) c.push_back(f);
+      if (c.size() < 11) continue;
+      out.push_back({std::stod(c[0]), std::stod(c[1]), std::stod(c[4]), std::stod(c[10])});
+    }
+    return out;
+  }
+  // The first time at or after `from` when the commanded speed is below
+  // what it was at `from` and never rises again: the controlled stop began.
+  double StopBegan(double from) const {
+    double began = NAN, last = INFINITY;
+    for (const Row& r : rows_) {
+      if (r.t < from) continue;
+      if (r.cmd_v > last + 1e-9) began = NAN;  // it rose again
+      if (std::isnan(began) && r.cmd_v < last - 1e-9) began = r.t;
+      last = r.cmd_v;
+    }
+    return began;
+  }
+  // From `from` to the end of the trace the robot never speeds up again and
+  // ends at rest: no automatic restart.
+  void ExpectNoRestartAfter(double from) const {
+    double last = INFINITY;
+    for (const Row& r : rows_) {
+      if (r.t < from) continue;
+      EXPECT_LE(std::abs(r.v), last + 1e-3) << "the robot sped up again at t=" << r.t;
+      last = std::abs(r.v);
+    }
+    ASSERT_FALSE(rows_.empty());
+    EXPECT_LT(std::abs(rows_.back().v), 1e-3);
+  }
+  fs::path dir_;
+  std::vector<Row> rows_;
+};
+
+std::string Notes(const tools::RunSummary& s) {
+  std::string out = s.why + "\n";
+  for (const auto& n : s.notes) out += n + "\n";
+  return out;
+}
+
+constexpr const char* kDrive = "speed(0.5)\ng = goahead(20)\nwait(g)\n";
+constexpr const char* kAvoid = "obsavoid(on)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n";
+
+// ---- the fault syntax ------------------------------------------------------
+
+TEST_F(FaultInjection, TheSyntaxParsesAndFormatsEveryKindAndRefusesBadSpecs) {
+  for (const sim::FaultSpec& k : sim::FaultSpecs()) {
+    const std::string spec = std::string(k.name) + "@1.5";
+    auto f = sim::ParseFault(spec);
+    ASSERT_TRUE(f.ok()) << spec << ": " << f.error();
+    EXPECT_EQ(f->kind, k.kind);
+    EXPECT_DOUBLE_EQ(f->from, 1.5);
+    EXPECT_TRUE(std::isinf(f->until));
+    auto again = sim::ParseFault(sim::FormatFault(*f));
+    ASSERT_TRUE(again.ok()) << sim::FormatFault(*f);
+    EXPECT_EQ(sim::FormatFault(*again), sim::FormatFault(*f));
+  }
+  auto f = sim::ParseFault("odometry-jump@3:2.5,until=9");
+  ASSERT_TRUE(f.ok()) << f.error();
+  EXPECT_DOUBLE_EQ(f->value, 2.5);
+  EXPECT_DOUBLE_EQ(f->until, 9);
+  EXPECT_EQ(sim::FormatFault(*f), "odometry-jump@3:2.5,until=9");
+  for (const char* bad :
+       {"scanner-frozen", "laser-frozen@1", "scanner-frozen@-1", "scanner-frozen@nan",
+        "scanner-frozen@1:2", "odometry-jump@1:x", "scanner-nan@5:until=4", "battery-drop@1:0"}) {
+    EXPECT_FALSE(sim::ParseFault(bad).ok()) << bad;
+  }
+}
+
+// ---- sensors: a controlled stop within the timeout and one tick -------------
+
+// Issue 10's reproducer through ilmr-run: the scanner frozen or NaN from
+// t = 1 s, obsavoid(on), a wall 4 m ahead; 20 seeds each.
+TEST_F(FaultInjection, AFrozenOrNaNScannerStopsTheRobotShortOfTheWallOnEverySeed) {
+  const std::string wall = Write("wall.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n");
+  const hal::HalConfig hal;
+  for (const char* fault : {"scanner-frozen@1", "scanner-nan@1", "scanner-stale@1:2"}) {
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      SCOPED_TRACE(std::string(fault) + " seed " + std::to_string(seed));
+      tools::RunSummary s = Run(kAvoid, {fault}, 8, wall, seed);
+      EXPECT_EQ(s.collisions, 0u);
+      EXPECT_FALSE(s.completed);
+      EXPECT_LT(s.final_pose.x + 0.96, 4.0);
+      EXPECT_LT(std::abs(s.final_speed), 1e-3);
+      // Stale after max_scan_age (1.5 s): the stop begins within a control
+      // period (0.1 s) and a tick after that; NaN is refused at the first
+      // scan after t = 1 (5 Hz).
+      const double deadline = std::string(fault).find("nan") != std::string::npos ? 1.0 + 0.2 + 0.11
+                              : std::string(fault).find("stale") != std::string::npos
+                                  ? 1.0 + 0.2 + 0.11
+                                  : 1.0 + hal.max_scan_age + 0.2 + 0.11;
+      const double began = StopBegan(1.0);
+      EXPECT_LE(began, deadline) << Notes(s);
+      EXPECT_THAT(Notes(s), ::testing::AnyOf(HasSubstr("[RunSensorStale]"),
+                                             HasSubstr("[RunSensorNonFinite]")));
+    }
+  }
+}
+
+TEST_F(FaultInjection, FrozenStaleOrNaNOdometryFailsTheMovementAndStops) {
+  const hal::HalConfig hal;
+  const std::pair<const char*, const char*> cases[] = {
+      {"odometry-frozen@3", "[RunSensorStale]"},
+      {"odometry-stale@3:1", "[RunSensorStale]"},
+      {"odometry-nan@3", "[RunSensorNonFinite]"},
+  };
+  for (auto [fault, diag] : cases) {
+    SCOPED_TRACE(fault);
+    tools::RunSummary s = Run(kDrive, {fault}, 30);
+    EXPECT_FALSE(s.completed);
+    EXPECT_THAT(s.why, HasSubstr(diag));
+    EXPECT_THAT(s.why, HasSubstr("goahead"));
+    // Frozen: stale max_odometry_age after the last reading (10 Hz).
+    const double deadline = 3.0 + hal.max_odometry_age + 0.1 + 0.11;
+    EXPECT_LE(StopBegan(3.0), deadline);
+    EXPECT_LT(std::abs(s.final_speed), 1e-3);
+    ExpectNoRestartAfter(deadline + 2.0);
+  }
+}
+
+TEST_F(FaultInjection, BatteryNaNFailsTheCommandThatReadsIt) {
+  tools::RunSummary s = Run("wait(3)\nb = sensor(battery)\nwait(b)\n", {"battery-nan@1"}, 10);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorNonFinite]"));
+}
+
+// A battery falling fast (H-07): the simulator reports the low battery,
+// and below the critical level (90 % of low_battery) the Hal latches a
+// protective stop, whatever the task does. (A task's own
+// `battery = sensor(battery)` reads once: its `if(battery < lowbattery)`
+// guard does not see a later drop — docs/RELIABILITY.md.)
+TEST_F(FaultInjection, AFastFallingBatteryIsAProtectiveStopAtTheCriticalLevel) {
+  const hal::HalConfig hal;
+  tools::RunSummary s = Run("speed(0.5)\ng = goahead(40)\nwait(g)\n", {"battery-drop@2:1"}, 60);
+  bool low = false;
+  for (const auto& e : s.sim_events) low = low || e.kind == sim::SimEvent::Kind::LowBattery;
+  EXPECT_TRUE(low);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.protective_stop, HasSubstr("below the critical 21.60 V"));
+  // moro: full at 26.4 V, falling 1 V/s from t = 2 (plus the drain of
+  // driving): critical (21.6 V) before t = 2 + 4.8, seen at the next
+  // battery reading (1 Hz) and odometry (10 Hz).
+  EXPECT_LT(s.protective_stop_t, 2.0 + 4.8 + 1.0 + 0.1 + 0.011);
+  EXPECT_GT(s.protective_stop_t, 2.0 + 4.0);
+  ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+  (void)hal;
+}
+
+// ---- protective stops: latched, never restarted ---------------------------
+
+TEST_F(FaultInjection, AnOdometryJumpIsAProtectiveStopThatIsNeverLifted) {
+  tools::RunSummary s = Run("speed(0.5)\ng = goahead(6)\nwait(g)\nh = goahead(6)\nwait(h)\n",
+                            {"odometry-jump@3:1.5"}, 30);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.protective_stop, HasSubstr("odometry jumped 1.5"));
+  EXPECT_NEAR(s.protective_stop_t, 3.0, 0.1 + 0.011);
+  // The stop begins in the control period the jump was read in (a ramp
+  // within max_accel, never a jump to zero) and is never lifted.
+  EXPECT_LE(StopBegan(s.protective_stop_t), s.protective_stop_t + 0.1 + 0.011);
+  ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+}
+
+TEST_F(FaultInjection, ADriveThatDoesNotFollowIsAProtectiveStop) {
+  const hal::HalConfig hal;
+  tools::RunSummary s = Run(kDrive, {"drive-stuck@3"}, 30);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.protective_stop, HasSubstr("the drive does not follow its command"));
+  // moro (max_accel 0.5 m/s^2) commanded 0.5 m/s: the stuck wheels brake it
+  // below the tolerance (0.05 + 0.25 m/s) within 0.6 s, then the grace is
+  // drive_follow_time + 0.5 / max_accel = 2 s, seen at the next odometry.
+  EXPECT_GT(s.protective_stop_t, 3.0 + hal.drive_follow_time);
+  EXPECT_LT(s.protective_stop_t, 3.0 + 0.6 + hal.drive_follow_time + 0.5 / 0.5 + 0.2);
+  EXPECT_LE(StopBegan(s.protective_stop_t), s.protective_stop_t + 0.1 + 0.011);
+  ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+  EXPECT_EQ(s.collisions, 0u);
+}
+
+TEST_F(FaultInjection, AStuckSteeringIsAProtectiveStop) {
+  // A path that turns after 2 m; the steering sticks straight at t = 1.
+  tools::RunSummary s = Run("speed(0.4)\ng = gotoxy(3,3)\nwait(g)\n", {"steering-stuck@1"}, 60);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.protective_stop, HasSubstr("the steering does not follow")) << Notes(s);
+  ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+}
+
+TEST_F(FaultInjection, ARequestNeverAcknowledgedFailsAfterTheAckTimeout) {
+  const hal::HalConfig hal;
+  tools::RunSummary s = Run("a = actuator(brake,on)\nwait(a)\n", {"request-lost@0"}, 60);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunRequestTimeout]"));
+  EXPECT_NEAR(s.sim_time, hal.max_ack_wait, 0.2);
+  // One request, no retries.
+  EXPECT_EQ(s.commands_started, 1u);
+}
+
+// The Hal's latch itself: only slowing commands pass until an explicit reset.
+TEST(ProtectiveStop, OnlySlowingCommandsPassUntilAnExplicitReset) {
+  sim::World w;
+  w.has_start = true;
+  const RobotModel m = DefaultRobotModel();
+  sim::Simulator sim(w, m);
+  sim.InjectFault({hal::SensorId::Odometry, sim::FaultKind::Jump, 1.0, INFINITY, 2.0});
+  hal::Hal h(sim, m);
+  ASSERT_TRUE(h.Drive(0.3, 0));
+  for (int i = 0; i < 200 && !h.InProtectiveStop(); ++i) {
+    sim.Advance(0.01);
+    (void)h.ReadOdometry();
+  }
+  ASSERT_TRUE(h.InProtectiveStop());
+  EXPECT_EQ(h.ProtectiveStopCause()->id, DiagId::RunOdometryJump);
+  hal::Verdict v = h.Drive(0.35, 0);
+  EXPECT_FALSE(v);
+  EXPECT_EQ(v.id, DiagId::RunProtectiveStop);
+  // Slowing down passes (the controlled stop's ramp), speeding up does not.
+  EXPECT_TRUE(h.Drive(0.25, 0));
+  EXPECT_FALSE(h.Drive(0.28, 0));
+  EXPECT_TRUE(h.Drive(0, 0));
+  // Odometry is fine again: still latched.
+  for (int i = 0; i < 100; ++i) {
+    sim.Advance(0.01);
+    (void)h.ReadOdometry();
+  }
+  EXPECT_FALSE(h.Drive(0.3, 0));
+  h.ResetProtectiveStop();
+  EXPECT_TRUE(h.Drive(0.3, 0));
+}
+
+// The drive watchdog's cause: the wheels do not turn whatever is commanded.
+TEST(ProtectiveStop, ADriveThatStandsWhileCommandedIsTheCause) {
+  sim::World w;
+  w.has_start = true;
+  const RobotModel m = DefaultRobotModel();
+  sim::Simulator sim(w, m);
+  sim.InjectFault({hal::SensorId::Device, sim::FaultKind::DriveStuck, 0.0, INFINITY});
+  hal::Hal h(sim, m);
+  ASSERT_TRUE(h.Drive(0.3, 0));
+  for (int i = 0; i < 500 && !h.InProtectiveStop(); ++i) {
+    sim.Advance(0.01);
+    (void)h.ReadOdometry();
+  }
+  ASSERT_TRUE(h.InProtectiveStop());
+  EXPECT_EQ(h.ProtectiveStopCause()->id, DiagId::RunDriveNotFollowing);
+  // Commanded 0.3 m/s from a standstill: drive_follow_time + 0.3 / max_accel.
+  const hal::HalConfig c;
+  EXPECT_NEAR(h.ProtectiveStopCause()->stamp, c.drive_follow_time + 0.3 / m.max_accel, 0.25);
+}
+
+// ---- ilmr-run --fault ------------------------------------------------------
+
+struct Exec {
+  int code = -1;
+  std::string out;
+};
+
+Exec Sh(const std::string& cmd) {
+  Exec r;
+  FILE* p = popen(("timeout 60 " + cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+TEST_F(FaultInjection, IlmrRunTakesFaultsAndExitsNonZeroWhenOneStopsTheRun) {
+  const std::string run = std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q ";
+  const std::string task = Write("t.ilmr", kDrive);
+  Exec ok = Sh(run + "--max-time 60 " + task);
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  Exec f = Sh(run + "--fault drive-stuck@3 --fault scanner-nan@50 --max-time 60 " + task);
+  EXPECT_EQ(f.code, 1) << f.out;
+  EXPECT_THAT(f.out, HasSubstr("[RunProtectiveStop]"));
+  Exec bad = Sh(run + "--fault wheels-off@3 " + task);
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_THAT(bad.out, HasSubstr("unknown fault `wheels-off`"));
+  EXPECT_THAT(bad.out, HasSubstr("[CliBadFault]"));
+}
+
+}  // namespace
+}  // namespace ilmr
