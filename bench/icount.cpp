@@ -150,7 +150,9 @@ int Main(const std::string& row) {
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: ilmr_icount tick|floor|loop|loop_checked|feed|lua_global|lua_local|lua_line\n");
+    std::fprintf(
+        stderr,
+        "usage: ilmr_icount tick|floor|loop|loop_checked|feed|lua_global|lua_local|lua_line\n");
     return 2;
   }
   return ilmr::Main(argv[1]);

@@ -142,10 +142,10 @@ struct DetourConfig {
 // keeps the band free of map points. When there is none or the goal lies
 // right behind the obstacle, and the obstacle lies within a robot's length
 // (+ kDetourMargin) of the goal or `onto_goal` (the jambs of a door the
-// movement drives into: no room to come back onto the path): a Bezier of equation (2) from the robot onto the goal with other handle
-// lengths (kOntoHandleMin…kOntoHandleMax × trajdist at either end) whose
-// swept band keeps kOntoMargin more room (scan noise), the roomiest; the
-// movement hands back at the goal. nullopt when neither exists.
+// movement drives into: no room to come back onto the path): a Bezier of equation (2) from the
+// robot onto the goal with other handle lengths (kOntoHandleMin…kOntoHandleMax × trajdist at either
+// end) whose swept band keeps kOntoMargin more room (scan noise), the roomiest; the movement hands
+// back at the goal. nullopt when neither exists.
 inline constexpr double kOntoHandleMin = 0.2;
 inline constexpr double kOntoHandleMax = 0.8;
 inline constexpr double kOntoHandleStep = 0.1;
