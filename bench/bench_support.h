@@ -71,6 +71,31 @@ Program Compile(const std::string& text) {
   return std::move(*p);
 }
 
+// The virtual-call floor's objects: what ticking a command cannot beat.
+struct Tickable {
+  virtual ~Tickable() = default;
+  virtual int Tick() = 0;
+};
+// Two classes mixed at run time and Tick kept out of line, so the compiler
+// can neither devirtualize the call nor fold the loop.
+struct Counting : Tickable {
+  __attribute__((noinline)) int Tick() override {
+    ++g_ticks;
+    return 0;
+  }
+};
+struct Counting2 : Tickable {
+  __attribute__((noinline)) int Tick() override {
+    ++g_ticks;
+    return 1;
+  }
+};
+inline std::unique_ptr<Tickable> MakeTickable(int i) {
+  if ((i ^ static_cast<int>(reinterpret_cast<uintptr_t>(&g_ticks) >> 4)) % 97 == 0)
+    return std::make_unique<Counting2>();
+  return std::make_unique<Counting>();
+}
+
 // One block starting n sensors (each runs until halted).
 inline std::string CommandsText(int n) {
   std::string t;

@@ -35,30 +35,6 @@ extern "C" {
 namespace ilmr {
 namespace {
 
-struct Tickable {
-  virtual ~Tickable() = default;
-  virtual int Tick() = 0;
-};
-// Two classes mixed at run time and Tick kept out of line, so the compiler
-// can neither devirtualize the call nor fold the loop.
-struct Counting : Tickable {
-  __attribute__((noinline)) int Tick() override {
-    ++g_ticks;
-    return 0;
-  }
-};
-struct Counting2 : Tickable {
-  __attribute__((noinline)) int Tick() override {
-    ++g_ticks;
-    return 1;
-  }
-};
-inline std::unique_ptr<Tickable> MakeTickable(int i) {
-  if ((i ^ static_cast<int>(reinterpret_cast<uintptr_t>(&g_ticks) >> 4)) % 97 == 0)
-    return std::make_unique<Counting2>();
-  return std::make_unique<Counting>();
-}
-
 int Main(const std::string& row) {
   CommandRegistry reg = BenchRegistry();
   double units = 0;

@@ -76,29 +76,6 @@ BENCHMARK(BM_TickPerActiveCommand)->Arg(1)->Arg(100)->Arg(10000);
 
 // The floor: n heap objects of one class, one virtual call each per pass
 // (what ticking a command cannot do with less).
-struct Tickable {
-  virtual ~Tickable() = default;
-  virtual int Tick() = 0;
-};
-// Two classes mixed at run time and Tick kept out of line, so the compiler
-// can neither devirtualize the call nor fold the loop.
-struct Counting : Tickable {
-  __attribute__((noinline)) int Tick() override {
-    ++g_ticks;
-    return 0;
-  }
-};
-struct Counting2 : Tickable {
-  __attribute__((noinline)) int Tick() override {
-    ++g_ticks;
-    return 1;
-  }
-};
-inline std::unique_ptr<Tickable> MakeTickable(int i) {
-  if ((i ^ static_cast<int>(reinterpret_cast<uintptr_t>(&g_ticks) >> 4)) % 97 == 0)
-    return std::make_unique<Counting2>();
-  return std::make_unique<Counting>();
-}
 void BM_VirtualCallFloor(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   std::vector<std::unique_ptr<Tickable>> objs;
