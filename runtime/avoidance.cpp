@@ -277,16 +277,35 @@ CheckArea CheckAreaFor(double max_curvature, double speed, double robot_width) {
 }
 
 void ObstacleMap::Update(std::span<const Point2> echoes, const Pose2& scanner, double range,
-                         const Pose2& robot) {
+                         const Pose2& robot, std::span<const double> ranges) {
+  const size_t beams = ranges.size();
+  const double step = beams > 1 ? kPi / static_cast<double>(beams - 1) : kPi / 360;
   std::erase_if(points_, [&](const Point2& p) {
     if (Distance(p.x, p.y, robot.x, robot.y) > kMapKeep) return true;
     const Pose2 r = ToFrame(scanner, {p.x, p.y, 0});
-    return r.x > 0 && std::hypot(r.x, r.y) < range;  // seen again by the new scan
+    const double dist = std::hypot(r.x, r.y);
+    const double bearing = std::atan2(r.y, r.x);
+    if (dist >= range || std::abs(bearing) > kPi / 2 + step / 2 + 1e-9) return false;  // unseen
+    if (beams == 0) return true;
+    // The beam towards the point: did it get there (or beyond)?
+    const double k = std::round((bearing + kPi / 2) / step);
+    const size_t i = static_cast<size_t>(std::clamp(k, 0.0, static_cast<double>(beams - 1)));
+    const double beam = std::isfinite(ranges[i]) ? ranges[i] : 0;
+    return beam >= dist - kRaySlack;
   });
   for (const Point2& e : echoes) {
     if (!std::isfinite(e.x) || !std::isfinite(e.y)) continue;
     if (Distance(e.x, e.y, scanner.x, scanner.y) <= kMapRange) points_.push_back(e);
   }
+}
+
+void ObstacleMap::ForgetUnder(const Pose2& robot, const BodyExtent& body, double half_width) {
+  const double c = std::cos(robot.h), sn = std::sin(robot.h);
+  std::erase_if(points_, [&](const Point2& p) {
+    const double dx = p.x - robot.x, dy = p.y - robot.y;
+    const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
+    return ax < body.front && ax > -body.rear && std::abs(ay) < half_width;
+  });
 }
 
 std::optional<PathHit> FirstHit(const Plan& plan, double from, double to, double half_width,
@@ -404,11 +423,16 @@ Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest_in, int speed_sign,
     const RefPoint& p0 = seg.points.front();
     const double dev = Distance(robot.x, robot.y, p0.x, p0.y);
     if (dev < 0.05 && std::abs(WrapAngle(robot.h - p0.h)) < 0.1) return rest;
-    // The nearest point ahead that a Bezier within the curvature limit reaches.
-    for (double s = std::max(0.3, 1.5 * dev); s < seg.Length() - 0.05; s += 0.1) {
-      const RefPoint q = PointAt(seg, s);
-      Result<Plan> head = PlanGotoXY(robot, q.x, q.y, Rad2Deg(q.h), false, speed_sign, lim);
-      if (head) return with_tail(std::move(*head), s);
+    // The nearest point ahead that a Bezier within the gentler curvature
+    // reaches, else the nearest within the limit.
+    for (const double fraction : {kRejoinCurvatureFraction, 1.0}) {
+      PlanLimits l = lim;
+      l.max_curvature *= fraction;
+      for (double s = std::max(0.3, 1.5 * dev); s < seg.Length() - 0.05; s += 0.1) {
+        const RefPoint q = PointAt(seg, s);
+        Result<Plan> head = PlanGotoXY(robot, q.x, q.y, Rad2Deg(q.h), false, speed_sign, l);
+        if (head) return with_tail(std::move(*head), s);
+      }
     }
   }
   const Pose2& g = rest.goal;
@@ -418,6 +442,20 @@ Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest_in, int speed_sign,
     return stay;
   }
   return PlanGotoXY(robot, g.x, g.y, Rad2Deg(g.h), true, speed_sign, lim);
+}
+
+std::optional<double> GuardHit(const VehicleState& s, const BodyExtent& body, double robot_width,
+                               double max_accel, double period, std::span<const Point2> map) {
+  const double v = std::abs(s.speed);
+  if (map.empty() || !std::isfinite(v) || !std::isfinite(s.curvature)) return std::nullopt;
+  const double stop = max_accel > 0 ? v * v / (2 * max_accel) : 0;
+  const double reach = stop + v * period + kGuardReach;
+  const int dir = s.speed < 0 ? -1 : 1;
+  Plan way;
+  AppendSegment(way, ArcPath(s.pose, s.curvature, reach, dir, kRefSpacing));
+  auto hit = SweepHit(Flatten(way), 0, reach, body, robot_width / 2 + kGuardMargin, map);
+  if (!hit) return std::nullopt;
+  return hit->s;
 }
 
 SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
@@ -511,6 +549,22 @@ DetourConfig AvoidanceBehaviour::DetourCfg() const {
   return d;
 }
 
+// Before a held movement drives on: the way it will really drive from
+// where the robot stands (the rejoin onto its path, which RestFromRobot's
+// trimmed path is not when the robot stands off it) and the guard's
+// footprint just ahead of the body must both be free. Otherwise a robot
+// stopped by the guard beside a door's jamb crept on, a few centimetres per
+// security wait, into it.
+bool AvoidanceBehaviour::ResumeBlocked(const VehicleState& s, const Plan& rest, double v) const {
+  const std::span<const Point2> map = map_.Points();
+  if (GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
+               cfg_.follower.controller.dt, map))
+    return true;
+  if (rest.segments.empty()) return false;
+  Result<Plan> back = RejoinPlan(s.pose, rest, rest.segments.front().direction, cfg_.follower.plan);
+  return back && CheckPath(*back, Area(v), cfg_.body, map).has_value();
+}
+
 AvoidanceBehaviour::Decision AvoidanceBehaviour::Hold(std::string note) {
   Decision d{Output::Stop, {}, {}};
   follower_.reset();
@@ -569,6 +623,15 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       plan_changed || fault_ || (new_map && now - last_check_ >= cfg_.check_period - 1e-9);
   fault_ = false;
   if (due) last_check_ = now;
+  // The guard: wherever the path goes, never drive the body into a map point.
+  if ((state_ == State::Watching || state_ == State::Avoiding) &&
+      std::abs(s.speed) >= kStandstill) {
+    if (auto g = GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
+                          cfg_.follower.controller.dt, map_.Points())) {
+      return stall(Hold(fmt::format(
+          "obstacle {:.2f} m ahead on the way the robot is driving (off its path); stopping", *g)));
+    }
+  }
   const double v = std::max(std::abs(s.speed), set_speed);
   switch (state_) {
     case State::Watching: {
@@ -613,13 +676,15 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       if (due) {
         const Plan here = RestFromRobot(rest, s.pose);
         auto hit = CheckPath(here, Area(v), cfg_.body, map_.Points());
-        if (!hit) {
+        if (!hit && !ResumeBlocked(s, rest, v)) {
           state_ = State::Waiting;
           free_since_ = now;
           d.note =
               fmt::format("the way is free; the movement goes on after a {:.1f} s security wait",
                           cfg_.security_wait);
-        } else if (cfg_.drive_around && std::abs(s.speed) < kStandstill) {
+        } else if (cfg_.drive_around && std::abs(s.speed) < kStandstill &&
+                   !GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
+                             cfg_.follower.controller.dt, map_.Points())) {
           Decision det = StartDetour(s, here, *hit, set_speed);
           if (det.out == Output::Drive) return det;
         }
@@ -627,7 +692,8 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       return stall(d);
     }
     case State::Waiting: {
-      if (due && CheckPath(RestFromRobot(rest, s.pose), Area(v), cfg_.body, map_.Points())) {
+      if (due && (CheckPath(RestFromRobot(rest, s.pose), Area(v), cfg_.body, map_.Points()) ||
+                  ResumeBlocked(s, rest, v))) {
         state_ = State::Holding;
         return stall({Output::Stop, {}, "the way is blocked again; waiting"});
       }

@@ -91,14 +91,30 @@ struct BodyExtent {
 
 // The environmental map of seed 4.5.7: (x, y) points in the dead-reckoning
 // frame.
+// How far (m) before an old point a new beam may end and still count as
+// seeing it again (scanner noise, the beams' spacing on an oblique wall).
+inline constexpr double kRaySlack = 0.1;
 class ObstacleMap {
  public:
   // A new scan: its echoes (dead-reckoning frame), the scanner's pose when
-  // it was taken and its range. Old points inside the new scan's field of
-  // view (ahead of the scanner, within its range) are replaced by it; old
-  // points farther than kMapKeep from `robot` are dropped.
+  // it was taken and its range; `ranges`, when given, are the scan's beams
+  // from −90° to +90° of the scanner's heading, evenly spaced (a beam with
+  // no echo reads at least `range`). An old point inside the new scan's
+  // field of view (±90° of the scanner's heading, the edge beams included,
+  // within its range) is forgotten when the beam towards it ends within
+  // kRaySlack of it or beyond it — the scan saw it again (its new echo
+  // replaces it) or saw through where it was (it has moved on: a walking
+  // person); it is kept while a nearer echo hides it (unknown is not
+  // free). Without `ranges` every beam counts as seeing through. Old points
+  // farther than kMapKeep from `robot` are dropped.
   void Update(std::span<const Point2> echoes, const Pose2& scanner, double range,
-              const Pose2& robot);
+              const Pose2& robot, std::span<const double> ranges = {});
+  // Forgets the points inside the robot's own footprint at `robot` (`body`
+  // along the heading, `half_width` either side: the runtime gives the
+  // guard's, width + kGuardMargin): no obstacle stands where the robot is. Behind the scanner no
+  // beam can clear them, so echoes of a person who brushed past the robot held it until
+  // stall_timeout (the soak).
+  void ForgetUnder(const Pose2& robot, const BodyExtent& body, double half_width);
   void Clear() { points_.clear(); }
   const std::vector<Point2>& Points() const { return points_; }
 
@@ -156,9 +172,12 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest, const Pat
                                  std::span<const Point2> map, const DetourConfig& cfg);
 
 // Back to the movement's path from `robot`: a Bezier to the nearest point
-// ahead on `rest` that can be reached within the curvature limit, then the
-// rest of the path from there; the rest itself when the robot is on it; a
-// reverse-and-turn to the goal as the last resort.
+// ahead on `rest` that can be reached within kRejoinCurvatureFraction of the
+// curvature limit (else within the limit), then the rest of the path from
+// there; the rest itself when the robot is on it; a reverse-and-turn to the
+// goal as the last resort. The gentler rejoin is one the controller can
+// follow: at the limit, MoRo overshot the path by 0.23 m and 38°.
+inline constexpr double kRejoinCurvatureFraction = 0.5;
 Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest, int speed_sign,
                         const PlanLimits& lim);
 
@@ -184,6 +203,21 @@ inline constexpr double kTurnExit = 1.5;
 SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
                       const BodyExtent& body, double half_width, double look_ahead,
                       const PlanLimits& lim);
+
+// The guard on the robot's own way (every control period, not only when a
+// new scan is there): the footprint (its width + kGuardMargin either side)
+// swept along the arc the robot is driving now — its measured pose and
+// curvature — for the distance it needs to stop at max_accel, one control
+// period and kGuardReach more. A map point there is a collision the path
+// check cannot see, because the robot is off its path (a rejoin's overshoot
+// swung MoRo's front corner into a box beside the line: soak seed 49; a door
+// entered with a few centimetres to spare). It is a controlled stop.
+inline constexpr double kGuardMargin = 0.01;  // m either side of the body
+inline constexpr double kGuardReach = 0.05;   // m beyond the stopping distance
+// The first map point in the swept footprint: its distance along the arc
+// from the robot, or nullopt.
+std::optional<double> GuardHit(const VehicleState& s, const BodyExtent& body, double robot_width,
+                               double max_accel, double period, std::span<const Point2> map);
 
 // What the behaviour's caller tells it about the scanner this period.
 enum class ScanState : uint8_t { Ok, Missing, Stale, NonFinite };
@@ -234,6 +268,7 @@ class AvoidanceBehaviour {
 
  private:
   Decision Hold(std::string note);
+  bool ResumeBlocked(const VehicleState& s, const Plan& rest, double v) const;
   Decision StartDetour(const VehicleState& s, const Plan& rest, const PathHit& hit,
                        double set_speed);
   CheckArea Area(double speed) const;

@@ -55,7 +55,10 @@ Plan PathFollower::Rest() const {
 // movement only with the saturation fix, so the fix can be compared.
 bool PathFollower::Presteering(const VehicleState& s, const RefPath& path) {
   if (v_mag_ > 0 || (seg_ == 0 && !cfg_.saturation_fix)) return false;
-  const double c_ref = PointAt(path, progress_.s).curvature;
+  // Within the robot's maximum: a path's start may be sharper (a recorded
+  // path's last short piece, followed backwards), and the HAL refuses more.
+  const double cmax = cfg_.controller.max_curvature;
+  const double c_ref = std::clamp(PointAt(path, progress_.s).curvature, -cmax, cmax);
   const double step = cfg_.controller.curinc * cfg_.controller.dt;
   const double limit = std::abs(c_ref) / std::max(cfg_.controller.curinc, 1e-6) + 1.0;
   if (std::abs(s.curvature - c_ref) <= step || presteer_time_ >= limit) return false;

@@ -56,9 +56,13 @@ motion::Pose2 DoorGoal(const RuntimeEnv& env, const motion::Pose2& centre) {
   return {centre.x + d * std::cos(centre.h), centre.y + d * std::sin(centre.h), centre.h};
 }
 
-// The nearest door not reported before on `side` (0: either), within reach.
+// The nearest door on `side` (0: either) within reach, skipping those in
+// `reported` (a `forever` search's doors so far, within the model's pose
+// tolerance). Only the search itself remembers its doors: a new
+// sensor(scanner,door) finds a door another one found before (Figure 20's
+// second MyDoor, its return to the lab door).
 std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan, int side,
-                                     bool fresh) {
+                                     const std::vector<motion::Pose2>* reported) {
   const ObjectSpec* door = env.Model().FindObject("door");
   const double lo = ParamOr(door, 0, 0.8) - kDoorWidthSlack,
                hi = ParamOr(door, 1, 1.2) + kDoorWidthSlack;
@@ -67,7 +71,11 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
   std::optional<DoorSighting> best;
   for (const DoorSighting& d : FindDoors(scan, {r.x, r.y, r.h}, lo, hi)) {
     if ((side != 0 && d.side != side) || d.distance > kDoorSearchRange) continue;
-    if (fresh && env.DoorReported(d.pose)) continue;
+    if (reported != nullptr &&
+        std::any_of(reported->begin(), reported->end(), [&](const motion::Pose2& p) {
+          return motion::Distance(p, d.pose) < env.Model().pose_tolerance;
+        }))
+      continue;
     if (!best || d.distance < best->distance) best = d;
   }
   return best;
@@ -156,9 +164,9 @@ class SensorCmd : public Poller {
       // One look per new scan (other commands read the same scans).
       if (scan.reading->seq == last_seq_) return CommandStatus::Running;
       last_seq_ = scan.reading->seq;
-      auto door = NextDoor(env, scan.value(), s, true);
+      auto door = NextDoor(env, scan.value(), s, &reported_);
       if (!door) return CommandStatus::Running;
-      env.ReportDoor(door->pose);
+      reported_.push_back(door->pose);
       const motion::Pose2 goal = DoorGoal(env, door->pose);
       ctx.SetPose({goal.x, goal.y, goal.h});
       ctx.SetValue(door->width);
@@ -180,6 +188,7 @@ class SensorCmd : public Poller {
   }
 
   uint64_t last_seq_ = UINT64_MAX;
+  std::vector<motion::Pose2> reported_;  // the doors this search found
 };
 
 // findtarget(sensor, object): a door by the scanner's gaps; an object of
@@ -213,7 +222,7 @@ class FindTargetCmd : public Poller {
       auto scan = env.Hal().ReadScan();
       if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
       if (scan.ok()) {
-        if (auto d = NextDoor(env, scan.value(), 0, false)) {
+        if (auto d = NextDoor(env, scan.value(), 0, nullptr)) {
           found = DoorGoal(env, d->pose);
           ctx.SetValue(d->width);
           ctx.SetDist(d->distance);

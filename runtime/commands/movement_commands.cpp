@@ -162,10 +162,10 @@ class SideTurn : public PlannedMovement {
   // and note_ set when the way ahead is blocked before any room.
   std::optional<Plan> TryTurn(const Pose2& pose, const hal::LaserScan& scan, RuntimeEnv& env) {
     const RobotModel& m = env.Model();
-    const motion::Pose2 origin{scan.origin.x, scan.origin.y, scan.origin.h};
-    motion::BodyExtent body;
-    body.front = std::clamp(motion::ToFrame(pose, origin).x + 0.05, 0.0, m.robot_length);
-    body.rear = m.robot_length - body.front;
+    // The body from the model (hal/body.h), not from where the scanner is:
+    // a linked turn plans from the running movement's goal, not from the
+    // robot, and the scanner's offset from that pose says nothing of the body.
+    const motion::BodyExtent body = env.Body();
     const auto pts = ScanPointsInFrame(scan, {0, 0, 0});
     const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
     const motion::SideTurn t =

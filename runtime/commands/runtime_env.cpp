@@ -13,10 +13,6 @@
 
 namespace ilmr::runtime {
 
-// The body ends this far ahead of the scanner (m; the simulator mounts it
-// 5 cm inside the front).
-constexpr double kScannerToFront = 0.05;
-
 std::string RefusalNote(DiagId id, const std::string& message) {
   return fmt::format("{} [{}]", message, Info(id).name);
 }
@@ -153,6 +149,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
   cfg.max_curvature = model_.max_curvature;
   cfg.stall_timeout = model_.stall_timeout;
   cfg.drive_around = obsavoid_ == ObsAvoidMode::On;
+  cfg.body = Body();
 
   // The laser map: every new scan enters it. No usable scan is never "no
   // obstacle" (fail closed).
@@ -178,12 +175,11 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
         map_seq_ = scan.reading->seq;
         const hal::LaserScan& ls = scan.value();
         const motion::Pose2 origin{ls.origin.x, ls.origin.y, ls.origin.h};
-        // The scanner sits at the front: the body reaches a little beyond it.
-        const double front = motion::ToFrame(s.pose, origin).x + kScannerToFront;
-        cfg.body.front = std::clamp(front, 0.0, model_.robot_length);
-        cfg.body.rear = model_.robot_length - cfg.body.front;
         const auto echoes = ScanPointsInFrame(ls, {0, 0, 0});
-        avoidance_.Map().Update(echoes, origin, std::min(ls.max_range, motion::kMapRange), s.pose);
+        avoidance_.Map().Update(echoes, origin, std::min(ls.max_range, motion::kMapRange), s.pose,
+                                ls.ranges);
+        avoidance_.Map().ForgetUnder(s.pose, cfg.body,
+                                     model_.robot_width / 2 + motion::kGuardMargin);
         new_map = true;
       }
       break;
@@ -275,6 +271,13 @@ std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, Sens
 
 double RuntimeEnv::FrontOffset() const {
   return hal::FrontOffset(model_);
+}
+
+motion::BodyExtent RuntimeEnv::Body() const {
+  motion::BodyExtent b;
+  b.front = std::clamp(FrontOffset(), 0.0, model_.robot_length);
+  b.rear = model_.robot_length - b.front;
+  return b;
 }
 
 std::optional<motion::Point2> RuntimeEnv::Front() const {
@@ -369,9 +372,16 @@ std::optional<double> RuntimeEnv::CloseRecording() {
   if (!recording_) return std::nullopt;
   auto& pts = recording_->points;
   if (last_odo_) {
+    // The path ends where the robot stands. A last piece much shorter than
+    // pos_interval would be a sharp kink for followpath (its direction is
+    // the odometry's noise): the last point moves there instead.
     const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
-    if (pts.empty() || motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > 0.05)
+    const double gap = pts.empty() ? 0 : motion::Distance(pts.back().x, pts.back().y, p.x, p.y);
+    if (pts.size() >= 2 && gap < model_.pos_interval / 2) {
+      pts.back() = p;
+    } else if (pts.empty() || gap > 0.05) {
       pts.push_back(p);
+    }
   }
   double len = 0;
   for (size_t i = 1; i < pts.size(); ++i)
@@ -393,12 +403,6 @@ const std::vector<motion::Point2>* RuntimeEnv::FindPath(const std::string& name)
 const motion::Pose2* RuntimeEnv::FindPosition(const std::string& name) const {
   auto it = positions_.find(name);
   return it == positions_.end() ? nullptr : &it->second;
-}
-
-bool RuntimeEnv::DoorReported(const motion::Pose2& door) const {
-  return std::any_of(doors_.begin(), doors_.end(), [&](const motion::Pose2& d) {
-    return motion::Distance(d, door) < model_.pose_tolerance;
-  });
 }
 
 }  // namespace ilmr::runtime

@@ -143,6 +143,9 @@ class RuntimeEnv : public CommandEnv {
                                         SensorFault* fault, std::string* why);
   // The front of the body ahead of the reference point (hal/body.h).
   double FrontOffset() const;
+  // The body along the heading from the reference point (hal/body.h): what
+  // obstacle avoidance and turn(left|right) sweep along a path.
+  motion::BodyExtent Body() const;
   // The robot's front centre now (dead-reckoning frame), or nullopt before
   // the first odometry.
   std::optional<motion::Point2> Front() const;
@@ -157,10 +160,6 @@ class RuntimeEnv : public CommandEnv {
   const std::vector<motion::Point2>* FindPath(const std::string& name) const;
   void SavePosition(const std::string& name, const motion::Pose2& p) { positions_[name] = p; }
   const motion::Pose2* FindPosition(const std::string& name) const;
-
-  // Doors reported by sensor(scanner,door…): a door is reported once.
-  bool DoorReported(const motion::Pose2& door) const;
-  void ReportDoor(const motion::Pose2& door) { doors_.push_back(door); }
 
   // locate(x, y, h): the pose holds from now until odometry published after
   // it (a movement started in the same tick plans from it).
@@ -223,7 +222,6 @@ class RuntimeEnv : public CommandEnv {
   std::optional<OpenRecording> recording_;
   std::map<std::string, std::vector<motion::Point2>> paths_;
   std::map<std::string, motion::Pose2> positions_;
-  std::vector<motion::Pose2> doors_;
   std::optional<hal::Odometry> last_odo_;
   std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
   std::vector<motion::Plan> plans_;

@@ -106,17 +106,34 @@ TEST(Action, BatterySensorReadsTheVoltage) {
 }
 
 TEST(Action, FindsTheDoorsOnTheLeftOfTheOfficeCorridor) {
+  // One search with `forever` reports each door once: after clear(d) the
+  // next door on the left.
   Rig rig(
-      "speed(0.5)\ngoahead(16)\nd1 = sensor(scanner,door,left)\nwait(d1)\n"
-      "d2 = sensor(scanner,door,left)\nwait(d2)\n",
+      "speed(0.5)\ngoahead(16)\nd = sensor(scanner,door,left,forever)\nwait(d)\n"
+      "x1 = d.x\nclear(d)\nwait(d)\nif(d.x > x1 + 3)\nbreak(d)\nendif\n",
       "moro", "office");
-  ASSERT_TRUE(rig.Run(60));
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
   // left1 is 4.0–4.9 on y = 1, left2 10–11: written as poses in the opening.
-  EXPECT_NEAR(rig.Var("d1").Get(Field::X), 4.45, 0.15);
-  EXPECT_NEAR(rig.Var("d2").Get(Field::X), 10.5, 0.15);
-  EXPECT_GT(rig.Var("d1").Get(Field::Y), 1.0);
-  EXPECT_GE(rig.Var("d1").Get(Field::Value), 0.7);
-  EXPECT_LE(rig.Var("d1").Get(Field::Value), 1.3);
+  EXPECT_NEAR(rig.Var("x1").Get(Field::Value), 4.45, 0.15);
+  EXPECT_EQ(rig.Ok("d"), Outcome::Broken);
+  EXPECT_NEAR(rig.Var("d").Get(Field::X), 10.5, 0.15);
+  EXPECT_GT(rig.Var("d").Get(Field::Y), 1.0);
+  EXPECT_GE(rig.Var("d").Get(Field::Value), 0.7);
+  EXPECT_LE(rig.Var("d").Get(Field::Value), 1.3);
+}
+
+TEST(Action, ANewDoorSearchFindsADoorAnEarlierSearchFound) {
+  // Figure 20: every iteration's MyDoor=sensor(scanner,door) finds the lab
+  // door again; only a `forever` search skips the doors it reported.
+  Rig rig(
+      "a = sensor(scanner,door)\nwait(a)\nb = sensor(scanner,door)\nwait(b)\n"
+      "if(a == b)\nc = sensor(battery)\nwait(c)\nendif\n",
+      "moro", "office");
+  ASSERT_TRUE(rig.Run(10)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("b"), Outcome::Done);
+  EXPECT_NEAR(rig.Var("a").Get(Field::X), rig.Var("b").Get(Field::X), 0.05);
+  EXPECT_NEAR(rig.Var("a").Get(Field::Y), rig.Var("b").Get(Field::Y), 0.05);
+  EXPECT_EQ(rig.Ok("c"), Outcome::Done);  // a == b fired
 }
 
 TEST(ScanFeatures, AGapOfADoorsWidthIsADoor) {

@@ -75,6 +75,50 @@ TEST(Map, KeepsPointsBesideAndBehindAndDropsFarOnes) {
   EXPECT_TRUE(map.Points().empty());
 }
 
+// The scan's beams from −90° to +90°, all reaching `far`, except those
+// given.
+std::vector<double> Beams(double far, std::initializer_list<std::pair<int, double>> echoes = {}) {
+  std::vector<double> r(361, far);
+  for (auto [i, range] : echoes) r[static_cast<size_t>(i)] = range;
+  return r;
+}
+
+TEST(Map, ForgetsAnEchoTheNewScanSeesThroughAndKeepsOneItCannotSee) {
+  // A walking person's echo 1 m to the left (beam 360, +90°) and one 2 m
+  // ahead (beam 180): the person walks on, the beams now reach the wall
+  // behind. Before, the edge beam's echo lay on the scanner's line and was
+  // kept for ever; the robot stood held until stall_timeout (the soak).
+  ObstacleMap map;
+  std::vector<Point2> person{{0, 1}, {2, 0}};
+  map.Update(person, {0, 0, 0}, 8, {0, 0, 0}, Beams(8, {{360, 1}, {180, 2}}));
+  ASSERT_EQ(map.Points().size(), 2u);
+  map.Update({}, {0, 0, 0}, 8, {0, 0, 0}, Beams(8));
+  EXPECT_TRUE(map.Points().empty());
+  // A point hidden behind a nearer echo is unknown, not free: it stays.
+  map.Update(person, {0, 0, 0}, 8, {0, 0, 0}, Beams(8, {{360, 1}, {180, 2}}));
+  map.Update({}, {0, 0, 0}, 8, {0, 0, 0}, Beams(8, {{180, 1.2}}));
+  ASSERT_EQ(map.Points().size(), 1u);
+  EXPECT_DOUBLE_EQ(map.Points()[0].x, 2);
+  // Seen again where it was (within kRaySlack): replaced by the new echo.
+  const std::vector<Point2> again{{1.97, 0}};
+  map.Update(again, {0, 0, 0}, 8, {0, 0, 0}, Beams(8, {{180, 1.97}}));
+  ASSERT_EQ(map.Points().size(), 1u);
+  EXPECT_DOUBLE_EQ(map.Points()[0].x, 1.97);
+}
+
+TEST(Map, ForgetsWhatLiesUnderTheRobotsOwnFootprint) {
+  // A person walked into the robot's side and on: its echoes behind the
+  // scanner, inside the body, no beam can clear; nothing stands where the
+  // robot is. Beside the body they stay.
+  ObstacleMap map;
+  std::vector<Point2> pts{{0.5, 0.2}, {-0.1, -0.25}, {0.5, 0.45}};
+  map.Update(pts, {0, 0, 0}, 0.1, {0, 0, 0});
+  ASSERT_EQ(map.Points().size(), 3u);
+  map.ForgetUnder({0, 0, 0}, BodyExtent{0.96, 0.24}, 0.3);
+  ASSERT_EQ(map.Points().size(), 1u);
+  EXPECT_DOUBLE_EQ(map.Points()[0].y, 0.45);
+}
+
 TEST(Detour, GoesRoundABoxOnTheFreeSideAndComesBackPastIt) {
   // A 0.5 m box at 3 m on a straight; MoRo-like body.
   std::vector<Point2> box;
@@ -128,6 +172,14 @@ TEST(Rejoin, FromBesideThePathBackOntoIt) {
   EXPECT_NEAR(on->Length(), 8, 0.06);
 }
 
+TEST(Rejoin, GentleEnoughForTheControllerToFollow) {
+  // 0.25 m beside the path heading 20° away from it: the rejoin stays within
+  // half the maximum curvature (at the maximum MoRo overshot by 0.23 m).
+  auto p = RejoinPlan({3, 0.25, 0.35}, Straight(10), 1, Lim());
+  ASSERT_TRUE(static_cast<bool>(p)) << p.error();
+  EXPECT_LE(p->segments.front().MaxAbsCurvature(), kRejoinCurvatureFraction * 1.333 + 1e-6);
+}
+
 AvoidanceBehaviour Behaviour(bool around, double stall = 30) {
   AvoidanceBehaviour b;
   AvoidanceBehaviour::Config c;
@@ -173,6 +225,33 @@ TEST(Behaviour, StopModeHoldsThenHandsBackAfterTheSecurityWait) {
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
   d = b.Step(1.31, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, false, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::HandBack);
+}
+
+TEST(Guard, StopsARobotOffItsPathBeforeItsBodyReachesAPoint) {
+  // The path runs straight along y = 0 and is free; the robot, 0.2 m left
+  // of it and heading 30° further left, drives at a box corner that lies
+  // outside the path's band but in its own way (soak seed 49).
+  AvoidanceBehaviour b = Behaviour(true);
+  const Plan rest = Straight(10);
+  const Pose2 robot{2, 0.2, 0.52};
+  const BodyExtent body;  // MoRo: 0.96 ahead, 0.24 behind
+  const Point2 ahead{robot.x + 1.0 * std::cos(robot.h), robot.y + 1.0 * std::sin(robot.h)};
+  std::vector<Point2> corner{ahead};
+  b.Map().Update(corner, {0, 0, 0}, 0.5, robot);  // beyond this scan's range: kept
+  ASSERT_EQ(b.Map().Points().size(), 1u);
+  const Plan from_here = *PlanGoahead({2, 0, 0}, 8, 1, Lim());
+  EXPECT_FALSE(CheckPath(from_here, CheckAreaFor(1.333, 0.3, 0.6), body, b.Map().Points()));
+  auto d = b.Step(0, {robot, 0.3, 0}, rest, true, ScanState::Ok, false, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  EXPECT_NE(d.note.find("off its path"), std::string::npos) << d.note;
+  // Standing there, it does not drive on while the point is in its way.
+  for (double t = 0.1; t < 3; t += 0.1) {
+    d = b.Step(t, {robot, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
+    EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop) << t;
+  }
+  // Far from the point the guard is silent.
+  EXPECT_FALSE(GuardHit({{0, 0.2, 0.52}, 0.3, 0}, body, 0.6, 0.5, 0.1, b.Map().Points()));
+  EXPECT_TRUE(GuardHit({robot, 0.3, 0}, body, 0.6, 0.5, 0.1, b.Map().Points()));
 }
 
 }  // namespace

@@ -211,6 +211,23 @@ TEST(Turn, Figure20ReverseTurnIsDrivenBackwards) {
   EXPECT_LT(r.max_deviation, 0.05);
 }
 
+TEST(Presteer, NeverBeyondTheMaximumCurvature) {
+  // A path that starts sharper than the robot can steer (a recorded path's
+  // short last piece, followed backwards): pre-steer asks for the maximum,
+  // not for what the HAL would refuse.
+  const VehicleParams moro;
+  Plan plan;
+  AppendSegment(plan, ArcPath({0, 0, 0}, 3.0, 0.2, 1));
+  AppendSegment(plan, ArcPath(plan.segments.back().End(), 0, 2.0, 1));
+  auto cfg = ConfigFor(moro);
+  cfg.saturation_fix = true;
+  PathFollower f(plan, cfg);
+  f.SetSpeed(0.3);
+  const MotionCommand first = f.Tick({{0, 0, 0}, 0, 0});
+  EXPECT_LE(std::abs(first.curvature), cfg.controller.max_curvature + 1e-9);
+  EXPECT_GT(std::abs(first.curvature), 0.0);
+}
+
 TEST(AdvanceStop, StopsShort) {
   const VehicleParams moro;
   Unicycle car{moro, {}};
