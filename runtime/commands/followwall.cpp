@@ -16,6 +16,7 @@
 #include <map>
 #include <optional>
 
+#include "hal/body.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/movement.h"
@@ -83,26 +84,6 @@ std::optional<WallLine> MiddleLine(const std::vector<motion::Point2>& pts, doubl
   w.offset = (sy - w.slope * sx) / n;
   w.points = n;
   return w;
-}
-
-// How far ahead of the reference point (m) the body's front edge is: the
-// model's `footprint_offset` plus half the length, else the simulator's
-// default offset for the vehicle kind (simulator/vehicle.cpp) — the rear
-// axle a fifth of the length from the rear, the articulated front axle a
-// quarter of the length ahead of the joint, the diffdrive axle centred.
-double FrontAhead(const RobotModel& m) {
-  double offset = 0;
-  if (auto it = m.parameters.find("footprint_offset");
-      it != m.parameters.end() && std::isfinite(it->second)) {
-    offset = it->second;
-  } else if (m.vehicle == VehicleKind::FrontSteered) {
-    offset = 0.3 * m.robot_length;
-  } else if (m.vehicle == VehicleKind::Articulated) {
-    auto a = m.parameters.find("articulation");
-    offset =
-        -(a != m.parameters.end() && std::isfinite(a->second) ? a->second : 0.25 * m.robot_length);
-  }
-  return offset + m.robot_length / 2;
 }
 
 class FollowWall : public PlannedMovement {
@@ -227,7 +208,7 @@ class FollowWall : public PlannedMovement {
   // wall's line (fitted in the frame of `start`); true without a wall.
   bool ClearsWall(const Plan& plan, const Pose2& start, RuntimeEnv& env) const {
     if (!wall_) return true;
-    const double front = FrontAhead(env.Model());
+    const double front = hal::FrontOffset(env.Model());
     const double half_width = env.Model().robot_width / 2;
     const double norm = std::sqrt(1 + wall_->slope * wall_->slope);
     for (const auto& seg : plan.segments) {
