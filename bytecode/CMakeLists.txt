@@ -1,7 +1,17 @@
-# bytecode/: the instruction set (opcodes.def, program.h), the lowering from
-# the checked AST (lower), program images (image), the verifier (verify), the
-# disassembler (disasm) and the compile-a-file convenience the CLI calls.
-# Depends on frontend/ (checked AST) and hal/robot_model; knows no vm.
+# bytecode/: the instruction set (opcodes.def, opcodes.h, program.h), the
+# lowering from the checked AST (lower), program images (image), the verifier
+# (verify), the disassembler (disasm) and the compile-a-file convenience the
+# CLI calls.
+#
+# ilmr_isa is the instruction set alone: the opcode table, the Program
+# structs and their small helpers (program.cpp). The VM links only this
+# (it runs Programs; it knows no frontend). ilmr_bytecode adds everything
+# that reads text or the checked AST: it depends on frontend/ and
+# hal/robot_model.
+add_library(ilmr_isa STATIC program.cpp)
+target_link_libraries(ilmr_isa PUBLIC ilmr_lang)
+
 file(GLOB ILMR_BYTECODE_SOURCES CONFIGURE_DEPENDS *.cpp)
+list(REMOVE_ITEM ILMR_BYTECODE_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/program.cpp")
 add_library(ilmr_bytecode STATIC ${ILMR_BYTECODE_SOURCES})
-target_link_libraries(ilmr_bytecode PUBLIC ilmr_frontend)
+target_link_libraries(ilmr_bytecode PUBLIC ilmr_isa ilmr_frontend)

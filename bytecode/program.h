@@ -10,15 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "bytecode/opcodes.h"
 #include "grammar/command_catalog.h"
 
 namespace ilmr {
-
-enum class OpCode : uint8_t {
-#define OP(name, operands, effect, meaning) name,
-#include "bytecode/opcodes.def"
-  kCount
-};
 
 // Variable fields (seed Table 8, plus ok): LoadV's field operand.
 enum class Field : uint8_t { Status, X, Y, H, Value, Dist, Ok, kCount };
@@ -121,28 +116,10 @@ struct Program {
   bool operator==(const Program&) const = default;
 };
 
-struct OpInfo {
-  const char* name;
-  const char* operands;  // one letter per operand word
-  const char* effect;
-  const char* meaning;
-};
-const OpInfo& Info(OpCode op);
 // The position of the statement the code at `pc` belongs to (the line
 // table's last entry at or before pc), or `fallback` when there is none.
 SourcePos PosAt(const Program& p, uint32_t pc, SourcePos fallback);
 // "main", "plain", "if", "while", "skill": for the disassembler and messages.
 const char* BlockKindName(BlockKind k);
-// Number of code words of an instruction (1 + operands).
-uint32_t InstrWords(OpCode op);
-// The opcode of a code word, or nullopt when the word is no opcode.
-std::optional<OpCode> DecodeOp(uint32_t word);
-// Values an instruction pops and pushes (CallSkill pops its count operand:
-// `pops` is then -1). The verifier's abstract interpretation reads this.
-struct StackEffect {
-  int pops;
-  int pushes;
-};
-StackEffect Effect(OpCode op);
 
 }  // namespace ilmr

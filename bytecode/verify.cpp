@@ -479,8 +479,9 @@ std::optional<std::string> Verifier::CheckStack(const Region& r) const {
     work.pop_back();
     const OpCode op = *DecodeOp(p_.code[pc]);
     const int d = depth[pc - r.begin];
-    StackEffect eff = Effect(op);
-    const int pops = eff.pops < 0 ? static_cast<int>(p_.code[pc + 2]) : eff.pops;
+    const StackEffect eff = Effect(op);
+    const int pops =
+        eff.pops == kPopsN ? static_cast<int>(p_.code[pc + 1 + OperandIndex(op, 'N')]) : eff.pops;
     if (pops > d) {
       return fmt::format("{}: `{}` needs {} values on the stack, has {}", Where(r, pc),
                          Info(op).name, pops, d);

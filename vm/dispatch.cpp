@@ -15,21 +15,13 @@
 namespace ilmr {
 namespace {
 
-// Words per instruction, expanded from the opcode table.
-constexpr uint32_t OperandCount(const char* s) {
-  uint32_t n = 0;
-  while (s[n] != '\0') ++n;
-  return n;
-}
-constexpr uint32_t kWords[] = {
-#define OP(name, operands, effect, meaning) 1 + OperandCount(operands),
-#include "bytecode/opcodes.def"
-};
-constexpr const char* kOpNames[] = {
-#define OP(name, operands, effect, meaning) #name,
-#include "bytecode/opcodes.def"
-};
 constexpr uint32_t kOpCount = static_cast<uint32_t>(OpCode::kCount);
+// Opcodes that share a case below step by the first one's width.
+static_assert(kWidth<OpCode::EqVar> == kWidth<OpCode::NeVar>);
+static_assert(kWidth<OpCode::Jmp> == kWidth<OpCode::JmpF>);
+static_assert(kWidth<OpCode::Reset> == kWidth<OpCode::Clear>);
+static_assert(kWidth<OpCode::Start> == kWidth<OpCode::StartWait>);
+static_assert(kWidth<OpCode::Stop> == kWidth<OpCode::Cont>);
 
 // Ticks a wait(seconds) holds the cursor: whole ticks, rounded up, so the
 // same program gives the same trace at every tick rate that divides it.
@@ -104,18 +96,18 @@ ExecStatus Vm::Dispatch(Fiber& f) {
     }                                                                 \
     stack[sp++] = (v);                                                \
   } while (0)
-#define BINARY(expr)          \
-  do {                        \
-    NEED(2);                  \
-    double b = stack[--sp];   \
-    double a = stack[sp - 1]; \
-    stack[sp - 1] = (expr);   \
-    pc += 1;                  \
+#define BINARY(name, expr)      \
+  do {                          \
+    NEED(2);                    \
+    double b = stack[--sp];     \
+    double a = stack[sp - 1];   \
+    stack[sp - 1] = (expr);     \
+    pc += kWidth<OpCode::name>; \
   } while (0)
 #define CHECK_VAR(v) \
   if (UNPROVEN((v) >= nvars)) FAIL("variable index {} out of range at code {}", (v), pc)
 #define FIBER_ONLY() \
-  if (UNPROVEN(expr_mode)) FAIL("`{}` inside an argument expression", kOpNames[raw])
+  if (UNPROVEN(expr_mode)) FAIL("`{}` inside an argument expression", Info(op).name)
 #define CALLED_OUT()                                                                               \
   do {                                                                                             \
     vars = vars_.data();                                                                           \
@@ -127,7 +119,8 @@ ExecStatus Vm::Dispatch(Fiber& f) {
     if (UNPROVEN(pc >= code_size)) FAIL("code offset {} is outside the program", pc);
     const uint32_t raw = code[pc];
     if (UNPROVEN(raw >= kOpCount)) FAIL("unknown opcode {} at code {}", raw, pc);
-    if (UNPROVEN(pc + kWords[raw] > code_size)) FAIL("truncated instruction at code {}", pc);
+    if (UNPROVEN(pc + kOpTable[raw].width > code_size))
+      FAIL("truncated instruction at code {}", pc);
     const auto op = static_cast<OpCode>(raw);
     ++used;
     switch (op) {
@@ -135,14 +128,14 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::PushK:
         if (UNPROVEN(A(0) >= nconst)) FAIL("constant index {} out of range", A(0));
         PUSH(konst[A(0)]);
-        pc += 2;
+        pc += kWidth<OpCode::PushK>;
         break;
       case OpCode::LoadV:
         CHECK_VAR(A(0));
         if (UNPROVEN(A(1) >= static_cast<uint32_t>(Field::kCount)))
           FAIL("field index {} out of range", A(1));
         PUSH(vars[A(0)].f[A(1)]);
-        pc += 3;
+        pc += kWidth<OpCode::LoadV>;
         break;
       case OpCode::StoreV: {
         CHECK_VAR(A(0));
@@ -155,55 +148,55 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           SAVE();
           SetVar(A(0), Field::Value, v.Get(Field::Value), StmtPos(f, pc), f.id);
         }
-        pc += 2;
+        pc += kWidth<OpCode::StoreV>;
         break;
       }
       case OpCode::LoadL:
         if (A(0) >= f.locals.size()) FAIL("parameter slot {} out of range", A(0));
         PUSH(f.locals[A(0)]);
-        pc += 2;
+        pc += kWidth<OpCode::LoadL>;
         break;
       case OpCode::Pop:
         NEED(1);
         --sp;
-        pc += 1;
+        pc += kWidth<OpCode::Pop>;
         break;
       case OpCode::Neg:
         NEED(1);
         stack[sp - 1] = -stack[sp - 1];
-        pc += 1;
+        pc += kWidth<OpCode::Neg>;
         break;
       case OpCode::Add:
-        BINARY(a + b);
+        BINARY(Add, a + b);
         break;
       case OpCode::Sub:
-        BINARY(a - b);
+        BINARY(Sub, a - b);
         break;
       case OpCode::Mul:
-        BINARY(a * b);
+        BINARY(Mul, a * b);
         break;
       case OpCode::Div:
         NEED(2);
         if (stack[sp - 1] == 0) FAIL("division by zero");
-        BINARY(a / b);
+        BINARY(Div, a / b);
         break;
       case OpCode::Lt:
-        BINARY(a < b ? 1.0 : 0.0);
+        BINARY(Lt, a < b ? 1.0 : 0.0);
         break;
       case OpCode::Le:
-        BINARY(a <= b ? 1.0 : 0.0);
+        BINARY(Le, a <= b ? 1.0 : 0.0);
         break;
       case OpCode::Gt:
-        BINARY(a > b ? 1.0 : 0.0);
+        BINARY(Gt, a > b ? 1.0 : 0.0);
         break;
       case OpCode::Ge:
-        BINARY(a >= b ? 1.0 : 0.0);
+        BINARY(Ge, a >= b ? 1.0 : 0.0);
         break;
       case OpCode::Eq:
-        BINARY(a == b ? 1.0 : 0.0);
+        BINARY(Eq, a == b ? 1.0 : 0.0);
         break;
       case OpCode::Ne:
-        BINARY(a != b ? 1.0 : 0.0);
+        BINARY(Ne, a != b ? 1.0 : 0.0);
         break;
       case OpCode::EqVar:
       case OpCode::NeVar: {
@@ -211,7 +204,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         CHECK_VAR(A(1));
         bool eq = VarsEqual(A(0), A(1));
         PUSH((op == OpCode::EqVar) == eq ? 1.0 : 0.0);
-        pc += 3;
+        pc += kWidth<OpCode::EqVar>;
         break;
       }
       case OpCode::Ret:
@@ -231,7 +224,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           jump = stack[--sp] == 0;
         }
         if (!jump) {
-          pc += 2;
+          pc += kWidth<OpCode::Jmp>;
           break;
         }
         if (target <= pc && used >= budget) {
@@ -250,7 +243,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           pc = A(0);
           YIELD(FiberState::Poll);
         }
-        pc += 2;
+        pc += kWidth<OpCode::PollF>;
         if (!f.guard_fired) {
           f.guard_fired = true;
           if (Tracing(EventKind::GuardFired)) Emit(FiberEvent(EventKind::GuardFired, f));
@@ -272,7 +265,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           if (UNPROVEN(block >= prog_->blocks.size())) FAIL("block index {} out of range", block);
           if (live_.size() >= limits::kMaxFibers)
             FAIL("more than {} blocks running at once", limits::kMaxFibers);
-          pc += 2;
+          pc += kWidth<OpCode::Fork>;
           SAVE();
           const uint32_t child = NewFiber(f.id, block, prog_->blocks[block].entry);
           // The blocks of a skill's top level run in place, like the call.
@@ -284,7 +277,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         break;
       case OpCode::Join:
         FIBER_ONLY();
-        pc += 1;
+        pc += kWidth<OpCode::Join>;
         if (f.pending != 0) YIELD(FiberState::Join);
         break;
       case OpCode::WaitTime: {
@@ -292,7 +285,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         NEED(1);
         double t = stack[--sp];
         if (!std::isfinite(t)) FAIL("`wait` with a non-finite time");
-        pc += 1;
+        pc += kWidth<OpCode::WaitTime>;
         uint64_t n = WaitTicks(t, config_.tick_hz);
         if (n > 0) {
           f.wake_tick = run_ticks_ + n;
@@ -303,20 +296,24 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::WaitVar:
         FIBER_ONLY();
         CHECK_VAR(A(0));
-        pc += 2;
-        if (!vars[code[pc - 1]].Status()) {
-          f.wait_var = code[pc - 1];
-          f.wait_pc = pc - 2;
-          YIELD(FiberState::WaitVar);
+        {
+          const uint32_t var = A(0);
+          const uint32_t at = pc;
+          pc += kWidth<OpCode::WaitVar>;
+          if (!vars[var].Status()) {
+            f.wait_var = var;
+            f.wait_pc = at;
+            YIELD(FiberState::WaitVar);
+          }
+          break;
         }
-        break;
       case OpCode::SetDone: {
         CHECK_VAR(A(0));
         SAVE();
         const SourcePos pos = StmtPos(f, pc);
         SetVar(A(0), Field::Status, 1, pos, f.id);
         SetVar(A(0), Field::Ok, static_cast<double>(Outcome::Done), pos, f.id);
-        pc += 2;
+        pc += kWidth<OpCode::SetDone>;
         break;
       }
       case OpCode::Reset:
@@ -331,7 +328,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           e.detail = "cleared";
           Emit(std::move(e));
         }
-        pc += 2;
+        pc += kWidth<OpCode::Reset>;
         break;
 
       // ---- commands ----
@@ -347,7 +344,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           f.budget_wait = true;
           YIELD(FiberState::Runnable);
         }
-        pc += 2;
+        pc += kWidth<OpCode::Start>;
         SAVE();
         const bool wait = op == OpCode::StartWait;
         StartSite(f, site, wait);
@@ -372,14 +369,14 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         NEED(nargs);
         if (f.skill_depth + 1 > static_cast<uint32_t>(limits::kMaxSkillDepth))
           FAIL("skill calls nested deeper than {}", limits::kMaxSkillDepth);
-        pc += 4;
+        pc += kWidth<OpCode::CallSkill>;
         sp -= nargs;
         SAVE();
         int32_t binding = bind < nvars ? static_cast<int32_t>(bind) : -1;
         if (binding >= 0) ClearVar(bind);
         uint32_t child = NewFiber(f.id, si.block, prog_->blocks[si.block].entry, binding);
         Fiber& c = *fibers_[child];
-        c.call_pos = StmtPos(f, pc - 4);
+        c.call_pos = StmtPos(f, pc - kWidth<OpCode::CallSkill>);
         c.locals.assign(stack + sp, stack + sp + nargs);
         c.skill_depth = f.skill_depth + 1;
         RunInPlace(child);
@@ -389,7 +386,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::Break:
         FIBER_ONLY();
         at_pc_ = pc;
-        pc += 1;
+        pc += kWidth<OpCode::Break>;
         SAVE();
         DoBreakAll(f.id);
         CALLED_OUT();
@@ -397,33 +394,36 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::BreakName:
         FIBER_ONLY();
         if (UNPROVEN(A(0) >= prog_->strings.size())) FAIL("string index {} out of range", A(0));
-        at_pc_ = pc;
-        pc += 2;
-        SAVE();
-        DoBreakName(f.id, prog_->strings[code[pc - 1]]);
-        CALLED_OUT();
-        break;
+        {
+          const uint32_t text = A(0);
+          at_pc_ = pc;
+          pc += kWidth<OpCode::BreakName>;
+          SAVE();
+          DoBreakName(f.id, prog_->strings[text]);
+          CALLED_OUT();
+          break;
+        }
       case OpCode::Stop:
       case OpCode::Cont:
         FIBER_ONLY();
-        pc += 1;
+        pc += kWidth<OpCode::Stop>;
         SAVE();
         if (op == OpCode::Stop) {
-          DoStop(StmtPos(f, pc - 1));
+          DoStop(StmtPos(f, pc - kWidth<OpCode::Stop>));
         } else {
-          DoCont(StmtPos(f, pc - 1));
+          DoCont(StmtPos(f, pc - kWidth<OpCode::Stop>));
         }
         CALLED_OUT();
         break;
       case OpCode::Priority:
         FIBER_ONLY();
         at_pc_ = pc;
-        pc += 1;
+        pc += kWidth<OpCode::Priority>;
         SAVE();
         DoPriority(f);
         CALLED_OUT();
         break;
-      default:
+      case OpCode::kCount:
         FAIL("unknown opcode {} at code {}", raw, pc);
     }
   }
