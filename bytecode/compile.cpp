@@ -25,7 +25,7 @@ std::optional<RobotModel> LoadModel(const CompileOptions& options, std::string_v
                                     SourceManager& sm, DiagnosticEngine& diags) {
   std::string robot = options.robot;
   if (robot.empty()) robot = LeadingDirective(task_text, "robot");
-  if (robot.empty()) robot = "moro";
+  if (robot.empty()) robot = kDefaultRobot;
   return LoadRobotModel(robot, sm, diags);
 }
 

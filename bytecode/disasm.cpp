@@ -12,10 +12,10 @@
 namespace ilmr {
 namespace {
 
-const char* FieldName(uint32_t f) {
-  static constexpr const char* kNames[] = {"status", "x", "y", "h", "value", "dist", "ok"};
-  static_assert(std::size(kNames) == size_t(Field::kCount));
-  return f < std::size(kNames) ? kNames[f] : "?";
+// The spelling of field code `f`, or "?" (a malformed program's operand).
+std::string_view FieldSpelling(uint32_t f) {
+  const FieldInfo* row = FieldRow(f);
+  return row ? row->name : "?";
 }
 
 std::string Quote(const std::string& s) {
@@ -72,7 +72,7 @@ std::string Disassembler::Arg(const CallSite& site, const SiteArg& a) const {
   }
   switch (a.kind) {
     case SiteArg::Kind::Const:
-      if (a.word != SiteArg::kNoWord) return fmt::format("{}{}({})", key, Str(a.word), a.number);
+      if (a.word != kNone) return fmt::format("{}{}({})", key, Str(a.word), a.number);
       return fmt::format("{}{}", key, a.number);
     case SiteArg::Kind::Expr:
       return fmt::format("{}<expr {}>", key, a.index);
@@ -83,8 +83,7 @@ std::string Disassembler::Arg(const CallSite& site, const SiteArg& a) const {
     case SiteArg::Kind::Word:
       return key + Quote(Str(a.index));
     case SiteArg::Kind::Device:
-      return fmt::format("{}device {}#{}", key, a.word == SiteArg::kNoWord ? "?" : Str(a.word),
-                         a.index);
+      return fmt::format("{}device {}#{}", key, a.word == kNone ? "?" : Str(a.word), a.index);
   }
   return key + "?";
 }
@@ -104,8 +103,8 @@ std::string Disassembler::Operand(OpCode op, char kind, uint32_t v, const uint32
     case 'K':
       return v < p_.constants.size() ? fmt::format("{}", p_.constants[v]) : fmt::format("?k{}", v);
     case 'V':
-      if (op == OpCode::CallSkill && v == Program::kNoVariable) return "-";
-      if (op == OpCode::LoadV) return fmt::format("{}.{}", Var(v), FieldName(words[1]));
+      if (op == OpCode::CallSkill && v == kNone) return "-";
+      if (op == OpCode::LoadV) return fmt::format("{}.{}", Var(v), FieldSpelling(words[1]));
       return Var(v);
     case 'F':
       return "";  // printed with its LoadV variable
@@ -148,7 +147,7 @@ void Disassembler::Tables() {
     std::string extra;
     if (b.binding >= 0) extra += " bind=" + Var(uint32_t(b.binding));
     if (b.priority) extra += " priority";
-    if (b.next != Program::kNoBlock) extra += fmt::format(" next=b{}", b.next);
+    if (b.next != kNone) extra += fmt::format(" next=b{}", b.next);
     out_ += fmt::format("  b{} {} {} {} entry={}{}\n", i, BlockKindName(b.kind),
                         Quote(Str(b.label)), Pos(b.pos), b.entry, extra);
   }

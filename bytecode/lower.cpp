@@ -13,24 +13,10 @@
 #include <string>
 #include <unordered_map>
 
+#include "grammar/ascii.h"
+
 namespace ilmr {
 namespace {
-
-std::string Lowercase(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::optional<Field> FieldByName(std::string_view name) {
-  static constexpr std::pair<std::string_view, Field> kFields[] = {
-      {"status", Field::Status}, {"x", Field::X},       {"y", Field::Y},  {"h", Field::H},
-      {"value", Field::Value},   {"dist", Field::Dist}, {"ok", Field::Ok}};
-  for (const auto& [n, f] : kFields) {
-    if (n == name) return f;
-  }
-  return std::nullopt;
-}
 
 OpCode BinaryOp(BinOp op) {
   switch (op) {
@@ -367,7 +353,7 @@ uint32_t Lowerer::MakeSite(const Stmt& s, const SkillDef* skill) {
   site.command = s.command;
   site.form = static_cast<uint8_t>(std::max(s.form, 0));
   site.binding = s.binding.empty() ? -1 : static_cast<int32_t>(Var(s.binding));
-  site.text = Str(Lowercase(sm_.Text(s.range)));
+  site.text = Str(AsciiLower(sm_.Text(s.range)));
   site.pos = Pos(s.range);
   p_.sites.push_back(std::move(site));
   std::vector<SiteArg> args;
@@ -390,7 +376,7 @@ void Lowerer::EmitSkillCall(const Stmt& s, const SkillDef* skill) {
       Emit(OpCode::PushK, Const(0));
     }
   }
-  const uint32_t bound = s.binding.empty() ? Program::kNoVariable : Var(s.binding);
+  const uint32_t bound = s.binding.empty() ? kNone : Var(s.binding);
   Emit(OpCode::CallSkill, Skill(s.skill), static_cast<uint32_t>(args.size()), bound);
 }
 
@@ -582,18 +568,17 @@ void Lowerer::Drain() {
 
 // The end of a block's continuation chain.
 uint32_t ChainTail(const Program& p, uint32_t b) {
-  for (size_t steps = 0; p.blocks[b].next != Program::kNoBlock && steps < p.blocks.size();
-       ++steps) {
+  for (size_t steps = 0; p.blocks[b].next != kNone && steps < p.blocks.size(); ++steps) {
     b = p.blocks[b].next;
   }
   return b;
 }
 
-// The top-level block the main chain forked last, or kNoBlock.
+// The top-level block the main chain forked last, or kNone.
 uint32_t CurrentTopBlock(const Program& p) {
-  uint32_t current = Program::kNoBlock;
+  uint32_t current = kNone;
   uint32_t b = p.main_block;
-  for (size_t steps = 0; b != Program::kNoBlock && steps <= p.blocks.size(); ++steps) {
+  for (size_t steps = 0; b != kNone && steps <= p.blocks.size(); ++steps) {
     uint32_t end = static_cast<uint32_t>(p.code.size());
     for (const BlockInfo& other : p.blocks) {
       if (other.entry > p.blocks[b].entry && other.entry < end) end = other.entry;
@@ -633,7 +618,7 @@ AppendResult LowerAppend(Program& p, const Ast& fragment, const SkillTable& skil
   LowerCache& c = cache != nullptr ? *cache : local;
   if (!c.located) {
     c.current = CurrentTopBlock(p);
-    c.current_tail = c.current == Program::kNoBlock ? Program::kNoBlock : ChainTail(p, c.current);
+    c.current_tail = c.current == kNone ? kNone : ChainTail(p, c.current);
     c.main_tail = ChainTail(p, p.main_block);
     c.located = true;
   }
@@ -646,7 +631,7 @@ AppendResult LowerAppend(Program& p, const Ast& fragment, const SkillTable& skil
   for (size_t i = 0; i < fragment.main.blocks.size(); ++i) {
     const Block& b = fragment.main.blocks[i];
     const uint32_t idx = l.QueuePlain(b, nullptr);
-    if (i == 0 && mode == AppendMode::JoinCurrent && c.current != Program::kNoBlock) {
+    if (i == 0 && mode == AppendMode::JoinCurrent && c.current != kNone) {
       r.continued = ChainTail(p, c.current_tail);
       p.blocks[r.continued].next = idx;
       c.current_tail = idx;

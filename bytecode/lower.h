@@ -28,7 +28,7 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
 // top-level lines, checked (with the same skill table) against the running
 // task. Nothing already in `program` moves: code, pools and tables only grow,
 // and the only field of an existing entry that changes is one
-// BlockInfo::next (from kNoBlock to a new block).
+// BlockInfo::next (from kNone to a new block).
 //   JoinCurrent: the fragment's first block continues the current top-level
 //     block (the one the main block forked last): a new Plain block holding
 //     its statements becomes the `next` of the end of that block's chain.
@@ -39,11 +39,11 @@ Program Lower(const Ast& task, const SkillTable& skills, const CheckResult& chec
 // block yet, JoinCurrent acts as NewBlock.
 enum class AppendMode : uint8_t { JoinCurrent, NewBlock };
 struct AppendResult {
-  uint32_t first_block = 0;                     // blocks[first_block..] are new
-  uint32_t first_site = 0;                      // sites[first_site..] are new
-  uint32_t first_code = 0;                      // code[first_code..] is new
-  uint32_t continued = Program::kNoBlock;       // block whose `next` now is the joined block
-  uint32_t main_continued = Program::kNoBlock;  // main-chain block whose `next` was set
+  uint32_t first_block = 0;         // blocks[first_block..] are new
+  uint32_t first_site = 0;          // sites[first_site..] are new
+  uint32_t first_code = 0;          // code[first_code..] is new
+  uint32_t continued = kNone;       // block whose `next` now is the joined block
+  uint32_t main_continued = kNone;  // main-chain block whose `next` was set
 };
 // What LowerAppend remembers between calls on one Program (interned names,
 // constants, the current block and chain ends), so that appending a line
@@ -56,9 +56,9 @@ struct LowerCache {
   size_t synced_variables = 0, synced_strings = 0, synced_files = 0, synced_constants = 0,
          synced_skills = 0;
   bool located = false;
-  uint32_t current = Program::kNoBlock;       // the current top-level block
-  uint32_t current_tail = Program::kNoBlock;  // the end of its chain
-  uint32_t main_tail = Program::kNoBlock;     // the end of the main block's chain
+  uint32_t current = kNone;       // the current top-level block
+  uint32_t current_tail = kNone;  // the end of its chain
+  uint32_t main_tail = kNone;     // the end of the main block's chain
 };
 AppendResult LowerAppend(Program& program, const Ast& fragment, const SkillTable& skills,
                          const CheckResult& check, const RobotModel& model, const SourceManager& sm,

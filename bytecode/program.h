@@ -12,11 +12,19 @@
 
 #include "bytecode/opcodes.h"
 #include "grammar/command_catalog.h"
+#include "grammar/fields.h"
 
 namespace ilmr {
 
-// Variable fields (seed Table 8, plus ok): LoadV's field operand.
-enum class Field : uint8_t { Status, X, Y, H, Value, Dist, Ok, kCount };
+// "No index": the one marker for an absent block, variable, string or fiber
+// in any uint32_t index (BlockInfo::next, Program::main_block, CallSkill's V
+// operand when the call is not bound (ISA change 3), SiteArg::word, the VM's
+// fiber links). Signed bindings (BlockInfo/CallSite::binding) use -1; read
+// them through a range check (the VM's BoundVar).
+inline constexpr uint32_t kNone = UINT32_MAX;
+
+// Variable fields (Field, grammar/fields.h): LoadV's field operand is the
+// field's code.
 // How a command or construct ended; the `ok` field holds it.
 enum class Outcome : uint8_t { None = 0, Done = 1, Broken = 2, Failed = 3 };
 
@@ -42,10 +50,9 @@ struct SiteArg {
   uint32_t index = 0;
   double number = 0;
   // String index of the argument's name where it has one: the device of a
-  // Device, the model identifier a Const was folded from; else kNoWord.
+  // Device, the model identifier a Const was folded from; else kNone.
   // (ISA change 1.)
-  static constexpr uint32_t kNoWord = UINT32_MAX;
-  uint32_t word = kNoWord;
+  uint32_t word = kNone;
   bool operator==(const SiteArg&) const = default;
 };
 
@@ -77,8 +84,8 @@ struct BlockInfo {
   // Continuation (ISA change 2, for LowerAppend): when a fiber's cursor
   // reaches this block's final End and `next` is a block index, the cursor
   // continues at blocks[next].entry in the same fiber (same stack, locals,
-  // children) instead of passing the end. UINT32_MAX (Program::kNoBlock): none.
-  uint32_t next = UINT32_MAX;
+  // children) instead of passing the end. kNone: none.
+  uint32_t next = kNone;
   bool operator==(const BlockInfo&) const = default;
 };
 
@@ -99,9 +106,6 @@ struct LineEntry {
 };
 
 struct Program {
-  static constexpr uint32_t kNoBlock = UINT32_MAX;
-  // CallSkill's variable operand when the call is not bound (ISA change 3).
-  static constexpr uint32_t kNoVariable = UINT32_MAX;
   std::vector<uint32_t> code;  // opcode words and operand words
   std::vector<double> constants;
   std::vector<std::string> strings;
@@ -111,7 +115,7 @@ struct Program {
   std::vector<BlockInfo> blocks;
   std::vector<SkillInfo> skills;
   std::vector<LineEntry> lines;
-  uint32_t main_block = kNoBlock;
+  uint32_t main_block = kNone;
   uint64_t model_fingerprint = 0;
   bool operator==(const Program&) const = default;
 };

@@ -150,10 +150,10 @@ std::optional<std::string> Verifier::CheckBlocksAndSkills() const {
       return fmt::format("{}: bound variable {} is out of range", what, b.binding);
     }
     if (b.label >= p_.strings.size()) return what + ": label string out of range";
-    if (b.next != Program::kNoBlock && b.next >= p_.blocks.size()) {
+    if (b.next != kNone && b.next >= p_.blocks.size()) {
       return fmt::format("{}: continuation block {} is out of range", what, b.next);
     }
-    if (b.next != Program::kNoBlock && p_.blocks[b.next].kind != BlockKind::Plain) {
+    if (b.next != kNone && p_.blocks[b.next].kind != BlockKind::Plain) {
       return fmt::format("{}: continuation block {} is not a plain block", what, b.next);
     }
     if (auto e = CheckPos(b.pos, what)) return e;
@@ -211,7 +211,7 @@ std::optional<std::string> Verifier::CheckOperand(const Region& r, uint32_t at, 
       if (v >= p_.constants.size()) return bad("constant", p_.constants.size());
       break;
     case 'V':
-      if (op == OpCode::CallSkill && v == Program::kNoVariable) break;
+      if (op == OpCode::CallSkill && v == kNone) break;
       if (v >= p_.variables.size()) return bad("variable", p_.variables.size());
       break;
     case 'F':
@@ -308,7 +308,7 @@ std::optional<std::string> Verifier::AssignOwners() {
       children[b].push_back(c);
       ++parents[c];
     }
-    if (p_.blocks[b].next != Program::kNoBlock) {
+    if (p_.blocks[b].next != kNone) {
       children[b].push_back(p_.blocks[b].next);
       ++parents[p_.blocks[b].next];
     }
@@ -376,7 +376,7 @@ std::optional<std::string> CheckSiteArg(const Program& p, size_t s, const SiteAr
                                         const FormSpec& form, int owner) {
   const std::string what = fmt::format("call site {} ({})", s, Spec(p.sites[s].command).name);
   if (a.kind > SiteArg::Kind::Device) return what + ": unknown argument kind";
-  if (a.word != SiteArg::kNoWord && a.word >= p.strings.size()) {
+  if (a.word != kNone && a.word >= p.strings.size()) {
     return what + ": argument name string out of range";
   }
   if (a.param >= form.params.size()) {
@@ -403,7 +403,7 @@ std::optional<std::string> CheckSiteArg(const Program& p, size_t s, const SiteAr
       if (a.index >= p.strings.size()) return what + ": argument string out of range";
       break;
     case SiteArg::Kind::Device:
-      if (a.word == SiteArg::kNoWord) return what + ": device argument without its name";
+      if (a.word == kNone) return what + ": device argument without its name";
       break;
   }
   return std::nullopt;

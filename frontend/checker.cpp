@@ -12,16 +12,11 @@
 
 #include "frontend/checker_impl.h"
 #include "frontend/parser.h"
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 
 namespace ilmr {
 namespace check {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string Trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -156,7 +151,8 @@ void Checker::CheckStmt(Stmt& s, size_t index) {
     case StmtKind::While:
       CheckExpr(s.expr.get());
       if (s.expr) {
-        stmt_texts_.push_back(Lower(sm_.Text(SourceRange::Join(s.opener_range, s.expr->range))));
+        stmt_texts_.push_back(
+            AsciiLower(sm_.Text(SourceRange::Join(s.opener_range, s.expr->range))));
       }
       CheckBody(s);
       break;
@@ -167,7 +163,7 @@ void Checker::CheckStmt(Stmt& s, size_t index) {
       if (index != 0) {
         auto& d = diags_.Emit(DiagId::CheckPriorityNotFirst, s.range);
         if (owner_ && owner_->opener_range.Valid()) {
-          std::string opener = Lower(sm_.Text(owner_->opener_range));
+          std::string opener = AsciiLower(sm_.Text(owner_->opener_range));
           d.notes.push_back(
               {owner_->opener_range,
                fmt::format(fmt::runtime(Info(DiagId::CheckNoteOpenedHere).tmpl), opener)});
@@ -183,7 +179,7 @@ void Checker::CheckCommand(Stmt& s) {
   if (s.callee.empty()) return;
   if (auto id = FindCommand(s.callee)) {
     const CommandSpec& spec = Spec(*id);
-    if (*id != CommandId::Break) stmt_texts_.push_back(Lower(sm_.Text(s.range)));
+    if (*id != CommandId::Break) stmt_texts_.push_back(AsciiLower(sm_.Text(s.range)));
     if (spec.statement) {
       diags_.Emit(DiagId::CheckNoMatchingForm, s.callee_range, spec.name,
                   fmt::format("`{}`", spec.forms[0].syntax));
@@ -192,14 +188,12 @@ void Checker::CheckCommand(Stmt& s) {
     s.target = CallTarget::Command;
     s.command = *id;
     MatchCommandArgs(s, spec);
-    bool ends_at_once = *id == CommandId::Break || *id == CommandId::Stop ||
-                        *id == CommandId::Cont || *id == CommandId::Clear;
-    if (!s.binding.empty() && ends_at_once) {
+    if (!s.binding.empty() && spec.ends_at_once) {
       diags_.Emit(DiagId::CheckNotBindable, s.binding_range, spec.name);
     }
     return;
   }
-  stmt_texts_.push_back(Lower(sm_.Text(s.range)));
+  stmt_texts_.push_back(AsciiLower(sm_.Text(s.range)));
   int k = skills_.Find(s.callee);
   if (k >= 0) {
     CheckSkillCall(s, k);
@@ -440,7 +434,7 @@ void CheckSkillDepth(const SkillTable& skills, const std::vector<CallEdge>& main
 }  // namespace check
 
 std::optional<double> ModelConstant(const RobotModel& model, std::string_view name) {
-  std::string key = check::Lower(name);
+  std::string key = AsciiLower(name);
   if (auto v = model.FindIdentifier(key)) return v;
   if (auto v = model.FindParameter(key)) return v;
   for (const auto& [pname, value] : model.parameters) {

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "frontend/checker_impl.h"
+#include "grammar/ascii.h"
 
 namespace ilmr::check {
 namespace {
@@ -253,7 +254,7 @@ std::optional<ArgFit> Checker::FitWord(const ParamSpec& p, const std::string& w,
   fit.word = w;
   if ((p.accept & kAcceptKeyword) && IsChoice(p, w)) {
     fit.role = ArgRole::Keyword;
-    fit.word = Lower(w);
+    fit.word = AsciiLower(w);
     return fit;
   }
   if (p.accept & kAcceptSensor) {

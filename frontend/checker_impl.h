@@ -81,7 +81,6 @@ struct UnitPart {
   SkillDef* def = nullptr;
 };
 
-std::string Lower(std::string_view s);
 std::string Trim(std::string_view s);
 // The name DidYouMean would suggest, or empty.
 std::string Suggestion(std::string_view word, const std::vector<std::string_view>& candidates);

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "frontend/checker_impl.h"
+#include "grammar/ascii.h"
 
 namespace ilmr::check {
 namespace {
@@ -54,7 +55,7 @@ void Checker::CheckReads(CheckResult* result) {
 
 void Checker::CheckBreaks() {
   for (const auto& [text, range] : breaks_) {
-    std::string t = Lower(text);
+    std::string t = AsciiLower(text);
     if (t.empty() || t == "while" || t == "if" || FindCommand(t) || assigned_.count(t) ||
         skills_.Find(t) >= 0) {
       mentioned_.insert(t);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 
 namespace ilmr {
@@ -50,16 +51,6 @@ bool IsDigit(char c) {
 }
 bool IsWordChar(char c) {
   return IsLetter(c) || IsDigit(c) || c == '_';
-}
-
-bool EqualNoCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
 }
 
 // A character as a message shows it: itself when printable, else `\xNN`.
@@ -208,7 +199,7 @@ uint32_t Lexer::LexWord(uint32_t i, uint32_t end) {
   while (j < end && IsWordChar(text_[j])) ++j;
   std::string_view word = text_.substr(i, j - i);
   Push(KeywordKind(word), i, j);
-  if (!EqualNoCase(word, "break")) return j;
+  if (!EqualsIgnoreCase(word, "break")) return j;
   uint32_t k = j;
   while (k < end && IsSpace(text_[k])) ++k;
   return k < end && text_[k] == '(' ? LexRawText(k, end) : j;
@@ -303,7 +294,7 @@ std::string_view TokenName(TokenKind kind) {
 
 TokenKind KeywordKind(std::string_view word) {
   for (const auto& k : kKeywords) {
-    if (EqualNoCase(k.word, word)) return k.kind;
+    if (EqualsIgnoreCase(k.word, word)) return k.kind;
   }
   return TokenKind::Identifier;
 }

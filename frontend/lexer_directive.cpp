@@ -3,6 +3,7 @@
 
 #include <cctype>
 
+#include "grammar/ascii.h"
 #include "grammar/source.h"
 
 namespace ilmr {
@@ -18,8 +19,7 @@ std::string LeadingDirective(std::string_view text, std::string_view key) {
     if (i == std::string_view::npos) continue;
     if (line.substr(i, 2) != "//") break;
     std::string body;
-    for (char c : line.substr(i + 2))
-      body += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char c : line.substr(i + 2)) body += AsciiLower(c);
     size_t b = body.find_first_not_of(" \t");
     if (b == std::string::npos || body.compare(b, key.size(), key) != 0 ||
         body.compare(b + key.size(), 1, ":") != 0)

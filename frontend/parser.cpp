@@ -18,23 +18,57 @@
 #include <unordered_set>
 
 #include "frontend/lexer.h"
+#include "grammar/ascii.h"
+#include "grammar/fields.h"
 #include "grammar/limits.h"
 
 namespace ilmr {
 namespace {
 
-constexpr std::string_view kFields[] = {"status", "ok", "x", "y", "h", "value", "dist"};
-
 using ExprPtr = std::unique_ptr<Expr>;
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
+// "a field name (`status`, `ok`, … or `dist`)", from grammar/fields.def.
+std::string FieldNameList() {
+  std::string out = "a field name (";
+  for (size_t i = 0; i < kFieldNames.size(); ++i) {
+    if (i > 0) out += i + 1 == kFieldNames.size() ? " or " : ", ";
+    out += "`" + std::string(kFieldNames[i]) + "`";
+  }
+  return out + ")";
+}
+
+// The block constructs' closer vocabulary: the opener keyword, its closer,
+// the opener's word for messages, and the diagnostic for a missing closer.
+// Every question the parser asks about openers and closers reads this.
+struct BlockSyntax {
+  TokenKind opener;
+  TokenKind closer;
+  std::string_view opener_word;
+  DiagId missing_closer;
+};
+constexpr BlockSyntax kBlockSyntax[] = {
+    {TokenKind::KwIf, TokenKind::KwEndif, "if", DiagId::ParseExpectedEndif},
+    {TokenKind::KwWhile, TokenKind::KwEndwhile, "while", DiagId::ParseExpectedEndwhile},
+    {TokenKind::KwCheck, TokenKind::KwCheckend, "check", DiagId::ParseExpectedCheckend},
+};
+constexpr size_t kBlockKinds = std::size(kBlockSyntax);
+
+// The row whose closer (or opener) is `k`, or nullptr.
+const BlockSyntax* BlockOfCloser(TokenKind k) {
+  for (const BlockSyntax& b : kBlockSyntax) {
+    if (b.closer == k) return &b;
+  }
+  return nullptr;
+}
+const BlockSyntax* BlockOfOpener(TokenKind k) {
+  for (const BlockSyntax& b : kBlockSyntax) {
+    if (b.opener == k) return &b;
+  }
+  return nullptr;
 }
 
 bool IsCloser(TokenKind k) {
-  return k == TokenKind::KwEndif || k == TokenKind::KwEndwhile || k == TokenKind::KwCheckend;
+  return BlockOfCloser(k) != nullptr;
 }
 
 bool IsKeyword(TokenKind k) {
@@ -43,36 +77,12 @@ bool IsKeyword(TokenKind k) {
 
 // The opener word a closer belongs to, for messages.
 std::string_view OpenerOf(TokenKind closer) {
-  switch (closer) {
-    case TokenKind::KwEndif:
-      return "if";
-    case TokenKind::KwEndwhile:
-      return "while";
-    default:
-      return "check";
-  }
+  return BlockOfCloser(closer)->opener_word;
 }
 
-int CloserIndex(TokenKind closer) {
-  switch (closer) {
-    case TokenKind::KwEndif:
-      return 0;
-    case TokenKind::KwEndwhile:
-      return 1;
-    default:
-      return 2;
-  }
-}
-
-DiagId ExpectedCloserId(TokenKind closer) {
-  switch (closer) {
-    case TokenKind::KwEndif:
-      return DiagId::ParseExpectedEndif;
-    case TokenKind::KwEndwhile:
-      return DiagId::ParseExpectedEndwhile;
-    default:
-      return DiagId::ParseExpectedCheckend;
-  }
+// The closer's row number (owed_closers_ is indexed by it).
+size_t CloserIndex(TokenKind closer) {
+  return static_cast<size_t>(BlockOfCloser(closer) - kBlockSyntax);
 }
 
 ExprPtr MakeExpr(ExprKind kind, SourceRange range) {
@@ -200,7 +210,7 @@ class Parser {
   int expr_depth_ = 0;
   // Closers owed by blocks that a crossed closer ended early: the stray
   // closer that follows is the same mistake and gets no second diagnostic.
-  int owed_closers_[3] = {0, 0, 0};
+  int owed_closers_[kBlockKinds] = {};
 };
 
 std::string Parser::Describe(const Token& t) const {
@@ -212,7 +222,7 @@ std::string Parser::Describe(const Token& t) const {
     default:
       break;
   }
-  if (IsKeyword(t.kind)) return fmt::format("`{}`", Lower(t.text));
+  if (IsKeyword(t.kind)) return fmt::format("`{}`", AsciiLower(t.text));
   return std::string(TokenName(t.kind));
 }
 
@@ -274,7 +284,7 @@ void Parser::ReportUnmatched() {
   if (owed > 0) {
     --owed;
   } else {
-    ErrorAt(t, DiagId::ParseUnmatchedClose, Lower(t.text), OpenerOf(t.kind));
+    ErrorAt(t, DiagId::ParseUnmatchedClose, AsciiLower(t.text), OpenerOf(t.kind));
   }
   SkipLine();
 }
@@ -284,8 +294,7 @@ void Parser::ReportUnmatched() {
 TokenKind Parser::LineOpensOrCloses() const {
   TokenKind first = Peek().kind;
   if (first == TokenKind::Identifier && Peek(1).kind == TokenKind::Assign) first = Peek(2).kind;
-  if (first == TokenKind::KwIf || first == TokenKind::KwWhile || first == TokenKind::KwCheck)
-    return TokenKind::KwIf;
+  if (BlockOfOpener(first)) return TokenKind::KwIf;
   return IsCloser(Peek().kind) ? Peek().kind : TokenKind::Eof;
 }
 
@@ -321,7 +330,7 @@ Ast Parser::ParseFile() {
 SkillDef Parser::ParseSkillDef() {
   SkillDef skill;
   const Token& name = Peek();
-  skill.name = Lower(name.text);
+  skill.name = AsciiLower(name.text);
   skill.name_range = name.range;
   skill.range = name.range;
   if (ParseSkillHeader(skill)) {
@@ -347,7 +356,7 @@ bool Parser::ParseSkillHeader(SkillDef& skill) {
         return true;
       }
       const Token& p = Advance();
-      skill.params.push_back({Lower(p.text), p.range});
+      skill.params.push_back({AsciiLower(p.text), p.range});
     } while (Match(TokenKind::Comma));
     if (!Match(TokenKind::RParen)) return false;
   }
@@ -395,7 +404,7 @@ Stmt Parser::ParseStatementLine() {
   if (after == TokenKind::KwWhile) return ParseWhile();
   if (after == TokenKind::KwIf || after == TokenKind::KwCheck) {
     if (bound) {
-      ErrorAt(Peek(2), DiagId::ParseBadBinding, Lower(Peek(2).text));
+      ErrorAt(Peek(2), DiagId::ParseBadBinding, AsciiLower(Peek(2).text));
       Advance();
       Advance();
     }
@@ -513,7 +522,7 @@ void Parser::ParseCloser(Stmt& s, TokenKind closer, SourceRange near_closer) {
     ++owed_closers_[CloserIndex(closer)];
     return;
   }
-  Diagnostic& d = diags_.Emit(ExpectedCloserId(closer), s.opener_range, line);
+  Diagnostic& d = diags_.Emit(BlockOfCloser(closer)->missing_closer, s.opener_range, line);
   AddCloserHint(d, closer, near_closer);
 }
 
@@ -542,8 +551,8 @@ Stmt Parser::ParsePriority() {
   }
   Advance();
   const Token& t = Peek();
-  if (t.kind != TokenKind::Identifier || Lower(t.text) != "highest") {
-    ErrorAt(t, DiagId::ParseBadPriority, AtLineEnd() ? std::string() : Lower(t.text));
+  if (t.kind != TokenKind::Identifier || AsciiLower(t.text) != "highest") {
+    ErrorAt(t, DiagId::ParseBadPriority, AtLineEnd() ? std::string() : AsciiLower(t.text));
     return s;
   }
   s.kind = StmtKind::Priority;
@@ -554,7 +563,7 @@ Stmt Parser::ParsePriority() {
 // binding = name "=" ;
 void Parser::ParseBinding(Stmt& s) {
   const Token& v = Advance();
-  s.binding = Lower(v.text);
+  s.binding = AsciiLower(v.text);
   s.binding_range = v.range;
   s.range = SourceRange::Join(s.range, v.range);
   Advance();
@@ -566,7 +575,7 @@ Stmt Parser::ParseAssign() {
   ParseBinding(s);
   const Token& t = Peek();
   if (IsKeyword(t.kind)) {
-    ErrorAt(t, DiagId::ParseBadBinding, Lower(t.text));
+    ErrorAt(t, DiagId::ParseBadBinding, AsciiLower(t.text));
     return s;
   }
   bool is_call = t.kind == TokenKind::Identifier &&
@@ -589,7 +598,7 @@ Stmt Parser::ParseAssign() {
 Stmt Parser::ParseCall() {
   Stmt s;
   const Token& name = Advance();
-  s.callee = Lower(name.text);
+  s.callee = AsciiLower(name.text);
   s.callee_range = s.range = name.range;
   if (!At(TokenKind::LParen)) {
     s.kind = StmtKind::Command;
@@ -615,7 +624,7 @@ bool Parser::ParseBreakArgs(Stmt& s) {
   if (text.text.empty()) return true;
   Arg arg;
   arg.range = text.range;
-  arg.text = Lower(text.text);
+  arg.text = AsciiLower(text.text);
   s.args.push_back(std::move(arg));
   return true;
 }
@@ -640,7 +649,7 @@ bool Parser::ParseArgList(Stmt& s) {
 bool Parser::ParseArg(Arg& arg) {
   if (At(TokenKind::Identifier) && Peek(1).kind == TokenKind::Assign) {
     const Token& key = Advance();
-    arg.key = Lower(key.text);
+    arg.key = AsciiLower(key.text);
     arg.key_range = key.range;
     Advance();
   }
@@ -793,7 +802,7 @@ ExprPtr Parser::ParsePrimary() {
 ExprPtr Parser::ParseNameExpr() {
   const Token& name = Advance();
   auto e = MakeExpr(ExprKind::Name, name.range);
-  e->name = Lower(name.text);
+  e->name = AsciiLower(name.text);
   if (!Match(TokenKind::Dot)) return e;
   if (!ParseField(*e)) return nullptr;
   return e;
@@ -802,24 +811,21 @@ ExprPtr Parser::ParseNameExpr() {
 // field = "status" | "ok" | "x" | "y" | "h" | "value" | "dist" ;
 bool Parser::ParseField(Expr& e) {
   const Token& t = Peek();
-  std::string field = t.kind == TokenKind::Identifier ? Lower(t.text) : std::string();
-  for (std::string_view f : kFields) {
-    if (f == field) {
-      e.kind = ExprKind::Field;
-      e.field = std::move(field);
-      e.range = SourceRange::Join(e.range, Advance().range);
-      return true;
-    }
+  std::string field = t.kind == TokenKind::Identifier ? AsciiLower(t.text) : std::string();
+  if (FieldByName(field)) {
+    e.kind = ExprKind::Field;
+    e.field = std::move(field);
+    e.range = SourceRange::Join(e.range, Advance().range);
+    return true;
   }
-  ErrorAt(t, DiagId::ParseExpected,
-          "a field name (`status`, `ok`, `x`, `y`, `h`, `value` or `dist`)", Describe(t));
+  ErrorAt(t, DiagId::ParseExpected, FieldNameList(), Describe(t));
   return false;
 }
 
 }  // namespace
 
 std::span<const std::string_view> VariableFields() {
-  return kFields;
+  return kFieldNames;
 }
 
 // Lexer and parser diagnostics are collected apart and handed on in source

@@ -22,7 +22,8 @@ namespace ilmr {
 // to the next header or the end of the file.
 Ast Parse(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
 
-// The fields a variable has and `v.field` may name (seed Table 8, plus `ok`).
+// The fields a variable has and `v.field` may name, in reading order: the
+// spellings of grammar/fields.def (kFieldNames).
 std::span<const std::string_view> VariableFields();
 
 }  // namespace ilmr

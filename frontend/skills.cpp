@@ -8,16 +8,11 @@
 #include <system_error>
 
 #include "frontend/parser.h"
+#include "grammar/ascii.h"
 #include "grammar/result.h"
 
 namespace ilmr {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string Where(const SourceManager& sm, SourceRange r) {
   if (!r.Valid() || r.file >= sm.FileCount()) return "an unknown place";
@@ -98,7 +93,7 @@ void SkillTable::LoadDir(const std::string& dir, SourceManager& sm, DiagnosticEn
 }
 
 int SkillTable::Find(std::string_view name) const {
-  std::string key = Lower(name);
+  std::string key = AsciiLower(name);
   for (size_t i = 0; i < skills_.size(); ++i) {
     if (skills_[i]->name == key) return static_cast<int>(i);
   }

@@ -7,6 +7,8 @@
 #include <cctype>
 #include <string>
 
+#include "grammar/ascii.h"
+
 namespace ilmr {
 namespace {
 
@@ -277,22 +279,24 @@ constexpr CommandSpec kCatalog[] = {
      "run the body again and again while the condition holds", "loop=while(cnt<5) … endwhile"},
     {CommandId::Break, "break", C::Control, false, false, false, true, kBreakF, "",
      "end everything (protective stop) or the commands that match",
-     "break, break(followwall), break(turn(d=)"},
+     "break, break(followwall), break(turn(d=)", /*vm_handled=*/true, /*ends_at_once=*/true},
     {CommandId::Stop, "stop", C::Control, false, false, false, true, kNoArgsF, "",
      "pause the robot: suspend the running movement (controlled standstill) and hold actuator and "
      "manipulate requests; cursors, timers, guards and sensors go on",
-     "stop"},
+     "stop", /*vm_handled=*/true, /*ends_at_once=*/true},
     {CommandId::Cont, "cont", C::Control, false, false, false, true, kNoArgsF, "",
-     "resume the suspended movement from where the robot stands, and the held requests", "cont"},
+     "resume the suspended movement from where the robot stands, and the held requests", "cont",
+     /*vm_handled=*/true, /*ends_at_once=*/true},
     {CommandId::Wait, "wait", C::Control, false, false, true, false, kWaitF, "",
      "hold this block's cursor for a time or until a variable's status is 1",
-     "wait(4.5), wait(door)"},
+     "wait(4.5), wait(door)", /*vm_handled=*/true},
     {CommandId::Check, "check", C::Control, false, true, false, true, kCheckF, "",
      "lines until checkend are checked but never run", "check goahead(3) checkend"},
     {CommandId::Checkend, "checkend", C::Control, false, true, false, true, kCheckendF, "",
      "close a check region", "checkend"},
     {CommandId::Clear, "clear", C::Control, false, false, false, false, kClearF, "",
-     "reset every field of a variable", "clear(counter)"},
+     "reset every field of a variable", "clear(counter)", /*vm_handled=*/true,
+     /*ends_at_once=*/true},
 };
 
 constexpr bool RowsInOrder() {
@@ -302,16 +306,6 @@ constexpr bool RowsInOrder() {
   return std::size(kCatalog) == static_cast<size_t>(CommandId::kCount);
 }
 static_assert(RowsInOrder(), "kCatalog rows must follow ILMR_COMMANDS order");
-
-bool EqualNoCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -338,7 +332,7 @@ const CommandSpec& Spec(CommandId id) {
 
 std::optional<CommandId> FindCommand(std::string_view name) {
   for (const auto& c : kCatalog) {
-    if (EqualNoCase(c.name, name)) return c.id;
+    if (EqualsIgnoreCase(c.name, name)) return c.id;
   }
   return std::nullopt;
 }
@@ -347,7 +341,7 @@ bool IsChoice(const ParamSpec& p, std::string_view word) {
   std::string_view rest = p.choices;
   while (!rest.empty()) {
     size_t bar = rest.find('|');
-    if (EqualNoCase(rest.substr(0, bar), word)) return true;
+    if (EqualsIgnoreCase(rest.substr(0, bar), word)) return true;
     if (bar == std::string_view::npos) break;
     rest.remove_prefix(bar + 1);
   }

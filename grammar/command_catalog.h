@@ -19,19 +19,19 @@ namespace ilmr {
 
 // The ids, in catalog order. command_catalog.cpp holds the rows and
 // static_asserts that row i has id i.
-#define ILMR_COMMANDS(X)                                                                   \
-  X(MoveMode) X(LocMode) X(Speed) X(BodyPose) X(Locate) X(AdvanceStop) X(ObsAvoid)         \
-  X(Record) X(Use) X(SavePos) X(CreatePath)                                                \
-  X(Goahead) X(Turn) X(FollowPath) X(FollowWall) X(FollowTarget) X(GotoXY) X(GotoRelXY)    \
-  X(Approach)                                                                              \
-  X(Sensor) X(FindTarget) X(Actuator) X(Manipulate) X(Init)                                \
-  X(If) X(While) X(Break) X(Stop) X(Cont) X(Wait) X(Check) X(Checkend) X(Clear)
+#define ILMR_COMMANDS(X)                                                                           \
+  X(MoveMode)                                                                                      \
+  X(LocMode)                                                                                       \
+  X(Speed) X(BodyPose) X(Locate) X(AdvanceStop) X(ObsAvoid) X(Record) X(Use) X(SavePos)            \
+      X(CreatePath) X(Goahead) X(Turn) X(FollowPath) X(FollowWall) X(FollowTarget) X(GotoXY)       \
+          X(GotoRelXY) X(Approach) X(Sensor) X(FindTarget) X(Actuator) X(Manipulate) X(Init) X(If) \
+              X(While) X(Break) X(Stop) X(Cont) X(Wait) X(Check) X(Checkend) X(Clear)
 
 enum class CommandId : uint16_t {
 #define ILMR_X(id) id,
   ILMR_COMMANDS(ILMR_X)
 #undef ILMR_X
-  kCount
+      kCount
 };
 
 enum class CommandCategory : uint8_t { Define, Movement, Action, Control };
@@ -64,11 +64,11 @@ enum class RangeKind : uint8_t {
 };
 
 struct ParamSpec {
-  std::string_view name;      // what the docs call it: "distance"
-  std::string_view key;       // "d" for a named argument `d=…`; empty when positional
-  uint16_t accept;            // ArgAccept bits
-  std::string_view choices;   // keywords, `|`-separated: "left|right|middle"
-  std::string_view unit;      // "m", "m/s", "deg", "1/m", "s" or empty
+  std::string_view name;     // what the docs call it: "distance"
+  std::string_view key;      // "d" for a named argument `d=…`; empty when positional
+  uint16_t accept;           // ArgAccept bits
+  std::string_view choices;  // keywords, `|`-separated: "left|right|middle"
+  std::string_view unit;     // "m", "m/s", "deg", "1/m", "s" or empty
   RangeKind range;
   bool optional;
   bool repeat;                // the trailing parameters with repeat form a group given 0+ times
@@ -85,14 +85,20 @@ struct CommandSpec {
   CommandId id;
   std::string_view name;  // lowercase; the language is case-insensitive
   CommandCategory category;
-  bool movement;        // takes the movement lock (one runs at a time, FIFO)
-  bool statement;       // structural syntax the parser handles itself (if, while, check…)
-  bool blocks_cursor;   // stops its block's cursor until it ends (wait, init)
-  bool parens_optional; // may be written bare: `stop`, `break`, `init`
+  bool movement;         // takes the movement lock (one runs at a time, FIFO)
+  bool statement;        // structural syntax the parser handles itself (if, while, check…)
+  bool blocks_cursor;    // stops its block's cursor until it ends (wait, init)
+  bool parens_optional;  // may be written bare: `stop`, `break`, `init`
   std::span<const FormSpec> forms;
   std::string_view writes;  // variable fields it writes when bound
   std::string_view help;
   std::string_view example;
+  // Run by the VM itself (the lowering emits its opcode; no call site and no
+  // runtime factory): wait, break, stop, cont, clear.
+  bool vm_handled = false;
+  // Done the moment it runs, so binding it to a variable is refused
+  // (CheckNotBindable): break, stop, cont, clear.
+  bool ends_at_once = false;
 };
 
 std::span<const CommandSpec> Catalog();

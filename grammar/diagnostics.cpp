@@ -7,6 +7,7 @@
 #include <cctype>
 #include <nlohmann/json.hpp>
 
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 
 namespace ilmr {
@@ -16,12 +17,6 @@ constexpr std::array<DiagInfo, static_cast<size_t>(DiagId::kCount)> kDiagTable =
 #define DIAG(id, sev, tmpl) {#id, Severity::sev, tmpl},
 #include "grammar/diagnostics.def"
 }};
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string Location(const SourceManager& sm, SourceRange r) {
   if (!r.Valid()) return "ilmr";
@@ -178,8 +173,7 @@ size_t EditDistance(std::string_view a, std::string_view b) {
   for (size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (size_t j = 1; j <= b.size(); ++j) {
-      size_t sub = prev[j - 1] + (std::tolower(static_cast<unsigned char>(a[i - 1])) !=
-                                  std::tolower(static_cast<unsigned char>(b[j - 1])));
+      size_t sub = prev[j - 1] + (AsciiLower(a[i - 1]) != AsciiLower(b[j - 1]));
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
     }
     std::swap(prev, cur);
@@ -199,7 +193,7 @@ std::string DidYouMean(std::string_view word, const std::vector<std::string_view
   }
   size_t allowed = std::max<size_t>(1, word.size() / 3);
   if (best_name.empty() || best > allowed) return {};
-  return fmt::format("; did you mean `{}`?", Lower(best_name));
+  return fmt::format("; did you mean `{}`?", AsciiLower(best_name));
 }
 
 }  // namespace ilmr

@@ -123,4 +123,9 @@ inline constexpr uint32_t kMaxCommandStartsPerTick = 256;
 // (ROBO.INI missing or rejected: the "degraded" model): m/s.
 inline constexpr double kDegradedMaxSpeed = 0.2;
 
+// ---- defaults (issue 16) ----
+// The rate of the command loop, Hz: the VM's tick and the simulator's
+// physics step (the seed's 100 Hz loop; waits are whole ticks of it).
+inline constexpr double kTickHz = 100;
+
 }  // namespace ilmr::limits

@@ -23,16 +23,13 @@
 #include <vector>
 
 #include "grammar/diagnostics.h"
+#include "grammar/geometry.h"
 #include "hal/robot_model.h"
 
 namespace ilmr::hal {
 
-// A planar pose; the same layout as the runtime's motion::Pose2.
-struct Pose {
-  double x = 0;
-  double y = 0;
-  double h = 0;
-};
+// A planar pose: the one Pose of grammar/geometry.h.
+using Pose = ilmr::Pose;
 
 // One published value: when it was measured (virtual time, s) and a sequence
 // number that grows by one with each new value of that sensor (so a reader can
@@ -62,8 +59,8 @@ struct Odometry {
 // station) reads at least kReflector, other surfaces less, no echo 0.
 struct LaserScan {
   static constexpr int kBeams = 361;
-  static constexpr double kFirstAngle = -1.5707963267948966;  // −π/2
-  static constexpr double kStep = 3.141592653589793 / (kBeams - 1);
+  static constexpr double kFirstAngle = -kPi / 2;
+  static constexpr double kStep = kPi / (kBeams - 1);
   static constexpr float kReflector = 0.8f;
   std::array<double, kBeams> ranges{};
   std::array<float, kBeams> intensity{};

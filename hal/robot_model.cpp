@@ -16,6 +16,7 @@
 #include <cmath>
 #include <limits>
 
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 
 namespace ilmr {
@@ -58,12 +59,6 @@ constexpr SectionRow kSections[] = {
 
 // The largest device id or count a row may give; beyond is surely garbage.
 constexpr double kMaxDeviceInt = 1e6;
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 bool IsSeparator(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '=' || c == ',';
@@ -123,7 +118,7 @@ bool IsTag(std::string_view s) {
 
 std::optional<DeviceKind> ToDeviceKind(std::string_view s) {
   for (auto k : {DeviceKind::Sensor, DeviceKind::Actuator, DeviceKind::Service}) {
-    if (Lower(s) == DeviceKindName(k)) return k;
+    if (AsciiLower(s) == DeviceKindName(k)) return k;
   }
   return std::nullopt;
 }
@@ -255,7 +250,7 @@ RobotModel Parser::Run() {
     ParseLine(line);
   if (!has_name_) {
     // A file without [ROBOT] is named after its file: `ROBO.INI` is `robo`.
-    std::string stem = Lower(file_.Name());
+    std::string stem = AsciiLower(file_.Name());
     stem = stem.substr(stem.find_last_of('/') + 1);
     stem = stem.substr(0, stem.find('.'));
     for (char& c : stem) {
@@ -309,7 +304,7 @@ void Parser::EnterSection(const Token& t) {
     section_ = Section::Unknown;
     return;
   }
-  std::string tag = Lower(text.substr(1, text.size() - 2));
+  std::string tag = AsciiLower(text.substr(1, text.size() - 2));
   if (tag == "end") {
     ended_ = true;
     return;
@@ -348,7 +343,7 @@ std::optional<size_t> Parser::ParseDevice(std::span<const Token> t, bool flatten
   }
   if (n < 4) return Skip(t, n, flattened);
   DeviceSpec d;
-  d.name = Lower(t[0].text);
+  d.name = AsciiLower(t[0].text);
   d.kind = device_kind_;
   int next_id = 0;
   for (const auto& dev : m_.devices) next_id = std::max(next_id, dev.id + 1);
@@ -411,12 +406,12 @@ void Parser::AddDevice(DeviceSpec d, const Token& name) {
 // starts the next row (`user yellow 30 side_edge 200 30`).
 std::optional<size_t> Parser::ParseObject(std::span<const Token> t, bool flattened) {
   ObjectSpec o;
-  o.name = Lower(t[0].text);
+  o.name = AsciiLower(t[0].text);
   size_t used = 1;
   for (; used < t.size() && !IsTag(t[used].text); ++used) {
     bool word = !ToNumber(t[used].text);
     if (flattened && word && used > 1 && ToNumber(t[used - 1].text)) break;
-    o.params.push_back(Lower(t[used].text));
+    o.params.push_back(AsciiLower(t[used].text));
   }
   for (auto& other : m_.objects) {
     if (other.name == o.name) {
@@ -453,8 +448,8 @@ std::optional<size_t> Parser::ParsePair(std::span<const Token> t) {
 }
 
 void Parser::SetRobotKey(const Token& key, const Token& value) {
-  std::string k = Lower(key.text);
-  std::string v = Lower(value.text);
+  std::string k = AsciiLower(key.text);
+  std::string v = AsciiLower(value.text);
   if (k == "name") {
     if (IsName(v)) {
       m_.name = v;
@@ -480,7 +475,7 @@ void Parser::SetRobotKey(const Token& key, const Token& value) {
 
 void Parser::SetNamedNumber(std::map<std::string, double>& map, const Token& name,
                             const Token& value) {
-  std::string n = Lower(name.text);
+  std::string n = AsciiLower(name.text);
   double v = 0;
   if (IsFiniteNumber(value.text)) {
     v = *ToNumber(value.text);
@@ -503,13 +498,13 @@ void Parser::SetParameter(const Token& name, const Token& value) {
   std::vector<std::string_view> known;
   for (const auto& p : KnownParameters()) known.push_back(p.name);
   for (const auto& p : OptionalParameters()) known.push_back(p.name);
-  std::string n = Lower(name.text);
+  std::string n = AsciiLower(name.text);
   Warn(DiagId::ModelUnknownParameter, Range(name), n, DidYouMean(n, known));
   SetNamedNumber(m_.parameters, name, value);
 }
 
 void Parser::SetKnown(const ParameterSpec& spec, const Token& name, const Token& value) {
-  std::string n = Lower(name.text);
+  std::string n = AsciiLower(name.text);
   if (set_at_.count(spec.name)) Warn(DiagId::ModelDuplicateName, Range(name), n);
   set_at_[spec.name] = Range(name);
   double& field = m_.*spec.field;
@@ -525,7 +520,7 @@ void Parser::SetKnown(const ParameterSpec& spec, const Token& name, const Token&
 }
 
 void Parser::SetOptional(const OptionalParameterSpec& spec, const Token& name, const Token& value) {
-  std::string n = Lower(name.text);
+  std::string n = AsciiLower(name.text);
   if (m_.parameters.count(n)) Warn(DiagId::ModelDuplicateName, Range(name), n);
   const std::string assumed = fmt::format("{} (derived)", spec.derived);
   auto v = ToNumber(value.text);

@@ -44,8 +44,12 @@ struct ObjectSpec {
   std::vector<std::string> params;
 };
 
+// The robot a tool uses when neither its options nor the task's `// robot:`
+// comment name one.
+inline constexpr std::string_view kDefaultRobot = "moro";
+
 struct RobotModel {
-  std::string name = "moro";
+  std::string name = std::string(kDefaultRobot);
   std::string source;  // file it came from, or "built-in"
   // No valid file was read (missing, unreadable or rejected whole): these
   // are ConservativeRobotModel()'s values, speed capped at
@@ -136,7 +140,7 @@ const OptionalParameterSpec* FindOptionalParameter(std::string_view name);
 // Fingerprint() hashes it.
 std::string FormatRobotModel(const RobotModel& model);
 
-// The names of the bundled robots: moro, workpartner, diffdrive.
+// The names of the bundled robots (hal/models/*.ini).
 std::vector<std::string_view> BundledRobotNames();
 // The ROBO.INI text of a bundled robot, or nullopt.
 std::optional<std::string_view> BundledRobotText(std::string_view name);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
@@ -85,15 +86,9 @@ constexpr OptionalParameterSpec kOptionalParameters[] = {
     {"max_decel", "m/s²", 0.01, 100, "1.5 × max_accel", "braking limit (simulator)"},
 };
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 template <typename Map>
 std::optional<double> Lookup(const Map& map, std::string_view name) {
-  auto it = map.find(Lower(name));
+  auto it = map.find(AsciiLower(name));
   if (it == map.end()) return std::nullopt;
   return it->second;
 }
@@ -147,7 +142,7 @@ std::span<const ParameterSpec> KnownParameters() {
 }
 
 const ParameterSpec* FindKnownParameter(std::string_view name) {
-  std::string n = Lower(name);
+  std::string n = AsciiLower(name);
   for (const auto& p : kParameters) {
     if (p.name == n || (!p.alias.empty() && p.alias == n)) return &p;
   }
@@ -159,7 +154,7 @@ std::span<const OptionalParameterSpec> OptionalParameters() {
 }
 
 const OptionalParameterSpec* FindOptionalParameter(std::string_view name) {
-  std::string n = Lower(name);
+  std::string n = AsciiLower(name);
   for (const auto& p : kOptionalParameters) {
     if (p.name == n) return &p;
   }
@@ -167,7 +162,7 @@ const OptionalParameterSpec* FindOptionalParameter(std::string_view name) {
 }
 
 const DeviceSpec* RobotModel::FindDevice(std::string_view n) const {
-  std::string key = Lower(n);
+  std::string key = AsciiLower(n);
   for (const auto& d : devices) {
     if (d.name == key) return &d;
   }
@@ -182,7 +177,7 @@ const DeviceSpec* RobotModel::FindDeviceById(int id) const {
 }
 
 const ObjectSpec* RobotModel::FindObject(std::string_view n) const {
-  std::string key = Lower(n);
+  std::string key = AsciiLower(n);
   for (const auto& o : objects) {
     if (o.name == key) return &o;
   }
@@ -237,9 +232,9 @@ std::vector<std::string_view> BundledRobotNames() {
 }
 
 std::optional<std::string_view> BundledRobotText(std::string_view name) {
-  std::string key = Lower(name);
+  std::string key = AsciiLower(name);
   for (const auto& [stem, text] : kBundledModels) {
-    if (Lower(stem) == key) return text;
+    if (AsciiLower(stem) == key) return text;
   }
   return std::nullopt;
 }
@@ -247,10 +242,12 @@ std::optional<std::string_view> BundledRobotText(std::string_view name) {
 const RobotModel& DefaultRobotModel() {
   static const RobotModel model = [] {
     RobotModel m;
-    if (auto text = BundledRobotText("moro")) {
+    if (auto text = BundledRobotText(kDefaultRobot)) {
       SourceManager sm;
       DiagnosticEngine diags;
-      m = ParseRobotModel(sm, sm.Add("<bundled>/moro.ini", std::string(*text)), diags);
+      m = ParseRobotModel(
+          sm, sm.Add("<bundled>/" + std::string(kDefaultRobot) + ".ini", std::string(*text)),
+          diags);
     }
     m.source = "built-in";
     return m;
@@ -280,7 +277,7 @@ const RobotModel& ConservativeRobotModel() {
 std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceManager& sm,
                                          DiagnosticEngine& diags) {
   if (auto text = BundledRobotText(name_or_file)) {
-    FileId f = sm.Add("<bundled>/" + Lower(name_or_file) + ".ini", std::string(*text));
+    FileId f = sm.Add("<bundled>/" + AsciiLower(name_or_file) + ".ini", std::string(*text));
     return ParseRobotModel(sm, f, diags);
   }
   bool path = name_or_file.find_first_of("/.") != std::string_view::npos;

@@ -1,33 +1,21 @@
-// Pose2: a planar pose (x, y in metres, h heading in radians, 0 = +x, positive
-// counter-clockwise) and the small pure helpers the motion code shares:
-// angle wrapping, distances, moving a pose along a constant-curvature arc.
+// The small pure helpers the motion code shares on the one planar pose of
+// grammar/geometry.h (Pose2 is its name here; x, y in metres, h heading in
+// radians, 0 = +x, positive counter-clockwise): distances, moving a pose
+// along a constant-curvature arc, frames, segments. π, the angle wrap and
+// degree conversions are geometry.h's.
 #pragma once
 
 #include <cmath>
-#include <numbers>
+
+#include "grammar/geometry.h"
 
 namespace ilmr::motion {
 
-struct Pose2 {
-  double x = 0;
-  double y = 0;
-  double h = 0;
-};
-
-inline constexpr double kPi = std::numbers::pi;
-
-// The angle in (−π, π].
-inline double WrapAngle(double a) {
-  a = std::remainder(a, 2 * kPi);
-  return a <= -kPi ? a + 2 * kPi : a;
-}
-
-inline double Deg2Rad(double d) {
-  return d * kPi / 180.0;
-}
-inline double Rad2Deg(double r) {
-  return r * 180.0 / kPi;
-}
+using Pose2 = ilmr::Pose;
+using ilmr::Deg2Rad;
+using ilmr::kPi;
+using ilmr::Rad2Deg;
+using ilmr::WrapAngle;
 
 inline double Distance(double ax, double ay, double bx, double by) {
   return std::hypot(ax - bx, ay - by);

@@ -8,8 +8,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <random>
+
+#include "grammar/geometry.h"
 
 namespace ilmr::sim {
 
@@ -40,9 +41,9 @@ class Rng {
     const double u1 = 1.0 - Uniform();  // (0, 1]: log is finite
     const double u2 = Uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2 * std::numbers::pi * u2);
+    spare_ = r * std::sin(2 * kPi * u2);
     has_spare_ = true;
-    return r * std::cos(2 * std::numbers::pi * u2);
+    return r * std::cos(2 * kPi * u2);
   }
   double Normal(double mean, double sigma) { return mean + sigma * Normal(); }
 

@@ -6,13 +6,9 @@
 #include <cmath>
 #include <fstream>
 
-namespace ilmr::sim {
+#include "grammar/geometry.h"
 
-namespace {
-double Deg(double rad) {
-  return rad * 180 / 3.141592653589793;
-}
-}  // namespace
+namespace ilmr::sim {
 
 Result<std::unique_ptr<SimSession>> SimSession::Open(std::string_view world,
                                                      const RobotModel& model, SessionOptions opts,
@@ -38,7 +34,7 @@ SimSession::SimSession(World world, const RobotModel& model, SessionOptions opts
       sim_(std::move(world), model_, opts_.sim),
       hal_(sim_, model_, opts_.hal),
       trace_file_(std::move(trace)) {
-  if (!(opts_.tick > 0) || !std::isfinite(opts_.tick)) opts_.tick = 0.01;
+  if (!(opts_.tick > 0) || !std::isfinite(opts_.tick)) opts_.tick = 1.0 / limits::kTickHz;
   if (trace_file_) trace_.emplace(*trace_file_, opts_.trace_columns);
   if (opts_.realtime) pacer_.emplace(opts_.realtime_speedup);
   Record();
@@ -110,7 +106,7 @@ std::string SimSession::StatusLine() const {
   return fmt::format(
       "t={:.2f} s  x={:.2f} y={:.2f} h={:.1f}°  v={:.2f} m/s  c={:.3f} 1/m  {:.1f} V  {} "
       "collisions",
-      sim_.Now(), p.x, p.y, Deg(p.h), sim_.Truth().speed, sim_.Truth().curvature,
+      sim_.Now(), p.x, p.y, Rad2Deg(p.h), sim_.Truth().speed, sim_.Truth().curvature,
       sim_.BatteryVoltage(), sim_.CollisionCount());
 }
 
@@ -120,7 +116,7 @@ std::string SimSession::EventsJsonLines() const {
     out += fmt::format(
         "{{\"t\":{:.3f},\"event\":\"{}\",\"x\":{:.4f},\"y\":{:.4f},\"h_deg\":{:.3f},"
         "\"what\":\"{}\"}}\n",
-        e.t, SimEventKindName(e.kind), e.pose.x, e.pose.y, Deg(e.pose.h), JsonEscape(e.what));
+        e.t, SimEventKindName(e.kind), e.pose.x, e.pose.y, Rad2Deg(e.pose.h), JsonEscape(e.what));
   }
   return out;
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "grammar/limits.h"
 #include "grammar/result.h"
 #include "hal/hal.h"
 #include "simulator/pacer.h"
@@ -29,7 +30,7 @@ namespace ilmr::sim {
 struct SessionOptions {
   SimConfig sim;
   hal::HalConfig hal;
-  double tick = 0.01;  // s of virtual time per Tick() (the seed's 100 Hz command loop)
+  double tick = 1.0 / limits::kTickHz;  // s of virtual time per Tick() (the command loop)
   bool realtime = false;
   double realtime_speedup = 1;
   std::string trace_path;                  // empty: no trace file

@@ -6,23 +6,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grammar/geometry.h"
 #include "simulator/scanner.h"
 
 namespace ilmr::sim {
 
 namespace {
-double Wrap(double a) {
-  return std::remainder(a, 2 * 3.141592653589793);
-}
-
 // a ∘ b: pose b given in the frame of a, in a's parent frame.
 hal::Pose Compose(const hal::Pose& a, const hal::Pose& b) {
   const double c = std::cos(a.h), s = std::sin(a.h);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, Wrap(a.h + b.h)};
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.h + b.h)};
 }
 hal::Pose Inverse(const hal::Pose& a) {
   const double c = std::cos(a.h), s = std::sin(a.h);
-  return {-c * a.x - s * a.y, s * a.x - c * a.y, Wrap(-a.h)};
+  return {-c * a.x - s * a.y, s * a.x - c * a.y, WrapAngle(-a.h)};
 }
 
 // How long the robot takes to acknowledge a request of each kind (s), in
@@ -85,8 +82,8 @@ std::optional<World> LoadWorldFor(std::string_view name_or_file, const RobotMode
     const VehicleParams p = VehicleParams::FromModel(model);
     const Rect fp = Footprint(p, w->start);
     diags.Emit(DiagId::WorldStartInCollision, w->start_at, w->start.x, w->start.y,
-               fmt::format("{:.1f}", w->start.h * 180 / 3.141592653589793), 2 * fp.half_length,
-               2 * fp.half_width, *what);
+               fmt::format("{:.1f}", Rad2Deg(w->start.h)), 2 * fp.half_length, 2 * fp.half_width,
+               *what);
     return std::nullopt;
   }
   return w;
@@ -195,9 +192,9 @@ size_t Simulator::CollisionCount() const {
 // reckoning update.
 void Simulator::StepOdometry(const VehicleState& before) {
   const double dx = truth_.pose.x - before.pose.x, dy = truth_.pose.y - before.pose.y;
-  const double hm = before.pose.h + Wrap(truth_.pose.h - before.pose.h) / 2;
+  const double hm = before.pose.h + WrapAngle(truth_.pose.h - before.pose.h) / 2;
   const double ds = dx * std::cos(hm) + dy * std::sin(hm);
-  const double dh = Wrap(truth_.pose.h - before.pose.h);
+  const double dh = WrapAngle(truth_.pose.h - before.pose.h);
   double dl = ds - dh * params_.track / 2, dr = ds + dh * params_.track / 2;
   if (const Fault* f = ActiveFault(FaultKind::WheelSlip)) dl *= f->value, dr *= f->value;
   pending_left_ +=
@@ -218,7 +215,7 @@ void Simulator::PublishOdometry() {
     dr_pose_.x += f.value;
     f.applied = true;
   }
-  dr_pose_.h = Wrap(dr_pose_.h + dh);
+  dr_pose_.h = WrapAngle(dr_pose_.h + dh);
   dr_pose_.x += std::cos(dr_pose_.h) * ds;
   dr_pose_.y += std::sin(dr_pose_.h) * ds;
   odometer_ += std::abs(ds);
@@ -226,7 +223,7 @@ void Simulator::PublishOdometry() {
   measured_speed_ = step_ == 0 ? 0 : ds / period;
   Publish(odo_, hal::Odometry{dr_pose_, measured_speed_, truth_.curvature, odometer_},
           hal::SensorId::Odometry);
-  const double gyro = dr_pose_.h * 180 / 3.141592653589793;
+  const double gyro = Rad2Deg(dr_pose_.h);
   devices_["gyro"] = {gyro, Now(), ++seq_};
   devices_["battery"] = {voltage_, Now(), ++seq_};
 }
@@ -237,7 +234,7 @@ void Simulator::PublishFix() {
   hal::Pose p = WorldToNav(truth_.pose);
   p.x += fix_rng_.Normal(0, config_.fix_sigma_xy);
   p.y += fix_rng_.Normal(0, config_.fix_sigma_xy);
-  p.h = Wrap(p.h + fix_rng_.Normal(0, config_.fix_sigma_h));
+  p.h = WrapAngle(p.h + fix_rng_.Normal(0, config_.fix_sigma_h));
   // Before fix_startup the navigation subsystem has no fix yet (the noise
   // is drawn all the same, so the fixes after it do not depend on it).
   if (Now() + 1e-9 < config_.fix_startup) return;
@@ -273,7 +270,7 @@ void Simulator::PublishTargets() {
   for (const Target& t : world_.targets) {
     const Vec2 p = t.PositionAt(Now());
     const double d = std::hypot(p.x - eye.x, p.y - eye.y);
-    const double bearing = Wrap(std::atan2(p.y - eye.y, p.x - eye.x) - eye.h);
+    const double bearing = WrapAngle(std::atan2(p.y - eye.y, p.x - eye.x) - eye.h);
     if (d > config_.camera_range || std::abs(bearing) > config_.camera_fov / 2) continue;
     const double free = CastRay({eye.x, eye.y}, eye.h + bearing, obstacles_, {}, d);
     if (free < d - t.radius) continue;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "grammar/geometry.h"
+
 namespace ilmr::sim {
 
 TraceWriter::TraceWriter(std::ostream& out, std::vector<std::string> extra_columns)
@@ -18,7 +20,7 @@ TraceWriter::TraceWriter(std::ostream& out, std::vector<std::string> extra_colum
 void TraceWriter::Row(double t, const hal::Pose& pose, double speed, double curvature,
                       std::span<const double> extra) {
   std::string line = fmt::format("{:.3f},{:.4f},{:.4f},{:.3f},{:.4f},{:.5f}", t, pose.x, pose.y,
-                                 pose.h * 180 / 3.141592653589793, speed, curvature);
+                                 Rad2Deg(pose.h), speed, curvature);
   for (size_t i = 0; i < extra_; ++i) {
     line += ',';
     if (i < extra.size() && std::isfinite(extra[i])) line += fmt::format("{:.4f}", extra[i]);

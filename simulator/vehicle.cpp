@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grammar/geometry.h"
 #include "hal/body.h"
 
 namespace ilmr::sim {
@@ -14,11 +15,6 @@ double Param(const RobotModel& m, const char* name, double fallback) {
   auto it = m.parameters.find(name);
   return it != m.parameters.end() && std::isfinite(it->second) && it->second > 0 ? it->second
                                                                                  : fallback;
-}
-
-double Wrap(double a) {
-  a = std::remainder(a, 2 * 3.141592653589793);
-  return a;
 }
 
 // Moves `value` towards `target` by at most `step`.
@@ -103,7 +99,7 @@ VehicleState StepVehicle(const VehicleParams& p, const VehicleState& s,
   const double hm = s.pose.h + dh / 2;
   n.pose.x = s.pose.x + ds * std::cos(hm);
   n.pose.y = s.pose.y + ds * std::sin(hm);
-  n.pose.h = Wrap(s.pose.h + dh);
+  n.pose.h = WrapAngle(s.pose.h + dh);
   n.distance = s.distance + std::abs(ds);
   n.heading_rate = dt > 0 ? dh / dt : 0;
   return n;

@@ -8,10 +8,11 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <span>
 #include <utility>
 
+#include "grammar/ascii.h"
+#include "grammar/geometry.h"
 #include "grammar/limits.h"
 #include "grammar/result.h"
 #include "simulator/occupancy_map.h"
@@ -21,10 +22,6 @@ namespace ilmr::sim {
 extern const std::span<const std::pair<std::string_view, std::string_view>> kBundledWorlds;
 
 namespace {
-
-double Rad(double deg) {
-  return deg * std::numbers::pi / 180.0;
-}
 
 // The element table: keyword, the syntax a warning quotes, one line of help.
 // Units: metres, degrees, metres per second.
@@ -197,7 +194,7 @@ bool WorldParser::ParseStart() {
   if (tokens_.size() != 4) return Fail(current_->syntax);
   if (!Numbers(1, 3, v)) return false;
   if (world_.has_start && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "start");
-  world_.start = {v[0], v[1], Rad(v[2])};
+  world_.start = {v[0], v[1], Deg2Rad(v[2])};
   world_.has_start = true;
   world_.start_at = LineRange();
   return true;
@@ -238,7 +235,7 @@ bool WorldParser::ParseBox() {
   if (!Numbers(1, tokens_.size() - 1, v)) return false;
   if (v[2] <= 0 || v[3] <= 0) return Fail(current_->syntax);
   if (!AddSegments(4)) return false;
-  world_.boxes.push_back({{v[0], v[1]}, Rad(v[4]), v[2] / 2, v[3] / 2});
+  world_.boxes.push_back({{v[0], v[1]}, Deg2Rad(v[4]), v[2] / 2, v[3] / 2});
   return true;
 }
 
@@ -279,7 +276,7 @@ bool WorldParser::ParseCharger() {
     if (Budget()) diags_.Emit(DiagId::WorldChargerSize, LineRange(), v[3], v[4]);
     v[3] = 0.5, v[4] = 0.3;
   }
-  world_.charger = hal::Pose{v[0], v[1], Rad(v[2])};
+  world_.charger = hal::Pose{v[0], v[1], Deg2Rad(v[2])};
   world_.charger_width = v[3];
   world_.charger_depth = v[4];
   return true;
@@ -299,9 +296,7 @@ bool WorldParser::ParseMap() {
 }
 
 void WorldParser::ParseLine() {
-  std::string word(tokens_[0].text);
-  std::transform(word.begin(), word.end(), word.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string word = AsciiLower(tokens_[0].text);
   for (size_t i = 0; i < std::size(kWorldElements); ++i) {
     if (kWorldElements[i].keyword == word) {
       current_ = &kWorldElements[i];

@@ -105,7 +105,11 @@ World ParseWorld(SourceManager& sm, FileId file, DiagnosticEngine& diags);
 std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& sm,
                                   DiagnosticEngine& diags);
 
-// The names of the bundled worlds: office, open, yard.
+// The world a tool uses when neither its options nor the task's `// world:`
+// comment name one.
+inline constexpr std::string_view kDefaultWorld = "open";
+
+// The names of the bundled worlds (simulator/worlds/*.world).
 std::vector<std::string_view> BundledWorldNames();
 std::optional<std::string_view> BundledWorldText(std::string_view name);
 

@@ -1,4 +1,6 @@
-// Option-value checks shared by the command-line tools (CLI11 validators).
+// Option-value checks shared by the command-line tools (CLI11 validators),
+// and the help text's lists of bundled names (read from the bundled tables,
+// so `--help` names what is really there).
 // CLI11's own PositiveNumber lets `nan` through (nan <= 0 is false) and its
 // unsigned conversion saturates `18446744073709551616` to 2^64 - 1; these
 // refuse both as usage errors (exit 2) with the value in the message.
@@ -9,8 +11,17 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace ilmr::tools {
+
+// "a, b, c": the bundled robots or worlds for a `--help` line.
+inline std::string NameList(const std::vector<std::string_view>& names) {
+  std::string out;
+  for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
 
 // A finite number in [lo, hi] (lo excluded when `open_lo`): `nan`, `inf`
 // and values beyond the range are refused.

@@ -14,6 +14,8 @@
 #include "frontend/ast_dump.h"
 #include "frontend/parser.h"
 #include "grammar/result.h"
+#include "hal/robot_model.h"
+#include "tools/cli_checks.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/ilmrc_image.h"
 
@@ -28,8 +30,9 @@ enum class Format { Text, Json };
 
 void AddTaskOptions(CLI::App* cmd, DriverOptions& opts) {
   cmd->add_option("--robot", opts.robot,
-                  "robot model: a bundled name (moro, workpartner, diffdrive) or a ROBO.INI file; "
-                  "default: the task's `// robot: NAME` comment, else moro");
+                  "robot model: a bundled name (" + tools::NameList(BundledRobotNames()) +
+                      ") or a ROBO.INI file; default: the task's `// robot: NAME` comment, else " +
+                      std::string(kDefaultRobot));
   // One folder per --skills, so `--skills DIR FILE` leaves FILE a task.
   cmd->add_option("--skills", opts.skill_dirs,
                   "a folder of skill files (*.ilmr) to load after stdlib_skills/; repeatable")

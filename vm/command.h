@@ -23,6 +23,7 @@
 
 #include "bytecode/program.h"
 #include "grammar/command_catalog.h"
+#include "grammar/geometry.h"
 
 namespace ilmr {
 
@@ -41,12 +42,6 @@ struct VarFields {
   void Set(Field which, double v) { f[static_cast<size_t>(which)] = v; }
   bool Status() const { return Get(Field::Status) != 0; }
   Outcome Ok() const { return static_cast<Outcome>(static_cast<int>(Get(Field::Ok))); }
-};
-
-struct Pose {
-  double x = 0;
-  double y = 0;
-  double h = 0;  // radians
 };
 
 // One evaluated argument of a call site.

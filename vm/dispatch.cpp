@@ -1,7 +1,7 @@
 // The dispatch loop: runs one fiber's code until its cursor stops (vm.h). It
 // is the one long function of the VM (STYLE.md): hot state lives in locals,
 // its macros are defined here and #undef'd after it, and everything that is
-// not arithmetic or a jump calls out to the scheduler (vm.cpp). The loop
+// not arithmetic or a jump calls out to the scheduler (vm*.cpp). The loop
 // trusts the verifier for the program's shape but still bounds-checks what
 // a malformed program could use to escape (indices, stack depth), ending the
 // fiber with a runtime error instead.
@@ -246,7 +246,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         pc += kWidth<OpCode::PollF>;
         if (!f.guard_fired) {
           f.guard_fired = true;
-          if (Tracing(EventKind::GuardFired)) Emit(FiberEvent(EventKind::GuardFired, f));
+          TraceFiber(EventKind::GuardFired, f);
         }
         break;
       case OpCode::End:
@@ -320,13 +320,13 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::Clear:
         CHECK_VAR(A(0));
         ClearVar(A(0));
-        if (op == OpCode::Clear && Tracing(EventKind::VariableWritten)) {
-          Event e = FiberEvent(EventKind::VariableWritten, f);
-          e.pos = StmtPos(f, pc);
-          e.subject = prog_->variables[A(0)];
-          e.var.clear();
-          e.detail = "cleared";
-          Emit(std::move(e));
+        if (op == OpCode::Clear) {
+          TraceFiber(EventKind::VariableWritten, f, [&](Event& e) {
+            e.pos = StmtPos(f, pc);
+            e.subject = prog_->variables[A(0)];
+            e.var.clear();
+            e.detail = "cleared";
+          });
         }
         pc += kWidth<OpCode::Reset>;
         break;

@@ -47,13 +47,6 @@ std::string_view OutcomeName(Outcome o) {
   return "?";
 }
 
-std::string_view FieldName(Field f) {
-  constexpr std::array<std::string_view, static_cast<size_t>(Field::kCount)> kNames = {
-      "status", "x", "y", "h", "value", "dist", "ok"};
-  auto i = static_cast<size_t>(f);
-  return i < kNames.size() ? kNames[i] : "?";
-}
-
 std::string FormatEventText(const Event& e) {
   std::string out =
       fmt::format("{:>6} {:>3}:{:<3} {}", e.tick, e.pos.line, e.pos.col, EventName(e.kind));

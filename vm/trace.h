@@ -23,7 +23,6 @@ enum class EventKind : uint8_t {
 
 std::string_view EventName(EventKind k);
 std::string_view OutcomeName(Outcome o);
-std::string_view FieldName(Field f);
 
 struct Event {
   uint64_t tick = 0;

@@ -56,7 +56,7 @@
 namespace ilmr {
 
 struct VmConfig {
-  double tick_hz = 100;
+  double tick_hz = limits::kTickHz;
   // Metres left on the running movement when the next may link (model link_distance).
   double link_distance = 0.5;
   // `==` between two poses (model pose_tolerance).
@@ -88,7 +88,7 @@ enum class FiberState : uint8_t {
 struct Fiber {
   uint32_t id = 0;
   uint32_t gen = 0;  // bumped when the slot is reused
-  uint32_t parent = UINT32_MAX;
+  uint32_t parent = kNone;
   uint32_t block = 0;
   uint32_t pc = 0;
   FiberState state = FiberState::Runnable;
@@ -108,7 +108,7 @@ struct Fiber {
   // inside a while (its body blocks, nested whiles, skill calls), else the
   // fiber itself, so a loop pays for its whole iteration, not only for its
   // own cursor. Only a backward jump yields for the budget (budget_wait).
-  uint32_t budget_fiber = UINT32_MAX;  // UINT32_MAX: this fiber
+  uint32_t budget_fiber = kNone;  // kNone: this fiber
   uint32_t budget_gen = 0;
   bool budget_wait = false;
   uint64_t budget_tick = UINT64_MAX;
@@ -188,7 +188,7 @@ class Vm {
   uint64_t StartLimitTicks() const { return start_limit_ticks_; }
   bool Stopped() const { return stopped_; }
   // False while a priority block runs: outside input is refused.
-  bool AcceptsInput() const { return priority_fiber_ == UINT32_MAX; }
+  bool AcceptsInput() const { return priority_fiber_ == kNone; }
   // For status displays (ilmr-run --live :status, the planner link): the
   // commands not ended, in start order, and the one holding the movement
   // lock (nullptr when none does).
@@ -201,9 +201,8 @@ class Vm {
   // block whose `next` now is the joined block (the fiber parked at its End
   // goes on there; if that block's fiber already completed, a new top-level
   // fiber runs the joined block); `main_continued` likewise for the main
-  // chain's new forks. Program::kNoBlock for either when not set.
-  void ProgramGrew(uint32_t continued = Program::kNoBlock,
-                   uint32_t main_continued = Program::kNoBlock);
+  // chain's new forks. kNone for either when not set.
+  void ProgramGrew(uint32_t continued = kNone, uint32_t main_continued = kNone);
   void OutsideStop();
   void OutsideCont();
   void OutsideBreak(std::string_view name);  // empty: break everything
@@ -224,7 +223,7 @@ class Vm {
   ExecStatus Dispatch(Fiber& f);
   bool GrowStack(Fiber& f);
 
-  // fibers
+  // fibers (vm_fibers.cpp)
   uint32_t NewFiber(uint32_t parent, uint32_t block, uint32_t entry, int32_t binding = -1);
   void RunFibers();
   void RunInPlace(uint32_t id);
@@ -243,7 +242,19 @@ class Vm {
   bool IsAncestor(uint32_t maybe_ancestor, uint32_t fiber) const;
   uint32_t EnclosingWhile(uint32_t fiber) const;
 
-  // commands
+  // commands and the movement lock (vm_commands.cpp)
+  //
+  // Re-entrancy: ending the lock holder grants the lock at once, so
+  // EndCommand → GrantLock → BeginCommand → Command::Start runs inside the
+  // EndCommand that freed it; a command whose Start ends it at once (Done,
+  // Failed, arguments that do not evaluate) calls EndCommand again from
+  // there. GrantLock is the loop that makes this bounded: `granting_` turns
+  // the inner GrantLock into a no-op, and the outer loop hands the lock to
+  // the next queued command, one at a time, until one keeps it. During a
+  // kill (`killing_`) and while stopped nothing is granted; KillFiber and
+  // DoCont grant once afterwards. Nothing below may cache a CommandRecord*
+  // of the lock queue across a call to EndCommand.
+  //
   // Counts a start against this tick's limit; false (said once) when the
   // limit is reached and the fiber at `site` must wait for the next tick.
   bool StartAllowed(const Fiber& f, uint32_t site);
@@ -257,8 +268,20 @@ class Vm {
   void EndCommand(CommandRecord& rec, Outcome outcome, bool halt);
   void AfterStatus(CommandRecord& rec, CommandStatus s);
   void Compact();
+  // The binding guard, once: the variable a binding (a site's, a block's or
+  // a fiber's) names, or nullopt for -1 and for an index past the variables
+  // (BoundVar: the values, vars_; BoundName: the program's names, which a
+  // live program's append may grow before ProgramGrew grows vars_).
+  std::optional<uint32_t> BoundVar(int32_t binding) const {
+    if (binding < 0 || static_cast<size_t>(binding) >= vars_.size()) return std::nullopt;
+    return static_cast<uint32_t>(binding);
+  }
+  const std::string* BoundName(int32_t binding) const {
+    if (binding < 0 || static_cast<size_t>(binding) >= prog_->variables.size()) return nullptr;
+    return &prog_->variables[static_cast<size_t>(binding)];
+  }
 
-  // control
+  // control: break, stop/cont, priority, variables (vm_control.cpp)
   void DoBreakAll(uint32_t by_fiber);
   void DoBreakName(uint32_t by_fiber, std::string_view name);
   bool Held(const CommandRecord& rec) const;
@@ -278,8 +301,51 @@ class Vm {
     return trace_ != nullptr && (trace_->Interest() & EventBit(k)) != 0;
   }
   void Emit(Event e);
+  Event TaskEvent(EventKind kind) const;
   Event FiberEvent(EventKind kind, const Fiber& f) const;
   Event CommandEvent(EventKind kind, const CommandRecord& rec) const;
+  // The one way events are made: nothing is built unless a sink wants
+  // `kind`; then the task's (no fiber), a fiber's or a command's event,
+  // completed by `fill(Event&)`, is emitted.
+  template <typename Fill>
+  void TraceTask(EventKind kind, Fill&& fill) {
+    Trace(
+        kind, [&] { return TaskEvent(kind); }, fill);
+  }
+  template <typename Fill>
+  void TraceFiber(EventKind kind, const Fiber& f, Fill&& fill) {
+    Trace(
+        kind, [&] { return FiberEvent(kind, f); }, fill);
+  }
+  void TraceFiber(EventKind kind, const Fiber& f) {
+    TraceFiber(kind, f, [](Event&) {});
+  }
+  template <typename Fill>
+  void TraceCommand(EventKind kind, const CommandRecord& rec, Fill&& fill) {
+    Trace(
+        kind, [&] { return CommandEvent(kind, rec); }, fill);
+  }
+  void TraceCommand(EventKind kind, const CommandRecord& rec) {
+    TraceCommand(kind, rec, [](Event&) {});
+  }
+  template <typename Make, typename Fill>
+  void Trace(EventKind kind, Make&& make, Fill&& fill) {
+    if (!Tracing(kind)) return;
+    Event e = make();
+    fill(e);
+    Emit(std::move(e));
+  }
+  // A break's event: the breaking fiber's, at its statement, or the task's
+  // for a break from outside (by_fiber kNone).
+  template <typename Fill>
+  void TraceBreak(uint32_t by_fiber, Fill&& fill) {
+    if (by_fiber == kNone) return TraceTask(EventKind::Break, fill);
+    const Fiber& f = *fibers_[by_fiber];
+    TraceFiber(EventKind::Break, f, [&](Event& e) {
+      e.pos = StmtPos(f, at_pc_);
+      fill(e);
+    });
+  }
   std::string BlockLabel(uint32_t block) const;
   // The statement the code at `pc` of f belongs to (the line table).
   SourcePos StmtPos(const Fiber& f, uint32_t pc) const;
@@ -298,8 +364,8 @@ class Vm {
   bool stalled_ = false;
   SourcePos stall_pos_, stop_pos_;
   std::string stall_detail_;
-  uint32_t main_fiber_ = UINT32_MAX;
-  uint32_t priority_fiber_ = UINT32_MAX;
+  uint32_t main_fiber_ = kNone;
+  uint32_t priority_fiber_ = kNone;
 
   std::vector<VarFields> vars_;
   std::vector<std::unique_ptr<Fiber>> fibers_;  // by id; stable addresses

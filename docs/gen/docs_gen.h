@@ -19,8 +19,9 @@ struct GeneratedSection {
   std::string (*generate)();
 };
 
-// Every generated section: `commands` (from the command catalog) and
-// `parameters` (from the robot model's known parameters).
+// Every generated section: `commands` (from the command catalog),
+// `parameters` (from the robot model's known parameters) and `fields` (from
+// grammar/fields.def).
 std::span<const GeneratedSection> Sections();
 const GeneratedSection* FindSection(std::string_view name);
 
@@ -28,6 +29,8 @@ const GeneratedSection* FindSection(std::string_view name);
 std::string CommandReference();
 // The [PARAMETERS] table of docs/ROBOT_MODEL.md, from KnownParameters().
 std::string ParameterReference();
+// The variable fields table of docs/LANGUAGE.md, from grammar/fields.def.
+std::string FieldReference();
 
 std::string BeginMarker(std::string_view name);
 std::string EndMarker(std::string_view name);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "grammar/geometry.h"
+
 namespace ilmr::ros2 {
 
 double YawOf(const QuaternionMsg& q) {
@@ -47,10 +49,6 @@ hal::DriveCommand DriveOfTwist(const BodyTwist& t, double previous_curvature, do
   if (std::abs(d.speed) >= min_speed && std::isfinite(t.omega)) c = t.omega / d.speed;
   d.curvature = std::clamp(std::isfinite(c) ? c : 0.0, -max_curvature, max_curvature);
   return d;
-}
-
-double WrapAngle(double a) {
-  return std::remainder(a, 2 * M_PI);
 }
 
 hal::Pose Compose(const hal::Pose& a, const hal::Pose& b) {

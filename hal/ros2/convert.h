@@ -54,7 +54,6 @@ hal::DriveCommand DriveOfTwist(const BodyTwist& t, double previous_curvature, do
 hal::Pose Compose(const hal::Pose& a, const hal::Pose& b);
 // The inverse transform of `a`.
 hal::Pose Invert(const hal::Pose& a);
-double WrapAngle(double a);
 
 // The planar pose and twist of an Odometry message (pose in its frame_id,
 // twist in child_frame_id as nav_msgs/Odometry defines).

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grammar/geometry.h"
 #include "hal/ros2/convert.h"
 
 namespace ilmr::ros2 {
@@ -149,7 +150,7 @@ void Ros2Backend::TakeOdometry() {
                           fmt::format("{:.2f}", dt), fmt::format("{:.2f}", reach));
         if (d <= reach)
           jump_note_ = Fill(DiagId::RosOdometryJump,
-                            fmt::format("{:.2f} m and turned {:.1f}°", d, dh * 180 / M_PI),
+                            fmt::format("{:.2f} m and turned {:.1f}°", d, Rad2Deg(dh)),
                             fmt::format("{:.2f}", dt), fmt::format("{:.2f}", reach));
       } else {
         odometer_ += d;

@@ -12,6 +12,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "grammar/ascii.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/request.h"
@@ -204,7 +205,7 @@ class SensorCmd : public Poller {
 constexpr double kSearchSpeed = 0.2;       // m/s
 constexpr double kSearchStartAfter = 0.5;  // s of looking before turning
 constexpr double kSearchClearance = 0.4;   // m free ahead of the front while turning
-constexpr double kSearchFullTurn = 2 * 3.141592653589793;
+constexpr double kSearchFullTurn = 2 * kPi;
 
 class FindTargetCmd : public Poller {
  public:
@@ -355,7 +356,7 @@ class InitCmd : public Poller {
         const DeviceSpec* d = env.Model().FindDeviceById(a.device);
         if (d != nullptr) wanted.push_back(d->name);
       } else if (a.kind == ArgValue::Kind::Word) {
-        wanted.push_back(Lower(ctx.Word(a)));
+        wanted.push_back(AsciiLower(ctx.Word(a)));
       }
     }
     if (wanted.empty()) wanted = {"navi", "scanner", "battery"};

@@ -8,17 +8,12 @@
 #include <string>
 #include <string_view>
 
+#include "grammar/ascii.h"
 #include "hal/robot_model.h"
 #include "runtime/pose2.h"
 #include "vm/command.h"
 
 namespace ilmr::runtime {
-
-inline std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 // The number given for `param`, or nullopt when it was not given.
 inline std::optional<double> NumberArg(const CommandContext& ctx, uint8_t param) {
@@ -31,13 +26,13 @@ inline std::optional<double> NumberArg(const CommandContext& ctx, uint8_t param)
 inline std::string WordArg(const CommandContext& ctx, uint8_t param) {
   const ArgValue* a = ctx.Arg(param);
   if (a == nullptr || a->kind != ArgValue::Kind::Word) return {};
-  return Lower(ctx.Word(*a));
+  return AsciiLower(ctx.Word(*a));
 }
 
 // Whether any word argument is `word` (flags such as `r`, `w`, `reverse`).
 inline bool HasWord(const CommandContext& ctx, std::string_view word) {
   for (const ArgValue& a : ctx.Args()) {
-    if (a.kind == ArgValue::Kind::Word && Lower(ctx.Word(a)) == word) return true;
+    if (a.kind == ArgValue::Kind::Word && AsciiLower(ctx.Word(a)) == word) return true;
   }
   return false;
 }
@@ -62,7 +57,7 @@ inline std::string DeviceArg(const CommandContext& ctx, uint8_t param, const Rob
     const DeviceSpec* d = model.FindDeviceById(a->device);
     return d != nullptr ? d->name : std::string();
   }
-  if (a->kind == ArgValue::Kind::Word) return Lower(ctx.Word(*a));
+  if (a->kind == ArgValue::Kind::Word) return AsciiLower(ctx.Word(*a));
   return {};
 }
 

@@ -10,7 +10,7 @@
 //   runtime::RuntimeEnv env(hal, model);
 //   CommandRegistry reg;
 //   runtime::RegisterRuntimeCommands(reg);
-//   Vm vm(reg, {.tick_hz = 100, .link_distance = model.link_distance, .env = &env});
+//   Vm vm(reg, {.tick_hz = limits::kTickHz, .link_distance = model.link_distance, .env = &env});
 //   vm.Load(program);
 //   while (!vm.Finished()) { vm.Tick(); env.Tick(); sim.Advance(vm.Dt()); }
 #pragma once

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "grammar/ascii.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/request.h"
@@ -207,9 +208,9 @@ hal::Request MoveModeRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::MoveMode;
   const SiteArg* a = ctx.Site().args.empty() ? nullptr : &ctx.Site().args[0];
-  if (a != nullptr && a->word != SiteArg::kNoWord) {
+  if (a != nullptr && a->word != kNone) {
     const ArgValue w{ArgValue::Kind::Word, 0, a->word, -1, 0, {}};
-    r.name = Lower(ctx.Word(w));
+    r.name = AsciiLower(ctx.Word(w));
   }
   r.value = NumberArg(ctx, 0).value_or(0);
   if (r.name.empty()) r.name = WordArg(ctx, 0);

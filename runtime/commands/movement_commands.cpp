@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "grammar/ascii.h"
 #include "runtime/avoidance.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
@@ -236,7 +237,7 @@ std::string FirstArgText(std::string_view text) {
       open + 1, end == std::string_view::npos ? std::string_view::npos : end - open - 1);
   while (!a.empty() && a.front() == ' ') a.remove_prefix(1);
   while (!a.empty() && a.back() == ' ') a.remove_suffix(1);
-  return Lower(a);
+  return AsciiLower(a);
 }
 
 // followpath(path[, reverse][, backwards])

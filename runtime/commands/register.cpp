@@ -1,6 +1,8 @@
 // The one table of runtime command factories (see commands.h).
 #include <array>
+#include <vector>
 
+#include "grammar/limits.h"
 #include "runtime/commands/commands.h"
 #include "runtime/commands/factories.h"
 
@@ -39,9 +41,6 @@ constexpr Row kFactories[] = {
     {CommandId::Init, MakeInit},
 };
 
-constexpr CommandId kVmHandled[] = {CommandId::Break, CommandId::Stop, CommandId::Cont,
-                                    CommandId::Wait, CommandId::Clear};
-
 }  // namespace
 
 void RegisterRuntimeCommands(CommandRegistry& registry) {
@@ -49,12 +48,20 @@ void RegisterRuntimeCommands(CommandRegistry& registry) {
 }
 
 std::span<const CommandId> VmHandledCommands() {
-  return kVmHandled;
+  // The catalog's vm_handled column, in catalog order.
+  static const std::vector<CommandId> handled = [] {
+    std::vector<CommandId> out;
+    for (const CommandSpec& c : Catalog()) {
+      if (c.vm_handled) out.push_back(c.id);
+    }
+    return out;
+  }();
+  return handled;
 }
 
 VmConfig VmConfigFor(const RobotModel& model, RuntimeEnv* env) {
   VmConfig c;
-  c.tick_hz = 100;
+  c.tick_hz = limits::kTickHz;
   c.link_distance = model.link_distance;
   c.pose_tolerance = model.pose_tolerance;
   c.env = env;

@@ -196,7 +196,7 @@ TEST(Lower, EachSkillIsLoweredOnceAndCalleesFollow) {
             (std::vector<O>{O::CallSkill, O::WaitVar, O::CallSkill, O::CallSkill, O::End}));
   // CallSkill P N V: bound to `over`, then unbound.
   EXPECT_EQ(p.variables[p.code[p.blocks[1].entry + 3]], "over");
-  EXPECT_EQ(p.code[p.blocks[1].entry + 9], Program::kNoVariable);
+  EXPECT_EQ(p.code[p.blocks[1].entry + 9], kNone);
 }
 
 // ---- incremental lowering ------------------------------------------------------
@@ -249,7 +249,7 @@ TEST(LowerAppend, JoinCurrentContinuesTheLastTopLevelBlock) {
   EXPECT_EQ(p.blocks[r.first_block].kind, BlockKind::Plain);
   EXPECT_EQ(Ops(p, r.first_block), (std::vector<O>{O::Start, O::End}));
   EXPECT_EQ(p.sites[r.first_site].command, CommandId::Turn);
-  EXPECT_EQ(p.blocks[p.main_block].next, Program::kNoBlock);
+  EXPECT_EQ(p.blocks[p.main_block].next, kNone);
   // A second joined line extends the chain at its end.
   live.Feed("speed(0.2)\n", AppendMode::JoinCurrent, &r);
   EXPECT_EQ(r.continued, before.blocks.size());
@@ -267,14 +267,14 @@ TEST(LowerAppend, NewBlockIsForkedThroughTheMainChain) {
   const uint32_t fresh = r.first_block;
   const uint32_t forker = p.blocks[p.main_block].next;
   EXPECT_EQ(r.main_continued, p.main_block);
-  ASSERT_NE(forker, Program::kNoBlock);
+  ASSERT_NE(forker, kNone);
   EXPECT_EQ(Ops(p, forker), (std::vector<O>{O::Fork, O::End}));
   EXPECT_EQ(p.code[p.blocks[forker].entry + 1], fresh);
   EXPECT_EQ(Ops(p, fresh), (std::vector<O>{O::Start, O::WaitVar, O::End}));
   // The new block is now the current one: a joined line continues it.
   live.Feed("turn(right)\n", AppendMode::JoinCurrent, &r);
   EXPECT_EQ(r.continued, fresh);
-  EXPECT_EQ(live.program.blocks[1].next, Program::kNoBlock);
+  EXPECT_EQ(live.program.blocks[1].next, kNone);
 }
 
 TEST(LowerAppend, SkillsAreLoweredOnceAcrossAppends) {

@@ -40,7 +40,7 @@ inline Program SampleProgram() {
   op(O::PushK, {3});
   op(O::WaitTime);
   op(O::PushK, {3});
-  op(O::CallSkill, {0, 1, Program::kNoVariable});
+  op(O::CallSkill, {0, 1, kNone});
   op(O::Fork, {3});
   op(O::End);
   // b2 while bound to turns: Reset; L: LoadV turns.value; PushK 4; Lt; JmpF X;

@@ -135,8 +135,7 @@ TEST(Verify, RejectsWrongSkillArgumentCountAndRecursion) {
   Program p;
   p.files = {"r.ilmr"};
   p.strings = {"main", "r"};
-  p.code = {uint32_t(OpCode::End), uint32_t(OpCode::CallSkill), 0, 0,
-            Program::kNoVariable,  uint32_t(OpCode::End)};
+  p.code = {uint32_t(OpCode::End), uint32_t(OpCode::CallSkill), 0, 0, kNone, uint32_t(OpCode::End)};
   p.blocks = {BlockInfo{0, BlockKind::Main, -1, 0, {}, false},
               BlockInfo{1, BlockKind::Skill, -1, 1, {}, false}};
   p.skills = {SkillInfo{1, 0, 1}};

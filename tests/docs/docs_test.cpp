@@ -33,6 +33,10 @@ TEST(GeneratedDocs, LanguageCommandReferenceIsUpToDate) {
   ExpectUpToDate("docs/LANGUAGE.md", "commands");
 }
 
+TEST(GeneratedDocs, LanguageFieldTableIsUpToDate) {
+  ExpectUpToDate("docs/LANGUAGE.md", "fields");
+}
+
 TEST(GeneratedDocs, RobotModelParameterTableIsUpToDate) {
   ExpectUpToDate("docs/ROBOT_MODEL.md", "parameters");
 }

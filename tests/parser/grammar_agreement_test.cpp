@@ -2,7 +2,8 @@
 // parse functions of frontend/parser.cpp are exactly the grammar's SYNTAX
 // rules, word for word; the lexer quotes exactly its LEXICAL rules; and the
 // COMMAND ARGUMENTS part has one `<command>_args` rule per catalog command
-// naming every keyword the catalog accepts.
+// naming every keyword the catalog accepts; the `field` rule lists the
+// fields of grammar/fields.def in its order.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -11,6 +12,7 @@
 #include <set>
 
 #include "grammar/command_catalog.h"
+#include "grammar/fields.h"
 #include "parse_helpers.h"
 
 namespace ilmr {
@@ -218,6 +220,48 @@ TEST(GrammarAgreement, OneArgsRulePerCatalogCommand) {
     if (name.size() > 5 && name.substr(name.size() - 5) == "_args") {
       EXPECT_TRUE(names.count(name)) << name << " is no catalog command";
     }
+  }
+}
+
+// The grammar's `field` rule is the field table's spellings, in its order;
+// a field spelled anywhere else (the lowering, disassembler, trace, parser
+// message) comes from the same table, so this is the one place they meet.
+TEST(GrammarAgreement, FieldRuleIsTheFieldTable) {
+  Grammar g = LoadGrammar();
+  ASSERT_TRUE(g.syntax.count("field"));
+  std::string expected;
+  for (std::string_view f : kFieldNames) {
+    if (!expected.empty()) expected += " | ";
+    expected += "\"" + std::string(f) + "\"";
+  }
+  EXPECT_EQ(g.syntax["field"], expected);
+}
+
+// Every field's name, meaning and code round-trip through the lookups that
+// the parser, lowering, disassembler and trace use.
+TEST(GrammarAgreement, FieldLookupsReadTheTable) {
+  EXPECT_EQ(size_t(Field::kCount), std::size(kFieldTable));
+  for (const FieldInfo& f : kFieldTable) {
+    EXPECT_EQ(FieldByName(f.name), f.field) << f.name;
+    EXPECT_EQ(FieldName(f.field), f.name);
+    EXPECT_FALSE(f.meaning.empty()) << f.name;
+  }
+  EXPECT_FALSE(FieldByName("speed").has_value());
+  EXPECT_EQ(FieldRow(uint32_t(Field::kCount)), nullptr);
+  // The bytecode codes are part of the image format.
+  EXPECT_EQ(uint32_t(Field::Status), 0u);
+  EXPECT_EQ(uint32_t(Field::Value), 4u);
+  EXPECT_EQ(uint32_t(Field::Ok), 6u);
+}
+
+// No second list of the field spellings in the sources that used to keep
+// their own (fields.def is the one).
+TEST(GrammarAgreement, NoSecondFieldList) {
+  const std::regex list(R"re("status",\s*"(x|ok)")re");
+  for (const char* file :
+       {"frontend/parser.cpp", "frontend/checker.cpp", "bytecode/lower.cpp", "bytecode/disasm.cpp",
+        "vm/trace.cpp", "bytecode/program.h", "tools/lsp/assist.cpp", "tools/lsp/textmate.cpp"}) {
+    EXPECT_FALSE(std::regex_search(ReadText(SourceDir() / file), list)) << file;
   }
 }
 

@@ -6,11 +6,10 @@
 #include <cmath>
 
 #include "grammar/command_catalog.h"
+#include "grammar/geometry.h"
 
 namespace ilmr::live {
 namespace {
-
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 
 // JSON has no NaN or infinity: such a number is null.
 nlohmann::json Number(double v) {

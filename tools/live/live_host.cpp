@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "grammar/geometry.h"
 #include "simulator/pacer.h"
 #include "tools/live/repl.h"
 
@@ -18,7 +19,6 @@ namespace ilmr::live {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 
 volatile std::sig_atomic_t g_signal = 0;
 void OnSignal(int sig) {

@@ -8,6 +8,7 @@
 
 #include "bytecode/compile.h"
 #include "frontend/lexer_directive.h"
+#include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
 #include "grammar/limits.h"
 #include "runtime/commands/commands.h"
@@ -87,7 +88,7 @@ std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostre
   if (diags.HasErrors()) return error = "errors in the skill libraries", nullptr;
   std::string world_name = opts.world;
   if (world_name.empty()) world_name = LeadingDirective(task_text, "world");
-  if (world_name.empty()) world_name = "open";
+  if (world_name.empty()) world_name = sim::kDefaultWorld;
   sim::World world;
   if (!LoadWorldNamed(world_name, setup->model, world, err))
     return error = fmt::format("cannot load world `{}`", world_name), nullptr;
@@ -158,9 +159,7 @@ ControlResult LiveRobot::Cont() {
 
 ControlResult LiveRobot::Break(const std::string& name) {
   if (!session_->Machine().AcceptsInput()) return Refused();
-  std::string lower = name;
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  session_->Machine().OutsideBreak(lower);
+  session_->Machine().OutsideBreak(AsciiLower(name));
   return {true, {}};
 }
 

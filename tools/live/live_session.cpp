@@ -8,6 +8,7 @@
 
 #include "bytecode/lower.h"
 #include "frontend/ast.h"
+#include "grammar/ascii.h"
 
 namespace ilmr {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 bool IsUnclosed(DiagId id) {
   return id == DiagId::ParseExpectedEndif || id == DiagId::ParseExpectedEndwhile ||
          id == DiagId::ParseExpectedCheckend;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 
 bool Blank(std::string_view line) {
@@ -94,7 +89,7 @@ bool LiveSession::IsImmediateControl(const Ast& fragment) {
       vm_->OutsideCont();
       return true;
     case CommandId::Break:
-      vm_->OutsideBreak(s.args.empty() ? std::string() : Lower(s.args[0].text));
+      vm_->OutsideBreak(s.args.empty() ? std::string() : AsciiLower(s.args[0].text));
       return true;
     default:
       return false;
@@ -135,7 +130,7 @@ LineResult LiveSession::Accept(std::string text, bool whole_task) {
   for (const Diagnostic& d : diags.All()) {
     bool known = false;
     if (d.id == DiagId::CheckVariableNeverAssigned || d.id == DiagId::CheckWaitNeverBound) {
-      std::string name = Lower(sm_.Text(d.range));
+      std::string name = AsciiLower(sm_.Text(d.range));
       known = std::find(program_.variables.begin(), program_.variables.end(), name) !=
               program_.variables.end();
     }

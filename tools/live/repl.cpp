@@ -13,13 +13,14 @@
 #include <cstring>
 #include <vector>
 
+#include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
+#include "grammar/geometry.h"
 #include "tools/live/json_forms.h"
 
 namespace ilmr::live {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 Repl* g_repl = nullptr;  // libedit's callbacks are plain functions
 bool g_line_done = false;
 
@@ -31,12 +32,6 @@ const char* const kKeywords[] = {"if",    "endif",    "while",    "endwhile",
                                  "check", "checkend", "priority", "highest"};
 const char* const kReplCommands[] = {":status", ":help", ":quit"};
 
-std::string ToLower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 std::string Trim(std::string_view s) {
   size_t b = s.find_first_not_of(" \t\r");
   if (b == std::string_view::npos) return {};
@@ -47,7 +42,7 @@ std::string Trim(std::string_view s) {
 char* Generate(const char* text, int state) {
   static size_t next = 0;
   if (state == 0) next = 0;
-  const std::string prefix = ToLower(text);
+  const std::string prefix = AsciiLower(text);
   while (next < g_words.size()) {
     const std::string& w = g_words[next++];
     if (w.compare(0, prefix.size(), prefix) == 0) return strdup(w.c_str());
@@ -87,7 +82,7 @@ std::string SiteList(const LiveSession& s, const std::vector<uint32_t>& sites) {
 
 std::string HelpText(std::string_view topic) {
   if (!topic.empty()) {
-    auto id = FindCommand(ToLower(topic));
+    auto id = FindCommand(AsciiLower(topic));
     if (!id) return fmt::format("no command `{}`; :help lists them", topic);
     const CommandSpec& c = Spec(*id);
     std::string out = fmt::format("{}{}: {}\n", c.name, c.movement ? " (movement)" : "", c.help);
@@ -137,7 +132,8 @@ void Repl::OnReadable() {
   for (const char* k : kKeywords) g_words.emplace_back(k);
   for (const char* k : kReplCommands) g_words.emplace_back(k);
   for (const std::string& v : robot_.Session().Prog().variables) g_words.push_back(v);
-  for (std::string_view s : robot_.Session().Setup().skills.Names()) g_words.push_back(ToLower(s));
+  for (std::string_view s : robot_.Session().Setup().skills.Names())
+    g_words.push_back(AsciiLower(s));
   std::sort(g_words.begin(), g_words.end());
   g_words.erase(std::unique(g_words.begin(), g_words.end()), g_words.end());
   g_line_done = false;
@@ -191,7 +187,7 @@ void Repl::HandleLine(const std::string& raw) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const std::string trimmed = Trim(line);
   if (!trimmed.empty() && trimmed[0] == ':') {
-    std::string word = ToLower(trimmed.substr(0, trimmed.find(' ')));
+    std::string word = AsciiLower(trimmed.substr(0, trimmed.find(' ')));
     std::string arg = Trim(trimmed.substr(word.size()));
     if (word == ":quit" || word == ":q" || word == ":exit") {
       quit_ = true;

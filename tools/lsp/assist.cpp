@@ -10,6 +10,7 @@
 
 #include "frontend/lexer.h"
 #include "frontend/parser.h"
+#include "grammar/ascii.h"
 #include "tools/lsp/catalog_text.h"
 #include "tools/lsp/server.h"
 
@@ -32,12 +33,6 @@ enum CompletionKind : int {
 
 bool IsWordChar(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
 }
 
 std::string_view TrimView(std::string_view s) {
@@ -69,7 +64,7 @@ CursorContext ContextOf(std::string_view before) {
   }
   size_t p = before.size();
   while (p > 0 && IsWordChar(before[p - 1])) --p;
-  c.prefix = Lower(before.substr(p));
+  c.prefix = AsciiLower(before.substr(p));
   c.after_dot = p > 0 && before[p - 1] == '.';
   std::vector<size_t> opens;
   for (size_t i = 0; i < p; ++i) {
@@ -90,7 +85,7 @@ CursorContext ContextOf(std::string_view before) {
   size_t b = e;
   while (b > 0 && IsWordChar(before[b - 1])) --b;
   c.in_call = true;
-  c.callee = Lower(before.substr(b, e - b));
+  c.callee = AsciiLower(before.substr(b, e - b));
   std::string_view inside = before.substr(open + 1);
   int depth = 0;
   size_t start = 0;
@@ -98,7 +93,7 @@ CursorContext ContextOf(std::string_view before) {
     if (inside[i] == '(') ++depth;
     if (inside[i] == ')') --depth;
     if (inside[i] == ',' && depth == 0) {
-      c.args.push_back(Lower(TrimView(inside.substr(start, i - start))));
+      c.args.push_back(AsciiLower(TrimView(inside.substr(start, i - start))));
       start = i + 1;
     }
   }
@@ -106,7 +101,7 @@ CursorContext ContextOf(std::string_view before) {
   std::string_view current = inside.substr(start);
   size_t eq = current.find('=');
   if (eq != std::string_view::npos && (eq + 1 >= current.size() || current[eq + 1] != '=')) {
-    c.key = Lower(TrimView(current.substr(0, eq)));
+    c.key = AsciiLower(TrimView(current.substr(0, eq)));
   }
   return c;
 }

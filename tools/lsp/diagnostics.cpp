@@ -5,6 +5,7 @@
 // skill's file, and robot-model problems at the `// robot:` line.
 #include <fmt/format.h>
 
+#include "grammar/ascii.h"
 #include "tools/lsp/server.h"
 
 namespace ilmr::lsp {
@@ -29,9 +30,7 @@ uint32_t DirectiveLine(const Document& doc) {
     size_t b = l.find_first_not_of(" \t");
     if (b == std::string_view::npos) continue;
     if (l.substr(b, 2) != "//") break;
-    std::string lower;
-    for (char c : l) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower.find("robot:") != std::string::npos) return i;
+    if (AsciiLower(l).find("robot:") != std::string::npos) return i;
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <charconv>
 
+#include "grammar/ascii.h"
 #include "grammar/limits.h"
 
 namespace ilmr::lsp {
@@ -19,7 +20,7 @@ namespace {
 bool StartsWithNoCase(std::string_view s, std::string_view prefix) {
   if (s.size() < prefix.size()) return false;
   for (size_t i = 0; i < prefix.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(s[i])) != prefix[i]) return false;
+    if (AsciiLower(s[i]) != prefix[i]) return false;
   }
   return true;
 }

@@ -3,12 +3,14 @@
 
 #include <cctype>
 
+#include "grammar/ascii.h"
+
 namespace ilmr::lsp {
 namespace {
 
 int HexValue(char c) {
   if (c >= '0' && c <= '9') return c - '0';
-  c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  c = AsciiLower(c);
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
   return -1;
 }

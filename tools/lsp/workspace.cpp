@@ -6,6 +6,7 @@
 
 #include "frontend/lexer_directive.h"
 #include "grammar/result.h"
+#include "hal/robot_model.h"
 #include "tools/lsp/uri.h"
 
 namespace ilmr::lsp {
@@ -102,7 +103,7 @@ std::string Workspace::FileText(const std::string& path) {
 void Workspace::AddModel(AnalysisInput& in, const std::string& doc_path, std::string_view text) {
   std::string robot = LeadingDirective(text, "robot");
   if (robot.empty()) robot = settings.robot;
-  if (robot.empty()) robot = "moro";
+  if (robot.empty()) robot = kDefaultRobot;
   std::string key = robot;
   if (!BundledRobotText(robot) && robot.find_first_of("/.") != std::string::npos) {
     std::string base =

@@ -12,6 +12,7 @@
 
 #include "docs/gen/docs_gen.h"
 #include "grammar/command_catalog.h"
+#include "grammar/geometry.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 #include "simulator/svg.h"
@@ -20,8 +21,6 @@
 
 namespace ilmr::mcp {
 namespace {
-
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 
 std::string Join(const std::vector<std::string_view>& names) {
   std::string out;
@@ -220,17 +219,17 @@ json PromptList() {
 std::optional<json> PromptGet(const std::string& name, const json& args,
                               const std::string& data_dir, std::string& error) {
   if (name != "write_task") return std::nullopt;
-  auto arg = [&](const char* key, const char* fallback) -> std::string {
-    if (!args.contains(key)) return fallback;
+  auto arg = [&](const char* key, std::string_view fallback) -> std::string {
+    if (!args.contains(key)) return std::string(fallback);
     if (!args[key].is_string()) {
       error = fmt::format("`{}` must be a string", key);
-      return fallback;
+      return std::string(fallback);
     }
     return args[key].get<std::string>();
   };
   const std::string order = arg("order", "");
-  const std::string robot = arg("robot", "moro");
-  const std::string world = arg("world", "open");
+  const std::string robot = arg("robot", kDefaultRobot);
+  const std::string world = arg("world", sim::kDefaultWorld);
   if (!error.empty()) return std::nullopt;
   if (order.empty())
     return error = "write_task needs `order`: what the robot should do", std::nullopt;

@@ -20,6 +20,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "grammar/geometry.h"
 #include "hal/robot_model.h"
 #include "simulator/world.h"
 #include "tools/live/json_forms.h"
@@ -32,7 +33,6 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 // Robot time a controlled stop may take to bring the robot to rest (the
 // REPL's :quit waits as long).
 constexpr double kMaxRestWait = 30;

@@ -32,6 +32,8 @@
 #include <thread>
 
 #include "grammar/limits.h"
+#include "hal/robot_model.h"
+#include "simulator/world.h"
 
 namespace ilmr::mcp {
 
@@ -44,8 +46,8 @@ struct LiveOptions {
 };
 
 struct StartRequest {
-  std::string robot = "moro";  // a bundled robot (sim)
-  std::string world = "open";  // a bundled world (sim)
+  std::string robot{kDefaultRobot};       // a bundled robot (sim)
+  std::string world{sim::kDefaultWorld};  // a bundled world (sim)
   uint64_t seed = 1;
   std::string task;  // a whole task to start with (checked first), or empty
   // "" or "sim": the simulator here; else the planner link address of an

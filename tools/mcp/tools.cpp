@@ -110,17 +110,17 @@ json SessionOut(json properties, std::vector<std::string> required) {
 // names a bundled one, else the default. Files are never read: an agent
 // reaches only the bundled models and worlds.
 std::string Choose(const json& args, const char* key, std::string_view text,
-                   const std::vector<std::string_view>& bundled, const char* fallback,
+                   const std::vector<std::string_view>& bundled, std::string_view fallback,
                    std::vector<std::string>& notes) {
   if (args.contains(key)) return args[key];
   std::string comment = LeadingDirective(text, key);
-  if (comment.empty()) return fallback;
+  if (comment.empty()) return std::string(fallback);
   if (std::find(bundled.begin(), bundled.end(), comment) != bundled.end()) return comment;
   notes.push_back(
       fmt::format("the task's `// {}: {}` is not a bundled {}; using {} (ilmr-mcp "
                   "reads no files)",
                   key, comment, key, fallback));
-  return fallback;
+  return std::string(fallback);
 }
 
 json DiagnosticToJson(const SourceManager& sm, const Diagnostic& d) {
@@ -167,10 +167,15 @@ json DiagnosticToJson(const SourceManager& sm, const Diagnostic& d) {
 
 // ---- check_task ------------------------------------------------------------
 
+// A result that is its structured content alone (the text is that, as JSON).
+ToolResult Structured(json structured) {
+  return {std::move(structured), {}, {}};
+}
+
 ToolResult CheckTask(const json& args) {
   const std::string text = args["text"];
   std::vector<std::string> notes;
-  const std::string robot = Choose(args, "robot", text, BundledRobotNames(), "moro", notes);
+  const std::string robot = Choose(args, "robot", text, BundledRobotNames(), kDefaultRobot, notes);
   SourceManager sm;
   DiagnosticEngine diags;
   const FileId file = sm.Add("task.ilmr", text);
@@ -255,8 +260,8 @@ ToolResult Simulate(const json& args) {
   const std::string text = args["text"];
   std::vector<std::string> notes;
   tools::RunOptions opts;
-  opts.robot = Choose(args, "robot", text, BundledRobotNames(), "moro", notes);
-  opts.world = Choose(args, "world", text, sim::BundledWorldNames(), "open", notes);
+  opts.robot = Choose(args, "robot", text, BundledRobotNames(), kDefaultRobot, notes);
+  opts.world = Choose(args, "world", text, sim::BundledWorldNames(), sim::kDefaultWorld, notes);
   opts.seed = args.value("seed", uint64_t{1});
   opts.max_time = args.value("max_time", 600.0);
   TempDir dir;
@@ -421,18 +426,19 @@ std::vector<Tool> MakeTools(Server& server) {
                   {"describe"}),
        drives, [&live](Connection& c, const json& a) {
          StartRequest r;
-         r.robot = a.value("robot", "moro");
-         r.world = a.value("world", "open");
+         r.robot = a.value("robot", std::string(kDefaultRobot));
+         r.world = a.value("world", std::string(sim::kDefaultWorld));
          r.seed = a.value("seed", uint64_t{1});
          r.task = a.value("task", "");
          r.attach = a.value("attach", "");
          r.token_file = a.value("token_file", "");
          if (!a.contains("robot") || !a.contains("world")) {
            std::vector<std::string> notes;
-           r.robot = Choose(a, "robot", r.task, BundledRobotNames(), "moro", notes);
-           r.world = Choose(a, "world", r.task, sim::BundledWorldNames(), "open", notes);
+           r.robot = Choose(a, "robot", r.task, BundledRobotNames(), kDefaultRobot, notes);
+           r.world =
+               Choose(a, "world", r.task, sim::BundledWorldNames(), sim::kDefaultWorld, notes);
          }
-         return ToolResult{live.Start(c.id, r)};
+         return Structured(live.Start(c.id, r));
        }});
 
   const json line_result{
@@ -500,7 +506,7 @@ std::vector<Tool> MakeTools(Server& server) {
                   {"events", last["events"]},
                   {"events_dropped", last["events_dropped"]},
                   {"notes", last["notes"]}};
-         return ToolResult{out};
+         return Structured(out);
        }});
 
   tools.push_back(
@@ -511,7 +517,7 @@ std::vector<Tool> MakeTools(Server& server) {
        Object({{"session", SessionParam()}}, {"session"}),
        SessionOut({{"status", {{"type", "object"}}}}, {"status"}), read_only,
        [&live](Connection& c, const json& a) {
-         return ToolResult{live.Status(c.id, a["session"])};
+         return Structured(live.Status(c.id, a["session"]));
        }});
 
   const json control_out{{"done", {{"type", "boolean"}}}, {"why", {{"type", "string"}}}};
@@ -521,14 +527,14 @@ std::vector<Tool> MakeTools(Server& server) {
                    Object({{"session", SessionParam()}}, {"session"}),
                    SessionOut(control_out, {"done"}), drives,
                    [&live](Connection& c, const json& a) {
-                     return ToolResult{live.Control(c.id, a["session"], "stop", "")};
+                     return Structured(live.Control(c.id, a["session"], "stop", ""));
                    }});
   tools.push_back({"cont", "Continue after stop",
                    "Resumes the movements `stop` suspended (also after a silence stop).",
                    Object({{"session", SessionParam()}}, {"session"}),
                    SessionOut(control_out, {"done"}), drives,
                    [&live](Connection& c, const json& a) {
-                     return ToolResult{live.Control(c.id, a["session"], "cont", "")};
+                     return Structured(live.Control(c.id, a["session"], "cont", ""));
                    }});
   tools.push_back(
       {"break", "Break commands",
@@ -537,7 +543,7 @@ std::vector<Tool> MakeTools(Server& server) {
        Object({{"session", SessionParam()}, {"name", {{"type", "string"}, {"maxLength", 256}}}},
               {"session"}),
        SessionOut(control_out, {"done"}), drives, [&live](Connection& c, const json& a) {
-         return ToolResult{live.Control(c.id, a["session"], "break", a.value("name", ""))};
+         return Structured(live.Control(c.id, a["session"], "break", a.value("name", "")));
        }});
   tools.push_back(
       {"end_session", "End a live session",
@@ -550,7 +556,7 @@ std::vector<Tool> MakeTools(Server& server) {
                    {"status", {{"type", "object"}}}},
                   {"ended", "at_rest"}),
        drives,
-       [&live](Connection& c, const json& a) { return ToolResult{live.End(c.id, a["session"])}; }});
+       [&live](Connection& c, const json& a) { return Structured(live.End(c.id, a["session"])); }});
   return tools;
 }
 

@@ -21,6 +21,7 @@
 #include <iostream>
 #include <optional>
 
+#include "hal/robot_model.h"
 #include "simulator/faults.h"
 #include "simulator/world.h"
 #include "tools/cli_checks.h"
@@ -87,17 +88,15 @@ int main(int argc, char** argv) {
       "--max-time reached), 2 usage or input errors."};
   app.set_version_flag("--version", "ilmr-run 0.1.0");
   RunOptions opts;
-  app.add_option(
-      "--robot", opts.robot,
-      "robot model: moro, workpartner, diffdrive or a ROBO.INI file; default: the task's "
-      "`// robot: NAME` comment, else moro");
-  std::string bundled;
-  for (std::string_view w : ilmr::sim::BundledWorldNames())
-    bundled += (bundled.empty() ? "" : ", ") + std::string(w);
+  app.add_option("--robot", opts.robot,
+                 "robot model: " + ilmr::tools::NameList(ilmr::BundledRobotNames()) +
+                     " or a ROBO.INI file; default: the task's `// robot: NAME` comment, else " +
+                     std::string(ilmr::kDefaultRobot));
   app.add_option("--world", opts.world,
-                 "world: " + bundled +
+                 "world: " + ilmr::tools::NameList(ilmr::sim::BundledWorldNames()) +
                      ", a .world file or a ROS map_server map (.yaml); default: the task's "
-                     "`// world: NAME` comment, else open");
+                     "`// world: NAME` comment, else " +
+                     std::string(ilmr::sim::kDefaultWorld));
   app.add_option("--skills", opts.skill_dirs,
                  "a folder of skill files to load after stdlib_skills/; repeatable")
       ->allow_extra_args(false);

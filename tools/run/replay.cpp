@@ -106,12 +106,12 @@ Result<std::string> Bytes(const Json& entry) {
 std::string ResolvedRobot(const RunOptions& o, std::string_view task_text) {
   if (!o.robot.empty()) return o.robot;
   std::string c = LeadingDirective(task_text, "robot");
-  return c.empty() ? "moro" : c;
+  return c.empty() ? std::string(kDefaultRobot) : c;
 }
 std::string ResolvedWorld(const RunOptions& o, std::string_view task_text) {
   if (!o.world.empty()) return o.world;
   std::string c = WorldComment(task_text);
-  return c.empty() ? "open" : c;
+  return c.empty() ? std::string(sim::kDefaultWorld) : c;
 }
 
 // The name of a bundled robot or world, else its file's entry.

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <thread>
 
@@ -23,6 +24,8 @@
 #include "bytecode/lower.h"
 #include "bytecode/verify.h"
 #include "frontend/lexer_directive.h"
+#include "grammar/geometry.h"
+#include "hal/robot_model.h"
 #include "hal/ros2/ros2_backend.h"
 #include "runtime/commands/commands.h"
 #include "simulator/pacer.h"
@@ -40,7 +43,6 @@ namespace {
 constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines (not a TTY)
 constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
 constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
-constexpr double kDegPerRad = 180.0 / 3.141592653589793;
 // The run ends with the robot at rest: below this speed (m/s), after the
 // controlled stop, it stands; the stop is given at most kMaxSettle s.
 constexpr double kAtRest = 1e-3;
@@ -141,7 +143,8 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
       return false;
     }
     out.program = std::move(*p);
-    auto m = LoadRobotModel(opts.robot.empty() ? "moro" : opts.robot, sm, diags);
+    auto m =
+        LoadRobotModel(opts.robot.empty() ? std::string(kDefaultRobot) : opts.robot, sm, diags);
     if (m && out.program.model_fingerprint != 0 &&
         out.program.model_fingerprint != m->Fingerprint()) {
       diags.Emit(DiagId::ImageModelMismatch, {image, 0, 0}, out.program.model_fingerprint,
@@ -434,10 +437,6 @@ RunSummary Session::Run(std::ostream& err) {
   return s;
 }
 
-std::string JsonString(std::string_view s) {
-  return "\"" + JsonEscape(s) + "\"";
-}
-
 // ---- a ROS 2 robot (--robot-bus ros2) --------------------------------------
 // The same runtime and VM on a Ros2Backend, ticked on the wall clock. There
 // is no ground truth: the trace, plot and summary show the odometry.
@@ -665,7 +664,7 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   std::string world_name = opts.world;
   if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
   if (opts.robot_bus == "ros2") return RunOnBus(opts, l, err);
-  if (world_name.empty()) world_name = "open";
+  if (world_name.empty()) world_name = sim::kDefaultWorld;
   if (!LoadWorldNamed(world_name, l.model, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
     return fail;
@@ -710,25 +709,30 @@ std::string LatenessLines(const RunSummary& s) {
   return out;
 }
 
-std::string LatenessJson(const RunSummary& s) {
-  std::string out;
-  if (s.tick_lateness) {
-    const sim::LatenessSummary& l = *s.tick_lateness;
-    out += fmt::format(
-        ",\n  \"tick_lateness_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
-        "  \"ticks_paced\": {},\n  \"tick_period_us\": {:.1f},\n  \"overruns\": {}",
-        l.p50_us, l.p99_us, l.max_us, l.ticks, l.period_us, l.overruns);
-  }
-  if (!s.rt.empty()) out += ",\n  \"rt\": " + JsonString(s.rt);
-  return out;
+using ReportJson = nlohmann::ordered_json;
+
+// A figure of the report as the text summary rounds it: `decimals` places
+// (the value of fmt's `{:.Nf}`), null when it is not finite.
+ReportJson Fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::stod(fmt::format("{:.{}f}", v, decimals));
 }
 
-// Inserts the real-time fields before the closing brace of a report.
-std::string WithLateness(std::string json, const RunSummary& s) {
-  const std::string extra = LatenessJson(s);
-  const size_t close = json.rfind("\n}");
-  if (!extra.empty() && close != std::string::npos) json.insert(close, extra);
-  return json;
+ReportJson PoseJson(const hal::Pose& p) {
+  return {{"x", Fixed(p.x, 4)}, {"y", Fixed(p.y, 4)}, {"h_deg", Fixed(p.h * kDegPerRad, 3)}};
+}
+
+// The real-time fields, at the end of a report.
+void AddLateness(ReportJson& j, const RunSummary& s) {
+  if (s.tick_lateness) {
+    const sim::LatenessSummary& l = *s.tick_lateness;
+    j["tick_lateness_us"] = {
+        {"p50", Fixed(l.p50_us, 1)}, {"p99", Fixed(l.p99_us, 1)}, {"max", Fixed(l.max_us, 1)}};
+    j["ticks_paced"] = l.ticks;
+    j["tick_period_us"] = Fixed(l.period_us, 1);
+    j["overruns"] = l.overruns;
+  }
+  if (!s.rt.empty()) j["rt"] = s.rt;
 }
 
 }  // namespace
@@ -763,48 +767,42 @@ std::string FormatSummary(const RunSummary& s) {
   return out + LatenessLines(s);
 }
 
+// The report (--report, ilmr-mcp's simulate_task): nlohmann-json, keys in
+// this order, figures rounded as the text summary rounds them.
 std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
-  std::string notes, guards;
-  for (const auto& n : s.notes) notes += (notes.empty() ? "" : ", ") + JsonString(n);
-  for (const auto& g : s.unfired_guards) guards += (guards.empty() ? "" : ", ") + JsonString(g);
+  ReportJson j;
+  j["completed"] = s.completed;
+  if (s.has_truth) j["stalled"] = s.stalled;
+  j["why"] = s.why;
+  j["task"] = opts.task;
+  j["robot"] = s.robot;
   if (!s.has_truth) {
     // A real robot: what needs the truth (collisions, true distance and
     // pose) is absent; the odometry's figures are named as such.
-    return WithLateness(
-        fmt::format(
-            "{{\n  \"completed\": {},\n  \"why\": {},\n  \"task\": {},\n  \"robot\": {},\n"
-            "  \"robot_bus\": {},\n  \"bus\": {},\n  \"time_s\": {:.3f},\n"
-            "  \"odometry_distance_m\": {:.4f},\n"
-            "  \"odometry_final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
-            "  \"max_deviation_m\": {:.4f},\n  \"commands_started\": {},\n  \"commands_ended\": "
-            "{},\n"
-            "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
-            s.completed ? "true" : "false", JsonString(s.why), JsonString(opts.task),
-            JsonString(s.robot), JsonString(s.robot_bus), JsonString(s.world), s.sim_time,
-            s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad,
-            s.max_deviation, s.commands_started, s.commands_ended, s.commands_failed, notes,
-            guards),
-        s);
+    j["robot_bus"] = s.robot_bus;
+    j["bus"] = s.world;
+    j["time_s"] = Fixed(s.sim_time, 3);
+    j["odometry_distance_m"] = Fixed(s.distance, 4);
+    j["odometry_final_pose"] = PoseJson(s.final_pose);
+    j["max_deviation_m"] = Fixed(s.max_deviation, 4);
+  } else {
+    j["world"] = s.world;
+    j["seed"] = opts.seed;
+    j["sim_time_s"] = Fixed(s.sim_time, 3);
+    j["distance_m"] = Fixed(s.distance, 4);
+    j["final_pose"] = PoseJson(s.final_pose);
+    j["final_speed_mps"] = Fixed(s.final_speed, 4);
+    j["collisions"] = s.collisions;
+    j["max_deviation_m"] = Fixed(s.max_deviation, 4);
+    j["max_estimated_deviation_m"] = Fixed(s.max_estimated_deviation, 4);
   }
-  return WithLateness(
-      fmt::format(
-          "{{\n  \"completed\": {},\n  \"stalled\": {},\n  \"why\": {},\n  \"task\": {},\n  "
-          "\"robot\": "
-          "{},\n  \"world\": "
-          "{},\n"
-          "  \"seed\": {},\n  \"sim_time_s\": {:.3f},\n  \"distance_m\": {:.4f},\n"
-          "  \"final_pose\": {{\"x\": {:.4f}, \"y\": {:.4f}, \"h_deg\": {:.3f}}},\n"
-          "  \"final_speed_mps\": {:.4f},\n  \"collisions\": "
-          "{},\n"
-          "  \"max_deviation_m\": {:.4f},\n  \"max_estimated_deviation_m\": {:.4f},\n"
-          "  \"commands_started\": {},\n  \"commands_ended\": {},\n"
-          "  \"commands_failed\": {},\n  \"notes\": [{}],\n  \"guards_never_fired\": [{}]\n}}\n",
-          s.completed ? "true" : "false", s.stalled ? "true" : "false", JsonString(s.why),
-          JsonString(opts.task), JsonString(s.robot), JsonString(s.world), opts.seed, s.sim_time,
-          s.distance, s.final_pose.x, s.final_pose.y, s.final_pose.h * kDegPerRad, s.final_speed,
-          s.collisions, s.max_deviation, s.max_estimated_deviation, s.commands_started,
-          s.commands_ended, s.commands_failed, notes, guards),
-      s);
+  j["commands_started"] = s.commands_started;
+  j["commands_ended"] = s.commands_ended;
+  j["commands_failed"] = s.commands_failed;
+  j["notes"] = s.notes;
+  j["guards_never_fired"] = s.unfired_guards;
+  AddLateness(j, s);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace ilmr::tools

@@ -30,6 +30,7 @@
 #include <optional>
 #include <thread>
 
+#include "grammar/geometry.h"
 #include "hal/hal.h"
 #include "hal/robot_model.h"
 #include "hal/ros2/convert.h"
@@ -37,6 +38,7 @@
 #include "hal/ros2/ros2_options.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
+#include "tools/cli_checks.h"
 
 namespace {
 
@@ -336,7 +338,7 @@ int SimNode::Run(double duration, bool quiet, std::ostream* trace) {
       const hal::Pose p = sim_.TruePose();
       fmt::print(stderr,
                  "ilmr-sim-node: t={:.1f} s x={:.2f} y={:.2f} h={:.1f}° v={:.2f} ({} cmds)\n", t,
-                 p.x, p.y, p.h * 180 / M_PI, sim_.Truth().speed, commands_);
+                 p.x, p.y, Rad2Deg(p.h), sim_.Truth().speed, commands_);
     }
   }
   return 0;
@@ -350,7 +352,7 @@ void SimNode::WriteReport(const std::string& path) const {
       "\"h_deg\": {:.3f}}},\n  \"true_distance_m\": {:.4f},\n  \"true_speed\": {:.4f},\n"
       "  \"collisions\": {},\n  \"commands\": {},\n  \"refused\": {},\n  \"cmd_timeouts\": {},\n"
       "  \"max_cmd_speed\": {:.4f}\n}}\n",
-      sim_.Now(), p.x, p.y, p.h * 180 / M_PI, sim_.TrueDistance(), sim_.Truth().speed,
+      sim_.Now(), p.x, p.y, Rad2Deg(p.h), sim_.TrueDistance(), sim_.Truth().speed,
       sim_.CollisionCount(), commands_, refused_, timeouts_, max_cmd_speed_);
 }
 
@@ -362,14 +364,16 @@ int main(int argc, char** argv) {
       "/scan,\n/battery_state, /tf, /tf_static; obeys /cmd_vel). Runs on the wall clock until "
       "SIGINT/SIGTERM or --duration.\nCYCLONEDDS_URI configures the network as for any ROS 2 "
       "node using rmw_cyclonedds."};
-  std::string robot = "moro", world_name = "open", report, trace_path;
+  std::string robot(kDefaultRobot), world_name(sim::kDefaultWorld), report, trace_path;
   uint64_t seed = 1;
   double cmd_timeout = 0.5, duration = 3600;
   std::vector<std::string> ros2_opts, fault_specs;
   uint32_t domain = 0;
   bool domain_given = false, quiet = false;
-  app.add_option("--robot", robot, "robot model: moro, workpartner, diffdrive or a ROBO.INI file");
-  app.add_option("--world", world_name, "world: open, office, yard or a .world file");
+  app.add_option("--robot", robot,
+                 "robot model: " + tools::NameList(BundledRobotNames()) + " or a ROBO.INI file");
+  app.add_option("--world", world_name,
+                 "world: " + tools::NameList(sim::BundledWorldNames()) + " or a .world file");
   app.add_option("--seed", seed, "seed of the simulator's noise (default 1)");
   app.add_option("--domain", domain, "ROS 2 domain id (default: ROS_DOMAIN_ID, else 0)")
       ->each([&](const std::string&) { domain_given = true; });

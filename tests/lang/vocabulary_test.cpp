@@ -1,0 +1,127 @@
+// The small vocabularies have one source each (issue 16): the ASCII case
+// fold (grammar/ascii.h), the pose, π and the angle wrap
+// (grammar/geometry.h), the default robot and world (hal/robot_model.h,
+// simulator/world.h), the command loop's rate (grammar/limits.h) and the
+// catalog's "handled by the VM" / "ends at once" columns. Each test reads
+// the product's sources and fails when a second spelling appears, naming
+// the file, so a drift is caught where it is written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "../common/source_files.h"
+#include "grammar/ascii.h"
+#include "grammar/command_catalog.h"
+#include "grammar/geometry.h"
+#include "grammar/limits.h"
+
+namespace ilmr {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The product's C++ sources (not tests, benchmarks or generated files),
+// relative to the source dir.
+std::vector<std::string> ProductSources() {
+  std::vector<std::string> out;
+  for (const char* dir : {"grammar", "hal", "frontend", "bytecode", "vm", "runtime", "simulator",
+                          "tools", "docs/gen"}) {
+    for (const auto& e : fs::recursive_directory_iterator(test::SourceDir() / dir)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".cpp" || ext == ".h") {
+        out.push_back(fs::relative(e.path(), test::SourceDir()).generic_string());
+      }
+    }
+  }
+  return out;
+}
+
+// The files (other than `allowed`) whose text matches `pattern`.
+std::vector<std::string> FilesMatching(const std::regex& pattern,
+                                       const std::set<std::string>& allowed) {
+  std::vector<std::string> out;
+  for (const std::string& f : ProductSources()) {
+    if (allowed.count(f)) continue;
+    if (std::regex_search(test::ReadText(test::SourceDir() / f), pattern)) out.push_back(f);
+  }
+  return out;
+}
+
+using Files = std::vector<std::string>;
+
+TEST(Vocabulary, TheSourcesAreFound) {
+  const auto files = ProductSources();
+  EXPECT_GT(files.size(), 100u);
+  EXPECT_NE(std::find(files.begin(), files.end(), "grammar/ascii.h"), files.end());
+}
+
+TEST(Vocabulary, OneAsciiCaseFold) {
+  EXPECT_EQ(AsciiLower("GoAhead_2(X)"), "goahead_2(x)");
+  EXPECT_EQ(AsciiLower("\xc3\x84"), "\xc3\x84");  // bytes past ASCII stay as they are
+  EXPECT_TRUE(EqualsIgnoreCase("EndWhile", "endwhile"));
+  EXPECT_FALSE(EqualsIgnoreCase("endif", "endiff"));
+  EXPECT_EQ(FilesMatching(std::regex(R"(\btolower\b)"), {}), Files{})
+      << "a locale-dependent or second lower-case helper; use grammar/ascii.h";
+}
+
+TEST(Vocabulary, OnePoseOnePiOneWrap) {
+  EXPECT_DOUBLE_EQ(WrapAngle(3 * kPi / 2), -kPi / 2);
+  EXPECT_DOUBLE_EQ(WrapAngle(-kPi), kPi);
+  EXPECT_DOUBLE_EQ(Rad2Deg(kPi), 180);
+  EXPECT_DOUBLE_EQ(Deg2Rad(90), kPi / 2);
+  EXPECT_EQ(FilesMatching(std::regex(R"(3\.14159|\bM_PI\b|numbers::pi\b)"), {"grammar/geometry.h"}),
+            Files{})
+      << "π spelled again; use kPi (grammar/geometry.h)";
+  EXPECT_EQ(FilesMatching(std::regex(R"(struct Pose2?\s*\{)"), {"grammar/geometry.h"}), Files{})
+      << "a second pose struct";
+  EXPECT_EQ(FilesMatching(std::regex(R"(double\s+Wrap\w*\s*\(\s*double)"), {"grammar/geometry.h"}),
+            Files{})
+      << "a second angle wrap";
+  EXPECT_EQ(FilesMatching(std::regex(R"(180(\.0)? / 3\.|kDegPerRad = )"), {"grammar/geometry.h"}),
+            Files{});
+}
+
+TEST(Vocabulary, OneDefaultRobotAndWorld) {
+  EXPECT_EQ(FilesMatching(std::regex(R"("moro")"), {"hal/robot_model.h"}), Files{})
+      << "the default robot spelled again; use kDefaultRobot";
+  EXPECT_EQ(FilesMatching(std::regex(R"(= "open"|"open"\))"), {"simulator/world.h"}), Files{})
+      << "the default world spelled again; use sim::kDefaultWorld";
+  EXPECT_EQ(FilesMatching(std::regex(R"(moro, workpartner|open, office)"), {}), Files{})
+      << "a hand-written list of bundled robots or worlds; read BundledRobotNames()";
+}
+
+TEST(Vocabulary, OneTickRate) {
+  EXPECT_EQ(limits::kTickHz, 100);
+  EXPECT_EQ(FilesMatching(std::regex(R"(tick_hz = 100\b|tick = 0\.01\b)"), {}), Files{})
+      << "the command loop's rate spelled again; use limits::kTickHz";
+}
+
+// The columns agree with the rest of the row: what the VM runs itself never
+// takes the movement lock and is no parser statement; what ends at once is
+// run by the VM and holds no cursor.
+TEST(Vocabulary, CatalogSaysWhatTheVmRunsAndWhatEndsAtOnce) {
+  std::set<std::string_view> vm, at_once;
+  for (const CommandSpec& c : Catalog()) {
+    if (c.vm_handled) {
+      vm.insert(c.name);
+      EXPECT_FALSE(c.movement) << c.name;
+      EXPECT_FALSE(c.statement) << c.name;
+    }
+    if (c.ends_at_once) {
+      at_once.insert(c.name);
+      EXPECT_TRUE(c.vm_handled) << c.name;
+      EXPECT_FALSE(c.blocks_cursor) << c.name;
+    }
+  }
+  EXPECT_EQ(vm, (std::set<std::string_view>{"wait", "break", "stop", "cont", "clear"}));
+  EXPECT_EQ(at_once, (std::set<std::string_view>{"break", "stop", "cont", "clear"}));
+  EXPECT_EQ(FilesMatching(std::regex(R"(kVmHandled|CommandId::Cont \|\|)"), {}), Files{})
+      << "a second list of VM-handled or ends-at-once commands";
+}
+
+}  // namespace
+}  // namespace ilmr
