@@ -1,7 +1,17 @@
 # ILMR toolchain: the Intermediate Language for Mobile Robots.
-# Each folder is one layer with its own CMakeLists.txt; layers only reach down:
-#   grammar (language tables) <- hal (robot model, HAL interface) <- frontend
-#   <- bytecode <- vm <- runtime <- simulator <- tools.
+# Each folder is one layer with its own CMakeLists.txt; layers only reach down.
+# The link graph (A <- B: B links A):
+#   ilmr_lang (grammar/: tables, pose and geometry, limits)
+#     <- ilmr_model (hal/: robot model) <- ilmr_hal (hal/: the HAL interface)
+#     <- ilmr_syntax, ilmr_frontend (frontend/: lexer, parser, checker; + model)
+#     <- ilmr_isa (bytecode/: opcode table, Program) <- ilmr_bytecode (lowering,
+#        images, verifier, disassembler, compile; + frontend)
+#   ilmr_isa <- ilmr_vm (vm/: scheduler, command interface; no frontend)
+#   ilmr_model <- ilmr_runtime (runtime/: motion, planner, avoidance: pure math)
+#   ilmr_vm + ilmr_runtime + ilmr_hal <- ilmr_commands (runtime/commands/: the
+#     commands; they reach the robot only through the HAL)
+#   ilmr_hal <- ilmr_sim (simulator/: one HAL implementation), ilmr_ros2 (another)
+#   everything <- tools/ (ilmrc, ilmr-run, ilmr-lsp, ilmr-mcp), docs/gen, tests, bench.
 # All dependencies come from Debian packages through find_package; nothing is
 # downloaded at build time.
 cmake_minimum_required(VERSION 3.25)
@@ -60,15 +70,13 @@ set(ILMR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 add_subdirectory(grammar)
 add_subdirectory(hal)
 add_subdirectory(frontend)
-foreach(dir bytecode vm runtime simulator runtime/commands)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(bytecode)
+add_subdirectory(vm)
+add_subdirectory(runtime)
+add_subdirectory(simulator)
+add_subdirectory(runtime/commands)
 add_subdirectory(tools)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/docs/gen/CMakeLists.txt")
-  add_subdirectory(docs/gen)
-endif()
+add_subdirectory(docs/gen)
 
 if(ILMR_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -77,7 +85,7 @@ if(ILMR_BUILD_TESTS)
 elseif(ILMR_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
-if(ILMR_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+if(ILMR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

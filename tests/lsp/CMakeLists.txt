@@ -16,34 +16,19 @@ if(TARGET lsp_tests)
   add_dependencies(lsp_tests ilmr-lsp)
 endif()
 
-find_program(ILMR_NODE node)
-find_program(ILMR_NPM npm)
-set(node_dir "${CMAKE_CURRENT_BINARY_DIR}/node")
-if(ILMR_NODE AND ILMR_NPM)
-  configure_file(node/package.json "${node_dir}/package.json" COPYONLY)
-  configure_file(node/package-lock.json "${node_dir}/package-lock.json" COPYONLY)
-  add_test(NAME lsp_npm_ci
-           COMMAND "${ILMR_NPM}" ci --no-audit --no-fund --loglevel=error
-           WORKING_DIRECTORY "${node_dir}")
-  set_tests_properties(lsp_npm_ci PROPERTIES FIXTURES_SETUP lsp_node TIMEOUT 300)
-
-  add_test(NAME lsp_client
-           COMMAND "${ILMR_NODE}" --test --test-reporter=spec
-                   "${CMAKE_CURRENT_SOURCE_DIR}/node/session.test.js"
-                   "${CMAKE_CURRENT_SOURCE_DIR}/node/robustness.test.js"
-           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node")
-  set_tests_properties(lsp_client PROPERTIES FIXTURES_REQUIRED lsp_node TIMEOUT 180
-    ENVIRONMENT "ILMR_LSP=$<TARGET_FILE:ilmr-lsp>;NODE_PATH=${node_dir}/node_modules;ILMR_DATA_DIR=${ILMR_DATA_DIR}")
+ilmr_node_fixture(lsp "the LSP client and grammar tests")
+if(lsp_node_dir)
+  ilmr_add_node_test(NAME lsp_client FIXTURE lsp TIMEOUT 180
+    WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node"
+    ENVIRONMENT "ILMR_LSP=$<TARGET_FILE:ilmr-lsp>;NODE_PATH=${lsp_node_dir}/node_modules;ILMR_DATA_DIR=${ILMR_DATA_DIR}"
+    COMMAND "${ILMR_NODE}" --test --test-reporter=spec
+            "${CMAKE_CURRENT_SOURCE_DIR}/node/session.test.js"
+            "${CMAKE_CURRENT_SOURCE_DIR}/node/robustness.test.js")
 
   set(vscode_dir "${PROJECT_SOURCE_DIR}/tools/lsp/vscode")
-  add_test(NAME lsp_grammar
-           COMMAND "${ILMR_NODE}" "${node_dir}/node_modules/vscode-tmgrammar-test/dist/unit.js"
-                   -g "${vscode_dir}/syntaxes/ilmr.tmLanguage.json" "${vscode_dir}/tests/*.ilmr"
-           WORKING_DIRECTORY "${vscode_dir}")
-  set_tests_properties(lsp_grammar PROPERTIES FIXTURES_REQUIRED lsp_node TIMEOUT 120)
-else()
-  message(WARNING "node/npm not found: the LSP client and grammar tests are not registered; "
-                  "run scripts/install-deps.sh")
+  ilmr_add_node_test(NAME lsp_grammar FIXTURE lsp TIMEOUT 120 WORKING_DIRECTORY "${vscode_dir}"
+    COMMAND "${ILMR_NODE}" "${lsp_node_dir}/node_modules/vscode-tmgrammar-test/dist/unit.js"
+            -g "${vscode_dir}/syntaxes/ilmr.tmLanguage.json" "${vscode_dir}/tests/*.ilmr")
 endif()
 
 find_program(ILMR_NVIM nvim)

@@ -18,30 +18,16 @@ if(TARGET mcp_tests)
                                                ILMR_RUN_BIN="$<TARGET_FILE:ilmr-run>")
 endif()
 
-find_program(ILMR_NODE node)
-find_program(ILMR_NPM npm)
-set(mcp_node_dir "${CMAKE_CURRENT_BINARY_DIR}/node")
-if(ILMR_NODE AND ILMR_NPM)
-  configure_file(node/package.json "${mcp_node_dir}/package.json" COPYONLY)
-  configure_file(node/package-lock.json "${mcp_node_dir}/package-lock.json" COPYONLY)
-  add_test(NAME mcp_npm_ci
-           COMMAND "${ILMR_NPM}" ci --no-audit --no-fund --loglevel=error
-           WORKING_DIRECTORY "${mcp_node_dir}")
-  set_tests_properties(mcp_npm_ci PROPERTIES FIXTURES_SETUP mcp_node TIMEOUT 300)
+ilmr_node_fixture(mcp "the MCP client tests")
+if(mcp_node_dir)
+  ilmr_add_node_test(NAME mcp_sdk_client FIXTURE mcp TIMEOUT 180
+    WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node"
+    ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;ILMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};NODE_PATH=${mcp_node_dir}/node_modules"
+    COMMAND "${ILMR_NODE}" --test --test-reporter=spec
+            "${CMAKE_CURRENT_SOURCE_DIR}/node/client.test.js")
 
-  add_test(NAME mcp_sdk_client
-           COMMAND "${ILMR_NODE}" --test --test-reporter=spec
-                   "${CMAKE_CURRENT_SOURCE_DIR}/node/client.test.js"
-           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node")
-  set_tests_properties(mcp_sdk_client PROPERTIES FIXTURES_REQUIRED mcp_node TIMEOUT 180
-    ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;ILMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};NODE_PATH=${mcp_node_dir}/node_modules")
-
-  add_test(NAME mcp_conformance
-           COMMAND "${ILMR_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/node/conformance.js"
-           WORKING_DIRECTORY "${mcp_node_dir}")
-  set_tests_properties(mcp_conformance PROPERTIES FIXTURES_REQUIRED mcp_node TIMEOUT 240
-    ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;MCP_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/node/conformance-baseline.yml;MCP_NODE_MODULES=${mcp_node_dir}/node_modules")
-else()
-  message(WARNING "node/npm not found: the MCP client tests are not registered; "
-                  "run scripts/install-deps.sh")
+  ilmr_add_node_test(NAME mcp_conformance FIXTURE mcp TIMEOUT 240
+    WORKING_DIRECTORY "${mcp_node_dir}"
+    ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;MCP_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/node/conformance-baseline.yml;MCP_NODE_MODULES=${mcp_node_dir}/node_modules"
+    COMMAND "${ILMR_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/node/conformance.js")
 endif()

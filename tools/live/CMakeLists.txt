@@ -9,13 +9,11 @@ add_library(ilmr_live STATIC live_session.cpp)
 target_link_libraries(ilmr_live PUBLIC ilmr_vm ilmr_bytecode ilmr_frontend ilmr_model PRIVATE fmt::fmt)
 target_include_directories(ilmr_live PUBLIC ${PROJECT_SOURCE_DIR})
 
-if(TARGET ilmr_commands AND TARGET ilmr_sim)
-  find_package(nlohmann_json 3 REQUIRED)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
-  add_library(ilmr_live_host STATIC live_robot.cpp json_forms.cpp planner_link.cpp repl.cpp
-                                    live_host.cpp)
-  target_link_libraries(ilmr_live_host PUBLIC ilmr_live ilmr_commands ilmr_sim ilmr_driver
-                                              nlohmann_json::nlohmann_json
-                                       PRIVATE PkgConfig::LIBEDIT fmt::fmt)
-endif()
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
+add_library(ilmr_live_host STATIC live_robot.cpp json_forms.cpp planner_link.cpp repl.cpp
+                                  live_host.cpp)
+target_link_libraries(ilmr_live_host PUBLIC ilmr_live ilmr_commands ilmr_sim ilmr_driver
+                                            nlohmann_json::nlohmann_json
+                                     PRIVATE PkgConfig::LIBEDIT fmt::fmt)

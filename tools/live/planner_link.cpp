@@ -7,7 +7,6 @@
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
-#include <sys/random.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -18,6 +17,7 @@
 
 #include "grammar/limits.h"
 #include "tools/live/json_forms.h"
+#include "tools/random_hex.h"
 
 namespace ilmr::live {
 
@@ -70,18 +70,6 @@ bool SetNonBlocking(int fd) {
   int flags = fcntl(fd, F_GETFL, 0);
   return flags >= 0 && fcntl(fd, F_SETFL, flags | O_NONBLOCK) == 0 &&
          fcntl(fd, F_SETFD, FD_CLOEXEC) == 0;
-}
-
-std::string RandomToken() {
-  unsigned char bytes[32];
-  size_t got = 0;
-  while (got < sizeof bytes) {
-    ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
-    if (n > 0) got += static_cast<size_t>(n);
-  }
-  std::string hex;
-  for (unsigned char b : bytes) hex += fmt::format("{:02x}", b);
-  return hex;
 }
 
 bool SameToken(const std::string& a, const std::string& b) {
@@ -195,7 +183,7 @@ std::unique_ptr<PlannerLink> PlannerLink::Open(const LinkOptions& opts, LiveRobo
                                           : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
     link->tcp_ = true;
     link->listen_fd_ = fd;
-    link->token_ = RandomToken();
+    link->token_ = tools::RandomHex(32);  // 256 bits
     std::string file = opts.token_file.empty() ? TokenFileFor(bound_port) : opts.token_file;
     if (!WriteTokenFile(file, link->token_, error)) return nullptr;
     link->describe_ = fmt::format("listening on tcp:{}:{}; token in {} (call auth first)", host,

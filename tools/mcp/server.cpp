@@ -2,7 +2,6 @@
 #include "tools/mcp/server.h"
 
 #include <fmt/format.h>
-#include <sys/random.h>
 
 #include <algorithm>
 #include <cmath>
@@ -106,18 +105,6 @@ std::string SchemaViolation(const json& schema, const json& value, const std::st
     }
   }
   return {};
-}
-
-std::string RandomHex(size_t bytes) {
-  std::string raw(bytes, '\0');
-  size_t got = 0;
-  while (got < bytes) {
-    ssize_t n = getrandom(raw.data() + got, bytes - got, 0);
-    if (n > 0) got += static_cast<size_t>(n);
-  }
-  std::string hex;
-  for (unsigned char b : raw) hex += fmt::format("{:02x}", b);
-  return hex;
 }
 
 std::string Base64(std::string_view bytes) {

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "tools/mcp/live.h"
+#include "tools/random_hex.h"
 
 namespace ilmr::mcp {
 
@@ -157,8 +158,8 @@ std::string WorldPlot(std::string_view name);
 std::string SchemaViolation(const json& schema, const json& value,
                             const std::string& path = "arguments");
 
-// `bytes` random bytes (getrandom) in hex: session ids.
-std::string RandomHex(size_t bytes);
+// `bytes` random bytes (getrandom) in hex: session ids (tools/random_hex.h).
+using tools::RandomHex;
 // Base64 (RFC 4648, with padding) of bytes: image content and blobs.
 std::string Base64(std::string_view bytes);
 
