@@ -50,7 +50,7 @@ TEST(LanguageDoc, EveryCodeBlockChecksCleanly) {
 
 TEST(LanguageDoc, FieldTableListsEveryVariableField) {
   std::string md = Language();
-  size_t table = md.find("| field | meaning |");
+  size_t table = md.find("| field | unit | meaning |");
   ASSERT_NE(table, std::string::npos);
   std::string rows = md.substr(table, md.find("\n\n", table) - table);
   for (auto field : VariableFields()) {
