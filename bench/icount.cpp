@@ -35,6 +35,39 @@ extern "C" {
 namespace ilmr {
 namespace {
 
+// The rows: what each measures and its unit (the header comment's table).
+struct RowInfo {
+  const char* name;
+  const char* what;
+};
+constexpr RowInfo kRows[] = {
+    {"tick", "100 ticks of 10,000 idle commands (unit: command-tick)"},
+    {"floor", "100 passes of 10,000 virtual calls (unit: call)"},
+    {"loop", "the compiled while(i < 1e6) loop, loaded verified (unit: iteration)"},
+    {"loop_checked", "the same loaded unverified, every check (unit: iteration)"},
+    {"feed", "1,000 Feed(\"speed(0.3)\") with 1,000 active (unit: line)"},
+    {"lua_global", "Lua 5.4, i = 0 while i < 1e6 ... (unit: iteration)"},
+    {"lua_local", "the same with local i (unit: iteration)"},
+    {"lua_line", "1,000 luaL_loadstring + pcall of speed(0.3) (unit: line)"},
+};
+
+bool KnownRow(const std::string& row) {
+  for (const RowInfo& r : kRows)
+    if (row == r.name) return true;
+  return false;
+}
+
+std::string Usage() {
+  std::string out =
+      "usage: ilmr_icount ROW\n"
+      "Runs one row with its measured region between callgrind marks and prints\n"
+      "`units N`; bench/callgrind.sh runs it under valgrind --tool=callgrind\n"
+      "--collect-atstart=no and divides the region's instructions by N.\n"
+      "Rows (feed needs the live interpreter, lua_* Lua 5.4, where built):\n";
+  for (const RowInfo& r : kRows) out += std::string("  ") + r.name + "  " + r.what + "\n";
+  return out;
+}
+
 int Main(const std::string& row) {
   CommandRegistry reg = BenchRegistry();
   double units = 0;
@@ -125,11 +158,15 @@ int Main(const std::string& row) {
 }  // namespace ilmr
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(
-        stderr,
-        "usage: ilmr_icount tick|floor|loop|loop_checked|feed|lua_global|lua_local|lua_line\n");
+  const std::string arg = argc == 2 ? argv[1] : "";
+  if (arg == "-h" || arg == "--help") {
+    std::printf("%s", ilmr::Usage().c_str());
+    return 0;
+  }
+  if (argc != 2 || !ilmr::KnownRow(arg)) {
+    if (argc == 2) std::fprintf(stderr, "ilmr_icount: unknown row `%s`\n", arg.c_str());
+    std::fprintf(stderr, "%s", ilmr::Usage().c_str());
     return 2;
   }
-  return ilmr::Main(argv[1]);
+  return ilmr::Main(arg);
 }

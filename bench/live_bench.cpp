@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -198,6 +199,49 @@ void BM_FeedToFirstTick(benchmark::State& state) {
   Percentiles(state, us);
 }
 BENCHMARK(BM_FeedToFirstTick)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
+
+// feed → the command's first HAL output: from writing `feed("g = goahead(0.05)")`
+// to the first pose notification (one per tick) whose `cmd_v`, the speed the
+// HAL commands the drive, is above zero; the robot is brought back to rest
+// between samples (not timed).
+void BM_FeedToFirstHalOutput(benchmark::State& state) {
+  Link link;
+  if (!link.ok()) return state.SkipWithError("ilmr-run --listen did not start");
+  if (!Load1000(link, state)) return;
+  link.Call("subscribe", {{"pose_every", 0.01}, {"events", false}});
+  std::vector<double> us;
+  auto moving = [](const json& n) {
+    return n["method"] == "pose" && n["params"].value("cmd_v", 0.0) > 0;
+  };
+  for (auto _ : state) {
+    auto t0 = Clock::now();
+    link.Send("feed", {{"line", "g = goahead(0.05)"}});
+    std::vector<json> early;
+    json r = link.Reply([&](const json& n) { early.push_back(n); });
+    if (r["result"]["status"] != "accepted") return state.SkipWithError("a feed was not accepted");
+    bool found = false;  // a pose before the reply is from before the feed: not counted
+    while (!found) {
+      json n = link.Read();
+      if (n.is_null()) return state.SkipWithError("the link closed");
+      found = moving(n);
+    }
+    auto t1 = Clock::now();
+    double d = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    us.push_back(d);
+    state.SetIterationTime(d / 1e6);
+    // At rest again (the 5 cm are driven and the ramp is over) before the next sample.
+    for (int still = 0; still < 20;) {
+      json n = link.Read();
+      if (n.is_null()) return state.SkipWithError("the link closed");
+      if (n["method"] != "pose") continue;
+      const bool rest =
+          n["params"].value("cmd_v", 1.0) == 0 && std::abs(n["params"].value("v", 1.0)) < 1e-3;
+      still = rest ? still + 1 : 0;
+    }
+  }
+  Percentiles(state, us);
+}
+BENCHMARK(BM_FeedToFirstHalOutput)->UseManualTime()->Iterations(100)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -91,15 +91,16 @@ void Percentiles(benchmark::State& state, std::vector<double>& ms, std::vector<d
   state.counters["cpu_p99_ms"] = at(cpu, 99);
 }
 
-void BM_DiagnosticsAfterOneCharEdit(benchmark::State& state) {
-  Fixture f(false);
+// Times `edit_and_wait` (an edit and whatever brings its diagnostics) per
+// iteration, wall and this thread's CPU, into the p50/p99 counters.
+template <typename F>
+void TimeEdits(benchmark::State& state, Fixture& f, F&& edit_and_wait) {
   std::vector<double> ms, cpu;
   int version = 2;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = CpuMs();
-    f.Edit(version++);
-    f.server.Idle();
+    edit_and_wait(version++);
     benchmark::DoNotOptimize(f.out.back());
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -108,28 +109,26 @@ void BM_DiagnosticsAfterOneCharEdit(benchmark::State& state) {
   }
   Percentiles(state, ms, cpu);
 }
+
+void BM_DiagnosticsAfterOneCharEdit(benchmark::State& state) {
+  Fixture f(false);
+  TimeEdits(state, f, [&](int version) {
+    f.Edit(version);
+    f.server.Idle();
+  });
+}
 BENCHMARK(BM_DiagnosticsAfterOneCharEdit)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_PullDiagnosticsAfterOneCharEdit(benchmark::State& state) {
   Fixture f(true);
-  std::vector<double> ms, cpu;
-  int version = 2;
-  for (auto _ : state) {
-    auto t0 = std::chrono::steady_clock::now();
-    double c0 = CpuMs();
-    f.Edit(version++);
+  TimeEdits(state, f, [&](int version) {
+    f.Edit(version);
     f.server.Handle(Json{{"jsonrpc", "2.0"},
-                         {"id", version},
+                         {"id", version + 1},
                          {"method", "textDocument/diagnostic"},
                          {"params", {{"textDocument", {{"uri", kUri}}}}}}
                         .dump());
-    benchmark::DoNotOptimize(f.out.back());
-    ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    cpu.push_back(CpuMs() - c0);
-    f.out.clear();
-  }
-  Percentiles(state, ms, cpu);
+  });
 }
 BENCHMARK(BM_PullDiagnosticsAfterOneCharEdit)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -61,17 +61,32 @@ BENCHMARK(BM_ScanOfficeBruteForce)->Unit(benchmark::kMicrosecond);
 // The robot drives a slow circle in the lab; each iteration is 1 s of
 // simulated time (100 steps, 5 scans). The counter real_time_factor is
 // simulated seconds per CPU second of this thread.
-void BM_SimulatorOfficeOneSecond(benchmark::State& state) {
+void SimulatorRow(benchmark::State& state, hal::DriveCommand drive) {
   SourceManager sm;
   DiagnosticEngine d;
   const RobotModel moro = *LoadRobotModel("moro", sm, d);
   Simulator sim(Office(), moro, {.seed = 1, .stop_on_collision = false});
-  sim.SetDrive({0.2, 0.5});
+  sim.SetDrive(drive);
   for (auto _ : state) sim.Advance(1.0);
   state.counters["real_time_factor"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_SimulatorOfficeOneSecond(benchmark::State& state) {
+  SimulatorRow(state, {0.2, 0.5});
+}
 BENCHMARK(BM_SimulatorOfficeOneSecond)->Unit(benchmark::kMicrosecond);
+
+// The same standing still and driving straight along the corridor: every
+// scan from one heading, so the kept beam directions (scanner.cpp,
+// BeamDirections) spare the scans' 361 cos/sin pairs.
+void BM_SimulatorOfficeStandingOneSecond(benchmark::State& state) {
+  SimulatorRow(state, {0, 0});
+}
+BENCHMARK(BM_SimulatorOfficeStandingOneSecond)->Unit(benchmark::kMicrosecond);
+void BM_SimulatorOfficeStraightOneSecond(benchmark::State& state) {
+  SimulatorRow(state, {0.2, 0});
+}
+BENCHMARK(BM_SimulatorOfficeStraightOneSecond)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ilmr::sim

@@ -33,6 +33,17 @@ std::string_view SeverityName(Severity s);
 // Looks an id up by its printed name; nullopt when there is none.
 std::optional<DiagId> DiagIdFromName(std::string_view name);
 
+// A run-time message in the form every runtime_error event and command note
+// has: the template of `id` filled from args, then ` [Id]` (tools and the
+// language server match the id, as they match check-time ones).
+std::string WithDiagId(DiagId id, std::string_view message);
+template <typename... Args>
+std::string RunMessage(DiagId id, const Args&... args) {
+  return WithDiagId(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
+}
+// The registered id a message ends with (` [Id]`), if any.
+std::optional<DiagId> TrailingDiagId(std::string_view message);
+
 struct FixIt {
   SourceRange range;
   std::string replacement;

@@ -23,8 +23,11 @@ inline constexpr size_t kMaxArguments = 256;
 inline constexpr int kMaxSkillDepth = 32;
 // Distinct global variables of one program.
 inline constexpr size_t kMaxVariables = 65535;
-// Instructions one fiber may run in one tick before it yields, so a pure
-// arithmetic while loop cannot starve the scheduler.
+// Instructions one budget account may run in one tick (VmConfig::
+// instructions_per_tick), so a pure arithmetic while loop cannot starve the
+// scheduler. The account is the outermost enclosing while's fiber for all
+// work inside a while (its body blocks, nested whiles, skill calls), else the
+// fiber itself (vm.h, Fiber::budget_fiber); it yields only at a backward jump.
 inline constexpr uint32_t kInstructionsPerTick = 10000;
 // Warnings one ROBO.INI file may produce before the loader gives up on the
 // rest of it: a binary file must yield a short report, not one per byte.

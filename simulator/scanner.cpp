@@ -2,7 +2,10 @@
 #include "simulator/scanner.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace ilmr::sim {
@@ -184,6 +187,30 @@ double CastDir(Vec2 origin, Vec2 dir, const SegmentIndex& index, std::span<const
   return best;
 }
 
+// The beams' directions from a heading: cos/sin of (heading + beam angle),
+// computed as CastRay computes them, and kept for the next scan from the
+// same heading, bit for bit (a robot standing or driving straight scans
+// from one heading again and again): the 361 cos/sin pairs are then not
+// recomputed, and every range stays the one a ray cast on its own gives.
+// (Turning precomputed beam directions by a new heading would move every
+// range in its last bits; the seed's traces and recorded runs are kept.)
+using BeamDirs = std::array<Vec2, hal::LaserScan::kBeams>;
+const BeamDirs& BeamDirections(double heading) {
+  thread_local BeamDirs dirs;
+  thread_local uint64_t cached_bits = 0;
+  thread_local bool cached = false;
+  uint64_t bits = 0;
+  std::memcpy(&bits, &heading, sizeof bits);
+  if (cached && bits == cached_bits) return dirs;
+  for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+    const double angle = heading + hal::LaserScan::BeamAngle(i);
+    dirs[static_cast<size_t>(i)] = {std::cos(angle), std::sin(angle)};
+  }
+  cached_bits = bits;
+  cached = true;
+  return dirs;
+}
+
 template <class Segments>
 hal::LaserScan ScanWith(const hal::Pose& origin, const Segments& segments,
                         std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
@@ -192,14 +219,10 @@ hal::LaserScan ScanWith(const hal::Pose& origin, const Segments& segments,
   scan.max_range = max_range;
   scan.origin = origin;
   const Vec2 o{origin.x, origin.y};
+  const BeamDirs& dirs = BeamDirections(origin.h);
   for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
-    // The beam's direction once for both casts: cos/sin of (heading + beam
-    // angle), as CastRay computes it, so every range is the one a ray cast
-    // on its own gives, bit for bit. (Turning precomputed beam directions by
-    // the heading would save 360 cos/sin a scan but move every range in its
-    // last bits; the seed's traces and recorded runs are kept instead.)
-    const double angle = origin.h + hal::LaserScan::BeamAngle(i);
-    const Vec2 dir{std::cos(angle), std::sin(angle)};
+    // The beam's direction once for both casts (BeamDirections).
+    const Vec2 dir = dirs[static_cast<size_t>(i)];
     double r = CastDir(o, dir, segments, circles, max_range);
     float intensity = r < max_range ? kPlainIntensity : 0.0f;
     if (!reflectors.empty() && r < max_range &&

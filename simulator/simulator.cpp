@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 
 #include "grammar/geometry.h"
 #include "simulator/scanner.h"
@@ -87,6 +88,17 @@ std::optional<World> LoadWorldFor(std::string_view name_or_file, const RobotMode
     return std::nullopt;
   }
   return w;
+}
+
+bool LoadWorldFor(std::string_view name_or_file, const RobotModel& model, World& out,
+                  std::ostream& err) {
+  SourceManager sm;
+  DiagnosticEngine diags;
+  auto w = LoadWorldFor(name_or_file, model, sm, diags);
+  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+  if (!w) return false;
+  out = std::move(*w);
+  return true;
 }
 
 Simulator::Simulator(World world, const RobotModel& model, SimConfig config)

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <iosfwd>
 #include <limits>
 #include <map>
 #include <optional>
@@ -112,6 +113,10 @@ std::optional<std::string> StartObstruction(const World& world, const RobotModel
 // WorldStartInCollision at the `start` line (BAD-INPUTS W-05): nullopt.
 std::optional<World> LoadWorldFor(std::string_view name_or_file, const RobotModel& model,
                                   SourceManager& sm, DiagnosticEngine& diags);
+// The same for the tools (ilmr-run, the live interpreter): the diagnostics
+// printed to `err` as `file:line:col: …` lines; whether `out` was loaded.
+bool LoadWorldFor(std::string_view name_or_file, const RobotModel& model, World& out,
+                  std::ostream& err);
 
 class Simulator : public hal::RobotBackend {
  public:

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grammar/diagnostics.h"
 #include "vm/vm.h"
 
 namespace ilmr {
@@ -30,6 +31,13 @@ uint64_t WaitTicks(double seconds, double hz) {
   if (n <= 0) return 0;
   if (n > 1e15) return UINT64_C(1000000000000000);
   return static_cast<uint64_t>(n);
+}
+
+// A failure's message (FAIL below), formatted out of line, off the
+// dispatch loop's hot path.
+template <typename... Args>
+[[gnu::cold, gnu::noinline]] void RunFailure(std::string& out, DiagId id, const Args&... args) {
+  out = RunMessage(id, args...);
 }
 
 }  // namespace
@@ -70,11 +78,13 @@ ExecStatus Vm::Dispatch(Fiber& f) {
   uint32_t used = acct.budget_used;
 
 #define SAVE() (f.pc = pc, f.sp = sp, acct.budget_used = used)
-#define FAIL(...)                           \
-  do {                                      \
-    SAVE();                                 \
-    exec_error_ = fmt::format(__VA_ARGS__); \
-    return ExecStatus::Error;               \
+// FAIL(DiagId::RunX, args...): ends the fiber with the run-time diagnostic of
+// the registry (diagnostics.def), its message ending in [Id].
+#define FAIL(id, ...)                                       \
+  do {                                                      \
+    SAVE();                                                 \
+    RunFailure(exec_error_, id __VA_OPT__(, ) __VA_ARGS__); \
+    return ExecStatus::Error;                               \
   } while (0)
 #define YIELD(st)             \
   do {                        \
@@ -86,15 +96,15 @@ ExecStatus Vm::Dispatch(Fiber& f) {
 // A check the verifier proves for every verified program.
 #define UNPROVEN(cond) (!kTrusted && (cond))
 #define NEED(n) \
-  if (UNPROVEN(sp < (n))) FAIL("value stack underflow at code {}", pc)
-#define PUSH(v)                                                       \
-  do {                                                                \
-    if (sp >= cap) {                                                  \
-      if (!GrowStack(f)) FAIL("value stack overflow at code {}", pc); \
-      stack = f.stack.data();                                         \
-      cap = static_cast<uint32_t>(f.stack.size());                    \
-    }                                                                 \
-    stack[sp++] = (v);                                                \
+  if (UNPROVEN(sp < (n))) FAIL(DiagId::RunStackUnderflow, pc)
+#define PUSH(v)                                                                      \
+  do {                                                                               \
+    if (sp >= cap) {                                                                 \
+      if (!GrowStack(f)) FAIL(DiagId::RunStackOverflow, pc, limits::kMaxStackDepth); \
+      stack = f.stack.data();                                                        \
+      cap = static_cast<uint32_t>(f.stack.size());                                   \
+    }                                                                                \
+    stack[sp++] = (v);                                                               \
   } while (0)
 #define BINARY(name, expr)      \
   do {                          \
@@ -105,9 +115,9 @@ ExecStatus Vm::Dispatch(Fiber& f) {
     pc += kWidth<OpCode::name>; \
   } while (0)
 #define CHECK_VAR(v) \
-  if (UNPROVEN((v) >= nvars)) FAIL("variable index {} out of range at code {}", (v), pc)
+  if (UNPROVEN((v) >= nvars)) FAIL(DiagId::RunIndexOutOfRange, "variable", (v), pc)
 #define FIBER_ONLY() \
-  if (UNPROVEN(expr_mode)) FAIL("`{}` inside an argument expression", Info(op).name)
+  if (UNPROVEN(expr_mode)) FAIL(DiagId::RunOpcodeInExpression, Info(op).name)
 #define CALLED_OUT()                                                                               \
   do {                                                                                             \
     vars = vars_.data();                                                                           \
@@ -116,24 +126,23 @@ ExecStatus Vm::Dispatch(Fiber& f) {
   } while (0)
 
   for (;;) {
-    if (UNPROVEN(pc >= code_size)) FAIL("code offset {} is outside the program", pc);
+    if (UNPROVEN(pc >= code_size)) FAIL(DiagId::RunCodeOutOfRange, pc);
     const uint32_t raw = code[pc];
-    if (UNPROVEN(raw >= kOpCount)) FAIL("unknown opcode {} at code {}", raw, pc);
-    if (UNPROVEN(pc + kOpTable[raw].width > code_size))
-      FAIL("truncated instruction at code {}", pc);
+    if (UNPROVEN(raw >= kOpCount)) FAIL(DiagId::RunUnknownOpcode, raw, pc);
+    if (UNPROVEN(pc + kOpTable[raw].width > code_size)) FAIL(DiagId::RunTruncatedInstruction, pc);
     const auto op = static_cast<OpCode>(raw);
     ++used;
     switch (op) {
       // ---- values ----
       case OpCode::PushK:
-        if (UNPROVEN(A(0) >= nconst)) FAIL("constant index {} out of range", A(0));
+        if (UNPROVEN(A(0) >= nconst)) FAIL(DiagId::RunIndexOutOfRange, "constant", A(0), pc);
         PUSH(konst[A(0)]);
         pc += kWidth<OpCode::PushK>;
         break;
       case OpCode::LoadV:
         CHECK_VAR(A(0));
         if (UNPROVEN(A(1) >= static_cast<uint32_t>(Field::kCount)))
-          FAIL("field index {} out of range", A(1));
+          FAIL(DiagId::RunIndexOutOfRange, "field", A(1), pc);
         PUSH(vars[A(0)].f[A(1)]);
         pc += kWidth<OpCode::LoadV>;
         break;
@@ -152,7 +161,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         break;
       }
       case OpCode::LoadL:
-        if (A(0) >= f.locals.size()) FAIL("parameter slot {} out of range", A(0));
+        if (A(0) >= f.locals.size()) FAIL(DiagId::RunIndexOutOfRange, "parameter", A(0), pc);
         PUSH(f.locals[A(0)]);
         pc += kWidth<OpCode::LoadL>;
         break;
@@ -177,7 +186,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         break;
       case OpCode::Div:
         NEED(2);
-        if (stack[sp - 1] == 0) FAIL("division by zero");
+        if (stack[sp - 1] == 0) FAIL(DiagId::RunDivisionByZero);
         BINARY(Div, a / b);
         break;
       case OpCode::Lt:
@@ -208,7 +217,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         break;
       }
       case OpCode::Ret:
-        if (UNPROVEN(!expr_mode)) FAIL("`Ret` outside an argument expression at code {}", pc);
+        if (UNPROVEN(!expr_mode)) FAIL(DiagId::RunRetOutsideExpression, pc);
         NEED(1);
         ret_value_ = stack[--sp];
         SAVE();
@@ -228,7 +237,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
           break;
         }
         if (target <= pc && used >= budget) {
-          if (expr_mode) FAIL("argument expression exceeded the instruction budget");
+          if (expr_mode) FAIL(DiagId::RunExpressionBudget, budget);
           pc = target;
           f.budget_wait = true;
           YIELD(FiberState::Runnable);
@@ -262,9 +271,10 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         FIBER_ONLY();
         {
           const uint32_t block = A(0);
-          if (UNPROVEN(block >= prog_->blocks.size())) FAIL("block index {} out of range", block);
+          if (UNPROVEN(block >= prog_->blocks.size()))
+            FAIL(DiagId::RunIndexOutOfRange, "block", block, pc);
           if (live_.size() >= limits::kMaxFibers)
-            FAIL("more than {} blocks running at once", limits::kMaxFibers);
+            FAIL(DiagId::RunTooManyBlocks, limits::kMaxFibers);
           pc += kWidth<OpCode::Fork>;
           SAVE();
           const uint32_t child = NewFiber(f.id, block, prog_->blocks[block].entry);
@@ -284,7 +294,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         FIBER_ONLY();
         NEED(1);
         double t = stack[--sp];
-        if (!std::isfinite(t)) FAIL("`wait` with a non-finite time");
+        if (!std::isfinite(t)) FAIL(DiagId::RunWaitNonFinite);
         pc += kWidth<OpCode::WaitTime>;
         uint64_t n = WaitTicks(t, config_.tick_hz);
         if (n > 0) {
@@ -336,7 +346,8 @@ ExecStatus Vm::Dispatch(Fiber& f) {
       case OpCode::StartWait: {
         FIBER_ONLY();
         const uint32_t site = A(0);
-        if (UNPROVEN(site >= prog_->sites.size())) FAIL("call site {} out of range", site);
+        if (UNPROVEN(site >= prog_->sites.size()))
+          FAIL(DiagId::RunIndexOutOfRange, "call site", site, pc);
         if (!StartAllowed(f, site)) {
           // The tick's start limit: this start runs first next tick (the
           // account's budget is spent, as at a backward jump).
@@ -360,15 +371,15 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         const uint32_t skill = A(0);
         const uint32_t nargs = A(1);
         const uint32_t bind = A(2);
-        if (UNPROVEN(skill >= prog_->skills.size())) FAIL("skill index {} out of range", skill);
+        if (UNPROVEN(skill >= prog_->skills.size()))
+          FAIL(DiagId::RunIndexOutOfRange, "skill", skill, pc);
         const SkillInfo& si = prog_->skills[skill];
         if (UNPROVEN(si.block >= prog_->blocks.size()))
-          FAIL("skill block {} out of range", si.block);
-        if (live_.size() >= limits::kMaxFibers)
-          FAIL("more than {} blocks running at once", limits::kMaxFibers);
+          FAIL(DiagId::RunIndexOutOfRange, "skill block", si.block, pc);
+        if (live_.size() >= limits::kMaxFibers) FAIL(DiagId::RunTooManyBlocks, limits::kMaxFibers);
         NEED(nargs);
         if (f.skill_depth + 1 > static_cast<uint32_t>(limits::kMaxSkillDepth))
-          FAIL("skill calls nested deeper than {}", limits::kMaxSkillDepth);
+          FAIL(DiagId::RunSkillTooDeep, limits::kMaxSkillDepth);
         pc += kWidth<OpCode::CallSkill>;
         sp -= nargs;
         SAVE();
@@ -393,7 +404,8 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         break;
       case OpCode::BreakName:
         FIBER_ONLY();
-        if (UNPROVEN(A(0) >= prog_->strings.size())) FAIL("string index {} out of range", A(0));
+        if (UNPROVEN(A(0) >= prog_->strings.size()))
+          FAIL(DiagId::RunIndexOutOfRange, "string", A(0), pc);
         {
           const uint32_t text = A(0);
           at_pc_ = pc;
@@ -424,7 +436,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         CALLED_OUT();
         break;
       case OpCode::kCount:
-        FAIL("unknown opcode {} at code {}", raw, pc);
+        FAIL(DiagId::RunUnknownOpcode, raw, pc);
     }
   }
 

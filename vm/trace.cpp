@@ -7,6 +7,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "grammar/diagnostics.h"
+
 namespace ilmr {
 namespace {
 
@@ -71,6 +73,8 @@ std::string FormatEventJson(const Event& e, const std::vector<std::string>& file
   // JSON has no inf or nan.
   if (e.has_value) j["value"] = std::isfinite(e.value) ? nlohmann::ordered_json(e.value) : nullptr;
   if (!e.detail.empty()) j["detail"] = e.detail;
+  // A runtime error's or a command note's registry id (its detail ends with [Id]).
+  if (auto id = TrailingDiagId(e.detail)) j["id"] = std::string(Info(*id).name);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 
+#include "grammar/diagnostics.h"
 #include "vm/vm_internal.h"
 
 namespace ilmr {
@@ -31,7 +32,8 @@ void Vm::Load(const Program& program, ProgramTrust trust) {
   trusted_ = trust == ProgramTrust::Verified;
   vars_.assign(program.variables.size(), VarFields{});
   if (program.main_block >= program.blocks.size()) {
-    TraceTask(EventKind::RuntimeError, [](Event& e) { e.detail = "program has no main block"; });
+    TraceTask(EventKind::RuntimeError,
+              [](Event& e) { e.detail = RunMessage(DiagId::RunNoMainBlock); });
     finished_ = true;
     return;
   }

@@ -37,9 +37,7 @@ bool Vm::StartAllowed(const Fiber& f, uint32_t site) {
         e.fiber = f.id;
         e.site = site;
         e.subject = std::string(Spec(s.command).name);
-        e.detail = fmt::format(fmt::runtime(Info(DiagId::RunCommandStartLimit).tmpl),
-                               config_.max_starts_per_tick) +
-                   " [RunCommandStartLimit]";
+        e.detail = RunMessage(DiagId::RunCommandStartLimit, config_.max_starts_per_tick);
       });
     }
   }
@@ -64,7 +62,7 @@ void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
   if (auto v = BoundVar(s.binding)) ClearVar(*v);
   rec.cmd = registry_.Create(s);
   if (rec.cmd == nullptr) {
-    CommandNote(rec, fmt::format("no implementation of `{}` is registered", Spec(s.command).name));
+    CommandNote(rec, RunMessage(DiagId::RunNoImplementation, Spec(s.command).name));
     EndCommand(rec, Outcome::Failed, false);
     return;
   }
@@ -134,15 +132,17 @@ bool Vm::EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& 
     out = ret_value_;
     return true;
   }
-  err = st == ExecStatus::Error ? std::move(exec_error_)
-                                : std::string("argument expression did not return");
+  err = st == ExecStatus::Error
+            ? std::move(exec_error_)
+            : RunMessage(DiagId::RunOpcodeInExpression, "a suspending instruction");
   return false;
 }
 
 void Vm::BeginCommand(CommandRecord& rec) {
   if (!EvalArgs(rec)) {
-    TraceCommand(EventKind::RuntimeError, rec,
-                 [](Event& e) { e.detail = "its arguments could not be evaluated"; });
+    TraceCommand(EventKind::RuntimeError, rec, [this, &rec](Event& e) {
+      e.detail = RunMessage(DiagId::RunArgumentsFailed, Spec(prog_->sites[rec.site].command).name);
+    });
     EndCommand(rec, Outcome::Failed, false);
     return;
   }

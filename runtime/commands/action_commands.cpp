@@ -87,7 +87,7 @@ class Poller : public Command {
   CommandStatus Start(CommandContext& ctx) override {
     RuntimeEnv* env = EnvOf(ctx);
     if (env == nullptr) {
-      ctx.Note("no runtime environment: this command needs a robot");
+      ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
       return CommandStatus::Failed;
     }
     started_ = env->Now();
@@ -144,8 +144,7 @@ class SensorCmd : public Poller {
     if (Faulty(d)) return Fail(ctx, FaultNote(d, name));
     if (!d.ok()) {
       if (env.Now() - started_ > env.Model().max_time_to_search) {
-        return Fail(ctx, fmt::format("sensor `{}` gave no reading within {} s", name,
-                                     env.Model().max_time_to_search));
+        return Fail(ctx, Refusal(DiagId::RunSensorNoReading, name, env.Model().max_time_to_search));
       }
       return CommandStatus::Running;
     }
@@ -251,9 +250,10 @@ class FindTargetCmd : public Poller {
       return Settle(ctx, env);
     }
     if (env.Now() - started_ > env.Model().max_time_to_search) {
-      return Fail(ctx, env,
-                  fmt::format("`{}` was not found within max_time_to_search ({} s)", object,
-                              env.Model().max_time_to_search));
+      return Fail(
+          ctx, env,
+          Refusal(DiagId::RunTargetNotFound, object,
+                  fmt::format("within max_time_to_search ({} s)", env.Model().max_time_to_search)));
     }
     return Search(ctx, env, object);
   }
@@ -302,7 +302,7 @@ class FindTargetCmd : public Poller {
     last_h_ = odo->pose.h;
     if (turned_ >= kSearchFullTurn) {
       return Fail(ctx, env,
-                  fmt::format("`{}` was not found after a full turn on the spot", object));
+                  Refusal(DiagId::RunTargetNotFound, object, "after a full turn on the spot"));
     }
     auto scan = env.Hal().ReadScan();
     if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
@@ -314,10 +314,7 @@ class FindTargetCmd : public Poller {
         const double ahead = r[static_cast<size_t>(i)] * std::cos(a),
                      side = r[static_cast<size_t>(i)] * std::sin(a);
         if (ahead < kSearchClearance && std::abs(side) < env.Model().robot_width / 2 + 0.1) {
-          return Fail(ctx, env,
-                      fmt::format("`{}` is not in view and there is no room to turn and look "
-                                  "for it (an obstacle {:.2f} m ahead)",
-                                  object, ahead));
+          return Fail(ctx, env, Refusal(DiagId::RunTargetNoRoom, object, ahead));
         }
       }
     }
@@ -391,8 +388,7 @@ class InitCmd : public Poller {
       return CommandStatus::Done;
     }
     if (env.Now() - started_ > env.Model().max_time_to_search) {
-      return Fail(ctx, fmt::format("init: no {} within max_time_to_search ({} s)", waiting,
-                                   env.Model().max_time_to_search));
+      return Fail(ctx, Refusal(DiagId::RunInitTimeout, waiting, env.Model().max_time_to_search));
     }
     return CommandStatus::Running;
   }

@@ -23,7 +23,7 @@ class Instant : public Command {
   CommandStatus Start(CommandContext& ctx) override {
     RuntimeEnv* env = EnvOf(ctx);
     if (env == nullptr) {
-      ctx.Note("no runtime environment: this command needs a robot");
+      ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
       return CommandStatus::Failed;
     }
     return Run(ctx, *env);
@@ -128,7 +128,7 @@ class RecordCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
     if (ctx.Site().form == 0) {
       auto len = env.CloseRecording();
-      if (!len) return Refuse(ctx, "record(close) without an open recording");
+      if (!len) return Refuse(ctx, Refusal(DiagId::RunRecordNotOpen));
       ctx.SetDist(*len);
       return CommandStatus::Done;
     }
@@ -172,7 +172,7 @@ class CreatePathCmd : public Instant {
     for (size_t i = 0; i + 1 < nums.size(); i += 2) pts.push_back({nums[i], nums[i + 1]});
     for (const auto& p : pts) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        return Refuse(ctx, "createpath: a point is not finite");
+        return Refuse(ctx, Refusal(DiagId::RunPathPointNotFinite));
     }
     double len = 0;
     for (size_t i = 1; i < pts.size(); ++i)
@@ -197,8 +197,7 @@ class MoveModeCmd : public RequestCommand {
     if (limit.ok() && std::isfinite(limit.value()) && limit.value() >= 0) {
       env->SetSpeedCap(std::min(limit.value(), env->Model().max_speed));
       if (std::abs(env->SetSpeedValue()) > env->SpeedCap()) {
-        ctx.Note(fmt::format("speed {:.2f} m/s is limited to {:.2f} m/s in this mode",
-                             env->SetSpeedValue(), env->SpeedCap()));
+        ctx.Note(Refusal(DiagId::RunSpeedLimited, env->SetSpeedValue(), env->SpeedCap()));
       }
     }
     return s;

@@ -53,7 +53,7 @@ void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv
 CommandStatus PlannedMovement::Start(CommandContext& ctx) {
   RuntimeEnv* env = EnvOf(ctx);
   if (env == nullptr) {
-    ctx.Note("no runtime environment: movement commands need a robot");
+    ctx.Note(Refusal(DiagId::RunNoRobot, "movement commands"));
     return CommandStatus::Failed;
   }
   auto rest = env->TakeRest();
@@ -78,7 +78,7 @@ CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
   motion::Pose2 start = s.pose;
   if (env.UseGoalPos() && env.LastGoal()) start = *env.LastGoal();
   Result<motion::Plan> plan = MakePlan(start, ctx, env);
-  if (!plan) return Fail(ctx, env, plan.error());
+  if (!plan) return Fail(ctx, env, NoteWithId(DiagId::RunNoPath, plan.error()));
   if (auto d = env.TakeAdvanceStop()) *plan = motion::AdvanceStop(*plan, *d);
   start_odometer_ = env.LastOdometry() ? env.LastOdometry()->distance : 0;
   // Moving on from a halted predecessor keeps the speed it still has.
@@ -106,7 +106,13 @@ CommandStatus PlannedMovement::Tick(CommandContext& ctx) {
     }
     return CommandStatus::Running;
   }
-  if (env->Now() + 1e-9 < next_control_) return CommandStatus::Running;
+  if (env->Now() + 1e-9 < next_control_) {
+    // A protective reaction does not wait for the next controller step: a
+    // sensor gone stale stops the robot in this tick (ControlStep fails or
+    // holds the movement and begins the controlled stop).
+    if (env->SensorFaultNow()) return ControlStep(ctx, *env);
+    return CommandStatus::Running;
+  }
   next_control_ = env->Now() + kControlPeriod;
   return ControlStep(ctx, *env);
 }
@@ -137,7 +143,7 @@ bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion
     Result<motion::Plan> back =
         motion::RejoinPlan(s.pose, follower_->Rest(), SpeedSign(env), Limits(env));
     if (!back) {
-      *status = Fail(ctx, env, back.error());
+      *status = Fail(ctx, env, NoteWithId(DiagId::RunNoPath, back.error()));
       return true;
     }
     env.AddPlan(*back);
@@ -175,7 +181,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   // The follower lost its path (or met non-finite input) and has stopped
   // the robot: the movement ends failed, never stands forever.
   if (follower_->status() == motion::FollowStatus::Failed) {
-    return Fail(ctx, env, follower_->failure());
+    return Fail(ctx, env, NoteWithId(DiagId::RunFollowFailed, follower_->failure()));
   }
   if (follower_->status() == motion::FollowStatus::Done) {
     // An open-ended movement (followwall, followtarget) stands and re-plans.

@@ -8,7 +8,7 @@ namespace ilmr::runtime {
 CommandStatus RequestCommand::Start(CommandContext& ctx) {
   RuntimeEnv* env = EnvOf(ctx);
   if (env == nullptr) {
-    ctx.Note("no runtime environment: this command needs a robot");
+    ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
     return CommandStatus::Failed;
   }
   BuiltRequest b = build_(ctx, *env);
@@ -31,7 +31,7 @@ CommandStatus RequestCommand::Tick(CommandContext& ctx) {
   auto ack = env->Hal().PollAck(id_);
   if (!ack) return CommandStatus::Running;
   if (!ack->ok) {
-    ctx.Note(fmt::format("the robot refused the request: {}", ack->reason));
+    ctx.Note(Refusal(DiagId::RunRequestRefused, ack->reason));
     return CommandStatus::Failed;
   }
   ctx.SetValue(value_);

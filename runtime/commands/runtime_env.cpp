@@ -14,8 +14,21 @@
 namespace ilmr::runtime {
 
 std::string RefusalNote(DiagId id, const std::string& message) {
-  return fmt::format("{} [{}]", message, Info(id).name);
+  return WithDiagId(id, message);
 }
+
+std::string NoteWithId(DiagId id, std::string note) {
+  if (note.empty() || TrailingDiagId(note)) return note;
+  return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), note));
+}
+
+namespace {
+// Obstacle avoidance's own notes (a hold, a detour, the way free) as
+// RunObstacleNote; a note that already names its id (a missing scan) stays.
+std::string ObstacleNote(std::string note) {
+  return NoteWithId(DiagId::RunObstacleNote, std::move(note));
+}
+}  // namespace
 
 RuntimeEnv* EnvOf(CommandContext& ctx) {
   return dynamic_cast<RuntimeEnv*>(ctx.Env());
@@ -171,6 +184,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       why = Refusal(DiagId::RunSensorNonFinite, "scanner");
       break;
     case hal::ReadStatus::Ok:
+      last_scan_stamp_ = scan.reading->stamp;
       if (scan.reading->seq != map_seq_) {
         map_seq_ = scan.reading->seq;
         const hal::LaserScan& ls = scan.value();
@@ -189,7 +203,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       avoidance_.Step(Now(), s, rest, plan_changed, state, new_map, std::abs(speed_), why);
   switch (d.out) {
     case motion::AvoidanceBehaviour::Output::Pass:
-      return {Kind::Drive, d.note};
+      return {Kind::Drive, ObstacleNote(d.note)};
     case motion::AvoidanceBehaviour::Output::Drive: {
       TakeMotion(owner);
       const hal::Verdict v = hal_.Drive(d.cmd.speed, d.cmd.curvature);
@@ -197,13 +211,13 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
         BeginStop();
         return {Kind::Fail, RefusalNote(v.id, v.reason)};
       }
-      return {Kind::Held, d.note};
+      return {Kind::Held, ObstacleNote(d.note)};
     }
     case motion::AvoidanceBehaviour::Output::Stop:
       BeginStop();
-      return {Kind::Held, d.note};
+      return {Kind::Held, ObstacleNote(d.note)};
     case motion::AvoidanceBehaviour::Output::HandBack:
-      return {Kind::Rejoin, d.note};
+      return {Kind::Rejoin, ObstacleNote(d.note)};
     case motion::AvoidanceBehaviour::Output::Fail:
       BeginStop();
       return {Kind::Fail,
@@ -211,6 +225,16 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
                       "obstacle avoidance: " + d.note)};
   }
   return {};
+}
+
+bool RuntimeEnv::SensorFaultNow() {
+  const auto odo = hal_.ReadOdometry();
+  if (odo.status == hal::ReadStatus::Stale || odo.status == hal::ReadStatus::NonFinite) return true;
+  if (obsavoid_ == ObsAvoidMode::Off || last_scan_stamp_ < 0 ||
+      Now() - last_scan_stamp_ <= hal_.Config().max_scan_age)
+    return false;
+  const auto scan = hal_.ReadScan();
+  return scan.status == hal::ReadStatus::Stale || scan.status == hal::ReadStatus::NonFinite;
 }
 
 hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
@@ -336,12 +360,8 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
   if (spec != nullptr) size = ObjectSizeOf(*spec);
   if (!size) {
     if (why != nullptr) {
-      *why = spec == nullptr
-                 ? fmt::format("the robot model has no object `{}` in [OBJECTS]", object)
-                 : fmt::format(
-                       "`{}` is described by colour, which the scanner cannot see; use "
-                       "findtarget(camera,{})",
-                       object, object);
+      *why = spec == nullptr ? Refusal(DiagId::RunNoSuchObject, object)
+                             : Refusal(DiagId::RunObjectNeedsCamera, object, object);
     }
     return std::nullopt;
   }

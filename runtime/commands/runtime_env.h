@@ -89,6 +89,13 @@ class RuntimeEnv : public CommandEnv {
   // Starts the controlled stop (the owner, if any, gives up the drive).
   void BeginStop();
   bool Stopping() const { return ramp_; }
+  // A sensor the running movement depends on has just gone stale or
+  // non-finite (odometry; the scanner while obstacle avoidance is on): the
+  // movement's controller step runs now, so the protective stop starts in
+  // this tick rather than at the next 10 Hz step (issue 17; docs/LANGUAGE.md,
+  // "Timing"). Cheap between faults: one odometry read, and the scanner read
+  // only once its last scan is older than the HAL's limit.
+  bool SensorFaultNow();
   // Linking: the running movement leaves the rest of its plan and its speed
   // for the next one, which takes them when it starts.
   void OfferRest(motion::Plan rest, double speed);
@@ -228,6 +235,7 @@ class RuntimeEnv : public CommandEnv {
   motion::AvoidanceBehaviour avoidance_;
   const void* avoid_owner_ = nullptr;
   uint64_t map_seq_ = UINT64_MAX;
+  double last_scan_stamp_ = -1;  // the latest usable scan obstacle avoidance read
   ControlSample sample_;
   double max_deviation_ = 0;
   TruthProbe truth_;
@@ -240,6 +248,11 @@ template <typename... Args>
 std::string Refusal(DiagId id, const Args&... args) {
   return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
 }
+
+// A message from the motion layer (planner, follower, avoidance) as a note:
+// kept when it already ends with an id, else `id`'s template (one `{}`)
+// filled with it.
+std::string NoteWithId(DiagId id, std::string note);
 
 // The environment of a command's context (commands are only registered
 // together with a RuntimeEnv; a null env makes the command fail).

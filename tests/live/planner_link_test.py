@@ -48,6 +48,24 @@ class Driving(unittest.TestCase):
             self.assertGreater(speed_of(c), 0.55)
             self.assertEqual(c.call("status")["movement"]["name"], "goahead")
 
+    def test_a_fed_movement_reaches_the_hal_in_the_tick_after_it_starts(self):
+        """feed → command_started → the HAL's first drive output (issue 17).
+
+        docs/LANGUAGE.md "Timing": the line is taken at the next tick, the
+        movement starts there and its first controller step (the first drive
+        output, `cmd_v` of the pose notifications) comes one tick later.
+        """
+        with Server() as srv:
+            c = srv.client()
+            c.call("subscribe", pose_every=0.01)
+            r = c.call("feed", line="g = goahead(1)")
+            gid = r["commands"][0]["id"]
+            started = c.wait_for(lambda m, p: m == "event" and p.get("event") == "command_started"
+                                 and p.get("command") == gid)
+            first = c.wait_for(lambda m, p: m == "pose" and (p.get("cmd_v") or 0) > 0)
+            self.assertGreaterEqual(first["tick"], started["tick"])
+            self.assertLessEqual(first["tick"] - started["tick"], 2, (started, first))
+
     def test_break_a_command_by_name(self):
         with Server() as srv:
             c = srv.client()

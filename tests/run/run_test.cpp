@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -402,6 +403,81 @@ TEST(ReactionLatency, ProtectiveReactionsSlowTheDriveInTheSameTick) {
   }
 }
 
+// The protective reactions the runtime itself takes (issue 17): obstacle
+// avoidance finding an obstacle on the path, and a sensor going stale, slow
+// the drive in the tick they happen, not at the next controller step. The
+// robot cruises at 0.5 m/s; the tick of the command note that says why is
+// the tick the commanded speed first falls.
+Traced RunTracedWith(const std::string& name, const std::string& text,
+                     std::vector<sim::Fault> faults, const std::string& world = "") {
+  RunOptions o;
+  o.task = Write(name + ".ilmr", text);
+  o.trace_csv = (TempDir() / (name + ".csv")).string();
+  o.events_jsonl = (TempDir() / (name + ".jsonl")).string();
+  o.faults = std::move(faults);
+  if (!world.empty()) o.world = Write(name + ".world", world);
+  Traced t;
+  t.s = RunLib(o);
+  t.v = CmdSpeeds(o.trace_csv);
+  t.events = o.events_jsonl;
+  return t;
+}
+
+// The tick of the first command note whose detail contains `needle`.
+uint64_t NoteTick(const std::string& jsonl, const std::string& needle) {
+  std::istringstream in(Slurp(jsonl));
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    if (j.value("event", "") == "command_note" &&
+        j.value("detail", "").find(needle) != std::string::npos)
+      return j["tick"].get<uint64_t>();
+  }
+  return UINT64_MAX;
+}
+
+// The first tick whose commanded speed is below the one before it.
+uint64_t FirstSlowdown(const std::vector<double>& v, uint64_t from) {
+  for (uint64_t k = std::max<uint64_t>(from, 1); k < v.size(); ++k)
+    if (v[k] < v[k - 1] - 1e-6) return k;
+  return UINT64_MAX;
+}
+
+TEST(ReactionLatency, AnObstacleFoundByObsavoidSlowsTheDriveInTheSameTick) {
+  Traced t = RunTracedWith("react_obstacle", "obsavoid(stop)\nspeed(0.5)\ng = goahead(8)\n", {},
+                           "name w\nstart 0 0 0\nwall 4 -3 4 3\n");
+  const uint64_t found = NoteTick(t.events, "stopping until the way is free");
+  ASSERT_NE(found, UINT64_MAX);
+  EXPECT_GT(t.v[found - 1], 0.45);
+  EXPECT_EQ(FirstSlowdown(t.v, 50), found);
+  EXPECT_NE(NoteTick(t.events, "[RunObstacleNote]"), UINT64_MAX);
+}
+
+TEST(ReactionLatency, AStaleSensorSlowsTheDriveInTheTickItGoesStale) {
+  // Odometry (10 Hz) frozen after the reading of 2.0 s: stale once older
+  // than max_odometry_age (0.5 s), at the tick of 2.51 s, between the
+  // controller steps of 2.5 and 2.6 s. The scanner (5 Hz) frozen after its
+  // scan of 2.0 s: stale past max_scan_age (1.5 s), at 3.51 s.
+  struct Case {
+    std::string name, task;
+    hal::SensorId sensor;
+    uint64_t stale_tick;
+  } cases[] = {
+      {"odometry", "speed(0.5)\ngoahead(20)\n", hal::SensorId::Odometry, 251},
+      {"scanner", "obsavoid(on)\nspeed(0.5)\ngoahead(20)\n", hal::SensorId::Scanner, 351},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Traced t = RunTracedWith("react_stale_" + c.name, c.task,
+                             {{c.sensor, sim::FaultKind::Freeze, 2.03, 1e9}});
+    const uint64_t noted = NoteTick(t.events, "[RunSensorStale]");
+    ASSERT_NE(noted, UINT64_MAX);
+    EXPECT_EQ(noted, c.stale_tick);
+    ASSERT_LT(noted, t.v.size());
+    EXPECT_GT(t.v[noted - 1], 0.45);
+    EXPECT_EQ(FirstSlowdown(t.v, 50), noted);
+  }
+}
+
 // A change of a variable to the first output of the command a guard on it
 // starts: the write, the guard and the command's start share one tick (the
 // guard's block runs later in the same pass), and its first drive output
@@ -449,6 +525,23 @@ TEST(RealtimeLoop, ReportCarriesTickLatenessAndTheRunIsUnchanged) {
   ASSERT_EQ(f.code, 0) << f.out;
   EXPECT_FALSE(nlohmann::json::parse(Slurp(report)).contains("tick_lateness_us"));
   EXPECT_EQ(Slurp(paced_csv), Slurp(free_csv));  // deterministic in virtual time
+}
+
+// The controlled stop after the task's end is paced too: a task that ends
+// while the robot still rolls takes the stop's real time, and the report's
+// ticks include the settling ones (sim time = paced ticks × 10 ms).
+TEST(RealtimeLoop, TheStopAfterTheEndIsPacedToo) {
+  const std::string task = Write("rt_settle.ilmr", "speed(0.5)\ngoahead(5)\n\nwait(0.8)\nbreak\n");
+  const std::string report = (TempDir() / "rt_settle.json").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  Exec r = RunCli("--realtime --report " + report + " " + task);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(Slurp(report));
+  const double sim_time = j["sim_time_s"].get<double>();
+  EXPECT_GT(sim_time, 1.2);  // 0.8 s of task, then the stop from 0.5 m/s
+  EXPECT_NEAR(j["ticks_paced"].get<double>() * 0.01, sim_time, 0.05) << j.dump();
+  EXPECT_GE(wall, sim_time - 0.05);
 }
 
 // --rt says plainly what it got; without a real-time loop it is a usage error.

@@ -39,9 +39,11 @@ struct ExampleRun {
   std::vector<std::vector<double>> trace;  // t,x,y,h,v,curvature,... per tick (--trace)
 };
 
-ExampleRun RunExample(const std::string& name) {
+ExampleRun RunExample(const std::string& name, const std::string& path = "",
+                      const std::string& world = "") {
   RunOptions o;
-  o.task = Example(name);
+  o.task = path.empty() ? Example(name) : path;
+  if (!world.empty()) o.world = world;
   o.events_jsonl = Temp(name + ".jsonl").string();
   o.trace_csv = Temp(name + ".csv").string();
   std::ostringstream err;
@@ -50,6 +52,13 @@ ExampleRun RunExample(const std::string& name) {
   EXPECT_TRUE(r.s.loaded) << err.str();
   std::ifstream ev(o.events_jsonl);
   for (std::string line; std::getline(ev, line);) r.events.push_back(nlohmann::json::parse(line));
+  // Every run-time failure and note names its registry id (issue 7, item 9).
+  for (const auto& e : r.events) {
+    const std::string kind = e.value("event", "");
+    if (kind == "runtime_error" || kind == "command_note") {
+      EXPECT_TRUE(e.contains("id")) << name << ": emitted without an id: " << e.dump();
+    }
+  }
   std::ifstream tr(o.trace_csv);
   std::string line;
   std::getline(tr, line);  // header
@@ -210,6 +219,59 @@ TEST(SeedExamples, Figure27ClapsAtFiveDoorsAndGoesIntoTheFifth) {
   EXPECT_GT(r.s.final_pose.y, 1.0);
   EXPECT_LT(r.s.final_pose.y, 2.5);
   EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 10);
+}
+
+// Figure 27 and the while example of 4.5.5 as written in grammar/examples/valid/
+// (issue 7, item 3; their scripted-double golden traces are
+// tests/vm/golden/fig27_as_written.trace and while_4_5_5.trace) in the
+// simulator's corridor (doors on the left at x = 5, 11, 17, 23, 29, 35): five
+// doors counted, followwall ended at the fifth, the robot into that door.
+std::string AsWritten(const std::string& file) {
+  return std::string(ILMR_SOURCE_DIR) + "/grammar/examples/valid/" + file;
+}
+
+int Count(const ExampleRun& r, const std::string& event, const std::string& subject) {
+  int n = 0;
+  for (const auto& e : r.events)
+    n += e.value("event", "") == event && e.value("subject", "") == subject;
+  return n;
+}
+
+void ExpectInTheFifthDoor(const ExampleRun& r) {
+  EXPECT_NEAR(r.s.final_pose.x, 29.0, 0.15);
+  EXPECT_GT(r.s.final_pose.y, 1.0);
+  EXPECT_LT(r.s.final_pose.y, 2.5);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 10);
+}
+
+TEST(SeedExamples, Figure27AsWrittenRunsToItsEndInTheCorridor) {
+  ExampleRun r =
+      RunExample("fig27_as_written", AsWritten("fig27_concurrent_doors.ilmr"), "corridor");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_FALSE(r.s.stalled);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  EXPECT_EQ(Count(r, "block_started", "clap"), 5);
+  EXPECT_EQ(Count(r, "block_started", "shake"), 1);
+  EXPECT_EQ(Count(r, "block_started", "bow"), 1);
+  EXPECT_EQ(Count(r, "break", "followwall"), 1);
+  EXPECT_EQ(Count(r, "break", "loop"), 1);
+  // `if(doors == 5)` is dropped in iterations 1-4 and fires in the fifth: the
+  // summary does not call it a guard that never fired; the battery watch is one.
+  EXPECT_EQ(r.s.unfired_guards.size(), 1u);
+  ExpectInTheFifthDoor(r);
+}
+
+TEST(SeedExamples, While455AsWrittenCountsFiveDoorsInTheCorridor) {
+  ExampleRun r = RunExample("while_4_5_5", AsWritten("cmd_while.ilmr"), "corridor");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  EXPECT_EQ(Count(r, "guard_fired", "if"), 5);  // cnt = cnt + 1 at each door
+  EXPECT_EQ(Count(r, "command_started", "sensor"), 5);
+  EXPECT_EQ(Count(r, "break", "followwall"), 1);  // after wait(loop)
+  EXPECT_TRUE(r.s.unfired_guards.empty());
+  ExpectInTheFifthDoor(r);
 }
 
 }  // namespace

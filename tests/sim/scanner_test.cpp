@@ -102,6 +102,24 @@ TEST(Scanner, SimulatorScansFromTheFrontOfTheRobot) {
   EXPECT_NEAR(sim.LatestScan()->value.ranges[180], 5 - front, 5 * m.scanner_noise);
 }
 
+// Beam directions are kept for scans from the same heading (scanner.cpp,
+// BeamDirections): a scan after a scan from that heading, and after one from
+// another heading, is each beam's own CastRay bit for bit.
+TEST(Scanner, KeptBeamDirectionsGiveEachRaysOwnRangeBitForBit) {
+  const std::vector<Segment> segs = {
+      {{3, -4}, {3.5, 4}}, {{-2, 2.2}, {4, 2.6}}, {{-1, -3}, {2, -2}}};
+  const hal::Pose a{0.1, 0.2, 0.7}, b{0.1, 0.2, -2.9};
+  for (const hal::Pose& p : {a, a, b, a, b, b}) {
+    const hal::LaserScan s = Scan(p, segs, {}, 30, 0, nullptr);
+    for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+      const double own = CastRay({p.x, p.y}, p.h + hal::LaserScan::BeamAngle(i), segs, {}, 30);
+      ASSERT_EQ(std::bit_cast<uint64_t>(own),
+                std::bit_cast<uint64_t>(s.ranges[static_cast<size_t>(i)]))
+          << "beam " << i << " heading " << p.h;
+    }
+  }
+}
+
 // The grid index gives the brute-force scan bit for bit (ranges,
 // intensities, the noise drawn), in every bundled world, from poses inside
 // and outside the walls, at every heading, and for rays that run along grid

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "bytecode/verify.h"
+#include "grammar/diagnostics.h"
 #include "tests/vm/asm_helper.h"
 #include "tests/vm/harness.h"
 
@@ -630,7 +631,11 @@ TEST(RuntimeErrors, CommandWithoutAnImplementationFails) {
   EXPECT_TRUE(vm.Run(5));
   EXPECT_EQ(vm.Variable(0).Ok(), Outcome::Failed);
   bool noted = false;
-  for (const Event& e : rec.Events()) noted |= e.kind == EventKind::CommandNote;
+  for (const Event& e : rec.Events()) {
+    if (e.kind != EventKind::CommandNote) continue;
+    noted = true;
+    EXPECT_EQ(TrailingDiagId(e.detail), DiagId::RunNoImplementation) << e.detail;
+  }
   EXPECT_TRUE(noted);
 }
 

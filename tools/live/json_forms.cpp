@@ -92,16 +92,18 @@ nlohmann::json EventJson(const Event& e) {
   if (e.outcome != Outcome::None) j["outcome"] = std::string(OutcomeName(e.outcome));
   if (e.has_value) j["value"] = Number(e.value);
   if (!e.detail.empty()) j["detail"] = e.detail;
+  if (auto id = TrailingDiagId(e.detail)) j["id"] = std::string(Info(*id).name);
   return j;
 }
 
-nlohmann::json PoseJson(uint64_t tick, double t, const hal::Pose& p, double speed) {
+nlohmann::json PoseJson(uint64_t tick, double t, const hal::Pose& p, double speed, double cmd_v) {
   return {{"tick", tick},
           {"t", Number(t)},
           {"x", Number(p.x)},
           {"y", Number(p.y)},
           {"h_deg", Number(p.h * kDegPerRad)},
-          {"v", Number(speed)}};
+          {"v", Number(speed)},
+          {"cmd_v", Number(cmd_v)}};
 }
 
 namespace {
@@ -136,7 +138,7 @@ nlohmann::json VariablesJson(const std::vector<VariableInfo>& vars) {
 nlohmann::json StatusJson(const StatusInfo& s) {
   nlohmann::json j;
   j["tick"] = s.tick;
-  j["pose"] = PoseJson(s.tick, s.time, s.pose, s.speed);
+  j["pose"] = PoseJson(s.tick, s.time, s.pose, s.speed, s.cmd_v);
   j["stopped"] = s.stopped;
   j["accepts_input"] = s.accepts_input;
   j["movement"] = s.movement ? CommandJson(*s.movement) : nlohmann::json(nullptr);

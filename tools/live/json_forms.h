@@ -24,6 +24,8 @@ std::string_view StatusWord(LineStatus s);
 nlohmann::json EventJson(const Event& e);
 nlohmann::json StatusJson(const StatusInfo& s);
 nlohmann::json VariablesJson(const std::vector<VariableInfo>& vars);
-nlohmann::json PoseJson(uint64_t tick, double t, const hal::Pose& p, double speed);
+// {"tick","t","x","y","h_deg","v","cmd_v"}: v the measured speed, cmd_v the
+// speed the HAL last commanded (the first output of a started movement).
+nlohmann::json PoseJson(uint64_t tick, double t, const hal::Pose& p, double speed, double cmd_v);
 
 }  // namespace ilmr::live

@@ -38,17 +38,6 @@ struct LiveRobot::Parts {
 
 namespace {
 
-bool LoadWorldNamed(const std::string& name, const RobotModel& model, sim::World& out,
-                    std::ostream& err) {
-  SourceManager sm;
-  DiagnosticEngine diags;
-  auto w = sim::LoadWorldFor(name, model, sm, diags);
-  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
-  if (!w) return false;
-  out = std::move(*w);
-  return true;
-}
-
 std::string_view StateName(CommandState s) {
   switch (s) {
     case CommandState::Queued:
@@ -90,7 +79,7 @@ std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostre
   if (world_name.empty()) world_name = LeadingDirective(task_text, "world");
   if (world_name.empty()) world_name = sim::kDefaultWorld;
   sim::World world;
-  if (!LoadWorldNamed(world_name, setup->model, world, err))
+  if (!sim::LoadWorldFor(world_name, setup->model, world, err))
     return error = fmt::format("cannot load world `{}`", world_name), nullptr;
 
   std::unique_ptr<LiveRobot> robot(new LiveRobot());
@@ -183,6 +172,7 @@ StatusInfo LiveRobot::Status() const {
   s.time = p.sim.Now();
   s.pose = p.sim.TruePose();
   s.speed = p.sim.Truth().speed;
+  s.cmd_v = p.hal.LastDrive().speed;
   s.stopped = vm.Stopped();
   s.accepts_input = vm.AcceptsInput();
   s.queued = vm.QueuedMovements();

@@ -53,6 +53,7 @@ struct StatusInfo {
   double time = 0;       // s of robot time since the session started
   hal::Pose pose;        // world frame, the simulator's true pose
   double speed = 0;      // m/s
+  double cmd_v = 0;      // m/s, the speed the HAL last commanded the drive
   bool stopped = false;  // `stop` is in force
   bool accepts_input = true;
   std::optional<CommandInfo> movement;  // the one holding the movement lock

@@ -310,7 +310,8 @@ void PlannerLink::AfterTick() {
     if (c.pose_every > 0 && tick >= c.next_pose) {
       c.next_pose = tick + c.pose_every;
       if (!status) status = robot_.Status();
-      Reply(c, Notification("pose", PoseJson(tick, status->time, status->pose, status->speed)));
+      Reply(c, Notification("pose", PoseJson(tick, status->time, status->pose, status->speed,
+                                             status->cmd_v)));
     }
     if (!c.closed) Flush(c);
   }

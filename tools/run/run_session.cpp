@@ -70,7 +70,7 @@ class EventSink : public TraceSink {
     if (out_ == nullptr) {
       SetInterest(EventBit(EventKind::CommandStarted) | EventBit(EventKind::CommandEnded) |
                   EventBit(EventKind::CommandNote) | EventBit(EventKind::RuntimeError) |
-                  EventBit(EventKind::GuardDropped));
+                  EventBit(EventKind::GuardDropped) | EventBit(EventKind::GuardFired));
     }
   }
   void OnEvent(const Event& e) override {
@@ -97,9 +97,18 @@ class EventSink : public TraceSink {
         if (first_failure.empty()) first_failure = Where(e) + " runtime error: " + e.detail;
         break;
       case EventKind::GuardDropped:
-        // Once per guard statement (a guard in a loop is dropped per iteration).
-        if (std::find(unfired.begin(), unfired.end(), Where(e)) == unfired.end())
+        // Once per guard statement (a guard in a loop is dropped per
+        // iteration), and only if it never fired in any of them: Figure 27's
+        // `if(doors == 5)` is dropped in iterations 1-4 and fires in the fifth.
+        if (std::find(unfired.begin(), unfired.end(), Where(e)) == unfired.end() &&
+            std::find(fired_.begin(), fired_.end(), Where(e)) == fired_.end())
           unfired.push_back(Where(e));
+        break;
+      case EventKind::GuardFired:
+        if (std::find(fired_.begin(), fired_.end(), Where(e)) == fired_.end()) {
+          fired_.push_back(Where(e));
+          std::erase(unfired, Where(e));
+        }
         break;
       default:
         break;
@@ -117,6 +126,7 @@ class EventSink : public TraceSink {
   const Program& prog_;
   std::ostream* out_;
   std::string last_note_subject_, last_note_;
+  std::vector<std::string> fired_;  // guard statements that fired at least once
 };
 
 struct Loaded {
@@ -172,17 +182,6 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   return true;
 }
 
-bool LoadWorldNamed(const std::string& name, const RobotModel& model, sim::World& out,
-                    std::ostream& err) {
-  SourceManager sm;
-  DiagnosticEngine diags;
-  auto w = sim::LoadWorldFor(name, model, sm, diags);
-  for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
-  if (!w) return false;
-  out = std::move(*w);
-  return true;
-}
-
 sim::Vec2 ToWorld(const sim::Simulator& sim, double x, double y) {
   const hal::Pose p = sim.NavToWorld({x, y, 0});
   return {p.x, p.y};
@@ -222,7 +221,7 @@ class Session {
   std::string Active() const;
   std::string WritePlot();
   void Step();
-  void SettleAtRest(std::ostream& err);
+  void SettleAtRest(std::ostream& err, sim::RealtimePacer* pacer);
 
   const RunOptions& opts_;
   Loaded& loaded_;
@@ -349,13 +348,16 @@ void Session::Step() {
 // However the run ended (the task completed, stalled or failed, a collision,
 // --max-time), the robot is brought to a controlled stop: the environment's
 // ramp within max_accel, no jump to zero. The summary is taken at rest.
-void Session::SettleAtRest(std::ostream& err) {
+// With --realtime the settling ticks are paced like the others (issue 17:
+// the stop takes its real time, and its ticks' lateness is counted).
+void Session::SettleAtRest(std::ostream& err, sim::RealtimePacer* pacer) {
   const double until = sim_.Now() + kMaxSettle;
   env_.BeginStop();
   while (sim_.Now() < until) {
     if (std::fabs(sim_.Truth().speed) < kAtRest && !env_.Stopping()) break;
     Step();
     Progress(err, false);
+    if (pacer != nullptr) pacer->Pace(sim_.Now());
   }
   settled_ = std::fabs(sim_.Truth().speed) < kAtRest;
 }
@@ -384,8 +386,8 @@ RunSummary Session::Run(std::ostream& err) {
         sim_.Now() > hal_.ProtectiveStopCause()->stamp + runtime::kControlPeriod + vm_->Dt())
       break;
   }
+  SettleAtRest(err, pacer ? &*pacer : nullptr);
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
-  SettleAtRest(err);
   Progress(err, true);
   driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
   s.sim_time = sim_.Now();
@@ -665,7 +667,7 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
   if (opts.robot_bus == "ros2") return RunOnBus(opts, l, err);
   if (world_name.empty()) world_name = sim::kDefaultWorld;
-  if (!LoadWorldNamed(world_name, l.model, l.world, err)) {
+  if (!sim::LoadWorldFor(world_name, l.model, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
     return fail;
   }
@@ -735,6 +737,19 @@ void AddLateness(ReportJson& j, const RunSummary& s) {
   if (!s.rt.empty()) j["rt"] = s.rt;
 }
 
+// The registry ids (issue 7, item 9) of the failure and of each note, in the
+// notes' order; null where a line carries none (a ROS 2 bus warning).
+void AddDiagIds(ReportJson& j, const RunSummary& s) {
+  auto id = [](const std::string& text) -> ReportJson {
+    auto i = TrailingDiagId(text);
+    return i ? ReportJson(std::string(Info(*i).name)) : ReportJson(nullptr);
+  };
+  j["why_id"] = id(s.why);
+  ReportJson ids = ReportJson::array();
+  for (const auto& n : s.notes) ids.push_back(id(n));
+  j["note_ids"] = std::move(ids);
+}
+
 }  // namespace
 
 std::string FormatSummary(const RunSummary& s) {
@@ -801,6 +816,7 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   j["commands_failed"] = s.commands_failed;
   j["notes"] = s.notes;
   j["guards_never_fired"] = s.unfired_guards;
+  AddDiagIds(j, s);
   AddLateness(j, s);
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -1,0 +1,143 @@
+// The runtime commands' notes carry a registry id (issue 7, item 9): a
+// failing command's note, and every other note, ends with ` [RunX]`, so
+// ilmr-run's report (why_id, note_ids), the trace's JSON ("id") and the MCP
+// server can name it. Scenarios on the simulator, and a scan of the sources
+// that fails when a note is built from free text again.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "grammar/diagnostics.h"
+#include "grammar/result.h"
+#include "tests/commands/rig.h"
+
+namespace ilmr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The ids of the notes and runtime errors of a run, in order; each must have one.
+std::vector<std::string> NoteIds(const Rig& rig) {
+  std::vector<std::string> ids;
+  for (const Event& e : rig.trace.Events()) {
+    if (e.kind != EventKind::CommandNote && e.kind != EventKind::RuntimeError) continue;
+    auto id = TrailingDiagId(e.detail);
+    EXPECT_TRUE(id.has_value()) << "a note without an id: " << FormatEventText(e);
+    if (id) ids.emplace_back(Info(*id).name);
+  }
+  return ids;
+}
+
+bool Has(const std::vector<std::string>& ids, const std::string& id) {
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
+std::string Join(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& i : ids) out += i + " ";
+  return out;
+}
+
+TEST(RunIds, CommandsWithoutARobotSaySo) {
+  Rig rig("speed(0.3)\ng = goahead(1)\na = actuator(brake,on)\n");
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, nullptr));
+  rig.vm->SetTrace(&rig.trace);
+  rig.vm->Load(rig.program);
+  rig.vm->Run(20);
+  const auto ids = NoteIds(rig);
+  ASSERT_EQ(ids.size(), 3u) << Join(ids);
+  for (const auto& id : ids) EXPECT_EQ(id, "RunNoRobot");
+}
+
+TEST(RunIds, APlanThatCannotBeMadeIsRunNoPath) {
+  Rig rig("c = 0\nt = turn(d=90, c=c)\nwait(t)\n");
+  ASSERT_TRUE(rig.Run(10)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("t"), Outcome::Failed);
+  EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunNoPath"}) << rig.Notes();
+  EXPECT_NE(rig.Notes().find("curvature 0"), std::string::npos) << rig.Notes();
+}
+
+TEST(RunIds, FindtargetsFailuresHaveTheirIds) {
+  {
+    // `user` is described by colour: the scanner cannot see it.
+    Rig rig("f = findtarget(scanner,user)\nwait(f)\n");
+    ASSERT_TRUE(rig.Run(10)) << rig.Notes();
+    EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunObjectNeedsCamera"}) << rig.Notes();
+  }
+  {
+    // No door in the open world: it looks, turns once on the spot, fails.
+    Rig rig("f = findtarget(scanner,door)\nwait(f)\n");
+    ASSERT_TRUE(rig.Run(120)) << rig.Notes();
+    EXPECT_EQ(rig.Ok("f"), Outcome::Failed);
+    EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunTargetNotFound"}) << rig.Notes();
+  }
+}
+
+TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
+  Rig rig("obsavoid(stop)\ng = goahead(6)\nwait(g)\n");
+  SourceManager sm;
+  DiagnosticEngine diags;
+  sim::World w =
+      sim::ParseWorld(sm, sm.Add("w.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n"), diags);
+  rig.model.stall_timeout = 3;
+  rig.vm->SetTrace(nullptr);
+  rig.sim = std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1});
+  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
+  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
+  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
+  rig.vm->SetTrace(&rig.trace);
+  ASSERT_TRUE(rig.Run(30)) << rig.Notes();
+  const auto ids = NoteIds(rig);
+  EXPECT_TRUE(Has(ids, "RunObstacleNote")) << rig.Notes();
+  EXPECT_EQ(ids.back(), "RunMovementStalled") << rig.Notes();
+}
+
+// The sources: a note or a command failure is never free text (a string
+// literal or a bare fmt::format) in vm/ or runtime/commands/; it is built
+// with RunMessage / Refusal / RefusalNote / NoteWithId, or passes on a
+// message that already has its id (a SensorFault's, a Verdict's).
+TEST(RunIds, NoFreeTextNotesInTheSources) {
+  const std::regex free_text(R"((Note|Fail|Refuse)\(\s*(ctx,\s*)?(\*?env,\s*)?(fmt::format|")|)"
+                             R"(FiberError\([^,]*,\s*(fmt::format|")|)"
+                             R"(detail\s*=\s*(fmt::format|"[^"]*")\s*;)");
+  int files = 0;
+  for (const char* dir : {"vm", "runtime/commands"}) {
+    for (const auto& e : fs::directory_iterator(fs::path(ILMR_SOURCE_DIR) / dir)) {
+      if (e.path().extension() != ".cpp") continue;
+      auto text = ReadFile(e.path().string());
+      ASSERT_TRUE(text) << e.path();
+      ++files;
+      // Events other than runtime errors and notes (a break's "protective
+      // stop", a dropped guard's reason) are not failures: only lines near
+      // RuntimeError / CommandNote / Note( count.
+      std::string line;
+      size_t n = 0;
+      std::string prev;
+      for (size_t at = 0; at <= text->size(); ++at) {
+        if (at < text->size() && (*text)[at] != '\n') {
+          line += (*text)[at];
+          continue;
+        }
+        ++n;
+        std::smatch m;
+        if (std::regex_search(line, m, free_text)) {
+          const bool detail = m.str(0).rfind("detail", 0) == 0;
+          const bool failure_event = prev.find("RuntimeError") != std::string::npos ||
+                                     line.find("RuntimeError") != std::string::npos;
+          if (!detail || failure_event) {
+            ADD_FAILURE() << e.path().filename().string() << ":" << n
+                          << ": free-text run-time message: " << line;
+          }
+        }
+        prev = line;
+        line.clear();
+      }
+    }
+  }
+  EXPECT_GE(files, 8);
+}
+
+}  // namespace
+}  // namespace ilmr::test

@@ -1,0 +1,197 @@
+// Run-time failures carry a registry id (issue 7, item 9): every
+// runtime_error event and every command note ends with ` [RunX]`, an id of
+// grammar/diagnostics.def, which the JSON forms give as "id". One case per
+// failure of the dispatch loop and the scheduler (vm/dispatch.cpp, vm.cpp);
+// the runtime commands' notes are tests/commands/run_ids_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "grammar/diagnostics.h"
+#include "tests/vm/asm_helper.h"
+#include "tests/vm/harness.h"
+
+namespace ilmr::test {
+namespace {
+
+using C = CommandId;
+
+// Every runtime_error and command_note of the trace names an id; returns
+// the ids in order.
+std::vector<std::string> Ids(const std::vector<Event>& events) {
+  std::vector<std::string> ids;
+  for (const Event& e : events) {
+    if (e.kind != EventKind::RuntimeError && e.kind != EventKind::CommandNote) continue;
+    auto id = TrailingDiagId(e.detail);
+    EXPECT_TRUE(id.has_value()) << "emitted without an id: " << FormatEventText(e);
+    if (!id) continue;
+    EXPECT_EQ(Info(*id).name.substr(0, 3), "Run") << e.detail;
+    // The JSON form gives it as a field.
+    EXPECT_NE(FormatEventJson(e, {}).find("\"id\":\"" + std::string(Info(*id).name) + "\""),
+              std::string::npos);
+    ids.emplace_back(Info(*id).name);
+  }
+  return ids;
+}
+
+std::vector<std::string> RunIds(Program p, uint64_t ticks = 10) {
+  Harness h(std::move(p));
+  h.Run(ticks);
+  return Ids(h.trace.Events());
+}
+
+using Ids_ = std::vector<std::string>;
+
+TEST(RunIds, WithDiagIdAndTrailingDiagIdRoundTrip) {
+  const std::string m = RunMessage(DiagId::RunTooManyBlocks, 7);
+  EXPECT_EQ(m, "more than 7 blocks running at once (limits::kMaxFibers) [RunTooManyBlocks]");
+  EXPECT_EQ(TrailingDiagId(m), DiagId::RunTooManyBlocks);
+  EXPECT_FALSE(TrailingDiagId("free text"));
+  EXPECT_FALSE(TrailingDiagId("an unknown [NoSuchId]"));
+  EXPECT_FALSE(TrailingDiagId("[RunDivisionByZero]"));  // not after a message
+}
+
+TEST(RunIds, MalformedCode) {
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::Add);
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunStackUnderflow"});
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::LoadV, {999, 0});
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunIndexOutOfRange"});
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::Jmp, {1u << 30});
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunCodeOutOfRange"});
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, static_cast<OpCode>(0xFFFF));
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunUnknownOpcode"});
+  }
+  {
+    // The last block of the layout ends inside an instruction.
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::PushK);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunTruncatedInstruction"});
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::PushK, {a.K(1)});
+    a.Op(b, OpCode::Ret);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunRetOutsideExpression"});
+  }
+  {
+    // A statement-level instruction inside an argument expression: the
+    // expression's error is the command's note, then the command fails.
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    SiteArg bad = a.ExprArg(0, [](Asm& s, uint32_t blk) { s.Op(blk, OpCode::Join); });
+    a.Cmd(b, C::Goahead, 1, "g", {bad}, "g=goahead(x)");
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), (Ids_{"RunOpcodeInExpression", "RunArgumentsFailed"}));
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    for (size_t i = 0; i <= limits::kMaxStackDepth; ++i) a.Op(b, OpCode::PushK, {a.K(1)});
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunStackOverflow"});
+  }
+}
+
+TEST(RunIds, ArithmeticAndWaits) {
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Op(b, OpCode::PushK, {a.K(1)});
+    a.Op(b, OpCode::PushK, {a.K(0)});
+    a.Op(b, OpCode::Div);
+    a.Op(b, OpCode::StoreV, {a.Var("x")});
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunDivisionByZero"});
+  }
+  {
+    // In an argument: the note keeps the inner id, the error is the command's.
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    SiteArg bad = a.ExprArg(0, [](Asm& s, uint32_t blk) {
+      s.Op(blk, OpCode::PushK, {s.K(1)});
+      s.Op(blk, OpCode::LoadV, {s.Var("zero"), static_cast<uint32_t>(Field::Value)});
+      s.Op(blk, OpCode::Div);
+    });
+    a.Cmd(b, C::Goahead, 1, "g", {bad}, "g=goahead(1/zero)");
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), (Ids_{"RunDivisionByZero", "RunArgumentsFailed"}));
+  }
+  {
+    // An expression that loops: its budget ends it.
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    SiteArg loop = a.ExprArg(0, [](Asm& s, uint32_t blk) {
+      s.Op(blk, OpCode::PushK, {s.K(1)});
+      s.Op(blk, OpCode::Pop);
+      s.Jump(blk, OpCode::Jmp, 0);
+    });
+    a.Cmd(b, C::Goahead, 1, "g", {loop}, "g=goahead(x)");
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), (Ids_{"RunExpressionBudget", "RunArgumentsFailed"}));
+  }
+  {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.WaitT(b, std::numeric_limits<double>::infinity());
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunWaitNonFinite"});
+  }
+}
+
+TEST(RunIds, LimitsAndTheScheduler) {
+  {
+    Asm a;
+    uint32_t sk = a.Skill("deep", 0, 10);
+    a.CallSkill(sk, 0, {});
+    a.End(sk);
+    uint32_t b = a.TopBlock(1);
+    a.CallSkill(b, 0, {});
+    a.End(b);
+    EXPECT_EQ(RunIds(a.Finish()), Ids_{"RunSkillTooDeep"});
+  }
+  {
+    // A loop forking blocks that never end, until the fiber limit.
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    uint32_t child = a.NewBlock(BlockKind::Plain, "forever", 2);
+    a.WaitV(child, "never");
+    a.End(child);
+    a.Fork(b, child);
+    a.Jump(b, OpCode::Jmp, 0);
+    VmConfig cfg;
+    Harness h(a.Finish(), cfg);
+    h.Run(limits::kMaxFibers / 1000 + 50);
+    EXPECT_EQ(Ids(h.trace.Events()), Ids_{"RunTooManyBlocks"});
+  }
+  {
+    Program p = Asm().Finish();
+    p.main_block = 99;
+    EXPECT_EQ(RunIds(std::move(p)), Ids_{"RunNoMainBlock"});
+  }
+  // RunNoImplementation: RuntimeErrors.CommandWithoutAnImplementationFails
+  // (rules_test.cpp).
+}
+
+}  // namespace
+}  // namespace ilmr::test
