@@ -62,7 +62,8 @@ void BM_TickPerActiveCommand(benchmark::State& state) {
   Program p = Compile(CommandsText(n));
   Vm vm(reg);
   vm.Load(p, Vm::ProgramTrust::Verified);
-  vm.Tick();
+  // At most limits::kMaxCommandStartsPerTick commands start in one tick.
+  for (int t = 0; t < n / 64 + 2 && vm.ActiveCommands() < static_cast<size_t>(n); ++t) vm.Tick();
   if (vm.ActiveCommands() != static_cast<size_t>(n)) state.SkipWithError("commands did not start");
   const size_t ticks_before = g_ticks;
   for (auto _ : state) vm.Tick();
@@ -257,7 +258,8 @@ void BM_MemoryPerActiveCommand(benchmark::State& state) {
     Vm vm(reg);
     vm.Load(p);
     size_t before = g_live_bytes;
-    vm.Tick();
+    // The ticks that start them (limits::kMaxCommandStartsPerTick a tick).
+    for (int t = 0; t < n / 64 + 2 && vm.ActiveCommands() < static_cast<size_t>(n); ++t) vm.Tick();
     if (vm.ActiveCommands() != static_cast<size_t>(n))
       state.SkipWithError("commands did not start");
     per = static_cast<double>(g_live_bytes - before) / n;

@@ -11,6 +11,7 @@
 
 #include "grammar/diagnostics.h"
 #include "grammar/result.h"
+#include "runtime/commands/runtime_env.h"
 #include "tests/commands/rig.h"
 
 namespace ilmr::test {
@@ -92,6 +93,38 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
   const auto ids = NoteIds(rig);
   EXPECT_TRUE(Has(ids, "RunObstacleNote")) << rig.Notes();
   EXPECT_EQ(ids.back(), "RunMovementStalled") << rig.Notes();
+}
+
+// The notes no scenario above reaches (a device that never answers, a robot
+// that refuses a request, a path follower that loses its path, ...), formed
+// as their emitters form them: every placeholder of the template filled
+// (a wrong count would throw at run time) and the id at the end.
+TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
+  using runtime::NoteWithId;
+  using runtime::Refusal;
+  const std::pair<DiagId, std::string> cases[] = {
+      {DiagId::RunSensorNoReading, Refusal(DiagId::RunSensorNoReading, "inductive", 10.0)},
+      {DiagId::RunInitTimeout, Refusal(DiagId::RunInitTimeout, "a navigation fix", 10.0)},
+      {DiagId::RunTargetNoRoom, Refusal(DiagId::RunTargetNoRoom, "door", 0.35)},
+      {DiagId::RunNoSuchObject, Refusal(DiagId::RunNoSuchObject, std::string_view("chair"))},
+      {DiagId::RunRecordNotOpen, Refusal(DiagId::RunRecordNotOpen)},
+      {DiagId::RunPathPointNotFinite, Refusal(DiagId::RunPathPointNotFinite)},
+      {DiagId::RunSpeedLimited, Refusal(DiagId::RunSpeedLimited, 0.8, 0.3)},
+      {DiagId::RunRequestRefused, Refusal(DiagId::RunRequestRefused, std::string("gripper busy"))},
+      {DiagId::RunFollowFailed,
+       NoteWithId(DiagId::RunFollowFailed,
+                  "the robot is 1.20 m from its path (more than 1.00 m); stopped")},
+      // A motion-layer message that already names its id keeps it.
+      {DiagId::RunValueOutOfRange,
+       NoteWithId(DiagId::RunNoPath,
+                  Refusal(DiagId::RunValueOutOfRange, "followtarget distance", -1, 0, "inf"))},
+  };
+  for (const auto& [id, text] : cases) {
+    EXPECT_EQ(TrailingDiagId(text), id) << text;
+    EXPECT_EQ(text.find("{}"), std::string::npos) << text;
+  }
+  EXPECT_EQ(Refusal(DiagId::RunSpeedLimited, 0.8, 0.3),
+            "speed 0.80 m/s is limited to 0.30 m/s in this mode [RunSpeedLimited]");
 }
 
 // The sources: a note or a command failure is never free text (a string

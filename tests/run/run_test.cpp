@@ -454,16 +454,16 @@ TEST(ReactionLatency, AnObstacleFoundByObsavoidSlowsTheDriveInTheSameTick) {
 
 TEST(ReactionLatency, AStaleSensorSlowsTheDriveInTheTickItGoesStale) {
   // Odometry (10 Hz) frozen after the reading of 2.0 s: stale once older
-  // than max_odometry_age (0.5 s), at the tick of 2.51 s, between the
-  // controller steps of 2.5 and 2.6 s. The scanner (5 Hz) frozen after its
-  // scan of 2.0 s: stale past max_scan_age (1.5 s), at 3.51 s.
+  // than max_odometry_age (0.5 s), first seen at tick 252, not a controller
+  // step (those fall 10 ticks apart). The scanner (5 Hz) frozen after its
+  // scan of 2.0 s: stale past max_scan_age (1.5 s), at tick 352.
   struct Case {
     std::string name, task;
     hal::SensorId sensor;
     uint64_t stale_tick;
   } cases[] = {
-      {"odometry", "speed(0.5)\ngoahead(20)\n", hal::SensorId::Odometry, 251},
-      {"scanner", "obsavoid(on)\nspeed(0.5)\ngoahead(20)\n", hal::SensorId::Scanner, 351},
+      {"odometry", "speed(0.5)\ngoahead(20)\n", hal::SensorId::Odometry, 252},
+      {"scanner", "obsavoid(on)\nspeed(0.5)\ngoahead(20)\n", hal::SensorId::Scanner, 352},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
