@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one fuzz target of tests/fuzz for SECONDS of wall time:
 #   bash scripts/fuzz.sh TARGET SECONDS [libFuzzer options...]
-# TARGET is compile, image, model, world or run. The targets are built with
+# TARGET is compile, image, model, world, run, link (the planner link of
+# `ilmr-run --listen`), lsp (ilmr-lsp's messages) or mcp (ilmr-mcp's). The targets are built with
 # clang (libFuzzer, ASan, UBSan) into build-fuzz/; clang comes from Debian's
 # `clang` package, which the default build does not need, so this script
 # asks for it when it is missing. The working corpus build-fuzz/corpus/TARGET
@@ -12,7 +13,7 @@
 # Runs niced: the machine is shared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-targets="compile image model world run"
+targets="compile image model world run link lsp mcp"
 if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]]; then
   echo "usage: bash scripts/fuzz.sh TARGET SECONDS [libFuzzer options]; TARGET: $targets" >&2
   exit 2
@@ -28,7 +29,7 @@ if [ ! -f build-fuzz/build.ninja ]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DILMR_FUZZ=ON -DILMR_BUILD_TESTS=OFF -DILMR_BUILD_BENCH=OFF >/dev/null
 fi
-nice -n 10 cmake --build build-fuzz -j2 --target "fuzz_$target" ilmrc
+nice -n 15 cmake --build build-fuzz -j2 --target "fuzz_$target" ilmrc
 
 corpus=build-fuzz/corpus/$target
 crashes=build-fuzz/crashes/$target
@@ -59,7 +60,9 @@ case $target in
     ;;
 esac
 echo "ilmr: fuzzing $target for $seconds s from $(ls "$corpus" | wc -l) inputs"
+# The CPU time the fuzzer got (the machine is shared: wall time is not CPU).
 ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1} \
-  nice -n 10 "build-fuzz/tests/fuzz/fuzz_$target" "$corpus" -dict=tests/fuzz/ilmr.dict \
+  /usr/bin/time -f "ilmr: fuzz $target: %U s user + %S s system CPU in %e s wall, max RSS %M KiB" \
+  nice -n 19 "build-fuzz/tests/fuzz/fuzz_$target" "$corpus" -dict=tests/fuzz/ilmr.dict \
   -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
   -artifact_prefix="$crashes/" -print_final_stats=1 "$@"
