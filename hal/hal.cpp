@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace ilmr::hal {
 
@@ -192,6 +193,7 @@ void Hal::Supervise(const Reading<Odometry>& r) {
   const double curv_grace = config_.drive_follow_time +
                             2 * model_.max_curvature / std::max(model_.curinc, 1e-3) +
                             model_.steering_lag;
+  SuperviseFixes(r);
   if (protective_) return;
   const auto battery = backend_.LatestBattery();
   const double critical = config_.critical_battery * model_.low_battery;
@@ -216,6 +218,66 @@ void Hal::Supervise(const Reading<Odometry>& r) {
   }
 }
 
+void Hal::SuperviseFixes(const Reading<Odometry>& r) {
+  const std::optional<Reading<NavFix>> fix = backend_.LatestFix();
+  if (!fix) return;  // no navigation subsystem, or no fix yet
+  const double age = Now() - fix->stamp;
+  const bool finite = AllFinite(fix->value) && std::isfinite(fix->stamp);
+  if (!finite || age > config_.max_fix_age) {
+    slip_window_.clear();
+    if ((fixes_seen_ || !finite) && !fixes_lost_) {
+      fixes_lost_ = true;
+      // Not a safety input: a report (ilmr-run's notes), not a stop.
+      reports_.push_back(
+          {finite ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite,
+           fmt::format("navigation fixes lost ({}); the pose is dead reckoning from here and its "
+                       "error grows with the distance driven",
+                       finite ? fmt::format("the last is {:.2f} s old", age) : "non-finite"),
+           Now(), SensorId::NavFix});
+    }
+    return;
+  }
+  fixes_seen_ = true;
+  fixes_lost_ = false;
+  if (!slip_window_.empty() && slip_window_.back().stamp >= fix->stamp) return;  // not new
+  // A cusp reverses the odometer's sense: the stretch starts again (and
+  // after a locate(), which moves the fixes' frame).
+  const int dir = r.value.speed > 0.01 ? 1 : r.value.speed < -0.01 ? -1 : 0;
+  if (dir != 0 && slip_direction_ != 0 && dir != slip_direction_) slip_window_.clear();
+  if (dir != 0) slip_direction_ = dir;
+  // The odometer at the fix's time (they come from different sensors).
+  const double odometer = r.value.distance + std::abs(r.value.speed) * (fix->stamp - r.stamp);
+  slip_window_.push_back({fix->value.pose, odometer, fix->stamp});
+  // Straight: every fix of the stretch within slip_max_turn of the newest.
+  const double h = fix->value.pose.h;
+  for (size_t i = slip_window_.size() - 1; i-- > 0;) {
+    if (std::abs(std::remainder(slip_window_[i].pose.h - h, 2 * std::numbers::pi)) >
+        config_.slip_max_turn) {
+      slip_window_.erase(slip_window_.begin(), slip_window_.begin() + static_cast<long>(i) + 1);
+      break;
+    }
+  }
+  auto chord = [](const FixSample& a, const FixSample& b) {
+    return std::hypot(b.pose.x - a.pose.x, b.pose.y - a.pose.y);
+  };
+  // The shortest recent stretch of at least slip_window.
+  while (slip_window_.size() > 2 &&
+         chord(slip_window_[1], slip_window_.back()) >= config_.slip_window)
+    slip_window_.pop_front();
+  const FixSample& a = slip_window_.front();
+  const FixSample& b = slip_window_.back();
+  const double moved = chord(a, b);
+  if (protective_ || moved < config_.slip_window) return;
+  const double counted = b.odometer - a.odometer;
+  if (std::abs(counted - moved) > config_.slip_tolerance + config_.slip_fraction * moved) {
+    // Feedback that disagrees with the ground (H-11): the drive watchdog's id.
+    LatchProtectiveStop(DiagId::RunDriveNotFollowing,
+                        fmt::format("the wheels slip: odometry counted {:.2f} m while the "
+                                    "navigation fixes moved {:.2f} m (over {:.1f} s)",
+                                    counted, moved, b.stamp - a.stamp));
+  }
+}
+
 void Hal::LatchProtectiveStop(DiagId id, std::string message) {
   std::string text = Fill(DiagId::RunProtectiveStop, message);
   reports_.push_back({id, text, Now(), SensorId::Odometry});
@@ -224,6 +286,7 @@ void Hal::LatchProtectiveStop(DiagId id, std::string message) {
 
 void Hal::ResetProtectiveStop() {
   protective_.reset();
+  slip_window_.clear();
   speed_off_since_.reset();
   curvature_off_since_.reset();
   last_odometry_.reset();
@@ -308,6 +371,7 @@ Verdict Hal::Locate(const Pose& pose) {
   }
   backend_.SetPose(pose);
   located_at_ = Now();
+  slip_window_.clear();
   return Verdict::Accept();
 }
 

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -209,6 +210,16 @@ struct HalConfig {
   // Below this fraction of the model's low_battery (and not charging) the
   // battery is critical: a protective stop (BAD-INPUTS H-07).
   double critical_battery = 0.9;
+  // The slip watchdog (H-11, wheel slip): over a straight stretch (heading
+  // within slip_max_turn rad) along which the navigation fixes moved at
+  // least slip_window m, the odometer may differ from the fixes' distance
+  // by slip_tolerance m + slip_fraction of it; beyond, a protective stop
+  // (RunDriveNotFollowing, "the wheels slip"). Only while fixes come (no outside reference, no
+  // check).
+  double slip_window = 1.0;
+  double slip_tolerance = 0.05;
+  double slip_fraction = 0.03;
+  double slip_max_turn = 0.1;
 };
 
 // A problem the Hal detected: a stale or non-finite reading, or a refused
@@ -299,6 +310,9 @@ class Hal {
   Verdict CheckMode(const Request& r) const;
   // The drive watchdog and the odometry jump check, on each new odometry.
   void Supervise(const Reading<Odometry>& r);
+  // The slip watchdog, on each new fix (with the odometry read with it);
+  // fixes that stop coming are reported once ("navigation fixes lost").
+  void SuperviseFixes(const Reading<Odometry>& r);
   void LatchProtectiveStop(DiagId id, std::string message);
 
   RobotBackend& backend_;
@@ -317,6 +331,14 @@ class Hal {
   std::optional<Reading<Odometry>> last_odometry_;
   std::optional<double> located_at_;  // locate(): until a reading after it
   std::optional<double> speed_off_since_, curvature_off_since_;
+  // The slip watchdog's straight stretch: fixes with the odometer at them.
+  struct FixSample {
+    Pose pose;
+    double odometer = 0, stamp = 0;
+  };
+  std::deque<FixSample> slip_window_;
+  int slip_direction_ = 0;  // the sign of the speed along the stretch
+  bool fixes_seen_ = false, fixes_lost_ = false;
 };
 
 // Whether every number in a reading is finite (the NaN check of Hal).

@@ -270,6 +270,16 @@ struct TargetFix {
   // not along the bearing from the start.
   bool along_heading = false;
 };
+// The sensor that sees the target: none for a variable; an object with a
+// size is the scanner's, anything else the camera's.
+std::string_view TargetSensor(CommandContext& ctx, RuntimeEnv& env) {
+  if (VariableArg(ctx, 0) != nullptr) return {};
+  const ObjectSpec* spec = env.Model().FindObject(WordArg(ctx, 0));
+  const bool sized = spec != nullptr && spec->params.size() >= 2 && !spec->params[0].empty() &&
+                     (std::isdigit(static_cast<unsigned char>(spec->params[0][0])) != 0);
+  return sized ? "scanner" : "camera";
+}
+
 std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string* why) {
   if (const ArgValue* v = VariableArg(ctx, 0)) {
     auto p = PoseOf(ctx.Variable(v->index));
@@ -282,10 +292,7 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
     return TargetFix{*p, d, true};
   }
   const std::string object = WordArg(ctx, 0);
-  const ObjectSpec* spec = env.Model().FindObject(object);
-  // An object with a size is the scanner's; anything else the camera's.
-  const bool sized = spec != nullptr && spec->params.size() >= 2 && !spec->params[0].empty() &&
-                     (std::isdigit(static_cast<unsigned char>(spec->params[0][0])) != 0);
+  const bool sized = TargetSensor(ctx, env) == "scanner";
   SensorFault fault;
   std::string cannot;
   auto fix = env.LocateObject(sized ? "scanner" : "camera", object, &fault, &cannot);
@@ -344,6 +351,8 @@ class FollowTarget : public PlannedMovement {
       return Error{Refusal(DiagId::RunValueOutOfRange, "followtarget distance", distance_, 0, "∞")};
     }
     last_plan_ = env.Now();
+    sensor_ = TargetSensor(ctx, env);
+    object_ = sensor_.empty() ? std::string() : WordArg(ctx, 0);
     std::string why;
     auto target = TargetNow(ctx, env, &why);
     if (!target) {
@@ -355,6 +364,20 @@ class FollowTarget : public PlannedMovement {
                        env.FrontOffset());
   }
   bool OpenEnded() const override { return true; }
+  // The camera (or scanner) that sees the target going stale or non-finite
+  // fails the movement with the HAL's note and stops the robot, rather than
+  // drive on to where the target was last seen (BAD-INPUTS H-01).
+  std::string SensorFaultNote(RuntimeEnv& env) override {
+    if (sensor_.empty()) return {};
+    if (sensor_ == "scanner") {
+      const hal::ReadStatus st = env.Hal().ReadScan().status;
+      if (st != hal::ReadStatus::Stale && st != hal::ReadStatus::NonFinite) return {};
+    }
+    SensorFault fault;
+    std::string cannot;
+    env.LocateObject(sensor_, object_, &fault, &cannot);
+    return fault.message;
+  }
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
                              RuntimeEnv& env) override {
     if (env.Now() < last_plan_ + kFollowTargetReplan) return std::nullopt;
@@ -371,6 +394,8 @@ class FollowTarget : public PlannedMovement {
  private:
   double distance_ = 1;
   double last_plan_ = 0;
+  std::string_view sensor_;  // what sees the target (empty: a variable)
+  std::string object_;
 };
 
 }  // namespace

@@ -401,6 +401,13 @@ RunSummary Session::Run(std::ostream& err) {
   s.commands_ended = sink_->ended;
   s.commands_failed = sink_->failed;
   s.notes = sink_->notes;
+  // What the Hal saw that no command failed on: fixes lost (the robot goes
+  // on on dead reckoning).
+  for (const hal::HalReport& r : hal_.Reports()) {
+    if (r.sensor == hal::SensorId::NavFix)
+      s.notes.push_back(
+          fmt::format("t={:.2f} s navi: {} [{}]", r.stamp, r.message, Info(r.id).name));
+  }
   if (!settled_)
     s.notes.push_back(
         fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
