@@ -16,6 +16,7 @@
 #include <string>
 
 #include "grammar/limits.h"
+#include "tests/reliability/run_fixture.h"
 
 namespace {
 
@@ -23,21 +24,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Exec {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
+using ilmr::testing_support::Exec;
 
 Exec Sh(const std::string& cmd) {
-  Exec r;
-  FILE* p = popen(("timeout 20 " + cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return ilmr::testing_support::Sh(cmd, 20);
 }
 
 std::string Ilmrc() {
@@ -47,26 +37,13 @@ std::string IlmrRun() {
   return std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q ";
 }
 
-class BadFiles : public ::testing::Test {
+class BadFiles : public ilmr::testing_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ilmr_reliability_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   std::string Fifo(const std::string& name) {
     fs::path p = dir_ / name;
     EXPECT_EQ(::mkfifo(p.c_str(), 0600), 0);
     return p.string();
   }
-  fs::path dir_;
 };
 
 // ---- defect 8 (M-02): FIFOs, directories and devices as inputs -------------

@@ -16,11 +16,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "hal/hal.h"
+#include "tests/reliability/run_fixture.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr {
@@ -28,41 +30,32 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct Row {
   double t = 0, x = 0, v = 0, cmd_v = 0;
 };
 
-class FaultInjection : public ::testing::Test {
+class FaultInjection : public testing_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ilmr_faults_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   tools::RunSummary Run(const std::string& task, const std::vector<std::string>& faults,
-                        double max_time, const std::string& world = "open", uint64_t seed = 1) {
+                        double max_time, const std::string& world = "open", uint64_t seed = 1,
+                        const std::string& robot = "") {
     tools::RunOptions o;
-    o.task = Write("task.ilmr", task);
     o.world = world;
+    o.robot = robot;
     o.seed = seed;
     o.max_time = max_time;
-    o.trace_csv = (dir_ / "trace.csv").string();
+    o.trace_csv = Path("trace.csv");
+    o.events_jsonl = Path("events.jsonl");
     for (const std::string& f : faults) {
       auto parsed = sim::ParseFault(f);
       EXPECT_TRUE(parsed.ok()) << f << ": " << (parsed ? "" : parsed.error());
       if (parsed) o.faults.push_back(*parsed);
     }
-    std::ostringstream err;
-    tools::RunSummary s = tools::RunTask(o, err);
-    EXPECT_TRUE(s.loaded) << err.str();
+    std::string err;
+    tools::RunSummary s = RunIn(o, task, &err);
+    EXPECT_TRUE(s.loaded) << err;
     rows_ = ReadTrace();
     return s;
   }
@@ -104,7 +97,18 @@ class FaultInjection : public ::testing::Test {
     ASSERT_FALSE(rows_.empty());
     EXPECT_LT(std::abs(rows_.back().v), 1e-3);
   }
-  fs::path dir_;
+  // The time (s) of the first event `event` whose subject contains
+  // `subject`, from the last Run's events; NaN when there is none.
+  double FirstEvent(const std::string& event, const std::string& subject = "") const {
+    std::ifstream in(Path("events.jsonl"));
+    for (std::string line; std::getline(in, line);) {
+      auto j = nlohmann::json::parse(line);
+      if (j.value("event", "") == event &&
+          j.value("subject", "").find(subject) != std::string::npos)
+        return static_cast<double>(j.at("tick").get<uint64_t>()) * 0.01;
+    }
+    return NAN;
+  }
   std::vector<Row> rows_;
 };
 
@@ -223,6 +227,144 @@ TEST_F(FaultInjection, AFastFallingBatteryIsAProtectiveStopAtTheCriticalLevel) {
   (void)hal;
 }
 
+// The seed's battery watch (Figure 20, examples/find_door.ilmr): the guard
+// reads a `sensor(battery,forever)` that keeps its value current, so a
+// battery falling during the task fires it within a battery period (1 Hz)
+// of crossing lowbattery, and its `priority = highest` block ends the rest
+// and sends the robot to the charger (H-07: the go-to-charger behaviour
+// preempts the task) long before the critical level's protective stop.
+TEST_F(FaultInjection, ABatteryFallingDuringFindDoorFiresItsLowBatteryGuard) {
+  std::ifstream in(std::string(ILMR_SOURCE_DIR) + "/examples/find_door.ilmr");
+  std::stringstream task;
+  task << in.rdbuf();
+  ASSERT_THAT(task.str(), HasSubstr("sensor(battery,forever)"));
+  tools::RunSummary s = Run(task.str(), {"battery-drop@2:0.2"}, 40, "office");
+  double low = NAN;
+  for (const auto& e : s.sim_events)
+    if (e.kind == sim::SimEvent::Kind::LowBattery && std::isnan(low)) low = e.t;
+  ASSERT_FALSE(std::isnan(low)) << Notes(s);
+  const double fired = FirstEvent("guard_fired");
+  const double priority = FirstEvent("priority");
+  ASSERT_FALSE(std::isnan(fired)) << Notes(s);
+  EXPECT_GE(fired, low - 0.011);
+  EXPECT_LE(fired, low + 1.0 + 0.02);
+  EXPECT_GE(priority, fired);
+  EXPECT_LE(priority, fired + 0.02);
+  EXPECT_FALSE(std::isnan(FirstEvent("block_started", "go_charger")));
+  // The critical level (21.6 V) is 12 s of the drop after lowbattery.
+  if (!s.protective_stop.empty()) EXPECT_GT(s.protective_stop_t, fired + 10);
+  // Without the drop the task still completes: it ends its own watch.
+  tools::RunSummary ok = Run(task.str(), {}, 60, "office");
+  EXPECT_TRUE(ok.completed) << Notes(ok);
+}
+
+// A one-shot `sensor(battery)` reads once: the guard on it never sees a
+// later drop (why find_door reads with `forever`).
+TEST_F(FaultInjection, AOneShotBatteryReadingDoesNotSeeALaterDrop) {
+  tools::RunSummary s = Run("b = sensor(battery)\nif(b < lowbattery)\n  stop\nendif\nwait(20)\n",
+                            {"battery-drop@1:0.5"}, 25);
+  EXPECT_TRUE(std::isnan(FirstEvent("guard_fired"))) << Notes(s);
+  tools::RunSummary f =
+      Run("b = sensor(battery,forever)\nif(b < lowbattery)\n  stop\nendif\nwait(20)\n",
+          {"battery-drop@1:0.5"}, 25);
+  EXPECT_FALSE(std::isnan(FirstEvent("guard_fired"))) << Notes(f);
+}
+
+// ---- navigation fixes -------------------------------------------------------
+
+// Fixes are not a safety input: when they stop (frozen or NaN) the run goes
+// on on dead reckoning, and says so once (a note "navigation fixes lost",
+// RunSensorStale or RunSensorNonFinite) when they have been gone
+// max_fix_age.
+TEST_F(FaultInjection, LostFixesAreANoteAndTheRunGoesOnOnDeadReckoning) {
+  const hal::HalConfig hal;
+  for (const char* fault : {"fix-frozen@5", "fix-nan@5"}) {
+    SCOPED_TRACE(fault);
+    tools::RunSummary s = Run(kDrive, {fault}, 60);
+    EXPECT_TRUE(s.completed) << Notes(s);
+    int lost = 0;
+    for (const std::string& n : s.notes) {
+      if (n.find("navigation fixes lost") == std::string::npos) continue;
+      ++lost;
+      EXPECT_THAT(
+          n, ::testing::AnyOf(HasSubstr("[RunSensorStale]"), HasSubstr("[RunSensorNonFinite]")));
+      const double t = std::stod(n.substr(2));
+      // Frozen: stale max_fix_age after the last fix (2 Hz); NaN at once.
+      if (std::string(fault).find("frozen") != std::string::npos) {
+        EXPECT_GT(t, 5.0 - 0.5 + hal.max_fix_age);
+        EXPECT_LE(t, 5.0 + hal.max_fix_age + 0.11);
+      } else {
+        EXPECT_LE(t, 5.0 + 0.5 + 0.11);
+      }
+    }
+    EXPECT_EQ(lost, 1) << Notes(s);
+  }
+  tools::RunSummary clean = Run(kDrive, {}, 60);
+  EXPECT_TRUE(clean.completed);
+  for (const std::string& n : clean.notes) EXPECT_THAT(n, Not(HasSubstr("fixes lost")));
+}
+
+// ---- wheel slip ------------------------------------------------------------
+
+// Odometry counting 1.1 × the ground (H-11): the slip watchdog compares the
+// odometer with the navigation fixes over a straight metre and latches a
+// protective stop, with fixes used (locmode automatic) or not (locmode odo:
+// the fixes still come, the pose just ignores them).
+TEST_F(FaultInjection, WheelSlipIsAProtectiveStopWhileFixesCome) {
+  for (const char* task : {kDrive, "speed(0.5)\nlocmode(odo)\ng = goahead(8)\nwait(g)\n"}) {
+    SCOPED_TRACE(task);
+    tools::RunSummary s = Run(task, {"wheel-slip@0:1.1"}, 60);
+    EXPECT_FALSE(s.completed);
+    EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+    EXPECT_THAT(s.protective_stop, HasSubstr("the wheels slip"));
+    // Fixes from t = 1 s (x ≈ 0.25 m); 10 % over a metre passes the
+    // tolerance (5 cm + 3 %) after one more metre at 0.5 m/s, at the next
+    // fix (2 Hz).
+    EXPECT_LT(s.protective_stop_t, 1.0 + 2 * 1.0 / 0.5 + 0.5 + 0.11);
+    EXPECT_LE(StopBegan(s.protective_stop_t), s.protective_stop_t + 0.1 + 0.011);
+    ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+  }
+  // Without the fault nothing slips: straight, curved, reversing, turning.
+  for (const char* task :
+       {kDrive, "speed(0.4)\ng = gotoxy(3,3)\nwait(g)\n",
+        "speed(-0.3)\ng = goahead(2)\nwait(g)\nspeed(0.3)\nh = goahead(2)\nwait(h)\n",
+        "t = turn(left)\nwait(t)\nspeed(0.5)\ng = goahead(3)\nwait(g)\n"}) {
+    SCOPED_TRACE(task);
+    tools::RunSummary s = Run(task, {}, 60);
+    EXPECT_TRUE(s.completed) << Notes(s);
+  }
+}
+
+// ---- the camera in followtarget -----------------------------------------------
+
+// followtarget after a walking user (workpartner): the camera frozen or NaN
+// fails the movement with the Hal's note and stops the robot, instead of
+// driving on to where the user was last seen and standing there.
+TEST_F(FaultInjection, AFrozenOrNaNCameraFailsFollowTargetAndStops) {
+  const hal::HalConfig hal;
+  const std::string user =
+      Write("user.world", "start 0 0 0\ntarget user yellow 5 1 0.25 path 0.2 15 1\n");
+  const std::pair<const char*, const char*> cases[] = {{"camera-frozen@3", "[RunSensorStale]"},
+                                                       {"camera-nan@3", "[RunSensorNonFinite]"}};
+  for (auto [fault, diag] : cases) {
+    SCOPED_TRACE(fault);
+    tools::RunSummary s =
+        Run("g = followtarget(user,1)\nwait(g)\n", {fault}, 30, user, 1, "workpartner");
+    EXPECT_FALSE(s.completed);
+    EXPECT_THAT(s.why, HasSubstr(diag));
+    EXPECT_THAT(s.why, HasSubstr("camera"));
+    EXPECT_THAT(s.why, HasSubstr("followtarget"));
+    // Frozen: stale max_camera_age after the last sighting (5 Hz); NaN at
+    // the first sighting after t = 3; then a control period and a tick.
+    const double deadline = std::string(fault).find("frozen") != std::string::npos
+                                ? 3.0 + hal.max_camera_age + 0.1 + 0.011
+                                : 3.0 + 0.2 + 0.1 + 0.011;
+    EXPECT_LE(StopBegan(3.0), deadline) << Notes(s);
+    EXPECT_LT(std::abs(s.final_speed), 1e-3);
+    ExpectNoRestartAfter(deadline + 3.0);
+  }
+}
+
 // ---- protective stops: latched, never restarted ---------------------------
 
 TEST_F(FaultInjection, AnOdometryJumpIsAProtectiveStopThatIsNeverLifted) {
@@ -326,22 +468,8 @@ TEST(ProtectiveStop, ADriveThatStandsWhileCommandedIsTheCause) {
 
 // ---- ilmr-run --fault ------------------------------------------------------
 
-struct Exec {
-  int code = -1;
-  std::string out;
-};
-
-Exec Sh(const std::string& cmd) {
-  Exec r;
-  FILE* p = popen(("timeout 60 " + cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using testing_support::Exec;
+using testing_support::Sh;
 
 TEST_F(FaultInjection, IlmrRunTakesFaultsAndExitsNonZeroWhenOneStopsTheRun) {
   const std::string run = std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q ";

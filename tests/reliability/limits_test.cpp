@@ -20,6 +20,7 @@
 #include "hal/robot_model.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
+#include "tests/reliability/run_fixture.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr {
@@ -28,33 +29,17 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class SafetyLimits : public ::testing::Test {
+class SafetyLimits : public testing_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ilmr_limits_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   // Runs `task` through ilmr-run's code path; events land in `events`.
   tools::RunSummary Run(const std::string& task, double max_time, const std::string& world = "",
                         const std::string& robot = "") {
     tools::RunOptions o;
-    o.task = Write("task.ilmr", task);
     o.max_time = max_time;
     o.world = world;
     o.robot = robot;
-    o.events_jsonl = (dir_ / "events.jsonl").string();
-    std::ostringstream err;
-    tools::RunSummary s = tools::RunTask(o, err);
-    errors_ = err.str();
-    return s;
+    o.events_jsonl = Path("events.jsonl");
+    return RunIn(o, task, &errors_);
   }
   // command_started events per tick, from the last Run's --events file.
   std::map<uint64_t, int> StartsPerTick() const {
@@ -71,7 +56,6 @@ class SafetyLimits : public ::testing::Test {
     for (auto [tick, n] : StartsPerTick()) most = std::max(most, n);
     return most;
   }
-  fs::path dir_;
   std::string errors_;
 };
 

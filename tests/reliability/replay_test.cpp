@@ -19,6 +19,7 @@
 #include <string>
 
 #include "simulator/faults.h"
+#include "tests/reliability/run_fixture.h"
 
 namespace ilmr::tools {
 namespace {
@@ -26,20 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class Replay : public ::testing::Test {
+class Replay : public testing_support::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ilmr_replay_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name), std::ios::binary) << text;
-    return Path(name);
-  }
   static std::string Slurp(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream ss;
@@ -60,13 +49,12 @@ class Replay : public ::testing::Test {
     o.skill_dirs = {Path("skills")};
     o.seed = 99;
     o.max_time = 60;
-    for (const char* f : {"scanner-nan@1:until=2", "wheel-slip@0:1.1"})
+    for (const char* f : {"scanner-nan@1:until=2", "wheel-slip@0:1.02"})
       o.faults.push_back(*sim::ParseFault(f));
     o.trace_csv = Path("original.csv");
     o.events_jsonl = Path("original.jsonl");
     return o;
   }
-  fs::path dir_;
 };
 
 TEST_F(Replay, AReplayIsBitForBitTheRecordedRunEvenWhenTheInputsAreGone) {
@@ -145,22 +133,8 @@ TEST_F(Replay, BadRecordsAreRefused) {
   EXPECT_FALSE(ReplayTask(Path("missing.ilmrlog"), {}, err).ok);
 }
 
-struct Exec {
-  int code = -1;
-  std::string out;
-};
-
-Exec Sh(const std::string& cmd) {
-  Exec r;
-  FILE* p = popen(("timeout 60 " + cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using testing_support::Exec;
+using testing_support::Sh;
 
 TEST_F(Replay, IlmrRunRecordsAndReplays) {
   const std::string run = std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q ";

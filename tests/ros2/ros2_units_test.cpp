@@ -11,6 +11,7 @@
 #include "hal/hal.h"
 #include "hal/ros2/convert.h"
 #include "hal/ros2/ros2_options.h"
+#include "tests/common/null_backend.h"
 
 namespace ilmr::ros2 {
 namespace {
@@ -205,21 +206,9 @@ TEST(Ros2Convert, UnusableScanMessages) {
 }
 
 // A backend whose motion can be blocked, for Hal's rule.
-class BlockingBackend : public hal::RobotBackend {
+class BlockingBackend : public testing_support::NullBackend {
  public:
-  double Now() const override { return 0; }
-  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return {}; }
-  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return {}; }
-  std::optional<hal::Reading<hal::NavFix>> LatestFix() const override { return {}; }
-  std::optional<hal::Reading<hal::BatteryState>> LatestBattery() const override { return {}; }
-  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> LatestTargets() const override {
-    return {};
-  }
-  std::optional<hal::Reading<double>> LatestDevice(std::string_view) const override { return {}; }
   void SetDrive(const hal::DriveCommand& cmd) override { sent.push_back(cmd); }
-  void SetPose(const hal::Pose&) override {}
-  void Submit(hal::RequestId, const hal::Request&) override {}
-  std::optional<hal::Ack> TakeAck(hal::RequestId) override { return {}; }
   std::optional<hal::MotionBlock> MotionBlocked() const override { return block; }
 
   std::optional<hal::MotionBlock> block;

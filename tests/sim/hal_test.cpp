@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim_test_util.h"
+#include "tests/common/null_backend.h"
 
 namespace ilmr::sim {
 namespace {
@@ -20,22 +21,7 @@ struct Rig {
 };
 
 // A backend that has published nothing yet.
-class EmptyBackend : public hal::RobotBackend {
- public:
-  double Now() const override { return 0; }
-  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return {}; }
-  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return {}; }
-  std::optional<hal::Reading<hal::NavFix>> LatestFix() const override { return {}; }
-  std::optional<hal::Reading<hal::BatteryState>> LatestBattery() const override { return {}; }
-  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> LatestTargets() const override {
-    return {};
-  }
-  std::optional<hal::Reading<double>> LatestDevice(std::string_view) const override { return {}; }
-  void SetDrive(const hal::DriveCommand&) override {}
-  void SetPose(const hal::Pose&) override {}
-  void Submit(hal::RequestId, const hal::Request&) override {}
-  std::optional<hal::Ack> TakeAck(hal::RequestId) override { return {}; }
-};
+using EmptyBackend = ilmr::testing_support::NullBackend;
 
 TEST(Hal, NothingYetIsPendingNotAnError) {
   EmptyBackend b;
