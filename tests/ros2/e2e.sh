@@ -148,7 +148,7 @@ kill)
   check "$stop <= $TIMEOUT + $TICK + 0.6 + $SLACK" "zero came too late"
   ;;
 nan)
-  start_node --fault scan-nan@3
+  start_node --fault scanner-nan@3
   start_watch
   start_run tests/ros2/straight.ilmr
   wait_run
@@ -157,7 +157,7 @@ nan)
   grep -q "scanner" "$OUT/bus.json" || fail "the note does not name the scanner"
   ;;
 jump)
-  start_node --fault odom-jump@4=1.0
+  start_node --fault odometry-jump@4:1
   start_watch
   start_run tests/ros2/straight.ilmr
   wait_run

@@ -12,11 +12,11 @@
 //                           ilmr-run's (a harmful command stops the robot); no
 //                           command for --cmd-timeout seconds stops it, as real
 //                           bases do.
-// Test hooks: --fault injects sensor faults, --report writes the ground truth
-// at exit (SIGINT/SIGTERM or --duration).
+// Test hooks: --fault injects ilmr-run's faults (simulator/faults.h), --report writes the ground
+// truth at exit (SIGINT/SIGTERM or --duration).
 //   ilmr-sim-node [--robot NAME|FILE] [--world NAME|FILE] [--seed N] [--domain N]
 //                 [--ros2 KEY=VALUE].. [--cmd-timeout S] [--duration S]
-//                 [--fault KIND@FROM[-UNTIL][=VALUE]].. [--report FILE] [--trace FILE]
+//                 [--fault KIND@T[:VALUE][,until=U]].. [--report FILE] [--trace FILE]
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -36,6 +36,7 @@
 #include "hal/ros2/convert.h"
 #include "hal/ros2/dds.h"
 #include "hal/ros2/ros2_options.h"
+#include "simulator/faults.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 #include "tools/cli_checks.h"
@@ -50,70 +51,20 @@ void OnSignal(int) {
   g_quit = true;
 }
 
-// A fault the node injects into what it publishes.
-struct NodeFault {
-  enum class Kind { ScanNan, ScanFreeze, OdomFreeze, OdomJump } kind;
-  double from = 0;
-  double until = std::numeric_limits<double>::infinity();
-  double value = 1;  // OdomJump: metres added to x; ScanNan: every Nth beam
-  bool Active(double t) const { return t >= from && t < until; }
-};
-
-std::optional<NodeFault> ParseFault(const std::string& spec, std::string* error) {
-  // KIND@FROM[-UNTIL][=VALUE]
-  const size_t at = spec.find('@');
-  if (at == std::string::npos) {
-    *error = "expected KIND@FROM[-UNTIL][=VALUE]";
-    return std::nullopt;
-  }
-  NodeFault f{};
-  const std::string kind = spec.substr(0, at);
-  if (kind == "scan-nan") {
-    f.kind = NodeFault::Kind::ScanNan;
-    f.value = 10;
-  } else if (kind == "scan-freeze") {
-    f.kind = NodeFault::Kind::ScanFreeze;
-  } else if (kind == "odom-freeze") {
-    f.kind = NodeFault::Kind::OdomFreeze;
-  } else if (kind == "odom-jump") {
-    f.kind = NodeFault::Kind::OdomJump;
-  } else {
-    *error = "unknown fault `" + kind + "` (scan-nan, scan-freeze, odom-freeze, odom-jump)";
-    return std::nullopt;
-  }
-  std::string rest = spec.substr(at + 1);
-  try {
-    if (size_t eq = rest.find('='); eq != std::string::npos) {
-      f.value = std::stod(rest.substr(eq + 1));
-      rest = rest.substr(0, eq);
-    }
-    if (size_t dash = rest.find('-'); dash != std::string::npos) {
-      f.until = std::stod(rest.substr(dash + 1));
-      rest = rest.substr(0, dash);
-    }
-    f.from = std::stod(rest);
-  } catch (const std::exception&) {
-    *error = "bad number in `" + spec + "`";
-    return std::nullopt;
-  }
-  if (!std::isfinite(f.from) || !std::isfinite(f.value) || f.until < f.from) {
-    *error = "bad time range or value in `" + spec + "`";
-    return std::nullopt;
-  }
-  return f;
-}
-
 class SimNode {
  public:
   SimNode(sim::World world, const RobotModel& model, sim::SimConfig config, Ros2Options opts,
-          double cmd_timeout, std::vector<NodeFault> faults)
+          double cmd_timeout, const std::vector<sim::Fault>& faults)
       : model_(model),
         opts_(std::move(opts)),
         sim_(std::move(world), model_, config),
         hal_(sim_, model_),
         cmd_timeout_(cmd_timeout),
-        faults_(std::move(faults)),
         participant_(MakeParticipant(opts_.domain)) {
+    // ilmr-run's faults (simulator/faults.h), injected into the simulator:
+    // what it does not publish the node does not either, and readings keep
+    // their age.
+    for (const sim::Fault& f : faults) sim_.InjectFault(f);
     const dds_entity_t p = participant_.get();
     // What ROS 2 publishers use: odometry with the default QoS, sensor
     // data best effort, tf reliable (depth 100), tf_static transient local.
@@ -140,19 +91,10 @@ class SimNode {
   void WriteReport(const std::string& path) const;
 
  private:
-  bool FaultActive(NodeFault::Kind k, double t, const NodeFault** which = nullptr) const {
-    for (const NodeFault& f : faults_) {
-      if (f.kind == k && f.Active(t)) {
-        if (which != nullptr) *which = &f;
-        return true;
-      }
-    }
-    return false;
-  }
   void TakeCommands(double now);
   void PublishTfStatic();
-  void PublishOdometry(double t);
-  void PublishScan(double t);
+  void PublishOdometry();
+  void PublishScan();
   void PublishBattery();
 
   RobotModel model_;
@@ -160,7 +102,6 @@ class SimNode {
   sim::Simulator sim_;
   hal::Hal hal_;
   double cmd_timeout_;
-  std::vector<NodeFault> faults_;
   Entity participant_;
   dds_entity_t odom_w_ = 0, scan_w_ = 0, battery_w_ = 0, tf_w_ = 0, tf_static_w_ = 0, cmd_r_ = 0;
   double last_cmd_ = -1;
@@ -224,14 +165,17 @@ void SimNode::TakeCommands(double now) {
   }
 }
 
-void SimNode::PublishOdometry(double t) {
-  if (FaultActive(NodeFault::Kind::OdomFreeze, t)) return;
+// A message's stamp: now on the ROS clock, less the reading's age (a stale
+// reading stays stale on the bus).
+TimeMsg StampOf(double sim_now, double reading_stamp) {
+  return TimeOf(RosNow() - (sim_now - reading_stamp));
+}
+
+void SimNode::PublishOdometry() {
   const hal::Reading<hal::Odometry> r = *sim_.LatestOdometry();
-  hal::Pose pose = r.value.pose;
-  const NodeFault* jump = nullptr;
-  if (FaultActive(NodeFault::Kind::OdomJump, t, &jump)) pose.x += jump->value;
+  const hal::Pose pose = r.value.pose;
   OdometryMsg m{};
-  m.header.stamp = TimeOf(RosNow());
+  m.header.stamp = StampOf(sim_.Now(), r.stamp);
   m.header.frame_id = opts_.odom_frame.data();
   m.child_frame_id = opts_.base_frame.data();
   m.pose.pose.position = {pose.x, pose.y, 0};
@@ -255,23 +199,19 @@ void SimNode::PublishOdometry(double t) {
   dds_write(tf_w_, &msg);
 }
 
-void SimNode::PublishScan(double t) {
-  if (FaultActive(NodeFault::Kind::ScanFreeze, t)) return;
-  const hal::LaserScan s = sim_.LatestScan()->value;
+void SimNode::PublishScan() {
+  const hal::Reading<hal::LaserScan> r = *sim_.LatestScan();
+  const hal::LaserScan& s = r.value;
   std::vector<float> ranges(hal::LaserScan::kBeams);
-  const NodeFault* nan = nullptr;
-  const bool poison = FaultActive(NodeFault::Kind::ScanNan, t, &nan);
-  const int every = poison ? std::max(1, static_cast<int>(nan->value)) : 0;
   for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
-    const double r = s.ranges[static_cast<size_t>(i)];
-    ranges[static_cast<size_t>(i)] = r >= s.max_range || !std::isfinite(r)
+    const double d = s.ranges[static_cast<size_t>(i)];
+    // No echo is +inf (REP 117); a NaN (an injected fault) stays NaN.
+    ranges[static_cast<size_t>(i)] = d >= s.max_range || std::isinf(d)
                                          ? std::numeric_limits<float>::infinity()
-                                         : static_cast<float>(r);
-    if (poison && i % every == 0)
-      ranges[static_cast<size_t>(i)] = std::numeric_limits<float>::quiet_NaN();
+                                         : static_cast<float>(d);
   }
   LaserScanMsg m{};
-  m.header.stamp = TimeOf(RosNow());
+  m.header.stamp = StampOf(sim_.Now(), r.stamp);
   m.header.frame_id = opts_.scan_frame.data();
   m.angle_min = static_cast<float>(hal::LaserScan::kFirstAngle);
   m.angle_max = static_cast<float>(-hal::LaserScan::kFirstAngle);
@@ -318,7 +258,7 @@ int SimNode::Run(double duration, bool quiet, std::ostream* trace) {
     const double t = sim_.Now();
     if (auto o = sim_.LatestOdometry(); o && o->seq != odo_seq) {
       odo_seq = o->seq;
-      PublishOdometry(t);
+      PublishOdometry();
       if (trace != nullptr) {
         const auto& tr = sim_.Truth();
         *trace << fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", t, tr.pose.x,
@@ -327,7 +267,7 @@ int SimNode::Run(double duration, bool quiet, std::ostream* trace) {
     }
     if (auto s = sim_.LatestScan(); s && s->seq != scan_seq) {
       scan_seq = s->seq;
-      PublishScan(t);
+      PublishScan();
     }
     if (auto b = sim_.LatestBattery(); b && b->seq != bat_seq) {
       bat_seq = b->seq;
@@ -385,9 +325,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "exit after this many seconds (default 3600)")
       ->check(CLI::PositiveNumber);
   app.add_option("--fault", fault_specs,
-                 "inject a fault KIND@FROM[-UNTIL][=VALUE] (s since start): scan-nan (every "
-                 "VALUE-th beam NaN), scan-freeze, odom-freeze, odom-jump (x += VALUE m); "
-                 "repeatable")
+                 "inject a fault KIND@T[:VALUE][,until=U] (s since start), as ilmr-run --fault "
+                 "takes it: " +
+                     sim::FaultNames() + "; repeatable")
       ->allow_extra_args(false);
   app.add_option("--report", report, "write the ground truth as JSON at exit");
   app.add_option("--trace", trace_path, "write the true pose as CSV at the odometry rate");
@@ -414,12 +354,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<NodeFault> faults;
+  std::vector<sim::Fault> faults;
   for (const std::string& spec : fault_specs) {
-    std::string error;
-    auto f = ParseFault(spec, &error);
+    auto f = sim::ParseFault(spec);
     if (!f) {
-      fmt::print(stderr, "ilmr-sim-node: --fault {}: {}\n", spec, error);
+      fmt::print(stderr, "ilmr-sim-node: --fault {}: {} (kinds: {})\n", spec, f.error(),
+                 sim::FaultNames());
       return 2;
     }
     faults.push_back(*f);
