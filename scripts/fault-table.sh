@@ -26,7 +26,8 @@ run() { # fault task world at [robot]
   local stop=$(awk -F, -v at=$at 'NR>1 && $1>=at {v=$11+0; if (v<last-1e-9 && began=="") began=$1; if (v>last+1e-9) began=""; last=v} NR>1 && $1<at {last=$11+0} END{print (began==""?"-":began)}' tr.csv)
   local rest=$(awk -F, -v at=$at 'NR>1 && $1>=at {v=($5<0?-$5:$5); if (v<1e-3 && s=="") s=$1; if (v>=1e-3) s=""} END{print (s==""?"-":s)}' tr.csv)
   local x=$(python3 -c "import json;r=json.load(open('rep.json'));print('%.2f'%r['final_pose']['x'], r['collisions'])" 2>/dev/null)
-  echo "| $f | $t/$w/$robot | $rc | $stop | $rest | $x | $why |"
+  local notes=$(python3 -c "import json;r=json.load(open('rep.json'));print('; '.join(n for n in r['notes'] if 'fixes lost' in n))" 2>/dev/null)
+  echo "| $f | $t/$w/$robot | $rc | $stop | $rest | $x | $why | $notes |"
 }
 run scanner-frozen@1 avoid.ilmr wall.world 1
 run scanner-nan@1 avoid.ilmr wall.world 1
@@ -35,14 +36,15 @@ run odometry-frozen@3 drive.ilmr open 3
 run odometry-nan@3 drive.ilmr open 3
 run odometry-stale@3:1 drive.ilmr open 3
 run odometry-jump@3:1.5 drive.ilmr open 3
-run fix-frozen@0 drive.ilmr open 0
-run fix-nan@0 drive.ilmr open 0
+run fix-frozen@5 drive.ilmr open 5
+run fix-nan@5 drive.ilmr open 5
 run camera-frozen@3 cam.ilmr user.world 3 workpartner
-run camera-nan@0 cam.ilmr user.world 0 workpartner
+run camera-nan@3 cam.ilmr user.world 3 workpartner
 run battery-nan@1 bat.ilmr open 1
 run battery-drop@2:1 drive.ilmr open 2
 run drive-stuck@3 drive.ilmr open 3
 run steering-stuck@1 curve.ilmr open 1
 run wheel-slip@0:1.1 slip.ilmr open 0
 run wheel-slip@0:1.1 drive.ilmr open 0
+run battery-drop@2:0.2 $ROOT/examples/find_door.ilmr office 2
 run request-lost@0 req.ilmr open 0
