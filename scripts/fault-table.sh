@@ -46,5 +46,5 @@ run drive-stuck@3 drive.ilmr open 3
 run steering-stuck@1 curve.ilmr open 1
 run wheel-slip@0:1.1 slip.ilmr open 0
 run wheel-slip@0:1.1 drive.ilmr open 0
-run battery-drop@2:0.2 $ROOT/examples/find_door.ilmr office 2
+run battery-drop@2:0.5 $ROOT/examples/find_door.ilmr office 2
 run request-lost@0 req.ilmr open 0

@@ -238,7 +238,8 @@ TEST_F(FaultInjection, ABatteryFallingDuringFindDoorFiresItsLowBatteryGuard) {
   std::stringstream task;
   task << in.rdbuf();
   ASSERT_THAT(task.str(), HasSubstr("sensor(battery,forever)"));
-  tools::RunSummary s = Run(task.str(), {"battery-drop@2:0.2"}, 40, "office");
+  // 0.5 V/s: lowbattery (24 V) at about 7 s, before the doors are found.
+  tools::RunSummary s = Run(task.str(), {"battery-drop@2:0.5"}, 40, "office");
   double low = NAN;
   for (const auto& e : s.sim_events)
     if (e.kind == sim::SimEvent::Kind::LowBattery && std::isnan(low)) low = e.t;
@@ -251,8 +252,8 @@ TEST_F(FaultInjection, ABatteryFallingDuringFindDoorFiresItsLowBatteryGuard) {
   EXPECT_GE(priority, fired);
   EXPECT_LE(priority, fired + 0.02);
   EXPECT_FALSE(std::isnan(FirstEvent("block_started", "go_charger")));
-  // The critical level (21.6 V) is 12 s of the drop after lowbattery.
-  if (!s.protective_stop.empty()) EXPECT_GT(s.protective_stop_t, fired + 10);
+  // The critical level (21.6 V) is 4.8 s of the drop after lowbattery.
+  if (!s.protective_stop.empty()) EXPECT_GT(s.protective_stop_t, fired + 3.5);
   // Without the drop the task still completes: it ends its own watch.
   tools::RunSummary ok = Run(task.str(), {}, 60, "office");
   EXPECT_TRUE(ok.completed) << Notes(ok);
