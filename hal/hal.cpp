@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace ilmr::hal {
 
@@ -251,8 +250,7 @@ void Hal::SuperviseFixes(const Reading<Odometry>& r) {
   // Straight: every fix of the stretch within slip_max_turn of the newest.
   const double h = fix->value.pose.h;
   for (size_t i = slip_window_.size() - 1; i-- > 0;) {
-    if (std::abs(std::remainder(slip_window_[i].pose.h - h, 2 * std::numbers::pi)) >
-        config_.slip_max_turn) {
+    if (std::abs(ilmr::WrapAngle(slip_window_[i].pose.h - h)) > config_.slip_max_turn) {
       slip_window_.erase(slip_window_.begin(), slip_window_.begin() + static_cast<long>(i) + 1);
       break;
     }
