@@ -19,13 +19,15 @@ namespace ilmr {
 
 // The ids, in catalog order. command_catalog.cpp holds the rows and
 // static_asserts that row i has id i.
-#define ILMR_COMMANDS(X)                                                                           \
-  X(MoveMode)                                                                                      \
-  X(LocMode)                                                                                       \
-  X(Speed) X(BodyPose) X(Locate) X(AdvanceStop) X(ObsAvoid) X(Record) X(Use) X(SavePos)            \
-      X(CreatePath) X(Goahead) X(Turn) X(FollowPath) X(FollowWall) X(FollowTarget) X(GotoXY)       \
-          X(GotoRelXY) X(Approach) X(Sensor) X(FindTarget) X(Actuator) X(Manipulate) X(Init) X(If) \
-              X(While) X(Break) X(Stop) X(Cont) X(Wait) X(Check) X(Checkend) X(Clear)
+// clang-format off
+#define ILMR_COMMANDS(X)                                                                   \
+  X(MoveMode) X(LocMode) X(Speed) X(BodyPose) X(Locate) X(AdvanceStop) X(ObsAvoid)         \
+  X(Record) X(Use) X(SavePos) X(CreatePath)                                                \
+  X(Goahead) X(Turn) X(FollowPath) X(FollowWall) X(FollowTarget) X(GotoXY) X(GotoRelXY)    \
+  X(Approach)                                                                              \
+  X(Sensor) X(FindTarget) X(Actuator) X(Manipulate) X(Init)                                \
+  X(If) X(While) X(Break) X(Stop) X(Cont) X(Wait) X(Check) X(Checkend) X(Clear)
+// clang-format on
 
 enum class CommandId : uint16_t {
 #define ILMR_X(id) id,
