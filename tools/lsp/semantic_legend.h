@@ -8,14 +8,22 @@
 
 namespace ilmr::lsp {
 
-#define ILMR_SEMANTIC_TYPES(X)                                                              \
-  X(Keyword, "keyword")                                                                     \
-  X(Function, "function")                                                                   \
-  X(Method, "method")                                                                       \
-  X(Variable, "variable")                                                                   \
-  X(Parameter, "parameter") X(EnumMember, "enumMember") X(Property, "property")             \
-      X(Number, "number") X(Comment, "comment") X(Operator, "operator") X(String, "string") \
-          X(Type, "type") X(Macro, "macro")
+// clang-format off
+#define ILMR_SEMANTIC_TYPES(X)  \
+  X(Keyword, "keyword")         \
+  X(Function, "function")       \
+  X(Method, "method")           \
+  X(Variable, "variable")       \
+  X(Parameter, "parameter")     \
+  X(EnumMember, "enumMember")   \
+  X(Property, "property")       \
+  X(Number, "number")           \
+  X(Comment, "comment")         \
+  X(Operator, "operator")       \
+  X(String, "string")           \
+  X(Type, "type")               \
+  X(Macro, "macro")
+// clang-format on
 
 #define ILMR_SEMANTIC_MODIFIERS(X) \
   X(Declaration, "declaration") X(DefaultLibrary, "defaultLibrary") X(Readonly, "readonly")
