@@ -272,13 +272,21 @@ void Lowerer::EmitValue(const Expr& e, const SkillDef* skill) {
   }
 }
 
-// Conditions: a lone variable is its status; `a == b` on two variables is
-// EqVar (poses within tolerance); everything else is a number.
+// Conditions: a lone variable is true when its status is 1 and its command
+// did not end broken or failed (`Ok=Turn(right)` then `If(Ok)`: a turn that
+// failed must not look like one done; docs/LANGUAGE.md, "Expressions and
+// conditions"): status · (ok < broken), with ok 0 (a value assigned, a
+// forever search's reading) or 1 (done) counting as well. `a == b` on two
+// variables is EqVar (poses within tolerance); everything else is a number.
 void Lowerer::EmitCond(const Expr& e, const SkillDef* skill) {
   if (e.kind == ExprKind::Name) {
     NameRef r = Resolve(e.name, skill);
-    if (r.kind == NameRef::Variable) return Emit(OpCode::LoadV, r.index, uint32_t(Field::Status));
-    return EmitValue(e, skill);
+    if (r.kind != NameRef::Variable) return EmitValue(e, skill);
+    Emit(OpCode::LoadV, r.index, uint32_t(Field::Status));
+    Emit(OpCode::LoadV, r.index, uint32_t(Field::Ok));
+    Emit(OpCode::PushK, Const(static_cast<double>(Outcome::Broken)));
+    Emit(OpCode::Lt);
+    return Emit(OpCode::Mul);
   }
   if (e.kind == ExprKind::Binary && (e.op == BinOp::Eq || e.op == BinOp::Ne) &&
       e.lhs->kind == ExprKind::Name && e.rhs->kind == ExprKind::Name) {

@@ -57,13 +57,15 @@ motion::Pose2 DoorGoal(const RuntimeEnv& env, const motion::Pose2& centre) {
   return {centre.x + d * std::cos(centre.h), centre.y + d * std::sin(centre.h), centre.h};
 }
 
-// The nearest door on `side` (0: either) within reach, skipping those in
-// `reported` (a `forever` search's doors so far, within the model's pose
-// tolerance). Only the search itself remembers its doors: a new
-// sensor(scanner,door) finds a door another one found before (Figure 20's
-// second MyDoor, its return to the lab door).
+// The nearest door on `side` (0: either) within reach, skipping those that
+// `statement` reported and the robot has not been away from since
+// (RuntimeEnv::DoorReported; null: none skipped). So a search run again by
+// the same statement while the robot is still beside the door it found
+// (4.5.5's and Figure 27's loops) looks for the next door, and after the
+// robot has been away and comes back (Figure 20's second MyDoor, its
+// forever search on the way back) it finds that door again.
 std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan, int side,
-                                     const std::vector<motion::Pose2>* reported) {
+                                     const SourcePos* statement) {
   const ObjectSpec* door = env.Model().FindObject("door");
   const double lo = ParamOr(door, 0, 0.8) - kDoorWidthSlack,
                hi = ParamOr(door, 1, 1.2) + kDoorWidthSlack;
@@ -72,11 +74,7 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
   std::optional<DoorSighting> best;
   for (const DoorSighting& d : FindDoors(scan, {r.x, r.y, r.h}, lo, hi)) {
     if ((side != 0 && d.side != side) || d.distance > kDoorSearchRange) continue;
-    if (reported != nullptr &&
-        std::any_of(reported->begin(), reported->end(), [&](const motion::Pose2& p) {
-          return motion::Distance(p, d.pose) < env.Model().pose_tolerance;
-        }))
-      continue;
+    if (statement != nullptr && env.DoorReported(*statement, d.pose)) continue;
     if (!best || d.distance < best->distance) best = d;
   }
   return best;
@@ -164,9 +162,9 @@ class SensorCmd : public Poller {
       // One look per new scan (other commands read the same scans).
       if (scan.reading->seq == last_seq_) return CommandStatus::Running;
       last_seq_ = scan.reading->seq;
-      auto door = NextDoor(env, scan.value(), s, &reported_);
+      auto door = NextDoor(env, scan.value(), s, &ctx.Site().pos);
       if (!door) return CommandStatus::Running;
-      reported_.push_back(door->pose);
+      env.ReportDoor(ctx.Site().pos, door->pose);
       const motion::Pose2 goal = DoorGoal(env, door->pose);
       ctx.SetPose({goal.x, goal.y, goal.h});
       ctx.SetValue(door->width);
@@ -188,7 +186,6 @@ class SensorCmd : public Poller {
   }
 
   uint64_t last_seq_ = UINT64_MAX;
-  std::vector<motion::Pose2> reported_;  // the doors this search found
 };
 
 // findtarget(sensor, object): a door by the scanner's gaps; an object of

@@ -48,8 +48,31 @@ motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
 
 void RuntimeEnv::Tick() {
   Refresh();
+  ForgetDoorsAway();
   StepRamp();
   StepRecording();
+}
+
+bool RuntimeEnv::DoorReported(const SourcePos& statement, const motion::Pose2& centre) const {
+  return std::any_of(doors_.begin(), doors_.end(), [&](const ReportedDoor& d) {
+    return d.statement == statement && motion::Distance(d.centre, centre) < model_.pose_tolerance;
+  });
+}
+
+void RuntimeEnv::ReportDoor(const SourcePos& statement, const motion::Pose2& centre) {
+  if (!DoorReported(statement, centre)) doors_.push_back({statement, centre});
+}
+
+// A reported door is forgotten once the robot has been away from it: farther
+// than kDoorAwayDistance, beyond a search's reach (kDoorSearchRange) by a
+// margin, so the door is out of reach when it is forgotten and is reported
+// again only after the robot comes back within reach.
+void RuntimeEnv::ForgetDoorsAway() {
+  if (!last_odo_ || doors_.empty()) return;
+  const motion::Pose2 r{last_odo_->pose.x, last_odo_->pose.y, last_odo_->pose.h};
+  std::erase_if(doors_, [&](const ReportedDoor& d) {
+    return motion::Distance(d.centre, r) > kDoorAwayDistance;
+  });
 }
 
 void RuntimeEnv::MovementEnded() {

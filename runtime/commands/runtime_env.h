@@ -168,6 +168,15 @@ class RuntimeEnv : public CommandEnv {
   void SavePosition(const std::string& name, const motion::Pose2& p) { positions_[name] = p; }
   const motion::Pose2* FindPosition(const std::string& name) const;
 
+  // ---- doors (sensor(scanner,door…), docs/LANGUAGE.md "Doors") ----
+  // The doors each statement's searches reported (by the statement's source
+  // position; a door by the centre of its opening). A search skips the
+  // doors its statement reported — also those of an earlier run of the same
+  // statement — until the robot has been farther than kDoorAwayDistance
+  // from them; Tick() forgets those. Other statements do not see them.
+  bool DoorReported(const SourcePos& statement, const motion::Pose2& centre) const;
+  void ReportDoor(const SourcePos& statement, const motion::Pose2& centre);
+
   // locate(x, y, h): the pose holds from now until odometry published after
   // it (a movement started in the same tick plans from it).
   hal::Verdict Locate(const motion::Pose2& p);
@@ -205,6 +214,7 @@ class RuntimeEnv : public CommandEnv {
   void Refresh();
   void StepRamp();
   void StepRecording();
+  void ForgetDoorsAway();
 
   hal::Hal& hal_;
   RobotModel model_;
@@ -229,6 +239,11 @@ class RuntimeEnv : public CommandEnv {
   std::optional<OpenRecording> recording_;
   std::map<std::string, std::vector<motion::Point2>> paths_;
   std::map<std::string, motion::Pose2> positions_;
+  struct ReportedDoor {
+    SourcePos statement;
+    motion::Pose2 centre;
+  };
+  std::vector<ReportedDoor> doors_;
   std::optional<hal::Odometry> last_odo_;
   std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
   std::vector<motion::Plan> plans_;

@@ -23,6 +23,11 @@ inline constexpr double kWallBehind = 1.0;
 inline constexpr double kWallAhead = 4.0;
 // Doors are reported up to this far from the robot (m).
 inline constexpr double kDoorSearchRange = 5.0;
+// A door a statement's search reported is reported by that statement again
+// only after the robot has been farther than this from it (m): beyond the
+// search's reach, with a margin so that a door at the edge of reach is not
+// forgotten and found again by the odometry's noise (RuntimeEnv::DoorReported).
+inline constexpr double kDoorAwayDistance = kDoorSearchRange + 1.0;
 
 // A scan's echoes in the frame of `robot` (x ahead, y left).
 std::vector<motion::Point2> ScanPointsInFrame(const hal::LaserScan& scan,

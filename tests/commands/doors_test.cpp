@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
+#include "runtime/commands/scan_features.h"
 #include "tests/commands/rig.h"
 
 namespace ilmr::test {
@@ -137,6 +139,84 @@ TEST(Doors, TurnToADoorOnTheLeftDrivesIntoIt) {
   EXPECT_EQ(rig.sim->CollisionCount(), 0u);
   EXPECT_GT(rig.Truth().y, 1.0);
   EXPECT_NEAR(rig.Truth().h, kPi / 2, 0.15);
+}
+
+// The door-search rule (docs/LANGUAGE.md, "Doors"): a door a statement's
+// search reported is not reported by that statement again until the robot
+// has been away from it (farther than runtime::kDoorAwayDistance), so a
+// search started again in a loop while the robot is still beside the door
+// looks for the next one (4.5.5, Figure 27), and after the robot has been
+// away and come back the same statement finds that door again (Figure 20's
+// second MyDoor). In the corridor: left1 (x 4.5–5.5 on y = 1) 2.5 m ahead on
+// the left of the start, left2 at x 10.5–11.5.
+constexpr const char* kTwoSearchesOfOneStatement =
+    "n = 0\n"
+    "loop = while(n < 2)\n"
+    "  d = sensor(scanner,door,left)\n"
+    "  wait(d)\n"
+    "  n = n + 1\n"
+    "%s"
+    "endwhile\n";
+
+std::string WithBetween(const std::string& between) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, kTwoSearchesOfOneStatement, between.c_str());
+  return buf;
+}
+
+TEST(DoorSearchRule, TheSameStatementDoesNotReportTheDoorAgainWhileTheRobotIsBesideIt) {
+  // The robot stands still: the second run of the search must not report
+  // left1 again (before the rule it did at once), and no other door is in
+  // reach on the left, so it looks on. Another statement finds left1.
+  Rig rig(WithBetween("") + "\nwait(2)\nother = sensor(scanner,door,left)\n", "moro", "corridor");
+  EXPECT_FALSE(rig.Run(8));
+  EXPECT_EQ(rig.Var("n").Get(Field::Value), 1);
+  EXPECT_EQ(rig.Var("d").Get(Field::Status), 0);  // the second search looks on
+  EXPECT_EQ(rig.Ok("other"), Outcome::Done);
+  const sim::Vec2 c = DoorCentre(rig, "other");
+  EXPECT_NEAR(c.x, 5.0, 0.1);
+  EXPECT_NEAR(c.y, 1.0, 0.1);
+}
+
+TEST(DoorSearchRule, TheSameStatementReportsItAgainAfterTheRobotHasBeenAway) {
+  // Between the two runs the robot drives 10 m east (7.6 m from left1, beyond
+  // its reach and kDoorAwayDistance) and back in reverse: the second run
+  // finds left1 again.
+  static_assert(runtime::kDoorAwayDistance < 7.5);
+  Rig rig(WithBetween("  if(n == 1)\n"
+                      "    speed(0.8)\n"
+                      "    g = goahead(10)\n"
+                      "    wait(g)\n"
+                      "    speed(-0.8)\n"
+                      "    b = goahead(10)\n"
+                      "    wait(b)\n"
+                      "  endif\n"),
+          "moro", "corridor");
+  ASSERT_TRUE(rig.Run(90)) << rig.Notes();
+  EXPECT_EQ(rig.Var("n").Get(Field::Value), 2);
+  EXPECT_EQ(rig.Ok("b"), Outcome::Done) << rig.Notes();
+  const sim::Vec2 c = DoorCentre(rig, "d");
+  EXPECT_NEAR(c.x, 5.0, 0.1);
+  EXPECT_NEAR(c.y, 1.0, 0.1);
+  EXPECT_LT(rig.Truth().x, 3.5);  // back near the start when it found it
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+}
+
+TEST(DoorSearchRule, NotAwayWhileStillWithinReach) {
+  // 2.5 m east and back: never farther than kDoorAwayDistance from left1, so
+  // the second run does not report it (and left2 is out of reach).
+  Rig rig(WithBetween("  if(n == 1)\n"
+                      "    speed(0.8)\n"
+                      "    g = goahead(2.5)\n"
+                      "    wait(g)\n"
+                      "    speed(-0.8)\n"
+                      "    b = goahead(2.5)\n"
+                      "    wait(b)\n"
+                      "  endif\n"),
+          "moro", "corridor");
+  EXPECT_FALSE(rig.Run(40));
+  EXPECT_EQ(rig.Ok("b"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.Var("n").Get(Field::Value), 1);
 }
 
 }  // namespace

@@ -244,13 +244,12 @@ void ExpectInTheFifthDoor(const ExampleRun& r) {
   EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 10);
 }
 
-// DISABLED since e9bd693 ("a door search remembers only its own doors: a new
-// search finds a door found before, Figure 20"): the as-written examples start
-// a new sensor(scanner,door,left) each iteration, which now finds the first
-// door again, so Figure 27 counts five doors at x = 5 and 4.5.5's gotoxy(door)
-// hits the wall beside it. Both passed on the simulator before that change;
-// the door-search rule must serve both Figure 20 and 4.5.5 (reported to the lead).
-TEST(SeedExamples, DISABLED_Figure27AsWrittenRunsToItsEndInTheCorridor) {
+// Both start a new sensor(scanner,door,left) each iteration right after the
+// previous one found a door, with the robot still beside it: the door-search
+// rule (docs/LANGUAGE.md, "Doors") keeps that statement from reporting the
+// same door again until the robot has been away from it (between e9bd693
+// and that rule Figure 27 counted five doors at x = 5).
+TEST(SeedExamples, Figure27AsWrittenRunsToItsEndInTheCorridor) {
   ExampleRun r =
       RunExample("fig27_as_written", AsWritten("fig27_concurrent_doors.ilmr"), "corridor");
   ASSERT_TRUE(r.s.completed) << Why(r);
@@ -268,7 +267,7 @@ TEST(SeedExamples, DISABLED_Figure27AsWrittenRunsToItsEndInTheCorridor) {
   ExpectInTheFifthDoor(r);
 }
 
-TEST(SeedExamples, DISABLED_While455AsWrittenCountsFiveDoorsInTheCorridor) {
+TEST(SeedExamples, While455AsWrittenCountsFiveDoorsInTheCorridor) {
   ExampleRun r = RunExample("while_4_5_5", AsWritten("cmd_while.ilmr"), "corridor");
   ASSERT_TRUE(r.s.completed) << Why(r);
   EXPECT_EQ(r.s.collisions, 0u);

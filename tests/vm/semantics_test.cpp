@@ -334,6 +334,93 @@ TEST(StallRule, NoStallWhileATimerOrACommandCanStillSetIt) {
   EXPECT_EQ(h.TickOf(EventKind::TaskEnded), 52u);
 }
 
+// ---- a lone variable in a condition: its command ended well --------------------------
+// Seed Figure 20: `Ok=Turn(right)` then `If(Ok)`; "when the turn has been
+// done, the variable Ok gets a value 1". status is 1 however the command
+// ended (so wait(v) never hangs), but `if(v)` fires only for an end that
+// went well: not for ok = broken or failed (docs/LANGUAGE.md).
+
+// Runs `ok = turn(right)`, `if(ok)` and `wait(ok)` with the turn scripted as
+// `spec`: whether the guard fired and the wait ended.
+struct TurnResult {
+  bool fired = false;
+  bool waited = false;
+  Outcome outcome = Outcome::None;
+  int dropped = 0;
+};
+TurnResult IfOnTurn(const FakeSpec& spec) {
+  Harness h(
+      CompileText("ok = turn(right)\n"
+                  "if(ok)\n"
+                  "  went = 1\n"
+                  "endif\n"
+                  "wait(ok)\n"
+                  "after = 1\n"));
+  h.script.by_name["turn"] = spec;
+  EXPECT_TRUE(h.Run(1000));
+  EXPECT_FALSE(h.vm->Stalled());
+  return {h.Value("went") == 1, h.Value("after") == 1, h.Var("ok").Ok(),
+          h.Count(EventKind::GuardDropped)};
+}
+
+TEST(CommandResult, IfOnATurnThatFailedDoesNotFireButWaitEnds) {
+  FakeSpec failed;
+  failed.metres = 0.5;
+  failed.fail = true;
+  const TurnResult r = IfOnTurn(failed);
+  EXPECT_EQ(r.outcome, Outcome::Failed);
+  EXPECT_TRUE(r.waited);  // status 1: wait(ok) ended
+  EXPECT_FALSE(r.fired);
+  EXPECT_EQ(r.dropped, 1);  // reported as a guard that never fired
+}
+
+TEST(CommandResult, IfOnATurnThatWasDoneFires) {
+  FakeSpec done;
+  done.metres = 0.5;
+  const TurnResult r = IfOnTurn(done);
+  EXPECT_EQ(r.outcome, Outcome::Done);
+  EXPECT_TRUE(r.waited);
+  EXPECT_TRUE(r.fired);
+  EXPECT_EQ(r.dropped, 0);
+}
+
+TEST(CommandResult, IfOnATurnEndedByBreakDoesNotFire) {
+  Harness h(
+      CompileText("ok = turn(right)\n"
+                  "if(ok)\n"
+                  "  went = 1\n"
+                  "endif\n"
+                  "\n"
+                  "wait(0.05)\n"
+                  "break(turn)\n"));
+  FakeSpec slow;
+  slow.metres = 100;
+  h.script.by_name["turn"] = slow;
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Var("ok").Ok(), Outcome::Broken);
+  EXPECT_EQ(h.Var("ok").Get(Field::Status), 1);
+  EXPECT_EQ(h.Value("went"), 0);
+}
+
+TEST(CommandResult, AnAssignedValueAndAForeverReadingAreTrue) {
+  Harness h(
+      CompileText("x = 0\n"
+                  "if(x)\n"
+                  "  a = 1\n"
+                  "endif\n"
+                  "d = sensor(scanner,door,forever)\n"
+                  "if(d)\n"
+                  "  b = 1\n"
+                  "  break(d)\n"
+                  "endif\n"));
+  FakeSpec every;
+  every.every = 5;
+  h.script.by_name["sensor"] = every;
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("a"), 1);  // status 1 by the assignment, ok done
+  EXPECT_EQ(h.Value("b"), 1);  // status 1 with the reading while it runs (ok 0)
+}
+
 // ---- 7. every event carries its statement's location -----------------------------------
 
 TEST(EventLocations, VariableWritesBreaksAndErrorsNameTheirStatement) {
