@@ -84,6 +84,10 @@ void CommandContext::SetPose(const Pose& p) {
   Write(Field::H, p.h);
 }
 
+void CommandContext::SetPlace(double x, double y) {
+  vm_.WritePlace(rec_, x, y);
+}
+
 bool CommandContext::SetVariablePose(std::string_view name, const Pose& p) {
   if (!vm_.WriteNamed(rec_, name, Field::X, p.x)) return false;
   vm_.WriteNamed(rec_, name, Field::Y, p.y);

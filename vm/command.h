@@ -37,6 +37,13 @@ struct VarFields {
   std::array<double, static_cast<size_t>(Field::kCount)> f{};
   // True once a command wrote x, y or h: `==` then compares positions.
   bool has_pose = false;
+  // The place the pose stands for, when a command knows one other than the
+  // pose itself — a door: the centre of its opening, the same from either
+  // side, while the pose lies half a robot length through it. `==` between
+  // two variables that both have a place compares the places.
+  bool has_place = false;
+  double place_x = 0;
+  double place_y = 0;
 
   double Get(Field which) const { return f[static_cast<size_t>(which)]; }
   void Set(Field which, double v) { f[static_cast<size_t>(which)] = v; }
@@ -101,6 +108,8 @@ class CommandContext {
   void SetValue(double v) { Write(Field::Value, v); }
   void SetDist(double d) { Write(Field::Dist, d); }
   void SetPose(const Pose& p);
+  // The place the pose stands for (VarFields::has_place): what `==` compares.
+  void SetPlace(double x, double y);
   // Writes x, y, h and status 1 into the global variable `name` (lowercase),
   // as savepos(name) does; false when the program has no such variable.
   bool SetVariablePose(std::string_view name, const Pose& p);

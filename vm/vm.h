@@ -210,6 +210,7 @@ class Vm {
 
   // For CommandContext.
   void WriteField(CommandRecord& rec, Field field, double value);
+  void WritePlace(CommandRecord& rec, double x, double y);
   // A command writes a global variable it names in an argument
   // (savepos(name)); false when the program has no variable of that name.
   bool WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value);

@@ -291,6 +291,9 @@ void Vm::SetVar(uint32_t v, Field field, double value, SourcePos pos, uint32_t f
 bool Vm::VarsEqual(uint32_t a, uint32_t b) const {
   const VarFields& x = vars_[a];
   const VarFields& y = vars_[b];
+  if (x.has_place && y.has_place) {
+    return std::hypot(x.place_x - y.place_x, x.place_y - y.place_y) <= config_.pose_tolerance;
+  }
   if (x.has_pose && y.has_pose) {
     double d = std::hypot(x.Get(Field::X) - y.Get(Field::X), x.Get(Field::Y) - y.Get(Field::Y));
     return d <= config_.pose_tolerance;
@@ -310,6 +313,15 @@ void Vm::WriteField(CommandRecord& rec, Field field, double value) {
     vars_[v].Set(field, value);
     if (in_pass_) writes_in_pass_ = true;
   }
+}
+
+void Vm::WritePlace(CommandRecord& rec, double x, double y) {
+  const auto bound = BoundVar(prog_->sites[rec.site].binding);
+  if (!bound) return;
+  VarFields& v = vars_[*bound];
+  v.has_place = true;
+  v.place_x = x;
+  v.place_y = y;
 }
 
 bool Vm::WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value) {

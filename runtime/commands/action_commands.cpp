@@ -167,6 +167,9 @@ class SensorCmd : public Poller {
       env.ReportDoor(ctx.Site().pos, door->pose);
       const motion::Pose2 goal = DoorGoal(env, door->pose);
       ctx.SetPose({goal.x, goal.y, goal.h});
+      // The door itself is its opening: `Door == MyDoor` compares the
+      // centres, whichever side each was seen from (Figure 20).
+      ctx.SetPlace(door->pose.x, door->pose.y);
       ctx.SetValue(door->width);
       ctx.SetDist(door->distance);
       return CommandStatus::Done;
@@ -221,6 +224,7 @@ class FindTargetCmd : public Poller {
       if (scan.ok()) {
         if (auto d = NextDoor(env, scan.value(), 0, nullptr)) {
           found = DoorGoal(env, d->pose);
+          ctx.SetPlace(d->pose.x, d->pose.y);
           ctx.SetValue(d->width);
           ctx.SetDist(d->distance);
         }

@@ -118,6 +118,10 @@ TEST(Doors, Figure20FindsTheLabDoorFromTheStartAndGotoxyDrivesIntoIt) {
   const sim::Vec2 c = DoorCentre(rig, "mydoor");
   EXPECT_NEAR(c.x, 0.0, 0.1);
   EXPECT_NEAR(c.y, 0.0, 0.1);
+  // What `MyDoor == Door` compares: the opening's centre itself.
+  ASSERT_TRUE(rig.Var("mydoor").has_place);
+  EXPECT_NEAR(rig.Var("mydoor").place_x, 0.0, 0.1);
+  EXPECT_NEAR(rig.Var("mydoor").place_y, 0.0, 0.1);
   EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
   EXPECT_EQ(rig.sim->CollisionCount(), 0u);
   // In the door: the pose of the door variable, heading through it.

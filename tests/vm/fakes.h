@@ -27,6 +27,8 @@ struct FakeSpec {
   double value = 1.0;         // sensor: reading written to value
   Pose pose;                  // sensor: where the found thing is (x, y, h)
   bool has_pose = false;
+  Pose place;  // sensor: the place the pose stands for (a door's opening), if has_place
+  bool has_place = false;
   double start_value = NAN;  // sensor: a first reading written at Start
   bool fail = false;         // ends with Failed instead of Done
   uint64_t ticks = 0;        // instant/other: ticks until done (0: at Start)
@@ -116,6 +118,7 @@ class FakeSensor : public Command {
     if (spec_.report_tick == 0 || ctx.Tick() < spec_.report_tick) return CommandStatus::Running;
     ctx.SetValue(spec_.value);
     if (spec_.has_pose) ctx.SetPose(spec_.pose);
+    if (spec_.has_place) ctx.SetPlace(spec_.place.x, spec_.place.y);
     script_.Log(ctx, "report");
     if (spec_.every > 0) {
       // Keeps looking: each find sets status so `wait(v)` and `if(v)` see it.

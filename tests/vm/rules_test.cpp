@@ -350,6 +350,46 @@ TEST(ConditionRule, EqualityOfTwoPosesUsesTheTolerance) {
   }
 }
 
+// Two doors compare by their places (the openings' centres), not by their
+// poses half a robot length through: the same door seen from its two sides
+// (Figure 20's MyDoor from the lab, Door from the corridor) has poses 1.2 m
+// apart on MoRo and is equal; two doors side by side with poses within the
+// tolerance are not.
+TEST(ConditionRule, EqualityOfTwoDoorsComparesTheirOpenings) {
+  struct Case {
+    double pose_dx, place_dx;
+    bool same;
+  };
+  for (const Case c : {Case{1.2, 0.1, true}, Case{0.3, 1.0, false}}) {
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Cmd(b, C::Sensor, 1, "door", {}, "door=sensor(scanner,door)");
+    a.Cmd(b, C::Sensor, 2, "mydoor", {}, "mydoor=sensor(scanner,mydoor)");
+    a.WaitV(b, "door");
+    a.WaitV(b, "mydoor");
+    uint32_t body = a.If(b, 3, [&](Asm& s, uint32_t blk) {
+      s.Op(blk, OpCode::EqVar, {s.Var("door"), s.Var("mydoor")});
+    });
+    a.Assign(body, "same", 1);
+    a.End(body);
+    a.End(b);
+    Harness h(a.Finish());
+    FakeSpec d1 = SensorAt(3);
+    d1.pose = {0.6, 0, 0};
+    d1.has_pose = true;
+    d1.place = {0, 0, 0};
+    d1.has_place = true;
+    FakeSpec d2 = d1;
+    d2.pose = {0.6 - c.pose_dx, 0, 3.14159};
+    d2.place.x += c.place_dx;
+    h.script.by_text["door=sensor(scanner,door)"] = d1;
+    h.script.by_text["mydoor=sensor(scanner,mydoor)"] = d2;
+    h.Run(100);
+    EXPECT_EQ(h.Value("same"), c.same ? 1 : 0)
+        << "poses " << c.pose_dx << " apart, places " << c.place_dx;
+  }
+}
+
 // ---- Variables -----------------------------------------------------------------
 
 TEST(VariablesRule, BindingResetsOnStartAndStatusIsOneHoweverItEnds) {
