@@ -145,6 +145,46 @@ TEST(Doors, TurnToADoorOnTheLeftDrivesIntoIt) {
   EXPECT_NEAR(rig.Truth().h, kPi / 2, 0.15);
 }
 
+// Figure 20's `If(Door == MyDoor)`: the same door found from its two sides
+// is equal, though the poses written (half a robot length through the
+// opening, away from where each was seen) are 1.2 m apart on MoRo. In the
+// corridor: left1 found from the corridor, the robot drives into it and
+// turns about inside the room behind it, and finds it again from there.
+TEST(Doors, TheSameDoorFromItsTwoSidesIsEqual) {
+  Rig rig(
+      "obsavoid(on)\n"
+      "MyDoor = sensor(scanner,door,left)\n"
+      "wait(MyDoor)\n"
+      "g = gotoxy(MyDoor)\n"
+      "wait(g)\n"
+      "a = goahead(0.8)\n"
+      "wait(a)\n"
+      "t = turn(d=180,c=1)\n"
+      "wait(t)\n"
+      "Door = sensor(scanner,door)\n"
+      "wait(Door)\n"
+      "if(Door == MyDoor)\n"
+      "  same = 1\n"
+      "endif\n"
+      "wait(same)\n",
+      "moro", "corridor");
+  ASSERT_TRUE(rig.Run(90)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("t"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  const VarFields &mine = rig.Var("mydoor"), &seen = rig.Var("door");
+  // Both are left1 (centre (5, 1)), each posed on the far side of it.
+  EXPECT_NEAR(mine.place_x, 5.0, 0.1);
+  EXPECT_NEAR(mine.place_y, 1.0, 0.1);
+  EXPECT_NEAR(seen.place_x, 5.0, 0.1);
+  EXPECT_NEAR(seen.place_y, 1.0, 0.1);
+  EXPECT_GT(mine.Get(Field::Y), 1.4);  // into the room
+  EXPECT_LT(seen.Get(Field::Y), 0.6);  // into the corridor
+  EXPECT_GT(
+      std::hypot(mine.Get(Field::X) - seen.Get(Field::X), mine.Get(Field::Y) - seen.Get(Field::Y)),
+      rig.model.pose_tolerance);
+  EXPECT_EQ(rig.Var("same").Get(Field::Value), 1);
+}
+
 // The door-search rule (docs/LANGUAGE.md, "Doors"): a door a statement's
 // search reported is not reported by that statement again until the robot
 // has been away from it (farther than runtime::kDoorAwayDistance), so a
