@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include "runtime/seen_map.h"
+
 namespace ilmr::motion {
 namespace {
 
@@ -458,17 +460,52 @@ std::optional<double> GuardHit(const VehicleState& s, const BodyExtent& body, do
   return hit->s;
 }
 
+namespace {
+// The poses every kSeenCell along `pts` (and its last), for SweepSeen.
+std::vector<Pose2> PosesAlong(const std::vector<Sample>& pts, double from, double to) {
+  std::vector<Pose2> out;
+  double next = from;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Sample& q = pts[i];
+    if (q.s + 1e-9 < from) continue;
+    if (q.s > to + 1e-9) break;
+    const bool last = i + 1 == pts.size() || pts[i + 1].s > to + 1e-9;
+    if (q.s + 1e-9 < next && !last) continue;
+    next = q.s + kSeenCell;
+    out.push_back({q.x, q.y, q.h});
+  }
+  return out;
+}
+}  // namespace
+
 SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
                       const BodyExtent& body, double half_width, double look_ahead,
-                      const PlanLimits& lim) {
+                      const PlanLimits& lim, const SeenSpace& seen) {
   SideTurn out;
   const Pose2 far = AdvanceOnArc(start, 0, look_ahead + body.front);
   Plan ahead;
   AppendSegment(ahead, ArcPath(start, 0, look_ahead, 1, lim.spacing));
   ahead.goal = far;
-  auto block = SweepHit(Flatten(ahead), 0, look_ahead, body, half_width, map);
+  const std::vector<Sample> straight = Flatten(ahead);
+  auto block = SweepHit(straight, 0, look_ahead, body, half_width, map);
   out.free_ahead = block ? block->s : look_ahead;
-  auto free_at = [&](double d) {
+  // How far straight on the body sweeps only space the scanner has seen
+  // free: a turn is planned no farther than that (a committed plan is never
+  // planned through unseen space).
+  double seen_ahead = out.free_ahead;
+  if (seen.map != nullptr) {
+    const std::vector<Pose2> poses = PosesAlong(straight, 0, out.free_ahead);
+    size_t at = poses.size();
+    if (SweepSeen(*seen.map, poses, body, seen.half_width, &at) != SeenMap::Cell::Free) {
+      seen_ahead = std::max(0.0, kSeenCell * (static_cast<double>(at) - 1));
+    }
+    out.seen_ahead = seen_ahead;
+  } else {
+    out.seen_ahead = out.free_ahead;
+  }
+  enum class Room : uint8_t { Free, Blocked, Unseen };
+  auto room_at = [&](double d) {
+    if (d > seen_ahead + 1e-9) return Room::Unseen;
     const Pose2 p = AdvanceOnArc(start, 0, d);
     Plan cand;
     RefPath arc =
@@ -477,25 +514,51 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
     AppendSegment(cand, std::move(arc));
     AppendSegment(cand, ArcPath(end, 0, kTurnExit, 1, lim.spacing));
     // The whole body swept along the arc and the straight after it.
-    return !SweepHit(Flatten(cand), 0, cand.Length(), body, half_width, map).has_value();
+    const std::vector<Sample> pts = Flatten(cand);
+    if (SweepHit(pts, 0, cand.Length(), body, half_width, map)) return Room::Blocked;
+    if (seen.map != nullptr) {
+      const std::vector<Pose2> poses = PosesAlong(pts, 0, cand.Length());
+      switch (SweepSeen(*seen.map, poses, body, seen.half_width)) {
+        case SeenMap::Cell::Free:
+          break;
+        case SeenMap::Cell::Occupied:
+          return Room::Blocked;
+        case SeenMap::Cell::Unknown:
+          return Room::Unseen;
+      }
+    }
+    return Room::Free;
   };
   std::optional<double> first, last;
-  bool closed = false;  // the free stretch ended (blocked, or long enough)
+  bool closed = false;        // the free stretch ended (blocked, or long enough)
+  bool unseen = false;        // it ended where the scanner has not looked yet
+  bool after_unseen = false;  // it began where unseen space ended
+  Room before = Room::Blocked;
   for (double d = 0; d <= out.free_ahead + 1e-9; d += kTurnStep) {
-    const bool ok = free_at(d);
-    if (ok && !first) first = d;
+    const Room r = room_at(d);
+    const bool ok = r == Room::Free;
+    if (ok && !first) {
+      first = d;
+      after_unseen = before == Room::Unseen;
+    }
+    before = r;
     if (ok) last = d;
-    if (first && (!ok || d - *first >= kTurnOpening)) {
+    if (first && d - *first >= kTurnOpening) {
       closed = true;
+      break;
+    }
+    if (first && !ok) {
+      closed = r == Room::Blocked;
+      unseen = r == Room::Unseen;
       break;
     }
   }
   if (!first) return out;
-  // A stretch that runs on to the edge of what the scan shows may go on
-  // beyond it: wait until its end is in view (unless the way ahead is
-  // blocked there, or there is room at once).
-  if (!closed && *first > 0 && out.free_ahead >= look_ahead - 1e-9) return out;
-  out.turn_at = *first < kTurnStep / 2 ? 0 : (*first + *last) / 2;
+  // A stretch that runs on to the edge of what the scan shows, or into
+  // space not seen yet, may go on beyond it: wait until its end is in view
+  // (unless the way ahead is blocked there, or there is room at once).
+  if (!closed && *first > 0 && (unseen || out.free_ahead >= look_ahead - 1e-9)) return out;
+  out.turn_at = *first < kTurnStep / 2 ? 0 : after_unseen ? *first : (*first + *last) / 2;
   Plan plan;
   const Pose2 p = AdvanceOnArc(start, 0, out.turn_at);
   if (out.turn_at > 0) AppendSegment(plan, ArcPath(start, 0, out.turn_at, 1, lim.spacing));

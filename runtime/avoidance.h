@@ -184,14 +184,30 @@ Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest, int speed_sign,
 // turn(left|right) over the scanner (seed 4.5.3, Test 2): where along the
 // straight ahead of `start` a quarter turn to `side` (+1 left, −1 right) at
 // `curvature` has room — the band of `half_width` around the arc and a
-// straight beyond it free of map points — and the plan: the straight to
-// there, then the arc. Where the free stretch is short (an opening in a
-// wall) the turn begins in its middle, so the robot turns into the opening
-// centred; where there is room at once it turns at once.
+// straight beyond it free of map points and, given a seen-space map
+// (runtime/seen_map.h), the body swept along the straight, the arc and the
+// straight beyond it through cells the scanner has seen free — and the
+// plan: the straight to there, then the arc. Unseen space is never room:
+// where the room runs on into space not seen yet (the far side of a table),
+// or there is none seen yet, there is no plan and the caller keeps going
+// straight, looking again at the next scan. Where the free stretch is short
+// (an opening in a wall) the turn begins in its middle, so the robot turns
+// into the opening centred; where there is room at once it turns at once;
+// where the room begins where unseen space ends (beside a robot that has
+// just started: a scanner that looks ahead has not seen beside it), the turn
+// begins where the room does.
 struct SideTurn {
   std::optional<Plan> plan;
   double turn_at = 0;     // m of straight before the arc
   double free_ahead = 0;  // m the robot's front may still go straight
+  double seen_ahead = 0;  // m of that straight the body sweeps through seen-free cells
+};
+class SeenMap;
+// The space seen (nullptr: every point not in `map` counts as free, the
+// scan-only check) and the body's half width checked against it.
+struct SeenSpace {
+  const SeenMap* map = nullptr;
+  double half_width = 0.33;
 };
 // Turn candidates are this far apart along the straight (m)...
 inline constexpr double kTurnStep = 0.1;
@@ -202,7 +218,7 @@ inline constexpr double kTurnOpening = 2.5;
 inline constexpr double kTurnExit = 1.5;
 SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
                       const BodyExtent& body, double half_width, double look_ahead,
-                      const PlanLimits& lim);
+                      const PlanLimits& lim, const SeenSpace& seen = {});
 
 // The guard on the robot's own way (every control period, not only when a
 // new scan is there): the footprint (its width + kGuardMargin either side)

@@ -29,6 +29,9 @@ constexpr double kSideTurnCurvatureFraction = 0.9;
 // searching this far (m).
 constexpr double kTurnLookAhead = 6.0;
 constexpr double kMaxTurnSearch = 20.0;
+// turn(left|right) looks for room once the robot is this close to the start
+// of its straight (m; linked, the straight begins at the predecessor's goal).
+constexpr double kOnStraight = 0.05;
 // followtarget: re-plan towards the target this often (s).
 constexpr double kFollowTargetReplan = 0.5;
 
@@ -114,10 +117,11 @@ class SideTurn : public PlannedMovement {
     }
     if (scan.ok()) {
       last_seq_ = scan.reading->seq;
-      if (auto p = TryTurn(start, scan.value(), env)) return std::move(*p);
+      if (auto p = TryTurn(start, scan.value(), last_seq_, env)) return std::move(*p);
       if (!note_.empty()) return Error{note_};
     }
     committed_ = false;
+    straight_from_ = start;
     return motion::PlanGoahead(start, std::nullopt, 1, Limits(env));
   }
   bool OpenEnded() const override { return !committed_; }
@@ -126,13 +130,20 @@ class SideTurn : public PlannedMovement {
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,
                              RuntimeEnv& env) override {
     if (committed_) return std::nullopt;
+    // Linked onto a running movement, the straight begins at its goal: the
+    // robot still drives the predecessor's rest (an arc) until it gets
+    // there, and a turn planned along its heading on that arc would not be
+    // the turn along the straight.
+    const double along = (s.pose.x - straight_from_.x) * std::cos(straight_from_.h) +
+                         (s.pose.y - straight_from_.y) * std::sin(straight_from_.h);
+    if (along < -kOnStraight) return std::nullopt;
     auto scan = env.Hal().ReadScan();
     if (!scan.ok() || scan.reading->seq == last_seq_ ||
         env.Now() < last_look_ + motion::kCheckPeriod - 1e-9)
       return std::nullopt;
     last_seq_ = scan.reading->seq;
     last_look_ = env.Now();
-    if (auto p = TryTurn(s.pose, scan.value(), env)) return std::move(*p);
+    if (auto p = TryTurn(s.pose, scan.value(), last_seq_, env)) return std::move(*p);
     if (note_.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
@@ -159,19 +170,26 @@ class SideTurn : public PlannedMovement {
     return Refusal(DiagId::RunScanMissing);
   }
 
-  // The turn from `pose` when the scan shows room for it; otherwise nullopt,
-  // and note_ set when the way ahead is blocked before any room.
-  std::optional<Plan> TryTurn(const Pose2& pose, const hal::LaserScan& scan, RuntimeEnv& env) {
+  // The turn from `pose` when the scan and the space seen so far show room
+  // for it; otherwise nullopt, and note_ set when the way ahead is blocked
+  // before any room.
+  std::optional<Plan> TryTurn(const Pose2& pose, const hal::LaserScan& scan, uint64_t seq,
+                              RuntimeEnv& env) {
     const RobotModel& m = env.Model();
+    // The scan enters the seen-space map first (obstacle avoidance may not
+    // have read it yet), the footprint where the robot stands.
+    const auto& odo = env.LastOdometry();
+    const Pose2 robot = odo ? Pose2{odo->pose.x, odo->pose.y, odo->pose.h} : pose;
+    env.NoteScan(scan, seq, robot);
     // The body from the model (hal/body.h), not from where the scanner is:
     // a linked turn plans from the running movement's goal, not from the
     // robot, and the scanner's offset from that pose says nothing of the body.
     const motion::BodyExtent body = env.Body();
     const auto pts = ScanPointsInFrame(scan, {0, 0, 0});
     const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
-    const motion::SideTurn t =
-        motion::PlanSideTurn(pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body,
-                             half, kTurnLookAhead, Limits(env));
+    const motion::SideTurn t = motion::PlanSideTurn(
+        pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body, half, kTurnLookAhead,
+        Limits(env), {&env.Seen(), m.robot_width / 2 + motion::kBodyMargin});
     if (t.plan) {
       committed_ = true;
       return t.plan;
@@ -194,6 +212,7 @@ class SideTurn : public PlannedMovement {
   uint64_t last_seq_ = UINT64_MAX;
   double last_look_ = -1e9;
   double searched_from_ = 0;
+  Pose2 straight_from_;  // where the straight along which it looks begins
 };
 
 // gotoxy(x, y[, h][, r]) | gotoxy(variable[, r]); gotorelxy likewise, relative.

@@ -49,6 +49,7 @@ motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
 void RuntimeEnv::Tick() {
   Refresh();
   ForgetDoorsAway();
+  StepSeen();
   StepRamp();
   StepRecording();
 }
@@ -208,6 +209,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       break;
     case hal::ReadStatus::Ok:
       last_scan_stamp_ = scan.reading->stamp;
+      NoteScan(scan.value(), scan.reading->seq, s.pose);
       if (scan.reading->seq != map_seq_) {
         map_seq_ = scan.reading->seq;
         const hal::LaserScan& ls = scan.value();
@@ -250,6 +252,26 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
   return {};
 }
 
+void RuntimeEnv::StepSeen() {
+  // Every new scan, whatever runs: the space beside a robot that drove past
+  // it is seen when a turn(left|right) comes to look for room there.
+  if (!last_odo_) return;
+  const auto scan = hal_.ReadScan();
+  if (!scan.ok() || scan.reading->seq == seen_seq_) return;
+  const hal::Pose& p = last_odo_->pose;
+  NoteScan(scan.value(), scan.reading->seq, {p.x, p.y, p.h});
+}
+
+void RuntimeEnv::NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion::Pose2& robot) {
+  if (seq == seen_seq_) return;
+  seen_seq_ = seq;
+  // The footprint first: an echo of this scan inside its padding wins.
+  seen_.MarkFootprint(robot, Body(), model_.robot_width / 2 + motion::kBodyMargin);
+  seen_.Update({scan.origin.x, scan.origin.y, scan.origin.h}, scan.ranges,
+               hal::LaserScan::kFirstAngle, hal::LaserScan::kStep,
+               std::min(scan.max_range, motion::kMapRange));
+}
+
 bool RuntimeEnv::SensorFaultNow() {
   const auto odo = hal_.ReadOdometry();
   if (odo.status == hal::ReadStatus::Stale || odo.status == hal::ReadStatus::NonFinite) return true;
@@ -264,6 +286,8 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
   hal::Verdict v = hal_.Locate({p.x, p.y, p.h});
   if (!v) return v;
   located_.emplace(p, hal_.Now());
+  seen_.Clear();  // the old cells are in the old frame
+  seen_seq_ = UINT64_MAX;
   if (last_odo_) last_odo_->pose = {p.x, p.y, p.h};
   last_goal_ = p;
   return v;

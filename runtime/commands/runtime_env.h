@@ -25,6 +25,7 @@
 #include "runtime/path_follower.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
+#include "runtime/seen_map.h"
 #include "vm/command.h"
 
 namespace ilmr::runtime {
@@ -128,6 +129,15 @@ class RuntimeEnv : public CommandEnv {
                    const motion::PathFollower& follower, bool plan_changed);
   const motion::AvoidanceBehaviour& Avoidance() const { return avoidance_; }
 
+  // ---- the space the scanner has seen (runtime/seen_map.h) ----
+  // Enters a usable scan into the seen-space map once (by its sequence
+  // number), the robot's footprint at `robot` marked free. Tick() enters
+  // every new scan; obstacle avoidance and turn(left|right) enter the one
+  // they read at once (they run before Tick in a VM tick). Cleared by
+  // locate() (a new frame).
+  void NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion::Pose2& robot);
+  const motion::SeenMap& Seen() const { return seen_; }
+
   // Where the camera sees an object of the model ([OBJECTS]): a sighting
   // whose colour is the object's name or its first parameter. Position in
   // the dead-reckoning frame, heading the bearing from the robot to it.
@@ -213,6 +223,7 @@ class RuntimeEnv : public CommandEnv {
  private:
   void Refresh();
   void StepRamp();
+  void StepSeen();
   void StepRecording();
   void ForgetDoorsAway();
 
@@ -250,6 +261,8 @@ class RuntimeEnv : public CommandEnv {
   motion::AvoidanceBehaviour avoidance_;
   const void* avoid_owner_ = nullptr;
   uint64_t map_seq_ = UINT64_MAX;
+  motion::SeenMap seen_;
+  uint64_t seen_seq_ = UINT64_MAX;
   double last_scan_stamp_ = -1;  // the latest usable scan obstacle avoidance read
   ControlSample sample_;
   double max_deviation_ = 0;

@@ -5,6 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "runtime/ref_path.h"
 #include "tests/commands/rig.h"
@@ -91,21 +95,49 @@ TEST(Test2, TurnRightWhereTheCorridorHasNoOpeningIsRefusedBeforeTheEndWall) {
   rig.ExpectControlledStop();
 }
 
-TEST(Test2, TurnLeftInTheOpenTurnsAtOnce) {
-  Rig rig("speed(0.3)\nt = turn(left)\nwait(t)\n", "moro", "open");
+// Where there is room to the side, the turn is at once — once the scanner
+// has seen that room. Beside a robot that has just started nothing was seen
+// (the scanner looks ahead from 0.7 m in front of MoRo's axle): unseen is
+// not room (docs/RUNTIME.md, "The space the scanner has seen").
+TEST(Test2, TurnLeftInTheOpenTurnsAtOnceWhereTheRoomBesideWasSeen) {
+  Rig rig("speed(0.3)\ng = goahead(2)\nwait(g)\nt = turn(left)\nwait(t)\n", "moro", "open");
   ASSERT_TRUE(rig.Run(60)) << rig.Notes();
   EXPECT_EQ(rig.Ok("t"), Outcome::Done);
-  // A quarter turn of radius 1/(0.9 · 1.333) from the origin, planned at
-  // once (no straight first). (From a standstill with straight wheels MoRo
-  // tracks it within 0.31 m, the controller's figure, docs/MOTION.md.)
+  // A quarter turn of radius 1/(0.9 · 1.333) from where goahead ended,
+  // planned at once (no straight first). (From a standstill with straight
+  // wheels MoRo tracks it within 0.31 m, the controller's figure,
+  // docs/MOTION.md.)
   ASSERT_FALSE(rig.env->Plans().empty());
   const motion::RefPath& first = rig.env->Plans().back().segments.front();
   EXPECT_NEAR(first.points.front().curvature, 0.9 * 1.333, 0.01);
   const double r = 1 / (0.9 * 1.333);
-  EXPECT_NEAR(first.points.back().x, r, 0.02);
-  EXPECT_NEAR(first.points.back().y, r, 0.02);
-  EXPECT_LT(rig.Truth().x, r + 0.35);
+  const double x0 = first.points.front().x;
+  EXPECT_NEAR(x0, 2.0, 0.05);
+  EXPECT_NEAR(first.points.back().x, x0 + r, 0.02);
+  EXPECT_NEAR(first.points.back().y, r, 0.05);
+  EXPECT_LT(rig.Truth().x, x0 + r + 0.35);
   EXPECT_NEAR(rig.Truth().h, 90 * kDeg, 5 * kDeg);
+}
+
+TEST(Test2, TurnLeftFromAStandstillGoesOnUntilItHasSeenBesideItself) {
+  Rig rig("speed(0.3)\nt = turn(left)\nwait(t)\n", "moro", "open");
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("t"), Outcome::Done);
+  ASSERT_FALSE(rig.env->Plans().empty());
+  // The committed plan: straight on about the scanner's distance ahead of
+  // the axle, then the quarter turn (the space it sweeps then all seen).
+  const motion::RefPath& seg = rig.env->Plans().back().segments.front();
+  double straight = 0;
+  for (const motion::RefPoint& p : seg.points) {
+    if (std::abs(p.curvature) > 0.5) break;
+    straight = p.x;
+  }
+  EXPECT_GT(straight, 0.4);
+  EXPECT_LT(straight, 1.0);
+  const double r = 1 / (0.9 * 1.333);
+  EXPECT_NEAR(seg.points.back().x, straight + r, 0.05);
+  EXPECT_NEAR(rig.Truth().h, 90 * kDeg, 5 * kDeg);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
 }
 
 TEST(Test2, AStaleScannerRefusesTheTurn) {
@@ -115,6 +147,39 @@ TEST(Test2, AStaleScannerRefusesTheTurn) {
   EXPECT_EQ(rig.Ok("t"), Outcome::Failed);
   EXPECT_NE(rig.Notes().find("[RunSensorStale]"), std::string::npos) << rig.Notes();
   EXPECT_LT(rig.sim->TrueDistance(), 0.05);
+}
+
+// Test 7 (5.6.6, Figures 58–59): "the path was learnt and could be driven
+// next time with the command followpath(path-1)". Figure 58's task in the
+// lab world records the way out as path_1; a new run from the same start
+// drives it with followpath and ends where the first run ended.
+TEST(Test7, TheWayOutLearntAsPath1IsDrivenAgainWithFollowpath) {
+  std::ifstream in(std::string(ILMR_SOURCE_DIR) + "/examples/fig58_abstract_task.ilmr");
+  std::stringstream text;
+  text << in.rdbuf();
+  Rig learn(text.str(), "moro", "lab");
+  ASSERT_TRUE(learn.Run(300)) << learn.Notes();
+  ASSERT_EQ(learn.sim->CollisionCount(), 0u);
+  const std::vector<motion::Point2>* path = learn.env->FindPath("path_1");
+  ASSERT_NE(path, nullptr);
+  ASSERT_GT(path->size(), 10u);
+  double length = 0;
+  for (size_t i = 1; i < path->size(); ++i)
+    length += std::hypot((*path)[i].x - (*path)[i - 1].x, (*path)[i].y - (*path)[i - 1].y);
+  // The whole way out (the recording ends after goahead(1)).
+  EXPECT_NEAR(length, learn.sim->TrueDistance(), 1.0);
+  const hal::Pose end = learn.Truth();
+
+  Rig again("obsavoid(on)\nf = followpath(path_1)\nwait(f)\n", "moro", "lab", 2);
+  again.env->SetPath("path_1", *path);
+  ASSERT_TRUE(again.Run(300)) << again.Notes();
+  EXPECT_EQ(again.Ok("f"), Outcome::Done) << again.Notes();
+  EXPECT_EQ(again.sim->CollisionCount(), 0u);
+  EXPECT_NEAR(again.Truth().x, end.x, 0.3);
+  EXPECT_NEAR(again.Truth().y, end.y, 0.3);
+  std::printf("Test 7: path_1 %.1f m (%zu points), driven again to (%.2f, %.2f), the first run "
+              "ended at (%.2f, %.2f)\n",
+              length, path->size(), again.Truth().x, again.Truth().y, end.x, end.y);
 }
 
 }  // namespace

@@ -118,6 +118,132 @@ TEST(SeedExamples, Test3FollowwallReachesTheDistanceWithinThreeMetres) {
   RecordProperty("deviation_after_3m_m", std::to_string(worst));
 }
 
+// The largest |x − ref_x| and |y − ref_y| of the true pose from the
+// controller's reference point while a reference is given (Table 11's
+// "maximum deviation on x-axis, y-axis").
+std::pair<double, double> AxisDeviation(const ExampleRun& r) {
+  double dx = 0, dy = 0;
+  for (const auto& row : r.trace) {
+    if (row.size() < 8 || std::isnan(row[6]) || std::isnan(row[7])) continue;
+    dx = std::max(dx, std::abs(row[1] - row[6]));
+    dy = std::max(dy, std::abs(row[2] - row[7]));
+  }
+  return {dx, dy};
+}
+
+// Test 2 (5.6.1, Table 11, Figure 47): turn(left) along the L-corridor:
+// along the left wall until the corner shows, then into the corridor north.
+// The seed's maximum deviations over 4 trials: 0.04 m on x, 0.01 m on y.
+TEST(SeedExamples, Test2TurnLeftTakesTheCornerWithinTheSeedsDeviation) {
+  ExampleRun r = RunExample("test2_turnleft.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  // In the corridor north (x 7…9), heading north.
+  EXPECT_NEAR(r.s.final_pose.x, 8.0, 0.35);
+  EXPECT_GT(r.s.final_pose.y, 0.7);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 5);
+  // It kept along the corridor until the corner: the turn began past x = 5.
+  double turn_from = 0;
+  for (const auto& row : r.trace) {
+    if (std::abs(row[3]) > 10) {
+      turn_from = row[1];
+      break;
+    }
+  }
+  EXPECT_GT(turn_from, 5.0);
+  const auto [dx, dy] = AxisDeviation(r);
+  EXPECT_LE(dx, 0.08) << "x-axis (seed 0.04 m)";
+  EXPECT_LE(dy, 0.08) << "y-axis (seed 0.01 m)";
+  EXPECT_LE(r.s.max_deviation, 0.08);
+  RecordProperty("max_deviation_x_m", std::to_string(dx));
+  RecordProperty("max_deviation_y_m", std::to_string(dy));
+}
+
+// Test 4 (5.6.3, Figure 50): goahead(5) with a 0.5 m box 2.75–3.25 m ahead:
+// obstacle avoidance drives around it and the movement ends at its goal.
+// The seed gives no figure ("tested successfully with MoRo several times").
+TEST(SeedExamples, Test4DrivesAroundTheBoxToTheGoal) {
+  ExampleRun r = RunExample("test4_obsavoid.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  EXPECT_NEAR(r.s.final_pose.x, 5.0, 0.15);
+  EXPECT_NEAR(r.s.final_pose.y, 0.0, 0.15);
+  bool around = false;
+  for (const auto& n : r.s.notes) around |= n.find("drives around") != std::string::npos;
+  EXPECT_TRUE(around) << Why(r);
+  // Beside the box the robot's side cleared it (box half 0.25 m, MoRo half
+  // width 0.3 m): the largest sideways offset of the true pose while it
+  // passed x = 2.75…3.25.
+  double beside = 0;
+  for (const auto& row : r.trace) {
+    if (row[1] > 2.75 && row[1] < 3.25) beside = std::max(beside, std::abs(row[2]));
+  }
+  EXPECT_GT(beside, 0.25 + 0.3);
+  EXPECT_LT(beside, 1.5);
+  RecordProperty("offset_beside_box_m", std::to_string(beside));
+}
+
+// Test 7 (5.6.6, Figures 58–59): the way out of the laboratory given with
+// abstract parameters, in the `lab` world (tables on the robot's left at the
+// start, the door in the north wall at x 2.41…3.59). The seed: "the task
+// execution was successful" and the path was learnt (path_1).
+TEST(SeedExamples, Figure58FindsTheWayOutOfTheLabWithAbstractParameters) {
+  ExampleRun r = RunExample("fig58_abstract_task.ilmr");
+  ASSERT_TRUE(r.s.completed) << Why(r);
+  EXPECT_EQ(r.s.collisions, 0u);
+  EXPECT_EQ(r.s.commands_failed, 0u);
+  EXPECT_EQ(Started(r, "turn"), 5);
+  EXPECT_EQ(Started(r, "gotoxy"), 1);
+  EXPECT_EQ(Started(r, "followwall"), 1);
+  EXPECT_EQ(Started(r, "goahead"), 1);
+  int broken = 0;
+  for (const auto& e : r.events)
+    broken += e.value("event", "") == "break" && e.value("subject", "") == "followwall";
+  EXPECT_EQ(broken, 1);
+  ASSERT_FALSE(r.trace.empty());
+  // The first turn(left) kept along the tables (x 0…5) and turned past
+  // their end.
+  double turn_from = 0;
+  for (const auto& row : r.trace) {
+    if (std::abs(row[3]) > 10) {
+      turn_from = row[1];
+      break;
+    }
+  }
+  EXPECT_GT(turn_from, 5.0);
+  // Out through the door: where the robot crossed the north wall (y = 6).
+  double door_x = -1;
+  for (size_t i = 1; i < r.trace.size(); ++i) {
+    if (r.trace[i - 1][2] < 6 && r.trace[i][2] >= 6) {
+      door_x = r.trace[i][1];
+      break;
+    }
+  }
+  EXPECT_GT(door_x, 2.41 + 0.3);
+  EXPECT_LT(door_x, 3.59 - 0.3);
+  // Round the lab's south-west corner: in the hall south of the lab,
+  // heading east, 1 m on.
+  EXPECT_GT(r.s.final_pose.x, 0.0);
+  EXPECT_LT(r.s.final_pose.x, 2.0);
+  EXPECT_LT(r.s.final_pose.y, -0.5);
+  EXPECT_GT(r.s.final_pose.y, -2.3);
+  EXPECT_NEAR(r.s.final_pose.h * kDeg, 0, 10);
+  // path_1 is closed at the end (its record(close) after the last movement).
+  uint64_t closed = 0, last_end = 0;
+  for (const auto& e : r.events) {
+    if (e.value("event", "") == "command_ended") {
+      if (e.value("subject", "") == "record") closed = e.value("tick", uint64_t{0});
+      if (e.value("subject", "") == "goahead") last_end = e.value("tick", uint64_t{0});
+    }
+  }
+  EXPECT_GE(closed, last_end);
+  EXPECT_GT(r.s.distance, 25.0);
+  RecordProperty("distance_m", std::to_string(r.s.distance));
+  RecordProperty("door_crossing_x_m", std::to_string(door_x));
+}
+
 // 5.6.7 on the diffdrive robot: a box found by the scanner's shapes, taken
 // onto the robot (it leaves the world) and carried to the charger, where the
 // robot docks (Go_Charger) and charges.
