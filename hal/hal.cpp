@@ -99,6 +99,49 @@ bool AllFinite(double v) {
   return std::isfinite(v);
 }
 
+std::string OutOfRange(const Odometry& v, const RobotModel&) {
+  if (v.distance < 0) return fmt::format("odometer {:.3f} m, below 0", v.distance);
+  return {};
+}
+std::string OutOfRange(const LaserScan& v, const RobotModel&) {
+  if (!(v.max_range > 0)) return fmt::format("max_range {} m, not above 0", v.max_range);
+  for (size_t i = 0; i < v.ranges.size(); ++i) {
+    const double r = v.ranges[i];
+    if (r < 0 || r > v.max_range) {
+      return fmt::format("beam {} at {:.3f} m, outside 0…{} m", i, r, v.max_range);
+    }
+    const float k = v.intensity[i];
+    if (k < 0 || k > 1) return fmt::format("beam {} intensity {}, outside 0…1", i, k);
+  }
+  return {};
+}
+std::string OutOfRange(const NavFix& v, const RobotModel&) {
+  if (v.sigma_xy < 0 || v.sigma_h < 0) {
+    return fmt::format("fix accuracy {} m, {} rad, below 0", v.sigma_xy, v.sigma_h);
+  }
+  return {};
+}
+std::string OutOfRange(const BatteryState& v, const RobotModel& model) {
+  if (v.voltage < 0) return fmt::format("battery {:.2f} V, below 0", v.voltage);
+  if (model.low_battery > 0 && v.voltage > 2 * model.low_battery) {
+    return fmt::format("battery {:.2f} V, above twice low_battery ({} V)", v.voltage,
+                       model.low_battery);
+  }
+  return {};
+}
+std::string OutOfRange(const std::vector<TargetSighting>& v, const RobotModel&) {
+  for (const auto& t : v) {
+    if (t.distance < 0 || t.width < 0) {
+      return fmt::format("target `{}` at {:.2f} m, {:.2f} m wide: below 0", t.color, t.distance,
+                         t.width);
+    }
+  }
+  return {};
+}
+std::string OutOfRange(double, const RobotModel&) {
+  return {};  // a device's reading has no range of its own (actuator ranges bound requests)
+}
+
 namespace {
 std::string Fill(DiagId id, auto&&... args) {
   return fmt::format(fmt::runtime(Info(id).tmpl), args...);
@@ -114,24 +157,28 @@ SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>
   SensorRead<T> out;
   if (!r) return out;
   out.age = Now() - r->stamp;
-  if (!AllFinite(r->value) || !std::isfinite(r->stamp)) {
-    out.status = ReadStatus::NonFinite;
-    if (!seen.faulty) {
-      reports_.push_back(
-          {DiagId::RunSensorNonFinite, Fill(DiagId::RunSensorNonFinite, name), Now(), s});
-    }
+  // A fault is reported once, when the sensor turns faulty; each read says why.
+  auto faulty = [&](ReadStatus status, DiagId id, std::string message) {
+    out.status = status;
+    out.fault_id = id;
+    out.fault = std::move(message);
+    if (!seen.faulty) reports_.push_back({id, out.fault, Now(), s});
     seen.faulty = true;
     return out;
+  };
+  if (!AllFinite(r->value) || !std::isfinite(r->stamp)) {
+    return faulty(ReadStatus::Invalid, DiagId::RunSensorNonFinite,
+                  Fill(DiagId::RunSensorNonFinite, name));
+  }
+  // Out of range is invalid, not "nothing there" (BAD-INPUTS H-06): only a
+  // beam at exactly max_range means no echo.
+  if (std::string what = OutOfRange(r->value, model_); !what.empty()) {
+    return faulty(ReadStatus::Invalid, DiagId::RunSensorOutOfRange,
+                  Fill(DiagId::RunSensorOutOfRange, name, what));
   }
   if (out.age > max_age) {
-    out.status = ReadStatus::Stale;
-    if (!seen.faulty) {
-      reports_.push_back({DiagId::RunSensorStale,
-                          Fill(DiagId::RunSensorStale, name, fmt::format("{:.2f}", out.age)), Now(),
-                          s});
-    }
-    seen.faulty = true;
-    return out;
+    return faulty(ReadStatus::Stale, DiagId::RunSensorStale,
+                  Fill(DiagId::RunSensorStale, name, fmt::format("{:.2f}", out.age)));
   }
   seen.faulty = false;
   out.status = ReadStatus::Ok;
@@ -304,8 +351,51 @@ std::optional<Ack> Hal::PollAck(RequestId id) {
   return Ack{id, false, std::move(why), Now()};
 }
 SensorRead<LaserScan> Hal::ReadScan() {
-  return Check(SensorId::Scanner, seen_[static_cast<int>(SensorId::Scanner)], backend_.LatestScan(),
-               config_.max_scan_age, SensorName(SensorId::Scanner));
+  Seen& seen = seen_[static_cast<int>(SensorId::Scanner)];
+  auto r = Check(SensorId::Scanner, seen, backend_.LatestScan(), config_.max_scan_age,
+                 SensorName(SensorId::Scanner));
+  if (!r.ok()) return r;
+  if (r.is_new) {
+    const bool was_stuck = scan_stuck_;
+    scan_stuck_ = ScanStuck(r.value());
+    if (scan_stuck_ && !was_stuck) {
+      const double moved = backend_.LatestOdometry()
+                               ? backend_.LatestOdometry()->value.distance - repeat_odometer_
+                               : 0;
+      reports_.push_back({DiagId::RunSensorStuck,
+                          Fill(DiagId::RunSensorStuck, SensorName(SensorId::Scanner),
+                               scan_repeats_ + 1, fmt::format("{:.2f}", moved)),
+                          Now(), SensorId::Scanner});
+      stuck_message_ = reports_.back().message;
+    }
+  }
+  if (scan_stuck_) {
+    r.status = ReadStatus::Invalid;
+    r.fault_id = DiagId::RunSensorStuck;
+    r.fault = stuck_message_;
+    r.reading.reset();
+    seen.faulty = true;
+  }
+  return r;
+}
+
+bool Hal::ScanStuck(const LaserScan& scan) {
+  const auto odo = backend_.LatestOdometry();
+  // A scan with (almost) no echo looks the same wherever the robot is (an
+  // open field): it cannot tell a stuck scanner.
+  const auto echoes = std::count_if(scan.ranges.begin(), scan.ranges.end(),
+                                    [&](double r) { return r < scan.max_range; });
+  if (echoes < kStuckMinEchoes || scan.ranges != repeated_ranges_ || !odo || !repeat_pose_) {
+    repeated_ranges_ = scan.ranges;
+    scan_repeats_ = 0;
+    repeat_pose_ = odo ? std::optional<Pose>(odo->value.pose) : std::nullopt;
+    repeat_odometer_ = odo ? odo->value.distance : 0;
+    return false;
+  }
+  ++scan_repeats_;
+  const double moved = odo->value.distance - repeat_odometer_;
+  const double turned = std::abs(WrapAngle(odo->value.pose.h - repeat_pose_->h));
+  return scan_repeats_ + 1 >= kStuckScans && (moved >= kStuckMove || turned >= kStuckTurn);
 }
 SensorRead<NavFix> Hal::ReadFix() {
   return Check(SensorId::NavFix, seen_[static_cast<int>(SensorId::NavFix)], backend_.LatestFix(),

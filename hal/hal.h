@@ -170,10 +170,10 @@ enum class SensorId : uint8_t { Odometry, Scanner, NavFix, Battery, Camera, Devi
 std::string_view SensorName(SensorId s);
 
 enum class ReadStatus : uint8_t {
-  Ok,         // a usable reading (maybe the same one as last tick: see is_new)
-  Pending,    // nothing published yet: look again next tick
-  Stale,      // older than the allowed age: not handed out
-  NonFinite,  // NaN or infinite values: not handed out
+  Ok,       // a usable reading (maybe the same one as last tick: see is_new)
+  Pending,  // nothing published yet: look again next tick
+  Stale,    // older than the allowed age: not handed out
+  Invalid,  // NaN, infinite or out-of-range values (BAD-INPUTS H-03, H-06): not handed out
 };
 
 template <typename T>
@@ -182,7 +182,13 @@ struct SensorRead {
   std::optional<Reading<T>> reading;  // set only when status == Ok
   bool is_new = false;                // a sequence number not handed out before
   double age = 0;                     // s, of the latest published reading
+  // When Stale or Invalid: the HAL's message and its id (RunSensorStale,
+  // RunSensorNonFinite, RunSensorOutOfRange), for the note of whatever fails.
+  DiagId fault_id = DiagId::RunSensorStale;
+  std::string fault;
   bool ok() const { return status == ReadStatus::Ok; }
+  // Stale or invalid: the sensor is at fault (Pending is not a fault yet).
+  bool faulty() const { return status == ReadStatus::Stale || status == ReadStatus::Invalid; }
   const T& value() const { return reading->value; }
 };
 
@@ -313,6 +319,10 @@ class Hal {
   // The slip watchdog, on each new fix (with the odometry read with it);
   // fixes that stop coming are reported once ("navigation fixes lost").
   void SuperviseFixes(const Reading<Odometry>& r);
+  // The stuck-at check (BAD-INPUTS H-05), on each new scan: whether the
+  // scanner has repeated one scan kStuckScans times while the odometry says
+  // the robot moved; reported once, until a different scan comes.
+  bool ScanStuck(const LaserScan& scan);
   void LatchProtectiveStop(DiagId id, std::string message);
 
   RobotBackend& backend_;
@@ -339,7 +349,24 @@ class Hal {
   std::deque<FixSample> slip_window_;
   int slip_direction_ = 0;  // the sign of the speed along the stretch
   bool fixes_seen_ = false, fixes_lost_ = false;
+  // The stuck-at check's memory: the last new scan's ranges, how many new
+  // scans in a row repeated them, the odometry at the first of them.
+  std::array<double, LaserScan::kBeams> repeated_ranges_{};
+  int scan_repeats_ = 0;
+  std::optional<Pose> repeat_pose_;
+  double repeat_odometer_ = 0;
+  bool scan_stuck_ = false;
+  std::string stuck_message_;
 };
+
+// A scanner that repeats the same scan this many times in a row while the
+// robot moves at least kStuckMove m or kStuckTurn rad is stuck (a real
+// scanner's noise makes consecutive scans differ); only scans with at least
+// kStuckMinEchoes echoes are compared.
+inline constexpr int kStuckScans = 5;
+inline constexpr int kStuckMinEchoes = 10;
+inline constexpr double kStuckMove = 0.05;
+inline constexpr double kStuckTurn = 0.035;
 
 // Whether every number in a reading is finite (the NaN check of Hal).
 bool AllFinite(const Odometry& v);
@@ -348,5 +375,16 @@ bool AllFinite(const NavFix& v);
 bool AllFinite(const BatteryState& v);
 bool AllFinite(const std::vector<TargetSighting>& v);
 bool AllFinite(double v);
+// What of a finite reading is outside what the sensor can measure, or empty
+// when it is all in range: a negative or beyond-max_range beam (max_range
+// itself is "no echo", free), an intensity outside 0…1, a negative odometer
+// or fix accuracy, a negative or implausible battery voltage (above twice the
+// model's low_battery), a negative target distance or width.
+std::string OutOfRange(const Odometry& v, const RobotModel& model);
+std::string OutOfRange(const LaserScan& v, const RobotModel& model);
+std::string OutOfRange(const NavFix& v, const RobotModel& model);
+std::string OutOfRange(const BatteryState& v, const RobotModel& model);
+std::string OutOfRange(const std::vector<TargetSighting>& v, const RobotModel& model);
+std::string OutOfRange(double v, const RobotModel& model);
 
 }  // namespace ilmr::hal

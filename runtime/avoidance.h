@@ -236,7 +236,7 @@ std::optional<double> GuardHit(const VehicleState& s, const BodyExtent& body, do
                                double max_accel, double period, std::span<const Point2> map);
 
 // What the behaviour's caller tells it about the scanner this period.
-enum class ScanState : uint8_t { Ok, Missing, Stale, NonFinite };
+enum class ScanState : uint8_t { Ok, Missing, Stale, Invalid };
 
 class AvoidanceBehaviour {
  public:

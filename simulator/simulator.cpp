@@ -46,6 +46,15 @@ void Poison(hal::BatteryState& v) {
 void Poison(std::vector<hal::TargetSighting>& v) {
   v.push_back({"", kNaN, kNaN, kNaN, kNaN, kNaN});
 }
+// A value the sensor cannot measure (the OutOfRange fault; hal::OutOfRange).
+void Overrange(hal::LaserScan& v, const RobotModel&) {
+  v.ranges[180] = -1;
+}
+void Overrange(hal::BatteryState& v, const RobotModel& model) {
+  v.voltage = 3 * model.low_battery;
+}
+template <typename T>
+void Overrange(T&, const RobotModel&) {}
 }  // namespace
 
 std::string_view SimEventKindName(SimEvent::Kind k) {
@@ -156,6 +165,8 @@ template <typename T>
 void Simulator::Publish(std::optional<hal::Reading<T>>& slot, T value, hal::SensorId s) {
   if (Faulted(s, FaultKind::Freeze)) return;
   if (Faulted(s, FaultKind::NonFinite)) Poison(value);
+  if (Faulted(s, FaultKind::OutOfRange)) Overrange(value, model_);
+  if (Faulted(s, FaultKind::Repeat) && slot) value = slot->value;
   double stamp = Now();
   for (const Fault& f : faults_) {
     if (f.sensor == s && f.kind == FaultKind::Stale && stamp >= f.from && stamp < f.until)

@@ -78,7 +78,10 @@ std::string_view SimEventKindName(SimEvent::Kind k);
 // HAL's checks and the runtime's response (ilmr-run --fault, faults.h has
 // the table of kinds). Sensor faults: the sensor stops publishing (Freeze,
 // so its reading grows stale), publishes NaN (NonFinite), or publishes
-// readings `value` s old (Stale); the odometry's pose jumps `value` m along
+// readings `value` s old (Stale), repeats its last reading with fresh
+// timestamps (Repeat, a stuck driver), publishes a value it cannot measure
+// (OutOfRange: a beam at −1 m, a battery at three times low_battery);
+// the odometry's pose jumps `value` m along
 // x once (Jump). Robot faults (`sensor` unused): the drive stops following
 // its speed command (DriveStuck: the wheels stand still), the steering
 // stays where it was (SteeringStuck), requests are never acknowledged
@@ -88,6 +91,8 @@ enum class FaultKind : uint8_t {
   Freeze,
   NonFinite,
   Stale,
+  Repeat,
+  OutOfRange,
   Jump,
   DriveStuck,
   SteeringStuck,

@@ -90,11 +90,15 @@ std::optional<hal::LaserScan> HalScanOf(const LaserScanMsg& m, const hal::Pose& 
     double r = s.max_range;
     if (k >= 0 && k < n) {
       const double v = m.ranges._buffer[static_cast<uint32_t>(k)];
-      if (std::isnan(v)) {
+      // REP 117: NaN is an erroneous beam, +Inf no echo within range (free),
+      // −Inf an object too close to measure. Out of the limits is never free
+      // (BAD-INPUTS H-06): below range_min (negative included) is "too
+      // close" as well, and a finite value beyond range_max is erroneous.
+      if (std::isnan(v) || (std::isfinite(v) && v > m.range_max)) {
         r = std::numeric_limits<double>::quiet_NaN();
-      } else if (v == -std::numeric_limits<double>::infinity()) {
+      } else if (v < rmin) {
         r = rmin;
-      } else if (std::isfinite(v) && v >= rmin && v <= m.range_max) {
+      } else if (std::isfinite(v)) {
         r = std::min(v, s.max_range);
       }
     }

@@ -66,11 +66,12 @@ PlanarOdometry PlanarOf(const OdometryMsg& m);
 // A ROS scan resampled to the HAL's 361 beams (−90°…+90° of the scanner's
 // heading in 0.5° steps), each from the nearest ROS beam:
 //   finite and within [range_min, range_max]  → the range;
-//   +inf, or finite but out of the limits     → no echo (max_range), as
-//     sensor_msgs/LaserScan says to discard them and REP 117 gives +inf for
-//     "no return";
-//   −inf (REP 117: too close to measure)      → range_min;
-//   NaN (REP 117: an erroneous reading)       → NaN: the HAL's finiteness
+//   +inf (REP 117: no return)                 → no echo (max_range);
+//   −inf (REP 117: too close to measure), or
+//     finite below range_min (negative too)   → range_min: an obstacle,
+//     never free space (BAD-INPUTS H-06);
+//   NaN (REP 117: an erroneous reading), or
+//     finite beyond range_max                 → NaN: the HAL's finiteness
 //     check then refuses the scan;
 //   a HAL beam outside the ROS scan's field   → no echo.
 // `origin` is the scanner's pose in the HAL's frame. nullopt when the message

@@ -26,19 +26,6 @@ namespace {
 // accepted this much outside the door object's range (m).
 constexpr double kDoorWidthSlack = 0.1;
 
-template <typename T>
-std::string FaultNote(const hal::SensorRead<T>& r, std::string_view sensor) {
-  if (r.status == hal::ReadStatus::Stale) {
-    return Refusal(DiagId::RunSensorStale, sensor, fmt::format("{:.2f}", r.age));
-  }
-  return Refusal(DiagId::RunSensorNonFinite, sensor);
-}
-
-template <typename T>
-bool Faulty(const hal::SensorRead<T>& r) {
-  return r.status == hal::ReadStatus::Stale || r.status == hal::ReadStatus::NonFinite;
-}
-
 double ParamOr(const ObjectSpec* o, size_t i, double fallback) {
   if (o == nullptr || i >= o->params.size()) return fallback;
   double v = fallback;
@@ -124,7 +111,7 @@ class SensorCmd : public Poller {
   CommandStatus Read(CommandContext& ctx, RuntimeEnv& env, const std::string& name) {
     if (name == "battery") {
       auto b = env.Hal().ReadBattery();
-      if (Faulty(b)) return Fail(ctx, FaultNote(b, name));
+      if (b.faulty()) return Fail(ctx, FaultNote(b));
       if (!b.ok()) return CommandStatus::Running;
       ctx.SetValue(b.value().voltage);
       return CommandStatus::Done;
@@ -139,7 +126,7 @@ class SensorCmd : public Poller {
       return CommandStatus::Done;
     }
     auto d = env.Hal().ReadDevice(name);
-    if (Faulty(d)) return Fail(ctx, FaultNote(d, name));
+    if (d.faulty()) return Fail(ctx, FaultNote(d));
     if (!d.ok()) {
       if (env.Now() - started_ > env.Model().max_time_to_search) {
         return Fail(ctx, Refusal(DiagId::RunSensorNoReading, name, env.Model().max_time_to_search));
@@ -152,7 +139,7 @@ class SensorCmd : public Poller {
 
   CommandStatus ReadScanner(CommandContext& ctx, RuntimeEnv& env) {
     auto scan = env.Hal().ReadScan();
-    if (Faulty(scan)) return Fail(ctx, FaultNote(scan, "scanner"));
+    if (scan.faulty()) return Fail(ctx, FaultNote(scan));
     if (!scan.ok()) return CommandStatus::Running;
     const std::string what = WordArg(ctx, 1);
     std::string side = WordArg(ctx, 2);
@@ -220,7 +207,7 @@ class FindTargetCmd : public Poller {
     if (stopping_) return Settle(ctx, env);
     if (object == "door") {
       auto scan = env.Hal().ReadScan();
-      if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
+      if (scan.faulty()) return Fail(ctx, env, FaultNote(scan));
       if (scan.ok()) {
         if (auto d = NextDoor(env, scan.value(), 0, nullptr)) {
           found = DoorGoal(env, d->pose);
@@ -306,7 +293,7 @@ class FindTargetCmd : public Poller {
                   Refusal(DiagId::RunTargetNotFound, object, "after a full turn on the spot"));
     }
     auto scan = env.Hal().ReadScan();
-    if (Faulty(scan)) return Fail(ctx, env, FaultNote(scan, "scanner"));
+    if (scan.faulty()) return Fail(ctx, env, FaultNote(scan));
     if (scan.ok()) {
       const auto& r = scan.value().ranges;
       for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
@@ -364,23 +351,23 @@ class InitCmd : public Poller {
       if (!ready) break;
       if (w == "navi" || w == "gps" || w == "navigation") {
         auto f = env.Hal().ReadFix();
-        if (Faulty(f)) return Fail(ctx, FaultNote(f, "navigation fix"));
+        if (f.faulty()) return Fail(ctx, FaultNote(f));
         if (!f.ok()) ready = false, waiting = "a navigation fix";
       } else if (w == "scanner") {
         auto sc = env.Hal().ReadScan();
-        if (Faulty(sc)) return Fail(ctx, FaultNote(sc, "scanner"));
+        if (sc.faulty()) return Fail(ctx, FaultNote(sc));
         if (!sc.ok()) ready = false, waiting = "a scan";
       } else if (w == "battery") {
         auto b = env.Hal().ReadBattery();
-        if (Faulty(b)) return Fail(ctx, FaultNote(b, "battery"));
+        if (b.faulty()) return Fail(ctx, FaultNote(b));
         if (!b.ok()) ready = false, waiting = "a battery reading";
       } else if (w == "camera") {
         auto c = env.Hal().ReadTargets();
-        if (Faulty(c)) return Fail(ctx, FaultNote(c, "camera"));
+        if (c.faulty()) return Fail(ctx, FaultNote(c));
         if (!c.ok()) ready = false, waiting = "a camera reading";
       } else if (w != "odometry" && w != "gyro") {
         auto d = env.Hal().ReadDevice(w);
-        if (Faulty(d)) return Fail(ctx, FaultNote(d, w));
+        if (d.faulty()) return Fail(ctx, FaultNote(d));
         if (!d.ok()) ready = false, waiting = fmt::format("a reading of `{}`", w);
       }
     }

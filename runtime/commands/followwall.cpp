@@ -104,12 +104,7 @@ class FollowWall : public PlannedMovement {
 
   std::string SensorFaultNote(RuntimeEnv& env) override {
     auto scan = env.Hal().ReadScan();
-    if (scan.status == hal::ReadStatus::Stale) {
-      return Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
-    }
-    if (scan.status == hal::ReadStatus::NonFinite)
-      return Refusal(DiagId::RunSensorNonFinite, "scanner");
-    return {};
+    return scan.faulty() ? FaultNote(scan) : std::string();
   }
 
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,

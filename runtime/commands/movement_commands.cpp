@@ -156,18 +156,12 @@ class SideTurn : public PlannedMovement {
     if (!note_.empty()) return note_;
     if (committed_) return {};
     auto scan = env.Hal().ReadScan();
-    if (scan.status == hal::ReadStatus::Stale || scan.status == hal::ReadStatus::NonFinite)
-      return ScanFault(scan);
-    return {};
+    return scan.faulty() ? FaultNote(scan) : std::string();
   }
 
  private:
   static std::string ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
-    if (scan.status == hal::ReadStatus::Stale)
-      return Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
-    if (scan.status == hal::ReadStatus::NonFinite)
-      return Refusal(DiagId::RunSensorNonFinite, "scanner");
-    return Refusal(DiagId::RunScanMissing);
+    return scan.faulty() ? FaultNote(scan) : Refusal(DiagId::RunScanMissing);
   }
 
   // The turn from `pose` when the scan and the space seen so far show room
@@ -389,8 +383,7 @@ class FollowTarget : public PlannedMovement {
   std::string SensorFaultNote(RuntimeEnv& env) override {
     if (sensor_.empty()) return {};
     if (sensor_ == "scanner") {
-      const hal::ReadStatus st = env.Hal().ReadScan().status;
-      if (st != hal::ReadStatus::Stale && st != hal::ReadStatus::NonFinite) return {};
+      if (!env.Hal().ReadScan().faulty()) return {};
     }
     SensorFault fault;
     std::string cannot;

@@ -201,11 +201,11 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       break;
     case hal::ReadStatus::Stale:
       state = motion::ScanState::Stale;
-      why = Refusal(DiagId::RunSensorStale, "scanner", fmt::format("{:.2f}", scan.age));
+      why = FaultNote(scan);
       break;
-    case hal::ReadStatus::NonFinite:
-      state = motion::ScanState::NonFinite;
-      why = Refusal(DiagId::RunSensorNonFinite, "scanner");
+    case hal::ReadStatus::Invalid:
+      state = motion::ScanState::Invalid;
+      why = FaultNote(scan);
       break;
     case hal::ReadStatus::Ok:
       last_scan_stamp_ = scan.reading->stamp;
@@ -274,12 +274,12 @@ void RuntimeEnv::NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion
 
 bool RuntimeEnv::SensorFaultNow() {
   const auto odo = hal_.ReadOdometry();
-  if (odo.status == hal::ReadStatus::Stale || odo.status == hal::ReadStatus::NonFinite) return true;
+  if (odo.faulty()) return true;
   if (obsavoid_ == ObsAvoidMode::Off || last_scan_stamp_ < 0 ||
       Now() - last_scan_stamp_ <= hal_.Config().max_scan_age)
     return false;
   const auto scan = hal_.ReadScan();
-  return scan.status == hal::ReadStatus::Stale || scan.status == hal::ReadStatus::NonFinite;
+  return scan.faulty();
 }
 
 hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
@@ -318,14 +318,8 @@ double RuntimeEnv::MaxTrueDeviation() const {
 
 std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, SensorFault* fault) {
   const auto seen = hal_.ReadTargets();
-  if (seen.status == hal::ReadStatus::Stale || seen.status == hal::ReadStatus::NonFinite) {
-    const bool stale = seen.status == hal::ReadStatus::Stale;
-    const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
-    if (fault != nullptr) {
-      fault->id = id;
-      fault->message =
-          stale ? Refusal(id, "camera", fmt::format("{:.2f}", seen.age)) : Refusal(id, "camera");
-    }
+  if (seen.faulty()) {
+    if (fault != nullptr) *fault = {seen.fault_id, FaultNote(seen)};
     return std::nullopt;
   }
   if (!seen.ok() || !last_odo_) return std::nullopt;
@@ -360,15 +354,9 @@ std::optional<motion::Point2> RuntimeEnv::Front() const {
 
 namespace {
 template <typename T>
-bool ReadFault(const hal::SensorRead<T>& r, std::string_view sensor, SensorFault* fault) {
-  if (r.status != hal::ReadStatus::Stale && r.status != hal::ReadStatus::NonFinite) return false;
-  const bool stale = r.status == hal::ReadStatus::Stale;
-  const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
-  if (fault != nullptr) {
-    fault->id = id;
-    fault->message =
-        stale ? Refusal(id, sensor, fmt::format("{:.2f}", r.age)) : Refusal(id, sensor);
-  }
+bool ReadFault(const hal::SensorRead<T>& r, SensorFault* fault) {
+  if (!r.faulty()) return false;
+  if (fault != nullptr) *fault = {r.fault_id, FaultNote(r)};
   return true;
 }
 }  // namespace
@@ -381,7 +369,7 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
   auto front = Front();
   if (sensor == "camera") {
     const auto seen = hal_.ReadTargets();
-    if (ReadFault(seen, "camera", fault)) {
+    if (ReadFault(seen, fault)) {
       BeginStop();
       return std::nullopt;
     }
@@ -413,7 +401,7 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
     return std::nullopt;
   }
   const auto scan = hal_.ReadScan();
-  if (ReadFault(scan, "scanner", fault)) {
+  if (ReadFault(scan, fault)) {
     BeginStop();
     return std::nullopt;
   }

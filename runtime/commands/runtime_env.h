@@ -277,6 +277,12 @@ std::string Refusal(DiagId id, const Args&... args) {
   return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
 }
 
+// The note of a stale or invalid reading: the HAL's message with its [Id].
+template <typename T>
+std::string FaultNote(const hal::SensorRead<T>& r) {
+  return RefusalNote(r.fault_id, r.fault);
+}
+
 // A message from the motion layer (planner, follower, avoidance) as a note:
 // kept when it already ends with an id, else `id`'s template (one `{}`)
 // filled with it.

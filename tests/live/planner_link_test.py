@@ -203,6 +203,40 @@ class Control(unittest.TestCase):
             time.sleep(0.5)
             self.assertFalse(b.call("status")["stopped"])
 
+    def test_a_retried_request_is_answered_again_not_run_twice(self):
+        """BAD-INPUTS P-07: a retry after a timeout (the same id) gets the first reply."""
+        with Server() as srv:
+            c = srv.client()
+
+            def send(msg_id, method, **params):
+                c.send_raw((json.dumps({"jsonrpc": "2.0", "id": msg_id, "method": method,
+                                        "params": params}) + "\n").encode())
+                return c.reply(msg_id)
+
+            first = send("feed-1", "feed", line="n = 1")
+            self.assertEqual(first["result"]["status"], "accepted")
+            self.assertEqual(send("feed-2", "feed", line="n = n + 1")["result"]["status"],
+                             "accepted")
+            again = send("feed-2", "feed", line="n = n + 1")  # the retry
+            self.assertEqual(again, send("feed-2", "feed", line="n = n + 1"))
+            deadline = time.monotonic() + 5
+            n = None
+            while time.monotonic() < deadline:
+                ns = [v for v in c.call("variables")["variables"] if v["name"] == "n"]
+                n = ns[0]["value"] if ns else None
+                if n == 2:
+                    break
+                time.sleep(0.05)
+            time.sleep(0.2)  # several ticks: a second run would have made it 3
+            ns = [v for v in c.call("variables")["variables"] if v["name"] == "n"]
+            self.assertEqual(ns[0]["value"], 2)
+            # The same id for a different request is an error, and is not run.
+            other = send("feed-2", "feed", line="n = 10")
+            self.assertEqual(other["error"]["code"], -32600)
+            self.assertIn("already used", other["error"]["message"])
+            ns = [v for v in c.call("variables")["variables"] if v["name"] == "n"]
+            self.assertEqual(ns[0]["value"], 2)
+
     def test_priority_block_refuses_outside_input_and_says_so(self):
         with Server() as srv:
             c = srv.client()

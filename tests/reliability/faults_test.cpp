@@ -177,6 +177,40 @@ TEST_F(FaultInjection, AFrozenOrNaNScannerStopsTheRobotShortOfTheWallOnEverySeed
   }
 }
 
+// A scanner stuck with fresh timestamps (H-05) and a beam it cannot measure
+// (H-06) under obsavoid(on): each is invalid, never "no obstacle", and the
+// robot stops short of the wall 4 m ahead.
+TEST_F(FaultInjection, AStuckOrOutOfRangeScannerStopsTheRobotShortOfTheWall) {
+  const std::string wall = Write("wall.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n");
+  const std::pair<const char*, const char*> cases[] = {
+      {"scanner-stuck@1", "[RunSensorStuck]"},
+      {"scanner-range@1", "[RunSensorOutOfRange]"},
+  };
+  for (auto [fault, diag] : cases) {
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      SCOPED_TRACE(std::string(fault) + " seed " + std::to_string(seed));
+      tools::RunSummary s = Run(kAvoid, {fault}, 8, wall, seed);
+      EXPECT_EQ(s.collisions, 0u);
+      EXPECT_FALSE(s.completed);
+      EXPECT_LT(s.final_pose.x + 0.96, 4.0);
+      EXPECT_LT(std::abs(s.final_speed), 1e-3);
+      EXPECT_THAT(Notes(s), HasSubstr(diag));
+      // Out of range: refused at the first scan after t = 1 (5 Hz); stuck:
+      // once kStuckScans scans in a row were the same while the robot moved.
+      const bool stuck = std::string(fault).find("stuck") != std::string::npos;
+      const double deadline = 1.0 + (stuck ? hal::kStuckScans : 1) * 0.2 + 0.11;
+      EXPECT_LE(StopBegan(1.0), deadline) << Notes(s);
+      ExpectNoRestartAfter(deadline + 2.0);
+    }
+  }
+}
+
+TEST_F(FaultInjection, ABatteryOutOfRangeFailsTheCommandThatReadsIt) {
+  tools::RunSummary s = Run("wait(3)\nb = sensor(battery)\nwait(b)\n", {"battery-range@1"}, 10);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorOutOfRange]"));
+}
+
 TEST_F(FaultInjection, FrozenStaleOrNaNOdometryFailsTheMovementAndStops) {
   const hal::HalConfig hal;
   const std::pair<const char*, const char*> cases[] = {

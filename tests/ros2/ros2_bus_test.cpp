@@ -279,7 +279,7 @@ TEST(Ros2Bus, MissingOrNonFiniteScansBlockMotion) {
   EXPECT_EQ(block->id, DiagId::RunSensorNonFinite);
   // The HAL sees the NaN beam and refuses the scan.
   hal::Hal hal(bus, Model());
-  EXPECT_EQ(hal.ReadScan().status, hal::ReadStatus::NonFinite);
+  EXPECT_EQ(hal.ReadScan().status, hal::ReadStatus::Invalid);
   robot.nan_scan = false;
   std::this_thread::sleep_for(300ms);
   EXPECT_FALSE(bus.MotionBlocked());

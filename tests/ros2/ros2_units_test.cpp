@@ -143,8 +143,9 @@ TEST(Ros2Convert, ScanSpecialValuesPerRep117) {
   r[0] = std::numeric_limits<float>::infinity();   // no return
   r[1] = -std::numeric_limits<float>::infinity();  // too close
   r[2] = std::numeric_limits<float>::quiet_NaN();  // erroneous
-  r[3] = 0.0f;                                     // below range_min: discarded
-  r[4] = 25.0f;                                    // above range_max: discarded
+  r[3] = 0.0f;                                     // below range_min: too close
+  r[4] = -2.0f;                                    // negative: too close
+  r[5] = 25.0f;                                    // above range_max: erroneous
   const LaserScanMsg m = Scan(r, hal::LaserScan::kFirstAngle, hal::LaserScan::kStep);
   EXPECT_EQ(NanBeams(m), 1u);
   auto s = HalScanOf(m, {});
@@ -152,9 +153,11 @@ TEST(Ros2Convert, ScanSpecialValuesPerRep117) {
   EXPECT_EQ(s->ranges[0], s->max_range);
   EXPECT_FLOAT_EQ(s->ranges[1], 0.1f);
   EXPECT_TRUE(std::isnan(s->ranges[2]));
-  EXPECT_EQ(s->ranges[3], s->max_range);
-  EXPECT_EQ(s->ranges[4], s->max_range);
-  EXPECT_EQ(s->ranges[5], 5.0);
+  // Out of the limits is never free space (BAD-INPUTS H-06).
+  EXPECT_FLOAT_EQ(s->ranges[3], 0.1f);
+  EXPECT_FLOAT_EQ(s->ranges[4], 0.1f);
+  EXPECT_TRUE(std::isnan(s->ranges[5]));
+  EXPECT_EQ(s->ranges[6], 5.0);
   // The HAL's check then refuses the whole scan.
   EXPECT_FALSE(hal::AllFinite(*s));
 }

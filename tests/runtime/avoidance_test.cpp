@@ -191,7 +191,7 @@ AvoidanceBehaviour Behaviour(bool around, double stall = 30) {
 }
 
 TEST(Behaviour, AnUnusableScanIsAStopNeverAPass) {
-  for (ScanState bad : {ScanState::Missing, ScanState::Stale, ScanState::NonFinite}) {
+  for (ScanState bad : {ScanState::Missing, ScanState::Stale, ScanState::Invalid}) {
     AvoidanceBehaviour b = Behaviour(true);
     const Plan rest = Straight(10);
     auto d = b.Step(0, {{0, 0, 0}, 0.3, 0}, rest, true, bad, false, 0.3, "why");

@@ -3,6 +3,7 @@
 // harmful drive commands and requests refused with the registry's reason.
 #include "hal/hal.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "sim_test_util.h"
@@ -71,13 +72,84 @@ TEST(Hal, NonFiniteReadingIsReportedAndNotHandedOut) {
   r.sim.InjectFault({hal::SensorId::Odometry, FaultKind::NonFinite, 0.5, 10});
   r.sim.Advance(1);
   const auto s = r.hal.ReadScan();
-  EXPECT_EQ(s.status, hal::ReadStatus::NonFinite);
+  EXPECT_EQ(s.status, hal::ReadStatus::Invalid);
   EXPECT_FALSE(s.reading.has_value());
-  EXPECT_EQ(r.hal.ReadOdometry().status, hal::ReadStatus::NonFinite);
+  EXPECT_EQ(r.hal.ReadOdometry().status, hal::ReadStatus::Invalid);
   ASSERT_EQ(r.hal.Reports().size(), 2u);
   EXPECT_EQ(r.hal.Reports()[0].id, DiagId::RunSensorNonFinite);
   EXPECT_EQ(r.hal.Reports()[0].message,
             "sensor `scanner` gave a non-finite reading; the robot is stopped");
+}
+
+// A backend that publishes what the test sets, at t = 1 s.
+struct SetBackend : ilmr::testing_support::NullBackend {
+  double Now() const override { return 1; }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return scan; }
+  std::optional<hal::Reading<hal::BatteryState>> LatestBattery() const override { return battery; }
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return odo; }
+  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> LatestTargets() const override {
+    return targets;
+  }
+  std::optional<hal::Reading<hal::LaserScan>> scan;
+  std::optional<hal::Reading<hal::BatteryState>> battery;
+  std::optional<hal::Reading<hal::Odometry>> odo;
+  std::optional<hal::Reading<std::vector<hal::TargetSighting>>> targets;
+};
+
+hal::Reading<hal::LaserScan> ScanOf(double range, double max_range = 30) {
+  hal::LaserScan s;
+  s.max_range = max_range;
+  s.ranges.fill(max_range);  // no echo anywhere
+  s.ranges[180] = range;
+  return {s, 1, 1};
+}
+
+// BAD-INPUTS H-06: a value a sensor cannot measure is invalid (unknown), not
+// free; only a beam at exactly max_range means "no echo".
+TEST(Hal, OutOfRangeReadingsAreInvalidNotFree) {
+  SetBackend b;
+  hal::Hal hal(b, Robot("moro"));  // low_battery 24 V
+  b.scan = ScanOf(30);             // max_range: no echo, fine
+  EXPECT_TRUE(hal.ReadScan().ok());
+  b.scan = ScanOf(2.5);
+  EXPECT_TRUE(hal.ReadScan().ok());
+  for (double bad : {-0.5, 30.5}) {
+    b.scan = ScanOf(bad);
+    const auto s = hal.ReadScan();
+    EXPECT_EQ(s.status, hal::ReadStatus::Invalid) << bad;
+    EXPECT_TRUE(s.faulty());
+    EXPECT_FALSE(s.reading.has_value());
+    EXPECT_EQ(s.fault_id, DiagId::RunSensorOutOfRange);
+    EXPECT_THAT(s.fault, ::testing::HasSubstr("beam 180 at"));
+  }
+  auto intense = ScanOf(2);
+  intense.value.intensity[7] = 1.5f;
+  b.scan = intense;
+  EXPECT_EQ(hal.ReadScan().status, hal::ReadStatus::Invalid);
+
+  b.battery = hal::Reading<hal::BatteryState>{{26.0, false}, 1, 1};
+  EXPECT_TRUE(hal.ReadBattery().ok());
+  for (double bad : {-1.0, 48.5}) {  // negative; "150 %": above twice low_battery
+    b.battery = hal::Reading<hal::BatteryState>{{bad, false}, 1, 1};
+    EXPECT_EQ(hal.ReadBattery().status, hal::ReadStatus::Invalid) << bad;
+  }
+  hal::Odometry o;
+  o.distance = -1;
+  b.odo = hal::Reading<hal::Odometry>{o, 1, 1};
+  EXPECT_EQ(hal.ReadOdometry().status, hal::ReadStatus::Invalid);
+  b.targets = hal::Reading<std::vector<hal::TargetSighting>>{
+      {{.color = "red", .distance = -0.2, .width = 0.3}}, 1, 1};
+  EXPECT_EQ(hal.ReadTargets().status, hal::ReadStatus::Invalid);
+
+  // Each sensor is reported once, with what was out of range.
+  ASSERT_EQ(hal.Reports().size(), 4u);
+  EXPECT_EQ(hal.Reports()[0].id, DiagId::RunSensorOutOfRange);
+  EXPECT_EQ(hal.Reports()[0].message,
+            "sensor `scanner` gave a value out of range (beam 180 at -0.500 m, outside 0…30 m); "
+            "the robot is stopped");
+  EXPECT_EQ(hal.Reports()[1].message,
+            "sensor `battery` gave a value out of range (battery -1.00 V, below 0); the robot is "
+            "stopped");
 }
 
 TEST(Hal, DeviceReadingsByName) {

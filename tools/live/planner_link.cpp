@@ -14,6 +14,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <deque>
 
 #include "grammar/limits.h"
 #include "tools/live/json_forms.h"
@@ -52,9 +53,26 @@ struct PlannerLink::Client {
   uint64_t next_pose = 0;
   std::optional<uint64_t> replay_from;  // subscribe: events to send after its reply
   bool drop_after_reply = false;        // a failed `auth`
+  // The replies of its last kRememberedRequests requests that change the
+  // robot's state, by id: a retried request (the same id, method and params)
+  // gets the same reply and is not run again (BAD-INPUTS P-07).
+  struct Answered {
+    std::string id, request;
+    json reply;
+  };
+  std::deque<Answered> answered;
 };
 
 namespace {
+
+// How many answered requests that change the robot's state each client's
+// retries are checked against.
+constexpr size_t kRememberedRequests = 256;
+
+bool Mutating(const std::string& method) {
+  return method == "feed" || method == "load" || method == "stop" || method == "cont" ||
+         method == "break";
+}
 
 json Error(const json& id, int code, const std::string& message, json data = nullptr) {
   json e{{"code", code}, {"message", message}};
@@ -406,12 +424,37 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
   json params = msg.value("params", json::object());
   if (!params.is_object())
     return Reply(c, Error(id, rpc::kInvalidParams, "`params` must be an object"));
+  const std::string method = msg["method"].get<std::string>();
+  // A retry: the same id again. Only requests with an id that change state
+  // are remembered (a notification has no reply to repeat).
+  const bool remember = !notification && Mutating(method) && c.authed;
+  std::string key, request;
+  if (remember) {
+    key = id.dump();
+    request = json{{"method", method}, {"params", params}}.dump();
+    for (const Client::Answered& a : c.answered) {
+      if (a.id != key) continue;
+      if (a.request != request) {
+        return Reply(c, Error(id, rpc::kInvalidRequest,
+                              fmt::format("id {} was already used for another request; a retry "
+                                          "repeats the request, a new request needs a new id",
+                                          key)));
+      }
+      return Reply(c, a.reply);  // answered before: not run twice
+    }
+  }
   bool is_error = false;
-  json result = Call(c, msg["method"].get<std::string>(), params, is_error);
+  json result = Call(c, method, params, is_error);
+  json reply;
   if (!notification && is_error)
-    Reply(c, {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(result)}});
+    reply = {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(result)}};
   else if (!notification)
-    Reply(c, {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}});
+    reply = {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
+  if (remember) {
+    c.answered.push_back({key, request, reply});
+    if (c.answered.size() > kRememberedRequests) c.answered.pop_front();
+  }
+  if (!notification) Reply(c, reply);
   if (c.drop_after_reply) {
     Flush(c);
     return Drop(c, "failed authentication");
@@ -467,9 +510,7 @@ json PlannerLink::Call(Client& c, const std::string& method, const json& params,
   if (!c.authed)
     return fail(rpc::kNotAuthenticated,
                 "authenticate first: call `auth` with the token from the token file");
-  const bool mutating = method == "feed" || method == "load" || method == "stop" ||
-                        method == "cont" || method == "break";
-  if (mutating && !TakeControl(c, error)) return failed();
+  if (Mutating(method) && !TakeControl(c, error)) return failed();
   if (method == "feed") {
     std::string text;
     if (!StringParam(params, "line", text, error, true)) return failed();
