@@ -81,6 +81,8 @@ class WorldParser {
   bool AddSegments(size_t n);
   SourceRange LineRange() const;
   void CutDoors();
+  template <typename T>
+  std::string UniqueName(const std::vector<T>& taken, std::string name, std::string_view what);
 
   SourceManager& sm_;
   FileId file_;
@@ -208,9 +210,29 @@ bool WorldParser::ParseWall() {
   std::vector<double> v(n);
   if (!Numbers(1, n, v.data())) return false;
   for (size_t k = 2; k + 1 < n; k += 2) {
-    raw_walls_.push_back({{v[k - 2], v[k - 1]}, {v[k], v[k + 1]}});
+    const Segment seg{{v[k - 2], v[k - 1]}, {v[k], v[k + 1]}};
+    if (seg.Length() > 0) {
+      raw_walls_.push_back(seg);
+    } else if (Budget()) {  // BAD-INPUTS W-07: degenerate geometry is dropped, said once
+      diags_.Emit(DiagId::WorldZeroLengthWall, LineRange(), seg.a.x, seg.a.y);
+    }
   }
   return true;
+}
+
+// Door and target names are unique (BAD-INPUTS W-07): a second one with a
+// name already taken gets the first free `NAME_2`, `NAME_3`, … and a warning.
+template <typename T>
+std::string WorldParser::UniqueName(const std::vector<T>& taken, std::string name,
+                                    std::string_view what) {
+  auto used = [&](const std::string& n) {
+    return std::any_of(taken.begin(), taken.end(), [&](const T& t) { return t.name == n; });
+  };
+  if (!used(name)) return name;
+  std::string renamed;
+  for (int k = 2; renamed.empty() || used(renamed); ++k) renamed = fmt::format("{}_{}", name, k);
+  if (Budget()) diags_.Emit(DiagId::WorldDuplicateName, LineRange(), what, name, renamed);
+  return renamed;
 }
 
 // door = "door" X1 Y1 X2 Y2 [ NAME ]
@@ -219,8 +241,10 @@ bool WorldParser::ParseDoor() {
   if (tokens_.size() != 5 && tokens_.size() != 6) return Fail(current_->syntax);
   if (!Numbers(1, 4, v)) return false;
   Door d{{{v[0], v[1]}, {v[2], v[3]}}, "", false};
-  d.name = tokens_.size() == 6 ? std::string(tokens_[5].text)
-                               : "door" + std::to_string(world_.doors.size() + 1);
+  d.name = UniqueName(world_.doors,
+                      tokens_.size() == 6 ? std::string(tokens_[5].text)
+                                          : "door" + std::to_string(world_.doors.size() + 1),
+                      "door");
   if ((d.Width() < kMinDoorWidth || d.Width() > kMaxDoorWidth) && Budget()) {
     diags_.Emit(DiagId::WorldDoorWidth, LineRange(), fmt::format("{:.2f}", d.Width()));
   }
@@ -261,6 +285,7 @@ bool WorldParser::ParseTarget() {
     if (!Numbers(i + 2, n, p.data())) return false;
     for (size_t k = 0; k + 1 < n; k += 2) t.path.push_back({p[k], p[k + 1]});
   }
+  t.name = UniqueName(world_.targets, std::move(t.name), "target");
   world_.targets.push_back(std::move(t));
   return true;
 }

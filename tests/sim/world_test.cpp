@@ -121,6 +121,34 @@ TEST(World, BadLinesAreWarningsWithFileAndLine) {
   EXPECT_NE(second.find("wall X1 Y1 X2 Y2"), std::string::npos) << second;
 }
 
+// BAD-INPUTS W-07: degenerate geometry is normalised with a warning, the
+// same way every time: a zero-length wall segment is dropped (the rest of its
+// polyline kept), a second door or target with a taken name is renamed.
+TEST(World, DegenerateGeometryIsNormalisedWithAWarning) {
+  for (int run = 0; run < 2; ++run) {
+    SourceManager sm;
+    DiagnosticEngine d;
+    const World w = WorldFromText(
+        "start 0 0 0\nwall 0 2 4 2 4 2 4 5\nwall 0 -2 0 -2\ndoor 1 2 2 2 lab\n"
+        "door 2.5 2 3.5 2 lab\ntarget t red 5 5\ntarget t blue 6 6\ntarget t green 7 7\n",
+        sm, d, "degenerate.world");
+    EXPECT_EQ(d.ErrorCount(), 0u);
+    EXPECT_TRUE(HasDiag(d, DiagId::WorldZeroLengthWall));
+    EXPECT_TRUE(HasDiag(d, DiagId::WorldDuplicateName));
+    for (const Segment& s : w.walls) EXPECT_GT(s.Length(), 0);
+    ASSERT_EQ(w.doors.size(), 2u);
+    EXPECT_EQ(w.doors[0].name, "lab");
+    EXPECT_EQ(w.doors[1].name, "lab_2");
+    EXPECT_TRUE(w.doors[1].on_wall);  // the wall around it kept
+    ASSERT_EQ(w.targets.size(), 3u);
+    EXPECT_EQ(w.targets[1].name, "t_2");
+    EXPECT_EQ(w.targets[2].name, "t_3");
+    const std::string text = FormatText(sm, d.All()[0]);
+    EXPECT_NE(text.find("degenerate.world:2:"), std::string::npos) << text;
+    EXPECT_NE(text.find("zero length at (4, 2)"), std::string::npos) << text;
+  }
+}
+
 TEST(World, MissingStartIsAWarning) {
   SourceManager sm;
   DiagnosticEngine d;
