@@ -32,6 +32,8 @@ run() { # fault task world at [robot]
 run scanner-frozen@1 avoid.ilmr wall.world 1
 run scanner-nan@1 avoid.ilmr wall.world 1
 run scanner-stale@1:2 avoid.ilmr wall.world 1
+run scanner-stuck@1 avoid.ilmr wall.world 1
+run scanner-range@1 avoid.ilmr wall.world 1
 run odometry-frozen@3 drive.ilmr open 3
 run odometry-nan@3 drive.ilmr open 3
 run odometry-stale@3:1 drive.ilmr open 3
@@ -41,6 +43,7 @@ run fix-nan@5 drive.ilmr open 5
 run camera-frozen@3 cam.ilmr user.world 3 workpartner
 run camera-nan@3 cam.ilmr user.world 3 workpartner
 run battery-nan@1 bat.ilmr open 1
+run battery-range@1 bat.ilmr open 1
 run battery-drop@2:1 drive.ilmr open 2
 run drive-stuck@3 drive.ilmr open 3
 run steering-stuck@1 curve.ilmr open 1

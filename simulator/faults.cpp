@@ -42,6 +42,8 @@ constexpr FaultSpec kFaults[] = {
      "the battery reads three times low_battery (out of range)"},
     {"battery-drop", SensorId::Battery, FaultKind::BatteryDrop, "rate, V/s", 1,
      "the battery voltage falls this fast"},
+    {"battery-noise", SensorId::Battery, FaultKind::BatteryNoise, "swing, V", 0.3,
+     "the battery reading swings this far above and below the true voltage, alternately"},
     {"drive-stuck", SensorId::Device, FaultKind::DriveStuck, "", 0,
      "the drive stops following its speed command: the wheels stand still"},
     {"steering-stuck", SensorId::Device, FaultKind::SteeringStuck, "", 0,

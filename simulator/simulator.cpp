@@ -194,7 +194,11 @@ void Simulator::Step() {
   if (Due(config_.scan_hz)) PublishScan();
   if (Due(config_.camera_hz)) PublishTargets();
   if (Due(config_.battery_hz)) {
-    Publish(battery_, hal::BatteryState{voltage_, charging_}, hal::SensorId::Battery);
+    double reading = voltage_;
+    if (const Fault* f = ActiveFault(FaultKind::BatteryNoise)) {
+      reading += (battery_swing_++ % 2 == 0 ? 1 : -1) * f->value;
+    }
+    Publish(battery_, hal::BatteryState{reading, charging_}, hal::SensorId::Battery);
   }
   ServeRequests();
 }

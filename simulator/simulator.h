@@ -85,7 +85,8 @@ std::string_view SimEventKindName(SimEvent::Kind k);
 // x once (Jump). Robot faults (`sensor` unused): the drive stops following
 // its speed command (DriveStuck: the wheels stand still), the steering
 // stays where it was (SteeringStuck), requests are never acknowledged
-// (RequestLost), the battery falls `value` V/s (BatteryDrop), the wheels
+// (RequestLost), the battery falls `value` V/s (BatteryDrop), its reading
+// swings ±`value` V about the true voltage, alternately (BatteryNoise), the wheels
 // slip so odometry counts `value` times the ground's motion (WheelSlip).
 enum class FaultKind : uint8_t {
   Freeze,
@@ -98,6 +99,7 @@ enum class FaultKind : uint8_t {
   SteeringStuck,
   RequestLost,
   BatteryDrop,
+  BatteryNoise,
   WheelSlip,
 };
 struct Fault {
@@ -239,6 +241,7 @@ class Simulator : public hal::RobotBackend {
   hal::Pose nav_origin_;
   hal::LocMode locmode_ = hal::LocMode::Automatic;
   double voltage_ = 0;
+  uint64_t battery_swing_ = 0;  // the BatteryNoise fault's alternation
   bool low_reported_ = false;
   bool charging_ = false;
   bool in_contact_ = false;

@@ -39,6 +39,9 @@ void TakeAll(dds_entity_t reader, F&& f) {
 // How long after start a scan may come without its mount on /tf_static
 // (transient local: it arrives with discovery) before that is a warning.
 constexpr double kMountGrace = 2.0;  // s
+// How much longer than the monotonic clock's interval two odometry stamps
+// may be apart for the jump check (a burst delivers readings together).
+constexpr double kStampSlack = 0.5;  // s
 
 std::string_view Frame(const char* f) {
   std::string_view s = f == nullptr ? "" : f;
@@ -137,8 +140,13 @@ void Ros2Backend::TakeOdometry() {
                         std::isfinite(o.pose.h) && std::isfinite(o.twist.v) &&
                         std::isfinite(o.twist.omega);
     if (finite && raw_pose_) {
+      // Time between the two readings: as received (the monotonic clock),
+      // or by their stamps when a burst delivered them together. Stamps are
+      // the wall clock, so their difference may add at most kStampSlack: a
+      // wall-clock jump (NTP) cannot loosen the check (BAD-INPUTS T-10).
       double dt = now - last_odom_;
-      if (stamp > raw_stamp_ && raw_stamp_ > 0) dt = std::max(dt, stamp - raw_stamp_);
+      if (stamp > raw_stamp_ && raw_stamp_ > 0)
+        dt = std::max(dt, std::min(stamp - raw_stamp_, dt + kStampSlack));
       const double d = std::hypot(o.pose.x - raw_pose_->x, o.pose.y - raw_pose_->y);
       const double dh = std::abs(WrapAngle(o.pose.h - raw_pose_->h));
       const double reach = opts_.jump_factor * model_.max_speed * dt + opts_.jump_margin_m;

@@ -94,6 +94,18 @@ TEST(Vocabulary, OneDefaultRobotAndWorld) {
       << "a hand-written list of bundled robots or worlds; read BundledRobotNames()";
 }
 
+// BAD-INPUTS T-10: a wall-clock jump (NTP) has no effect because every
+// timeout, age and pacing deadline uses the monotonic (steady_clock) or the
+// virtual clock. The one wall-clock read is the stamp hal/ros2 writes into
+// outgoing ROS headers (ROS's convention); it never times anything.
+TEST(Vocabulary, NothingIsTimedByTheWallClock) {
+  EXPECT_EQ(FilesMatching(std::regex(R"(system_clock|high_resolution_clock|gettimeofday|)"
+                                     R"(CLOCK_REALTIME|\btime\(nullptr\)|std::time\()"),
+                          {"hal/ros2/convert.cpp", "hal/ros2/convert.h"}),
+            Files{})
+      << "a wall-clock read; time with steady_clock or the virtual clock";
+}
+
 TEST(Vocabulary, OneTickRate) {
   EXPECT_EQ(limits::kTickHz, 100);
   EXPECT_EQ(FilesMatching(std::regex(R"(tick_hz = 100\b|tick = 0\.01\b)"), {}), Files{})

@@ -293,6 +293,31 @@ TEST_F(FaultInjection, ABatteryFallingDuringFindDoorFiresItsLowBatteryGuard) {
   EXPECT_TRUE(ok.completed) << Notes(ok);
 }
 
+// BAD-INPUTS H-08: a battery reading that swings across lowbattery (24 V)
+// at every reading does not flap between the task and charging: the guard on
+// `sensor(battery,forever)` fires once and `go_charger` starts once.
+TEST_F(FaultInjection, BatteryNoiseAtTheThresholdSwitchesToChargingOnce) {
+  std::ifstream in(std::string(ILMR_SOURCE_DIR) + "/examples/find_door.ilmr");
+  std::stringstream task;
+  task << in.rdbuf();
+  // 26.4 V falls to 24.0 V by 4.8 s and stays there; the reading swings
+  // ±0.3 V about it (24.3, 23.7, 24.3, …), before and after the guard fires.
+  tools::RunSummary s =
+      Run(task.str(), {"battery-drop@0:0.5,until=4.8", "battery-noise@0:0.3"}, 40, "office");
+  int fired = 0, charger = 0, priority = 0;
+  std::ifstream ev(Path("events.jsonl"));
+  for (std::string line; std::getline(ev, line);) {
+    auto j = nlohmann::json::parse(line);
+    const std::string event = j.value("event", ""), subject = j.value("subject", "");
+    fired += event == "guard_fired";  // the task's one `if`, on the battery
+    charger += event == "block_started" && subject.find("go_charger") != std::string::npos;
+    priority += event == "priority";
+  }
+  EXPECT_EQ(charger, 1) << Notes(s);
+  EXPECT_EQ(priority, 1) << Notes(s);
+  EXPECT_EQ(fired, 1) << Notes(s);
+}
+
 // A one-shot `sensor(battery)` reads once: the guard on it never sees a
 // later drop (why find_door reads with `forever`).
 TEST_F(FaultInjection, AOneShotBatteryReadingDoesNotSeeALaterDrop) {
