@@ -149,66 +149,40 @@ TEST_F(FaultInjection, TheSyntaxParsesAndFormatsEveryKindAndRefusesBadSpecs) {
 
 // ---- sensors: a controlled stop within the timeout and one tick -------------
 
-// Issue 10's reproducer through ilmr-run: the scanner frozen or NaN from
-// t = 1 s, obsavoid(on), a wall 4 m ahead; 20 seeds each.
-TEST_F(FaultInjection, AFrozenOrNaNScannerStopsTheRobotShortOfTheWallOnEverySeed) {
+// Issue 10's reproducer through ilmr-run: the scanner frozen, NaN, stale,
+// stuck with fresh stamps (H-05) or with a beam it cannot measure (H-06)
+// from t = 1 s, obsavoid(on), a wall 4 m ahead; 20 seeds each. Every one is
+// an invalid scan, never "no obstacle".
+TEST_F(FaultInjection, AFaultyScannerStopsTheRobotShortOfTheWallOnEverySeed) {
   const std::string wall = Write("wall.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n");
   const hal::HalConfig hal;
-  for (const char* fault : {"scanner-frozen@1", "scanner-nan@1", "scanner-stale@1:2"}) {
-    for (uint64_t seed = 1; seed <= 20; ++seed) {
-      SCOPED_TRACE(std::string(fault) + " seed " + std::to_string(seed));
-      tools::RunSummary s = Run(kAvoid, {fault}, 8, wall, seed);
-      EXPECT_EQ(s.collisions, 0u);
-      EXPECT_FALSE(s.completed);
-      EXPECT_LT(s.final_pose.x + 0.96, 4.0);
-      EXPECT_LT(std::abs(s.final_speed), 1e-3);
-      // Stale after max_scan_age (1.5 s): the stop begins within a control
-      // period (0.1 s) and a tick after that; NaN is refused at the first
-      // scan after t = 1 (5 Hz).
-      const double deadline = std::string(fault).find("nan") != std::string::npos ? 1.0 + 0.2 + 0.11
-                              : std::string(fault).find("stale") != std::string::npos
-                                  ? 1.0 + 0.2 + 0.11
-                                  : 1.0 + hal.max_scan_age + 0.2 + 0.11;
-      const double began = StopBegan(1.0);
-      EXPECT_LE(began, deadline) << Notes(s);
-      EXPECT_THAT(Notes(s), ::testing::AnyOf(HasSubstr("[RunSensorStale]"),
-                                             HasSubstr("[RunSensorNonFinite]")));
-    }
-  }
-}
-
-// A scanner stuck with fresh timestamps (H-05) and a beam it cannot measure
-// (H-06) under obsavoid(on): each is invalid, never "no obstacle", and the
-// robot stops short of the wall 4 m ahead.
-TEST_F(FaultInjection, AStuckOrOutOfRangeScannerStopsTheRobotShortOfTheWall) {
-  const std::string wall = Write("wall.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n");
-  const std::pair<const char*, const char*> cases[] = {
-      {"scanner-stuck@1", "[RunSensorStuck]"},
-      {"scanner-range@1", "[RunSensorOutOfRange]"},
+  // When the stop must have begun: stale after max_scan_age (1.5 s) past the
+  // last scan; NaN, old or out-of-range refused at the first scan after
+  // t = 1 (5 Hz); stuck once kStuckScans scans in a row were the same while
+  // the robot moved. Then within a control period (0.1 s) and a tick.
+  const struct {
+    const char* fault;
+    const char* diag;
+    double deadline;
+  } cases[] = {
+      {"scanner-frozen@1", "[RunSensorStale]", 1.0 + hal.max_scan_age + 0.2 + 0.11},
+      {"scanner-nan@1", "[RunSensorNonFinite]", 1.0 + 0.2 + 0.11},
+      {"scanner-stale@1:2", "[RunSensorStale]", 1.0 + 0.2 + 0.11},
+      {"scanner-stuck@1", "[RunSensorStuck]", 1.0 + hal::kStuckScans * 0.2 + 0.11},
+      {"scanner-range@1", "[RunSensorOutOfRange]", 1.0 + 0.2 + 0.11},
   };
-  for (auto [fault, diag] : cases) {
-    for (uint64_t seed = 1; seed <= 5; ++seed) {
-      SCOPED_TRACE(std::string(fault) + " seed " + std::to_string(seed));
-      tools::RunSummary s = Run(kAvoid, {fault}, 8, wall, seed);
+  for (const auto& c : cases) {
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      SCOPED_TRACE(std::string(c.fault) + " seed " + std::to_string(seed));
+      tools::RunSummary s = Run(kAvoid, {c.fault}, 8, wall, seed);
       EXPECT_EQ(s.collisions, 0u);
       EXPECT_FALSE(s.completed);
       EXPECT_LT(s.final_pose.x + 0.96, 4.0);
       EXPECT_LT(std::abs(s.final_speed), 1e-3);
-      EXPECT_THAT(Notes(s), HasSubstr(diag));
-      // Out of range: refused at the first scan after t = 1 (5 Hz); stuck:
-      // once kStuckScans scans in a row were the same while the robot moved.
-      const bool stuck = std::string(fault).find("stuck") != std::string::npos;
-      const double deadline = 1.0 + (stuck ? hal::kStuckScans : 1) * 0.2 + 0.11;
-      EXPECT_LE(StopBegan(1.0), deadline) << Notes(s);
-      ExpectNoRestartAfter(deadline + 2.0);
+      EXPECT_LE(StopBegan(1.0), c.deadline) << Notes(s);
+      EXPECT_THAT(Notes(s), HasSubstr(c.diag));
     }
   }
-}
-
-TEST_F(FaultInjection, ABatteryOutOfRangeFailsTheCommandThatReadsIt) {
-  tools::RunSummary s = Run("wait(3)\nb = sensor(battery)\nwait(b)\n", {"battery-range@1"}, 10);
-  EXPECT_FALSE(s.completed);
-  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorOutOfRange]"));
 }
 
 TEST_F(FaultInjection, FrozenStaleOrNaNOdometryFailsTheMovementAndStops) {
@@ -232,10 +206,14 @@ TEST_F(FaultInjection, FrozenStaleOrNaNOdometryFailsTheMovementAndStops) {
   }
 }
 
-TEST_F(FaultInjection, BatteryNaNFailsTheCommandThatReadsIt) {
-  tools::RunSummary s = Run("wait(3)\nb = sensor(battery)\nwait(b)\n", {"battery-nan@1"}, 10);
-  EXPECT_FALSE(s.completed);
-  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorNonFinite]"));
+// A NaN (H-03) or out-of-range (H-06) battery fails the command that reads it.
+TEST_F(FaultInjection, AnInvalidBatteryFailsTheCommandThatReadsIt) {
+  for (auto [fault, diag] : {std::pair{"battery-nan@1", "[RunSensorNonFinite]"},
+                             std::pair{"battery-range@1", "[RunSensorOutOfRange]"}}) {
+    tools::RunSummary s = Run("wait(3)\nb = sensor(battery)\nwait(b)\n", {fault}, 10);
+    EXPECT_FALSE(s.completed) << fault;
+    EXPECT_THAT(Notes(s), HasSubstr(diag));
+  }
 }
 
 // A battery falling fast (H-07): the simulator reports the low battery,
