@@ -156,12 +156,8 @@ std::string FormatText(const SourceManager& sm, const Diagnostic& d) {
   return out;
 }
 
-std::string JsonEscape(std::string_view s) {
-  std::string quoted = Dump(OrderedJson(std::string(s)));
-  return quoted.substr(1, quoted.size() - 2);
-}
-
-std::string FormatJson(const SourceManager& sm, const Diagnostic& d) {
+namespace {
+OrderedJson DiagnosticJson(const SourceManager& sm, const Diagnostic& d) {
   OrderedJson notes = OrderedJson::array();
   for (const auto& n : d.notes)
     notes.push_back({{"range", JsonRange(sm, n.range)}, {"message", n.message}});
@@ -175,7 +171,18 @@ std::string FormatJson(const SourceManager& sm, const Diagnostic& d) {
                 {"message", d.message},
                 {"notes", std::move(notes)},
                 {"fixit", std::move(fixit)}};
-  return Dump(j);
+  return j;
+}
+}  // namespace
+
+std::string FormatJson(const SourceManager& sm, const Diagnostic& d) {
+  return Dump(DiagnosticJson(sm, d));
+}
+
+std::string FormatJsonArray(const SourceManager& sm, const std::vector<Diagnostic>& ds) {
+  OrderedJson all = OrderedJson::array();
+  for (const Diagnostic& d : ds) all.push_back(DiagnosticJson(sm, d));
+  return all.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 size_t EditDistance(std::string_view a, std::string_view b) {

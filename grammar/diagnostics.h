@@ -105,7 +105,8 @@ std::string FormatText(const SourceManager& sm, const Diagnostic& d);
 // One JSON object: file, range {start, end} with 1-based line/col, severity,
 // id, message, notes, and fixit {range, replacement} where known.
 std::string FormatJson(const SourceManager& sm, const Diagnostic& d);
-std::string JsonEscape(std::string_view s);
+// All of them as one JSON array (`ilmrc check --format json`), indented.
+std::string FormatJsonArray(const SourceManager& sm, const std::vector<Diagnostic>& ds);
 
 // "did you mean `x`?" against a list of candidates (edit distance); empty when
 // nothing is close. Case-insensitive.

@@ -110,15 +110,4 @@ std::string SimSession::StatusLine() const {
       sim_.BatteryVoltage(), sim_.CollisionCount());
 }
 
-std::string SimSession::EventsJsonLines() const {
-  std::string out;
-  for (const SimEvent& e : sim_.Events()) {
-    out += fmt::format(
-        "{{\"t\":{:.3f},\"event\":\"{}\",\"x\":{:.4f},\"y\":{:.4f},\"h_deg\":{:.3f},"
-        "\"what\":\"{}\"}}\n",
-        e.t, SimEventKindName(e.kind), e.pose.x, e.pose.y, Rad2Deg(e.pose.h), JsonEscape(e.what));
-  }
-  return out;
-}
-
 }  // namespace ilmr::sim

@@ -81,9 +81,6 @@ class SimSession {
   // speed, curvature, battery and collisions so far, e.g.
   // "t=12.30 s  x=1.20 y=-0.40 h=90.0°  v=0.30 m/s  c=0.600 1/m  26.1 V  0 collisions".
   std::string StatusLine() const;
-  // One JSON object per line for each simulator event (collision, low
-  // battery, charging): {"t":…,"event":…,"x":…,"y":…,"h_deg":…,"what":…}.
-  std::string EventsJsonLines() const;
 
  private:
   struct Reference {

@@ -45,13 +45,7 @@ void Print(const SourceManager& sm, const DiagnosticEngine& diags, Format format
     for (const auto& d : diags.All()) fmt::print("{}\n", FormatText(sm, d));
     return;
   }
-  fmt::print("[");
-  bool first = true;
-  for (const auto& d : diags.All()) {
-    fmt::print("{}\n  {}", first ? "" : ",", FormatJson(sm, d));
-    first = false;
-  }
-  fmt::print("{}]\n", first ? "" : "\n");
+  fmt::print("{}\n", FormatJsonArray(sm, diags.All()));
 }
 
 int RunCheck(const DriverOptions& opts, const std::vector<std::string>& files, Format format) {

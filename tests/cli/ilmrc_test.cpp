@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -109,9 +110,13 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
 
   CliRun j = Ilmrc("check --format json " + tmp.string());
   EXPECT_EQ(j.status, 1);
-  EXPECT_NE(j.out.find(R"("id":"CheckUnknownCommand")"), std::string::npos) << j.out;
-  EXPECT_NE(j.out.find(R"("start":{"line":2,"col":3})"), std::string::npos) << j.out;
-  EXPECT_NE(j.out.find(R"("replacement":"goahead")"), std::string::npos) << j.out;
+  // One JSON array (the summary line goes to stderr).
+  const auto all = nlohmann::json::parse(j.out.substr(0, j.out.rfind(']') + 1));
+  ASSERT_TRUE(all.is_array()) << j.out;
+  ASSERT_EQ(all.size(), 1u) << j.out;
+  EXPECT_EQ(all[0]["id"], "CheckUnknownCommand");
+  EXPECT_EQ(all[0]["range"]["start"], (nlohmann::json{{"line", 2}, {"col", 3}}));
+  EXPECT_EQ(all[0]["fixit"]["replacement"], "goahead");
   fs::remove(tmp);
 }
 

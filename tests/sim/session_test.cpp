@@ -84,9 +84,6 @@ TEST(Session, SummaryPlotAndEvents) {
   const std::string svg = run.Plot("test").Render();
   EXPECT_NE(svg.find("gotoxy(-1, 3)"), std::string::npos);
   EXPECT_NE(svg.find("collision"), std::string::npos);
-  const std::string ev = run.EventsJsonLines();
-  EXPECT_EQ(ev.rfind("{\"t\":", 0), 0u);
-  EXPECT_NE(ev.find("\"event\":\"collision\""), std::string::npos);
 }
 
 TEST(Session, EveryRobotStartsClearInEveryBundledWorld) {
