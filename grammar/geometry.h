@@ -2,8 +2,8 @@
 // x, y (metres) and h (radians, 0 = +x, positive counter-clockwise) fields
 // are a Pose (grammar/fields.def), the HAL reports and takes Poses, the VM
 // hands them to commands, the runtime's motion code and the simulator
-// compute with them. One type, one π, one angle wrap; the motion-specific
-// helpers (arcs, frames, segments) are runtime/pose2.h.
+// compute with them. One type, one π, one angle wrap, one pair of frame
+// transforms; the motion-specific helpers (arcs, segments) are runtime/pose2.h.
 #pragma once
 
 #include <cmath>
@@ -32,6 +32,25 @@ inline double Deg2Rad(double d) {
 }
 inline double Rad2Deg(double r) {
   return r * 180.0 / kPi;
+}
+
+// Frames. A pose given in the frame of `origin` (x ahead, y left), in the
+// frame `origin` is in: origin ∘ rel.
+inline Pose FromFrame(const Pose& origin, const Pose& rel) {
+  const double c = std::cos(origin.h), s = std::sin(origin.h);
+  return {origin.x + c * rel.x - s * rel.y, origin.y + s * rel.x + c * rel.y,
+          WrapAngle(origin.h + rel.h)};
+}
+// The pose `p` expressed in the frame of `origin` (the inverse of FromFrame).
+inline Pose ToFrame(const Pose& origin, const Pose& p) {
+  const double dx = p.x - origin.x, dy = p.y - origin.y;
+  const double c = std::cos(origin.h), s = std::sin(origin.h);
+  return {c * dx + s * dy, -s * dx + c * dy, WrapAngle(p.h - origin.h)};
+}
+// The inverse transform: FromFrame(a, Inverse(a)) is the identity.
+inline Pose Inverse(const Pose& a) {
+  const double c = std::cos(a.h), s = std::sin(a.h);
+  return {-c * a.x - s * a.y, s * a.x - c * a.y, WrapAngle(-a.h)};
 }
 
 }  // namespace ilmr

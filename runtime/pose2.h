@@ -52,17 +52,6 @@ inline SegmentProjection ProjectOnSegment(double px, double py, double ax, doubl
   return {Distance(px, py, ax + u * dx, ay + u * dy), u};
 }
 
-// The pose expressed in the frame of `origin` (x ahead, y left).
-inline Pose2 ToFrame(const Pose2& origin, const Pose2& p) {
-  const double dx = p.x - origin.x, dy = p.y - origin.y;
-  const double c = std::cos(origin.h), s = std::sin(origin.h);
-  return {c * dx + s * dy, -s * dx + c * dy, WrapAngle(p.h - origin.h)};
-}
-// The inverse of ToFrame: a pose given in the frame of `origin`, in world.
-inline Pose2 FromFrame(const Pose2& origin, const Pose2& rel) {
-  const double c = std::cos(origin.h), s = std::sin(origin.h);
-  return {origin.x + c * rel.x - s * rel.y, origin.y + s * rel.x + c * rel.y,
-          WrapAngle(origin.h + rel.h)};
-}
+// FromFrame and ToFrame are grammar/geometry.h's (ilmr::).
 
 }  // namespace ilmr::motion

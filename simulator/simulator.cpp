@@ -13,16 +13,6 @@
 namespace ilmr::sim {
 
 namespace {
-// a ∘ b: pose b given in the frame of a, in a's parent frame.
-hal::Pose Compose(const hal::Pose& a, const hal::Pose& b) {
-  const double c = std::cos(a.h), s = std::sin(a.h);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.h + b.h)};
-}
-hal::Pose Inverse(const hal::Pose& a) {
-  const double c = std::cos(a.h), s = std::sin(a.h);
-  return {-c * a.x - s * a.y, s * a.x - c * a.y, WrapAngle(-a.h)};
-}
-
 // How long the robot takes to acknowledge a request of each kind (s), in
 // RequestKind order.
 constexpr double kAckDelay[] = {0.2, 3.0, 1.0, 0.1, 1.0};
@@ -273,7 +263,7 @@ void Simulator::PublishFix() {
 
 hal::Pose Simulator::ScannerPose(const hal::Pose& ref) const {
   const double ahead = params_.footprint_offset + params_.length / 2 - 0.05;
-  return Compose(ref, hal::Pose{ahead, 0, 0});
+  return FromFrame(ref, hal::Pose{ahead, 0, 0});
 }
 
 hal::LaserScan Simulator::CastScan(Rng* noise) const {
@@ -303,7 +293,7 @@ void Simulator::PublishTargets() {
     if (free < d - t.radius) continue;
     const double dm = d + camera_rng_.Normal(0, 0.01 * d);
     const double bm = bearing + camera_rng_.Normal(0, 0.005);
-    const hal::Pose at = Compose(eye_nav, hal::Pose{dm * std::cos(bm), dm * std::sin(bm), 0});
+    const hal::Pose at = FromFrame(eye_nav, hal::Pose{dm * std::cos(bm), dm * std::sin(bm), 0});
     seen.push_back({t.color, at.x, at.y, bm, dm, 2 * t.radius});
   }
   Publish(targets_, std::move(seen), hal::SensorId::Camera);
@@ -369,14 +359,14 @@ void Simulator::CheckCollision(const VehicleState& before) {
 }
 
 hal::Pose Simulator::NavToWorld(const hal::Pose& p) const {
-  return Compose(Inverse(nav_origin_), p);
+  return FromFrame(Inverse(nav_origin_), p);
 }
 hal::Pose Simulator::WorldToNav(const hal::Pose& p) const {
-  return Compose(nav_origin_, p);
+  return FromFrame(nav_origin_, p);
 }
 
 void Simulator::SetPose(const hal::Pose& pose) {
-  nav_origin_ = Compose(pose, Inverse(truth_.pose));
+  nav_origin_ = FromFrame(pose, Inverse(truth_.pose));
   dr_pose_ = pose;
 }
 

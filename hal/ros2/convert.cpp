@@ -51,16 +51,6 @@ hal::DriveCommand DriveOfTwist(const BodyTwist& t, double previous_curvature, do
   return d;
 }
 
-hal::Pose Compose(const hal::Pose& a, const hal::Pose& b) {
-  const double c = std::cos(a.h), s = std::sin(a.h);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, WrapAngle(a.h + b.h)};
-}
-
-hal::Pose Invert(const hal::Pose& a) {
-  const double c = std::cos(a.h), s = std::sin(a.h);
-  return {-c * a.x - s * a.y, s * a.x - c * a.y, WrapAngle(-a.h)};
-}
-
 PlanarOdometry PlanarOf(const OdometryMsg& m) {
   const auto& p = m.pose.pose;
   return {{p.position.x, p.position.y, YawOf(p.orientation)},

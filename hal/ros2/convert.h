@@ -49,11 +49,7 @@ BodyTwist TwistOfDrive(const hal::DriveCommand& cmd);
 hal::DriveCommand DriveOfTwist(const BodyTwist& t, double previous_curvature, double max_curvature,
                                double min_speed = 1e-3);
 
-// A composition of planar poses: `b` expressed in `a`'s frame, put in the
-// frame `a` is in.
-hal::Pose Compose(const hal::Pose& a, const hal::Pose& b);
-// The inverse transform of `a`.
-hal::Pose Invert(const hal::Pose& a);
+// Frame transforms: FromFrame, ToFrame, Inverse of grammar/geometry.h.
 
 // The planar pose and twist of an Odometry message (pose in its frame_id,
 // twist in child_frame_id as nav_msgs/Odometry defines).

@@ -168,14 +168,14 @@ void Ros2Backend::TakeOdometry() {
       raw_pose_ = o.pose;
       raw_stamp_ = stamp;
       if (pending_locate_) {
-        frame_ = Compose(*pending_locate_, Invert(o.pose));
+        frame_ = FromFrame(*pending_locate_, Inverse(o.pose));
         pending_locate_.reset();
       }
       if (std::abs(o.twist.v) > 0.01) curvature_ = o.twist.omega / o.twist.v;
     }
     last_odom_ = now;
     hal::Odometry v;
-    v.pose = finite ? Compose(frame_, o.pose) : o.pose;
+    v.pose = finite ? FromFrame(frame_, o.pose) : o.pose;
     v.speed = o.twist.v;
     v.curvature = finite ? curvature_ : o.twist.omega;
     v.distance = odometer_;
@@ -215,7 +215,7 @@ void Ros2Backend::TakeScans() {
                       opts_.tf_static_topic, opts_.base_frame, frame));
     }
     const hal::Pose base = odo_ ? odo_->value.pose : hal::Pose{};
-    std::optional<hal::LaserScan> s = HalScanOf(m, Compose(base, mount));
+    std::optional<hal::LaserScan> s = HalScanOf(m, FromFrame(base, mount));
     if (!s) {
       ++stats_.unusable_scans;
       Warn(fmt::format("a LaserScan with {} beams, angle_increment {}, range_max {} was ignored",
@@ -325,7 +325,7 @@ void Ros2Backend::SetPose(const hal::Pose& pose) {
     pending_locate_ = pose;
     return;
   }
-  frame_ = Compose(pose, Invert(*raw_pose_));
+  frame_ = FromFrame(pose, Inverse(*raw_pose_));
   if (odo_) odo_->value.pose = pose;
 }
 

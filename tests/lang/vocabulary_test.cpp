@@ -83,6 +83,22 @@ TEST(Vocabulary, OnePoseOnePiOneWrap) {
       << "a second angle wrap";
   EXPECT_EQ(FilesMatching(std::regex(R"(180(\.0)? / 3\.|kDegPerRad = )"), {"grammar/geometry.h"}),
             Files{});
+  // One pair of frame transforms.
+  const Pose a{1, 2, kPi / 2};
+  const Pose c = FromFrame(a, {1, 0, 0});
+  EXPECT_NEAR(c.x, 1, 1e-12);
+  EXPECT_NEAR(c.y, 3, 1e-12);
+  const Pose back = ToFrame(a, c);
+  EXPECT_NEAR(back.x, 1, 1e-12);
+  EXPECT_NEAR(back.y, 0, 1e-12);
+  const Pose id = FromFrame(a, Inverse(a));
+  EXPECT_NEAR(id.x, 0, 1e-12);
+  EXPECT_NEAR(id.y, 0, 1e-12);
+  EXPECT_NEAR(id.h, 0, 1e-12);
+  EXPECT_EQ(FilesMatching(std::regex(R"(Pose2?\s+(Compose|Invert|Inverse|FromFrame|ToFrame)\s*\()"),
+                          {"grammar/geometry.h"}),
+            Files{})
+      << "a second frame transform; use FromFrame / ToFrame / Inverse (grammar/geometry.h)";
 }
 
 TEST(Vocabulary, OneDefaultRobotAndWorld) {

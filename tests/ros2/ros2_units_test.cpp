@@ -101,18 +101,6 @@ TEST(Ros2Convert, SpeedAndCurvatureAreVAndOmega) {
   EXPECT_DOUBLE_EQ(DriveOfTwist({std::nan(""), 1.0}, 0.4, 1.333).speed, 0);
 }
 
-TEST(Ros2Convert, ComposeAndInvert) {
-  const hal::Pose a{1, 2, M_PI / 2};
-  const hal::Pose b{1, 0, 0};
-  const hal::Pose c = Compose(a, b);
-  EXPECT_NEAR(c.x, 1, 1e-12);
-  EXPECT_NEAR(c.y, 3, 1e-12);
-  const hal::Pose id = Compose(a, Invert(a));
-  EXPECT_NEAR(id.x, 0, 1e-12);
-  EXPECT_NEAR(id.y, 0, 1e-12);
-  EXPECT_NEAR(id.h, 0, 1e-12);
-}
-
 // A scan message over `ranges` (owned by the caller).
 LaserScanMsg Scan(std::vector<float>& ranges, double angle_min, double inc) {
   LaserScanMsg m{};
