@@ -203,6 +203,33 @@ class Control(unittest.TestCase):
             time.sleep(0.5)
             self.assertFalse(b.call("status")["stopped"])
 
+    def test_a_silent_controller_misses_its_heartbeat_and_the_robot_stops(self):
+        """BAD-INPUTS P-10: --heartbeat 0.5; the controlling client goes quiet while moving."""
+        with Server("--heartbeat", "0.5") as srv:
+            a = srv.client()
+            b = srv.client()
+            a.call("feed", line="speed(0.5)")
+            a.call("feed", line="goahead(20)")
+            deadline = time.monotonic() + 10
+            while speed_of(b) < 0.3 and time.monotonic() < deadline:
+                a.call("status")  # the heartbeat: any message
+                time.sleep(0.1)
+            self.assertGreater(speed_of(b), 0.3)
+            self.assertEqual(b.call("status")["control"], "other")
+            # a sends nothing from here: within 0.5 s and a tick it loses control.
+            lost = a.wait_for(lambda m, p: m == "control", timeout=5)
+            self.assertEqual(lost["control"], "released")
+            self.assertIn("--heartbeat", lost["why"])
+            st = b.call("status")
+            self.assertTrue(st["stopped"])
+            self.assertEqual(st["control"], "free")
+            deadline = time.monotonic() + 10
+            while abs(speed_of(b)) > 1e-3 and time.monotonic() < deadline:
+                time.sleep(0.05)
+            self.assertLess(abs(speed_of(b)), 1e-3)
+            time.sleep(0.5)  # no automatic restart
+            self.assertLess(abs(speed_of(b)), 1e-3)
+
     def test_a_retried_request_is_answered_again_not_run_twice(self):
         """BAD-INPUTS P-07: a retry after a timeout (the same id) gets the first reply."""
         with Server() as srv:

@@ -44,7 +44,8 @@ struct PlannerLink::Client {
   std::string in;           // bytes of the message being read
   bool discarding = false;  // an oversized message: skip to its newline
   Clock::time_point partial_since{};
-  std::string out;  // replies not yet written
+  Clock::time_point heard{};  // its last message (the heartbeat)
+  std::string out;            // replies not yet written
   size_t out_sent = 0;
   bool authed = false;
   bool closed = false;
@@ -261,6 +262,7 @@ void PlannerLink::Accept() {
     c->id = next_id_++;
     c->fd = fd;
     c->authed = !tcp_;
+    c->heard = Clock::now();
     if (clients_.size() >= limits::kMaxRpcClients) {
       Reply(*c, Error(nullptr, rpc::kRefused,
                       fmt::format("too many clients (at most {})", limits::kMaxRpcClients)));
@@ -300,6 +302,7 @@ void PlannerLink::ReadFrom(Client& c) {
         if (nl != std::string_view::npos) {
           std::string line = std::move(c.in);
           c.in.clear();
+          c.heard = Clock::now();
           Handle(c, line);
         }
       }
@@ -324,6 +327,10 @@ void PlannerLink::AfterTick() {
       Reply(c, Error(nullptr, rpc::kIncomplete,
                      fmt::format("half-written message (no newline for {} ms); discarded",
                                  limits::kRpcPartialMessageMs)));
+    }
+    if (opts_.heartbeat_s > 0 && controller_ == c.id &&
+        now - c.heard > std::chrono::duration<double>(opts_.heartbeat_s)) {
+      Expire(c);
     }
     if (c.pose_every > 0 && tick >= c.next_pose) {
       c.next_pose = tick + c.pose_every;
@@ -390,6 +397,17 @@ void PlannerLink::Drop(Client& c, const std::string& why) {
     robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what),
                                          {});
   }
+}
+
+void PlannerLink::Expire(Client& c) {
+  controller_ = 0;
+  ControlResult r = robot_.Stop();
+  const std::string why = fmt::format("sent nothing for {} s (--heartbeat)", opts_.heartbeat_s);
+  const std::string what = r.done ? "released control; the robot comes to a controlled stop "
+                                    "(`cont` resumes the task)"
+                                  : "released control; " + r.why;
+  robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what), {});
+  Reply(c, Notification("control", {{"control", "released"}, {"why", why + ": " + what}}));
 }
 
 void PlannerLink::Reap() {

@@ -31,6 +31,10 @@ struct LinkOptions {
   std::string listen;      // unix:PATH or tcp:HOST:PORT
   std::string token_file;  // TCP: where the token goes; empty: a default (see TokenFileFor)
   bool stop_on_disconnect = true;
+  // The controlling client silent (no message) this long, in seconds: a
+  // controlled stop (the task pauses, `cont` resumes it) and control released
+  // (BAD-INPUTS P-10). 0: no heartbeat.
+  double heartbeat_s = 0;
 };
 
 // The default token file of a TCP listen address:
@@ -65,6 +69,8 @@ class PlannerLink {
   void Flush(Client& c);
   void Drop(Client& c, const std::string& why);
   void Reap();
+  // The controlling client missed its heartbeat: a controlled stop, control released.
+  void Expire(Client& c);
   void OnEvent(const Event& e);
   nlohmann::json Call(Client& c, const std::string& method, const nlohmann::json& params,
                       bool& is_error);

@@ -162,6 +162,12 @@ int main(int argc, char** argv) {
   app.add_flag("--keep-on-disconnect", keep_on_disconnect,
                "with --listen: when the controlling client disconnects, keep going (default: a "
                "controlled stop)");
+  double heartbeat = 0;
+  app.add_option("--heartbeat", heartbeat,
+                 "with --listen: the controlling client must send a message (any request, e.g. "
+                 "`status`) at least every SECONDS, else a controlled stop and control is "
+                 "released (default 0: no heartbeat)")
+      ->check(FiniteNumber(0, 3600));
   app.add_option("TASK", opts.task, "task source (.ilmr) or program image (.ilmrb)");
   try {
     app.parse(argc, argv);
@@ -213,7 +219,8 @@ int main(int argc, char** argv) {
     ilmr::live::HostOptions h;
     h.robot = {opts.robot, opts.world, opts.skill_dirs, true, opts.seed, live_task};
     h.repl = live;
-    if (!listen.empty()) h.link = ilmr::live::LinkOptions{listen, token_file, !keep_on_disconnect};
+    if (!listen.empty())
+      h.link = ilmr::live::LinkOptions{listen, token_file, !keep_on_disconnect, heartbeat};
     return ilmr::live::RunLive(h, std::cerr);
   }
   if (!quiet)
