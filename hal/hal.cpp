@@ -359,13 +359,14 @@ SensorRead<LaserScan> Hal::ReadScan() {
     const bool was_stuck = scan_stuck_;
     scan_stuck_ = ScanStuck(r.value());
     if (scan_stuck_ && !was_stuck) {
-      const double moved = backend_.LatestOdometry()
-                               ? backend_.LatestOdometry()->value.distance - repeat_odometer_
-                               : 0;
-      reports_.push_back({DiagId::RunSensorStuck,
-                          Fill(DiagId::RunSensorStuck, SensorName(SensorId::Scanner),
-                               scan_repeats_ + 1, fmt::format("{:.2f}", moved)),
-                          Now(), SensorId::Scanner});
+      const Odometry& o = backend_.LatestOdometry()->value;  // ScanStuck needs one
+      const std::string moved =
+          fmt::format("{:.2f} m and turned {:.1f}°", o.distance - repeat_odometer_,
+                      Rad2Deg(std::abs(WrapAngle(o.pose.h - repeat_pose_->h))));
+      reports_.push_back(
+          {DiagId::RunSensorStuck,
+           Fill(DiagId::RunSensorStuck, SensorName(SensorId::Scanner), scan_repeats_ + 1, moved),
+           Now(), SensorId::Scanner});
       stuck_message_ = reports_.back().message;
     }
   }
