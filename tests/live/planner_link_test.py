@@ -264,6 +264,32 @@ class Control(unittest.TestCase):
             ns = [v for v in c.call("variables")["variables"] if v["name"] == "n"]
             self.assertEqual(ns[0]["value"], 2)
 
+    def test_a_reconnecting_client_resumes_its_session_and_a_stale_one_is_refused(self):
+        """BAD-INPUTS P-13 (and P-07 across a reconnection)."""
+        with Server("--keep-on-disconnect") as srv:
+            a = srv.client()
+            session = a.call("status")["session"]
+            a.call("feed", line="k = 0")
+            msg = {"jsonrpc": "2.0", "id": "inc-1", "method": "feed",
+                   "params": {"line": "k = k + 1"}}
+            a.send_raw((json.dumps(msg) + "\n").encode())
+            first = a.reply("inc-1")
+            self.assertEqual(first["result"]["status"], "accepted")
+            a.close()  # the reply was lost, say: the client reconnects and retries
+            b = srv.client()
+            self.assertNotEqual(b.call("status")["session"], session)
+            with self.assertRaises(RpcError) as e:
+                b.call("resume", session="0" * 32)
+            self.assertEqual(e.exception.code, -32005)
+            self.assertIn("status", str(e.exception))
+            r = b.call("resume", session=session)
+            self.assertEqual(r["session"], session)
+            b.send_raw((json.dumps(msg) + "\n").encode())
+            self.assertEqual(b.reply("inc-1"), first)  # answered again, not run again
+            time.sleep(0.3)  # many ticks
+            ks = [v for v in b.call("variables")["variables"] if v["name"] == "k"]
+            self.assertEqual(ks[0]["value"], 1)
+
     def test_priority_block_refuses_outside_input_and_says_so(self):
         with Server() as srv:
             c = srv.client()

@@ -12,6 +12,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <deque>
@@ -36,6 +37,7 @@ constexpr int kNotController = -32001;
 constexpr int kNotAuthenticated = -32002;
 constexpr int kRefused = -32003;
 constexpr int kIncomplete = -32004;
+constexpr int kUnknownSession = -32005;
 }  // namespace rpc
 
 struct PlannerLink::Client {
@@ -54,21 +56,28 @@ struct PlannerLink::Client {
   uint64_t next_pose = 0;
   std::optional<uint64_t> replay_from;  // subscribe: events to send after its reply
   bool drop_after_reply = false;        // a failed `auth`
-  // The replies of its last kRememberedRequests requests that change the
-  // robot's state, by id: a retried request (the same id, method and params)
-  // gets the same reply and is not run again (BAD-INPUTS P-07).
-  struct Answered {
-    std::string id, request;
-    json reply;
-  };
-  std::deque<Answered> answered;
+  // Its session (BAD-INPUTS P-13): an id of its own, handed out at connect
+  // (`status`), which a reconnecting client names in `resume` to take its
+  // answered requests over. `answered` holds the replies of its last
+  // kRememberedRequests requests that change the robot's state, by id: a
+  // retried request (the same id, method and params) gets the same reply and
+  // is not run again (P-07).
+  std::string session;
+  std::shared_ptr<Answers> answered;
+};
+
+struct PlannerLink::Answered {
+  std::string id, request;
+  json reply;
 };
 
 namespace {
 
-// How many answered requests that change the robot's state each client's
-// retries are checked against.
+// How many answered requests that change the robot's state each session's
+// retries are checked against, and how many sessions of clients that left
+// are kept for a `resume`.
 constexpr size_t kRememberedRequests = 256;
+constexpr size_t kRememberedSessions = 16;
 
 bool Mutating(const std::string& method) {
   return method == "feed" || method == "load" || method == "stop" || method == "cont" ||
@@ -263,6 +272,8 @@ void PlannerLink::Accept() {
     c->fd = fd;
     c->authed = !tcp_;
     c->heard = Clock::now();
+    c->session = RandomHex(16);
+    c->answered = std::make_shared<Answers>();
     if (clients_.size() >= limits::kMaxRpcClients) {
       Reply(*c, Error(nullptr, rpc::kRefused,
                       fmt::format("too many clients (at most {})", limits::kMaxRpcClients)));
@@ -383,6 +394,10 @@ void PlannerLink::Flush(Client& c) {
 void PlannerLink::Drop(Client& c, const std::string& why) {
   if (c.closed) return;
   c.closed = true;
+  if (c.authed) {
+    left_.emplace_back(c.session, c.answered);
+    if (left_.size() > kRememberedSessions) left_.pop_front();
+  }
   close(c.fd);
   c.fd = -1;
   if (why != "disconnected") fmt::print(stderr, "ilmr-run: client {} dropped: {}\n", c.id, why);
@@ -450,7 +465,7 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
   if (remember) {
     key = id.dump();
     request = json{{"method", method}, {"params", params}}.dump();
-    for (const Client::Answered& a : c.answered) {
+    for (const Answered& a : *c.answered) {
       if (a.id != key) continue;
       if (a.request != request) {
         return Reply(c, Error(id, rpc::kInvalidRequest,
@@ -469,8 +484,8 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
   else if (!notification)
     reply = {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
   if (remember) {
-    c.answered.push_back({key, request, reply});
-    if (c.answered.size() > kRememberedRequests) c.answered.pop_front();
+    c.answered->push_back({key, request, reply});
+    if (c.answered->size() > kRememberedRequests) c.answered->pop_front();
   }
   if (!notification) Reply(c, reply);
   if (c.drop_after_reply) {
@@ -563,7 +578,23 @@ json PlannerLink::Call(Client& c, const std::string& method, const json& params,
     json j = StatusJson(robot_.Status());
     j["control"] = controller_ == 0 ? "free" : controller_ == c.id ? "you" : "other";
     j["client"] = c.id;
+    j["session"] = c.session;
     return j;
+  }
+  if (method == "resume") {
+    std::string session;
+    if (!StringParam(params, "session", session, error, true)) return failed();
+    auto it =
+        std::find_if(left_.begin(), left_.end(), [&](const auto& l) { return l.first == session; });
+    if (it == left_.end()) {
+      return fail(rpc::kUnknownSession,
+                  "unknown session (ilmr-run restarted, or it left too long ago): its requests "
+                  "cannot be matched; ask `status` and `variables` what the robot is doing");
+    }
+    c.session = it->first;
+    c.answered = it->second;
+    left_.erase(it);
+    return json{{"session", c.session}, {"remembered", c.answered->size()}};
   }
   if (method == "variables") return json{{"variables", VariablesJson(robot_.Variables())}};
   if (method == "subscribe") {

@@ -18,6 +18,7 @@
 #include <poll.h>
 
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -61,6 +62,8 @@ class PlannerLink {
 
  private:
   struct Client;
+  struct Answered;
+  using Answers = std::deque<Answered>;
   PlannerLink(LinkOptions opts, LiveRobot& robot);
   void Accept();
   void ReadFrom(Client& c);
@@ -84,6 +87,8 @@ class PlannerLink {
   std::string token_;
   std::string describe_;
   std::vector<std::unique_ptr<Client>> clients_;
+  // The sessions of clients that left, newest last, for `resume`.
+  std::deque<std::pair<std::string, std::shared_ptr<Answers>>> left_;
   uint64_t controller_ = 0;  // client id, 0: nobody
   uint64_t next_id_ = 1;
   int listener_ = 0;
