@@ -236,6 +236,26 @@ TEST(RunSession, ImageForAnotherRobotWarnsAndBadImageIsAnInputError) {
   EXPECT_NE(err2.str().find("[ImageInvalid]"), std::string::npos) << err2.str();
 }
 
+// BAD-INPUTS W-06: a task that looks for the charger in a world without one
+// is warned about at load, at the command that looks (here go_charger's).
+TEST(RunSession, ATaskThatLooksForTheChargerInAWorldWithoutOneIsWarned) {
+  const std::string task = Write("charge.ilmr", "speed(0.3)\ngo_charger\n");
+  for (auto [world, warned] : {std::pair{"open", true}, std::pair{"dock", false}}) {
+    RunOptions o;
+    o.task = task;
+    o.world = world;
+    o.max_time = 0.5;
+    std::ostringstream err;
+    RunTask(o, err);
+    EXPECT_EQ(err.str().find("[WorldNoCharger]") != std::string::npos, warned)
+        << world << err.str();
+    if (warned) {
+      EXPECT_NE(err.str().find("go_charger.ilmr:"), std::string::npos) << err.str();
+      EXPECT_NE(err.str().find("world `open` has none"), std::string::npos) << err.str();
+    }
+  }
+}
+
 TEST(RunSession, SameSeedGivesTheIdenticalTrace) {
   auto trace = [](uint64_t seed, const std::string& name) {
     RunOptions o;

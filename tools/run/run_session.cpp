@@ -667,6 +667,20 @@ std::string WorldComment(std::string_view text) {
   return LeadingDirective(text, "world");
 }
 
+// Where the task looks for the charger (BAD-INPUTS W-06): the first command
+// with the word `charger` among its arguments, e.g. go_charger's
+// findtarget(scanner,charger); nullopt when it never does.
+std::optional<SourcePos> ChargerUse(const Program& p) {
+  for (const CallSite& site : p.sites) {
+    for (const SiteArg& a : site.args) {
+      if (a.kind == SiteArg::Kind::Word && a.index < p.strings.size() &&
+          p.strings[a.index] == "charger")
+        return site.pos;
+    }
+  }
+  return std::nullopt;
+}
+
 RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   RunSummary fail;
   Loaded l;
@@ -677,6 +691,12 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   if (!sim::LoadWorldFor(world_name, l.model, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
     return fail;
+  }
+  if (auto at = ChargerUse(l.program); at && !l.world.charger) {
+    const std::string file = at->file < l.program.files.size() ? l.program.files[at->file] : "";
+    err << fmt::format("{}:{}:{}: warning: ", file, at->line, at->col)
+        << fmt::format(fmt::runtime(Info(DiagId::WorldNoCharger).tmpl), l.world.name) << " ["
+        << Info(DiagId::WorldNoCharger).name << "]\n";
   }
   Session session(opts, l);
   RunSummary s = session.Run(err);
