@@ -52,6 +52,8 @@ inline SegmentProjection ProjectOnSegment(double px, double py, double ax, doubl
   return {Distance(px, py, ax + u * dx, ay + u * dy), u};
 }
 
-// FromFrame and ToFrame are grammar/geometry.h's (ilmr::).
+// The frame transforms are grammar/geometry.h's, also as motion::.
+using ilmr::FromFrame;
+using ilmr::ToFrame;
 
 }  // namespace ilmr::motion
