@@ -272,7 +272,7 @@ void PlannerLink::Accept() {
     c->fd = fd;
     c->authed = !tcp_;
     c->heard = Clock::now();
-    c->session = RandomHex(16);
+    c->session = tools::RandomHex(16);
     c->answered = std::make_shared<Answers>();
     if (clients_.size() >= limits::kMaxRpcClients) {
       Reply(*c, Error(nullptr, rpc::kRefused,
