@@ -10,7 +10,7 @@
 # repository's own inputs (grammar examples, examples, skills, robot models,
 # worlds, compiled images) and grows across runs; crashes land in
 # build-fuzz/crashes/TARGET/. Exit status: libFuzzer's (0 = no crash).
-# Runs niced: the machine is shared.
+# Runs niced (ILMR_FUZZ_NICE, default 19): the machine is shared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets="compile image model world run link lsp mcp"
@@ -63,6 +63,6 @@ echo "ilmr: fuzzing $target for $seconds s from $(ls "$corpus" | wc -l) inputs"
 # The CPU time the fuzzer got (the machine is shared: wall time is not CPU).
 ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1} \
   /usr/bin/time -f "ilmr: fuzz $target: %U s user + %S s system CPU in %e s wall, max RSS %M KiB" \
-  nice -n 19 "build-fuzz/tests/fuzz/fuzz_$target" "$corpus" -dict=tests/fuzz/ilmr.dict \
+  nice -n "${ILMR_FUZZ_NICE:-19}" "build-fuzz/tests/fuzz/fuzz_$target" "$corpus" -dict=tests/fuzz/ilmr.dict \
   -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
   -artifact_prefix="$crashes/" -print_final_stats=1 "$@"
