@@ -110,8 +110,10 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
 
   CliRun j = Ilmrc("check --format json " + tmp.string());
   EXPECT_EQ(j.status, 1);
-  // One JSON array (the summary line goes to stderr).
-  const auto all = nlohmann::json::parse(j.out.substr(0, j.out.rfind(']') + 1));
+  // One JSON array on stdout; the run merges stderr's summary line into `out`.
+  const size_t open = j.out.find('['), close = j.out.rfind(']');
+  ASSERT_TRUE(open != std::string::npos && close != std::string::npos) << j.out;
+  const auto all = nlohmann::json::parse(j.out.substr(open, close - open + 1));
   ASSERT_TRUE(all.is_array()) << j.out;
   ASSERT_EQ(all.size(), 1u) << j.out;
   EXPECT_EQ(all[0]["id"], "CheckUnknownCommand");
