@@ -177,9 +177,10 @@ TEST(Test7, TheWayOutLearntAsPath1IsDrivenAgainWithFollowpath) {
   EXPECT_EQ(again.sim->CollisionCount(), 0u);
   EXPECT_NEAR(again.Truth().x, end.x, 0.3);
   EXPECT_NEAR(again.Truth().y, end.y, 0.3);
-  std::printf("Test 7: path_1 %.1f m (%zu points), driven again to (%.2f, %.2f), the first run "
-              "ended at (%.2f, %.2f)\n",
-              length, path->size(), again.Truth().x, again.Truth().y, end.x, end.y);
+  std::printf(
+      "Test 7: path_1 %.1f m (%zu points), driven again to (%.2f, %.2f), the first run "
+      "ended at (%.2f, %.2f)\n",
+      length, path->size(), again.Truth().x, again.Truth().y, end.x, end.y);
 }
 
 }  // namespace
