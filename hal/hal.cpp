@@ -359,7 +359,7 @@ SensorRead<LaserScan> Hal::ReadScan() {
     const bool was_stuck = scan_stuck_;
     scan_stuck_ = ScanStuck(r.value());
     if (scan_stuck_ && !was_stuck) {
-      const Odometry& o = backend_.LatestOdometry()->value;  // ScanStuck needs one
+      const Odometry o = backend_.LatestOdometry()->value;  // ScanStuck needs one (a copy)
       const std::string moved =
           fmt::format("{:.2f} m and turned {:.1f}°", o.distance - repeat_odometer_,
                       Rad2Deg(std::abs(WrapAngle(o.pose.h - repeat_pose_->h))));

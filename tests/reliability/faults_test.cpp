@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -181,6 +182,17 @@ TEST_F(FaultInjection, AFaultyScannerStopsTheRobotShortOfTheWallOnEverySeed) {
       EXPECT_LT(std::abs(s.final_speed), 1e-3);
       EXPECT_LE(StopBegan(1.0), c.deadline) << Notes(s);
       EXPECT_THAT(Notes(s), HasSubstr(c.diag));
+      std::smatch m;
+      const std::string notes = Notes(s);
+      if (std::regex_search(notes, m, std::regex(R"(moved ([0-9.]+) m and turned ([0-9.]+)°)"))) {
+        // What it says is what happened from t = 1 s until it was seen:
+        // straight ahead at up to 0.5 m/s for kStuckScans scans.
+        EXPECT_GE(std::stod(m[1]), hal::kStuckMove);
+        EXPECT_LE(std::stod(m[1]), 0.6);
+        EXPECT_LE(std::stod(m[2]), 2.0);
+      } else {
+        EXPECT_EQ(std::string(c.diag).find("Stuck"), std::string::npos) << notes;
+      }
     }
   }
 }
