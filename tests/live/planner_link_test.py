@@ -211,10 +211,10 @@ class Control(unittest.TestCase):
             a.call("feed", line="speed(0.5)")
             a.call("feed", line="goahead(20)")
             deadline = time.monotonic() + 10
-            while speed_of(b) < 0.3 and time.monotonic() < deadline:
+            while speed_of(b) < 0.4 and time.monotonic() < deadline:
                 a.call("status")  # the heartbeat: any message
                 time.sleep(0.1)
-            self.assertGreater(speed_of(b), 0.3)
+            self.assertGreaterEqual(speed_of(b), 0.4)
             self.assertEqual(b.call("status")["control"], "other")
             # a sends nothing from here: within 0.5 s and a tick it loses control.
             lost = a.wait_for(lambda m, p: m == "control", timeout=5)
