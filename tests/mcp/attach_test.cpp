@@ -103,17 +103,26 @@ class Attach : public ::testing::Test {
   }
   // Drives the attached robot: a checked line, a rejected one, stop, end.
   void Drive(const std::string& session) {
+    // Every answer hands out the events that came since the last one (the
+    // feeds' too), so all of them are collected.
+    json events = json::array();
+    auto keep = [&](const json& answer) {
+      for (const json& e : answer["structuredContent"].value("events", json::array()))
+        events.push_back(e);
+    };
     json fed = Call("feed", {{"session", session}, {"lines", {"speed(0.5)", "g = goahead(3)"}}});
     ASSERT_EQ(fed.value("isError", true), false) << fed.dump();
     EXPECT_EQ(fed["structuredContent"]["results"][1]["status"], "accepted");
+    keep(fed);
     json bad = Call("feed", {{"session", session}, {"line", "speed(7)"}});
     EXPECT_EQ(bad["structuredContent"]["results"][0]["diagnostics"][0]["id"], "CheckSpeedAboveMax");
+    keep(bad);
     bool moving = false;
-    json events = json::array();
     auto until = std::chrono::steady_clock::now() + 20s;
     while (!moving && std::chrono::steady_clock::now() < until) {
-      json st = Call("status", {{"session", session}})["structuredContent"];
-      for (const json& e : st["events"]) events.push_back(e);
+      json answer = Call("status", {{"session", session}});
+      keep(answer);
+      json st = answer["structuredContent"];
       moving = st["status"]["pose"]["v"].get<double>() > 0.3;
       std::this_thread::sleep_for(50ms);
     }
