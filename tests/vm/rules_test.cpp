@@ -4,6 +4,8 @@
 // which something happens, so it fails if its rule breaks.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "bytecode/verify.h"
 #include "grammar/diagnostics.h"
 #include "tests/vm/asm_helper.h"
@@ -727,7 +729,7 @@ TEST(Trace, JsonHasNoInfinity) {
   Event e;
   e.kind = EventKind::VariableWritten;
   e.has_value = true;
-  e.value = 1.0 / 0.0;
+  e.value = std::numeric_limits<double>::infinity();
   EXPECT_NE(FormatEventJson(e, {}).find("\"value\":null"), std::string::npos);
 }
 
