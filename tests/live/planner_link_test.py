@@ -23,6 +23,14 @@ def speed_of(client):
     return client.call("status")["pose"]["v"]
 
 
+def wait_at_rest(test, client, timeout=10):
+    """Polls until the robot stands (|v| <= 1 mm/s), then asserts it does."""
+    deadline = time.monotonic() + timeout
+    while abs(speed_of(client)) > 1e-3 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    test.assertLess(abs(speed_of(client)), 1e-3)
+
+
 class Driving(unittest.TestCase):
     def test_feed_line_by_line_while_driving_and_change_speed(self):
         with Server() as srv:
@@ -92,10 +100,7 @@ class Driving(unittest.TestCase):
             st = c.call("status")
             self.assertTrue(st["stopped"])
             self.assertEqual(st["movement"]["state"], "suspended")
-            deadline = time.monotonic() + 10
-            while abs(speed_of(c)) > 1e-3 and time.monotonic() < deadline:
-                time.sleep(0.05)
-            self.assertLess(abs(speed_of(c)), 1e-3)
+            wait_at_rest(self, c)
             c.call("cont")
             deadline = time.monotonic() + 10
             while speed_of(c) < 0.3 and time.monotonic() < deadline:
@@ -187,10 +192,7 @@ class Control(unittest.TestCase):
             st = b.call("status")
             self.assertTrue(st["stopped"])
             self.assertEqual(st["control"], "free")
-            deadline = time.monotonic() + 10
-            while abs(speed_of(b)) > 1e-3 and time.monotonic() < deadline:
-                time.sleep(0.05)
-            self.assertLess(abs(speed_of(b)), 1e-3)
+            wait_at_rest(self, b)
             b.call("cont")  # b takes control
             self.assertEqual(b.call("status")["control"], "you")
 
@@ -223,10 +225,7 @@ class Control(unittest.TestCase):
             st = b.call("status")
             self.assertTrue(st["stopped"])
             self.assertEqual(st["control"], "free")
-            deadline = time.monotonic() + 10
-            while abs(speed_of(b)) > 1e-3 and time.monotonic() < deadline:
-                time.sleep(0.05)
-            self.assertLess(abs(speed_of(b)), 1e-3)
+            wait_at_rest(self, b)
             time.sleep(0.5)  # no automatic restart
             self.assertLess(abs(speed_of(b)), 1e-3)
 

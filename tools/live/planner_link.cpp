@@ -401,28 +401,25 @@ void PlannerLink::Drop(Client& c, const std::string& why) {
   close(c.fd);
   c.fd = -1;
   if (why != "disconnected") fmt::print(stderr, "ilmr-run: client {} dropped: {}\n", c.id, why);
-  if (controller_ == c.id) {
-    controller_ = 0;
-    std::string what = "released control";
-    if (opts_.stop_on_disconnect) {
-      ControlResult r = robot_.Stop();
-      what = r.done ? "released control; the robot comes to a controlled stop"
-                    : "released control; " + r.why;
-    }
-    robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what),
-                                         {});
+  if (controller_ == c.id) ReleaseControl(c, why, opts_.stop_on_disconnect);
+}
+
+std::string PlannerLink::ReleaseControl(Client& c, const std::string& why, bool stop) {
+  controller_ = 0;
+  std::string what = "released control";
+  if (stop) {
+    ControlResult r = robot_.Stop();
+    what +=
+        r.done ? "; the robot comes to a controlled stop (`cont` resumes the task)" : "; " + r.why;
   }
+  robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what), {});
+  return why + ": " + what;
 }
 
 void PlannerLink::Expire(Client& c) {
-  controller_ = 0;
-  ControlResult r = robot_.Stop();
-  const std::string why = fmt::format("sent nothing for {} s (--heartbeat)", opts_.heartbeat_s);
-  const std::string what = r.done ? "released control; the robot comes to a controlled stop "
-                                    "(`cont` resumes the task)"
-                                  : "released control; " + r.why;
-  robot_.Session().Machine().EmitInput(false, fmt::format("client {} {}: {}", c.id, why, what), {});
-  Reply(c, Notification("control", {{"control", "released"}, {"why", why + ": " + what}}));
+  const std::string said = ReleaseControl(
+      c, fmt::format("sent nothing for {} s (--heartbeat)", opts_.heartbeat_s), true);
+  Reply(c, Notification("control", {{"control", "released"}, {"why", said}}));
 }
 
 void PlannerLink::Reap() {

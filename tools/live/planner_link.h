@@ -72,6 +72,9 @@ class PlannerLink {
   void Flush(Client& c);
   void Drop(Client& c, const std::string& why);
   void Reap();
+  // Control free again (the controller left or went silent, `why`), with a
+  // controlled stop when `stop`; says so in the trace and returns "why: what".
+  std::string ReleaseControl(Client& c, const std::string& why, bool stop);
   // The controlling client missed its heartbeat: a controlled stop, control released.
   void Expire(Client& c);
   void OnEvent(const Event& e);
