@@ -11,6 +11,9 @@
 //   ilmr_icount lua_global  Lua 5.4, i = 0 while i < 1e6 ...   (unit: iteration)
 //   ilmr_icount lua_local   the same with local i              (unit: iteration)
 //   ilmr_icount lua_line    1,000 luaL_loadstring + pcall of speed(0.3) (unit: line)
+//   ilmr_icount scan        640 scans in the office world, 64 poses (unit: scan)
+//   ilmr_icount sim         the simulator in the office world, 20 s driving a
+//                           circle, scanner on (unit: simulated second)
 #include <valgrind/callgrind.h>
 
 #include <cstdio>
@@ -23,6 +26,11 @@
 #include "vm/vm.h"
 #ifdef ILMR_HAVE_LIVE
 #include "tools/live/live_session.h"
+#endif
+#ifdef ILMR_HAVE_SIM
+#include "simulator/scanner.h"
+#include "simulator/simulator.h"
+#include "simulator/world.h"
 #endif
 #ifdef ILMR_HAVE_LUA
 extern "C" {
@@ -49,6 +57,8 @@ constexpr RowInfo kRows[] = {
     {"lua_global", "Lua 5.4, i = 0 while i < 1e6 ... (unit: iteration)"},
     {"lua_local", "the same with local i (unit: iteration)"},
     {"lua_line", "1,000 luaL_loadstring + pcall of speed(0.3) (unit: line)"},
+    {"scan", "640 scans in the office world from 64 poses (unit: scan)"},
+    {"sim", "the simulator, office world, 20 s driving a circle, scanner on (unit: simulated s)"},
 };
 
 bool KnownRow(const std::string& row) {
@@ -145,6 +155,40 @@ int Main(const std::string& row) {
       units = 1e6;
     }
     lua_close(L);
+#endif
+#ifdef ILMR_HAVE_SIM
+  } else if (row == "scan" || row == "sim") {
+    SourceManager sm;
+    DiagnosticEngine d;
+    auto world = sim::LoadWorld("office", sm, d);
+    auto moro = LoadRobotModel("moro", sm, d);
+    if (!world || !moro) return 1;
+    if (row == "scan") {
+      // bench/sim_bench.cpp's poses: along the corridor and in the lab.
+      const sim::SegmentIndex index(world->Obstacles());
+      const std::vector<sim::Segment> refl = world->Reflectors();
+      double sum = 0;
+      CALLGRIND_TOGGLE_COLLECT;
+      for (int k = 0; k < 640; ++k) {
+        const int i = k % 64;
+        const double x = -5 + 34.0 * i / 64, h = 0.1 * i + 0.001 * (k / 64);
+        const hal::LaserScan s =
+            sim::Scan({x, x < 0 ? -1.5 + 0.05 * i : 0.2, h}, index, {}, 30, 0.01, nullptr, refl);
+        sum += s.ranges[180];
+      }
+      CALLGRIND_TOGGLE_COLLECT;
+      std::printf("# sum %.17g\n", sum);
+      units = 640;
+    } else {
+      sim::Simulator s(*world, *moro, {.seed = 1, .stop_on_collision = false});
+      s.SetDrive({0.2, 0.5});
+      s.Advance(1.0);
+      CALLGRIND_TOGGLE_COLLECT;
+      s.Advance(20.0);
+      CALLGRIND_TOGGLE_COLLECT;
+      std::printf("# x %.17g\n", s.Truth().pose.x);
+      units = 20;
+    }
 #endif
   } else {
     std::fprintf(stderr, "ilmr_icount: unknown row `%s`\n", row.c_str());

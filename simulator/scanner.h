@@ -68,7 +68,14 @@ hal::LaserScan Scan(const hal::Pose& origin, std::span<const Segment> segments,
                     std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
                     std::span<const Segment> reflectors = {});
 // The same scan through an index of the segments: bit-identical ranges and
-// intensities, and the same draws from `noise`.
+// intensities, and the same draws from `noise`. It sweeps rather than walks
+// the grid: each segment and circle is placed once per scan in the
+// scanner's frame (the span of beams that can hit it, padded by a beam, and
+// a lower bound on its distance) and cast, nearest first, only against
+// those beams that have no nearer hit yet, with RaySegment's and
+// RayCircle's own arithmetic (scanner.cpp, ScanSweep). An obstacle whose line
+// passes near the scanner is cast against every beam, as the brute force
+// does.
 hal::LaserScan Scan(const hal::Pose& origin, const SegmentIndex& segments,
                     std::span<const Circle> circles, double max_range, double sigma, Rng* noise,
                     std::span<const Segment> reflectors = {});

@@ -176,6 +176,65 @@ TEST(Scanner, TheIndexedScanIsTheBruteForceScanBitForBit) {
   EXPECT_GT(beams, 100000u);
 }
 
+// The indexed scan places each obstacle once per scan (the beams it can hit,
+// a lower bound on its distance): bit for bit the brute force's ranges and
+// intensities (noise off, so a −0 range would show) where that placement is
+// ill-conditioned: scanners on a segment's line or extension, a hair off a
+// wall, at wall corners, inside and on the edge of circles, at headings far
+// outside ±π, zero-length and tiny segments, beams through segment ends.
+TEST(Scanner, TheIndexedScanIsTheBruteForceScanAtDegeneratePoses) {
+  Rng pick(23);
+  std::vector<Segment> segs = {{{0, 0}, {4, 0}},
+                               {{4, 0}, {4, 3}},
+                               {{4, 3}, {0, 3}},
+                               {{0, 3}, {0, 0}},
+                               {{6, 0}, {9, 0}},
+                               {{1, 1}, {1, 1}},
+                               {{2, 1.5}, {2 + 1e-9, 1.5}},
+                               {{-3, -3}, {-1, 5}},
+                               {{5, -2}, {5, -2 + 1e-13}},
+                               {{-2, 1}, {-2, 1}}};
+  for (int k = 0; k < 40; ++k) {
+    const Vec2 a{pick.Uniform(-8, 12), pick.Uniform(-6, 8)};
+    const double ang = pick.Uniform(-3.2, 3.2), len = pick.Uniform(0.01, 6);
+    segs.push_back({a, {a.x + len * std::cos(ang), a.y + len * std::sin(ang)}});
+  }
+  const std::vector<Segment> refl = {segs[1], segs[4], segs[12]};
+  const SegmentIndex index(segs);
+  std::vector<hal::Pose> poses;
+  for (const Segment& s : segs) {
+    const Vec2 e = s.b - s.a;
+    for (double u : {-0.5, 0.0, 0.25, 0.5, 1.0, 2.0, -3.0}) {
+      const Vec2 at = s.a + u * e;
+      for (double off : {0.0, 1e-15, 1e-12, 1e-9, 1e-6, -1e-9}) {
+        const double h = std::atan2(e.y, e.x) + (off == 0 ? 0 : pick.Uniform(-3.2, 3.2));
+        poses.push_back({at.x - off * e.y, at.y + off * e.x, h});
+      }
+    }
+  }
+  for (double h : {0.0, std::numbers::pi / 2, -std::numbers::pi, std::numbers::pi, 1e3, -77.7}) {
+    poses.push_back({0, 0, h});
+    poses.push_back({2, 1.5, h});
+    poses.push_back({1.5, 0.0, h});
+  }
+  std::vector<Circle> balls = {{{2, 2}, 0.3}, {{7, 1}, 0}, {{3, 1}, 1e-12}};
+  for (const hal::Pose& p : poses) {
+    balls.push_back({{p.x + 0.2, p.y}, 0.2});        // the scanner on its edge
+    balls.push_back({{p.x - 0.1, p.y + 0.1}, 0.5});  // the scanner inside
+    for (double range : {30.0, 2.0, 1e-3}) {
+      const hal::LaserScan brute = Scan(p, segs, balls, range, 0, nullptr, refl);
+      const hal::LaserScan fast = Scan(p, index, balls, range, 0, nullptr, refl);
+      for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
+        const auto k = static_cast<size_t>(i);
+        ASSERT_EQ(std::bit_cast<uint64_t>(brute.ranges[k]), std::bit_cast<uint64_t>(fast.ranges[k]))
+            << "beam " << i << " from " << p.x << "," << p.y << "," << p.h << " range " << range;
+        ASSERT_EQ(brute.intensity[k], fast.intensity[k]) << "beam " << i;
+      }
+    }
+    balls.resize(3);
+  }
+}
+
 TEST(Scanner, AnEmptyIndexSeesNothing) {
   const SegmentIndex none{std::vector<Segment>{}};
   const hal::LaserScan s = Scan({0, 0, 0}, none, {}, 10, 0, nullptr);
