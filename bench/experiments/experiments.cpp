@@ -1,6 +1,8 @@
 // ilmr-experiments: the seed's Test 1 (Table 10), Test 5 and Test 3
 // (followwall, Table 12) measured on the product's own code path, with a
-// regulated pure-pursuit tracker as a reference controller beside ours.
+// regulated pure-pursuit tracker as a reference controller beside ours; and
+// Tests 2 (Table 11), 4, 6 and 7 as the bundled examples run in ilmr-run's
+// session (tools::RunTask), beside the seed's figures.
 //
 // "Ours" is exactly what `ilmr-run` runs: the task text compiled by the real
 // pipeline, the VM with the runtime's commands, RuntimeEnv with ilmr-run's
@@ -15,13 +17,17 @@
 // with it. Deviation = distance of the *true* pose (the simulator's, in the
 // runtime's frame) from the reference path, every 10 ms physics step.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -34,6 +40,7 @@
 #include "runtime/planner.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
+#include "tools/run/run_session.h"
 #include "vm/trace.h"
 #include "vm/vm.h"
 
@@ -586,22 +593,256 @@ void Test3(int seeds) {
   }
 }
 
+// ---- Tests 2, 4, 6 and 7: the seed's tasks as users run them ----
+//
+// The bundled examples run through ilmr-run's own session (tools::RunTask:
+// the task file compiled, its `// robot:` and `// world:` directives, the VM,
+// RuntimeEnv, HAL and simulator exactly as `ilmr-run --seed N FILE`), one
+// run per seed 1…N; the figures come from each run's summary and its
+// per-tick trace (--trace's columns).
+
+struct TaskRun {
+  tools::RunSummary s;
+  std::vector<std::vector<double>> trace;  // t,x,y,h,v,curvature,ref_x,ref_y,ref_h,deviation,...
+  std::string err;
+};
+
+TaskRun RunExample(const std::string& file, uint64_t seed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("ilmr_experiments_{}", ::getpid());
+  fs::create_directories(dir);
+  tools::RunOptions o;
+  o.task = std::string(ILMR_SOURCE_DIR) + "/examples/" + file;
+  o.seed = seed;
+  o.trace_csv = (dir / "trace.csv").string();
+  std::ostringstream err;
+  TaskRun r;
+  r.s = tools::RunTask(o, err);
+  r.err = err.str();
+  std::ifstream tr(o.trace_csv);
+  std::string line;
+  std::getline(tr, line);  // header
+  while (std::getline(tr, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');)
+      row.push_back(cell.empty() || cell == "nan" ? std::nan("") : std::stod(cell));
+    r.trace.push_back(std::move(row));
+  }
+  fs::remove_all(dir);
+  if (!r.s.loaded) {
+    fmt::print(stderr, "ilmr-experiments: {} does not load:\n{}", o.task, r.err);
+    std::exit(2);
+  }
+  return r;
+}
+
+// A run "done": completed, no collision, no failed command.
+bool Done(const TaskRun& r) {
+  return r.s.completed && r.s.collisions == 0 && r.s.commands_failed == 0;
+}
+
+// Max, mean and count of a figure over the runs.
+struct Figure {
+  std::vector<double> v;
+  void Add(double x) { v.push_back(x); }
+  double Max() const { return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()); }
+  double Min() const { return v.empty() ? std::nan("") : *std::min_element(v.begin(), v.end()); }
+  double Mean() const {
+    double m = 0;
+    for (double x : v) m += x / v.size();
+    return v.empty() ? std::nan("") : m;
+  }
+};
+
+// Where the trace's heading first leaves ±10° (the start of a turn): x.
+double TurnStartX(const TaskRun& r) {
+  for (const auto& row : r.trace)
+    if (std::abs(row[3]) > 10) return row[1];
+  return std::nan("");
+}
+
+void PrintTaskHeader(const std::string& title) {
+  fmt::print("\n{}\n", title);
+  fmt::print("{:<33} | {:>10} {:>10} {:>10} | {:<34}\n", "figure", "ours max", "mean", "min",
+             "seed");
+}
+void PrintFigure(const std::string& label, const Figure& f, const std::string& seed,
+                 int precision = 3) {
+  fmt::print("{:<33} | {:>10.{}f} {:>10.{}f} {:>10.{}f} | {:<34}\n", label, f.Max(), precision,
+             f.Mean(), precision, f.Min(), precision, seed);
+}
+void PrintDone(int done, int n, const std::string& seed, const std::string& why) {
+  fmt::print("{:<33} | {:>10} {:>21} | {:<34}\n", "done (completed, no collision)",
+             fmt::format("{}/{}", done, n), "", seed);
+  if (!why.empty()) fmt::print("{:<33} | first failure: {}\n", "", why);
+}
+
+// Test 2 (5.6.1, Table 11, Figure 47): turn(left) along the L-corridor.
+// Table 11's "maximum deviation on x-axis / y-axis": the largest |x − ref_x|
+// and |y − ref_y| of the true pose from the controller's reference point.
+void Test2(int seeds) {
+  PrintTaskHeader(
+      fmt::format("Test 2 / Table 11: turn(left) at 0.3 m/s along the L-corridor on moro "
+                  "(examples/test2_turnleft.ilmr, world lcorridor), {} seeds",
+                  seeds));
+  Figure dx, dy, dev, from;
+  int done = 0;
+  std::string why;
+  for (int i = 1; i <= seeds; ++i) {
+    const TaskRun r = RunExample("test2_turnleft.ilmr", i);
+    done += Done(r);
+    if (!Done(r) && why.empty()) why = fmt::format("seed {}: {}", i, r.s.why);
+    double x = 0, y = 0;
+    for (const auto& row : r.trace) {
+      if (row.size() < 8 || std::isnan(row[6]) || std::isnan(row[7])) continue;
+      x = std::max(x, std::abs(row[1] - row[6]));
+      y = std::max(y, std::abs(row[2] - row[7]));
+    }
+    dx.Add(x);
+    dy.Add(y);
+    dev.Add(r.s.max_deviation);
+    from.Add(TurnStartX(r));
+  }
+  PrintDone(done, seeds, "4 of 5 (1 \"deviant function\")", why);
+  PrintFigure("max deviation on x-axis (m)", dx, "0.04 (4 trials)");
+  PrintFigure("max deviation on y-axis (m)", dy, "0.01 (4 trials)");
+  PrintFigure("max deviation from path (m)", dev, "-");
+  PrintFigure("turn begun at x (m; corner 7)", from, "\"when the corner was detected\"", 2);
+}
+
+// Test 4 (5.6.3, Figure 50): obsavoid(on), goahead(5) at 0.3 m/s with a
+// 0.5 m box 2.75–3.25 m ahead.
+void Test4(int seeds) {
+  PrintTaskHeader(
+      fmt::format("Test 4: obsavoid(on) goahead(5) at 0.3 m/s, a 0.5 m box on the path, moro "
+                  "(examples/test4_obsavoid.ilmr, world boxpath), {} seeds",
+                  seeds));
+  Figure beside, goal, time;
+  int done = 0, around = 0;
+  std::string why;
+  for (int i = 1; i <= seeds; ++i) {
+    const TaskRun r = RunExample("test4_obsavoid.ilmr", i);
+    done += Done(r);
+    if (!Done(r) && why.empty()) why = fmt::format("seed {}: {}", i, r.s.why);
+    bool a = false;
+    for (const auto& n : r.s.notes) a |= n.find("drives around") != std::string::npos;
+    around += a;
+    double b = 0;
+    for (const auto& row : r.trace)
+      if (row[1] > 2.75 && row[1] < 3.25) b = std::max(b, std::abs(row[2]));
+    beside.Add(b);
+    goal.Add(std::hypot(r.s.final_pose.x - 5, r.s.final_pose.y));
+    time.Add(r.s.sim_time);
+  }
+  PrintDone(done, seeds, "\"tested successfully several times\"", why);
+  fmt::print("{:<33} | {:>10} {:>21} | {:<34}\n", "drove around the box",
+             fmt::format("{}/{}", around, seeds), "", "Figure 50 (no figure given)");
+  PrintFigure("offset beside the box (m)", beside, "> 0.55 clears it (box 0.25 + 0.3)");
+  PrintFigure("end from the goal (5, 0) (m)", goal, "-");
+  PrintFigure("time (s)", time, "-", 1);
+}
+
+// Test 6 (5.6.5, Figures 56–57): Workpartner's loop, the taught path
+// forwards and backwards twice with reverse turns between.
+void Test6(int seeds) {
+  PrintTaskHeader(fmt::format(
+      "Test 6 / Figure 56: the loop on workpartner, PATH forwards and backwards twice at 0.4 m/s "
+      "(examples/fig56_loop_test.ilmr, world yard), {} seeds",
+      seeds));
+  const std::pair<double, double> path[] = {{0, 0}, {8, 0}, {16, 2}};
+  auto from_path = [&](double x, double y) {
+    double best = 1e9;
+    for (size_t i = 0; i + 1 < std::size(path); ++i) {
+      const auto [ax, ay] = path[i];
+      const auto [bx, by] = path[i + 1];
+      const double ddx = bx - ax, ddy = by - ay;
+      const double u =
+          std::clamp(((x - ax) * ddx + (y - ay) * ddy) / (ddx * ddx + ddy * ddy), 0.0, 1.0);
+      best = std::min(best, std::hypot(x - ax - u * ddx, y - ay - u * ddy));
+    }
+    return best;
+  };
+  Figure on_path, dev, dist, time;
+  int done = 0;
+  std::string why;
+  for (int i = 1; i <= seeds; ++i) {
+    const TaskRun r = RunExample("fig56_loop_test.ilmr", i);
+    done += Done(r);
+    if (!Done(r) && why.empty()) why = fmt::format("seed {}: {}", i, r.s.why);
+    double worst = 0;
+    for (const auto& row : r.trace) {
+      if (row.size() < 10 || std::isnan(row[6]) || from_path(row[6], row[7]) > 0.02) continue;
+      worst = std::max(worst, row[9]);
+    }
+    on_path.Add(worst);
+    dev.Add(r.s.max_deviation);
+    dist.Add(r.s.distance);
+    time.Add(r.s.sim_time);
+  }
+  PrintDone(done, seeds, "1 of 1 (\"the performance was good\")", why);
+  PrintFigure("deviation on the taught path (m)", on_path, "-");
+  PrintFigure("max deviation, joins+turns (m)", dev, "-");
+  PrintFigure("distance (m)", dist, "> 200 (a longer taught path)", 1);
+  PrintFigure("time (s)", time, "-", 1);
+}
+
+// Test 7 (5.6.6, Figures 58–59): the way out of the lab with abstract
+// parameters.
+void Test7(int seeds) {
+  PrintTaskHeader(fmt::format(
+      "Test 7 / Figure 58: the way out of the lab with abstract parameters at 0.3 m/s on moro "
+      "(examples/fig58_abstract_task.ilmr, world lab), {} seeds",
+      seeds));
+  Figure from, door, dist, time, dev;
+  int done = 0;
+  std::string why;
+  for (int i = 1; i <= seeds; ++i) {
+    const TaskRun r = RunExample("fig58_abstract_task.ilmr", i);
+    done += Done(r);
+    if (!Done(r) && why.empty()) why = fmt::format("seed {}: {}", i, r.s.why);
+    from.Add(TurnStartX(r));
+    double d = std::nan("");
+    for (size_t k = 1; k < r.trace.size(); ++k) {
+      if (r.trace[k - 1][2] < 6 && r.trace[k][2] >= 6) {
+        d = r.trace[k][1];
+        break;
+      }
+    }
+    door.Add(d);
+    dist.Add(r.s.distance);
+    time.Add(r.s.sim_time);
+    dev.Add(r.s.max_deviation);
+  }
+  PrintDone(done, seeds, "1 of 1 (\"the task execution was successful\")", why);
+  PrintFigure("first turn begun at x (m)", from, "past the objects on the left", 2);
+  PrintFigure("door crossed at x (m; 2.41-3.59)", door, "\"continues to the door\"", 2);
+  PrintFigure("max deviation from path (m)", dev, "-");
+  PrintFigure("distance (m)", dist, "- (Figure 59)", 1);
+  PrintFigure("time (s)", time, "-", 1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "ilmr-experiments: the seed's Test 1 (Table 10), Test 5 and Test 3 (Table 12) through "
-      "ilmr-run's code path, with a regulated pure-pursuit reference beside ours"};
+      "ilmr-experiments: the seed's Tests 1-7 (Tables 10-12) through ilmr-run's code path, beside "
+      "the seed's figures; Tests 1, 5 and the turned wheel also beside a regulated pure-pursuit "
+      "reference. Tests 2, 4, 6, 7 run the bundled examples in ilmr-run's session"};
   int seeds = 10;
   std::string test = "all";
   app.add_option("--seeds", seeds, "trials per case (different simulator seeds)")
       ->check(CLI::Range(1, 1000));
-  app.add_option("--test", test, "which experiment: 1, 5, wheel, 3 (followwall) or all")
-      ->check(CLI::IsMember({"1", "5", "wheel", "3", "all"}));
+  app.add_option("--test", test, "which experiment: 1, 2, 3 (followwall), 4, 5, 6, 7, wheel or all")
+      ->check(CLI::IsMember({"1", "2", "3", "4", "5", "6", "7", "wheel", "all"}));
   CLI11_PARSE(app, argc, argv);
   if (test == "1" || test == "all") Test1(seeds);
   if (test == "5" || test == "all") Test5(seeds);
   if (test == "wheel" || test == "all") TurnedWheel(seeds);
   if (test == "3" || test == "all") Test3(seeds);
+  if (test == "2" || test == "all") Test2(seeds);
+  if (test == "4" || test == "all") Test4(seeds);
+  if (test == "6" || test == "all") Test6(seeds);
+  if (test == "7" || test == "all") Test7(seeds);
   return 0;
 }
