@@ -25,6 +25,12 @@ double CastRay(Vec2 origin, double angle, std::span<const Segment> segments,
 
 SegmentIndex::SegmentIndex(std::vector<Segment> segments) : segments_(std::move(segments)) {
   seen_.assign(segments_.size(), 0);
+  boxes_.reserve(segments_.size());
+  for (const Segment& s : segments_) {
+    boxes_.push_back({std::min(s.a.x, s.b.x), std::max(s.a.x, s.b.x), std::min(s.a.y, s.b.y),
+                      std::max(s.a.y, s.b.y),
+                      std::abs(s.a.x) + std::abs(s.a.y) + std::abs(s.b.x) + std::abs(s.b.y)});
+  }
   if (segments_.empty()) return;
   double x1 = -1e300, y1 = -1e300;
   x0_ = y0_ = 1e300;

@@ -36,6 +36,12 @@ class SegmentIndex {
   SegmentIndex() = default;
   explicit SegmentIndex(std::vector<Segment> segments);
   std::span<const Segment> Segments() const { return segments_; }
+  // Each segment's bounding box (Segments() order) and the magnitude of its
+  // coordinates, for tests that skip far segments before exact ones.
+  struct Box {
+    double x0, x1, y0, y1, scale;  // scale: |a.x| + |a.y| + |b.x| + |b.y|
+  };
+  std::span<const Box> Boxes() const { return boxes_; }
   // The nearest hit along origin + t·dir (dir a unit vector) below `best`,
   // else `best`.
   double Nearest(Vec2 origin, Vec2 dir, double best) const;
@@ -44,6 +50,7 @@ class SegmentIndex {
 
  private:
   std::vector<Segment> segments_;
+  std::vector<Box> boxes_;
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
   std::vector<uint32_t> start_;  // CSR: cell c's segments are items_[start_[c] … start_[c+1])

@@ -325,16 +325,17 @@ void Simulator::StepBattery(double ds) {
 const Segment* Simulator::Touching(const Rect& fp) const {
   const double reach = std::hypot(fp.half_length, fp.half_width);
   const Vec2 c = fp.center;
-  for (const Segment& s : obstacles_) {
+  const double cscale = 1 + reach + std::abs(c.x) + std::abs(c.y);
+  const std::span<const SegmentIndex::Box> boxes = obstacle_index_.Boxes();
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    const Segment& s = obstacles_[i];
     // A segment whose bounding box, widened by the reach and a margin far
     // above PointSegmentDistance's rounding, leaves out the centre is
     // farther than the reach: the test below would skip it too (this one
     // spares its hypot on every wall every step).
-    const double m = reach + 1e-9 * (1 + reach + std::abs(c.x) + std::abs(c.y) + std::abs(s.a.x) +
-                                     std::abs(s.a.y) + std::abs(s.b.x) + std::abs(s.b.y));
-    if (c.x < std::min(s.a.x, s.b.x) - m || c.x > std::max(s.a.x, s.b.x) + m ||
-        c.y < std::min(s.a.y, s.b.y) - m || c.y > std::max(s.a.y, s.b.y) + m)
-      continue;
+    const SegmentIndex::Box& b = boxes[i];
+    const double m = reach + 1e-9 * (cscale + b.scale);
+    if (c.x < b.x0 - m || c.x > b.x1 + m || c.y < b.y0 - m || c.y > b.y1 + m) continue;
     if (PointSegmentDistance(c, s) > reach) continue;
     if (RectTouchesSegment(fp, s)) return &s;
   }
