@@ -34,9 +34,12 @@ uint64_t WaitTicks(double seconds, double hz) {
 }
 
 // A failure's message (FAIL below), formatted out of line, off the
-// dispatch loop's hot path.
+// dispatch loop's hot path. The arguments are taken by value: a reference
+// to the loop's `pc` or `raw` would let their addresses escape, and the
+// compiler then stores them to the stack on every instruction (what cost
+// the compiled loop 230 → 246 instructions an iteration, issue 15).
 template <typename... Args>
-[[gnu::cold, gnu::noinline]] void RunFailure(std::string& out, DiagId id, const Args&... args) {
+[[gnu::cold, gnu::noinline]] void RunFailure(std::string& out, DiagId id, Args... args) {
   out = RunMessage(id, args...);
 }
 
@@ -331,7 +334,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         CHECK_VAR(A(0));
         ClearVar(A(0));
         if (op == OpCode::Clear) {
-          TraceFiber(EventKind::VariableWritten, f, [&](Event& e) {
+          TraceFiber(EventKind::VariableWritten, f, [&, pc](Event& e) {
             e.pos = StmtPos(f, pc);
             e.subject = prog_->variables[A(0)];
             e.var.clear();
