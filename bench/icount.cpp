@@ -85,8 +85,12 @@ int Main(const std::string& row) {
     Program p = Compile(CommandsText(10000));
     Vm vm(reg);
     vm.Load(p, Vm::ProgramTrust::Verified);
+    // At most limits::kMaxCommandStartsPerTick commands start a tick: tick
+    // until all 10,000 run (and once more, so none is in its start tick),
+    // so the measured ticks start nothing.
+    for (int i = 0; i < 1000 && vm.ActiveCommands() < 10000; ++i) vm.Tick();
     vm.Tick();
-    vm.Tick();
+    if (vm.ActiveCommands() != 10000) return 1;
     CALLGRIND_TOGGLE_COLLECT;
     for (int i = 0; i < 100; ++i) vm.Tick();
     CALLGRIND_TOGGLE_COLLECT;
