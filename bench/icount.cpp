@@ -122,7 +122,9 @@ int Main(const std::string& row) {
     RobotModel moro = LoadRobotModel("moro", sm, d).value_or(RobotModel{});
     LiveSession live(reg, moro, SkillTable{});
     for (int i = 0; i < 1000; ++i) live.Feed("sensor(scanner)");
-    live.Tick();
+    // At most limits::kMaxCommandStartsPerTick (256) start a tick.
+    for (int i = 0; i < 100 && live.Machine().ActiveCommands() < 1000; ++i) live.Tick();
+    if (live.Machine().ActiveCommands() != 1000) return 1;
     for (int i = 0; i < 1000; ++i) {
       CALLGRIND_TOGGLE_COLLECT;
       LineResult r = live.Feed("speed(0.3)");

@@ -309,7 +309,8 @@ void TextToRunning(benchmark::State& state, bool with_tick) {
   CommandRegistry reg = BenchRegistry();
   LiveSession live(reg, Moro(), SkillTable{});
   for (int i = 0; i < 1000; ++i) live.Feed("sensor(scanner)");
-  live.Tick();
+  // At most limits::kMaxCommandStartsPerTick (256) start a tick.
+  for (int i = 0; i < 100 && live.Machine().ActiveCommands() < 1000; ++i) live.Tick();
   if (live.Machine().ActiveCommands() != 1000)
     state.SkipWithError("the 1,000 commands did not start");
   size_t starts = g_instant_starts;
