@@ -164,8 +164,52 @@ Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::option
   return PlanGotoXY(start, g.x, g.y, h, allow_reverse, speed_sign, lim);
 }
 
+namespace {
+
+// A recorded path as driven (PlanFollowPath with `travel`): one segment per
+// run of one recorded direction, in the order they are followed.
+Result<Plan> FollowRecorded(std::span<const Point2> pts, std::span<const RecordedTravel> travel,
+                            bool backwards, int base_dir, const PlanLimits& lim) {
+  struct Run {
+    size_t first = 0, last = 0;  // indices into pts
+    int dir = 1;                 // as recorded
+  };
+  std::vector<Run> runs;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const int d = travel[i + 1].dir < 0 ? -1 : 1;
+    if (runs.empty() || runs.back().dir != d) runs.push_back({i, i, d});
+    runs.back().last = i + 1;
+  }
+  if (backwards) std::reverse(runs.begin(), runs.end());
+  Plan plan;
+  for (const Run& r : runs) {
+    std::vector<Point2> p(pts.begin() + r.first, pts.begin() + r.last + 1);
+    std::vector<double> t(p.size());
+    const size_t n = p.size();
+    for (size_t j = 0; j < n; ++j) {
+      const Point2& a = p[j == 0 ? 0 : j - 1];
+      const Point2& b = p[j + 1 == n ? j : j + 1];
+      const double chord = std::atan2(b.y - a.y, b.x - a.x);
+      const double recorded = WrapAngle(travel[r.first + j].h + (r.dir < 0 ? kPi : 0.0));
+      t[j] = std::abs(WrapAngle(recorded - chord)) <= kTravelChordTolerance ? recorded : chord;
+    }
+    if (backwards) {
+      std::reverse(p.begin(), p.end());
+      std::reverse(t.begin(), t.end());
+      for (double& h : t) h = WrapAngle(h + kPi);
+    }
+    AppendSegment(plan, PolylinePath(p, t, base_dir * r.dir, lim.spacing));
+  }
+  if (plan.segments.empty() || plan.segments.front().points.size() < 2)
+    return Error{"followpath needs a path of at least two distinct points"};
+  return plan;
+}
+
+}  // namespace
+
 Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
-                            int speed_sign, const PlanLimits& lim) {
+                            int speed_sign, const PlanLimits& lim,
+                            std::span<const RecordedTravel> travel) {
   std::vector<Point2> pts(points.begin(), points.end());
   for (const Point2& p : pts) {
     if (!Finite({p.x, p.y})) return Error{"followpath over a path with a non-finite point"};
@@ -175,8 +219,14 @@ Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool b
     length += Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
   }
   if (length > kMaxPathLength) return Error{TooLong("the path", length)};
-  if (backwards) std::reverse(pts.begin(), pts.end());
   const int dir = (reverse ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
+  if (!travel.empty() && travel.size() == pts.size()) {
+    for (const RecordedTravel& t : travel) {
+      if (!std::isfinite(t.h)) return Error{"followpath over a path with a non-finite heading"};
+    }
+    return FollowRecorded(pts, travel, backwards, dir, lim);
+  }
+  if (backwards) std::reverse(pts.begin(), pts.end());
   RefPath path = PolylinePath(pts, dir, lim.spacing);
   if (path.points.size() < 2)
     return Error{"followpath needs a path of at least two distinct points"};

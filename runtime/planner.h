@@ -90,8 +90,25 @@ Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::option
 // from the last to the first; `reverse` drives backwards (a negative speed
 // flips it again). Refused: fewer than two distinct points, non-finite
 // points, a polyline longer than kMaxPathLength.
+//
+// A recorded path also gives `travel`, how the robot drove it (one per
+// point): it is then followed as driven — each run of one recorded
+// direction a segment, a cusp where the robot stopped and reversed (a
+// reversing piece is retraced reversing, the plan stopping between), and
+// the travel tangent at each point the robot's recorded heading (its
+// opposite on a reversing piece), not the neighbours' chord: a 0.5 m chord
+// of turn(left)'s arc at 1.2 1/m is 17° off the tangent, and the path
+// would end that much askew (Figure 20's Followpath(ToDoor,backwards)). A
+// recorded heading more than kTravelChordTolerance off its chord (a turn
+// on the spot between two points) gives way to the chord.
+struct RecordedTravel {
+  double h = 0;  // the vehicle heading at the point, rad
+  int dir = 1;   // +1 forwards, −1 reversing: how it reached the point (the first: how it left)
+};
+inline constexpr double kTravelChordTolerance = 0.785;  // rad, 45°
 Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool backwards,
-                            int speed_sign, const PlanLimits& lim);
+                            int speed_sign, const PlanLimits& lim,
+                            std::span<const RecordedTravel> travel = {});
 
 // followpath from where the robot stands (seed Figure 56: after TURN1's
 // reverse turn the robot is metres beside the path's first point): a start

@@ -149,6 +149,34 @@ RefPath PolylinePath(std::span<const Point2> pts, int direction, double spacing)
   return SampleCurves(curves, direction, spacing);
 }
 
+RefPath PolylinePath(std::span<const Point2> pts, std::span<const double> tangents, int direction,
+                     double spacing) {
+  std::vector<Point2> p;
+  std::vector<double> t;
+  for (size_t i = 0; i < pts.size() && i < tangents.size(); ++i) {
+    if (!p.empty() && Distance(p.back().x, p.back().y, pts[i].x, pts[i].y) <= 1e-6) continue;
+    p.push_back(pts[i]);
+    t.push_back(tangents[i]);
+  }
+  if (p.size() < 2) return RefPath{{}, direction < 0 ? -1 : 1};
+  std::vector<CubicBezier> curves;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    // Handles of a circular arc between the two tangents (the driven arc of
+    // a turn between two recorded points): (4/3)·tan(Δ/4)·r with r =
+    // chord / (2·sin(Δ/2)); chord/3 as Δ → 0. The seed's 0.4·trajdist
+    // overshoots the arc's curvature by ~40% on a 0.5 m piece at 1.2 1/m.
+    const double chord = Distance(p[i].x, p[i].y, p[i + 1].x, p[i + 1].y);
+    const double turn = std::min(std::abs(WrapAngle(t[i + 1] - t[i])), kMaxArcHandleTurn);
+    const double k =
+        turn < 1e-6 ? chord / 3 : 2.0 / 3.0 * chord * std::tan(turn / 4) / std::sin(turn / 2);
+    curves.push_back({{{p[i].x, p[i].y},
+                       {p[i].x + k * std::cos(t[i]), p[i].y + k * std::sin(t[i])},
+                       {p[i + 1].x - k * std::cos(t[i + 1]), p[i + 1].y - k * std::sin(t[i + 1])},
+                       {p[i + 1].x, p[i + 1].y}}});
+  }
+  return SampleCurves(curves, direction, spacing);
+}
+
 PathProgress FindProgress(const RefPath& path, const Pose2& pose, size_t hint, double window) {
   PathProgress pr;
   const size_t n = path.points.size();

@@ -24,6 +24,9 @@ inline constexpr double kRefSpacing = 0.05;
 // Equation (3): control points sit this fraction of trajdist along the start
 // and end headings.
 inline constexpr double kBezierHandle = 0.4;
+// PolylinePath with given tangents: the circular-arc handle is taken for a
+// tangent change of at most this (rad); beyond it the handle stays there.
+inline constexpr double kMaxArcHandleTurn = 2.5;
 
 struct RefPoint {
   double x = 0;
@@ -78,6 +81,12 @@ RefPath ArcPath(const Pose2& start, double c, double length, int direction,
 // Bezier per segment, tangents at inner points along the neighbours' chord.
 // Fewer than two distinct points give an empty path.
 RefPath PolylinePath(std::span<const Point2> pts, int direction, double spacing = kRefSpacing);
+// The same with the travel tangent (rad) at each point given (a recorded
+// path knows how the robot moved there): pts.size() == tangents.size(). The
+// handles are those of a circular arc between each two points' tangents,
+// so a recorded turn comes back as the arc it was.
+RefPath PolylinePath(std::span<const Point2> pts, std::span<const double> tangents, int direction,
+                     double spacing = kRefSpacing);
 
 // Where a pose is along a path. The closest segment is searched from `hint`
 // (the previous index) a little back and `window` metres forward, so a path

@@ -264,8 +264,10 @@ class FollowPath : public PlannedMovement {
       return Error{fmt::format(
           "no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
     }
-    Result<Plan> path = motion::PlanFollowPath(
-        *pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"), SpeedSign(env), Limits(env));
+    // A recorded path is followed as it was driven (its headings and cusps).
+    Result<Plan> path =
+        motion::PlanFollowPath(*pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"),
+                               SpeedSign(env), Limits(env), env.FindPathTravel(name));
     if (!path) return path;
     // From an off-path start (Figure 56, after a reverse turn) it joins the path.
     return motion::JoinPath(start, *path, Limits(env));

@@ -23,6 +23,12 @@ std::string NoteWithId(DiagId id, std::string note) {
 }
 
 namespace {
+// A recording: the robot moves (forwards or reversing) above this speed
+// (m/s; the odometry's noise at a standstill stays below it), and a cusp
+// within this distance (m) of the last point moves that point there.
+constexpr double kRecordMovingSpeed = 0.03;
+constexpr double kRecordCuspGap = 0.05;
+
 // Obstacle avoidance's own notes (a hold, a detour, the way free) as
 // RunObstacleNote; a note that already names its id (a missing scan) stays.
 std::string ObstacleNote(std::string note) {
@@ -127,11 +133,39 @@ void RuntimeEnv::StepRamp() {
 
 void RuntimeEnv::StepRecording() {
   if (!recording_ || !last_odo_) return;
+  OpenRecording& rec = *recording_;
   const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
-  auto& pts = recording_->points;
-  if (pts.empty() ||
-      motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
+  const double h = last_odo_->pose.h;
+  auto& pts = rec.points;
+  const double v = last_odo_->speed;
+  const int moving = v > kRecordMovingSpeed ? 1 : v < -kRecordMovingSpeed ? -1 : 0;
+  if (pts.empty()) {
     pts.push_back(p);
+    rec.travel.push_back({h, moving < 0 ? -1 : 1});
+    rec.dir = moving;
+    return;
+  }
+  if (moving != 0 && rec.dir == 0) {
+    // It moves off: the first point's direction is how it left.
+    rec.dir = moving;
+    if (pts.size() == 1) rec.travel.front().dir = moving;
+  }
+  if (moving != 0 && moving != rec.dir) {
+    // A cusp: it stopped and moves the other way now, a few mm from where it
+    // stopped. That place ends the piece driven so far.
+    if (motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > kRecordCuspGap) {
+      pts.push_back(p);
+      rec.travel.push_back({h, rec.dir});
+    } else if (pts.size() >= 2) {
+      pts.back() = p;
+      rec.travel.back().h = h;
+    }
+    rec.dir = moving;
+    return;
+  }
+  if (motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
+    pts.push_back(p);
+    rec.travel.push_back({h, rec.dir < 0 ? -1 : 1});
   }
 }
 
@@ -418,36 +452,50 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
 }
 
 void RuntimeEnv::StartRecording(std::string name) {
-  recording_ = OpenRecording{std::move(name), {}};
-  if (last_odo_) recording_->points.push_back({last_odo_->pose.x, last_odo_->pose.y});
+  recording_ = OpenRecording{std::move(name), {}, {}, 0};
   StepRecording();
 }
 
 std::optional<double> RuntimeEnv::CloseRecording() {
   if (!recording_) return std::nullopt;
   auto& pts = recording_->points;
+  auto& travel = recording_->travel;
   if (last_odo_) {
     // The path ends where the robot stands. A last piece much shorter than
     // pos_interval would be a sharp kink for followpath (its direction is
-    // the odometry's noise): the last point moves there instead.
+    // the odometry's noise): the last point moves there instead — unless
+    // that point ends a piece driven the other way (a cusp).
     const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
+    const double h = last_odo_->pose.h;
+    const int dir = recording_->dir < 0 ? -1 : 1;
     const double gap = pts.empty() ? 0 : motion::Distance(pts.back().x, pts.back().y, p.x, p.y);
-    if (pts.size() >= 2 && gap < model_.pos_interval / 2) {
+    const bool cusp_before = pts.size() >= 2 && travel.back().dir != dir;
+    if (pts.size() >= 2 && gap < model_.pos_interval / 2 && !cusp_before) {
       pts.back() = p;
-    } else if (pts.empty() || gap > 0.05) {
+      travel.back().h = h;
+    } else if (pts.empty() || gap > kRecordCuspGap) {
       pts.push_back(p);
+      travel.push_back({h, dir});
     }
   }
   double len = 0;
   for (size_t i = 1; i < pts.size(); ++i)
     len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
   paths_[recording_->name] = std::move(pts);
+  path_travel_[recording_->name] = std::move(travel);
   recording_.reset();
   return len;
 }
 
 void RuntimeEnv::SetPath(const std::string& name, std::vector<motion::Point2> pts) {
   paths_[name] = std::move(pts);
+  path_travel_.erase(name);
+}
+
+std::span<const motion::RecordedTravel> RuntimeEnv::FindPathTravel(const std::string& name) const {
+  auto it = path_travel_.find(name);
+  if (it == path_travel_.end()) return {};
+  return it->second;
 }
 
 const std::vector<motion::Point2>* RuntimeEnv::FindPath(const std::string& name) const {

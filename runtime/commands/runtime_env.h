@@ -15,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -175,6 +176,10 @@ class RuntimeEnv : public CommandEnv {
   bool Recording() const { return recording_.has_value(); }
   void SetPath(const std::string& name, std::vector<motion::Point2> pts);
   const std::vector<motion::Point2>* FindPath(const std::string& name) const;
+  // How a recorded path was driven, one per point (its heading and
+  // direction there: motion::PlanFollowPath follows it as driven); empty
+  // for a created path.
+  std::span<const motion::RecordedTravel> FindPathTravel(const std::string& name) const;
   void SavePosition(const std::string& name, const motion::Pose2& p) { positions_[name] = p; }
   const motion::Pose2* FindPosition(const std::string& name) const;
 
@@ -246,8 +251,11 @@ class RuntimeEnv : public CommandEnv {
   struct OpenRecording {
     std::string name;
     std::vector<motion::Point2> points;
+    std::vector<motion::RecordedTravel> travel;  // one per point
+    int dir = 0;                                 // the direction moving now; 0 before it moved
   };
   std::optional<OpenRecording> recording_;
+  std::map<std::string, std::vector<motion::RecordedTravel>> path_travel_;
   std::map<std::string, std::vector<motion::Point2>> paths_;
   std::map<std::string, motion::Pose2> positions_;
   struct ReportedDoor {

@@ -129,6 +129,56 @@ TEST(Record, FollowPathForwardsRepeatsTheRecordedPath) {
   EXPECT_NEAR(rig.Truth().y, 1.5, 0.15);
 }
 
+// A recorded path is followed as it was driven: the robot's heading at each
+// point is the path's tangent there. turn(d=90,c=1.2) is turn(left)'s arc on
+// MoRo (0.9 × max curvature); its 0.5 m chords (pos_interval) are 17° off the
+// arc's tangent, and with the chord as the end tangent followpath backwards
+// ended 5-11° askew at the recording's start (Figure 20's ToDoor; see
+// tests/data/pending/README.md). Now it ends on the recorded heading.
+TEST(Record, FollowPathBackwardsEndsOnTheRecordedHeading) {
+  for (uint64_t seed : {1, 2, 3}) {
+    Rig rig(
+        "locate(0,0,0)\nspeed(0.3)\nrecord(p1)\na = turn(d=90,c=1.2)\nwait(a)\n"
+        "b = goahead(2)\nwait(b)\nrecord(close)\n"
+        "speed(-0.3)\nf = followpath(p1,backwards)\nwait(f)\n",
+        "moro", "open", seed);
+    ASSERT_TRUE(rig.Run(200));
+    EXPECT_EQ(rig.Ok("f"), Outcome::Done) << rig.Notes();
+    EXPECT_NEAR(rig.Truth().x, 0.0, 0.05) << "seed " << seed;
+    EXPECT_NEAR(rig.Truth().y, 0.0, 0.05) << "seed " << seed;
+    EXPECT_NEAR(rig.Truth().h * 180 / kPi, 0.0, 3.0) << "seed " << seed;
+  }
+}
+
+// A recording over a reversal keeps the cusp: followpath drives the piece
+// that was reversed reversing again (there and back: forwards, then
+// backwards), stopping between, instead of one smooth curve with a 180°
+// kink through it.
+TEST(Record, FollowPathRetracesAReversalInTheRecording) {
+  Rig rig(
+      "locate(0,0,0)\nspeed(0.3)\nrecord(p1)\na = goahead(2)\nwait(a)\n"
+      "speed(-0.3)\nb = turn(d=-30,c=0.8)\nwait(b)\nspeed(0.3)\nc = goahead(1.5)\nwait(c)\n"
+      "record(close)\nspeed(-0.3)\nf = followpath(p1,backwards)\nwait(f)\n");
+  ASSERT_TRUE(rig.Run(300));
+  EXPECT_EQ(rig.Ok("c"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.Ok("f"), Outcome::Done) << rig.Notes();
+  const auto travel = rig.env->FindPathTravel("p1");
+  ASSERT_FALSE(travel.empty());
+  int cusps = 0;
+  for (size_t i = 2; i < travel.size(); ++i) cusps += travel[i].dir != travel[i - 1].dir;
+  EXPECT_EQ(cusps, 2);
+  // Followed backwards with a negative speed: reversing, then forwards over
+  // the reversed piece, then reversing again: three segments.
+  const motion::Plan& plan = rig.env->Plans().back();
+  ASSERT_EQ(plan.segments.size(), 3u);
+  EXPECT_EQ(plan.segments[0].direction, -1);
+  EXPECT_EQ(plan.segments[1].direction, 1);
+  EXPECT_EQ(plan.segments[2].direction, -1);
+  EXPECT_NEAR(rig.Truth().x, 0.0, 0.08);
+  EXPECT_NEAR(rig.Truth().y, 0.0, 0.08);
+  EXPECT_NEAR(rig.Truth().h * 180 / kPi, 0.0, 3.0);
+}
+
 TEST(Halt, BreakDeceleratesWithinMaxAccel) {
   Rig rig("locate(0,0,0)\nspeed(0.6)\ng = goahead()\nwait(4)\nbreak(goahead)\nwait(3)\n");
   ASSERT_TRUE(rig.Run());

@@ -199,6 +199,81 @@ TEST(FollowPath, BackwardsAndReverseFlags) {
   EXPECT_FALSE(PlanFollowPath(std::vector<Point2>{{1, 1}, {1, 1}}, false, false, 1, {}).ok());
 }
 
+// A recorded path: points every 0.5 m (MoRo's pos_interval) on
+// turn(left)'s arc at 1.2 1/m through 90°, then 2 m straight on, with the
+// robot's heading at each point.
+struct Recorded {
+  std::vector<Point2> pts;
+  std::vector<RecordedTravel> travel;
+  void Add(const Pose2& p, int dir) {
+    pts.push_back({p.x, p.y});
+    travel.push_back({p.h, dir});
+  }
+};
+Recorded ArcThenStraight() {
+  Recorded r;
+  const double c = 1.2, arc = (kPi / 2) / c;
+  for (double s = 0; s < arc - 1e-9; s += 0.5) r.Add(AdvanceOnArc({0, 0, 0}, c, s), 1);
+  const Pose2 end = AdvanceOnArc({0, 0, 0}, c, arc);
+  for (double s = 0; s <= 2 + 1e-9; s += 0.5) r.Add(AdvanceOnArc(end, 0, s), 1);
+  return r;
+}
+
+TEST(FollowPath, ARecordedPathEndsOnTheRecordedHeadingNotTheChord) {
+  const Recorded r = ArcThenStraight();
+  const PlanLimits lim;
+  // Backwards along it, reversing (Figure 20's Followpath(ToDoor,backwards)).
+  const Plan as_driven = *PlanFollowPath(r.pts, false, true, -1, lim, r.travel);
+  ASSERT_EQ(as_driven.segments.size(), 1u);
+  EXPECT_EQ(as_driven.segments[0].direction, -1);
+  EXPECT_NEAR(as_driven.goal.x, 0, 1e-9);
+  EXPECT_NEAR(as_driven.goal.h, 0, 1e-6);
+  // Near its end the reference is the arc the robot drove.
+  const RefPath& seg = as_driven.segments[0];
+  const RefPoint near_end = PointAt(seg, seg.Length() - 0.25);
+  EXPECT_NEAR(std::abs(near_end.curvature), 1.2, 0.25);
+  EXPECT_LE(seg.MaxAbsCurvature(), lim.max_curvature);
+  // The points alone: the end tangent is the first chord's, 17° off.
+  const Plan chords = *PlanFollowPath(r.pts, false, true, -1, lim);
+  EXPECT_GT(std::abs(chords.goal.h) * 180 / kPi, 15);
+}
+
+TEST(FollowPath, ARecordedReversalIsFollowedAsACusp) {
+  // Forwards 1 m, reversing 0.6 m on an arc (a reverse-and-turn), forwards
+  // 1.5 m from there.
+  Recorded r;
+  for (double s : {0.0, 0.5, 1.0}) r.Add({s, 0, 0}, 1);
+  const Pose2 cusp1{1, 0, 0};
+  for (double s : {0.3, 0.6}) r.Add(AdvanceOnArc(cusp1, 1.0, -s), -1);
+  const Pose2 cusp2 = AdvanceOnArc(cusp1, 1.0, -0.6);
+  for (double s : {0.5, 1.0, 1.5}) r.Add(AdvanceOnArc(cusp2, 0, s), 1);
+  r.travel.front().dir = 1;
+  const PlanLimits lim;
+  const Plan fwd = *PlanFollowPath(r.pts, false, false, 1, lim, r.travel);
+  ASSERT_EQ(fwd.segments.size(), 3u);
+  EXPECT_EQ(fwd.segments[0].direction, 1);
+  EXPECT_EQ(fwd.segments[1].direction, -1);
+  EXPECT_EQ(fwd.segments[2].direction, 1);
+  // The reversing piece keeps the vehicle's heading (it backs up, it does
+  // not turn round): its start is the first cusp's pose.
+  EXPECT_NEAR(fwd.segments[1].points.front().h, 0, 1e-6);
+  EXPECT_NEAR(fwd.segments[1].points.back().h, cusp2.h, 1e-6);
+  // Backwards with a negative speed: the other way round, every piece
+  // driven the opposite way, back to the start on its heading.
+  const Plan back = *PlanFollowPath(r.pts, false, true, -1, lim, r.travel);
+  ASSERT_EQ(back.segments.size(), 3u);
+  EXPECT_EQ(back.segments[0].direction, -1);
+  EXPECT_EQ(back.segments[1].direction, 1);
+  EXPECT_EQ(back.segments[2].direction, -1);
+  EXPECT_NEAR(back.goal.x, 0, 1e-9);
+  EXPECT_NEAR(back.goal.y, 0, 1e-9);
+  EXPECT_NEAR(back.goal.h, 0, 1e-6);
+  for (const RefPath& seg : back.segments) EXPECT_LE(seg.MaxAbsCurvature(), lim.max_curvature);
+  // The points alone make one path with a kink where it reversed.
+  const Plan kinked = *PlanFollowPath(r.pts, false, true, -1, lim);
+  EXPECT_EQ(kinked.segments.size(), 1u);
+}
+
 TEST(FollowPath, OnThePathStartItIsDrivenAsItIs) {
   const std::vector<Point2> pts{{0, 0}, {8, 0}, {16, 2}};
   const PlanLimits lim{0.25, kRefSpacing};
