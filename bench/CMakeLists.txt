@@ -81,3 +81,8 @@ if(TARGET ilmr_lsp)
   target_link_libraries(ilmr_lsp_bench PRIVATE ilmr_lsp benchmark::benchmark)
   target_compile_definitions(ilmr_lsp_bench PRIVATE ILMR_DATA_DIR="${ILMR_DATA_DIR}")
 endif()
+
+# Planner-generated scale (BAD-INPUTS S-12): the compile pipeline on tasks
+# of 4,096 to 1,048,576 statements, its complexity fitted.
+add_executable(ilmr_compile_bench compile_bench.cpp)
+target_link_libraries(ilmr_compile_bench PRIVATE ilmr_bytecode benchmark::benchmark)

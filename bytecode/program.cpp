@@ -7,20 +7,8 @@
 
 namespace ilmr {
 
-const char* BlockKindName(BlockKind k) {
-  switch (k) {
-    case BlockKind::Main:
-      return "main";
-    case BlockKind::Plain:
-      return "plain";
-    case BlockKind::If:
-      return "if";
-    case BlockKind::While:
-      return "while";
-    case BlockKind::Skill:
-      return "skill";
-  }
-  return "?";
+std::string_view BlockKindName(BlockKind k) {
+  return NameIn(kBlockKindNames, k);
 }
 
 SourcePos PosAt(const Program& p, uint32_t pc, SourcePos fallback) {

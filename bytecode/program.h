@@ -12,6 +12,7 @@
 
 #include "bytecode/opcodes.h"
 #include "grammar/command_catalog.h"
+#include "grammar/enum_names.h"
 #include "grammar/fields.h"
 
 namespace ilmr {
@@ -25,8 +26,13 @@ inline constexpr uint32_t kNone = UINT32_MAX;
 
 // Variable fields (Field, grammar/fields.h): LoadV's field operand is the
 // field's code.
-// How a command or construct ended; the `ok` field holds it.
-enum class Outcome : uint8_t { None = 0, Done = 1, Broken = 2, Failed = 3 };
+// How a command or construct ended; the `ok` field holds it (0–3, in this
+// order).
+// clang-format off
+#define ILMR_OUTCOMES(X) X(None, "none") X(Done, "done") X(Broken, "broken") X(Failed, "failed")
+// clang-format on
+enum class Outcome : uint8_t { ILMR_OUTCOMES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kOutcomeNames[] = {ILMR_OUTCOMES(ILMR_ENUM_NAME)};
 
 struct SourcePos {
   uint32_t file = 0;  // index into Program::files
@@ -66,13 +72,15 @@ struct CallSite {
   bool operator==(const CallSite&) const = default;
 };
 
-enum class BlockKind : uint8_t {
-  Main,   // the task's top level: forks its blocks
-  Plain,  // a block of statements
-  If,     // guard loop then body
-  While,  // loop
-  Skill,  // a skill body's top level
-};
+// Main: the task's top level, forks its blocks. Plain: a block of
+// statements. If: guard loop then body. While: a loop. Skill: a skill
+// body's top level.
+// clang-format off
+#define ILMR_BLOCK_KINDS(X) \
+  X(Main, "main") X(Plain, "plain") X(If, "if") X(While, "while") X(Skill, "skill")
+// clang-format on
+enum class BlockKind : uint8_t { ILMR_BLOCK_KINDS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kBlockKindNames[] = {ILMR_BLOCK_KINDS(ILMR_ENUM_NAME)};
 
 struct BlockInfo {
   uint32_t entry = 0;  // code offset
@@ -123,7 +131,7 @@ struct Program {
 // The position of the statement the code at `pc` belongs to (the line
 // table's last entry at or before pc), or `fallback` when there is none.
 SourcePos PosAt(const Program& p, uint32_t pc, SourcePos fallback);
-// "main", "plain", "if", "while", "skill": for the disassembler and messages.
-const char* BlockKindName(BlockKind k);
+// For the disassembler and messages.
+std::string_view BlockKindName(BlockKind k);
 
 }  // namespace ilmr

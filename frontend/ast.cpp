@@ -3,20 +3,8 @@
 
 namespace ilmr {
 
-const char* BinOpSpelling(BinOp op) {
-  switch (op) {
-    case BinOp::Add: return "+";
-    case BinOp::Sub: return "-";
-    case BinOp::Mul: return "*";
-    case BinOp::Div: return "/";
-    case BinOp::Lt: return "<";
-    case BinOp::Le: return "<=";
-    case BinOp::Gt: return ">";
-    case BinOp::Ge: return ">=";
-    case BinOp::Eq: return "==";
-    case BinOp::Ne: return "!=";
-  }
-  return "?";
+std::string_view BinOpSpelling(BinOp op) {
+  return NameIn(kBinOpSpellings, op);
 }
 
 bool IsComparison(BinOp op) { return op >= BinOp::Lt; }

@@ -27,8 +27,15 @@ enum class ExprKind : uint8_t {
   Error,   // could not be parsed; a diagnostic was given
 };
 
-enum class BinOp : uint8_t { Add, Sub, Mul, Div, Lt, Le, Gt, Ge, Eq, Ne };
-const char* BinOpSpelling(BinOp op);
+// The binary operators and their spellings; the comparisons come last.
+// clang-format off
+#define ILMR_BINARY_OPERATORS(X) \
+  X(Add, "+") X(Sub, "-") X(Mul, "*") X(Div, "/") \
+  X(Lt, "<") X(Le, "<=") X(Gt, ">") X(Ge, ">=") X(Eq, "==") X(Ne, "!=")
+// clang-format on
+enum class BinOp : uint8_t { ILMR_BINARY_OPERATORS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kBinOpSpellings[] = {ILMR_BINARY_OPERATORS(ILMR_ENUM_NAME)};
+std::string_view BinOpSpelling(BinOp op);
 bool IsComparison(BinOp op);
 
 struct Expr {

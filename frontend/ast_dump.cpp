@@ -120,7 +120,7 @@ void Dumper::ExprNode(int depth, const Expr* e) {
       ExprNode(depth + 1, e->lhs.get());
       return;
     case ExprKind::Binary:
-      Line(depth, "binary", e->range, BinOpSpelling(e->op));
+      Line(depth, "binary", e->range, std::string(BinOpSpelling(e->op)));
       ExprNode(depth + 1, e->lhs.get());
       ExprNode(depth + 1, e->rhs.get());
       return;

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "frontend/parser.h"
+#include "grammar/files.h"
 #include "grammar/ascii.h"
 #include "grammar/result.h"
 
@@ -18,23 +19,6 @@ std::string Where(const SourceManager& sm, SourceRange r) {
   if (!r.Valid() || r.file >= sm.FileCount()) return "an unknown place";
   LineCol lc = sm.Begin(r);
   return fmt::format("{}:{}", sm.File(r.file).Name(), lc.line);
-}
-
-// The `*.ilmr` files of `dir`, sorted; an error text when the folder cannot be read.
-Result<std::vector<std::string>> SkillFiles(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::directory_iterator it(dir, ec);
-  if (ec) return Error{ec.message()};
-  std::vector<std::string> files;
-  for (; it != fs::directory_iterator(); it.increment(ec)) {
-    if (ec) return Error{ec.message()};
-    std::error_code type_ec;
-    if (!it->is_regular_file(type_ec) || it->path().extension() != ".ilmr") continue;
-    files.push_back(it->path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 }  // namespace
@@ -76,7 +60,7 @@ void SkillTable::AddFile(Ast file, const SourceManager& sm, DiagnosticEngine& di
 }
 
 void SkillTable::LoadDir(const std::string& dir, SourceManager& sm, DiagnosticEngine& diags) {
-  auto files = SkillFiles(dir);
+  auto files = FilesIn(dir, ".ilmr");
   if (!files) {
     diags.Emit(DiagId::CheckSkillLibraryIo, SourceRange{}, dir, files.error());
     return;

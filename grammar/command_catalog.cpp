@@ -310,17 +310,14 @@ static_assert(RowsInOrder(), "kCatalog rows must follow ILMR_COMMANDS order");
 }  // namespace
 
 std::string_view CategoryName(CommandCategory c) {
-  switch (c) {
-    case C::Define:
-      return "define";
-    case C::Movement:
-      return "movement";
-    case C::Action:
-      return "action";
-    case C::Control:
-      return "control";
-  }
-  return "?";
+  return NameIn(kCategoryNames, c);
+}
+
+std::string_view CategoryTitle(CommandCategory c) {
+#define ILMR_TITLE(e, name, title) std::string_view{title},
+  static constexpr std::string_view kTitles[] = {ILMR_COMMAND_CATEGORIES(ILMR_TITLE)};
+#undef ILMR_TITLE
+  return NameIn(kTitles, c);
 }
 
 std::span<const CommandSpec> Catalog() {

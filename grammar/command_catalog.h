@@ -15,6 +15,8 @@
 #include <string>
 #include <string_view>
 
+#include "grammar/enum_names.h"
+
 namespace ilmr {
 
 // The ids, in catalog order. command_catalog.cpp holds the rows and
@@ -36,8 +38,19 @@ enum class CommandId : uint16_t {
       kCount
 };
 
-enum class CommandCategory : uint8_t { Define, Movement, Action, Control };
+// X(Enumerator, name, title in the docs)
+// clang-format off
+#define ILMR_COMMAND_CATEGORIES(X)                 \
+  X(Define, "define", "Define commands")         \
+  X(Movement, "movement", "Movement commands")   \
+  X(Action, "action", "Action commands")         \
+  X(Control, "control", "Control-flow commands")
+// clang-format on
+enum class CommandCategory : uint8_t { ILMR_COMMAND_CATEGORIES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kCategoryNames[] = {ILMR_COMMAND_CATEGORIES(ILMR_ENUM_NAME)};
 std::string_view CategoryName(CommandCategory c);
+// The heading of the category's section in docs/COMMANDS.md.
+std::string_view CategoryTitle(CommandCategory c);
 
 // What an argument may be. A parameter accepts a union of these.
 enum ArgAccept : uint16_t {

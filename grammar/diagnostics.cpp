@@ -55,15 +55,7 @@ const DiagInfo& Info(DiagId id) {
 }
 
 std::string_view SeverityName(Severity s) {
-  switch (s) {
-    case Severity::Note:
-      return "note";
-    case Severity::Warning:
-      return "warning";
-    case Severity::Error:
-      return "error";
-  }
-  return "error";
+  return NameIn(kSeverityNames, s);
 }
 
 std::optional<DiagId> DiagIdFromName(std::string_view name) {

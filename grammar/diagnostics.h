@@ -10,11 +10,16 @@
 #include <string_view>
 #include <vector>
 
+#include "grammar/enum_names.h"
 #include "grammar/source.h"
 
 namespace ilmr {
 
-enum class Severity : uint8_t { Note, Warning, Error };
+// clang-format off
+#define ILMR_SEVERITIES(X) X(Note, "note") X(Warning, "warning") X(Error, "error")
+// clang-format on
+enum class Severity : uint8_t { ILMR_SEVERITIES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kSeverityNames[] = {ILMR_SEVERITIES(ILMR_ENUM_NAME)};
 
 enum class DiagId : uint16_t {
 #define DIAG(id, sev, tmpl) id,

@@ -10,55 +10,24 @@
 namespace ilmr::hal {
 
 std::string_view RequestKindName(RequestKind k) {
-  switch (k) {
-    case RequestKind::Actuator:
-      return "actuator";
-    case RequestKind::Manipulate:
-      return "manipulate";
-    case RequestKind::MoveMode:
-      return "movemode";
-    case RequestKind::LocMode:
-      return "locmode";
-    case RequestKind::BodyPose:
-      return "bodypose";
-  }
-  return "?";
+  return NameIn(kRequestKindNames, k);
 }
 
 namespace {
-// The locmode keywords, in LocMode order (the catalog's choices for locmode).
-constexpr std::string_view kLocModeNames[] = {"automatic", "scanner", "gps", "odo"};
 // The manipulation tasks (the catalog's choices for manipulate).
 constexpr std::string_view kManipulateTasks[] = {"take", "leave", "getball", "giveball"};
 }  // namespace
 
 std::string_view LocModeName(LocMode m) {
-  return kLocModeNames[static_cast<int>(m)];
+  return NameIn(kLocModeNames, m);
 }
 
 std::optional<LocMode> LocModeFromName(std::string_view name) {
-  for (int i = 0; i < 4; ++i) {
-    if (kLocModeNames[i] == name) return static_cast<LocMode>(i);
-  }
-  return std::nullopt;
+  return ValueNamed<LocMode>(kLocModeNames, name);
 }
 
 std::string_view SensorName(SensorId s) {
-  switch (s) {
-    case SensorId::Odometry:
-      return "odometry";
-    case SensorId::Scanner:
-      return "scanner";
-    case SensorId::NavFix:
-      return "navigation";
-    case SensorId::Battery:
-      return "battery";
-    case SensorId::Camera:
-      return "camera";
-    case SensorId::Device:
-      return "device";
-  }
-  return "?";
+  return NameIn(kSensorNames, s);
 }
 
 namespace {

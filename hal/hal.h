@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "grammar/diagnostics.h"
+#include "grammar/enum_names.h"
 #include "grammar/geometry.h"
 #include "hal/robot_model.h"
 
@@ -103,10 +104,21 @@ struct DriveCommand {
 };
 
 // A request that needs an acknowledgement from the robot.
-enum class RequestKind : uint8_t { Actuator, Manipulate, MoveMode, LocMode, BodyPose };
+// clang-format off
+#define ILMR_REQUEST_KINDS(X) \
+  X(Actuator, "actuator") X(Manipulate, "manipulate") X(MoveMode, "movemode") \
+  X(LocMode, "locmode") X(BodyPose, "bodypose")
+// clang-format on
+enum class RequestKind : uint8_t { ILMR_REQUEST_KINDS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kRequestKindNames[] = {ILMR_REQUEST_KINDS(ILMR_ENUM_NAME)};
 std::string_view RequestKindName(RequestKind k);
 
-enum class LocMode : uint8_t { Automatic, Scanner, Gps, Odo };
+// The locmode keywords (the catalog's choices for locmode).
+// clang-format off
+#define ILMR_LOC_MODES(X) X(Automatic, "automatic") X(Scanner, "scanner") X(Gps, "gps") X(Odo, "odo")
+// clang-format on
+enum class LocMode : uint8_t { ILMR_LOC_MODES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kLocModeNames[] = {ILMR_LOC_MODES(ILMR_ENUM_NAME)};
 std::string_view LocModeName(LocMode m);
 std::optional<LocMode> LocModeFromName(std::string_view name);
 
@@ -166,7 +178,13 @@ class RobotBackend {
 };
 
 // Which reading a check is about (names as the diagnostics print them).
-enum class SensorId : uint8_t { Odometry, Scanner, NavFix, Battery, Camera, Device };
+// clang-format off
+#define ILMR_SENSOR_IDS(X) \
+  X(Odometry, "odometry") X(Scanner, "scanner") X(NavFix, "navigation") \
+  X(Battery, "battery") X(Camera, "camera") X(Device, "device")
+// clang-format on
+enum class SensorId : uint8_t { ILMR_SENSOR_IDS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kSensorNames[] = {ILMR_SENSOR_IDS(ILMR_ENUM_NAME)};
 std::string_view SensorName(SensorId s);
 
 enum class ReadStatus : uint8_t {

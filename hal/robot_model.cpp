@@ -458,15 +458,15 @@ void Parser::SetRobotKey(const Token& key, const Token& value) {
       Warn(DiagId::ModelBadKeyword, Range(value), value.text, "robot name", "a name", m_.name);
     }
   } else if (k == "vehicle") {
-    for (auto kind :
-         {VehicleKind::FrontSteered, VehicleKind::Articulated, VehicleKind::DiffDrive}) {
-      if (VehicleKindName(kind) == v) {
-        m_.vehicle = kind;
-        return;
-      }
+    if (auto kind = ValueNamed<VehicleKind>(kVehicleKindNames, v)) {
+      m_.vehicle = *kind;
+      return;
     }
-    Warn(DiagId::ModelBadKeyword, Range(value), value.text, "vehicle",
-         "`front_steered`, `articulated`, `diffdrive`", VehicleKindName(m_.vehicle));
+    std::string kinds;
+    for (std::string_view n : kVehicleKindNames)
+      kinds += fmt::format("{}`{}`", kinds.empty() ? "" : ", ", n);
+    Warn(DiagId::ModelBadKeyword, Range(value), value.text, "vehicle", kinds,
+         VehicleKindName(m_.vehicle));
   } else {
     Token row[] = {key, value};
     BadRest(row, /*syntax=*/false);

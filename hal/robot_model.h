@@ -14,15 +14,26 @@
 #include <vector>
 
 #include "grammar/diagnostics.h"
+#include "grammar/enum_names.h"
 #include "grammar/source.h"
 
 namespace ilmr {
 
-enum class VehicleKind : uint8_t { FrontSteered, Articulated, DiffDrive };
+// clang-format off
+#define ILMR_VEHICLE_KINDS(X) \
+  X(FrontSteered, "front_steered") X(Articulated, "articulated") X(DiffDrive, "diffdrive")
+// clang-format on
+enum class VehicleKind : uint8_t { ILMR_VEHICLE_KINDS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kVehicleKindNames[] = {ILMR_VEHICLE_KINDS(ILMR_ENUM_NAME)};
 
 // What a [SENSORSANDACTUATORS] row is, from its optional sixth column. The
 // seed's rows have no such column: they are Any (usable as either).
-enum class DeviceKind : uint8_t { Any, Sensor, Actuator, Service };
+// clang-format off
+#define ILMR_DEVICE_KINDS(X) \
+  X(Any, "any") X(Sensor, "sensor") X(Actuator, "actuator") X(Service, "service")
+// clang-format on
+enum class DeviceKind : uint8_t { ILMR_DEVICE_KINDS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kDeviceKindNames[] = {ILMR_DEVICE_KINDS(ILMR_ENUM_NAME)};
 std::string_view DeviceKindName(DeviceKind k);
 
 // [SENSORSANDACTUATORS] row: name id min max [count] [kind].

@@ -112,29 +112,11 @@ void FormatRows(std::string& out, const std::map<std::string, double>& map, bool
 }  // namespace
 
 std::string_view DeviceKindName(DeviceKind k) {
-  switch (k) {
-    case DeviceKind::Any:
-      return "any";
-    case DeviceKind::Sensor:
-      return "sensor";
-    case DeviceKind::Actuator:
-      return "actuator";
-    case DeviceKind::Service:
-      return "service";
-  }
-  return "any";
+  return NameIn(kDeviceKindNames, k);
 }
 
 std::string_view VehicleKindName(VehicleKind k) {
-  switch (k) {
-    case VehicleKind::FrontSteered:
-      return "front_steered";
-    case VehicleKind::Articulated:
-      return "articulated";
-    case VehicleKind::DiffDrive:
-      return "diffdrive";
-  }
-  return "front_steered";
+  return NameIn(kVehicleKindNames, k);
 }
 
 std::span<const ParameterSpec> KnownParameters() {

@@ -573,17 +573,7 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
 // ---- the behaviour -------------------------------------------------------
 
 std::string_view AvoidStateName(AvoidanceBehaviour::State s) {
-  switch (s) {
-    case AvoidanceBehaviour::State::Watching:
-      return "watching";
-    case AvoidanceBehaviour::State::Avoiding:
-      return "avoiding";
-    case AvoidanceBehaviour::State::Holding:
-      return "holding";
-    case AvoidanceBehaviour::State::Waiting:
-      return "waiting";
-  }
-  return "?";
+  return NameIn(AvoidanceBehaviour::kStateNames, s);
 }
 
 void AvoidanceBehaviour::Reset() {

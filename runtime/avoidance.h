@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "grammar/enum_names.h"
 #include "runtime/path_follower.h"
 #include "runtime/planner.h"
 #include "runtime/pose2.h"
@@ -240,7 +241,12 @@ enum class ScanState : uint8_t { Ok, Missing, Stale, Invalid };
 
 class AvoidanceBehaviour {
  public:
-  enum class State : uint8_t { Watching, Avoiding, Holding, Waiting };
+// clang-format off
+#define ILMR_AVOID_STATES(X) \
+  X(Watching, "watching") X(Avoiding, "avoiding") X(Holding, "holding") X(Waiting, "waiting")
+  // clang-format on
+  enum class State : uint8_t { ILMR_AVOID_STATES(ILMR_ENUMERATOR) };
+  static constexpr std::string_view kStateNames[] = {ILMR_AVOID_STATES(ILMR_ENUM_NAME)};
   enum class Output : uint8_t {
     Pass,      // the movement drives (OBS_CONTROL = 0)
     Drive,     // the behaviour drives: send `cmd`

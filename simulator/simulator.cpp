@@ -48,15 +48,7 @@ void Overrange(T&, const RobotModel&) {}
 }  // namespace
 
 std::string_view SimEventKindName(SimEvent::Kind k) {
-  switch (k) {
-    case SimEvent::Kind::Collision:
-      return "collision";
-    case SimEvent::Kind::LowBattery:
-      return "low_battery";
-    case SimEvent::Kind::Charging:
-      return "charging";
-  }
-  return "?";
+  return NameIn(SimEvent::kKindNames, k);
 }
 
 std::optional<std::string> StartObstruction(const World& world, const RobotModel& model) {

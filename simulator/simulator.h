@@ -66,7 +66,12 @@ struct SimConfig {
 };
 
 struct SimEvent {
-  enum class Kind : uint8_t { Collision, LowBattery, Charging };
+// clang-format off
+#define ILMR_SIM_EVENT_KINDS(X) \
+  X(Collision, "collision") X(LowBattery, "low_battery") X(Charging, "charging")
+  // clang-format on
+  enum class Kind : uint8_t { ILMR_SIM_EVENT_KINDS(ILMR_ENUMERATOR) };
+  static constexpr std::string_view kKindNames[] = {ILMR_SIM_EVENT_KINDS(ILMR_ENUM_NAME)};
   Kind kind = Kind::Collision;
   double t = 0;
   hal::Pose pose;    // true pose of the robot

@@ -10,11 +10,42 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <new>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "grammar/diagnostics.h"
+
 namespace ilmr::tools {
+
+// What a tool's main says when an allocation failed past everything that
+// handles it (BAD-INPUTS T-11): `TOOL: error: out of memory; stopped
+// [CliOutOfMemory]` on `out`, exit status 2. It allocates nothing, so it
+// works with the memory exhausted.
+inline int ReportOutOfMemory(std::string_view tool, std::FILE* out = stderr) {
+  const DiagInfo& d = Info(DiagId::CliOutOfMemory);
+  auto put = [out](std::string_view s) { std::fwrite(s.data(), 1, s.size(), out); };
+  put(tool);
+  put(": error: ");
+  put(d.tmpl);
+  put(" [");
+  put(d.name);
+  put("]\n");
+  std::fflush(out);
+  return 2;
+}
+
+// A tool's main run so that an allocation that fails anywhere gives a clear
+// error and exit status 2, never an abort (std::terminate) with a core dump.
+inline int RunGuarded(std::string_view tool, int (*main)(int, char**), int argc, char** argv) {
+  try {
+    return main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return ReportOutOfMemory(tool);
+  }
+}
 
 // "a, b, c": the bundled robots or worlds for a `--help` line.
 inline std::string NameList(const std::vector<std::string_view>& names) {

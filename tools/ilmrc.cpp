@@ -84,7 +84,9 @@ int RunAst(const std::string& path) {
 }  // namespace
 }  // namespace ilmr::tools
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   using namespace ilmr::tools;
   CLI::App app{
       "ilmrc: check, inspect and compile ILMR task files (Intermediate Language for Mobile "
@@ -133,4 +135,10 @@ int main(int argc, char** argv) {
   if (*compile) return RunCompile(opts, compile_file, out_file);
   if (*disasm) return RunDisasm(image_file);
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ilmr::tools::RunGuarded("ilmrc", Main, argc, argv);
 }

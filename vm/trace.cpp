@@ -36,17 +36,7 @@ std::string_view EventName(EventKind k) {
 }
 
 std::string_view OutcomeName(Outcome o) {
-  switch (o) {
-    case Outcome::None:
-      return "none";
-    case Outcome::Done:
-      return "done";
-    case Outcome::Broken:
-      return "broken";
-    case Outcome::Failed:
-      return "failed";
-  }
-  return "?";
+  return NameIn(kOutcomeNames, o);
 }
 
 std::string FormatEventText(const Event& e) {

@@ -120,7 +120,13 @@ struct Fiber {
   uint32_t first_block = 0;  // the block it was started for (f.block follows `next`)
 };
 
-enum class CommandState : uint8_t { Queued, PendingStart, Running, Suspended, Ended };
+// clang-format off
+#define ILMR_COMMAND_STATES(X) \
+  X(Queued, "queued") X(PendingStart, "starting") X(Running, "running") \
+  X(Suspended, "suspended") X(Ended, "ended")
+// clang-format on
+enum class CommandState : uint8_t { ILMR_COMMAND_STATES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kCommandStateNames[] = {ILMR_COMMAND_STATES(ILMR_ENUM_NAME)};
 
 struct CommandRecord {
   std::unique_ptr<Command> cmd;

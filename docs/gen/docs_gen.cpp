@@ -41,20 +41,6 @@ std::string Cell(std::string_view s) {
   return out.empty() ? "—" : out;
 }
 
-std::string_view CategoryTitle(CommandCategory c) {
-  switch (c) {
-    case CommandCategory::Define:
-      return "Define commands";
-    case CommandCategory::Movement:
-      return "Movement commands";
-    case CommandCategory::Action:
-      return "Action commands";
-    case CommandCategory::Control:
-      return "Control-flow commands";
-  }
-  return "";
-}
-
 // Which robot-model parameters bound a value.
 std::string_view RangeText(RangeKind r) {
   switch (r) {

@@ -16,7 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   DiagnosticEngine diags;
   std::string text(reinterpret_cast<const char*>(data), size);
   RobotModel m = ParseRobotModel(sm, sm.Add("fuzz.ini", std::move(text)), diags);
-  if (diags.All().size() > limits::kMaxModelWarnings + 1) fuzz::Violation("warning cap");
+  // The cap: kMaxModelWarnings warnings, then ModelTooManyWarnings and the
+  // ModelFileRejected line (too many problems reject the file, M-03).
+  if (diags.All().size() > limits::kMaxModelWarnings + 2) fuzz::Violation("warning cap");
   for (const auto& p : KnownParameters()) {
     const double v = m.*p.field;
     if (!std::isfinite(v) || v < p.min || v > p.max)

@@ -2,7 +2,8 @@
 // fold (grammar/ascii.h), the pose, π and the angle wrap
 // (grammar/geometry.h), the default robot and world (hal/robot_model.h,
 // simulator/world.h), the command loop's rate (grammar/limits.h) and the
-// catalog's "handled by the VM" / "ends at once" columns. Each test reads
+// catalog's "handled by the VM" / "ends at once" columns, and the names of
+// each small enum (grammar/enum_names.h). Each test reads
 // the product's sources and fails when a second spelling appears, naming
 // the file, so a drift is caught where it is written.
 #include <gtest/gtest.h>
@@ -14,10 +15,21 @@
 #include <vector>
 
 #include "../common/source_files.h"
+#include "bytecode/program.h"
+#include "frontend/ast.h"
 #include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
+#include "grammar/diagnostics.h"
+#include "grammar/enum_names.h"
 #include "grammar/geometry.h"
 #include "grammar/limits.h"
+#include "hal/hal.h"
+#include "hal/robot_model.h"
+#include "runtime/avoidance.h"
+#include "simulator/simulator.h"
+#include "tools/live/live_session.h"
+#include "tools/lsp/document.h"
+#include "vm/vm.h"
 
 namespace ilmr {
 namespace {
@@ -149,6 +161,62 @@ TEST(Vocabulary, CatalogSaysWhatTheVmRunsAndWhatEndsAtOnce) {
   EXPECT_EQ(at_once, (std::set<std::string_view>{"break", "stop", "cont", "clear"}));
   EXPECT_EQ(FilesMatching(std::regex(R"(kVmHandled|CommandId::Cont \|\|)"), {}), Files{})
       << "a second list of VM-handled or ends-at-once commands";
+}
+
+// Each enum's names come from the X-macro list that makes the enum, so a
+// table cannot miss a value; these check that the names are usable both
+// ways: none empty, none twice, each read back to its value.
+template <typename E, size_t N>
+void ExpectNamesReadBack(const std::string_view (&names)[N], std::string_view what) {
+  std::set<std::string_view> seen;
+  for (size_t i = 0; i < N; ++i) {
+    const auto v = static_cast<E>(i);
+    EXPECT_FALSE(names[i].empty()) << what << " value " << i;
+    EXPECT_TRUE(seen.insert(names[i]).second) << what << ": `" << names[i] << "` twice";
+    EXPECT_EQ(NameIn(names, v), names[i]);
+    EXPECT_EQ(ValueNamed<E>(names, names[i]), std::optional<E>(v)) << what << " " << names[i];
+  }
+  EXPECT_EQ(NameIn(names, static_cast<E>(N)), "?") << what;
+  EXPECT_EQ(ValueNamed<E>(names, "no such name"), std::nullopt) << what;
+}
+
+TEST(Vocabulary, EachEnumsNamesAreOneTableReadBothWays) {
+  ExpectNamesReadBack<Severity>(kSeverityNames, "Severity");
+  ExpectNamesReadBack<CommandCategory>(kCategoryNames, "CommandCategory");
+  ExpectNamesReadBack<Outcome>(kOutcomeNames, "Outcome");
+  ExpectNamesReadBack<BlockKind>(kBlockKindNames, "BlockKind");
+  ExpectNamesReadBack<CommandState>(kCommandStateNames, "CommandState");
+  ExpectNamesReadBack<BinOp>(kBinOpSpellings, "BinOp");
+  ExpectNamesReadBack<hal::RequestKind>(hal::kRequestKindNames, "RequestKind");
+  ExpectNamesReadBack<hal::LocMode>(hal::kLocModeNames, "LocMode");
+  ExpectNamesReadBack<hal::SensorId>(hal::kSensorNames, "SensorId");
+  ExpectNamesReadBack<VehicleKind>(kVehicleKindNames, "VehicleKind");
+  ExpectNamesReadBack<DeviceKind>(kDeviceKindNames, "DeviceKind");
+  ExpectNamesReadBack<sim::SimEvent::Kind>(sim::SimEvent::kKindNames, "SimEvent::Kind");
+  ExpectNamesReadBack<motion::AvoidanceBehaviour::State>(motion::AvoidanceBehaviour::kStateNames,
+                                                         "AvoidanceBehaviour::State");
+  ExpectNamesReadBack<lsp::PositionEncoding>(lsp::kEncodingNames, "PositionEncoding");
+  ExpectNamesReadBack<LineStatus>(kLineStatusNames, "LineStatus");
+  // The values the trace and the `ok` field print are the enum's order.
+  EXPECT_EQ(static_cast<int>(Outcome::Failed), 3);
+  EXPECT_EQ(SeverityName(Severity::Warning), "warning");
+  EXPECT_EQ(NameIn(hal::kSensorNames, hal::SensorId::NavFix), "navigation");
+  EXPECT_EQ(ValueNamed<hal::LocMode>(hal::kLocModeNames, "gps"), hal::LocMode::Gps);
+  // The comparisons come last (IsComparison tests `>= Lt`).
+  EXPECT_EQ(NameIn(kBinOpSpellings, BinOp::Lt), "<");
+  EXPECT_EQ(static_cast<size_t>(BinOp::Ne) + 1, std::size(kBinOpSpellings));
+}
+
+// A `switch` that returns a name for each case is a second spelling of a
+// vocabulary: use an X-macro list and its table (grammar/enum_names.h).
+TEST(Vocabulary, NoSwitchSpellsAnEnumsNames) {
+  EXPECT_EQ(FilesMatching(std::regex(R"(case [A-Za-z_:]+:\s*return "[a-z_\-]+";)"), {}), Files{})
+      << "an enum's names spelled in a switch; use an X-macro list (grammar/enum_names.h)";
+  EXPECT_EQ(FilesMatching(std::regex(R"("utf-8" : "utf-16"|== "utf-8"|"error", "warning", "note"|)"
+                                     R"("accepted", "held", "rejected")"),
+                          {}),
+            Files{})
+      << "a vocabulary's names spelled a second time; read its table";
 }
 
 }  // namespace

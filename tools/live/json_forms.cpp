@@ -45,15 +45,7 @@ nlohmann::json DiagnosticJson(const SourceManager& sm, const Diagnostic& d) {
 }
 
 std::string_view StatusWord(LineStatus s) {
-  switch (s) {
-    case LineStatus::Accepted:
-      return "accepted";
-    case LineStatus::Pending:
-      return "held";
-    case LineStatus::Rejected:
-      return "rejected";
-  }
-  return "?";
+  return NameIn(kLineStatusNames, s);
 }
 
 nlohmann::json LineResultJson(const LiveSession& session, const LineResult& r) {

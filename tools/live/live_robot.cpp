@@ -39,19 +39,7 @@ struct LiveRobot::Parts {
 namespace {
 
 std::string_view StateName(CommandState s) {
-  switch (s) {
-    case CommandState::Queued:
-      return "queued";
-    case CommandState::PendingStart:
-      return "starting";
-    case CommandState::Running:
-      return "running";
-    case CommandState::Suspended:
-      return "suspended";
-    case CommandState::Ended:
-      return "ended";
-  }
-  return "?";
+  return NameIn(kCommandStateNames, s);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "grammar/enum_names.h"
+
 #include "bytecode/compile.h"
 #include "bytecode/lower.h"
 #include "bytecode/program.h"
@@ -26,7 +28,12 @@
 
 namespace ilmr {
 
-enum class LineStatus : uint8_t { Accepted, Pending, Rejected };
+// A fed line's status as the link and the MCP server report it.
+// clang-format off
+#define ILMR_LINE_STATUSES(X) X(Accepted, "accepted") X(Pending, "held") X(Rejected, "rejected")
+// clang-format on
+enum class LineStatus : uint8_t { ILMR_LINE_STATUSES(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kLineStatusNames[] = {ILMR_LINE_STATUSES(ILMR_ENUM_NAME)};
 
 struct LineResult {
   LineStatus status = LineStatus::Accepted;

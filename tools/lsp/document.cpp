@@ -18,7 +18,7 @@ uint32_t SequenceLength(unsigned char lead) {
 }  // namespace
 
 std::string_view EncodingName(PositionEncoding e) {
-  return e == PositionEncoding::Utf8 ? "utf-8" : "utf-16";
+  return NameIn(kEncodingNames, e);
 }
 
 uint32_t EncodedLength(std::string_view s, PositionEncoding enc) {

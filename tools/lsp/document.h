@@ -11,9 +11,16 @@
 #include <string_view>
 #include <vector>
 
+#include "grammar/enum_names.h"
+
 namespace ilmr::lsp {
 
-enum class PositionEncoding : uint8_t { Utf16, Utf8 };
+// The position encodings of LSP 3.17 (`positionEncodings`), by their names.
+// clang-format off
+#define ILMR_POSITION_ENCODINGS(X) X(Utf16, "utf-16") X(Utf8, "utf-8")
+// clang-format on
+enum class PositionEncoding : uint8_t { ILMR_POSITION_ENCODINGS(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kEncodingNames[] = {ILMR_POSITION_ENCODINGS(ILMR_ENUM_NAME)};
 std::string_view EncodingName(PositionEncoding e);
 
 // An LSP Position: 0-based line and character (in the negotiated encoding).

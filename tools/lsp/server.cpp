@@ -194,7 +194,8 @@ Json Server::Initialize(const Json& params) {
   // Position encoding: UTF-8 when the client offers it, else UTF-16.
   if (caps.contains("general") && caps["general"].contains("positionEncodings")) {
     for (const Json& e : caps["general"]["positionEncodings"]) {
-      if (e == "utf-8") enc_ = PositionEncoding::Utf8;
+      if (e.is_string() && e.get<std::string>() == EncodingName(PositionEncoding::Utf8))
+        enc_ = PositionEncoding::Utf8;
     }
   }
   client_pulls_ = caps.contains("textDocument") && caps["textDocument"].contains("diagnostic");

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "frontend/lexer_directive.h"
+#include "grammar/files.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 #include "tools/lsp/uri.h"
@@ -78,14 +79,9 @@ bool Workspace::InSkillFolder(const std::string& path) const {
 const std::vector<std::string>& Workspace::FolderFiles(const std::string& folder) {
   auto it = folder_files_.find(folder);
   if (it != folder_files_.end()) return it->second;
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (fs::directory_iterator d(folder, ec), end; !ec && d != end; d.increment(ec)) {
-    std::error_code type_ec;
-    if (d->is_regular_file(type_ec) && d->path().extension() == ".ilmr") {
-      files.push_back(d->path().lexically_normal().string());
-    }
-  }
+  auto listed = FilesIn(folder, ".ilmr");  // a folder that cannot be read has no files
+  std::vector<std::string> files = listed ? std::move(*listed) : std::vector<std::string>{};
+  for (std::string& f : files) f = fs::path(f).lexically_normal().string();
   std::sort(files.begin(), files.end());
   return folder_files_[folder] = std::move(files);
 }

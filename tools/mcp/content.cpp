@@ -12,6 +12,7 @@
 
 #include "docs/gen/docs_gen.h"
 #include "grammar/command_catalog.h"
+#include "grammar/files.h"
 #include "grammar/geometry.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
@@ -179,10 +180,9 @@ std::vector<Resource> MakeResources(const std::string& data_dir) {
                  "stdlib_skills/: the skills every task may call, with what each does",
                  "text/markdown", [skills_dir] { return ReadOr(skills_dir + "/README.md"); }});
   std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(skills_dir, ec))
-    if (e.path().extension() == ".ilmr") files.push_back(e.path().stem().string());
-  std::sort(files.begin(), files.end());
+  if (auto listed = FilesIn(skills_dir, ".ilmr")) {
+    for (const std::string& p : *listed) files.push_back(std::filesystem::path(p).stem().string());
+  }
   for (const std::string& f : files) {
     const std::string path = skills_dir + "/" + f + ".ilmr";
     out.push_back({"ilmr://skills/" + f, "skill-" + f, "Skill " + f,

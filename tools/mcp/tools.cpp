@@ -17,11 +17,19 @@
 #include "hal/robot_model.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
+#include "tools/live/live_session.h"
 #include "tools/mcp/server.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr::mcp {
 namespace {
+
+// A schema's `enum` from a vocabulary's table of names (grammar/enum_names.h).
+json NamesJson(std::span<const std::string_view> names) {
+  json out = json::array();
+  for (std::string_view n : names) out.push_back(std::string(n));
+  return out;
+}
 
 std::vector<std::string> Names(const std::vector<std::string_view>& v) {
   return {v.begin(), v.end()};
@@ -78,7 +86,7 @@ json DiagnosticSchema() {
       {"properties",
        {{"id",
          {{"type", "string"}, {"description", "registry id; explain_diagnostic explains it"}}},
-        {"severity", {{"type", "string"}, {"enum", {"error", "warning", "note"}}}},
+        {"severity", {{"type", "string"}, {"enum", NamesJson(kSeverityNames)}}},
         {"file", {{"type", "string"}}},
         {"line", {{"type", "integer"}}},
         {"col", {{"type", "integer"}}},
@@ -442,7 +450,7 @@ std::vector<Tool> MakeTools(Server& server) {
        }});
 
   const json line_result{
-      {"status", {{"type", "string"}, {"enum", {"accepted", "held", "rejected"}}}},
+      {"status", {{"type", "string"}, {"enum", NamesJson(kLineStatusNames)}}},
       {"message", {{"type", "string"}}},
       {"diagnostics", {{"type", "array"}, {"items", {{"type", "object"}}}}},
       {"commands", {{"type", "array"}, {"items", {{"type", "object"}}}}}};

@@ -78,7 +78,9 @@ int Replay(const CLI::App& app, const ilmr::tools::RunOptions& opts, const std::
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   using namespace ilmr::tools;
   CLI::App app{
       "ilmr-run: run an ILMR task on the simulated robot (virtual time, deterministic for a "
@@ -255,4 +257,10 @@ int main(int argc, char** argv) {
   }
   if (!opts.plot_svg.empty()) fmt::print("plot: {}\n", opts.plot_svg);
   return s.completed ? kExitCompleted : kExitFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ilmr::tools::RunGuarded("ilmr-run", Main, argc, argv);
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "frontend/lexer_directive.h"
+#include "grammar/files.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 #include "simulator/faults.h"
@@ -138,14 +139,10 @@ Result<Json> Inputs(const RunOptions& o) {
   Json skills = Json::array();
   for (const std::string& dir : o.skill_dirs) {
     Json files = Json::array();
-    std::error_code ec;
-    std::vector<fs::path> paths;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file()) paths.push_back(e.path());
-    if (ec) return Error{fmt::format("`{}`: {}", dir, ec.message())};
-    std::sort(paths.begin(), paths.end());
-    for (const fs::path& p : paths) {
-      auto f = FileEntry(p.string());
+    auto paths = FilesIn(dir);
+    if (!paths) return Error{fmt::format("`{}`: {}", dir, paths.error())};
+    for (const std::string& p : *paths) {
+      auto f = FileEntry(p);
       if (!f) return Error{f.error()};
       files.push_back(*f);
     }

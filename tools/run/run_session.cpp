@@ -15,7 +15,9 @@
 #include <csignal>
 #include <cstring>
 #include <fstream>
+#include <exception>
 #include <memory>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <thread>
@@ -56,6 +58,21 @@ std::string CannotWrite(const std::string& path) {
 }
 
 namespace {
+
+// Why a tick threw (BAD-INPUTS T-11): the loop catches whatever leaves a
+// tick, brings the robot to its controlled stop first, and only then
+// formats this, so a run that ran out of memory still stops the robot.
+std::string AbortCause(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::bad_alloc&) {
+    return "out of memory";
+  } catch (const std::exception& x) {
+    return fmt::format("internal error: {}", x.what());
+  } catch (...) {
+    return "internal error";
+  }
+}
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -374,17 +391,24 @@ RunSummary Session::Run(std::ostream& err) {
   if (opts_.realtime) pacer.emplace(1.0, vm_->Dt());
   RunSummary s;
   s.loaded = true;
-  while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
-    vm_->Tick();
-    Step();
-    Progress(err, false);
-    if (pacer) pacer->Pace(sim_.Now());
-    if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
-    // A protective stop ends the run: the robot stays stopped. The running
-    // movement is given a control period to fail with the Hal's note.
-    if (hal_.InProtectiveStop() &&
-        sim_.Now() > hal_.ProtectiveStopCause()->stamp + runtime::kControlPeriod + vm_->Dt())
-      break;
+  std::exception_ptr aborted;  // what left a tick, if anything did
+  double aborted_at = 0;
+  try {
+    while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
+      vm_->Tick();
+      Step();
+      Progress(err, false);
+      if (pacer) pacer->Pace(sim_.Now());
+      if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
+      // A protective stop ends the run: the robot stays stopped. The running
+      // movement is given a control period to fail with the Hal's note.
+      if (hal_.InProtectiveStop() &&
+          sim_.Now() > hal_.ProtectiveStopCause()->stamp + runtime::kControlPeriod + vm_->Dt())
+        break;
+    }
+  } catch (...) {
+    aborted = std::current_exception();
+    aborted_at = sim_.Now();
   }
   SettleAtRest(err, pacer ? &*pacer : nullptr);
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
@@ -419,7 +443,9 @@ RunSummary Session::Run(std::ostream& err) {
   s.sim_events = sim_.Events();
   for (const sim::Rect& b : sim_.GetWorld().boxes) s.boxes.push_back(b.center);
   s.boxes_carried = sim_.CarriedBoxes().size();
-  if (s.collisions > 0) {
+  if (aborted) {
+    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
+  } else if (s.collisions > 0) {
     s.why = "collision";
     for (const auto& e : sim_.Events()) {
       if (e.kind == sim::SimEvent::Kind::Collision) {
@@ -488,14 +514,19 @@ class BusSession {
 
 // The controlled stop after the VM stopped ticking: speed falls by max_accel
 // per control period (Hal lets a slowing command through any motion block).
+// If the ramp itself fails (BAD-INPUTS T-13: an error while stopping), the
+// robot is stopped at once instead: the stop is never left half done.
 void BusSession::RampToStop() {
   const double dt = runtime::kControlPeriod;
-  double v = hal_.LastDrive().speed;
-  while (v != 0 && g_bus_signals < 2) {
-    const double mag = std::max(0.0, std::abs(v) - loaded_.model.max_accel * dt);
-    v = std::copysign(mag, v);
-    if (!hal_.Drive(mag == 0 ? 0 : v, hal_.LastDrive().curvature)) hal_.Stop();
-    std::this_thread::sleep_for(std::chrono::duration<double>(dt));
+  try {
+    double v = hal_.LastDrive().speed;
+    while (v != 0 && g_bus_signals < 2) {
+      const double mag = std::max(0.0, std::abs(v) - loaded_.model.max_accel * dt);
+      v = std::copysign(mag, v);
+      if (!hal_.Drive(mag == 0 ? 0 : v, hal_.LastDrive().curvature)) hal_.Stop();
+      std::this_thread::sleep_for(std::chrono::duration<double>(dt));
+    }
+  } catch (...) {  // NOLINT(bugprone-empty-catch): the stop below follows
   }
   bus_.StopNow();
 }
@@ -527,6 +558,9 @@ RunSummary BusSession::Run(std::ostream& err) {
   const double t0 = bus_.Now();
   double next = t0, next_progress = t0, next_traj = t0;
   sim::LatenessRecorder lateness(vm_->Dt());
+  std::exception_ptr aborted;  // what left a tick, if anything did
+  double aborted_at = 0;
+  try {
   while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
     vm_->Tick();
     env_.Tick();
@@ -573,11 +607,16 @@ RunSummary BusSession::Run(std::ostream& err) {
     lateness.Add(bus_.Now() - next);
     if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up (counted above)
   }
+  } catch (...) {
+    aborted = std::current_exception();
+    aborted_at = bus_.Now() - t0;
+  }
+  const int sig = g_bus_signal;
+  // The robot is stopped before anything else is done (that could fail
+  // again). A second signal during the ramp stops at once.
+  RampToStop();
   s.tick_lateness = lateness.Summary();
   if (opts_.progress == RunOptions::Progress::InPlace) err << '\n';
-  const int sig = g_bus_signal;
-  // A second signal during the ramp stops at once.
-  RampToStop();
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   const auto odo = bus_.LatestOdometry();
@@ -592,7 +631,9 @@ RunSummary BusSession::Run(std::ostream& err) {
   s.notes = sink.notes;
   for (const std::string& w : bus_.Warnings()) s.notes.push_back("ros2: " + w);
   s.unfired_guards = sink.unfired;
-  if (sig != 0) {
+  if (aborted) {
+    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
+  } else if (sig != 0) {
     s.why = fmt::format("interrupted by {}; the robot was stopped",
                         sig == SIGINT ? "SIGINT" : "SIGTERM");
   } else if (!sink.first_failure.empty()) {
