@@ -7,6 +7,8 @@ std::string_view BinOpSpelling(BinOp op) {
   return NameIn(kBinOpSpellings, op);
 }
 
-bool IsComparison(BinOp op) { return op >= BinOp::Lt; }
+bool IsComparison(BinOp op) {
+  return op >= BinOp::Lt;
+}
 
 }  // namespace ilmr

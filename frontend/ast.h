@@ -41,10 +41,10 @@ bool IsComparison(BinOp op);
 struct Expr {
   ExprKind kind = ExprKind::Error;
   SourceRange range;
-  double number = 0;   // Number
-  std::string name;    // Name, Field (the variable)
-  std::string field;   // Field
-  BinOp op = BinOp::Add;  // Binary; Unary uses Sub for negation
+  double number = 0;          // Number
+  std::string name;           // Name, Field (the variable)
+  std::string field;          // Field
+  BinOp op = BinOp::Add;      // Binary; Unary uses Sub for negation
   std::unique_ptr<Expr> lhs;  // Binary lhs, Unary operand
   std::unique_ptr<Expr> rhs;  // Binary rhs
 };
@@ -65,10 +65,10 @@ enum class ArgRole : uint8_t {
 
 struct Arg {
   SourceRange range;
-  std::string key;        // "d" for `d=90`; empty when positional
+  std::string key;  // "d" for `d=90`; empty when positional
   SourceRange key_range;
   std::unique_ptr<Expr> value;  // null for Text arguments
-  std::string text;       // raw source text (break), lowercase
+  std::string text;             // raw source text (break), lowercase
   // sema
   ArgRole role = ArgRole::Unresolved;
   int param = -1;          // index into the matched form's params
@@ -127,8 +127,8 @@ struct Stmt {
   // sema (filled by the checker)
   CallTarget target = CallTarget::Unresolved;
   CommandId command = CommandId::kCount;
-  int form = -1;        // index of the matched form in the command's spec
-  int skill = -1;       // index into the checked program's skill table
+  int form = -1;                      // index of the matched form in the command's spec
+  int skill = -1;                     // index into the checked program's skill table
   bool assign_is_skill_call = false;  // `Over = Takebox` where Takebox is a skill
 };
 

@@ -8,8 +8,8 @@
 #include <system_error>
 
 #include "frontend/parser.h"
-#include "grammar/files.h"
 #include "grammar/ascii.h"
+#include "grammar/files.h"
 #include "grammar/result.h"
 
 namespace ilmr {

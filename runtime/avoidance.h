@@ -239,12 +239,12 @@ std::optional<double> GuardHit(const VehicleState& s, const BodyExtent& body, do
 // What the behaviour's caller tells it about the scanner this period.
 enum class ScanState : uint8_t { Ok, Missing, Stale, Invalid };
 
-class AvoidanceBehaviour {
- public:
 // clang-format off
 #define ILMR_AVOID_STATES(X) \
   X(Watching, "watching") X(Avoiding, "avoiding") X(Holding, "holding") X(Waiting, "waiting")
-  // clang-format on
+// clang-format on
+class AvoidanceBehaviour {
+ public:
   enum class State : uint8_t { ILMR_AVOID_STATES(ILMR_ENUMERATOR) };
   static constexpr std::string_view kStateNames[] = {ILMR_AVOID_STATES(ILMR_ENUM_NAME)};
   enum class Output : uint8_t {

@@ -65,11 +65,11 @@ struct SimConfig {
   bool stop_on_collision = true;
 };
 
-struct SimEvent {
 // clang-format off
 #define ILMR_SIM_EVENT_KINDS(X) \
   X(Collision, "collision") X(LowBattery, "low_battery") X(Charging, "charging")
-  // clang-format on
+// clang-format on
+struct SimEvent {
   enum class Kind : uint8_t { ILMR_SIM_EVENT_KINDS(ILMR_ENUMERATOR) };
   static constexpr std::string_view kKindNames[] = {ILMR_SIM_EVENT_KINDS(ILMR_ENUM_NAME)};
   Kind kind = Kind::Collision;

@@ -179,7 +179,8 @@ TEST(OutOfMemory, CompileFailsCleanlyAtEveryAllocation) {
     const std::string text = test::ReadText(path);
     const Compiled ref = CompileText(path, text);
     ASSERT_TRUE(ref.program.has_value()) << task;
-    EveryFaultPoint(ref, [&] { return CompileText(path, text); }, 4000, 0, task);
+    EveryFaultPoint(
+        ref, [&] { return CompileText(path, text); }, 4000, 0, task);
   }
 }
 

@@ -15,13 +15,12 @@
 #include <string_view>
 #include <vector>
 
-#include "grammar/enum_names.h"
-
 #include "bytecode/compile.h"
 #include "bytecode/lower.h"
 #include "bytecode/program.h"
 #include "frontend/skills.h"
 #include "grammar/diagnostics.h"
+#include "grammar/enum_names.h"
 #include "grammar/source.h"
 #include "hal/robot_model.h"
 #include "vm/vm.h"

@@ -449,11 +449,10 @@ std::vector<Tool> MakeTools(Server& server) {
          return Structured(live.Start(c.id, r));
        }});
 
-  const json line_result{
-      {"status", {{"type", "string"}, {"enum", NamesJson(kLineStatusNames)}}},
-      {"message", {{"type", "string"}}},
-      {"diagnostics", {{"type", "array"}, {"items", {{"type", "object"}}}}},
-      {"commands", {{"type", "array"}, {"items", {{"type", "object"}}}}}};
+  const json line_result{{"status", {{"type", "string"}, {"enum", NamesJson(kLineStatusNames)}}},
+                         {"message", {{"type", "string"}}},
+                         {"diagnostics", {{"type", "array"}, {"items", {{"type", "object"}}}}},
+                         {"commands", {{"type", "array"}, {"items", {{"type", "object"}}}}}};
   tools.push_back(
       {"feed", "Feed lines to a live session",
        "Feeds one line (or several, or a whole task) to a live session, exactly as typed in "

@@ -14,8 +14,8 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
-#include <fstream>
 #include <exception>
+#include <fstream>
 #include <memory>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -561,52 +561,52 @@ RunSummary BusSession::Run(std::ostream& err) {
   std::exception_ptr aborted;  // what left a tick, if anything did
   double aborted_at = 0;
   try {
-  while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
-    vm_->Tick();
-    env_.Tick();
-    const double now = bus_.Now();
-    const auto odo = bus_.LatestOdometry();
-    if (odo && now >= next_traj) {
-      driven.push_back({odo->value.pose.x, odo->value.pose.y});
-      next_traj = now + kTrajectoryEvery;
-    }
-    if (trace && odo) {
-      const auto& sm = env_.Sample();
-      const double nan = std::nan("");
-      double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
-      if (sm.active) {
-        extra[0] = sm.ref.x;
-        extra[1] = sm.ref.y;
-        extra[2] = sm.ref.h * kDegPerRad;
-        extra[3] = sm.deviation;
+    while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
+      vm_->Tick();
+      env_.Tick();
+      const double now = bus_.Now();
+      const auto odo = bus_.LatestOdometry();
+      if (odo && now >= next_traj) {
+        driven.push_back({odo->value.pose.x, odo->value.pose.y});
+        next_traj = now + kTrajectoryEvery;
       }
-      trace->Row(now - t0, odo->value.pose, odo->value.speed, odo->value.curvature, extra);
-    }
-    if (opts_.progress != RunOptions::Progress::None && now >= next_progress) {
-      next_progress = now + (opts_.progress == RunOptions::Progress::InPlace ? kProgressInPlace
-                                                                             : kProgressEvery);
-      const hal::Pose p = odo ? odo->value.pose : hal::Pose{};
-      const ros2::BusStats st = bus_.Stats();
-      std::string line = fmt::format(
-          "t={:7.1f}s  odometry x={:7.2f} y={:7.2f} h={:7.1f}°  cmd v={:5.2f}  {} active  "
-          "[odom {} scan {} cmd {}]",
-          now - t0, p.x, p.y, p.h * kDegPerRad, hal_.LastDrive().speed, vm_->ActiveCommands(),
-          st.odometry, st.scans, st.cmd_sent);
-      if (opts_.progress == RunOptions::Progress::InPlace) {
-        err << '\r' << line << "\x1b[K" << std::flush;
-      } else {
-        err << line << '\n';
+      if (trace && odo) {
+        const auto& sm = env_.Sample();
+        const double nan = std::nan("");
+        double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
+        if (sm.active) {
+          extra[0] = sm.ref.x;
+          extra[1] = sm.ref.y;
+          extra[2] = sm.ref.h * kDegPerRad;
+          extra[3] = sm.deviation;
+        }
+        trace->Row(now - t0, odo->value.pose, odo->value.speed, odo->value.curvature, extra);
       }
+      if (opts_.progress != RunOptions::Progress::None && now >= next_progress) {
+        next_progress = now + (opts_.progress == RunOptions::Progress::InPlace ? kProgressInPlace
+                                                                               : kProgressEvery);
+        const hal::Pose p = odo ? odo->value.pose : hal::Pose{};
+        const ros2::BusStats st = bus_.Stats();
+        std::string line = fmt::format(
+            "t={:7.1f}s  odometry x={:7.2f} y={:7.2f} h={:7.1f}°  cmd v={:5.2f}  {} active  "
+            "[odom {} scan {} cmd {}]",
+            now - t0, p.x, p.y, p.h * kDegPerRad, hal_.LastDrive().speed, vm_->ActiveCommands(),
+            st.odometry, st.scans, st.cmd_sent);
+        if (opts_.progress == RunOptions::Progress::InPlace) {
+          err << '\r' << line << "\x1b[K" << std::flush;
+        } else {
+          err << line << '\n';
+        }
+      }
+      if (!sink.first_failure.empty()) break;
+      next += vm_->Dt();
+      const double behind = bus_.Now() - next;
+      if (behind < 0) std::this_thread::sleep_for(std::chrono::duration<double>(-behind));
+      // How late this tick starts against its deadline (an overrun when later
+      // than one period: reported in the summary, not absorbed).
+      lateness.Add(bus_.Now() - next);
+      if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up (counted above)
     }
-    if (!sink.first_failure.empty()) break;
-    next += vm_->Dt();
-    const double behind = bus_.Now() - next;
-    if (behind < 0) std::this_thread::sleep_for(std::chrono::duration<double>(-behind));
-    // How late this tick starts against its deadline (an overrun when later
-    // than one period: reported in the summary, not absorbed).
-    lateness.Add(bus_.Now() - next);
-    if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up (counted above)
-  }
   } catch (...) {
     aborted = std::current_exception();
     aborted_at = bus_.Now() - t0;
