@@ -1,7 +1,8 @@
 // BAD-INPUTS S-12, planner-generated scale: the compile pipeline users run
 // (`ilmrc compile`: CompileSource — lex, parse, check against moro's model,
-// lower, verify) on tasks of N statements, from 4,096 to 1,048,576 (the
-// last is 14 MB of text, under kMaxSourceBytes). Google Benchmark fits the
+// lower, verify) on tasks of N statements, from 4,096 to 524,288 (8.9 MB
+// of text; 1,048,576 would be beyond kMaxSourceBytes, 16 MiB, and is
+// refused before it is read). Google Benchmark fits the
 // complexity (oN: time linear in the statements) and reports its RMS; the
 // figures are in bench/README.md.
 #include <benchmark/benchmark.h>
@@ -28,7 +29,7 @@ std::string PlannerTask(int statements) {
     out += "  speed(0.3)\n";
     out += "  g = goahead(1.5)\n";
     out += "  wait(g)\n";
-    out += "  turn(-90)\n";
+    out += "  turn(d=-90, c=1)\n";
     out += "  " + a + " = " + a + " * 2 - 1\n";
     out += "  s = sensor(scanner)\n";
     out += "  wait(0.2)\n";
@@ -48,7 +49,9 @@ void BM_CompilePlannerTask(benchmark::State& state) {
     DiagnosticEngine diags;
     auto p = CompileSource(sm.Add("planner.ilmr", text), opts, sm, diags);
     if (!p || diags.HasErrors()) {
-      state.SkipWithError("the generated task does not compile");
+      const std::string why =
+          diags.All().empty() ? p.error() : FormatText(sm, diags.All().front());
+      state.SkipWithError(("the generated task does not compile: " + why).c_str());
       break;
     }
     benchmark::DoNotOptimize(p->code.data());
@@ -60,7 +63,7 @@ void BM_CompilePlannerTask(benchmark::State& state) {
 }
 BENCHMARK(BM_CompilePlannerTask)
     ->RangeMultiplier(4)
-    ->Range(4096, 1 << 20)
+    ->Range(4096, 1 << 19)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
