@@ -305,8 +305,13 @@ TEST(Ros2Bus, OdometryJumpBlocksMotionForTheTimeout) {
   std::this_thread::sleep_for(100ms);
   const double before = bus.LatestOdometry()->value.distance;
   robot.x = robot.x + 5.0;  // 5 m in 50 ms (more than 3 s at max_speed)
-  std::this_thread::sleep_for(150ms);
+  // The block starts when the jumped reading arrives: polled, so a loaded
+  // machine that delivers it late does not fail the test (it failed 1 run
+  // in the suite with a 150 ms sleep).
   auto block = bus.MotionBlocked();
+  for (auto until = std::chrono::steady_clock::now() + 2s;
+       !block && std::chrono::steady_clock::now() < until; block = bus.MotionBlocked())
+    std::this_thread::sleep_for(5ms);
   ASSERT_TRUE(block);
   EXPECT_EQ(block->id, DiagId::RosOdometryJump);
   EXPECT_NE(block->reason.find("5.00 m"), std::string::npos) << block->reason;
