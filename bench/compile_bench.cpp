@@ -49,8 +49,7 @@ void BM_CompilePlannerTask(benchmark::State& state) {
     DiagnosticEngine diags;
     auto p = CompileSource(sm.Add("planner.ilmr", text), opts, sm, diags);
     if (!p || diags.HasErrors()) {
-      const std::string why =
-          diags.All().empty() ? p.error() : FormatText(sm, diags.All().front());
+      const std::string why = diags.All().empty() ? p.error() : FormatText(sm, diags.All().front());
       state.SkipWithError(("the generated task does not compile: " + why).c_str());
       break;
     }

@@ -81,7 +81,9 @@ void SeenMap::Update(const Pose2& scanner, std::span<const double> ranges, doubl
   if (!Finite(scanner) || !std::isfinite(first_angle) || !std::isfinite(step) || !(max_range > 0))
     return;
   Recentre(scanner.x, scanner.y);
-  if (!placed_) return;
+  // Placed, and the window holds the scanner: not so far out that Recentre
+  // gave up (the cell arithmetic below would leave int's range).
+  if (int sx = 0, sy = 0; !Index(scanner.x, scanner.y, &sx, &sy)) return;
   hits_.clear();
   // In cell units from here on: the scanner at (gx, gy) of the window.
   const double gx = scanner.x / kSeenCell - ox_, gy = scanner.y / kSeenCell - oy_;
@@ -133,7 +135,7 @@ void SeenMap::Update(const Pose2& scanner, std::span<const double> ranges, doubl
 void SeenMap::MarkFootprint(const Pose2& robot, const BodyExtent& body, double half_width) {
   if (!Finite(robot) || !(half_width > 0)) return;
   Recentre(robot.x, robot.y);
-  if (!placed_) return;
+  if (int rx = 0, ry = 0; !Index(robot.x, robot.y, &rx, &ry)) return;
   const double pad = kSeenCell / 2;
   const double reach = std::max(body.front, body.rear) + half_width + kSeenCell;
   int lx = 0, ly = 0, hx = 0, hy = 0;
@@ -142,10 +144,12 @@ void SeenMap::MarkFootprint(const Pose2& robot, const BodyExtent& body, double h
   const double y0 = std::floor((robot.y - reach) / kSeenCell) - oy_;
   const double x1 = std::floor((robot.x + reach) / kSeenCell) - ox_;
   const double y1 = std::floor((robot.y + reach) / kSeenCell) - oy_;
-  lx = static_cast<int>(std::max(0.0, x0));
-  ly = static_cast<int>(std::max(0.0, y0));
-  hx = static_cast<int>(std::min<double>(n_ - 1, x1));
-  hy = static_cast<int>(std::min<double>(n_ - 1, y1));
+  // Clamped before the conversion: a huge body or pose would be undefined
+  // behaviour in the cast (found by the fuzz target `image`).
+  lx = static_cast<int>(std::clamp(x0, 0.0, static_cast<double>(n_)));
+  ly = static_cast<int>(std::clamp(y0, 0.0, static_cast<double>(n_)));
+  hx = static_cast<int>(std::clamp(x1, -1.0, static_cast<double>(n_ - 1)));
+  hy = static_cast<int>(std::clamp(y1, -1.0, static_cast<double>(n_ - 1)));
   for (int iy = ly; iy <= hy; ++iy) {
     for (int ix = lx; ix <= hx; ++ix) {
       const double px = (ox_ + ix + 0.5) * kSeenCell - robot.x;

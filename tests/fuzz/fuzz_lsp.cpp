@@ -40,7 +40,9 @@ void Check(const Json& m) {
   if (m.value("method", "") == "window/logMessage" ||
       m.value("method", "") == "window/showMessage") {
     const std::string text = m["params"].value("message", "");
-    if (text.find("internal error") != std::string::npos)
+    // The server's own guard line (tools/lsp/server.cpp); a logged method
+    // name that happens to hold the words is not it.
+    if (text.rfind("ilmr-lsp: internal error:", 0) == 0)
       Violation("a handler threw out of the server: " + text);
   }
 }
