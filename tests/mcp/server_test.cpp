@@ -107,6 +107,8 @@ TEST_F(Mcp, MalformedMessagesGetErrorsNeverCrash) {
   EXPECT_EQ(code("[1,2]"), rpc::kInvalidRequest);  // batches: not in 2025-06-18
   EXPECT_EQ(code("42"), rpc::kInvalidRequest);
   EXPECT_EQ(code(R"({"jsonrpc":"1.0","id":1,"method":"ping"})"), rpc::kInvalidRequest);
+  // A `jsonrpc` of another type ended the process (fuzz target mcp).
+  EXPECT_EQ(code(R"({"jsonrpc":3,"id":1,"method":"ping"})"), rpc::kInvalidRequest);
   EXPECT_EQ(code(R"({"jsonrpc":"2.0","id":{"a":1},"method":"ping"})"), rpc::kInvalidRequest);
   EXPECT_EQ(code(R"({"jsonrpc":"2.0","id":1})"), rpc::kInvalidRequest);
   EXPECT_EQ(code(R"({"jsonrpc":"2.0","id":1,"method":7})"), rpc::kInvalidRequest);

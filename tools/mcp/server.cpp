@@ -179,7 +179,9 @@ json Server::Initialize(Connection& c, const json& params) {
 }
 
 std::optional<json> Server::Handle(Connection& c, const json& msg) {
-  if (!msg.is_object() || msg.value("jsonrpc", "") != "2.0")
+  // (Not value("jsonrpc", ""): it throws when the member is there with
+  // another type — `"jsonrpc": 3`, found by the fuzz target mcp.)
+  if (!msg.is_object() || !msg.contains("jsonrpc") || msg["jsonrpc"] != "2.0")
     return RpcError(nullptr, rpc::kInvalidRequest,
                     msg.is_array() ? "batches are not supported (MCP 2025-06-18)"
                                    : "not a JSON-RPC 2.0 message object");
