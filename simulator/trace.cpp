@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "grammar/geometry.h"
 
@@ -27,6 +29,21 @@ void TraceWriter::Row(double t, const hal::Pose& pose, double speed, double curv
   }
   out_ << line << '\n';
   ++rows_;
+}
+
+std::vector<std::vector<double>> ReadTraceRows(const std::string& path) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');)
+      row.push_back(cell.empty() || cell == "nan" ? std::nan("") : std::stod(cell));
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace ilmr::sim

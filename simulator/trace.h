@@ -32,4 +32,8 @@ class TraceWriter {
   size_t rows_ = 0;
 };
 
+// The rows of a trace file TraceWriter wrote, its header skipped: one double
+// per column, an empty cell (or `nan`) as NaN. Empty when it cannot be read.
+std::vector<std::vector<double>> ReadTraceRows(const std::string& path);
+
 }  // namespace ilmr::sim

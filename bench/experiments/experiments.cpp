@@ -39,6 +39,7 @@
 #include "runtime/path_follower.h"
 #include "runtime/planner.h"
 #include "simulator/simulator.h"
+#include "simulator/trace.h"
 #include "simulator/world.h"
 #include "tools/run/run_session.h"
 #include "vm/trace.h"
@@ -619,16 +620,7 @@ TaskRun RunExample(const std::string& file, uint64_t seed) {
   TaskRun r;
   r.s = tools::RunTask(o, err);
   r.err = err.str();
-  std::ifstream tr(o.trace_csv);
-  std::string line;
-  std::getline(tr, line);  // header
-  while (std::getline(tr, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');)
-      row.push_back(cell.empty() || cell == "nan" ? std::nan("") : std::stod(cell));
-    r.trace.push_back(std::move(row));
-  }
+  r.trace = sim::ReadTraceRows(o.trace_csv);
   fs::remove_all(dir);
   if (!r.s.loaded) {
     fmt::print(stderr, "ilmr-experiments: {} does not load:\n{}", o.task, r.err);

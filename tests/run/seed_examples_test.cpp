@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "simulator/trace.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr::tools {
@@ -59,17 +60,7 @@ ExampleRun RunExample(const std::string& name, const std::string& path = "",
       EXPECT_TRUE(e.contains("id")) << name << ": emitted without an id: " << e.dump();
     }
   }
-  std::ifstream tr(o.trace_csv);
-  std::string line;
-  std::getline(tr, line);  // header
-  while (std::getline(tr, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) {
-      row.push_back(cell.empty() || cell == "nan" ? std::nan("") : std::stod(cell));
-    }
-    r.trace.push_back(std::move(row));
-  }
+  r.trace = sim::ReadTraceRows(o.trace_csv);
   return r;
 }
 
