@@ -371,4 +371,22 @@ std::string AcceptText(const ParamSpec& p) {
   return out;
 }
 
+std::string_view ReadName(const ParamSpec& p) {
+  return p.key.empty() ? p.name : p.key;
+}
+
+std::optional<uint8_t> FindParam(const FormSpec& form, std::string_view name) {
+  for (size_t i = 0; i < form.params.size(); ++i) {
+    if (ReadName(form.params[i]) == name) return static_cast<uint8_t>(i);
+  }
+  return std::nullopt;
+}
+
+bool AnyFormHas(const CommandSpec& spec, std::string_view name) {
+  for (const FormSpec& f : spec.forms) {
+    if (FindParam(f, name)) return true;
+  }
+  return false;
+}
+
 }  // namespace ilmr

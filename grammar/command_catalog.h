@@ -125,4 +125,13 @@ bool IsChoice(const ParamSpec& p, std::string_view word);
 // Human text for what a parameter accepts: "a number in m/s or a variable".
 std::string AcceptText(const ParamSpec& p);
 
+// What a command calls a parameter when it reads its argument
+// (CommandContext::Arg): its key when it has one (`d`, `c`, `rc`), else its
+// name (`distance`, `target`, `forever`). Unique within a form (a test checks).
+std::string_view ReadName(const ParamSpec& p);
+// The index of the parameter called `name` in `form`, or nullopt.
+std::optional<uint8_t> FindParam(const FormSpec& form, std::string_view name);
+// Whether some form of `spec` has a parameter called `name`.
+bool AnyFormHas(const CommandSpec& spec, std::string_view name);
+
 }  // namespace ilmr

@@ -2,6 +2,7 @@
 // the context forwards to the Vm, which owns variables and the trace.
 #include "vm/command.h"
 
+#include "grammar/diagnostics.h"
 #include "vm/vm.h"
 
 namespace ilmr {
@@ -40,16 +41,68 @@ std::span<const ArgValue> CommandContext::Args() const {
   return rec_.args;
 }
 
-const ArgValue* CommandContext::Arg(uint8_t param) const {
+const FormSpec* FormOf(const CallSite& site) {
+  if (site.command >= CommandId::kCount) return nullptr;
+  const CommandSpec& spec = Spec(site.command);
+  return site.form < spec.forms.size() ? &spec.forms[site.form] : nullptr;
+}
+
+bool FormHas(const CallSite& site, std::string_view name) {
+  const FormSpec* form = FormOf(site);
+  return form != nullptr && FindParam(*form, name).has_value();
+}
+
+const FormSpec* CommandContext::MatchedForm() const {
+  return FormOf(Site());
+}
+
+void CommandContext::NoteMisread(std::string_view name) const {
+  const FormSpec* form = MatchedForm();
+  vm_.CommandNote(rec_, RunMessage(DiagId::RunParamNotInForm, Spec(Id()).name, name,
+                                   form != nullptr ? form->syntax : "?"));
+}
+
+const ArgValue* CommandContext::Arg(std::string_view name) const {
+  const FormSpec* form = MatchedForm();
+  std::optional<uint8_t> param = form != nullptr ? FindParam(*form, name) : std::nullopt;
+  if (!param) {
+    NoteMisread(name);
+    return nullptr;
+  }
   for (const ArgValue& a : rec_.args) {
-    if (a.param == param) return &a;
+    if (a.param == *param) return &a;
   }
   return nullptr;
+}
+
+std::vector<const ArgValue*> CommandContext::ArgsFor(std::string_view name) const {
+  const FormSpec* form = MatchedForm();
+  std::optional<uint8_t> param = form != nullptr ? FindParam(*form, name) : std::nullopt;
+  std::vector<const ArgValue*> out;
+  if (!param) {
+    NoteMisread(name);
+    return out;
+  }
+  for (const ArgValue& a : rec_.args) {
+    if (a.param == *param) out.push_back(&a);
+  }
+  return out;
+}
+
+bool CommandContext::FormHas(std::string_view name) const {
+  if (!AnyFormHas(Spec(Id()), name)) NoteMisread(name);
+  return ilmr::FormHas(Site(), name);
 }
 
 std::string_view CommandContext::Word(const ArgValue& a) const {
   const auto& strings = vm_.Prog().strings;
   return a.index < strings.size() ? std::string_view(strings[a.index]) : std::string_view();
+}
+
+std::string_view CommandContext::Name(const ArgValue& a) const {
+  if (a.kind == ArgValue::Kind::Word) return Word(a);
+  const auto& strings = vm_.Prog().strings;
+  return a.name < strings.size() ? std::string_view(strings[a.name]) : std::string_view();
 }
 
 std::string_view CommandContext::SourceText() const {

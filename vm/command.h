@@ -60,6 +60,10 @@ struct ArgValue {
   int32_t device = -1;  // Device: the model's id
   double number = 0;    // Number
   VarFields var;        // Variable: its fields when the argument was evaluated
+  // String index of the name the argument was written as where it has one
+  // (SiteArg::word: a device's name, the identifier a number was folded
+  // from), else kNone.
+  uint32_t name = kNone;
 };
 
 // What a movement that links hands to the next one: where the previous path
@@ -90,9 +94,26 @@ class CommandContext {
   CommandId Id() const;
   const CallSite& Site() const;
   std::span<const ArgValue> Args() const;
-  // The argument for parameter `param` of the matched form, or null.
-  const ArgValue* Arg(uint8_t param) const;
+  // Arguments by the catalog's parameter names (grammar ReadName: the key,
+  // `d`, or the name, `distance`), resolved against the form the call
+  // matched; never by position, so reordering forms or parameters in the
+  // catalog does not change what a command reads. A name the matched form
+  // does not have is a fault of the command: it reads as not given and
+  // notes RunParamNotInForm (tests/commands/arg_names_test.cpp runs every
+  // form of every command and fails on that note).
+  //
+  // The argument given for parameter `name`, or null when it was not given.
+  const ArgValue* Arg(std::string_view name) const;
+  // Every argument given for a repeated parameter (createpath's `x`), in order.
+  std::vector<const ArgValue*> ArgsFor(std::string_view name) const;
+  // Whether the matched form has a parameter `name`: which form was matched,
+  // by what it means (turn's `side` form, locate's `field` form). A name no
+  // form of the command has notes RunParamNotInForm.
+  bool FormHas(std::string_view name) const;
   std::string_view Word(const ArgValue& a) const;
+  // The name an argument was written as: a word's text, a device's name, the
+  // identifier a number was folded from; empty when it has none.
+  std::string_view Name(const ArgValue& a) const;
   // The statement's source text, lowercase.
   std::string_view SourceText() const;
   // A variable's current fields (for commands that follow a moving target).
@@ -119,7 +140,16 @@ class CommandContext {
  private:
   Vm& vm_;
   CommandRecord& rec_;
+
+  const FormSpec* MatchedForm() const;
+  void NoteMisread(std::string_view name) const;
 };
+
+// The form a call site matched, or null for a malformed site.
+const FormSpec* FormOf(const CallSite& site);
+// Whether the form a call site matched has a parameter `name` (for a
+// factory choosing the command that implements that form).
+bool FormHas(const CallSite& site, std::string_view name);
 
 class MovementCommand;
 

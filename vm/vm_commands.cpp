@@ -88,6 +88,7 @@ bool Vm::EvalArgs(CommandRecord& rec) {
     ArgValue v;
     v.param = a.param;
     v.index = a.index;
+    v.name = a.word;
     switch (a.kind) {
       case SiteArg::Kind::Const:
         v.number = a.number;

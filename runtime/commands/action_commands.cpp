@@ -96,8 +96,8 @@ class Poller : public Command {
 // sensor(sensor[, what][, side][, forever])
 class SensorCmd : public Poller {
   CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
-    const std::string name = DeviceArg(ctx, 0, env.Model());
-    const bool forever = HasWord(ctx, "forever");
+    const std::string name = DeviceArg(ctx, "sensor", env.Model());
+    const bool forever = FlagArg(ctx, "forever");
     CommandStatus s = Read(ctx, env, name);
     if (forever && s == CommandStatus::Done) {
       // Seed 4.5.4: the variable turns true with each reading (each door
@@ -141,8 +141,8 @@ class SensorCmd : public Poller {
     auto scan = env.Hal().ReadScan();
     if (scan.faulty()) return Fail(ctx, FaultNote(scan));
     if (!scan.ok()) return CommandStatus::Running;
-    const std::string what = WordArg(ctx, 1);
-    std::string side = WordArg(ctx, 2);
+    const std::string what = WordArg(ctx, "what");
+    std::string side = WordArg(ctx, "side");
     if (what == "left" || what == "right") side = what;
     const int s = side == "left" ? 1 : side == "right" ? -1 : 0;
     if (what == "door") {
@@ -162,7 +162,7 @@ class SensorCmd : public Poller {
       return CommandStatus::Done;
     }
     const auto& r = scan.value().ranges;
-    if (auto index = NumberArg(ctx, 1)) {
+    if (auto index = NumberArg(ctx, "what")) {
       const int i = static_cast<int>(std::lround(*index));
       if (i < 0 || i >= hal::LaserScan::kBeams) {
         return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "scanner reading index", *index, 0,
@@ -201,8 +201,8 @@ class FindTargetCmd : public Poller {
 
  private:
   CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
-    const std::string sensor = DeviceArg(ctx, 0, env.Model());
-    const std::string object = WordArg(ctx, 1);
+    const std::string sensor = DeviceArg(ctx, "sensor", env.Model());
+    const std::string object = WordArg(ctx, "object");
     std::optional<motion::Pose2> found;
     if (stopping_) return Settle(ctx, env);
     if (object == "door") {
@@ -336,13 +336,9 @@ class InitCmd : public Poller {
     auto s = env.ReadState(&fault);
     if (!fault.message.empty()) return Fail(ctx, fault.message);
     std::vector<std::string> wanted;
-    for (const ArgValue& a : ctx.Args()) {
-      if (a.kind == ArgValue::Kind::Device) {
-        const DeviceSpec* d = env.Model().FindDeviceById(a.device);
-        if (d != nullptr) wanted.push_back(d->name);
-      } else if (a.kind == ArgValue::Kind::Word) {
-        wanted.push_back(AsciiLower(ctx.Word(a)));
-      }
+    for (const ArgValue* a : ctx.ArgsFor("subsystem")) {
+      std::string name = DeviceName(ctx, *a, env.Model());
+      if (!name.empty()) wanted.push_back(std::move(name));
     }
     if (wanted.empty()) wanted = {"navi", "scanner", "battery"};
     bool ready = s.has_value();
@@ -386,10 +382,10 @@ class InitCmd : public Poller {
 BuiltRequest ActuatorRequest(CommandContext& ctx, RuntimeEnv& env) {
   BuiltRequest b;
   b.request.kind = hal::RequestKind::Actuator;
-  b.request.name = DeviceArg(ctx, 0, env.Model());
-  std::optional<double> v = NumberArg(ctx, 1);
+  b.request.name = DeviceArg(ctx, "actuator", env.Model());
+  std::optional<double> v = NumberArg(ctx, "value");
   if (!v) {
-    const std::string w = WordArg(ctx, 1);
+    const std::string w = WordArg(ctx, "value");
     v = env.Model().FindIdentifier(w);
     if (!v) v = w == "on" ? 1.0 : 0.0;
   }
@@ -405,7 +401,7 @@ BuiltRequest ActuatorRequest(CommandContext& ctx, RuntimeEnv& env) {
 hal::Request ManipulateRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::Manipulate;
-  r.name = WordArg(ctx, 0);
+  r.name = WordArg(ctx, "task");
   return r;
 }
 

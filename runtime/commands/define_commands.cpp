@@ -47,11 +47,11 @@ class Instant : public Command {
 // speed(value[, w])
 class SpeedCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    const double v = NumberArg(ctx, 0).value_or(env.Model().default_speed);
+    const double v = NumberArg(ctx, "value").value_or(env.Model().default_speed);
     const double vmax = env.Model().max_speed;
     if (!std::isfinite(v) || std::abs(v) > vmax)
       return Refuse(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
-    if (HasWord(ctx, "w") && env.MovementActive()) {
+    if (FlagArg(ctx, "w") && env.MovementActive()) {
       env.SetSpeedAfterMovement(v);
     } else {
       env.SetSpeed(v);
@@ -64,9 +64,9 @@ class SpeedCmd : public Instant {
 // locate(x, y, h) | v = locate(x|y|h)
 class LocateCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    if (ctx.Site().form == 1) return Again(ctx, env);
-    const double x = NumberArg(ctx, 0).value_or(0), y = NumberArg(ctx, 1).value_or(0);
-    const double h = NumberArg(ctx, 2).value_or(0);
+    if (ctx.FormHas("field")) return Again(ctx, env);
+    const double x = NumberArg(ctx, "x").value_or(0), y = NumberArg(ctx, "y").value_or(0);
+    const double h = NumberArg(ctx, "h").value_or(0);
     if (!std::isfinite(h) || std::abs(h) > 180) {
       return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "heading (deg)", h, -180, 180));
     }
@@ -82,7 +82,7 @@ class LocateCmd : public Instant {
     auto s = env.ReadState(&fault);
     if (!fault.message.empty()) return Refuse(ctx, fault.message);
     if (!s) return CommandStatus::Running;
-    const std::string field = WordArg(ctx, 0);
+    const std::string field = WordArg(ctx, "field");
     const double v = field == "x"   ? s->pose.x
                      : field == "y" ? s->pose.y
                                     : motion::Rad2Deg(s->pose.h);
@@ -95,7 +95,7 @@ class LocateCmd : public Instant {
 // use(abspos|goalpos)
 class UseCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    env.SetUseGoalPos(WordArg(ctx, 0) == "goalpos");
+    env.SetUseGoalPos(WordArg(ctx, "start") == "goalpos");
     return CommandStatus::Done;
   }
 };
@@ -103,7 +103,7 @@ class UseCmd : public Instant {
 // advancestop(distance)
 class AdvanceStopCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    const double d = NumberArg(ctx, 0).value_or(0);
+    const double d = NumberArg(ctx, "distance").value_or(0);
     if (!std::isfinite(d) || d < 0) {
       return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "advancestop distance", d, 0, "∞"));
     }
@@ -115,7 +115,7 @@ class AdvanceStopCmd : public Instant {
 // obsavoid(on|off|stop)
 class ObsAvoidCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    const std::string m = WordArg(ctx, 0);
+    const std::string m = WordArg(ctx, "mode");
     env.SetObsAvoid(m == "on"     ? ObsAvoidMode::On
                     : m == "stop" ? ObsAvoidMode::Stop
                                   : ObsAvoidMode::Off);
@@ -126,13 +126,13 @@ class ObsAvoidCmd : public Instant {
 // record(path) | record(close)
 class RecordCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    if (ctx.Site().form == 0) {
+    if (ctx.FormHas("close")) {
       auto len = env.CloseRecording();
       if (!len) return Refuse(ctx, Refusal(DiagId::RunRecordNotOpen));
       ctx.SetDist(*len);
       return CommandStatus::Done;
     }
-    env.StartRecording(WordArg(ctx, 0));
+    env.StartRecording(WordArg(ctx, "path"));
     return CommandStatus::Done;
   }
 };
@@ -146,13 +146,13 @@ class SavePosCmd : public Instant {
     if (!fault.message.empty()) return Refuse(ctx, fault.message);
     if (!s) return CommandStatus::Running;
     motion::Pose2 p = s->pose;
-    if (!DeviceArg(ctx, 1, env.Model()).empty()) {
+    if (!DeviceArg(ctx, "device", env.Model()).empty()) {
       auto scan = env.Hal().ReadScan();
       if (!scan.ok()) return CommandStatus::Running;
       const double r = scan.value().ranges[hal::LaserScan::kBeams / 2];
       p = motion::AdvanceOnArc(p, 0, r);
     }
-    const std::string name = WordArg(ctx, 0);
+    const std::string name = WordArg(ctx, "name");
     env.SavePosition(name, p);
     // `name` becomes a pose variable: gotoxy(name), turn(name), approach(name).
     ctx.SetVariablePose(name, {p.x, p.y, p.h});
@@ -164,12 +164,10 @@ class SavePosCmd : public Instant {
 // createpath(name, x1, y1, x2, y2, ...)
 class CreatePathCmd : public Instant {
   CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    std::vector<double> nums;
-    for (const ArgValue& a : ctx.Args()) {
-      if (a.kind == ArgValue::Kind::Number) nums.push_back(a.number);
-    }
+    const std::vector<const ArgValue*> xs = ctx.ArgsFor("x"), ys = ctx.ArgsFor("y");
     std::vector<motion::Point2> pts;
-    for (size_t i = 0; i + 1 < nums.size(); i += 2) pts.push_back({nums[i], nums[i + 1]});
+    for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
+      pts.push_back({xs[i]->number, ys[i]->number});
     for (const auto& p : pts) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
         return Refuse(ctx, Refusal(DiagId::RunPathPointNotFinite));
@@ -177,7 +175,7 @@ class CreatePathCmd : public Instant {
     double len = 0;
     for (size_t i = 1; i < pts.size(); ++i)
       len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
-    env.SetPath(WordArg(ctx, 0), std::move(pts));
+    env.SetPath(WordArg(ctx, "name"), std::move(pts));
     ctx.SetDist(len);
     return CommandStatus::Done;
   }
@@ -206,29 +204,24 @@ class MoveModeCmd : public RequestCommand {
 hal::Request MoveModeRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::MoveMode;
-  const SiteArg* a = ctx.Site().args.empty() ? nullptr : &ctx.Site().args[0];
-  if (a != nullptr && a->word != kNone) {
-    const ArgValue w{ArgValue::Kind::Word, 0, a->word, -1, 0, {}};
-    r.name = AsciiLower(ctx.Word(w));
-  }
-  r.value = NumberArg(ctx, 0).value_or(0);
-  if (r.name.empty()) r.name = WordArg(ctx, 0);
+  r.name = NameArg(ctx, "mode");
+  r.value = NumberArg(ctx, "mode").value_or(0);
   return r;
 }
 
 hal::Request LocModeRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::LocMode;
-  r.name = WordArg(ctx, 0);
+  r.name = WordArg(ctx, "mode");
   return r;
 }
 
 hal::Request BodyPoseRequest(CommandContext& ctx, RuntimeEnv&) {
   hal::Request r;
   r.kind = hal::RequestKind::BodyPose;
-  r.roll_deg = NumberArg(ctx, 0);
-  r.pitch_deg = NumberArg(ctx, 1);
-  r.clearance_m = NumberArg(ctx, 2);
+  r.roll_deg = NumberArg(ctx, "r");
+  r.pitch_deg = NumberArg(ctx, "p");
+  r.clearance_m = NumberArg(ctx, "rc");
   return r;
 }
 

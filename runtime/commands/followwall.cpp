@@ -92,9 +92,9 @@ class FollowWall : public PlannedMovement {
   bool ExtendsAtEnd() const override { return true; }
 
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    const std::string side = WordArg(ctx, 0);
+    const std::string side = WordArg(ctx, "side");
     side_ = side == "right" ? -1 : side == "middle" ? 0 : 1;
-    distance_ = NumberArg(ctx, 1).value_or(env.Model().followwall_d);
+    distance_ = NumberArg(ctx, "distance").value_or(env.Model().followwall_d);
     if (!std::isfinite(distance_) || distance_ <= 0) {
       return Error{Refusal(DiagId::RunValueOutOfRange, "followwall distance", distance_, 0, "∞")};
     }

@@ -43,7 +43,7 @@ Result<Plan> NotFinite(std::string_view what) {
 class Goahead : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    std::optional<double> d = NumberArg(ctx, 0);
+    std::optional<double> d = NumberArg(ctx, "distance");
     if (d && !std::isfinite(*d)) return NotFinite("distance");
     open_ = !d.has_value();
     return motion::PlanGoahead(start, d, SpeedSign(env), Limits(env));
@@ -56,8 +56,8 @@ class Goahead : public PlannedMovement {
 };
 
 // A goal pose from a variable, or an error saying it holds none.
-Result<Pose2> VariableGoal(const CommandContext& ctx, uint8_t param) {
-  const ArgValue* v = VariableArg(ctx, param);
+Result<Pose2> VariableGoal(const CommandContext& ctx) {
+  const ArgValue* v = VariableArg(ctx, "target");
   if (v == nullptr) return Error{"no target variable was given"};
   // The variable's current fields: a savepos() or sensor that wrote it
   // after this movement was queued counts.
@@ -74,22 +74,18 @@ class Turn : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
     const double cmax = env.Model().max_curvature;
-    switch (ctx.Site().form) {
-      case 0: {
-        const double d = NumberArg(ctx, 0).value_or(0), c = NumberArg(ctx, 1).value_or(0);
-        if (!std::isfinite(d)) return NotFinite("d");
-        if (!std::isfinite(c) || std::abs(c) > cmax) {
-          return Error{Refusal(DiagId::RunCurvatureAboveMax, c, cmax)};
-        }
-        return motion::PlanTurn(start, d, c, SpeedSign(env), Limits(env));
-      }
-      default: {
-        Result<Pose2> goal = VariableGoal(ctx, 0);
-        if (!goal) return Error{goal.error()};
-        return motion::PlanGotoXY(start, goal->x, goal->y, motion::Rad2Deg(goal->h), true,
-                                  SpeedSign(env), Limits(env));
-      }
+    if (ctx.FormHas("target")) {
+      Result<Pose2> goal = VariableGoal(ctx);
+      if (!goal) return Error{goal.error()};
+      return motion::PlanGotoXY(start, goal->x, goal->y, motion::Rad2Deg(goal->h), true,
+                                SpeedSign(env), Limits(env));
     }
+    const double d = NumberArg(ctx, "d").value_or(0), c = NumberArg(ctx, "c").value_or(0);
+    if (!std::isfinite(d)) return NotFinite("d");
+    if (!std::isfinite(c) || std::abs(c) > cmax) {
+      return Error{Refusal(DiagId::RunCurvatureAboveMax, c, cmax)};
+    }
+    return motion::PlanTurn(start, d, c, SpeedSign(env), Limits(env));
   }
 };
 
@@ -103,7 +99,7 @@ class Turn : public PlannedMovement {
 class SideTurn : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    side_word_ = WordArg(ctx, 0) == "right" ? "right" : "left";
+    side_word_ = WordArg(ctx, "side") == "right" ? "right" : "left";
     side_ = side_word_ == "right" ? -1 : 1;
     searched_from_ = Travelled();
     auto scan = env.Hal().ReadScan();
@@ -216,19 +212,19 @@ class GotoXY : public PlannedMovement {
 
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    const bool r = HasWord(ctx, "r");
+    const bool r = FlagArg(ctx, "r");
     double x = 0, y = 0;
     std::optional<double> h;
-    if (ctx.Site().form == 0) {
-      x = NumberArg(ctx, 0).value_or(0);
-      y = NumberArg(ctx, 1).value_or(0);
-      h = NumberArg(ctx, 2);
-    } else {
-      Result<Pose2> goal = VariableGoal(ctx, 0);
+    if (ctx.FormHas("target")) {
+      Result<Pose2> goal = VariableGoal(ctx);
       if (!goal) return Error{goal.error()};
       x = goal->x;
       y = goal->y;
       h = motion::Rad2Deg(goal->h);
+    } else {
+      x = NumberArg(ctx, "x").value_or(0);
+      y = NumberArg(ctx, "y").value_or(0);
+      h = NumberArg(ctx, "h");
     }
     if (!std::isfinite(x) || !std::isfinite(y) || (h && !std::isfinite(*h)))
       return NotFinite("goal");
@@ -257,7 +253,7 @@ std::string FirstArgText(std::string_view text) {
 class FollowPath : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    std::string name = WordArg(ctx, 0);
+    std::string name = WordArg(ctx, "path");
     if (name.empty()) name = FirstArgText(ctx.SourceText());
     const std::vector<motion::Point2>* pts = env.FindPath(name);
     if (pts == nullptr) {
@@ -266,7 +262,7 @@ class FollowPath : public PlannedMovement {
     }
     // A recorded path is followed as it was driven (its headings and cusps).
     Result<Plan> path =
-        motion::PlanFollowPath(*pts, HasWord(ctx, "reverse"), HasWord(ctx, "backwards"),
+        motion::PlanFollowPath(*pts, FlagArg(ctx, "reverse"), FlagArg(ctx, "backwards"),
                                SpeedSign(env), Limits(env), env.FindPathTravel(name));
     if (!path) return path;
     // From an off-path start (Figure 56, after a reverse turn) it joins the path.
@@ -288,15 +284,15 @@ struct TargetFix {
 // The sensor that sees the target: none for a variable; an object with a
 // size is the scanner's, anything else the camera's.
 std::string_view TargetSensor(CommandContext& ctx, RuntimeEnv& env) {
-  if (VariableArg(ctx, 0) != nullptr) return {};
-  const ObjectSpec* spec = env.Model().FindObject(WordArg(ctx, 0));
+  if (VariableArg(ctx, "target") != nullptr) return {};
+  const ObjectSpec* spec = env.Model().FindObject(WordArg(ctx, "target"));
   const bool sized = spec != nullptr && spec->params.size() >= 2 && !spec->params[0].empty() &&
                      (std::isdigit(static_cast<unsigned char>(spec->params[0][0])) != 0);
   return sized ? "scanner" : "camera";
 }
 
 std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::string* why) {
-  if (const ArgValue* v = VariableArg(ctx, 0)) {
+  if (const ArgValue* v = VariableArg(ctx, "target")) {
     auto p = PoseOf(ctx.Variable(v->index));
     if (!p) {
       *why = "the target variable holds no pose";
@@ -306,7 +302,7 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
     const double d = front ? motion::Distance(front->x, front->y, p->x, p->y) : 0;
     return TargetFix{*p, d, true};
   }
-  const std::string object = WordArg(ctx, 0);
+  const std::string object = WordArg(ctx, "target");
   const bool sized = TargetSensor(ctx, env) == "scanner";
   SensorFault fault;
   std::string cannot;
@@ -345,7 +341,7 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
 class Approach : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    const double d = NumberArg(ctx, 1).value_or(env.Model().approach_d);
+    const double d = NumberArg(ctx, "distance").value_or(env.Model().approach_d);
     if (!std::isfinite(d) || d < 0) {
       return Error{Refusal(DiagId::RunValueOutOfRange, "approach distance", d, 0, "∞")};
     }
@@ -361,13 +357,13 @@ class Approach : public PlannedMovement {
 class FollowTarget : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
-    distance_ = NumberArg(ctx, 1).value_or(1.0);
+    distance_ = NumberArg(ctx, "distance").value_or(1.0);
     if (!std::isfinite(distance_) || distance_ <= 0) {
       return Error{Refusal(DiagId::RunValueOutOfRange, "followtarget distance", distance_, 0, "∞")};
     }
     last_plan_ = env.Now();
     sensor_ = TargetSensor(ctx, env);
-    object_ = sensor_.empty() ? std::string() : WordArg(ctx, 0);
+    object_ = sensor_.empty() ? std::string() : WordArg(ctx, "target");
     std::string why;
     auto target = TargetNow(ctx, env, &why);
     if (!target) {
@@ -418,7 +414,8 @@ std::unique_ptr<Command> MakeGoahead(const CallSite&) {
   return std::make_unique<Goahead>();
 }
 std::unique_ptr<Command> MakeTurn(const CallSite& site) {
-  if (site.form == 1) return std::make_unique<SideTurn>();
+  // turn's `side` form is SideTurn, its others Turn.
+  if (FormHas(site, "side")) return std::make_unique<SideTurn>();
   return std::make_unique<Turn>();
 }
 std::unique_ptr<Command> MakeGotoXY(const CallSite&) {

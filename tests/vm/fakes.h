@@ -62,12 +62,16 @@ class FakeMove : public MovementCommand {
     numbers.clear();
     for (const ArgValue& v : ctx.Args())
       if (v.kind == ArgValue::Kind::Number) numbers.push_back(v.number);
-    const ArgValue* a = ctx.Arg(0);
     // goahead(d) goes d metres unless the script says otherwise.
-    if (ctx.Id() == CommandId::Goahead && a != nullptr && a->kind == ArgValue::Kind::Number &&
+    const ArgValue* d = ctx.Id() == CommandId::Goahead ? ctx.Arg("distance") : nullptr;
+    if (d != nullptr && d->kind == ArgValue::Kind::Number &&
         script_.by_text.count(std::string(ctx.SourceText())) == 0)
-      spec_.metres = std::fabs(a->number);
-    if (a != nullptr && a->kind == ArgValue::Kind::Variable) {
+      spec_.metres = std::fabs(d->number);
+    // A movement to a variable (gotoxy(v), turn(v), approach(v)) heads for its pose.
+    const ArgValue* a = nullptr;
+    for (const ArgValue& v : ctx.Args())
+      if (a == nullptr && v.kind == ArgValue::Kind::Variable) a = &v;
+    if (a != nullptr) {
       goal_ = {a->var.Get(Field::X), a->var.Get(Field::Y), a->var.Get(Field::H)};
       script_.Log(ctx, "goal " + std::to_string(goal_.x));
     }
