@@ -405,22 +405,21 @@ hal::Request ManipulateRequest(CommandContext& ctx, RuntimeEnv&) {
   return r;
 }
 
+// The registration: one row per command, id → factory (factories.h).
+// clang-format off
+constexpr CommandRow kRows[] = {
+    {CommandId::Sensor, Make<SensorCmd>},
+    {CommandId::FindTarget, Make<FindTargetCmd>},
+    {CommandId::Actuator, MakeRequest<ActuatorRequest>},
+    {CommandId::Manipulate, MakeRequest<ManipulateRequest>},
+    {CommandId::Init, Make<InitCmd>},
+};
+// clang-format on
+
 }  // namespace
 
-std::unique_ptr<Command> MakeSensor(const CallSite&) {
-  return std::make_unique<SensorCmd>();
-}
-std::unique_ptr<Command> MakeFindTarget(const CallSite&) {
-  return std::make_unique<FindTargetCmd>();
-}
-std::unique_ptr<Command> MakeActuator(const CallSite&) {
-  return std::make_unique<RequestCommand>(RequestCommand::CheckedBuilder(ActuatorRequest));
-}
-std::unique_ptr<Command> MakeManipulate(const CallSite&) {
-  return std::make_unique<RequestCommand>(RequestCommand::Builder(ManipulateRequest));
-}
-std::unique_ptr<Command> MakeInit(const CallSite&) {
-  return std::make_unique<InitCmd>();
+std::span<const CommandRow> ActionCommands() {
+  return kRows;
 }
 
 }  // namespace ilmr::runtime

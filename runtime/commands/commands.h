@@ -16,6 +16,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "grammar/command_catalog.h"
 #include "runtime/commands/runtime_env.h"
@@ -25,6 +26,9 @@
 namespace ilmr::runtime {
 
 void RegisterRuntimeCommands(CommandRegistry& registry);
+// The ids of the factory rows RegisterRuntimeCommands registers, one per row
+// (a test sees a command registered twice or not at all).
+std::vector<CommandId> RuntimeCommandIds();
 
 // The commands the VM runs itself (lowered to opcodes), so no factory.
 std::span<const CommandId> VmHandledCommands();

@@ -225,40 +225,27 @@ hal::Request BodyPoseRequest(CommandContext& ctx, RuntimeEnv&) {
   return r;
 }
 
+// The registration: one row per command, id → factory (factories.h).
+// clang-format off
+constexpr CommandRow kRows[] = {
+    {CommandId::MoveMode, MakeRequest<MoveModeRequest, MoveModeCmd>},
+    {CommandId::LocMode, MakeRequest<LocModeRequest>},
+    {CommandId::Speed, Make<SpeedCmd>},
+    {CommandId::BodyPose, MakeRequest<BodyPoseRequest>},
+    {CommandId::Locate, Make<LocateCmd>},
+    {CommandId::AdvanceStop, Make<AdvanceStopCmd>},
+    {CommandId::ObsAvoid, Make<ObsAvoidCmd>},
+    {CommandId::Record, Make<RecordCmd>},
+    {CommandId::Use, Make<UseCmd>},
+    {CommandId::SavePos, Make<SavePosCmd>},
+    {CommandId::CreatePath, Make<CreatePathCmd>},
+};
+// clang-format on
+
 }  // namespace
 
-std::unique_ptr<Command> MakeSpeed(const CallSite&) {
-  return std::make_unique<SpeedCmd>();
-}
-std::unique_ptr<Command> MakeLocate(const CallSite&) {
-  return std::make_unique<LocateCmd>();
-}
-std::unique_ptr<Command> MakeUse(const CallSite&) {
-  return std::make_unique<UseCmd>();
-}
-std::unique_ptr<Command> MakeAdvanceStop(const CallSite&) {
-  return std::make_unique<AdvanceStopCmd>();
-}
-std::unique_ptr<Command> MakeObsAvoid(const CallSite&) {
-  return std::make_unique<ObsAvoidCmd>();
-}
-std::unique_ptr<Command> MakeRecord(const CallSite&) {
-  return std::make_unique<RecordCmd>();
-}
-std::unique_ptr<Command> MakeSavePos(const CallSite&) {
-  return std::make_unique<SavePosCmd>();
-}
-std::unique_ptr<Command> MakeCreatePath(const CallSite&) {
-  return std::make_unique<CreatePathCmd>();
-}
-std::unique_ptr<Command> MakeMoveMode(const CallSite&) {
-  return std::make_unique<MoveModeCmd>(RequestCommand::Builder(MoveModeRequest));
-}
-std::unique_ptr<Command> MakeLocMode(const CallSite&) {
-  return std::make_unique<RequestCommand>(RequestCommand::Builder(LocModeRequest));
-}
-std::unique_ptr<Command> MakeBodyPose(const CallSite&) {
-  return std::make_unique<RequestCommand>(RequestCommand::Builder(BodyPoseRequest));
+std::span<const CommandRow> DefineCommands() {
+  return kRows;
 }
 
 }  // namespace ilmr::runtime

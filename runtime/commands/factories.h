@@ -1,8 +1,12 @@
-// The factory of each runtime command, one per file group; register.cpp
-// puts them into the registry from one table (RegisterRuntimeCommands).
+// How a runtime command is registered: one row, id → factory, in the table
+// at the end of the file that implements it (Make<Class> builds a command of
+// that class). register.cpp puts the four tables below into the registry
+// (RegisterRuntimeCommands); Registry.EachRuntimeCommandOfTheCatalogHasOneRow
+// fails when a catalog command has no row or two, or a row no catalog command.
 #pragma once
 
 #include <memory>
+#include <span>
 
 #include "vm/command.h"
 
@@ -10,33 +14,21 @@ namespace ilmr::runtime {
 
 using Factory = std::unique_ptr<Command> (*)(const CallSite&);
 
-// movement_commands.cpp
-std::unique_ptr<Command> MakeGoahead(const CallSite&);
-std::unique_ptr<Command> MakeTurn(const CallSite&);
-std::unique_ptr<Command> MakeGotoXY(const CallSite&);
-std::unique_ptr<Command> MakeGotoRelXY(const CallSite&);
-std::unique_ptr<Command> MakeFollowPath(const CallSite&);
-std::unique_ptr<Command> MakeApproach(const CallSite&);
-std::unique_ptr<Command> MakeFollowTarget(const CallSite&);
-// followwall.cpp
-std::unique_ptr<Command> MakeFollowWall(const CallSite&);
-// define_commands.cpp
-std::unique_ptr<Command> MakeSpeed(const CallSite&);
-std::unique_ptr<Command> MakeLocate(const CallSite&);
-std::unique_ptr<Command> MakeUse(const CallSite&);
-std::unique_ptr<Command> MakeAdvanceStop(const CallSite&);
-std::unique_ptr<Command> MakeObsAvoid(const CallSite&);
-std::unique_ptr<Command> MakeRecord(const CallSite&);
-std::unique_ptr<Command> MakeSavePos(const CallSite&);
-std::unique_ptr<Command> MakeCreatePath(const CallSite&);
-std::unique_ptr<Command> MakeMoveMode(const CallSite&);
-std::unique_ptr<Command> MakeLocMode(const CallSite&);
-std::unique_ptr<Command> MakeBodyPose(const CallSite&);
-// action_commands.cpp
-std::unique_ptr<Command> MakeSensor(const CallSite&);
-std::unique_ptr<Command> MakeFindTarget(const CallSite&);
-std::unique_ptr<Command> MakeActuator(const CallSite&);
-std::unique_ptr<Command> MakeManipulate(const CallSite&);
-std::unique_ptr<Command> MakeInit(const CallSite&);
+struct CommandRow {
+  CommandId id;
+  Factory make;
+};
+
+// A factory that makes a T from the constants kArgs (`Make<GotoXY, true>`).
+template <class T, auto... kArgs>
+std::unique_ptr<Command> Make(const CallSite&) {
+  return std::make_unique<T>(kArgs...);
+}
+
+// The tables, one per file.
+std::span<const CommandRow> MovementCommands();    // movement_commands.cpp
+std::span<const CommandRow> FollowWallCommands();  // followwall.cpp
+std::span<const CommandRow> DefineCommands();      // define_commands.cpp
+std::span<const CommandRow> ActionCommands();      // action_commands.cpp
 
 }  // namespace ilmr::runtime

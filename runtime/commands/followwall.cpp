@@ -237,10 +237,13 @@ class FollowWall : public PlannedMovement {
   double replanned_at_ = 0;
 };
 
+// The registration: one row per command, id → factory (factories.h).
+constexpr CommandRow kRows[] = {{CommandId::FollowWall, Make<FollowWall>}};
+
 }  // namespace
 
-std::unique_ptr<Command> MakeFollowWall(const CallSite&) {
-  return std::make_unique<FollowWall>();
+std::span<const CommandRow> FollowWallCommands() {
+  return kRows;
 }
 
 }  // namespace ilmr::runtime

@@ -408,30 +408,29 @@ class FollowTarget : public PlannedMovement {
   std::string object_;
 };
 
-}  // namespace
-
-std::unique_ptr<Command> MakeGoahead(const CallSite&) {
-  return std::make_unique<Goahead>();
-}
+// turn's `side` form is SideTurn, its others Turn.
 std::unique_ptr<Command> MakeTurn(const CallSite& site) {
-  // turn's `side` form is SideTurn, its others Turn.
   if (FormHas(site, "side")) return std::make_unique<SideTurn>();
   return std::make_unique<Turn>();
 }
-std::unique_ptr<Command> MakeGotoXY(const CallSite&) {
-  return std::make_unique<GotoXY>(false);
-}
-std::unique_ptr<Command> MakeGotoRelXY(const CallSite&) {
-  return std::make_unique<GotoXY>(true);
-}
-std::unique_ptr<Command> MakeFollowPath(const CallSite&) {
-  return std::make_unique<FollowPath>();
-}
-std::unique_ptr<Command> MakeApproach(const CallSite&) {
-  return std::make_unique<Approach>();
-}
-std::unique_ptr<Command> MakeFollowTarget(const CallSite&) {
-  return std::make_unique<FollowTarget>();
+
+// The registration: one row per command, id → factory (factories.h).
+// clang-format off
+constexpr CommandRow kRows[] = {
+    {CommandId::Goahead, Make<Goahead>},
+    {CommandId::Turn, MakeTurn},
+    {CommandId::GotoXY, Make<GotoXY, false>},
+    {CommandId::GotoRelXY, Make<GotoXY, true>},
+    {CommandId::FollowPath, Make<FollowPath>},
+    {CommandId::Approach, Make<Approach>},
+    {CommandId::FollowTarget, Make<FollowTarget>},
+};
+// clang-format on
+
+}  // namespace
+
+std::span<const CommandRow> MovementCommands() {
+  return kRows;
 }
 
 }  // namespace ilmr::runtime

@@ -1,5 +1,5 @@
-// The one table of runtime command factories (see commands.h).
-#include <array>
+// The runtime command factories into the registry: the tables of the four
+// command files (factories.h), and the VM config for a robot model.
 #include <vector>
 
 #include "grammar/limits.h"
@@ -7,44 +7,27 @@
 #include "runtime/commands/factories.h"
 
 namespace ilmr::runtime {
+
 namespace {
 
-struct Row {
-  CommandId id;
-  Factory make;
-};
-
-constexpr Row kFactories[] = {
-    {CommandId::MoveMode, MakeMoveMode},
-    {CommandId::LocMode, MakeLocMode},
-    {CommandId::Speed, MakeSpeed},
-    {CommandId::BodyPose, MakeBodyPose},
-    {CommandId::Locate, MakeLocate},
-    {CommandId::AdvanceStop, MakeAdvanceStop},
-    {CommandId::ObsAvoid, MakeObsAvoid},
-    {CommandId::Record, MakeRecord},
-    {CommandId::Use, MakeUse},
-    {CommandId::SavePos, MakeSavePos},
-    {CommandId::CreatePath, MakeCreatePath},
-    {CommandId::Goahead, MakeGoahead},
-    {CommandId::Turn, MakeTurn},
-    {CommandId::FollowPath, MakeFollowPath},
-    {CommandId::FollowWall, MakeFollowWall},
-    {CommandId::FollowTarget, MakeFollowTarget},
-    {CommandId::GotoXY, MakeGotoXY},
-    {CommandId::GotoRelXY, MakeGotoRelXY},
-    {CommandId::Approach, MakeApproach},
-    {CommandId::Sensor, MakeSensor},
-    {CommandId::FindTarget, MakeFindTarget},
-    {CommandId::Actuator, MakeActuator},
-    {CommandId::Manipulate, MakeManipulate},
-    {CommandId::Init, MakeInit},
-};
+// The tables of the command files (factories.h).
+constexpr std::span<const CommandRow> (*kTables[])() = {MovementCommands, FollowWallCommands,
+                                                        DefineCommands, ActionCommands};
 
 }  // namespace
 
+std::vector<CommandId> RuntimeCommandIds() {
+  std::vector<CommandId> ids;
+  for (auto table : kTables) {
+    for (const CommandRow& r : table()) ids.push_back(r.id);
+  }
+  return ids;
+}
+
 void RegisterRuntimeCommands(CommandRegistry& registry) {
-  for (const Row& r : kFactories) registry.Register(r.id, r.make);
+  for (auto table : kTables) {
+    for (const CommandRow& r : table()) registry.Register(r.id, r.make);
+  }
 }
 
 std::span<const CommandId> VmHandledCommands() {

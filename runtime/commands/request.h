@@ -7,7 +7,9 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <type_traits>
 
 #include "runtime/commands/runtime_env.h"
 
@@ -39,5 +41,17 @@ class RequestCommand : public Command {
   hal::RequestId id_ = 0;
   double value_ = 0;
 };
+
+// A factory (factories.h) of a T (RequestCommand or a subclass) that builds
+// its request with kBuild: `MakeRequest<LocModeRequest>`.
+template <auto kBuild, class T = RequestCommand>
+std::unique_ptr<Command> MakeRequest(const CallSite&) {
+  using Built = std::invoke_result_t<decltype(kBuild), CommandContext&, RuntimeEnv&>;
+  if constexpr (std::is_same_v<Built, BuiltRequest>) {
+    return std::make_unique<T>(RequestCommand::CheckedBuilder(kBuild));
+  } else {
+    return std::make_unique<T>(RequestCommand::Builder(kBuild));
+  }
+}
 
 }  // namespace ilmr::runtime

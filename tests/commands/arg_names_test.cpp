@@ -1,9 +1,11 @@
 // Commands read their arguments by the catalog's parameter names (issue 8,
-// item 8). Every form of every runtime command runs here on the simulator
-// and must read only parameters of the form its call matched (a rename in
-// the catalog under a command that still reads the old name notes
-// RunParamNotInForm, and these tests fail); no command reads by position (so
-// reordering forms or parameters cannot change what it reads).
+// item 8), and each is registered by one row. Every form of every runtime
+// command runs here on the simulator and must read only parameters of the
+// form its call matched (a rename in the catalog under a command that still
+// reads the old name notes RunParamNotInForm, and these tests fail); no
+// command reads by position (so reordering forms or parameters cannot change
+// what it reads); every catalog command the runtime implements has exactly
+// one factory row.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -26,6 +28,15 @@ namespace fs = std::filesystem;
 
 bool RuntimeImplements(const CommandSpec& c) {
   return !c.statement && !c.vm_handled;
+}
+
+TEST(Registry, EachRuntimeCommandOfTheCatalogHasOneRow) {
+  const std::vector<CommandId> rows = runtime::RuntimeCommandIds();
+  for (const CommandSpec& c : Catalog()) {
+    const auto n = std::count(rows.begin(), rows.end(), c.id);
+    EXPECT_EQ(n, RuntimeImplements(c) ? 1 : 0) << c.name;
+  }
+  for (CommandId id : rows) EXPECT_TRUE(RuntimeImplements(Spec(id))) << Spec(id).name;
 }
 
 TEST(ArgNames, EachParameterHasANameUniqueInItsForm) {
