@@ -16,6 +16,7 @@
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/request.h"
+#include "runtime/commands/robot_command.h"
 #include "runtime/commands/runtime_env.h"
 #include "runtime/commands/scan_features.h"
 
@@ -67,35 +68,9 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
   return best;
 }
 
-class Poller : public Command {
- public:
-  CommandStatus Start(CommandContext& ctx) override {
-    RuntimeEnv* env = EnvOf(ctx);
-    if (env == nullptr) {
-      ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
-      return CommandStatus::Failed;
-    }
-    started_ = env->Now();
-    return Poll(ctx, *env);
-  }
-  CommandStatus Tick(CommandContext& ctx) override {
-    RuntimeEnv* env = EnvOf(ctx);
-    return env == nullptr ? CommandStatus::Failed : Poll(ctx, *env);
-  }
-  void Halt(CommandContext&) override {}
-
- protected:
-  virtual CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) = 0;
-  static CommandStatus Fail(CommandContext& ctx, std::string note) {
-    ctx.Note(std::move(note));
-    return CommandStatus::Failed;
-  }
-  double started_ = 0;
-};
-
 // sensor(sensor[, what][, side][, forever])
-class SensorCmd : public Poller {
-  CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
+class SensorCmd : public RobotCommand {
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string name = DeviceArg(ctx, "sensor", env.Model());
     const bool forever = FlagArg(ctx, "forever");
     CommandStatus s = Read(ctx, env, name);
@@ -193,14 +168,14 @@ constexpr double kSearchStartAfter = 0.5;  // s of looking before turning
 constexpr double kSearchClearance = 0.4;   // m free ahead of the front while turning
 constexpr double kSearchFullTurn = 2 * kPi;
 
-class FindTargetCmd : public Poller {
+class FindTargetCmd : public RobotCommand {
  public:
   void Halt(CommandContext& ctx) override {
     if (RuntimeEnv* env = EnvOf(ctx)) StopSearch(*env);
   }
 
  private:
-  CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string sensor = DeviceArg(ctx, "sensor", env.Model());
     const std::string object = WordArg(ctx, "object");
     std::optional<motion::Pose2> found;
@@ -255,7 +230,7 @@ class FindTargetCmd : public Poller {
       return Settle(ctx, env);
     }
     StopSearch(env);
-    return Poller::Fail(ctx, std::move(note));
+    return RobotCommand::Fail(ctx, std::move(note));
   }
 
   void StopSearch(RuntimeEnv& env) {
@@ -268,7 +243,7 @@ class FindTargetCmd : public Poller {
     const auto& odo = env.LastOdometry();
     const bool still = odo && std::abs(odo->speed) < 0.01 && !env.Stopping();
     if (!still) return CommandStatus::Running;
-    if (!pending_failure_.empty()) return Poller::Fail(ctx, pending_failure_);
+    if (!pending_failure_.empty()) return RobotCommand::Fail(ctx, pending_failure_);
     return CommandStatus::Done;
   }
 
@@ -330,8 +305,8 @@ class FindTargetCmd : public Poller {
 // of it. Without arguments: odometry, a fix, a scan and the battery. The
 // task does not go on until it is done (notes: init stops the cursor);
 // failed with a note after max_time_to_search.
-class InitCmd : public Poller {
-  CommandStatus Poll(CommandContext& ctx, RuntimeEnv& env) override {
+class InitCmd : public RobotCommand {
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
     if (!fault.message.empty()) return Fail(ctx, fault.message);

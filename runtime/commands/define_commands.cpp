@@ -12,45 +12,19 @@
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/request.h"
+#include "runtime/commands/robot_command.h"
 #include "runtime/commands/runtime_env.h"
 
 namespace ilmr::runtime {
 namespace {
 
-// A command that does its work in Start and ends there.
-class Instant : public Command {
- public:
-  CommandStatus Start(CommandContext& ctx) override {
-    RuntimeEnv* env = EnvOf(ctx);
-    if (env == nullptr) {
-      ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
-      return CommandStatus::Failed;
-    }
-    return Run(ctx, *env);
-  }
-  CommandStatus Tick(CommandContext& ctx) override {
-    RuntimeEnv* env = EnvOf(ctx);
-    return env == nullptr ? CommandStatus::Failed : Again(ctx, *env);
-  }
-  void Halt(CommandContext&) override {}
-
- protected:
-  virtual CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) = 0;
-  // Commands that wait for something (a reading) go on here.
-  virtual CommandStatus Again(CommandContext&, RuntimeEnv&) { return CommandStatus::Done; }
-  static CommandStatus Refuse(CommandContext& ctx, std::string note) {
-    ctx.Note(std::move(note));
-    return CommandStatus::Failed;
-  }
-};
-
 // speed(value[, w])
-class SpeedCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class SpeedCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     const double v = NumberArg(ctx, "value").value_or(env.Model().default_speed);
     const double vmax = env.Model().max_speed;
     if (!std::isfinite(v) || std::abs(v) > vmax)
-      return Refuse(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
+      return Fail(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
     if (FlagArg(ctx, "w") && env.MovementActive()) {
       env.SetSpeedAfterMovement(v);
     } else {
@@ -62,25 +36,25 @@ class SpeedCmd : public Instant {
 };
 
 // locate(x, y, h) | v = locate(x|y|h)
-class LocateCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
-    if (ctx.FormHas("field")) return Again(ctx, env);
+class LocateCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
+    if (ctx.FormHas("field")) return Step(ctx, env);
     const double x = NumberArg(ctx, "x").value_or(0), y = NumberArg(ctx, "y").value_or(0);
     const double h = NumberArg(ctx, "h").value_or(0);
     if (!std::isfinite(h) || std::abs(h) > 180) {
-      return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "heading (deg)", h, -180, 180));
+      return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "heading (deg)", h, -180, 180));
     }
     const motion::Pose2 p{x, y, motion::Deg2Rad(h)};
     hal::Verdict v = env.Locate(p);
-    if (!v) return Refuse(ctx, RefusalNote(v.id, v.reason));
+    if (!v) return Fail(ctx, RefusalNote(v.id, v.reason));
     ctx.SetPose({p.x, p.y, p.h});
     return CommandStatus::Done;
   }
   // The read form waits for the first odometry.
-  CommandStatus Again(CommandContext& ctx, RuntimeEnv& env) override {
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
-    if (!fault.message.empty()) return Refuse(ctx, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, fault.message);
     if (!s) return CommandStatus::Running;
     const std::string field = WordArg(ctx, "field");
     const double v = field == "x"   ? s->pose.x
@@ -93,19 +67,19 @@ class LocateCmd : public Instant {
 };
 
 // use(abspos|goalpos)
-class UseCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class UseCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     env.SetUseGoalPos(WordArg(ctx, "start") == "goalpos");
     return CommandStatus::Done;
   }
 };
 
 // advancestop(distance)
-class AdvanceStopCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class AdvanceStopCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     const double d = NumberArg(ctx, "distance").value_or(0);
     if (!std::isfinite(d) || d < 0) {
-      return Refuse(ctx, Refusal(DiagId::RunValueOutOfRange, "advancestop distance", d, 0, "∞"));
+      return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "advancestop distance", d, 0, "∞"));
     }
     env.SetAdvanceStop(d);
     return CommandStatus::Done;
@@ -113,8 +87,8 @@ class AdvanceStopCmd : public Instant {
 };
 
 // obsavoid(on|off|stop)
-class ObsAvoidCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class ObsAvoidCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string m = WordArg(ctx, "mode");
     env.SetObsAvoid(m == "on"     ? ObsAvoidMode::On
                     : m == "stop" ? ObsAvoidMode::Stop
@@ -124,11 +98,11 @@ class ObsAvoidCmd : public Instant {
 };
 
 // record(path) | record(close)
-class RecordCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class RecordCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     if (ctx.FormHas("close")) {
       auto len = env.CloseRecording();
-      if (!len) return Refuse(ctx, Refusal(DiagId::RunRecordNotOpen));
+      if (!len) return Fail(ctx, Refusal(DiagId::RunRecordNotOpen));
       ctx.SetDist(*len);
       return CommandStatus::Done;
     }
@@ -138,12 +112,11 @@ class RecordCmd : public Instant {
 };
 
 // savepos(name[, device]): the robot's pose, or the point a pointing device hits.
-class SavePosCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override { return Again(ctx, env); }
-  CommandStatus Again(CommandContext& ctx, RuntimeEnv& env) override {
+class SavePosCmd : public RobotCommand {
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
-    if (!fault.message.empty()) return Refuse(ctx, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, fault.message);
     if (!s) return CommandStatus::Running;
     motion::Pose2 p = s->pose;
     if (!DeviceArg(ctx, "device", env.Model()).empty()) {
@@ -162,15 +135,15 @@ class SavePosCmd : public Instant {
 };
 
 // createpath(name, x1, y1, x2, y2, ...)
-class CreatePathCmd : public Instant {
-  CommandStatus Run(CommandContext& ctx, RuntimeEnv& env) override {
+class CreatePathCmd : public RobotCommand {
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     const std::vector<const ArgValue*> xs = ctx.ArgsFor("x"), ys = ctx.ArgsFor("y");
     std::vector<motion::Point2> pts;
     for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
       pts.push_back({xs[i]->number, ys[i]->number});
     for (const auto& p : pts) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        return Refuse(ctx, Refusal(DiagId::RunPathPointNotFinite));
+        return Fail(ctx, Refusal(DiagId::RunPathPointNotFinite));
     }
     double len = 0;
     for (size_t i = 1; i < pts.size(); ++i)
@@ -187,15 +160,14 @@ class CreatePathCmd : public Instant {
 class MoveModeCmd : public RequestCommand {
  public:
   using RequestCommand::RequestCommand;
-  CommandStatus Tick(CommandContext& ctx) override {
-    const CommandStatus s = RequestCommand::Tick(ctx);
-    RuntimeEnv* env = EnvOf(ctx);
-    if (s != CommandStatus::Done || env == nullptr) return s;
-    auto limit = env->Hal().ReadDevice("speed_limit");
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
+    const CommandStatus s = RequestCommand::Step(ctx, env);
+    if (s != CommandStatus::Done) return s;
+    auto limit = env.Hal().ReadDevice("speed_limit");
     if (limit.ok() && std::isfinite(limit.value()) && limit.value() >= 0) {
-      env->SetSpeedCap(std::min(limit.value(), env->Model().max_speed));
-      if (std::abs(env->SetSpeedValue()) > env->SpeedCap()) {
-        ctx.Note(Refusal(DiagId::RunSpeedLimited, env->SetSpeedValue(), env->SpeedCap()));
+      env.SetSpeedCap(std::min(limit.value(), env.Model().max_speed));
+      if (std::abs(env.SetSpeedValue()) > env.SpeedCap()) {
+        ctx.Note(Refusal(DiagId::RunSpeedLimited, env.SetSpeedValue(), env.SpeedCap()));
       }
     }
     return s;

@@ -5,35 +5,19 @@
 
 namespace ilmr::runtime {
 
-CommandStatus RequestCommand::Start(CommandContext& ctx) {
-  RuntimeEnv* env = EnvOf(ctx);
-  if (env == nullptr) {
-    ctx.Note(Refusal(DiagId::RunNoRobot, "robot commands"));
-    return CommandStatus::Failed;
-  }
-  BuiltRequest b = build_(ctx, *env);
-  if (!b.refused.empty()) {
-    ctx.Note(std::move(b.refused));
-    return CommandStatus::Failed;
-  }
+CommandStatus RequestCommand::Begin(CommandContext& ctx, RuntimeEnv& env) {
+  BuiltRequest b = build_(ctx, env);
+  if (!b.refused.empty()) return Fail(ctx, std::move(b.refused));
   value_ = b.request.value;
-  hal::Verdict v = env->Hal().Submit(b.request, &id_);
-  if (!v) {
-    ctx.Note(RefusalNote(v.id, v.reason));
-    return CommandStatus::Failed;
-  }
+  hal::Verdict v = env.Hal().Submit(b.request, &id_);
+  if (!v) return Fail(ctx, RefusalNote(v.id, v.reason));
   return CommandStatus::Running;
 }
 
-CommandStatus RequestCommand::Tick(CommandContext& ctx) {
-  RuntimeEnv* env = EnvOf(ctx);
-  if (env == nullptr) return CommandStatus::Failed;
-  auto ack = env->Hal().PollAck(id_);
+CommandStatus RequestCommand::Step(CommandContext& ctx, RuntimeEnv& env) {
+  auto ack = env.Hal().PollAck(id_);
   if (!ack) return CommandStatus::Running;
-  if (!ack->ok) {
-    ctx.Note(Refusal(DiagId::RunRequestRefused, ack->reason));
-    return CommandStatus::Failed;
-  }
+  if (!ack->ok) return Fail(ctx, Refusal(DiagId::RunRequestRefused, ack->reason));
   ctx.SetValue(value_);
   return CommandStatus::Done;
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <type_traits>
 
+#include "runtime/commands/robot_command.h"
 #include "runtime/commands/runtime_env.h"
 
 namespace ilmr::runtime {
@@ -22,7 +23,7 @@ struct BuiltRequest {
   std::string refused;  // non-empty: the note to fail with
 };
 
-class RequestCommand : public Command {
+class RequestCommand : public RobotCommand {
  public:
   using Builder = std::function<hal::Request(CommandContext&, RuntimeEnv&)>;
   using CheckedBuilder = std::function<BuiltRequest(CommandContext&, RuntimeEnv&)>;
@@ -32,9 +33,8 @@ class RequestCommand : public Command {
         }) {}
   explicit RequestCommand(CheckedBuilder b) : build_(std::move(b)) {}
 
-  CommandStatus Start(CommandContext& ctx) override;
-  CommandStatus Tick(CommandContext& ctx) override;
-  void Halt(CommandContext&) override {}
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override;
+  CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override;
 
  private:
   CheckedBuilder build_;
