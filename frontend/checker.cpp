@@ -122,6 +122,75 @@ void Checker::CheckBody(const Stmt& s) {
   owner_ = outer;
 }
 
+namespace {
+
+// The variables an expression reads, in order of first appearance.
+void NamesRead(const Expr* e, std::vector<std::string>& out) {
+  if (e == nullptr) return;
+  if ((e->kind == ExprKind::Name || e->kind == ExprKind::Field) &&
+      std::find(out.begin(), out.end(), e->name) == out.end())
+    out.push_back(e->name);
+  NamesRead(e->lhs.get(), out);
+  NamesRead(e->rhs.get(), out);
+}
+
+}  // namespace
+
+// A loop body that starts a command (a movement, a sensor, a skill, `wait`)
+// yields while that runs; one that only assigns, tests and breaks runs at
+// the instruction budget every tick (docs/LANGUAGE.md, "while"). That is a
+// computation when the body changes what the condition reads (`i = i + 1`),
+// and otherwise a spin: it ends only when another block changes the
+// condition, or never. Said at the `while`, as a warning (the run-time
+// budget and runaway limit still bound it).
+void Checker::CheckBusyLoop(Stmt& s) {
+  if (!s.expr) return;
+  bool starts = false;
+  std::vector<std::string> changed;
+  Level empty;
+  ForEachStmt(s.body ? *s.body : empty, [&](Stmt& b, const Block&, size_t) {
+    if (b.kind == StmtKind::Command) {
+      const auto id = FindCommand(b.callee);
+      // An unknown callee has its own error; break, stop, cont and clear end at once.
+      if (!id || !Spec(*id).ends_at_once) starts = true;
+    }
+    if (!b.binding.empty()) changed.push_back(b.binding);
+  });
+  if (starts) return;
+  // The condition's value when it is constant (a comparison of constants too).
+  std::optional<double> folded = Fold(s.expr.get());
+  if (const Expr* e = s.expr.get(); !folded && e->kind == ExprKind::Binary && IsComparison(e->op)) {
+    const auto a = Fold(e->lhs.get()), b = Fold(e->rhs.get());
+    if (a && b) {
+      const bool holds = e->op == BinOp::Lt   ? *a < *b
+                         : e->op == BinOp::Le ? *a <= *b
+                         : e->op == BinOp::Gt ? *a > *b
+                         : e->op == BinOp::Ge ? *a >= *b
+                         : e->op == BinOp::Eq ? *a == *b
+                                              : *a != *b;
+      folded = holds ? 1 : 0;
+    }
+  }
+  if (folded && *folded == 0) return;  // never entered
+  std::vector<std::string> read;
+  NamesRead(s.expr.get(), read);
+  std::erase_if(read, [&](const std::string& n) { return !IsKnownVariable(n); });
+  for (const std::string& n : read) {
+    if (std::find(changed.begin(), changed.end(), n) != changed.end()) return;
+  }
+  if (read.empty() && !folded) return;  // names the checker already reported
+  const SourceRange at = SourceRange::Join(s.opener_range, s.expr->range);
+  if (read.empty()) {
+    diags_.Emit(DiagId::CheckBusyLoop, at, "its condition cannot change", "; it never ends");
+    return;
+  }
+  std::vector<std::string_view> names(read.begin(), read.end());
+  diags_.Emit(
+      DiagId::CheckBusyLoop, at,
+      fmt::format("does not change {}, which its condition reads", BacktickList(names, " or ")),
+      " until another block changes it; `wait` or an `if` guard waits without spinning");
+}
+
 void Checker::CheckLevel(Level& level) {
   for (auto& block : level.blocks) {
     for (size_t i = 0; i < block.stmts.size(); ++i) {
@@ -155,6 +224,7 @@ void Checker::CheckStmt(Stmt& s, size_t index) {
             AsciiLower(sm_.Text(SourceRange::Join(s.opener_range, s.expr->range))));
       }
       CheckBody(s);
+      if (s.kind == StmtKind::While) CheckBusyLoop(s);
       break;
     case StmtKind::Check:
       CheckBody(s);

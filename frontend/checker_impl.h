@@ -116,6 +116,9 @@ class Checker {
   static bool IsBareBreak(const Stmt& s);
   // Checks the nested level of an if/while/check, noting it as the owner.
   void CheckBody(const Stmt& s);
+  // BAD-INPUTS S-11: a `while` that starts no command, never waits and does
+  // not change what its condition reads (CheckBusyLoop).
+  void CheckBusyLoop(Stmt& s);
   void CheckStmt(Stmt& s, size_t index);
   void CheckCommand(Stmt& s);
   void CheckAssign(Stmt& s);

@@ -29,6 +29,11 @@ inline constexpr size_t kMaxVariables = 65535;
 // work inside a while (its body blocks, nested whiles, skill calls), else the
 // fiber itself (vm.h, Fiber::budget_fiber); it yields only at a backward jump.
 inline constexpr uint32_t kInstructionsPerTick = 10000;
+// The runaway detector (BAD-INPUTS S-11): a loop account that yields at the
+// instruction budget this many ticks in a row (60 s at kTickHz) is halted with
+// RunRunawayLoop. A loop that waits for anything (a movement, a timer, a
+// variable) does not spend its budget in that tick and starts counting anew.
+inline constexpr uint32_t kRunawayTicks = 6000;
 // Warnings one ROBO.INI file may produce before the loader gives up on the
 // rest of it: a binary file must yield a short report, not one per byte.
 inline constexpr size_t kMaxModelWarnings = 100;

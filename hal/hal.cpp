@@ -158,6 +158,7 @@ SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>
 }
 
 SensorRead<Odometry> Hal::ReadOdometry() {
+  SuperviseEStop();
   auto r =
       Check(SensorId::Odometry, seen_[static_cast<int>(SensorId::Odometry)],
             backend_.LatestOdometry(), config_.max_odometry_age, SensorName(SensorId::Odometry));
@@ -298,12 +299,25 @@ void Hal::LatchProtectiveStop(DiagId id, std::string message) {
   protective_ = HalReport{id, std::move(text), Now(), SensorId::Odometry};
 }
 
-void Hal::ResetProtectiveStop() {
+void Hal::SuperviseEStop() {
+  // The e-stop outranks any other cause: whatever was latched, the host
+  // halts every task now.
+  if (!backend_.EStopPressed() || InEStop()) return;
+  LatchProtectiveStop(DiagId::RunEStop, Fill(DiagId::RunEStop, Now()));
+}
+
+Verdict Hal::ResetProtectiveStop() {
+  if (backend_.EStopPressed()) {
+    return Verdict::Refuse(
+        DiagId::RunInputRefused,
+        Fill(DiagId::RunInputRefused, "the emergency stop is still pressed; release it first"));
+  }
   protective_.reset();
   slip_window_.clear();
   speed_off_since_.reset();
   curvature_off_since_.reset();
   last_odometry_.reset();
+  return Verdict::Accept();
 }
 
 std::optional<Ack> Hal::PollAck(RequestId id) {
@@ -406,6 +420,7 @@ Verdict Hal::Drive(double speed, double curvature) {
     return Refuse(DiagId::RunCurvatureAboveMax,
                   Fill(DiagId::RunCurvatureAboveMax, curvature, model_.max_curvature));
   }
+  SuperviseEStop();
   const bool slows = speed == 0 || (std::abs(speed) < std::abs(last_drive_.speed) - 1e-9 &&
                                     std::signbit(speed) == std::signbit(last_drive_.speed));
   if (!slows) {

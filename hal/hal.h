@@ -175,6 +175,10 @@ class RobotBackend {
   // command that does not slow the robot down, so a controlled stop still
   // ramps to zero.
   virtual std::optional<MotionBlock> MotionBlocked() const { return std::nullopt; }
+  // Whether the robot's emergency stop is pressed now (BAD-INPUTS H-13). The
+  // e-stop circuit stops the drive by itself; the Hal latches a protective
+  // stop on it (RunEStop) that outlives the release.
+  virtual bool EStopPressed() const { return false; }
 };
 
 // Which reading a check is about (names as the diagnostics print them).
@@ -308,10 +312,15 @@ class Hal {
   // standstill within max_accel (a halt is never a jump to zero). Only an
   // explicit ResetProtectiveStop lifts it — nothing restarts by itself. A
   // backend that blocks motion on its own (hal/ros2's jump check) is left to
-  // say why.
+  // say why. The emergency stop (H-13) latches one too (cause RunEStop),
+  // seen at the next odometry read or drive command, so within one tick;
+  // the host then halts every task. Releasing the e-stop lifts nothing: a
+  // reset is refused while it is still pressed, and after a reset nothing
+  // resumes (the halted tasks stay halted).
   bool InProtectiveStop() const { return protective_.has_value(); }
+  bool InEStop() const { return protective_ && protective_->id == DiagId::RunEStop; }
   const std::optional<HalReport>& ProtectiveStopCause() const { return protective_; }
-  void ResetProtectiveStop();
+  Verdict ResetProtectiveStop();
 
   // Everything detected so far, oldest first. A sensor is reported once when
   // it turns stale or non-finite, and again only after it recovered.
@@ -342,6 +351,8 @@ class Hal {
   // the robot moved; reported once, until a different scan comes.
   bool ScanStuck(const LaserScan& scan);
   void LatchProtectiveStop(DiagId id, std::string message);
+  // Latches the protective stop when the e-stop is pressed.
+  void SuperviseEStop();
 
   RobotBackend& backend_;
   RobotModel model_;

@@ -51,3 +51,4 @@ run wheel-slip@0:1.1 slip.ilmr open 0
 run wheel-slip@0:1.1 drive.ilmr open 0
 run battery-drop@2:0.5 $ROOT/examples/find_door.ilmr office 2
 run request-lost@0 req.ilmr open 0
+run estop@3:until=4 drive.ilmr open 3

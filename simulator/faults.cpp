@@ -52,6 +52,8 @@ constexpr FaultSpec kFaults[] = {
      "the wheels slip: odometry counts this many times the ground's motion"},
     {"request-lost", SensorId::Device, FaultKind::RequestLost, "", 0,
      "requests (actuator, manipulate, movemode, ...) are never acknowledged"},
+    {"estop", SensorId::Device, FaultKind::EStop, "", 0,
+     "the emergency stop is pressed (released at until=U): the drive brakes, every task halts"},
 };
 
 bool ToNumber(std::string_view s, double* out) {

@@ -162,6 +162,7 @@ void Simulator::Step() {
   // Robot faults act between the command and the vehicle.
   hal::DriveCommand drive = drive_;
   if (ActiveFault(FaultKind::DriveStuck) != nullptr) drive.speed = 0;
+  if (EStopPressed()) drive.speed = 0;  // the e-stop circuit, not the software
   if (Fault* f = ActiveFault(FaultKind::SteeringStuck)) {
     if (!f->applied) f->value = truth_.curvature, f->applied = true;
     drive.curvature = f->value;

@@ -92,7 +92,9 @@ std::string_view SimEventKindName(SimEvent::Kind k);
 // stays where it was (SteeringStuck), requests are never acknowledged
 // (RequestLost), the battery falls `value` V/s (BatteryDrop), its reading
 // swings ±`value` V about the true voltage, alternately (BatteryNoise), the wheels
-// slip so odometry counts `value` times the ground's motion (WheelSlip).
+// slip so odometry counts `value` times the ground's motion (WheelSlip), the
+// emergency stop is pressed (EStop: its circuit cuts the drive, which brakes
+// at max_decel, and EStopPressed() tells the Hal; `until=U` releases it).
 enum class FaultKind : uint8_t {
   Freeze,
   NonFinite,
@@ -106,6 +108,7 @@ enum class FaultKind : uint8_t {
   BatteryDrop,
   BatteryNoise,
   WheelSlip,
+  EStop,
 };
 struct Fault {
   hal::SensorId sensor;
@@ -184,6 +187,7 @@ class Simulator : public hal::RobotBackend {
   }
   std::optional<hal::Reading<double>> LatestDevice(std::string_view name) const override;
   void SetDrive(const hal::DriveCommand& cmd) override { drive_ = cmd; }
+  bool EStopPressed() const override { return Faulted(hal::SensorId::Device, FaultKind::EStop); }
   void SetPose(const hal::Pose& pose) override;
   void Submit(hal::RequestId id, const hal::Request& request) override;
   std::optional<hal::Ack> TakeAck(hal::RequestId id) override;

@@ -241,6 +241,10 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         }
         if (target <= pc && used >= budget) {
           if (expr_mode) FAIL(DiagId::RunExpressionBudget, budget);
+          if (Spun(acct)) {
+            runaway_ = true;
+            FAIL(DiagId::RunRunawayLoop, acct.spin_ticks, acct.spin_ticks / config_.tick_hz);
+          }
           pc = target;
           f.budget_wait = true;
           YIELD(FiberState::Runnable);
@@ -354,6 +358,10 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         if (!StartAllowed(f, site)) {
           // The tick's start limit: this start runs first next tick (the
           // account's budget is spent, as at a backward jump).
+          if (Spun(acct)) {
+            runaway_ = true;
+            FAIL(DiagId::RunRunawayLoop, acct.spin_ticks, acct.spin_ticks / config_.tick_hz);
+          }
           used = budget;
           f.budget_wait = true;
           YIELD(FiberState::Runnable);

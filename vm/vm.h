@@ -62,6 +62,7 @@ struct VmConfig {
   // `==` between two poses (model pose_tolerance).
   double pose_tolerance = 0.5;
   uint32_t instructions_per_tick = limits::kInstructionsPerTick;
+  uint32_t runaway_ticks = limits::kRunawayTicks;
   // Commands all fibers together may start in one tick; past it a fiber
   // waits at its start instruction for the next tick (RunCommandStartLimit
   // is noted once per run).
@@ -113,6 +114,10 @@ struct Fiber {
   bool budget_wait = false;
   uint64_t budget_tick = UINT64_MAX;
   uint32_t budget_used = 0;
+  // The runaway detector (on the account): the last tick it yielded at the
+  // budget and how many ticks in a row it did.
+  uint64_t spin_tick = UINT64_MAX;
+  uint32_t spin_ticks = 0;
   uint32_t sp = 0;
   std::vector<double> stack;
   std::vector<double> locals;
@@ -240,6 +245,9 @@ class Vm {
   void MarkEntered(uint32_t block);
   bool Ready(Fiber& f);
   Fiber& BudgetAccount(Fiber& f);
+  // The runaway detector: `acct` yields at the budget (or the start limit)
+  // in this tick; whether it has done so runaway_ticks ticks in a row.
+  bool Spun(Fiber& acct);
   void RunFiber(Fiber& f);
   void CursorDone(Fiber& f);
   void CompleteFiber(Fiber& f, Outcome outcome);
@@ -403,6 +411,7 @@ class Vm {
   double ret_value_ = 0;
   uint32_t at_pc_ = 0;  // the instruction calling out (break, priority): its statement
   std::string exec_error_;
+  bool runaway_ = false;  // exec_error_ is the runaway detector's: halt the account
   uint64_t starts_tick_ = 0;
   uint32_t starts_ = 0;
   uint64_t start_limit_ticks_ = 0;

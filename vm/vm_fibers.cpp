@@ -75,6 +75,14 @@ Fiber& Vm::BudgetAccount(Fiber& f) {
   return a.gen == f.budget_gen && a.state != FiberState::Complete ? a : f;
 }
 
+bool Vm::Spun(Fiber& acct) {
+  if (acct.spin_tick != tick_) {
+    acct.spin_ticks = acct.spin_tick + 1 == tick_ ? acct.spin_ticks + 1 : 1;
+    acct.spin_tick = tick_;
+  }
+  return acct.spin_ticks >= config_.runaway_ticks;
+}
+
 bool Vm::Ready(Fiber& f) {
   switch (f.state) {
     case FiberState::Runnable: {
@@ -106,7 +114,13 @@ void Vm::RunFiber(Fiber& f) {
     a.budget_tick = tick_;
     a.budget_used = 0;
   }
-  if (Execute(f) == ExecStatus::Error) FiberError(f, std::move(exec_error_));
+  if (Execute(f) == ExecStatus::Error) {
+    // A runaway halts its whole loop (the account), not only the block
+    // whose jump noticed it.
+    Fiber& failed = runaway_ ? BudgetAccount(f) : f;
+    runaway_ = false;
+    FiberError(failed, std::move(exec_error_));
+  }
 }
 
 // A skill call expands in place (notes, "Skills"): the call's fiber and the

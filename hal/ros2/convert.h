@@ -16,6 +16,7 @@ namespace ilmr::ros2 {
 using OdometryMsg = nav_msgs_msg_dds__Odometry_;
 using LaserScanMsg = sensor_msgs_msg_dds__LaserScan_;
 using BatteryMsg = sensor_msgs_msg_dds__BatteryState_;
+using BoolMsg = std_msgs_msg_dds__Bool_;
 using TwistMsg = geometry_msgs_msg_dds__Twist_;
 using TwistStampedMsg = geometry_msgs_msg_dds__TwistStamped_;
 using TfMsg = tf2_msgs_msg_dds__TFMessage_;

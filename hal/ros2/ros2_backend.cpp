@@ -68,6 +68,8 @@ Ros2Backend::Ros2Backend(const RobotModel& model, Ros2Options options)
   tf_static_reader_ =
       MakeReader(p, MakeTopic(p, &tf2_msgs_msg_dds__TFMessage__desc, opts_.tf_static_topic),
                  opts_.tf_static_qos);
+  estop_reader_ = MakeReader(p, MakeTopic(p, &std_msgs_msg_dds__Bool__desc, opts_.estop_topic),
+                             opts_.estop_qos);
   const dds_topic_descriptor_t* cmd_type = opts_.cmd_vel_stamped
                                                ? &geometry_msgs_msg_dds__TwistStamped__desc
                                                : &geometry_msgs_msg_dds__Twist__desc;
@@ -79,8 +81,8 @@ Ros2Backend::Ros2Backend(const RobotModel& model, Ros2Options options)
   cmd_reader_ = MakeReader(p, cmd_topic, any, /*ignore_local=*/true);
 
   waitset_ = Check(dds_create_waitset(p), "creating a waitset");
-  for (dds_entity_t r :
-       {odom_reader_, scan_reader_, battery_reader_, tf_static_reader_, cmd_reader_}) {
+  for (dds_entity_t r : {odom_reader_, scan_reader_, battery_reader_, tf_static_reader_,
+                         estop_reader_, cmd_reader_}) {
     Check(dds_set_status_mask(r, DDS_DATA_AVAILABLE_STATUS), "setting a status mask");
     Check(dds_waitset_attach(waitset_, r, r), "attaching a reader");
   }
@@ -112,6 +114,7 @@ void Ros2Backend::Loop() {
     TakeOdometry();
     TakeScans();
     TakeBattery();
+    TakeEStop();
     TakeTfStatic();
     TakeForeignCommands();
     PublishCommand(false);
@@ -240,6 +243,19 @@ void Ros2Backend::TakeBattery() {
     battery_ =
         hal::Reading<hal::BatteryState>{{m.voltage, m.power_supply_status == 1}, now, ++seq_};
   });
+}
+
+void Ros2Backend::TakeEStop() {
+  TakeAll<BoolMsg>(estop_reader_, [&](const BoolMsg& m, const dds_sample_info_t&) {
+    std::lock_guard lock(mu_);
+    ++stats_.estops;
+    estop_pressed_ = m.data;
+  });
+}
+
+bool Ros2Backend::EStopPressed() const {
+  std::lock_guard lock(mu_);
+  return estop_pressed_;
 }
 
 void Ros2Backend::TakeForeignCommands() {

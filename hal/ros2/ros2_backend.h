@@ -1,7 +1,9 @@
 // A real robot on a ROS 2 bus: the HAL backend (hal::RobotBackend) that
 // speaks ROS 2's DDS wire protocol through Cyclone DDS, with no ROS
 // installation. It subscribes nav_msgs/Odometry (/odom), sensor_msgs/
-// LaserScan (/scan), sensor_msgs/BatteryState (/battery_state, optional) and
+// LaserScan (/scan), sensor_msgs/BatteryState (/battery_state, optional),
+// std_msgs/Bool (/emergency_stop, optional: true while the robot's e-stop is
+// pressed, which the Hal latches as RunEStop) and
 // tf2_msgs/TFMessage (/tf_static, for the scanner's mount), and publishes
 // geometry_msgs/Twist or TwistStamped on /cmd_vel (ros2_options.h).
 //
@@ -42,7 +44,7 @@ namespace ilmr::ros2 {
 
 // Counters of the bus, for progress lines and tests.
 struct BusStats {
-  uint64_t odometry = 0, scans = 0, nan_scans = 0, unusable_scans = 0, batteries = 0;
+  uint64_t odometry = 0, scans = 0, nan_scans = 0, unusable_scans = 0, batteries = 0, estops = 0;
   uint64_t cmd_sent = 0, foreign_cmd = 0, jumps = 0;
   bool mount_from_tf = false;
 };
@@ -84,12 +86,15 @@ class Ros2Backend : public hal::RobotBackend {
   void Submit(hal::RequestId id, const hal::Request& request) override;
   std::optional<hal::Ack> TakeAck(hal::RequestId id) override;
   std::optional<hal::MotionBlock> MotionBlocked() const override;
+  // The last std_msgs/Bool on estop_topic (false until one came).
+  bool EStopPressed() const override;
 
  private:
   void Loop();
   void TakeOdometry();
   void TakeScans();
   void TakeBattery();
+  void TakeEStop();
   void TakeTfStatic();
   void TakeForeignCommands();
   // Publishes what is due; with `force` the current command now.
@@ -105,6 +110,7 @@ class Ros2Backend : public hal::RobotBackend {
 
   Entity participant_;
   dds_entity_t odom_reader_ = 0, scan_reader_ = 0, battery_reader_ = 0, tf_static_reader_ = 0;
+  dds_entity_t estop_reader_ = 0;
   dds_entity_t cmd_reader_ = 0, cmd_writer_ = 0;
   dds_entity_t waitset_ = 0;
 
@@ -113,6 +119,7 @@ class Ros2Backend : public hal::RobotBackend {
   std::optional<hal::Reading<hal::LaserScan>> scan_;
   std::optional<hal::Reading<hal::BatteryState>> battery_;
   std::optional<hal::Reading<double>> laser_;
+  bool estop_pressed_ = false;
   uint64_t seq_ = 0;
   // Odometry as received (odom frame) and the locate() transform into the
   // runtime's frame: nav = frame_ ∘ raw.

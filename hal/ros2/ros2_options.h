@@ -26,6 +26,8 @@ struct Ros2Options {
   std::string odom_topic = "/odom";
   std::string scan_topic = "/scan";
   std::string battery_topic = "/battery_state";
+  // std_msgs/Bool, true while the emergency stop is pressed (optional).
+  std::string estop_topic = "/emergency_stop";
   std::string cmd_vel_topic = "/cmd_vel";
   std::string tf_topic = "/tf";
   std::string tf_static_topic = "/tf_static";
@@ -41,6 +43,8 @@ struct Ros2Options {
   TopicQos odom_qos{false, false, 5};
   TopicQos scan_qos{false, false, 5};
   TopicQos battery_qos{false, false, 5};
+  // The e-stop's state is latched: a late joiner gets the last one.
+  TopicQos estop_qos{true, true, 1};
   TopicQos cmd_vel_qos{true, false, 10};
   TopicQos tf_qos{true, false, 100};
   TopicQos tf_static_qos{true, true, 1};

@@ -229,6 +229,20 @@ const Rule kRules[] = {
      {"CheckUnreachableAfterBreak@3:1"},
      "goahead(1)\nbreak(goahead)\ngoahead(2)\n"},
     {"NotBindableWarning", "s = stop\ncont\n", {"CheckNotBindable@1:1"}, "stop\ncont\n"},
+    // BAD-INPUTS S-11: a loop that starts nothing, never waits and leaves
+    // its condition alone spins at the instruction budget.
+    {"BusyLoopOnAConstantCondition",
+     "while(1 == 1)\nendwhile\n",
+     {"CheckBusyLoop@1:1"},
+     "while(1 == 1)\nwait(1)\nendwhile\n"},
+    {"BusyLoopPollingAVariable",
+     "d = sensor(scanner,door)\nwhile(d.status == 0)\nendwhile\ngotoxy(d)\n",
+     {"CheckBusyLoop@2:1"},
+     "d = sensor(scanner,door)\nwhile(d.status == 0)\nwait(0.1)\nendwhile\ngotoxy(d)\n"},
+    {"BusyLoopThatChangesSomethingElse",
+     "i = 0\nj = 0\nwhile(i < 10)\nj = j + 1\nendwhile\ngoahead(j)\n",
+     {"CheckBusyLoop@3:1"},
+     "i = 0\nwhile(i < 10)\ni = i + 1\nendwhile\ngoahead(i)\n"},
     {"ChecksInsideCheckRegion",
      "check\ngoahed(3)\ncheckend\n",
      {"CheckUnknownCommand@2:1"},
@@ -266,6 +280,29 @@ TEST(CheckRules, TenMistakesGiveTenDiagnosticsAtTheirLines) {
                 "CheckWaitNeverBound@8", "CheckHeadingOutOfRange@9", "CheckRecordCloseNotOpen@10",
                 "CheckBreakMatchesNothing@11", "CheckDivisionByZero@12"}))
       << c->Text();
+}
+
+TEST(CheckRules, ABusyLoopSaysWhatItSpinsOn) {
+  auto never = CheckText("while(1 == 1)\nendwhile\n");
+  ASSERT_EQ(never->diags.All().size(), 1u) << never->Text();
+  EXPECT_EQ(never->diags.All()[0].severity, Severity::Warning);
+  EXPECT_EQ(never->diags.All()[0].message,
+            "busy loop: this `while` starts no command, never waits and its condition cannot "
+            "change; it spins at the instruction budget every tick; it never ends");
+  auto polls = CheckText("d = sensor(scanner,door)\nx = 0\nwhile(d.status == x)\nendwhile\n");
+  ASSERT_EQ(polls->diags.All().size(), 1u) << polls->Text();
+  EXPECT_EQ(polls->diags.All()[0].message,
+            "busy loop: this `while` starts no command, never waits and does not change `d` or "
+            "`x`, which its condition reads; it spins at the instruction budget every tick until "
+            "another block changes it; `wait` or an `if` guard waits without spinning");
+  // A loop whose body starts a command (here a skill's, or one in an `if`)
+  // yields while it runs; break, stop, cont and clear do not count.
+  EXPECT_TRUE(
+      CheckText("while(1 == 1)\nif(1 == 1)\ngoahead(1)\nendif\nendwhile\n")->diags.All().empty());
+  EXPECT_EQ(CheckText("while(1 == 1)\nstop\ncont\nendwhile\n")->Ids(),
+            (std::vector<std::string>{"CheckBusyLoop@1:1"}));
+  // A loop that is never entered is not one.
+  EXPECT_TRUE(CheckText("while(1 == 0)\nendwhile\n")->diags.All().empty());
 }
 
 TEST(CheckRules, UnknownCommandSuggestsAndFixes) {

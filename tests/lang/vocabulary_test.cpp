@@ -124,12 +124,13 @@ TEST(Vocabulary, OneDefaultRobotAndWorld) {
 
 // BAD-INPUTS T-10: a wall-clock jump (NTP) has no effect because every
 // timeout, age and pacing deadline uses the monotonic (steady_clock) or the
-// virtual clock. The one wall-clock read is the stamp hal/ros2 writes into
-// outgoing ROS headers (ROS's convention); it never times anything.
+// virtual clock. The wall-clock reads are the stamp hal/ros2 writes into
+// outgoing ROS headers (ROS's convention) and the start time a run journal
+// records for people (tools/run/journal.cpp, H-14); neither times anything.
 TEST(Vocabulary, NothingIsTimedByTheWallClock) {
   EXPECT_EQ(FilesMatching(std::regex(R"(system_clock|high_resolution_clock|gettimeofday|)"
                                      R"(CLOCK_REALTIME|\btime\(nullptr\)|std::time\()"),
-                          {"hal/ros2/convert.cpp", "hal/ros2/convert.h"}),
+                          {"hal/ros2/convert.cpp", "hal/ros2/convert.h", "tools/run/journal.cpp"}),
             Files{})
       << "a wall-clock read; time with steady_clock or the virtual clock";
 }

@@ -289,6 +289,54 @@ class Control(unittest.TestCase):
             ks = [v for v in b.call("variables")["variables"] if v["name"] == "k"]
             self.assertEqual(ks[0]["value"], 1)
 
+    def test_an_estop_halts_every_task_and_only_an_explicit_reset_lifts_it(self):
+        """BAD-INPUTS H-13: pressed at 3 s of robot time, released at 5 s.
+
+        Every task halts in the tick it is seen; the latch outlives the
+        release; `reset` is refused while it is pressed; after the reset
+        nothing resumes, and what is fed next runs.
+        """
+        with Server("--fault", "estop@3:until=5") as srv:
+            c = srv.client()
+            self.assertIsNone(c.call("status")["protective_stop"])
+            with self.assertRaises(RpcError) as e:
+                c.call("reset")
+            self.assertIn("no protective stop", e.exception.message)
+            c.call("feed", line="speed(0.5)")
+            c.call("feed", line="g = goahead(30)")
+            c.call("feed", line="")
+            c.call("feed", line="b = sensor(battery,forever)")
+            deadline = time.monotonic() + 15
+            st = c.call("status")
+            while st["protective_stop"] is None and time.monotonic() < deadline:
+                time.sleep(0.02)
+                st = c.call("status")
+            self.assertIn("the emergency stop is pressed (t=3.00 s)", st["protective_stop"])
+            self.assertTrue(st["estop_pressed"])
+            self.assertLess(st["pose"]["t"], 5)
+            self.assertEqual(st["commands"], [], "every task is halted")
+            with self.assertRaises(RpcError) as e:
+                c.call("reset")
+            self.assertIn("the emergency stop is still pressed", e.exception.message)
+            wait_at_rest(self, c)
+            # Released: nothing restarts by itself, the latch holds.
+            while st["pose"]["t"] < 5.5 and time.monotonic() < deadline:
+                time.sleep(0.05)
+                st = c.call("status")
+            self.assertFalse(st["estop_pressed"])
+            self.assertIsNotNone(st["protective_stop"])
+            self.assertEqual(st["commands"], [])
+            self.assertLess(abs(st["pose"]["v"]), 1e-3)
+            self.assertEqual(c.call("reset")["done"], True)
+            st = c.call("status")
+            self.assertIsNone(st["protective_stop"])
+            self.assertEqual(st["commands"], [], "nothing resumes after the reset")
+            x0 = st["pose"]["x"]
+            c.call("feed", line="goahead(1)")
+            while c.call("status")["pose"]["x"] < x0 + 0.2 and time.monotonic() < deadline + 10:
+                time.sleep(0.05)
+            self.assertGreater(c.call("status")["pose"]["x"], x0 + 0.2)
+
     def test_priority_block_refuses_outside_input_and_says_so(self):
         with Server() as srv:
             c = srv.client()

@@ -142,7 +142,7 @@ TEST_F(Mcp, EveryToolHasInputAndOutputSchemas) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"check_task", "explain_diagnostic", "simulate_task",
                                              "start_session", "feed", "status", "stop", "cont",
-                                             "break", "end_session"}));
+                                             "reset", "break", "end_session"}));
 }
 
 TEST_F(Mcp, CheckTaskGivesEveryMistakeWithIdRangeAndFixit) {

@@ -76,7 +76,9 @@ std::unique_ptr<test::Parsed> Survive(const std::string& text) {
   EXPECT_FALSE(DumpAst(p->sm, p->ast).empty());
   for (const auto& d : p->diags.All()) {
     EXPECT_LE(d.range.end, text.size());
-    if (d.id != DiagId::CliMoreDiagnostics) EXPECT_EQ(d.severity, Severity::Error);
+    if (d.id != DiagId::CliMoreDiagnostics) {
+      EXPECT_EQ(d.severity, Severity::Error);
+    }
   }
   return p;
 }

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "grammar/limits.h"
 #include "hal/hal.h"
 #include "tests/reliability/run_fixture.h"
 #include "tools/run/run_session.h"
@@ -277,7 +278,9 @@ TEST_F(FaultInjection, ABatteryFallingDuringFindDoorFiresItsLowBatteryGuard) {
   EXPECT_LE(priority, fired + 0.02);
   EXPECT_FALSE(std::isnan(FirstEvent("block_started", "go_charger")));
   // The critical level (21.6 V) is 4.8 s of the drop after lowbattery.
-  if (!s.protective_stop.empty()) EXPECT_GT(s.protective_stop_t, fired + 3.5);
+  if (!s.protective_stop.empty()) {
+    EXPECT_GT(s.protective_stop_t, fired + 3.5);
+  }
   // Without the drop the task still completes: it ends its own watch.
   tools::RunSummary ok = Run(task.str(), {}, 60, "office");
   EXPECT_TRUE(ok.completed) << Notes(ok);
@@ -454,6 +457,43 @@ TEST_F(FaultInjection, AStuckSteeringIsAProtectiveStop) {
   ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
 }
 
+// H-13 through ilmr-run's path: every task halts in the tick the e-stop is
+// seen (the movement and a concurrent watch alike, broken, not failed), the
+// robot stops and the run ends failed with the e-stop's id; released a second
+// later, nothing restarts.
+TEST_F(FaultInjection, AnEStopHaltsEveryTaskInTheTickItIsSeen) {
+  tools::RunSummary s =
+      Run("speed(0.5)\ng = goahead(20)\nwait(g)\n\nb = sensor(battery,forever)\nwait(b)\n",
+          {"estop@3:until=4"}, 30);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("the emergency stop is pressed (t=3.00 s)"));
+  EXPECT_THAT(s.why, HasSubstr("[RunEStop]"));
+  EXPECT_NEAR(s.protective_stop_t, 3.0, 0.011);
+  EXPECT_EQ(s.commands_started, 3u);  // speed, goahead, sensor
+  EXPECT_EQ(s.commands_ended, 3u);
+  EXPECT_EQ(s.commands_failed, 0u) << Notes(s);
+  EXPECT_NEAR(FirstEvent("break"), 3.0, 0.011);
+  // The circuit brakes at max_decel (moro: 0.75 m/s^2): at rest 0.67 s on.
+  ExpectNoRestartAfter(3.0 + 0.011);
+  ASSERT_FALSE(rows_.empty());
+  EXPECT_LT(rows_.back().t, 3.0 + 0.5 / 0.75 + 0.5);
+  EXPECT_EQ(s.collisions, 0u);
+}
+
+// S-11 through ilmr-run's path: a loop that spins is halted by the runaway
+// detector after limits::kRunawayTicks (60 s) and the run fails with its id;
+// meanwhile a concurrent movement drove as usual.
+TEST_F(FaultInjection, ASpinningLoopIsHaltedAsARunawayWhileTheRobotDrivesOn) {
+  tools::RunSummary s = Run(
+      "w = while(1 == 1)\nn = n + 1\nendwhile\n\nspeed(0.5)\ng = goahead(2)\nwait(g)\n", {}, 120);
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunRunawayLoop]"));
+  EXPECT_THAT(s.why, HasSubstr("6000 ticks in a row (60.0 s)"));
+  EXPECT_NEAR(s.sim_time, limits::kRunawayTicks / limits::kTickHz, 1.0);
+  EXPECT_NEAR(s.distance, 2.0, 0.05) << "the movement ran while the loop spun";
+  EXPECT_EQ(s.collisions, 0u);
+}
+
 TEST_F(FaultInjection, ARequestNeverAcknowledgedFailsAfterTheAckTimeout) {
   const hal::HalConfig hal;
   tools::RunSummary s = Run("a = actuator(brake,on)\nwait(a)\n", {"request-lost@0"}, 60);
@@ -494,6 +534,63 @@ TEST(ProtectiveStop, OnlySlowingCommandsPassUntilAnExplicitReset) {
   EXPECT_FALSE(h.Drive(0.3, 0));
   h.ResetProtectiveStop();
   EXPECT_TRUE(h.Drive(0.3, 0));
+}
+
+// The e-stop (H-13): latched over any other cause, it outlives the release,
+// a reset is refused while it is pressed, and only a reset lifts it.
+TEST(ProtectiveStop, TheEStopOutlivesItsReleaseAndAResetIsRefusedWhilePressed) {
+  sim::World w;
+  w.has_start = true;
+  const RobotModel m = DefaultRobotModel();
+  sim::Simulator sim(w, m);
+  sim.InjectFault({hal::SensorId::Odometry, sim::FaultKind::Jump, 0.5, INFINITY, 2.0});
+  sim.InjectFault({hal::SensorId::Device, sim::FaultKind::EStop, 1.0, 2.0});
+  hal::Hal h(sim, m);
+  ASSERT_TRUE(h.Drive(0.3, 0));
+  auto run_until = [&](double t) {
+    while (sim.Now() < t - 1e-9) {
+      sim.Advance(0.01);
+      (void)h.ReadOdometry();
+    }
+  };
+  run_until(0.8);
+  ASSERT_TRUE(h.InProtectiveStop());
+  EXPECT_FALSE(h.InEStop());
+  run_until(1.0);
+  EXPECT_TRUE(sim.EStopPressed());
+  EXPECT_TRUE(h.InEStop()) << "the e-stop replaces the odometry jump as the cause";
+  EXPECT_EQ(h.ProtectiveStopCause()->id, DiagId::RunEStop);
+  EXPECT_NEAR(h.ProtectiveStopCause()->stamp, 1.0, 0.011);
+  EXPECT_THAT(h.ProtectiveStopCause()->message,
+              HasSubstr("the emergency stop is pressed (t=1.00 s)"));
+  hal::Verdict v = h.ResetProtectiveStop();
+  EXPECT_FALSE(v);
+  EXPECT_THAT(v.reason, HasSubstr("the emergency stop is still pressed"));
+  EXPECT_FALSE(h.Drive(0.3, 0));
+  run_until(2.5);  // released
+  EXPECT_FALSE(sim.EStopPressed());
+  EXPECT_TRUE(h.InEStop()) << "releasing the e-stop lifts nothing";
+  EXPECT_FALSE(h.Drive(0.3, 0));
+  EXPECT_TRUE(h.ResetProtectiveStop());
+  EXPECT_FALSE(h.InProtectiveStop());
+  EXPECT_TRUE(h.Drive(0.3, 0));
+}
+
+// The e-stop circuit brakes the drive by itself, whatever the software
+// commands: the simulated vehicle stops at max_decel.
+TEST(ProtectiveStop, ThePressedEStopBrakesTheDriveAtMaxDecel) {
+  sim::World w;
+  w.has_start = true;
+  const RobotModel m = DefaultRobotModel();
+  sim::Simulator sim(w, m);
+  sim.InjectFault({hal::SensorId::Device, sim::FaultKind::EStop, 3.0, INFINITY});
+  sim.SetDrive({0.5, 0});
+  sim.Advance(3.0);
+  EXPECT_NEAR(sim.Truth().speed, 0.5, 1e-3);
+  sim.Advance(0.2);
+  EXPECT_LT(sim.Truth().speed, 0.5 - 0.1);
+  sim.Advance(1.0);
+  EXPECT_NEAR(sim.Truth().speed, 0, 1e-6) << "still commanded 0.5 m/s";
 }
 
 // The drive watchdog's cause: the wheels do not turn whatever is commanded.

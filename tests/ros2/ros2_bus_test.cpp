@@ -347,6 +347,43 @@ TEST(Ros2Bus, ASecondCmdVelPublisherBlocksMotion) {
   EXPECT_NE(block->reason.find("rt/cmd_vel"), std::string::npos);
 }
 
+// BAD-INPUTS H-13 on a ROS 2 robot: the e-stop's std_msgs/Bool latches the
+// Hal's protective stop (RunEStop); its release lifts nothing, a reset
+// while pressed is refused, and after the release a reset lifts it.
+TEST(Ros2Bus, AnEStopMessageLatchesTheProtectiveStopUntilAReset) {
+  FakeRobot robot;
+  Ros2Backend bus(Model(), {});
+  std::string missing;
+  ASSERT_TRUE(bus.WaitForRobot(5, &missing)) << missing;
+  hal::Hal hal(bus, Model());
+  EXPECT_FALSE(bus.EStopPressed());
+  Entity button = MakeParticipant(0);
+  const dds_entity_t w = MakeWriter(
+      button.get(), MakeTopic(button.get(), &std_msgs_msg_dds__Bool__desc, "/emergency_stop"),
+      {true, true, 1});
+  auto publish_until = [&](bool pressed) {
+    const auto t0 = std::chrono::steady_clock::now();
+    BoolMsg m{};
+    m.data = pressed;
+    while (bus.EStopPressed() != pressed && std::chrono::steady_clock::now() - t0 < 3s) {
+      dds_write(w, &m);
+      std::this_thread::sleep_for(20ms);
+    }
+    return bus.EStopPressed() == pressed;
+  };
+  ASSERT_TRUE(publish_until(true));
+  (void)hal.ReadOdometry();
+  EXPECT_TRUE(hal.InEStop());
+  EXPECT_FALSE(hal.Drive(0.2, 0));
+  EXPECT_FALSE(hal.ResetProtectiveStop());
+  ASSERT_TRUE(publish_until(false));
+  (void)hal.ReadOdometry();
+  EXPECT_TRUE(hal.InEStop()) << "the release lifts nothing";
+  EXPECT_TRUE(hal.ResetProtectiveStop());
+  EXPECT_TRUE(hal.Drive(0.2, 0));
+  EXPECT_GE(bus.Stats().estops, 2u);
+}
+
 TEST(Ros2Bus, WireTypesAndQosAreRos2s) {
   FakeRobot robot;
   Ros2Backend bus(Model(), {});
@@ -364,6 +401,7 @@ TEST(Ros2Bus, WireTypesAndQosAreRos2s) {
       "sub rt/odom nav_msgs::msg::dds_::Odometry_ best_effort",
       "sub rt/scan sensor_msgs::msg::dds_::LaserScan_ best_effort",
       "sub rt/battery_state sensor_msgs::msg::dds_::BatteryState_ best_effort",
+      "sub rt/emergency_stop std_msgs::msg::dds_::Bool_ reliable",
       "sub rt/tf_static tf2_msgs::msg::dds_::TFMessage_ reliable",
   };
   const auto t0 = std::chrono::steady_clock::now();

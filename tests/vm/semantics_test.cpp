@@ -2,6 +2,7 @@
 // source text: Parse → Check → Lower → run on the VM with the scripted
 // doubles of fakes.h. Each test asserts what the rule says happens (a tick,
 // a value, an event), so it fails if the rule breaks.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -632,6 +633,48 @@ TEST(TrustedDispatch, DivisionByZeroIsStillARuntimeError) {
   ASSERT_TRUE(h.Run(100));
   EXPECT_EQ(h.Count(EventKind::RuntimeError), 1);
   EXPECT_EQ(h.Value("after"), 0);
+}
+
+// ---- the runaway detector (BAD-INPUTS S-11) ---------------------------------
+
+// A loop that yields at the instruction budget tick after tick is halted
+// after VmConfig::runaway_ticks in a row (RunRunawayLoop, at the `while`),
+// while the other blocks keep their tick rate.
+TEST(RunawayLoop, ASpinningLoopIsHaltedAfterTheLimitAndTheOtherBlocksGoOn) {
+  VmConfig cfg;
+  cfg.runaway_ticks = 300;
+  Harness h(CompileText("w = while(1 == 1)\nn = n + 1\nendwhile\n\nwait(1)\nafter = 1\n"), cfg);
+  ASSERT_TRUE(h.Run(1000));
+  ASSERT_EQ(h.Count(EventKind::RuntimeError), 1);
+  const Event* error = nullptr;
+  for (const Event& e : h.trace.Events())
+    if (e.kind == EventKind::RuntimeError) error = &e;
+  ASSERT_NE(error, nullptr);
+  EXPECT_THAT(error->detail, testing::HasSubstr("ran at the instruction budget for 300 ticks"));
+  EXPECT_THAT(error->detail, testing::HasSubstr("[RunRunawayLoop]"));
+  EXPECT_EQ(error->pos.line, 1u);
+  EXPECT_NEAR(static_cast<double>(error->tick), 300, 2);
+  EXPECT_EQ(h.Var("w").Ok(), Outcome::Failed);
+  // The other block's timer (1 s: 100 ticks) ran on time while the loop spun.
+  EXPECT_EQ(h.Value("after"), 1);
+  EXPECT_NEAR(static_cast<double>(h.TickOf(EventKind::VariableWritten, "after")), 100, 1);
+  EXPECT_GT(h.Value("n"), 300 * 100.0);  // it did spin, at the budget
+}
+
+// A loop that waits in every iteration never counts as a runaway, however
+// long it runs; nor does a long computation below the limit.
+TEST(RunawayLoop, ALoopThatWaitsOrEndsInTimeIsNever) {
+  VmConfig cfg;
+  cfg.runaway_ticks = 50;
+  Harness waits(CompileText("k = 0\nwhile(k < 100)\nwait(0.1)\nk = k + 1\nendwhile\n"), cfg);
+  ASSERT_TRUE(waits.Run(5000));
+  EXPECT_EQ(waits.Count(EventKind::RuntimeError), 0);
+  EXPECT_EQ(waits.Value("k"), 100);
+  Harness computes(CompileText("i = 0\nwhile(i < 30000)\ni = i + 1\nendwhile\n"), cfg);
+  ASSERT_TRUE(computes.Run(1000));
+  EXPECT_EQ(computes.Count(EventKind::RuntimeError), 0);
+  EXPECT_EQ(computes.Value("i"), 30000);
+  EXPECT_GT(computes.vm->TickCount(), 10u);
 }
 
 // ---- 12. reaction latency in ticks (issue 17; docs/LANGUAGE.md, "Timing") ---------

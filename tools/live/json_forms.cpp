@@ -140,6 +140,9 @@ nlohmann::json StatusJson(const StatusInfo& s) {
   j["variables"] = VariablesJson(s.variables);
   j["held"] = s.held;
   j["collisions"] = s.collisions;
+  j["protective_stop"] =
+      s.protective_stop.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.protective_stop);
+  j["estop_pressed"] = s.estop_pressed;
   return j;
 }
 

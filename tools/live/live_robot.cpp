@@ -19,13 +19,14 @@
 namespace ilmr::live {
 
 struct LiveRobot::Parts {
-  Parts(sim::World w, RobotModel m, uint64_t seed)
+  Parts(sim::World w, RobotModel m, uint64_t seed, const std::vector<sim::Fault>& faults)
       : world(std::move(w)),
         model(std::move(m)),
         sim(world, model, {.seed = seed}),
         hal(sim, model),
         env(hal, model) {
     runtime::RegisterRuntimeCommands(registry);
+    for (const sim::Fault& f : faults) sim.InjectFault(f);
   }
   sim::World world;
   RobotModel model;
@@ -71,7 +72,7 @@ std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostre
     return error = fmt::format("cannot load world `{}`", world_name), nullptr;
 
   std::unique_ptr<LiveRobot> robot(new LiveRobot());
-  robot->parts_ = std::make_unique<Parts>(std::move(world), setup->model, opts.seed);
+  robot->parts_ = std::make_unique<Parts>(std::move(world), setup->model, opts.seed, opts.faults);
   Parts& p = *robot->parts_;
   p.session = std::make_unique<LiveSession>(p.registry, std::move(*setup),
                                             runtime::VmConfigFor(p.model, &p.env));
@@ -106,6 +107,12 @@ void LiveRobot::Tick() {
     collisions_seen_ = p.sim.CollisionCount();
     session_->Machine().OutsideBreak("");  // a protective stop of everything
   }
+  // A new latch, or the e-stop on top of another cause: every task halts.
+  const bool latched = p.hal.InProtectiveStop(), estop = p.hal.InEStop();
+  if ((latched && !protective_seen_) || (estop && !estop_seen_))
+    session_->Machine().OutsideBreak("");
+  protective_seen_ = latched;
+  estop_seen_ = estop;
 }
 
 double LiveRobot::Dt() const {
@@ -140,6 +147,14 @@ ControlResult LiveRobot::Break(const std::string& name) {
   return {true, {}};
 }
 
+ControlResult LiveRobot::Reset() {
+  hal::Hal& hal = parts_->hal;
+  if (!hal.InProtectiveStop()) return {false, "no protective stop to reset"};
+  if (hal::Verdict v = hal.ResetProtectiveStop(); !v) return {false, v.reason};
+  protective_seen_ = estop_seen_ = false;
+  return {true, {}};
+}
+
 std::vector<VariableInfo> LiveRobot::Variables() const {
   const Vm& vm = session_->Machine();
   std::vector<VariableInfo> out;
@@ -166,6 +181,8 @@ StatusInfo LiveRobot::Status() const {
   s.queued = vm.QueuedMovements();
   s.held = session_->Held();
   s.collisions = p.sim.CollisionCount();
+  if (const auto& cause = p.hal.ProtectiveStopCause()) s.protective_stop = cause->message;
+  s.estop_pressed = p.sim.EStopPressed();
   const CommandRecord* holder = vm.MovementHolder();
   for (const CommandRecord* r : vm.CommandList()) {
     const CallSite& site = session_->Prog().sites[r->site];

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hal/hal.h"
+#include "simulator/simulator.h"
 #include "tools/live/live_session.h"
 #include "vm/trace.h"
 
@@ -29,7 +30,8 @@ struct LiveOptions {
   std::vector<std::string> skill_dirs;
   bool stdlib = true;
   uint64_t seed = 1;
-  std::string task;  // --task FILE: loaded first (empty: none)
+  std::string task;                // --task FILE: loaded first (empty: none)
+  std::vector<sim::Fault> faults;  // --fault: injected into the simulator
 };
 
 // A command that has not ended.
@@ -62,6 +64,10 @@ struct StatusInfo {
   std::vector<VariableInfo> variables;
   std::string held;  // lines held for an open if/while/check
   size_t collisions = 0;
+  // The latched protective stop (an e-stop, a drive or odometry fault): its
+  // cause, and whether the e-stop is pressed now; empty when none.
+  std::string protective_stop;
+  bool estop_pressed = false;
 };
 
 // The answer to an outside control action (stop, cont, break).
@@ -81,7 +87,9 @@ class LiveRobot : public TraceSink {
   ~LiveRobot() override;
 
   // One VM tick: VM, runtime env, simulator. A collision ends every command
-  // (a protective break) once per contact.
+  // (a protective break) once per contact, and so does a protective stop the
+  // Hal latches (the e-stop, a drive or odometry fault, BAD-INPUTS H-13):
+  // every task is halted, and the stop holds until Reset().
   void Tick();
   double Dt() const;
   double Now() const;
@@ -92,6 +100,9 @@ class LiveRobot : public TraceSink {
   ControlResult Stop();
   ControlResult Cont();
   ControlResult Break(const std::string& name);  // empty: everything
+  // Lifts a latched protective stop: refused while the e-stop is still
+  // pressed. Nothing resumes: the halted tasks stay halted; new input runs.
+  ControlResult Reset();
 
   StatusInfo Status() const;
   std::vector<VariableInfo> Variables() const;
@@ -124,6 +135,8 @@ class LiveRobot : public TraceSink {
   std::vector<std::pair<int, Listener>> listeners_;
   int next_listener_ = 1;
   size_t collisions_seen_ = 0;
+  // The latched stop (and an e-stop latched over it) has halted every task.
+  bool protective_seen_ = false, estop_seen_ = false;
 };
 
 }  // namespace ilmr::live

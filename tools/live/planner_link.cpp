@@ -81,7 +81,7 @@ constexpr size_t kRememberedSessions = 16;
 
 bool Mutating(const std::string& method) {
   return method == "feed" || method == "load" || method == "stop" || method == "cont" ||
-         method == "break";
+         method == "break" || method == "reset";
 }
 
 json Error(const json& id, int code, const std::string& message, json data = nullptr) {
@@ -562,12 +562,13 @@ json PlannerLink::Call(Client& c, const std::string& method, const json& params,
     j["tick"] = robot_.TickCount();
     return j;
   }
-  if (method == "stop" || method == "cont" || method == "break") {
+  if (method == "stop" || method == "cont" || method == "break" || method == "reset") {
     std::string name;
     if (method == "break" && !StringParam(params, "name", name, error, false)) return failed();
-    ControlResult r = method == "stop"   ? robot_.Stop()
-                      : method == "cont" ? robot_.Cont()
-                                         : robot_.Break(name);
+    ControlResult r = method == "stop"    ? robot_.Stop()
+                      : method == "cont"  ? robot_.Cont()
+                      : method == "reset" ? robot_.Reset()
+                                          : robot_.Break(name);
     if (!r.done) return fail(rpc::kRefused, r.why);
     return json{{"done", true}, {"tick", robot_.TickCount()}};
   }

@@ -30,7 +30,7 @@ std::vector<std::string> g_words;
 
 const char* const kKeywords[] = {"if",    "endif",    "while",    "endwhile",
                                  "check", "checkend", "priority", "highest"};
-const char* const kReplCommands[] = {":status", ":help", ":quit"};
+const char* const kReplCommands[] = {":status", ":reset", ":help", ":quit"};
 
 std::string Trim(std::string_view s) {
   size_t b = s.find_first_not_of(" \t\r");
@@ -97,6 +97,7 @@ std::string HelpText(std::string_view topic) {
       "concurrent block. if/while/check lines are held until their endif/endwhile/checkend.\n"
       "stop, cont, break and break(name) act at once on the whole task.\n"
       "  :status       pose, running movement, queue, active commands, variables\n"
+      "  :reset        lift a protective stop (e-stop released first); nothing resumes\n"
       "  :help [NAME]  this text, or one command's forms\n"
       "  :quit         a controlled stop, then leave (also Ctrl-D)\n"
       "Tab completes command names, keywords, variables and skills.\n"
@@ -193,10 +194,14 @@ void Repl::HandleLine(const std::string& raw) {
       quit_ = true;
     } else if (word == ":status") {
       fputs(StatusText().c_str(), stdout);
+    } else if (word == ":reset") {
+      ControlResult r = robot_.Reset();
+      fmt::print("{}\n", r.done ? "reset: the protective stop is lifted; nothing resumes"
+                                : "refused: " + r.why);
     } else if (word == ":help" || word == ":h") {
       fputs(HelpText(arg).c_str(), stdout);
     } else {
-      fmt::print("unknown `{}`: :status, :help or :quit\n", word);
+      fmt::print("unknown `{}`: :status, :reset, :help or :quit\n", word);
     }
     fflush(stdout);
     return;

@@ -90,9 +90,10 @@ class SimRobot final : public Robot {
     return live::LineResultJson(robot_->Session(), robot_->Load(text));
   }
   json Control(const std::string& what, const std::string& name) override {
-    live::ControlResult r = what == "stop"   ? robot_->Stop()
-                            : what == "cont" ? robot_->Cont()
-                                             : robot_->Break(name);
+    live::ControlResult r = what == "stop"    ? robot_->Stop()
+                            : what == "cont"  ? robot_->Cont()
+                            : what == "reset" ? robot_->Reset()
+                                              : robot_->Break(name);
     json j{{"done", r.done}};
     if (!r.done) j["why"] = r.why;
     return j;

@@ -543,6 +543,15 @@ std::vector<Tool> MakeTools(Server& server) {
                    [&live](Connection& c, const json& a) {
                      return Structured(live.Control(c.id, a["session"], "cont", ""));
                    }});
+  tools.push_back({"reset", "Reset a protective stop",
+                   "Lifts a latched protective stop (the emergency stop, a drive or odometry "
+                   "fault), which halted every task. Refused while the e-stop is still pressed. "
+                   "Nothing resumes: feed or load what should run next.",
+                   Object({{"session", SessionParam()}}, {"session"}),
+                   SessionOut(control_out, {"done"}), drives,
+                   [&live](Connection& c, const json& a) {
+                     return Structured(live.Control(c.id, a["session"], "reset", ""));
+                   }});
   tools.push_back(
       {"break", "Break commands",
        "Ends the commands that match `name` (a command name, a bound variable), or every "

@@ -145,6 +145,10 @@ int Main(int argc, char** argv) {
                  "run a --record FILE again and check that the trace and events are bit for bit "
                  "the recorded ones (exit 0), else say where they first differ (exit 1); "
                  "--trace/--events/--plot/--report may name outputs");
+  app.add_option("--journal", opts.journal,
+                 "keep FILE (JSON) saying what this run is doing, rewritten about once a second; "
+                 "a FILE an earlier run left unfinished (a crash, a power loss) is kept as "
+                 "FILE.crashed and reported, and nothing of that run is resumed");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
   bool live = false;
@@ -218,8 +222,12 @@ int Main(int argc, char** argv) {
       fmt::print(stderr, "ilmr-run: with --live or --listen give the task as --task FILE\n");
       return kExitUsage;
     }
+    if (!opts.journal.empty()) {
+      fmt::print(stderr, "ilmr-run: --journal is for a task run, not --live or --listen\n");
+      return kExitUsage;
+    }
     ilmr::live::HostOptions h;
-    h.robot = {opts.robot, opts.world, opts.skill_dirs, true, opts.seed, live_task};
+    h.robot = {opts.robot, opts.world, opts.skill_dirs, true, opts.seed, live_task, opts.faults};
     h.repl = live;
     if (!listen.empty())
       h.link = ilmr::live::LinkOptions{listen, token_file, !keep_on_disconnect, heartbeat};

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -36,6 +37,7 @@
 #include "simulator/trace.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
+#include "tools/run/journal.h"
 #include "vm/trace.h"
 #include "vm/vm.h"
 
@@ -72,6 +74,14 @@ std::string AbortCause(const std::exception_ptr& e) {
   } catch (...) {
     return "internal error";
   }
+}
+
+// A run that ended in a protective stop: its cause with the stop's id
+// (RunEStop for the emergency stop, else RunProtectiveStop).
+std::string ProtectiveStopWhy(const hal::Hal& hal) {
+  const hal::HalReport& p = *hal.ProtectiveStopCause();
+  const DiagId id = p.id == DiagId::RunEStop ? DiagId::RunEStop : DiagId::RunProtectiveStop;
+  return fmt::format("{} [{}]", p.message, Info(id).name);
 }
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
@@ -150,12 +160,15 @@ struct Loaded {
   Program program;
   RobotModel model;
   sim::World world;
+  // The task's sources, for diagnostics about it after loading (WorldNoCharger).
+  SourceManager sources;
+  RunJournal* journal = nullptr;  // --journal: told where the run is, about once a second
 };
 
 // The task as a Program with its robot model; false after printing why.
 bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std::ostream& err,
               std::string& error) {
-  SourceManager sm;
+  SourceManager& sm = out.sources;
   DiagnosticEngine diags;
   auto print = [&] {
     for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
@@ -397,7 +410,10 @@ RunSummary Session::Run(std::ostream& err) {
     while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
       vm_->Tick();
       Step();
+      // The e-stop (H-13) halts every task in the tick the Hal latches it.
+      if (hal_.InEStop() && !vm_->Finished()) vm_->OutsideBreak("");
       Progress(err, false);
+      if (loaded_.journal != nullptr) loaded_.journal->Beat(sim_.Now());
       if (pacer) pacer->Pace(sim_.Now());
       if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
       // A protective stop ends the run: the robot stays stopped. The running
@@ -456,8 +472,7 @@ RunSummary Session::Run(std::ostream& err) {
   } else if (!sink_->first_failure.empty()) {
     s.why = sink_->first_failure;
   } else if (hal_.InProtectiveStop()) {
-    s.why = fmt::format("{} [{}]", hal_.ProtectiveStopCause()->message,
-                        Info(DiagId::RunProtectiveStop).name);
+    s.why = ProtectiveStopWhy(hal_);
   } else if (vm_->Stalled()) {
     s.stalled = true;
     s.why = fmt::format("stalled at {}:{}: {}", vm_->StallPos().line, vm_->StallPos().col,
@@ -564,7 +579,9 @@ RunSummary BusSession::Run(std::ostream& err) {
     while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
       vm_->Tick();
       env_.Tick();
+      if (hal_.InEStop() && !vm_->Finished()) vm_->OutsideBreak("");  // H-13
       const double now = bus_.Now();
+      if (loaded_.journal != nullptr) loaded_.journal->Beat(now - t0);
       const auto odo = bus_.LatestOdometry();
       if (odo && now >= next_traj) {
         driven.push_back({odo->value.pose.x, odo->value.pose.y});
@@ -631,6 +648,10 @@ RunSummary BusSession::Run(std::ostream& err) {
   s.notes = sink.notes;
   for (const std::string& w : bus_.Warnings()) s.notes.push_back("ros2: " + w);
   s.unfired_guards = sink.unfired;
+  if (const auto& p = hal_.ProtectiveStopCause()) {
+    s.protective_stop = p->message;
+    s.protective_stop_t = p->stamp - t0;
+  }
   if (aborted) {
     s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
   } else if (sig != 0) {
@@ -638,6 +659,8 @@ RunSummary BusSession::Run(std::ostream& err) {
                         sig == SIGINT ? "SIGINT" : "SIGTERM");
   } else if (!sink.first_failure.empty()) {
     s.why = sink.first_failure;
+  } else if (hal_.InProtectiveStop()) {
+    s.why = ProtectiveStopWhy(hal_);
   } else if (!vm_->Finished()) {
     s.why = fmt::format("--max-time {} s reached", opts_.max_time);
   } else {
@@ -711,6 +734,22 @@ std::string WorldComment(std::string_view text) {
 // Where the task looks for the charger (BAD-INPUTS W-06): the first command
 // with the word `charger` among its arguments, e.g. go_charger's
 // findtarget(scanner,charger); nullopt when it never does.
+// Where a program position stands in the task's sources: the statement's
+// first character in the file of that name (an image's sources are not
+// there: the image file itself, at its start).
+SourceRange SourceRangeOf(SourceManager& sm, const Program& p, const SourcePos& at) {
+  const std::string name = at.file < p.files.size() ? p.files[at.file] : std::string();
+  for (FileId f = 0; f < sm.FileCount(); ++f) {
+    const SourceFile& file = sm.File(f);
+    if (file.Name() != name || file.Text().empty()) continue;
+    const uint32_t begin =
+        std::min<uint32_t>(file.LineStart(at.line) + (at.col > 0 ? at.col - 1 : 0),
+                           static_cast<uint32_t>(file.Text().size()));
+    return {f, begin, begin};
+  }
+  return {sm.FileCount() > 0 ? FileId{0} : sm.Add(name, ""), 0, 0};
+}
+
 std::optional<SourcePos> ChargerUse(const Program& p) {
   for (const CallSite& site : p.sites) {
     for (const SiteArg& a : site.args) {
@@ -722,25 +761,52 @@ std::optional<SourcePos> ChargerUse(const Program& p) {
   return std::nullopt;
 }
 
+// The run with its journal (--journal, journal.h): a journal an earlier run
+// left "running" is said first, and kept; this run's end is written last.
+RunSummary Journaled(const RunOptions& opts, Loaded& l, std::string_view world, std::ostream& err,
+                     const std::function<RunSummary()>& run) {
+  if (opts.journal.empty()) return run();
+  std::string previous;
+  auto journal = RunJournal::Begin(
+      opts.journal, {.task = opts.task, .robot = l.model.name, .world = std::string(world)},
+      &previous);
+  if (!journal) {
+    RunSummary fail;
+    fail.error = journal.error();
+    return fail;
+  }
+  if (!previous.empty()) err << "ilmr-run: warning: " << previous << '\n';
+  l.journal = &*journal;
+  RunSummary s = run();
+  l.journal = nullptr;
+  if (!previous.empty()) s.notes.insert(s.notes.begin(), previous);
+  if (!journal->End(s.completed ? "completed" : s.why, s.sim_time) && s.output_error.empty())
+    s.output_error = CannotWrite(opts.journal);
+  return s;
+}
+
 RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
   RunSummary fail;
   Loaded l;
   std::string world_name = opts.world;
   if (!LoadTask(opts, l, world_name, err, fail.error)) return fail;
-  if (opts.robot_bus == "ros2") return RunOnBus(opts, l, err);
+  if (opts.robot_bus == "ros2")
+    return Journaled(opts, l, "ros2", err, [&] { return RunOnBus(opts, l, err); });
   if (world_name.empty()) world_name = sim::kDefaultWorld;
   if (!sim::LoadWorldFor(world_name, l.model, l.world, err)) {
     fail.error = fmt::format("cannot load world `{}`", world_name);
     return fail;
   }
   if (auto at = ChargerUse(l.program); at && !l.world.charger) {
-    const std::string file = at->file < l.program.files.size() ? l.program.files[at->file] : "";
-    err << fmt::format("{}:{}:{}: warning: ", file, at->line, at->col)
-        << fmt::format(fmt::runtime(Info(DiagId::WorldNoCharger).tmpl), l.world.name) << " ["
-        << Info(DiagId::WorldNoCharger).name << "]\n";
+    DiagnosticEngine diags;
+    diags.Emit(DiagId::WorldNoCharger, SourceRangeOf(l.sources, l.program, *at), l.world.name);
+    for (const auto& d : diags.All()) err << FormatText(l.sources, d) << '\n';
   }
-  Session session(opts, l);
-  RunSummary s = session.Run(err);
+  RunSummary s = Journaled(opts, l, l.world.name, err, [&] {
+    Session session(opts, l);
+    return session.Run(err);
+  });
+  if (!s.loaded) return s;
   s.robot = l.model.name;
   s.world = l.world.name;
   return s;

@@ -42,6 +42,8 @@ struct RunOptions {
   std::vector<std::string> ros2_options;
   // Faults the simulator injects (--fault KIND@T[:ARGS], simulator/faults.h).
   std::vector<sim::Fault> faults;
+  // --journal FILE: the run journal and crash record (journal.h, H-14).
+  std::string journal;
 };
 
 struct RunSummary {

@@ -1,0 +1,118 @@
+// BAD-INPUTS H-14, power loss or a crash mid-task: `ilmr-run --journal FILE`
+// (tools/run/journal.h). A real ilmr-run is killed with SIGKILL mid-run (as
+// a crash or a power loss would end it: nothing runs after it); the next
+// ilmr-run with the same journal says so, keeps the crash record and runs
+// only what it was given, from rest.
+#include "tools/run/journal.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/reliability/run_fixture.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ilmr::testing_support::Exec;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::string IlmrRun() {
+  return std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q ";
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+class Journal : public ilmr::testing_support::TempDirTest {};
+
+TEST_F(Journal, ACrashedRunIsKeptAsTheCrashRecordAndNothingOfItResumes) {
+  const std::string journal = Path("robot.journal");
+  const std::string long_task = Write("long.ilmr", "speed(0.3)\ng = goahead(100)\nwait(g)\n");
+  const std::string short_task = Write("short.ilmr", "speed(0.3)\ng = goahead(0.5)\nwait(g)\n");
+  // Paced to the wall clock, killed after 2.5 s: a process that never
+  // writes its end.
+  Exec killed = ilmr::testing_support::Sh(
+      "sh -c '" + IlmrRun() + "--realtime --journal " + journal + " " + long_task +
+          " & pid=$!; sleep 2.5; kill -9 $pid; wait $pid; echo killed=$?'",
+      30);
+  EXPECT_THAT(killed.out, HasSubstr("killed=137"));
+  nlohmann::json left = ReadJson(journal);
+  ASSERT_TRUE(left.is_object()) << killed.out;
+  EXPECT_EQ(left["state"], "running");
+  EXPECT_EQ(left["task"], long_task);
+  EXPECT_GE(left["t"].get<double>(), 1.0);  // rewritten about once a second
+  const long pid = left["pid"].get<long>();
+
+  // The next run: the warning names the run that did not end, the crash
+  // record is kept, and this run does its own (short) task only.
+  Exec next = ilmr::testing_support::Sh(
+      IlmrRun() + "--journal " + journal + " --report " + Path("report.json") + " " + short_task,
+      30);
+  EXPECT_EQ(next.code, 0) << next.out;
+  EXPECT_THAT(next.out, HasSubstr("[RunPreviousRunDidNotEnd]"));
+  EXPECT_THAT(next.out, HasSubstr("the previous run of `" + long_task + "` (pid " +
+                                  std::to_string(pid) + ","));
+  EXPECT_THAT(next.out, HasSubstr("crash record `" + journal + ".crashed`"));
+  nlohmann::json crashed = ReadJson(journal + ".crashed");
+  EXPECT_EQ(crashed["state"], "running");
+  EXPECT_EQ(crashed["pid"].get<long>(), pid);
+  nlohmann::json ended = ReadJson(journal);
+  EXPECT_EQ(ended["state"], "ended");
+  EXPECT_EQ(ended["outcome"], "completed");
+  EXPECT_EQ(ended["task"], short_task);
+  // What ran is the short task from rest: 0.5 m, not the rest of the 100 m.
+  nlohmann::json report = ReadJson(Path("report.json"));
+  EXPECT_NEAR(report["distance_m"].get<double>(), 0.5, 0.1);
+  EXPECT_THAT(report["notes"].dump(), HasSubstr("RunPreviousRunDidNotEnd"));
+
+  // A run after a clean end has nothing to say.
+  Exec third = ilmr::testing_support::Sh(IlmrRun() + "--journal " + journal + " " + short_task);
+  EXPECT_EQ(third.code, 0) << third.out;
+  EXPECT_THAT(third.out, Not(HasSubstr("RunPreviousRunDidNotEnd")));
+}
+
+TEST_F(Journal, AFailedRunEndsItsJournalWithWhy) {
+  const std::string journal = Path("j");
+  const std::string task = Write("t.ilmr", "speed(0.5)\ng = goahead(20)\nwait(g)\n");
+  Exec r =
+      ilmr::testing_support::Sh(IlmrRun() + "--fault estop@2 --journal " + journal + " " + task);
+  EXPECT_EQ(r.code, 1) << r.out;
+  nlohmann::json j = ReadJson(journal);
+  EXPECT_EQ(j["state"], "ended");
+  EXPECT_THAT(j["outcome"].get<std::string>(), HasSubstr("[RunEStop]"));
+  EXPECT_NEAR(j["t"].get<double>(), 2.0, 2.0);
+}
+
+TEST_F(Journal, AJournalThatIsNotOneIsKeptAndSaidAndAnUnwritableOneIsAnError) {
+  const std::string task = Write("t.ilmr", "speed(0.3)\ng = goahead(0.3)\nwait(g)\n");
+  const std::string junk = Write("junk", "\x01\x02 not json");
+  Exec r = ilmr::testing_support::Sh(IlmrRun() + "--journal " + junk + " " + task);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("cannot be read"));
+  EXPECT_THAT(r.out, HasSubstr("[RunPreviousRunDidNotEnd]"));
+  EXPECT_TRUE(fs::exists(junk + ".crashed"));
+  Exec w = ilmr::testing_support::Sh(IlmrRun() + "--journal " + Path("no/such/dir/j") + " " + task);
+  EXPECT_EQ(w.code, 2) << w.out;
+  EXPECT_THAT(w.out, HasSubstr("cannot write the journal"));
+}
+
+TEST_F(Journal, ReadRefusesWhatIsNotAJournal) {
+  EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("a", "{\"state\":\"running\"}")));
+  EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("b", "[1,2]")));
+  EXPECT_FALSE(ilmr::tools::RunJournal::Read(Path("missing")));
+  auto ok = ilmr::tools::RunJournal::Read(
+      Write("c", R"({"ilmr_journal":1,"state":"ended","task":"x","pid":7,"t":"soon"})"));
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->pid, 7);
+  EXPECT_EQ(ok->t, 0);  // a field of the wrong type reads as not given
+}
+
+}  // namespace

@@ -1,0 +1,58 @@
+// The run journal (`ilmr-run --journal FILE`, BAD-INPUTS H-14): a small JSON
+// file that says what this process is running. It is rewritten atomically
+// (a temporary file renamed over it) when a run starts, about once a second
+// of robot time while it runs, and when it ends. A power loss or a crash
+// leaves it saying "running", so the next ilmr-run given the same FILE
+// finds it: it keeps it as the crash record (FILE.crashed, replacing an
+// older one), warns (RunPreviousRunDidNotEnd) and starts idle. Nothing of
+// the earlier run is resumed; it runs the task it was given, from a drive at
+// zero. The journal holds wall-clock time and the process id, never anything
+// the run reads, so a run with a journal is the same run as one without.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "grammar/result.h"
+
+namespace ilmr::tools {
+
+// What a journal says (docs/RELIABILITY.md, H-14).
+struct JournalRecord {
+  std::string state;  // "running" or "ended"
+  std::string task, robot, world;
+  long pid = 0;
+  std::string started;  // UTC, ISO 8601
+  double t = 0;         // s of robot time when last written
+  std::string outcome;  // when ended: "completed" or why not
+};
+
+class RunJournal {
+ public:
+  // Starts the journal of this run at `path`. When the journal there says
+  // "running" (or cannot be read), it is moved to `path`.crashed and
+  // `*previous` says so (RunPreviousRunDidNotEnd, with its [Id]); else
+  // `*previous` is left empty. An error when `path` cannot be written.
+  static Result<RunJournal> Begin(const std::string& path, JournalRecord run,
+                                  std::string* previous);
+  // The run is at `t` (s of robot time): rewritten at most once a second of t.
+  void Beat(double t);
+  // The run ended: written with its outcome. False when the write failed.
+  bool End(std::string_view outcome, double t);
+  const std::string& Path() const { return path_; }
+
+  // The record a journal file holds, or why it cannot be read.
+  static Result<JournalRecord> Read(const std::string& path);
+
+ private:
+  RunJournal(std::string path, JournalRecord run) : path_(std::move(path)), run_(std::move(run)) {}
+  bool Write();
+
+  std::string path_;
+  JournalRecord run_;
+  double next_beat_ = 1;
+};
+
+}  // namespace ilmr::tools
