@@ -19,11 +19,13 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "grammar/limits.h"
 #include "hal/hal.h"
+#include "tests/common/null_backend.h"
 #include "tests/reliability/run_fixture.h"
 #include "tools/run/run_session.h"
 
@@ -494,6 +496,24 @@ TEST_F(FaultInjection, ASpinningLoopIsHaltedAsARunawayWhileTheRobotDrivesOn) {
   EXPECT_EQ(s.collisions, 0u);
 }
 
+// W-08, map and reality disagree: the world's walls are a map_server map
+// (what a planner would have), and a box stands on the path that the map
+// lacks. Obstacle avoidance works on the scanner alone, so the box is seen
+// and not hit; without it the robot drives into the box (it is real).
+TEST_F(FaultInjection, AnObstacleTheMapLacksIsSeenByTheScannerAndNotHit) {
+  const std::string world = Write("lab_box.world", "map " + std::string(ILMR_SOURCE_DIR) +
+                                                       "/examples/maps/lab.yaml\n"
+                                                       "start 1 0 0\nbox 3 0 0.5 0.5\n");
+  tools::RunSummary avoid =
+      Run("obsavoid(on)\nspeed(0.3)\ng = goahead(5)\nwait(g)\n", {}, 120, world);
+  EXPECT_EQ(avoid.collisions, 0u) << Notes(avoid);
+  EXPECT_TRUE(avoid.completed) << Notes(avoid);
+  EXPECT_THAT(Notes(avoid), HasSubstr("drives around it"));
+  tools::RunSummary blind = Run("speed(0.3)\ng = goahead(5)\nwait(g)\n", {}, 120, world);
+  EXPECT_EQ(blind.collisions, 1u) << Notes(blind);
+  EXPECT_THAT(blind.why, HasSubstr("collision at t="));
+}
+
 TEST_F(FaultInjection, ARequestNeverAcknowledgedFailsAfterTheAckTimeout) {
   const hal::HalConfig hal;
   tools::RunSummary s = Run("a = actuator(brake,on)\nwait(a)\n", {"request-lost@0"}, 60);
@@ -591,6 +611,57 @@ TEST(ProtectiveStop, ThePressedEStopBrakesTheDriveAtMaxDecel) {
   EXPECT_LT(sim.Truth().speed, 0.5 - 0.1);
   sim.Advance(1.0);
   EXPECT_NEAR(sim.Truth().speed, 0, 1e-6) << "still commanded 0.5 m/s";
+}
+
+// BAD-INPUTS T-13, an error while stopping (the ROS 2 loop's last stop,
+// tools::RampToStop): the ramp falls by max_accel per control period to zero
+// and then stops at once; an error inside it ends the ramp there, the
+// immediate stop still follows, once, and the error is returned to be said.
+class RampBackend : public testing_support::NullBackend {
+ public:
+  int throw_at = -1;  // the SetDrive call (0-based) that throws
+  std::vector<double> speeds;
+  void SetDrive(const hal::DriveCommand& c) override {
+    if (static_cast<int>(speeds.size()) == throw_at)
+      throw std::runtime_error("the cmd_vel writer is gone");
+    speeds.push_back(c.speed);
+  }
+};
+
+TEST(StopRamp, AnErrorInsideTheRampStillEndsInTheImmediateStopAndIsSaid) {
+  const RobotModel m = DefaultRobotModel();  // moro: max_accel 0.5 m/s^2
+  for (int throw_at : {-1, 3}) {
+    SCOPED_TRACE(throw_at);
+    RampBackend b;
+    b.throw_at = throw_at;
+    hal::Hal h(b, m);
+    ASSERT_TRUE(h.Drive(0.5, 0));
+    int waits = 0, stops = 0;
+    const std::string failed = tools::RampToStop(
+        h, m.max_accel, [&] { ++waits; }, [] { return false; }, [&] { ++stops; });
+    EXPECT_EQ(stops, 1);
+    if (throw_at < 0) {
+      EXPECT_EQ(failed, "");
+      ASSERT_GE(b.speeds.size(), 11u);  // 0.5, then 0.45 … 0 by 0.05 a period
+      EXPECT_NEAR(b.speeds[1], 0.45, 1e-9);
+      EXPECT_EQ(b.speeds.back(), 0);
+      EXPECT_GE(waits, 10);
+    } else {
+      EXPECT_THAT(failed, HasSubstr("the cmd_vel writer is gone"));
+      EXPECT_EQ(b.speeds.size(), 3u);  // 0.5, 0.45, 0.40: the fourth threw
+      EXPECT_EQ(waits, 2);
+    }
+  }
+  // Cut short (a second signal): no ramp, the immediate stop at once.
+  RampBackend b;
+  hal::Hal h(b, m);
+  ASSERT_TRUE(h.Drive(0.5, 0));
+  int stops = 0;
+  EXPECT_EQ(tools::RampToStop(
+                h, m.max_accel, [] {}, [] { return true; }, [&] { ++stops; }),
+            "");
+  EXPECT_EQ(stops, 1);
+  EXPECT_EQ(b.speeds.size(), 1u);
 }
 
 // The drive watchdog's cause: the wheels do not turn whatever is commanded.

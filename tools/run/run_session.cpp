@@ -516,7 +516,7 @@ class BusSession {
     c.max_scan_age = bus.SensorTimeout();
     return c;
   }
-  void RampToStop();
+  void RampToStop(std::vector<std::string>& notes);
 
   const RunOptions& opts_;
   Loaded& loaded_;
@@ -527,23 +527,17 @@ class BusSession {
   std::unique_ptr<Vm> vm_;
 };
 
-// The controlled stop after the VM stopped ticking: speed falls by max_accel
-// per control period (Hal lets a slowing command through any motion block).
-// If the ramp itself fails (BAD-INPUTS T-13: an error while stopping), the
-// robot is stopped at once instead: the stop is never left half done.
-void BusSession::RampToStop() {
+// The controlled stop after the VM stopped ticking (RampToStop in
+// run_session.h); a second signal cuts it short. A failed ramp is a note.
+void BusSession::RampToStop(std::vector<std::string>& notes) {
   const double dt = runtime::kControlPeriod;
-  try {
-    double v = hal_.LastDrive().speed;
-    while (v != 0 && g_bus_signals < 2) {
-      const double mag = std::max(0.0, std::abs(v) - loaded_.model.max_accel * dt);
-      v = std::copysign(mag, v);
-      if (!hal_.Drive(mag == 0 ? 0 : v, hal_.LastDrive().curvature)) hal_.Stop();
-      std::this_thread::sleep_for(std::chrono::duration<double>(dt));
-    }
-  } catch (...) {  // NOLINT(bugprone-empty-catch): the stop below follows
-  }
-  bus_.StopNow();
+  const std::string failed = tools::RampToStop(
+      hal_, loaded_.model.max_accel,
+      [dt] { std::this_thread::sleep_for(std::chrono::duration<double>(dt)); },
+      [] { return g_bus_signals >= 2; }, [this] { bus_.StopNow(); });
+  if (!failed.empty())
+    notes.push_back(
+        fmt::format("the stop ramp failed ({}); the robot was stopped at once instead", failed));
 }
 
 RunSummary BusSession::Run(std::ostream& err) {
@@ -631,7 +625,8 @@ RunSummary BusSession::Run(std::ostream& err) {
   const int sig = g_bus_signal;
   // The robot is stopped before anything else is done (that could fail
   // again). A second signal during the ramp stops at once.
-  RampToStop();
+  std::vector<std::string> ramp_notes;
+  RampToStop(ramp_notes);
   s.tick_lateness = lateness.Summary();
   if (opts_.progress == RunOptions::Progress::InPlace) err << '\n';
   std::signal(SIGINT, old_int);
@@ -646,6 +641,7 @@ RunSummary BusSession::Run(std::ostream& err) {
   s.commands_ended = sink.ended;
   s.commands_failed = sink.failed;
   s.notes = sink.notes;
+  s.notes.insert(s.notes.end(), ramp_notes.begin(), ramp_notes.end());
   for (const std::string& w : bus_.Warnings()) s.notes.push_back("ros2: " + w);
   s.unfired_guards = sink.unfired;
   if (const auto& p = hal_.ProtectiveStopCause()) {
@@ -687,6 +683,30 @@ RunSummary BusSession::Run(std::ostream& err) {
   }
   return s;
 }
+
+}  // namespace
+
+std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void()>& wait,
+                       const std::function<bool()>& cut_short,
+                       const std::function<void()>& stop_now) {
+  const double dt = runtime::kControlPeriod;
+  std::string failed;
+  try {
+    double v = hal.LastDrive().speed;
+    while (v != 0 && !cut_short()) {
+      const double mag = std::max(0.0, std::abs(v) - max_accel * dt);
+      v = std::copysign(mag, v);
+      if (!hal.Drive(mag == 0 ? 0 : v, hal.LastDrive().curvature)) hal.Stop();
+      wait();
+    }
+  } catch (...) {
+    failed = AbortCause(std::current_exception());
+  }
+  stop_now();
+  return failed;
+}
+
+namespace {
 
 RunSummary RunOnBus(const RunOptions& opts, Loaded& l, std::ostream& err) {
   RunSummary fail;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -45,6 +46,17 @@ struct RunOptions {
   // --journal FILE: the run journal and crash record (journal.h, H-14).
   std::string journal;
 };
+
+// The controlled stop of a real robot after its loop stopped: the speed
+// falls by max_accel every control period (`wait` sleeps one; Hal lets a
+// slowing command through any motion block) until zero or `cut_short`, then
+// `stop_now` (a zero the robot acknowledges). An error inside the ramp
+// (BAD-INPUTS T-13) ends the ramp there, `stop_now` still runs, and the
+// error is returned (empty when the ramp ended normally): the stop is never
+// left half done, and nothing recurses.
+std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void()>& wait,
+                       const std::function<bool()>& cut_short,
+                       const std::function<void()>& stop_now);
 
 struct RunSummary {
   bool loaded = false;  // false: usage or input error (exit 2), see `error`
