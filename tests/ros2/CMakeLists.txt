@@ -17,7 +17,7 @@ target_link_libraries(ilmr-ros2-probe PRIVATE ilmr_ros2 fmt::fmt)
 
 # End to end: each case starts the sim node and ilmr-run itself, bounded by
 # `timeout`, and kills what it started.
-foreach(case drive kill nan jump foreign sigint harmful)
+foreach(case drive kill nan jump foreign sigint harmful estop)
   add_test(NAME ros2.e2e.${case}
            COMMAND "${ILMR_NETNS}" bash "${CMAKE_CURRENT_SOURCE_DIR}/e2e.sh" ${case}
                    "$<TARGET_FILE:ilmr-run>" "$<TARGET_FILE:ilmr-sim-node>"

@@ -8,7 +8,8 @@
 # simulator; wire topics and types; cmd_vel rate; zero at the end), kill (the
 # sim node killed mid-run), nan (NaN scan beams), jump (odometry jump),
 # foreign (a second /cmd_vel publisher), sigint (ilmr-run interrupted),
-# harmful (a 5 m/s cmd_vel from another tool refused by the sim node's Hal).
+# harmful (a 5 m/s cmd_vel from another tool refused by the sim node's Hal),
+# estop (the robot's e-stop pressed and released: /emergency_stop).
 set -uo pipefail
 case_="$1" RUN="$2" NODE="$3" PROBE="$4" OUT="$5"
 rm -rf "$OUT" && mkdir -p "$OUT"
@@ -163,6 +164,20 @@ jump)
   wait_run
   stop_node
   expect_failure_note "RosOdometryJump"
+  ;;
+estop)
+  # Pressed 4 s into the drive, released 2 s later: ilmr-run latches it,
+  # halts the task and stops the robot; the release restarts nothing.
+  start_node --fault estop@4:until=6
+  start_watch
+  start_run tests/ros2/straight.ilmr
+  wait_run
+  sleep 3
+  stop_node
+  expect_failure_note "RunEStop"
+  grep -q "the emergency stop is pressed" "$OUT/bus.json" || fail "the report does not say why"
+  v=$(num true_speed "$OUT/node.json")
+  check "${v#-} < 0.001" "the robot moves after the release (v = $v)"
   ;;
 foreign)
   start_node

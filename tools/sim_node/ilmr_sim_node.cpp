@@ -5,6 +5,8 @@
 //              /scan        sensor_msgs/LaserScan  (frame laser, 10 Hz, best effort;
 //                                                   no echo is +inf per REP 117)
 //              /battery_state sensor_msgs/BatteryState (1 Hz, best effort)
+//              /emergency_stop std_msgs/Bool      (on change and at 1 Hz, reliable,
+//                                                   transient local; `--fault estop@T`)
 //              /tf          tf2_msgs/TFMessage     (odom -> base_link with each odometry)
 //              /tf_static   tf2_msgs/TFMessage     (base_link -> laser, transient local)
 //   obeys      /cmd_vel     geometry_msgs/Twist (or TwistStamped): v and ω become
@@ -77,6 +79,8 @@ class SimNode {
                    {false, false, 5});
     tf_w_ = MakeWriter(p, MakeTopic(p, &tf2_msgs_msg_dds__TFMessage__desc, opts_.tf_topic),
                        opts_.tf_qos);
+    estop_w_ = MakeWriter(p, MakeTopic(p, &std_msgs_msg_dds__Bool__desc, opts_.estop_topic),
+                          opts_.estop_qos);
     tf_static_w_ =
         MakeWriter(p, MakeTopic(p, &tf2_msgs_msg_dds__TFMessage__desc, opts_.tf_static_topic),
                    opts_.tf_static_qos);
@@ -96,6 +100,7 @@ class SimNode {
   void PublishOdometry();
   void PublishScan();
   void PublishBattery();
+  void PublishEStop(bool pressed);
 
   RobotModel model_;
   Ros2Options opts_;
@@ -104,6 +109,7 @@ class SimNode {
   double cmd_timeout_;
   Entity participant_;
   dds_entity_t odom_w_ = 0, scan_w_ = 0, battery_w_ = 0, tf_w_ = 0, tf_static_w_ = 0, cmd_r_ = 0;
+  dds_entity_t estop_w_ = 0;
   double last_cmd_ = -1;
   double curvature_ = 0;
   uint64_t commands_ = 0, refused_ = 0, timeouts_ = 0;
@@ -239,9 +245,17 @@ void SimNode::PublishBattery() {
   dds_write(battery_w_, &m);
 }
 
+void SimNode::PublishEStop(bool pressed) {
+  BoolMsg m{};
+  m.data = pressed;
+  dds_write(estop_w_, &m);
+}
+
 int SimNode::Run(double duration, bool quiet, std::ostream* trace) {
   using clock = std::chrono::steady_clock;
   PublishTfStatic();
+  bool estop = sim_.EStopPressed();
+  PublishEStop(estop);
   const auto start = clock::now();
   uint64_t odo_seq = 0, scan_seq = 0, bat_seq = 0;
   double next_status = 0;
@@ -272,7 +286,9 @@ int SimNode::Run(double duration, bool quiet, std::ostream* trace) {
     if (auto b = sim_.LatestBattery(); b && b->seq != bat_seq) {
       bat_seq = b->seq;
       PublishBattery();
+      PublishEStop(estop);  // the e-stop's state, with the battery's (1 Hz)
     }
+    if (sim_.EStopPressed() != estop) PublishEStop(estop = !estop);
     if (!quiet && t >= next_status) {
       next_status = t + 5;
       const hal::Pose p = sim_.TruePose();
