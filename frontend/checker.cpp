@@ -145,7 +145,7 @@ void NamesRead(const Expr* e, std::vector<std::string>& out) {
 // budget and runaway limit still bound it).
 void Checker::CheckBusyLoop(Stmt& s) {
   if (!s.expr) return;
-  bool starts = false;
+  bool starts = false, breaks = false;
   std::vector<std::string> changed;
   Level empty;
   ForEachStmt(s.body ? *s.body : empty, [&](Stmt& b, const Block&, size_t) {
@@ -153,6 +153,7 @@ void Checker::CheckBusyLoop(Stmt& s) {
       const auto id = FindCommand(b.callee);
       // An unknown callee has its own error; break, stop, cont and clear end at once.
       if (!id || !Spec(*id).ends_at_once) starts = true;
+      if (id == CommandId::Break) breaks = true;
     }
     if (!b.binding.empty()) changed.push_back(b.binding);
   });
@@ -181,7 +182,8 @@ void Checker::CheckBusyLoop(Stmt& s) {
   if (read.empty() && !folded) return;  // names the checker already reported
   const SourceRange at = SourceRange::Join(s.opener_range, s.expr->range);
   if (read.empty()) {
-    diags_.Emit(DiagId::CheckBusyLoop, at, "its condition cannot change", "; it never ends");
+    diags_.Emit(DiagId::CheckBusyLoop, at, "its condition cannot change",
+                breaks ? "; only a `break` in it ends it" : "; it never ends");
     return;
   }
   std::vector<std::string_view> names(read.begin(), read.end());

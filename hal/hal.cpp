@@ -507,6 +507,9 @@ Verdict Hal::CheckMode(const Request& r) const {
 }
 
 Verdict Hal::Submit(const Request& request, RequestId* id) {
+  // A latched protective stop holds the whole robot, its actuators too.
+  SuperviseEStop();
+  if (protective_) return Verdict::Refuse(DiagId::RunProtectiveStop, protective_->message);
   Verdict v;
   switch (request.kind) {
     case RequestKind::Actuator:

@@ -162,7 +162,20 @@ void Simulator::Step() {
   // Robot faults act between the command and the vehicle.
   hal::DriveCommand drive = drive_;
   if (ActiveFault(FaultKind::DriveStuck) != nullptr) drive.speed = 0;
-  if (EStopPressed()) drive.speed = 0;  // the e-stop circuit, not the software
+  // The e-stop circuit, not the software: pressed, it cuts the drive; once
+  // released the drive stays cut until the command is zero, so the button
+  // alone never restarts the robot (a short press too).
+  bool cut = false;
+  for (Fault& f : faults_) {
+    if (f.kind != FaultKind::EStop || Now() < f.from) continue;
+    if (Now() < f.until) {
+      f.applied = true;
+    } else if (f.applied && drive_.speed == 0) {
+      f.applied = false;
+    }
+    cut = cut || f.applied;
+  }
+  if (cut) drive.speed = 0;
   if (Fault* f = ActiveFault(FaultKind::SteeringStuck)) {
     if (!f->applied) f->value = truth_.curvature, f->applied = true;
     drive.curvature = f->value;

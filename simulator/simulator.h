@@ -93,8 +93,8 @@ std::string_view SimEventKindName(SimEvent::Kind k);
 // (RequestLost), the battery falls `value` V/s (BatteryDrop), its reading
 // swings ±`value` V about the true voltage, alternately (BatteryNoise), the wheels
 // slip so odometry counts `value` times the ground's motion (WheelSlip), the
-// emergency stop is pressed (EStop: its circuit cuts the drive, which brakes
-// at max_decel, and EStopPressed() tells the Hal; `until=U` releases it).
+// emergency stop is pressed (EStop: its circuit cuts the drive, braking at
+// max_decel, until a zero command after `until=U`; EStopPressed() tells the Hal).
 enum class FaultKind : uint8_t {
   Freeze,
   NonFinite,
@@ -116,7 +116,7 @@ struct Fault {
   double from;
   double until;
   double value = 0;
-  // Jump: done; SteeringStuck: the curvature it stuck at is `value`.
+  // Jump: done; SteeringStuck: the curvature it stuck at is `value`; EStop: cut.
   bool applied = false;
 };
 

@@ -284,6 +284,15 @@ ExecStatus Vm::Dispatch(Fiber& f) {
             FAIL(DiagId::RunTooManyBlocks, limits::kMaxFibers);
           pc += kWidth<OpCode::Fork>;
           SAVE();
+          // A bound `while` starts here, for the cursor that forks it: its
+          // variable is reset now (as a command's at its start), not when
+          // the while's fiber first runs, so a `wait(v)` right after it waits
+          // for this run of the loop, not a finished earlier one (a while in
+          // a loop body). The block's own Reset repeats it.
+          const BlockInfo& forked = prog_->blocks[block];
+          if (forked.kind == BlockKind::While && forked.binding >= 0 &&
+              static_cast<uint32_t>(forked.binding) < nvars)
+            ClearVar(static_cast<uint32_t>(forked.binding));
           const uint32_t child = NewFiber(f.id, block, prog_->blocks[block].entry);
           // The blocks of a skill's top level run in place, like the call.
           if (prog_->blocks[f.block].kind == BlockKind::Skill) {

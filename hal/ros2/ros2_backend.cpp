@@ -250,12 +250,18 @@ void Ros2Backend::TakeEStop() {
     std::lock_guard lock(mu_);
     ++stats_.estops;
     estop_pressed_ = m.data;
+    if (m.data) last_press_ = Now();
   });
 }
 
+// A press is seen for kPressHold after its message even if a release came
+// right behind it (a bouncing contact, a driver that sends the press once):
+// the Hal looks every tick, well within it, and latches.
+constexpr double kPressHold = 0.2;  // s
+
 bool Ros2Backend::EStopPressed() const {
   std::lock_guard lock(mu_);
-  return estop_pressed_;
+  return estop_pressed_ || (last_press_ >= 0 && Now() - last_press_ < kPressHold);
 }
 
 void Ros2Backend::TakeForeignCommands() {

@@ -120,6 +120,7 @@ class Ros2Backend : public hal::RobotBackend {
   std::optional<hal::Reading<hal::BatteryState>> battery_;
   std::optional<hal::Reading<double>> laser_;
   bool estop_pressed_ = false;
+  double last_press_ = -1;  // when the last `true` came
   uint64_t seq_ = 0;
   // Odometry as received (odom frame) and the locate() transform into the
   // runtime's frame: nav = frame_ ∘ raw.

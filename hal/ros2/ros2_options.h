@@ -43,8 +43,10 @@ struct Ros2Options {
   TopicQos odom_qos{false, false, 5};
   TopicQos scan_qos{false, false, 5};
   TopicQos battery_qos{false, false, 5};
-  // The e-stop's state is latched: a late joiner gets the last one.
-  TopicQos estop_qos{true, true, 1};
+  // Best effort and volatile: it matches every publisher (a reliable or
+  // transient-local reader would not match rclcpp's default volatile or a
+  // best-effort writer, and the e-stop would be silently ignored).
+  TopicQos estop_qos{false, false, 10};
   TopicQos cmd_vel_qos{true, false, 10};
   TopicQos tf_qos{true, false, 100};
   TopicQos tf_static_qos{true, true, 1};

@@ -1,6 +1,8 @@
 // One test per checker rule: a wrong input gives exactly its diagnostic at
 // the offending name or argument (id, line, column), and a correct near miss
 // gives none, so each test fails if its rule breaks either way.
+#include <gmock/gmock.h>
+
 #include <set>
 
 #include "check_helpers.h"
@@ -301,6 +303,10 @@ TEST(CheckRules, ABusyLoopSaysWhatItSpinsOn) {
       CheckText("while(1 == 1)\nif(1 == 1)\ngoahead(1)\nendif\nendwhile\n")->diags.All().empty());
   EXPECT_EQ(CheckText("while(1 == 1)\nstop\ncont\nendwhile\n")->Ids(),
             (std::vector<std::string>{"CheckBusyLoop@1:1"}));
+  // A `break` in the body may end it: said so, not "never ends".
+  auto breaks = CheckText("x = 0\nwhile(1 == 1)\nif(x > 0)\nbreak(while)\nendif\nendwhile\n");
+  ASSERT_EQ(breaks->diags.All().size(), 1u) << breaks->Text();
+  EXPECT_THAT(breaks->diags.All()[0].message, testing::HasSubstr("only a `break` in it ends it"));
   // A loop that is never entered is not one.
   EXPECT_TRUE(CheckText("while(1 == 0)\nendwhile\n")->diags.All().empty());
 }

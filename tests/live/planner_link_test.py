@@ -318,6 +318,10 @@ class Control(unittest.TestCase):
             with self.assertRaises(RpcError) as e:
                 c.call("reset")
             self.assertIn("the emergency stop is still pressed", e.exception.message)
+            # Nothing new may start while it is latched (it would run after a reset).
+            r = c.call("feed", line="goahead(1)")
+            self.assertEqual(r["status"], "rejected")
+            self.assertIn("protective stop is latched", r["message"])
             wait_at_rest(self, c)
             # Released: nothing restarts by itself, the latch holds.
             while st["pose"]["t"] < 5.5 and time.monotonic() < deadline:

@@ -7,6 +7,7 @@
 // docs/RELIABILITY.md's fault table gives the figures these bound.
 #include "simulator/faults.h"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -464,6 +465,16 @@ TEST_F(FaultInjection, AStuckSteeringIsAProtectiveStop) {
 // robot stops and the run ends failed with the e-stop's id; released a second
 // later, nothing restarts.
 TEST_F(FaultInjection, AnEStopHaltsEveryTaskInTheTickItIsSeen) {
+  // At every phase of the 10 Hz control period: the tasks are halted before
+  // any command meets the latch, so none fails on it.
+  for (int ms = 3000; ms < 3100; ms += 10) {
+    SCOPED_TRACE(ms);
+    tools::RunSummary p =
+        Run("speed(0.5)\ng = goahead(20)\nwait(g)\n", {fmt::format("estop@{}", ms / 1000.0)}, 30);
+    EXPECT_THAT(p.why, HasSubstr("[RunEStop]"));
+    EXPECT_EQ(p.commands_failed, 0u) << Notes(p);
+    EXPECT_NEAR(p.protective_stop_t, ms / 1000.0, 0.011);
+  }
   tools::RunSummary s =
       Run("speed(0.5)\ng = goahead(20)\nwait(g)\n\nb = sensor(battery,forever)\nwait(b)\n",
           {"estop@3:until=4"}, 30);
@@ -512,6 +523,14 @@ TEST_F(FaultInjection, AnObstacleTheMapLacksIsSeenByTheScannerAndNotHit) {
   tools::RunSummary blind = Run("speed(0.3)\ng = goahead(5)\nwait(g)\n", {}, 120, world);
   EXPECT_EQ(blind.collisions, 1u) << Notes(blind);
   EXPECT_THAT(blind.why, HasSubstr("collision at t="));
+}
+
+// A press shorter than the stop: the circuit keeps the drive cut after the
+// release until the command is zero, so the robot never speeds up again.
+TEST_F(FaultInjection, AShortEStopPressNeverLetsTheRobotSpeedUpAgain) {
+  tools::RunSummary s = Run("speed(0.5)\ng = goahead(20)\nwait(g)\n", {"estop@3:until=3.2"}, 30);
+  EXPECT_THAT(s.why, HasSubstr("[RunEStop]"));
+  ExpectNoRestartAfter(3.0 + 0.011);
 }
 
 TEST_F(FaultInjection, ARequestNeverAcknowledgedFailsAfterTheAckTimeout) {

@@ -7,9 +7,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -37,12 +39,20 @@ TEST_F(Journal, ACrashedRunIsKeptAsTheCrashRecordAndNothingOfItResumes) {
   const std::string journal = Path("robot.journal");
   const std::string long_task = Write("long.ilmr", "speed(0.3)\ng = goahead(100)\nwait(g)\n");
   const std::string short_task = Write("short.ilmr", "speed(0.3)\ng = goahead(0.5)\nwait(g)\n");
-  // Paced to the wall clock, killed after 2.5 s: a process that never
+  // Paced to the wall clock, killed once its journal says it has run 1 s
+  // of robot time (polled: the machine may be loaded): a process that never
   // writes its end.
-  Exec killed = ilmr::testing_support::Sh(
-      "sh -c '" + IlmrRun() + "--realtime --journal " + journal + " " + long_task +
-          " & pid=$!; sleep 2.5; kill -9 $pid; wait $pid; echo killed=$?'",
-      30);
+  const std::string script = Write("kill.sh",
+                                   "\"$1\" -q --realtime --journal \"$2\" \"$3\" &\n"
+                                   "pid=$!\n"
+                                   "for i in $(seq 300); do\n"
+                                   "  grep -q '\"t\":[1-9]' \"$2\" 2>/dev/null && break\n"
+                                   "  sleep 0.1\n"
+                                   "done\n"
+                                   "kill -9 $pid; wait $pid; echo killed=$?\n");
+  Exec killed = ilmr::testing_support::Sh("sh " + script + " " + std::string(ILMR_BINARY_DIR) +
+                                              "/tools/run/ilmr-run " + journal + " " + long_task,
+                                          60);
   EXPECT_THAT(killed.out, HasSubstr("killed=137"));
   nlohmann::json left = ReadJson(journal);
   ASSERT_TRUE(left.is_object()) << killed.out;
@@ -91,17 +101,43 @@ TEST_F(Journal, AFailedRunEndsItsJournalWithWhy) {
   EXPECT_NEAR(j["t"].get<double>(), 2.0, 2.0);
 }
 
-TEST_F(Journal, AJournalThatIsNotOneIsKeptAndSaidAndAnUnwritableOneIsAnError) {
+// Only a journal is ever moved aside: a file that is not one, a directory or
+// a FIFO at the path is refused (exit 2) and left as it was; a path that
+// cannot be written is an error too.
+TEST_F(Journal, WhatIsNotAJournalIsRefusedAndLeftAlone) {
   const std::string task = Write("t.ilmr", "speed(0.3)\ng = goahead(0.3)\nwait(g)\n");
   const std::string junk = Write("junk", "\x01\x02 not json");
   Exec r = ilmr::testing_support::Sh(IlmrRun() + "--journal " + junk + " " + task);
-  EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("cannot be read"));
-  EXPECT_THAT(r.out, HasSubstr("[RunPreviousRunDidNotEnd]"));
-  EXPECT_TRUE(fs::exists(junk + ".crashed"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("is not an ilmr-run journal"));
+  EXPECT_FALSE(fs::exists(junk + ".crashed"));
+  std::ifstream in(junk);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "\x01\x02 not json");
+  fs::create_directories(Path("adir"));
+  Exec d = ilmr::testing_support::Sh(IlmrRun() + "--journal " + Path("adir") + " " + task);
+  EXPECT_EQ(d.code, 2) << d.out;
+  EXPECT_THAT(d.out, HasSubstr("is a directory, not a journal file"));
+  EXPECT_TRUE(fs::is_directory(Path("adir")));
+  EXPECT_FALSE(fs::exists(Path("adir.crashed")));
+  ASSERT_EQ(::mkfifo(Path("fifo").c_str(), 0600), 0);
+  Exec f = ilmr::testing_support::Sh(IlmrRun() + "--journal " + Path("fifo") + " " + task);
+  EXPECT_EQ(f.code, 2) << f.out;
+  EXPECT_THAT(f.out, HasSubstr("is a FIFO"));
   Exec w = ilmr::testing_support::Sh(IlmrRun() + "--journal " + Path("no/such/dir/j") + " " + task);
   EXPECT_EQ(w.code, 2) << w.out;
   EXPECT_THAT(w.out, HasSubstr("cannot write the journal"));
+}
+
+// Two runs on one journal: the second is refused while the first goes (its
+// lock), so neither calls the other's journal a crash.
+TEST_F(Journal, ASecondRunOnTheSameJournalIsRefusedWhileTheFirstGoes) {
+  std::string previous;
+  auto first = ilmr::tools::RunJournal::Begin(Path("j"), {.task = "a"}, &previous);
+  ASSERT_TRUE(first) << first.error();
+  auto second = ilmr::tools::RunJournal::Begin(Path("j"), {.task = "b"}, &previous);
+  ASSERT_FALSE(second);
+  EXPECT_THAT(second.error(), HasSubstr("belongs to a run still going"));
+  EXPECT_EQ(ilmr::tools::RunJournal::Read(Path("j"))->task, "a");
 }
 
 TEST_F(Journal, ReadRefusesWhatIsNotAJournal) {

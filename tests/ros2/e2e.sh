@@ -176,8 +176,9 @@ estop)
   stop_node
   expect_failure_note "RunEStop"
   grep -q "the emergency stop is pressed" "$OUT/bus.json" || fail "the report does not say why"
+  # The node's own base latches the e-stop too: at rest at the end.
   v=$(num true_speed "$OUT/node.json")
-  check "${v#-} < 0.001" "the robot moves after the release (v = $v)"
+  check "${v#-} < 0.001" "the robot is not at rest at the end (v = $v)"
   ;;
 foreign)
   start_node

@@ -401,7 +401,7 @@ TEST(Ros2Bus, WireTypesAndQosAreRos2s) {
       "sub rt/odom nav_msgs::msg::dds_::Odometry_ best_effort",
       "sub rt/scan sensor_msgs::msg::dds_::LaserScan_ best_effort",
       "sub rt/battery_state sensor_msgs::msg::dds_::BatteryState_ best_effort",
-      "sub rt/emergency_stop std_msgs::msg::dds_::Bool_ reliable",
+      "sub rt/emergency_stop std_msgs::msg::dds_::Bool_ best_effort",
       "sub rt/tf_static tf2_msgs::msg::dds_::TFMessage_ reliable",
   };
   const auto t0 = std::chrono::steady_clock::now();

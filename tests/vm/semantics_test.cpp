@@ -663,6 +663,17 @@ TEST(RunawayLoop, ASpinningLoopIsHaltedAfterTheLimitAndTheOtherBlocksGoOn) {
 
 // A loop that waits in every iteration never counts as a runaway, however
 // long it runs; nor does a long computation below the limit.
+// A bound `while` in a loop body is reset when its cursor forks it, so the
+// second iteration's wait(inner) waits for the second inner loop (it passed
+// at once on the first one's status before).
+TEST(WhileRule, ABoundWhileInALoopBodyIsResetWhenItStarts) {
+  Harness h(CompileText(
+      "k = 0\ndone = 0\nwhile(k < 2)\nk = k + 1\nj = 0\ninner = while(j < 3)\nwait(0.1)\n"
+      "j = j + 1\nendwhile\nwait(inner)\ndone = done + j\nendwhile\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("done"), 6);
+}
+
 TEST(RunawayLoop, ALoopThatWaitsOrEndsInTimeIsNever) {
   VmConfig cfg;
   cfg.runaway_ticks = 50;
@@ -670,6 +681,24 @@ TEST(RunawayLoop, ALoopThatWaitsOrEndsInTimeIsNever) {
   ASSERT_TRUE(waits.Run(5000));
   EXPECT_EQ(waits.Count(EventKind::RuntimeError), 0);
   EXPECT_EQ(waits.Value("k"), 100);
+  // Spinning about 36 ticks at a time, three times, with a pause between:
+  // never 50 ticks in a row, so never a runaway; the same spinning in one
+  // go is one. (A `while` does not hold its block's cursor: the body waits
+  // for the inner loop by its variable, then pauses.)
+  VmConfig small = cfg;
+  small.instructions_per_tick = 100;
+  Harness bursts(CompileText("k = 0\nw = while(k < 3)\nk = k + 1\nj = 0\n"
+                             "inner = while(j < 400)\nj = j + 1\nendwhile\n"
+                             "wait(inner)\nwait(0.05)\nendwhile\n"),
+                 small);
+  ASSERT_TRUE(bursts.Run(5000));
+  EXPECT_EQ(bursts.Count(EventKind::RuntimeError), 0);
+  EXPECT_EQ(bursts.Value("k"), 3);
+  EXPECT_EQ(bursts.Value("j"), 400);
+  Harness at_once(CompileText("j = 0\nwhile(j < 1200)\nj = j + 1\nendwhile\n"), small);
+  ASSERT_TRUE(at_once.Run(5000));
+  EXPECT_EQ(at_once.Count(EventKind::RuntimeError), 1);
+  EXPECT_LT(at_once.Value("j"), 1200);
   Harness computes(CompileText("i = 0\nwhile(i < 30000)\ni = i + 1\nendwhile\n"), cfg);
   ASSERT_TRUE(computes.Run(1000));
   EXPECT_EQ(computes.Count(EventKind::RuntimeError), 0);

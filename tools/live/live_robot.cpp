@@ -100,6 +100,11 @@ LiveRobot::~LiveRobot() {
 
 void LiveRobot::Tick() {
   Parts& p = *parts_;
+  // The e-stop halts every task before the tick runs (as ilmr-run does).
+  if (p.sim.EStopPressed() && !estop_seen_) {
+    session_->Machine().OutsideBreak("");
+    estop_seen_ = true;
+  }
   session_->Tick();
   p.env.Tick();
   p.sim.Advance(session_->Machine().Dt());
@@ -145,6 +150,31 @@ ControlResult LiveRobot::Break(const std::string& name) {
   if (!session_->Machine().AcceptsInput()) return Refused();
   session_->Machine().OutsideBreak(AsciiLower(name));
   return {true, {}};
+}
+
+LineResult LiveRobot::Feed(std::string_view line) {
+  if (auto refused = RefusedWhileLatched()) return *refused;
+  return session_->Feed(line);
+}
+
+LineResult LiveRobot::Load(std::string_view text) {
+  if (auto refused = RefusedWhileLatched()) return *refused;
+  return session_->FeedTask(text);
+}
+
+// While a protective stop is latched nothing new may start: what is fed
+// now would run after a reset, which must resume nothing.
+std::optional<LineResult> LiveRobot::RefusedWhileLatched() const {
+  const auto& cause = parts_->hal.ProtectiveStopCause();
+  if (!cause) return std::nullopt;
+  DiagnosticEngine d;
+  d.Emit(DiagId::RunInputRefused, SourceRange{},
+         fmt::format("a protective stop is latched ({}); `reset` it first", cause->message));
+  LineResult r;
+  r.status = LineStatus::Rejected;
+  r.diagnostics = d.All();
+  r.message = "input refused: a protective stop is latched; `reset` it first";
+  return r;
 }
 
 ControlResult LiveRobot::Reset() {

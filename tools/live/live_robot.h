@@ -95,8 +95,9 @@ class LiveRobot : public TraceSink {
   double Now() const;
   uint64_t TickCount() const;
 
-  LineResult Feed(std::string_view line) { return session_->Feed(line); }
-  LineResult Load(std::string_view text) { return session_->FeedTask(text); }
+  // A line or a whole task; refused while a protective stop is latched.
+  LineResult Feed(std::string_view line);
+  LineResult Load(std::string_view text);
   ControlResult Stop();
   ControlResult Cont();
   ControlResult Break(const std::string& name);  // empty: everything
@@ -126,6 +127,7 @@ class LiveRobot : public TraceSink {
   struct Parts;
   LiveRobot() = default;
   ControlResult Refused() const;
+  std::optional<LineResult> RefusedWhileLatched() const;
 
   std::unique_ptr<Parts> parts_;
   LiveSession* session_ = nullptr;

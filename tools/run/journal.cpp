@@ -3,6 +3,8 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -65,47 +67,81 @@ Result<JournalRecord> RunJournal::Read(const std::string& path) {
 Result<RunJournal> RunJournal::Begin(const std::string& path, JournalRecord run,
                                      std::string* previous) {
   previous->clear();
-  if (access(path.c_str(), F_OK) == 0) {
+  // One run per journal: a lock beside it, held while the run goes and
+  // released by the kernel however the process ends (so a crash never
+  // leaves it taken, and a reused pid means nothing).
+  const std::string lock_path = path + ".lock";
+  const int lock = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0)
+    return Error{fmt::format("cannot write the journal `{}`: {}", path, std::strerror(errno))};
+  if (flock(lock, LOCK_EX | LOCK_NB) != 0) {
+    close(lock);
+    return Error{
+        fmt::format("the journal `{}` belongs to a run still going; give each run its own", path)};
+  }
+  RunJournal journal(path, std::move(run), lock);
+  // Only ever a journal is moved aside: anything else at the path (a
+  // directory, a FIFO, a device, a file that is not a journal) is refused.
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      return Error{fmt::format("the journal `{}` is {}, not a journal file", path,
+                               S_ISDIR(st.st_mode)    ? "a directory"
+                               : S_ISFIFO(st.st_mode) ? "a FIFO"
+                               : S_ISLNK(st.st_mode)  ? "a symbolic link"
+                                                      : "a device or socket")};
+    }
     auto old = Read(path);
-    if (!old || old->state == "running") {
-      // The earlier process ended without writing its end: a crash or a
-      // power loss (or the file is not a journal: kept all the same).
+    if (!old) {
+      return Error{fmt::format("`{}` is not an ilmr-run journal ({}); give another path", path,
+                               old.error())};
+    }
+    if (old->state == "running") {
+      // The earlier process ended without writing its end: a crash, a
+      // kill or a power loss.
       const std::string crashed = path + ".crashed";
       if (std::rename(path.c_str(), crashed.c_str()) != 0) {
         return Error{
             fmt::format("cannot keep the crash record `{}`: {}", crashed, std::strerror(errno))};
       }
-      *previous =
-          old ? Warning(*old, crashed)
-              : fmt::format("the journal `{}` cannot be read ({}); it is kept as `{}` [{}]", path,
-                            old.error(), crashed, Info(DiagId::RunPreviousRunDidNotEnd).name);
+      *previous = Warning(*old, crashed);
     }
   }
-  run.state = "running";
-  run.pid = static_cast<long>(getpid());
-  run.started = UtcNow();
-  run.t = 0;
-  RunJournal journal(path, std::move(run));
-  if (!journal.Write())
+  journal.run_.state = "running";
+  journal.run_.pid = static_cast<long>(getpid());
+  journal.run_.started = UtcNow();
+  journal.run_.t = 0;
+  if (!journal.Write(/*durable=*/true))
     return Error{fmt::format("cannot write the journal `{}`: {}", path, std::strerror(errno))};
   return journal;
+}
+
+RunJournal::RunJournal(RunJournal&& o) noexcept
+    : path_(std::move(o.path_)), run_(std::move(o.run_)), lock_(o.lock_), next_beat_(o.next_beat_) {
+  o.lock_ = -1;
+}
+
+RunJournal::~RunJournal() {
+  if (lock_ >= 0) close(lock_);
 }
 
 void RunJournal::Beat(double t) {
   if (t < next_beat_) return;
   next_beat_ = std::floor(t) + 1;
   run_.t = t;
-  (void)Write();  // a missed beat only makes the record older
+  // A missed beat only makes the record older; no fsync here (the control
+  // loop must not wait for the disk), the rename keeps it whole.
+  (void)Write(/*durable=*/false);
 }
 
 bool RunJournal::End(std::string_view outcome, double t) {
   run_.state = "ended";
   run_.outcome = std::string(outcome);
   run_.t = t;
-  return Write();
+  return Write(/*durable=*/true);
 }
 
-bool RunJournal::Write() {
+bool RunJournal::Write(bool durable) {
   nlohmann::json j{{"ilmr_journal", kJournalVersion},
                    {"state", run_.state},
                    {"task", run_.task},
@@ -115,8 +151,9 @@ bool RunJournal::Write() {
                    {"started", run_.started},
                    {"t", run_.t}};
   if (!run_.outcome.empty()) j["outcome"] = run_.outcome;
-  // Written whole, flushed to the disk and renamed over the journal, so a
-  // power loss leaves the old record or the new one, never half of one.
+  // Written whole (flushed to the disk at the start and the end) and renamed
+  // over the journal, so a power loss leaves the old record or the new one,
+  // never half of one.
   const std::string tmp = path_ + ".tmp";
   const std::string text = j.dump() + '\n';
   const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -125,17 +162,21 @@ bool RunJournal::Write() {
   while (done < text.size()) {
     const ssize_t n = write(fd, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      break;
+    }
     done += static_cast<size_t>(n);
   }
-  const bool ok = done == text.size() && fsync(fd) == 0;
-  const int saved = errno;
-  if (close(fd) != 0 || !ok) {
-    errno = ok ? errno : saved;
+  bool ok = done == text.size() && (!durable || fsync(fd) == 0);
+  int saved = errno;
+  if (close(fd) != 0 && ok) ok = false, saved = errno;
+  if (ok && std::rename(tmp.c_str(), path_.c_str()) != 0) ok = false, saved = errno;
+  if (!ok) {
     std::remove(tmp.c_str());
-    return false;
+    errno = saved;
   }
-  return std::rename(tmp.c_str(), path_.c_str()) == 0;
+  return ok;
 }
 
 }  // namespace ilmr::tools

@@ -4,7 +4,9 @@
 // of robot time while it runs, and when it ends. A power loss or a crash
 // leaves it saying "running", so the next ilmr-run given the same FILE
 // finds it: it keeps it as the crash record (FILE.crashed, replacing an
-// older one), warns (RunPreviousRunDidNotEnd) and starts idle. Nothing of
+// older one), warns (RunPreviousRunDidNotEnd) and starts idle. Anything at
+// FILE that is not a journal is refused, never moved; FILE.lock, held while
+// a run goes, keeps a second run off the same journal. Nothing of
 // the earlier run is resumed; it runs the task it was given, from a drive at
 // zero. The journal holds wall-clock time and the process id, never anything
 // the run reads, so a run with a journal is the same run as one without.
@@ -32,11 +34,17 @@ struct JournalRecord {
 class RunJournal {
  public:
   // Starts the journal of this run at `path`. When the journal there says
-  // "running" (or cannot be read), it is moved to `path`.crashed and
-  // `*previous` says so (RunPreviousRunDidNotEnd, with its [Id]); else
-  // `*previous` is left empty. An error when `path` cannot be written.
+  // "running", it is moved to `path`.crashed and `*previous` says so
+  // (RunPreviousRunDidNotEnd, with its [Id]); else `*previous` is left
+  // empty. An error when `path` holds anything but a journal, another run
+  // holds it, or it cannot be written.
   static Result<RunJournal> Begin(const std::string& path, JournalRecord run,
                                   std::string* previous);
+  RunJournal(RunJournal&& o) noexcept;
+  RunJournal(const RunJournal&) = delete;
+  RunJournal& operator=(const RunJournal&) = delete;
+  RunJournal& operator=(RunJournal&&) = delete;
+  ~RunJournal();
   // The run is at `t` (s of robot time): rewritten at most once a second of t.
   void Beat(double t);
   // The run ended: written with its outcome. False when the write failed.
@@ -47,11 +55,14 @@ class RunJournal {
   static Result<JournalRecord> Read(const std::string& path);
 
  private:
-  RunJournal(std::string path, JournalRecord run) : path_(std::move(path)), run_(std::move(run)) {}
-  bool Write();
+  RunJournal(std::string path, JournalRecord run, int lock)
+      : path_(std::move(path)), run_(std::move(run)), lock_(lock) {}
+  // Rewrites the journal; `durable`: flushed to the disk first.
+  bool Write(bool durable);
 
   std::string path_;
   JournalRecord run_;
+  int lock_ = -1;  // FILE.lock, flock'd while this run goes
   double next_beat_ = 1;
 };
 

@@ -408,10 +408,12 @@ RunSummary Session::Run(std::ostream& err) {
   double aborted_at = 0;
   try {
     while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
+      // The e-stop (H-13) halts every task before the tick runs, so no
+      // command meets the latch first and fails on it (the Hal latches it in
+      // this tick's odometry read).
+      if ((sim_.EStopPressed() || hal_.InEStop()) && !vm_->Finished()) vm_->OutsideBreak("");
       vm_->Tick();
       Step();
-      // The e-stop (H-13) halts every task in the tick the Hal latches it.
-      if (hal_.InEStop() && !vm_->Finished()) vm_->OutsideBreak("");
       Progress(err, false);
       if (loaded_.journal != nullptr) loaded_.journal->Beat(sim_.Now());
       if (pacer) pacer->Pace(sim_.Now());
@@ -571,9 +573,10 @@ RunSummary BusSession::Run(std::ostream& err) {
   double aborted_at = 0;
   try {
     while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
+      if ((bus_.EStopPressed() || hal_.InEStop()) && !vm_->Finished())
+        vm_->OutsideBreak("");  // H-13, before the tick (as in Session::Run)
       vm_->Tick();
       env_.Tick();
-      if (hal_.InEStop() && !vm_->Finished()) vm_->OutsideBreak("");  // H-13
       const double now = bus_.Now();
       if (loaded_.journal != nullptr) loaded_.journal->Beat(now - t0);
       const auto odo = bus_.LatestOdometry();
@@ -690,7 +693,7 @@ std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void
                        const std::function<bool()>& cut_short,
                        const std::function<void()>& stop_now) {
   const double dt = runtime::kControlPeriod;
-  std::string failed;
+  std::exception_ptr failed;
   try {
     double v = hal.LastDrive().speed;
     while (v != 0 && !cut_short()) {
@@ -700,10 +703,16 @@ std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void
       wait();
     }
   } catch (...) {
-    failed = AbortCause(std::current_exception());
+    failed = std::current_exception();  // nothing here may throw again
   }
   stop_now();
-  return failed;
+  if (!failed) return {};
+  // Said only after the robot is stopped; formatting allocates.
+  try {
+    return AbortCause(failed);
+  } catch (...) {
+    return "out of memory";
+  }
 }
 
 namespace {
@@ -751,9 +760,6 @@ std::string WorldComment(std::string_view text) {
   return LeadingDirective(text, "world");
 }
 
-// Where the task looks for the charger (BAD-INPUTS W-06): the first command
-// with the word `charger` among its arguments, e.g. go_charger's
-// findtarget(scanner,charger); nullopt when it never does.
 // Where a program position stands in the task's sources: the statement's
 // first character in the file of that name (an image's sources are not
 // there: the image file itself, at its start).
@@ -770,6 +776,9 @@ SourceRange SourceRangeOf(SourceManager& sm, const Program& p, const SourcePos& 
   return {sm.FileCount() > 0 ? FileId{0} : sm.Add(name, ""), 0, 0};
 }
 
+// Where the task looks for the charger (BAD-INPUTS W-06): the first command
+// with the word `charger` among its arguments, e.g. go_charger's
+// findtarget(scanner,charger); nullopt when it never does.
 std::optional<SourcePos> ChargerUse(const Program& p) {
   for (const CallSite& site : p.sites) {
     for (const SiteArg& a : site.args) {

@@ -79,8 +79,9 @@ class SimNode {
                    {false, false, 5});
     tf_w_ = MakeWriter(p, MakeTopic(p, &tf2_msgs_msg_dds__TFMessage__desc, opts_.tf_topic),
                        opts_.tf_qos);
+    // The e-stop's state as robots publish it: reliable and latched.
     estop_w_ = MakeWriter(p, MakeTopic(p, &std_msgs_msg_dds__Bool__desc, opts_.estop_topic),
-                          opts_.estop_qos);
+                          {true, true, 1});
     tf_static_w_ =
         MakeWriter(p, MakeTopic(p, &tf2_msgs_msg_dds__TFMessage__desc, opts_.tf_static_topic),
                    opts_.tf_static_qos);
