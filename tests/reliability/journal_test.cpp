@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -87,6 +88,34 @@ TEST_F(Journal, ACrashedRunIsKeptAsTheCrashRecordAndNothingOfItResumes) {
   Exec third = ilmr::testing_support::Sh(IlmrRun() + "--journal " + journal + " " + short_task);
   EXPECT_EQ(third.code, 0) << third.out;
   EXPECT_THAT(third.out, Not(HasSubstr("RunPreviousRunDidNotEnd")));
+}
+
+// SIGINT (Ctrl-C) mid-run: a controlled stop, the outputs written and the
+// journal ended ("interrupted by SIGINT"), so it is no crash for the next run.
+TEST_F(Journal, AnInterruptedRunStopsWritesItsReportAndEndsItsJournal) {
+  const std::string journal = Path("j");
+  const std::string task = Write("long.ilmr", "speed(0.3)\ng = goahead(100)\nwait(g)\n");
+  const std::string script =
+      Write("int.sh",
+            "\"$1\" -q --realtime --journal \"$2\" --report \"$4\" \"$3\" &\n"
+            "pid=$!\n"
+            "for i in $(seq 300); do\n"
+            "  grep -q '\"t\":[1-9]' \"$2\" 2>/dev/null && break\n"
+            "  sleep 0.1\n"
+            "done\n"
+            "kill -INT $pid; wait $pid; echo exit=$?\n");
+  Exec r = ilmr::testing_support::Sh("sh " + script + " " + std::string(ILMR_BINARY_DIR) +
+                                         "/tools/run/ilmr-run " + journal + " " + task + " " +
+                                         Path("report.json"),
+                                     60);
+  EXPECT_THAT(r.out, HasSubstr("exit=1"));
+  EXPECT_THAT(r.out, HasSubstr("interrupted by SIGINT; the robot was stopped"));
+  nlohmann::json j = ReadJson(journal);
+  EXPECT_EQ(j["state"], "ended");
+  EXPECT_THAT(j["outcome"].get<std::string>(), HasSubstr("interrupted by SIGINT"));
+  nlohmann::json report = ReadJson(Path("report.json"));
+  ASSERT_TRUE(report.is_object());
+  EXPECT_LT(std::abs(report["final_speed_mps"].get<double>()), 1e-3);
 }
 
 TEST_F(Journal, AFailedRunEndsItsJournalWithWhy) {

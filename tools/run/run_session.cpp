@@ -217,6 +217,20 @@ sim::Vec2 ToWorld(const sim::Simulator& sim, double x, double y) {
   return {p.x, p.y};
 }
 
+// SIGINT and SIGTERM while a run goes (on the simulator and on a robot): the
+// run ends with a controlled stop and writes its outputs (and its journal's
+// end); a second signal on a robot cuts the stop ramp short.
+std::atomic<int> g_bus_signal{0}, g_bus_signals{0};
+extern "C" void OnBusSignal(int sig) {
+  g_bus_signal = sig;
+  ++g_bus_signals;
+}
+
+std::string Interrupted(int sig) {
+  return fmt::format("interrupted by {}; the robot was stopped",
+                     sig == SIGINT ? "SIGINT" : "SIGTERM");
+}
+
 // Everything that runs: simulator, HAL, runtime, VM, and what is recorded.
 class Session {
  public:
@@ -406,8 +420,12 @@ RunSummary Session::Run(std::ostream& err) {
   s.loaded = true;
   std::exception_ptr aborted;  // what left a tick, if anything did
   double aborted_at = 0;
+  g_bus_signal = 0;
+  g_bus_signals = 0;
+  auto old_int = std::signal(SIGINT, OnBusSignal);
+  auto old_term = std::signal(SIGTERM, OnBusSignal);
   try {
-    while (!vm_->Finished() && sim_.Now() < opts_.max_time) {
+    while (!vm_->Finished() && sim_.Now() < opts_.max_time && g_bus_signal == 0) {
       // The e-stop (H-13) halts every task before the tick runs, so no
       // command meets the latch first and fails on it (the Hal latches it in
       // this tick's odometry read).
@@ -428,7 +446,10 @@ RunSummary Session::Run(std::ostream& err) {
     aborted = std::current_exception();
     aborted_at = sim_.Now();
   }
+  const int sig = g_bus_signal;
   SettleAtRest(err, pacer ? &*pacer : nullptr);
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
   Progress(err, true);
   driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
@@ -463,6 +484,8 @@ RunSummary Session::Run(std::ostream& err) {
   s.boxes_carried = sim_.CarriedBoxes().size();
   if (aborted) {
     s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
+  } else if (sig != 0) {
+    s.why = Interrupted(sig);
   } else if (s.collisions > 0) {
     s.why = "collision";
     for (const auto& e : sim_.Events()) {
@@ -492,12 +515,6 @@ RunSummary Session::Run(std::ostream& err) {
 // ---- a ROS 2 robot (--robot-bus ros2) --------------------------------------
 // The same runtime and VM on a Ros2Backend, ticked on the wall clock. There
 // is no ground truth: the trace, plot and summary show the odometry.
-
-std::atomic<int> g_bus_signal{0}, g_bus_signals{0};
-extern "C" void OnBusSignal(int sig) {
-  g_bus_signal = sig;
-  ++g_bus_signals;
-}
 
 class BusSession {
  public:
@@ -654,8 +671,7 @@ RunSummary BusSession::Run(std::ostream& err) {
   if (aborted) {
     s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
   } else if (sig != 0) {
-    s.why = fmt::format("interrupted by {}; the robot was stopped",
-                        sig == SIGINT ? "SIGINT" : "SIGTERM");
+    s.why = Interrupted(sig);
   } else if (!sink.first_failure.empty()) {
     s.why = sink.first_failure;
   } else if (hal_.InProtectiveStop()) {
