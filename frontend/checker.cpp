@@ -158,21 +158,8 @@ void Checker::CheckBusyLoop(Stmt& s) {
     if (!b.binding.empty()) changed.push_back(b.binding);
   });
   if (starts) return;
-  // The condition's value when it is constant (a comparison of constants too).
-  std::optional<double> folded = Fold(s.expr.get());
-  if (const Expr* e = s.expr.get(); !folded && e->kind == ExprKind::Binary && IsComparison(e->op)) {
-    const auto a = Fold(e->lhs.get()), b = Fold(e->rhs.get());
-    if (a && b) {
-      const bool holds = e->op == BinOp::Lt   ? *a < *b
-                         : e->op == BinOp::Le ? *a <= *b
-                         : e->op == BinOp::Gt ? *a > *b
-                         : e->op == BinOp::Ge ? *a >= *b
-                         : e->op == BinOp::Eq ? *a == *b
-                                              : *a != *b;
-      folded = holds ? 1 : 0;
-    }
-  }
-  if (folded && *folded == 0) return;  // never entered
+  const std::optional<double> folded = Fold(s.expr.get());  // a constant condition
+  if (folded && *folded == 0) return;                       // never entered
   std::vector<std::string> read;
   NamesRead(s.expr.get(), read);
   std::erase_if(read, [&](const std::string& n) { return !IsKnownVariable(n); });
@@ -438,9 +425,21 @@ std::optional<double> Checker::Fold(const Expr* e) const {
         case BinOp::Div:
           if (*b == 0) return std::nullopt;
           return *a / *b;
-        default:
-          return std::nullopt;
+        // Comparisons of constants are 1 or 0, as the VM computes them.
+        case BinOp::Lt:
+          return *a < *b ? 1.0 : 0.0;
+        case BinOp::Le:
+          return *a <= *b ? 1.0 : 0.0;
+        case BinOp::Gt:
+          return *a > *b ? 1.0 : 0.0;
+        case BinOp::Ge:
+          return *a >= *b ? 1.0 : 0.0;
+        case BinOp::Eq:
+          return *a == *b ? 1.0 : 0.0;
+        case BinOp::Ne:
+          return *a != *b ? 1.0 : 0.0;
       }
+      return std::nullopt;
     }
     default:
       return std::nullopt;

@@ -100,11 +100,7 @@ LiveRobot::~LiveRobot() {
 
 void LiveRobot::Tick() {
   Parts& p = *parts_;
-  // The e-stop halts every task before the tick runs (as ilmr-run does).
-  if (p.sim.EStopPressed() && !estop_seen_) {
-    session_->Machine().OutsideBreak("");
-    estop_seen_ = true;
-  }
+  HaltOnStop();  // a pressed e-stop halts every task before the tick runs (as ilmr-run)
   session_->Tick();
   p.env.Tick();
   p.sim.Advance(session_->Machine().Dt());
@@ -112,12 +108,16 @@ void LiveRobot::Tick() {
     collisions_seen_ = p.sim.CollisionCount();
     session_->Machine().OutsideBreak("");  // a protective stop of everything
   }
-  // A new latch, or the e-stop on top of another cause: every task halts.
-  const bool latched = p.hal.InProtectiveStop(), estop = p.hal.InEStop();
-  if ((latched && !protective_seen_) || (estop && !estop_seen_))
-    session_->Machine().OutsideBreak("");
-  protective_seen_ = latched;
-  estop_seen_ = estop;
+  HaltOnStop();  // a latch found during the tick
+}
+
+// Once per stop: after it every input is refused until a reset, so nothing
+// can start that a second halt would have to end.
+void LiveRobot::HaltOnStop() {
+  const Parts& p = *parts_;
+  if (halted_ || !(p.sim.EStopPressed() || p.hal.InProtectiveStop())) return;
+  session_->Machine().OutsideBreak("");
+  halted_ = true;
 }
 
 double LiveRobot::Dt() const {
@@ -181,7 +181,7 @@ ControlResult LiveRobot::Reset() {
   hal::Hal& hal = parts_->hal;
   if (!hal.InProtectiveStop()) return {false, "no protective stop to reset"};
   if (hal::Verdict v = hal.ResetProtectiveStop(); !v) return {false, v.reason};
-  protective_seen_ = estop_seen_ = false;
+  halted_ = false;
   return {true, {}};
 }
 

@@ -128,6 +128,7 @@ class LiveRobot : public TraceSink {
   LiveRobot() = default;
   ControlResult Refused() const;
   std::optional<LineResult> RefusedWhileLatched() const;
+  void HaltOnStop();
 
   std::unique_ptr<Parts> parts_;
   LiveSession* session_ = nullptr;
@@ -137,8 +138,8 @@ class LiveRobot : public TraceSink {
   std::vector<std::pair<int, Listener>> listeners_;
   int next_listener_ = 1;
   size_t collisions_seen_ = 0;
-  // The latched stop (and an e-stop latched over it) has halted every task.
-  bool protective_seen_ = false, estop_seen_ = false;
+  // The e-stop or a latched protective stop has halted every task (HaltOnStop).
+  bool halted_ = false;
 };
 
 }  // namespace ilmr::live

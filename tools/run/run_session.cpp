@@ -79,9 +79,8 @@ std::string AbortCause(const std::exception_ptr& e) {
 // A run that ended in a protective stop: its cause with the stop's id
 // (RunEStop for the emergency stop, else RunProtectiveStop).
 std::string ProtectiveStopWhy(const hal::Hal& hal) {
-  const hal::HalReport& p = *hal.ProtectiveStopCause();
-  const DiagId id = p.id == DiagId::RunEStop ? DiagId::RunEStop : DiagId::RunProtectiveStop;
-  return fmt::format("{} [{}]", p.message, Info(id).name);
+  const DiagId id = hal.InEStop() ? DiagId::RunEStop : DiagId::RunProtectiveStop;
+  return fmt::format("{} [{}]", hal.ProtectiveStopCause()->message, Info(id).name);
 }
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
