@@ -171,6 +171,9 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   const motion::PathProgress& pr = follower_->progress();
   max_deviation_ = std::max(max_deviation_, pr.deviation);
   const auto& segs = follower_->plan().segments;
+  if (!segs.empty() && !segs.back().empty()) {
+    env.SetPathEndCurvature(segs.back().points.back().curvature);
+  }
   if (follower_->segment() < segs.size()) {
     const motion::RefPath& seg = segs[follower_->segment()];
     env.SetSample({true, env.Now(), motion::PointAt(seg, pr.s), pr.deviation,
@@ -255,6 +258,18 @@ bool PlannedMovement::CanLinkFrom(const Handover& from, CommandContext& ctx) {
   if (v * plan->segments.front().direction < 0) {
     cusp_ = true;
     return false;
+  }
+  // A step in curvature the steering cannot make within the path left (at
+  // curinc, over `remaining` metres at the speed now): linked, the robot
+  // would leave the joined path while it steers (Figure 20's reverse turn
+  // out of a door, from followpath's arc at +1.2 1/m onto −1.25); not linked,
+  // the running movement ends on its path and this one steers from rest.
+  const motion::RefPath& first = plan->segments.front();
+  if (!first.empty()) {
+    const double next = first.points.front().curvature;
+    double step = std::abs(next - env->PathEndCurvature());
+    if (env->LastOdometry()) step = std::max(step, std::abs(next - env->LastOdometry()->curvature));
+    if (step * std::abs(v) > env->Model().curinc * from.remaining + 1e-9) return false;
   }
   link_plan_ = std::move(*plan);
   return true;

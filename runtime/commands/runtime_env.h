@@ -102,6 +102,11 @@ class RuntimeEnv : public CommandEnv {
   // for the next one, which takes them when it starts.
   void OfferRest(motion::Plan rest, double speed);
   std::optional<std::pair<motion::Plan, double>> TakeRest();
+  // The vehicle curvature the running movement's path ends on (published
+  // every controller period), so that the next one links only where the
+  // steering can change its curvature to the next path's in time.
+  void SetPathEndCurvature(double c) { path_end_curvature_ = c; }
+  double PathEndCurvature() const { return path_end_curvature_; }
 
   // ---- readings ----
   // The vehicle state from odometry, brought forward from the reading's
@@ -247,6 +252,7 @@ class RuntimeEnv : public CommandEnv {
   double ramp_speed_ = 0;
   double next_ramp_ = 0;
   std::optional<std::pair<motion::Plan, double>> rest_;
+  double path_end_curvature_ = 0;
 
   struct OpenRecording {
     std::string name;
