@@ -11,6 +11,37 @@ namespace ilmr::runtime {
 namespace {
 // Below this speed (m/s) the robot counts as standing for linking.
 constexpr double kCuspSpeed = 0.01;
+// A link joins the next path to the running one's rest without a stop, and
+// the wheel, turning at curinc, needs L = |v|·Δc/curinc metres to change
+// the curvature by Δc. The controller's look-ahead begins the change before
+// the junction, so the heading runs off by about Δc·L/8 = |v|·Δc²/(8·curinc)
+// on either side of it. A link is made only where that stays within
+// kLinkHeadingError (rad), with Δc the largest difference between the next
+// path's curvature over its first kLinkCurvatureWindow (m) and both the
+// rest's end curvature and the robot's own. Test 5's goahead onto
+// turn(c=0.5) links at 0.3 and 0.6 m/s (0.5° and 1.1°); turn(left)'s arc at
+// 1.2–1.33 1/m onto a straight at 0.3 m/s (3.1–3.8°, measured ±17° linked)
+// and a followpath arc onto Figure 20's reverse turn (up to 2.2 1/m: 10°)
+// stop on their path and the next movement steers from rest.
+constexpr double kLinkHeadingError = 0.05;
+constexpr double kLinkCurvatureWindow = 0.2;
+
+// Whether the wheel can steer from where the running movement ends onto the
+// start of `next` without the heading running off (the rule above).
+bool SteersOnto(const motion::Plan& next, RuntimeEnv& env) {
+  const motion::RefPath& first = next.segments.front();
+  if (first.empty()) return true;
+  const double end = env.PathEndCurvature();
+  const double now = env.LastOdometry() ? env.LastOdometry()->curvature : end;
+  double step = 0;
+  for (const motion::RefPoint& p : first.points) {
+    if (p.s - first.points.front().s > kLinkCurvatureWindow) break;
+    step = std::max({step, std::abs(p.curvature - end), std::abs(p.curvature - now)});
+  }
+  // The speed the next movement drives at, not only the braking one's now.
+  const double v = std::max(std::abs(env.Hal().LastDrive().speed), std::abs(env.Speed()));
+  return v * step * step / (8 * std::max(env.Model().curinc, 1e-6)) <= kLinkHeadingError;
+}
 }  // namespace
 
 motion::PlanLimits PlannedMovement::Limits(const RuntimeEnv& env) const {
@@ -251,25 +282,14 @@ bool PlannedMovement::CanLinkFrom(const Handover& from, CommandContext& ctx) {
   // the running one's goal (after Figure 56's reverse turns the two differ by
   // decimetres).
   const double v = env->Hal().LastDrive().speed;
-  if (cusp_ || std::abs(v) <= kCuspSpeed) return false;
+  if (no_link_ || std::abs(v) <= kCuspSpeed) return false;
   const motion::Pose2 start{from.final_pose.x, from.final_pose.y, from.final_pose.h};
   Result<motion::Plan> plan = MakePlan(start, ctx, *env);
   if (!plan || plan->empty()) return false;
-  if (v * plan->segments.front().direction < 0) {
-    cusp_ = true;
+  // Either holds to the end (the set speed and the plans do not change).
+  if (v * plan->segments.front().direction < 0 || !SteersOnto(*plan, *env)) {
+    no_link_ = true;
     return false;
-  }
-  // A step in curvature the steering cannot make within the path left (at
-  // curinc, over `remaining` metres at the speed now): linked, the robot
-  // would leave the joined path while it steers (Figure 20's reverse turn
-  // out of a door, from followpath's arc at +1.2 1/m onto −1.25); not linked,
-  // the running movement ends on its path and this one steers from rest.
-  const motion::RefPath& first = plan->segments.front();
-  if (!first.empty()) {
-    const double next = first.points.front().curvature;
-    double step = std::abs(next - env->PathEndCurvature());
-    if (env->LastOdometry()) step = std::max(step, std::abs(next - env->LastOdometry()->curvature));
-    if (step * std::abs(v) > env->Model().curinc * from.remaining + 1e-9) return false;
   }
   link_plan_ = std::move(*plan);
   return true;

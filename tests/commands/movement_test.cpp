@@ -1,6 +1,7 @@
 // Movement commands on the simulated robot: distance, turn tracking within
 // the seed's Test 1 bound, linking without a stop (Test 5), use(goalpos),
 // advancestop, record and followpath back, and halts as decelerations.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -78,6 +79,35 @@ TEST(Linking, ThreeMovementsWithoutAStop) {
   EXPECT_NEAR(rig.Truth().x, 3.2, 0.15);
   EXPECT_NEAR(rig.Truth().y, 3.2, 0.15);
   EXPECT_LE(rig.env->MaxDeviation(), 0.1);
+}
+
+// No link across a curvature step the steering cannot make without the
+// heading running off (docs/MOTION.md, "Linking"): turn(d=90,c=1.2)'s arc
+// onto goahead's straight at 0.3 m/s (Δc 1.2, about 3° by the rule) stops on
+// the arc's end and the straight steers from rest: the heading stays within
+// 4.9° of 90°, where linked it overshot by 24° (Figure 20's turn(left) into
+// goahead(3) swung ±17°). The same step at 0.1 m/s (1° by the rule) links.
+TEST(Linking, NotAcrossACurvatureStepTheSteeringCannotMake) {
+  for (double v : {0.3, 0.1}) {
+    Rig rig(fmt::format("locate(0,0,0)\nspeed({})\nturn(d=90,c=1.2)\ng = goahead(2)\nwait(g)\n", v));
+    rig.vm->Load(rig.program);
+    double worst = 0;
+    bool past_turn = false;
+    while (!rig.vm->Finished() && rig.sim->Now() < 60) {
+      rig.Step();
+      const double h = rig.Truth().h * kDeg;
+      past_turn |= h > 85;
+      if (past_turn) worst = std::max(worst, std::abs(h - 90));
+    }
+    EXPECT_EQ(rig.Ok("g"), Outcome::Done);
+    if (v > 0.2) {
+      EXPECT_EQ(rig.Count(EventKind::CommandLinked), 0);
+      EXPECT_LT(worst, 6.0);
+    } else {
+      EXPECT_EQ(rig.Count(EventKind::CommandLinked), 1);
+    }
+    RecordProperty(fmt::format("heading_off_deg_at_{}", v), std::to_string(worst));
+  }
 }
 
 TEST(UseGoalPos, PlansFromThePreviousGoalNotTheMeasuredPose) {

@@ -41,10 +41,11 @@ struct ExampleRun {
 };
 
 ExampleRun RunExample(const std::string& name, const std::string& path = "",
-                      const std::string& world = "") {
+                      const std::string& world = "", uint64_t seed = 1) {
   RunOptions o;
   o.task = path.empty() ? Example(name) : path;
   if (!world.empty()) o.world = world;
+  o.seed = seed;
   o.events_jsonl = Temp(name + ".jsonl").string();
   o.trace_csv = Temp(name + ".csv").string();
   std::ostringstream err;
@@ -336,6 +337,60 @@ TEST(SeedExamples, Figure27ClapsAtFiveDoorsAndGoesIntoTheFifth) {
   EXPECT_GT(r.s.final_pose.y, 1.0);
   EXPECT_LT(r.s.final_pose.y, 2.5);
   EXPECT_NEAR(r.s.final_pose.h * kDeg, 90, 10);
+}
+
+// Crossings of the vertical line x = `x` within y0…y1: +1 eastwards, −1
+// westwards, in the order the robot made them.
+std::vector<int> Crossings(const ExampleRun& r, double x, double y0, double y1) {
+  std::vector<int> out;
+  for (size_t i = 1; i < r.trace.size(); ++i) {
+    const auto& a = r.trace[i - 1];
+    const auto& b = r.trace[i];
+    if ((a[1] < x) == (b[1] < x) || b[2] < y0 || b[2] > y1) continue;
+    out.push_back(b[1] > a[1] ? 1 : -1);
+  }
+  return out;
+}
+
+// Figure 20 (4.1): bring two boxes from another room, watching the battery,
+// in the boxroom world with the four departures the example names (the
+// recording starts in the box room's door; the reverse turn out of it is
+// d=90, c=0.6; Break(Followwall) at the lab door). Each round: out of the
+// lab door, right along the corridor, in at the box room's door, a box
+// taken, backwards along the recorded path to that door, reversed out into
+// the corridor facing back, along it to the lab door (`Door == MyDoor`),
+// into the lab and turned round. The battery watch never fires. Seeds 1–3:
+// the blind reverse turn leaves the jambs 0.02–0.14 m (the example's
+// comment), so a run that completes on one seed only would not say much.
+TEST(SeedExamples, Figure20BringsTwoBoxesAndWatchesTheBattery) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    ExampleRun r = RunExample("fig20_bring_two_boxes.ilmr", "", "", seed);
+    ASSERT_TRUE(r.s.completed) << "seed " << seed << ": " << Why(r);
+    EXPECT_EQ(r.s.collisions, 0u);
+    EXPECT_EQ(r.s.commands_failed, 0u);
+    EXPECT_EQ(r.s.boxes_carried, 2u) << "seed " << seed;
+    EXPECT_TRUE(r.s.boxes.empty()) << "seed " << seed;
+    EXPECT_EQ(Started(r, "manipulate"), 2);
+    EXPECT_EQ(Started(r, "followpath"), 2);
+    double turns = -1;
+    for (const auto& e : r.events) {
+      if (e.value("event", "") == "variable_written" && e.value("subject", "") == "turns")
+        turns = e.value("value", -1.0);
+    }
+    EXPECT_EQ(turns, 2);
+    // The battery watch (`If(Battery <lowbattery)`) never fired.
+    EXPECT_EQ(r.s.unfired_guards.size(), 1u);
+    // Twice into the box room and out again (x = 2.4, the door y −8.6…−7.4),
+    // and twice out of the lab and back in (x = 0, y −0.6…0.6).
+    EXPECT_EQ(Crossings(r, 2.4, -8.6, -7.4), (std::vector<int>{1, -1, 1, -1})) << "seed " << seed;
+    EXPECT_EQ(Crossings(r, 0, -0.6, 0.6), (std::vector<int>{1, -1, 1, -1})) << "seed " << seed;
+    // In the lab at the end, turned round by the reverse Turn(d=180,c=1).
+    EXPECT_LT(r.s.final_pose.x, -0.5);
+    EXPECT_GT(r.s.final_pose.x, -5.5);
+    EXPECT_LT(std::abs(r.s.final_pose.y), 2.5);
+    EXPECT_GT(r.s.distance, 80.0);
+    if (seed == 1) RecordProperty("distance_m", std::to_string(r.s.distance));
+  }
 }
 
 // Figure 27 and the while example of 4.5.5 as written in grammar/examples/valid/
