@@ -75,8 +75,9 @@ class PlannedMovement : public MovementCommand {
 
   std::optional<motion::PathFollower> follower_;
   std::optional<motion::Plan> link_plan_;  // planned in CanLinkFrom
-  bool no_link_ = false;  // CanLinkFrom found a change of direction or a curvature step: never links
-  std::optional<motion::Plan> rest_;       // the predecessor's rest, given in HandOver
+  // CanLinkFrom found a change of direction or a curvature step: never links.
+  bool no_link_ = false;
+  std::optional<motion::Plan> rest_;  // the predecessor's rest, given in HandOver
   double handed_speed_ = 0;
   motion::Pose2 goal_;
   double next_control_ = 0;

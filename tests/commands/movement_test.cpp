@@ -89,7 +89,8 @@ TEST(Linking, ThreeMovementsWithoutAStop) {
 // goahead(3) swung ±17°). The same step at 0.1 m/s (1° by the rule) links.
 TEST(Linking, NotAcrossACurvatureStepTheSteeringCannotMake) {
   for (double v : {0.3, 0.1}) {
-    Rig rig(fmt::format("locate(0,0,0)\nspeed({})\nturn(d=90,c=1.2)\ng = goahead(2)\nwait(g)\n", v));
+    Rig rig(
+        fmt::format("locate(0,0,0)\nspeed({})\nturn(d=90,c=1.2)\ng = goahead(2)\nwait(g)\n", v));
     rig.vm->Load(rig.program);
     double worst = 0;
     bool past_turn = false;

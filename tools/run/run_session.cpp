@@ -811,9 +811,11 @@ RunSummary Journaled(const RunOptions& opts, Loaded& l, std::string_view world, 
                      const std::function<RunSummary()>& run) {
   if (opts.journal.empty()) return run();
   std::string previous;
-  auto journal = RunJournal::Begin(
-      opts.journal, {.task = opts.task, .robot = l.model.name, .world = std::string(world)},
-      &previous);
+  JournalRecord what;
+  what.task = opts.task;
+  what.robot = l.model.name;
+  what.world = std::string(world);
+  auto journal = RunJournal::Begin(opts.journal, what, &previous);
   if (!journal) {
     RunSummary fail;
     fail.error = journal.error();
