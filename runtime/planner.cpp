@@ -301,6 +301,19 @@ Plan LinkPlans(const Plan& rest, const Plan& next) {
   return out;
 }
 
+double LinkHeadingError(double speed, double curvature_step, double curinc) {
+  return std::abs(speed) * curvature_step * curvature_step / (8 * std::max(curinc, 1e-6));
+}
+
+double LinkCurvatureStep(const RefPath& next, double end, double now) {
+  double step = 0;
+  for (const RefPoint& p : next.points) {
+    if (p.s - next.points.front().s > kLinkCurvatureWindow) break;
+    step = std::max({step, std::abs(p.curvature - end), std::abs(p.curvature - now)});
+  }
+  return step;
+}
+
 Plan AdvanceStop(const Plan& plan, double d) {
   Plan out = plan;
   while (d > 0 && !out.segments.empty()) {

@@ -132,6 +132,28 @@ Result<Plan> JoinPath(const Pose2& start, const Plan& path, const PlanLimits& li
 // end pose) joined after it.
 Plan LinkPlans(const Plan& rest, const Plan& next);
 
+// Whether to link at all (docs/MOTION.md, "Linking"): joined without a stop,
+// the wheel, turning at curinc, needs L = |v|·Δc/curinc metres to change the
+// curvature by Δc, and since the controller's look-ahead begins the change
+// before the junction the heading runs off by about Δc·L/8 on either side of
+// it. A movement links only where that is at most kLinkHeadingError (rad).
+// Test 5's goahead onto turn(c=0.5) runs 0.5° off at 0.3 m/s and 1.1° at
+// 0.6 m/s and links; turn(left)'s arc at 1.2–1.33 1/m onto a straight at
+// 0.3 m/s (3.1–3.8°; linked it swung ±17°) and Figure 20's followpath arc at
+// +1.2 onto its reverse turn at −0.6 (7°) do not.
+inline constexpr double kLinkHeadingError = 0.05;
+// Δc is taken over the next path's first kLinkCurvatureWindow metres (m).
+inline constexpr double kLinkCurvatureWindow = 0.2;
+
+// |v|·Δc²/(8·curinc): the heading error (rad) of a curvature step Δc at
+// speed v with the curvature rate curinc (1/m/s; at most 1e-6 counts as 1e-6).
+double LinkHeadingError(double speed, double curvature_step, double curinc);
+
+// Δc: the largest difference between `next`'s vehicle curvature over its
+// first kLinkCurvatureWindow metres and both `end` (the running path's end
+// curvature) and `now` (the robot's measured one).
+double LinkCurvatureStep(const RefPath& next, double end, double now);
+
 // advancestop(d): the plan stopping d metres short of its end.
 Plan AdvanceStop(const Plan& plan, double d);
 

@@ -333,10 +333,6 @@ uint64_t SeedOf(int i) {
   return 1000 * static_cast<uint64_t>(i) + 17;
 }
 
-std::string Num(double v) {
-  return fmt::format("{}", v);
-}
-
 void PrintHeader(const char* first) {
   fmt::print("{:<34} | {:>6} {:>7} {:>7} {:>6} | {:>6} {:>7} {:>6} | {:>6} {:>7}\n", first, "max",
              "mean", "sd", "done", "pp max", "pp mean", "pp ok", "seed", "mean");

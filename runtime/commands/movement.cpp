@@ -11,36 +11,20 @@ namespace ilmr::runtime {
 namespace {
 // Below this speed (m/s) the robot counts as standing for linking.
 constexpr double kCuspSpeed = 0.01;
-// A link joins the next path to the running one's rest without a stop, and
-// the wheel, turning at curinc, needs L = |v|·Δc/curinc metres to change
-// the curvature by Δc. The controller's look-ahead begins the change before
-// the junction, so the heading runs off by about Δc·L/8 = |v|·Δc²/(8·curinc)
-// on either side of it. A link is made only where that stays within
-// kLinkHeadingError (rad), with Δc the largest difference between the next
-// path's curvature over its first kLinkCurvatureWindow (m) and both the
-// rest's end curvature and the robot's own. Test 5's goahead onto
-// turn(c=0.5) links at 0.3 and 0.6 m/s (0.5° and 1.1°); turn(left)'s arc at
-// 1.2–1.33 1/m onto a straight at 0.3 m/s (3.1–3.8°, measured ±17° linked)
-// and a followpath arc onto Figure 20's reverse turn (up to 2.2 1/m: 10°)
-// stop on their path and the next movement steers from rest.
-constexpr double kLinkHeadingError = 0.05;
-constexpr double kLinkCurvatureWindow = 0.2;
-
 // Whether the wheel can steer from where the running movement ends onto the
-// start of `next` without the heading running off (the rule above).
+// start of `next` without the heading running off (motion::kLinkHeadingError).
+// The robot's curvature is the measured one: it is the wheel's that has to
+// change (Follow starts a follower from the last commanded one, which the
+// measured one lags, so that the controller steps on from its own command).
 bool SteersOnto(const motion::Plan& next, RuntimeEnv& env) {
   const motion::RefPath& first = next.segments.front();
   if (first.empty()) return true;
   const double end = env.PathEndCurvature();
   const double now = env.LastOdometry() ? env.LastOdometry()->curvature : end;
-  double step = 0;
-  for (const motion::RefPoint& p : first.points) {
-    if (p.s - first.points.front().s > kLinkCurvatureWindow) break;
-    step = std::max({step, std::abs(p.curvature - end), std::abs(p.curvature - now)});
-  }
   // The speed the next movement drives at, not only the braking one's now.
   const double v = std::max(std::abs(env.Hal().LastDrive().speed), std::abs(env.Speed()));
-  return v * step * step / (8 * std::max(env.Model().curinc, 1e-6)) <= kLinkHeadingError;
+  return motion::LinkHeadingError(v, motion::LinkCurvatureStep(first, end, now),
+                                  env.Model().curinc) <= motion::kLinkHeadingError;
 }
 }  // namespace
 
@@ -71,6 +55,9 @@ void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv
   motion::FollowerConfig cfg = env.FollowerConfig();
   cfg.open_ended = ExtendsAtEnd();
   goal_ = plan.goal;
+  if (!plan.empty() && !plan.segments.back().empty()) {
+    env.SetPathEndCurvature(plan.segments.back().points.back().curvature);
+  }
   // A movement that continues a moving robot starts from the curvature last
   // commanded (the measured one lags it).
   follower_.emplace(std::move(plan), cfg, std::abs(initial_speed), env.Hal().LastDrive().curvature);
@@ -202,9 +189,6 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   const motion::PathProgress& pr = follower_->progress();
   max_deviation_ = std::max(max_deviation_, pr.deviation);
   const auto& segs = follower_->plan().segments;
-  if (!segs.empty() && !segs.back().empty()) {
-    env.SetPathEndCurvature(segs.back().points.back().curvature);
-  }
   if (follower_->segment() < segs.size()) {
     const motion::RefPath& seg = segs[follower_->segment()];
     env.SetSample({true, env.Now(), motion::PointAt(seg, pr.s), pr.deviation,
@@ -286,7 +270,13 @@ bool PlannedMovement::CanLinkFrom(const Handover& from, CommandContext& ctx) {
   const motion::Pose2 start{from.final_pose.x, from.final_pose.y, from.final_pose.h};
   Result<motion::Plan> plan = MakePlan(start, ctx, *env);
   if (!plan || plan->empty()) return false;
-  // Either holds to the end (the set speed and the plans do not change).
+  // Decided once, when the running movement has link_distance left: asked
+  // again on the way, the robot's curvature settles towards the path's and
+  // a link is made later, nearer the junction, with less room to steer
+  // (Figure 20's followpath linked onto the reverse turn 0.15 m before its
+  // end, 8° off: 50 of 60 seeds completed, against 54 deciding once). A
+  // refusal is the safe side when the arguments or the running path change
+  // afterwards: the next movement starts from rest.
   if (v * plan->segments.front().direction < 0 || !SteersOnto(*plan, *env)) {
     no_link_ = true;
     return false;

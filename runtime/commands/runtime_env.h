@@ -103,8 +103,8 @@ class RuntimeEnv : public CommandEnv {
   void OfferRest(motion::Plan rest, double speed);
   std::optional<std::pair<motion::Plan, double>> TakeRest();
   // The vehicle curvature the running movement's path ends on (published
-  // every controller period), so that the next one links only where the
-  // steering can change its curvature to the next path's in time.
+  // whenever it starts following a plan), so that the next one links only
+  // where the steering can change its curvature to the next path's in time.
   void SetPathEndCurvature(double c) { path_end_curvature_ = c; }
   double PathEndCurvature() const { return path_end_curvature_; }
 

@@ -101,6 +101,7 @@ TEST(Linking, NotAcrossACurvatureStepTheSteeringCannotMake) {
       if (past_turn) worst = std::max(worst, std::abs(h - 90));
     }
     EXPECT_EQ(rig.Ok("g"), Outcome::Done);
+    EXPECT_TRUE(past_turn) << "speed " << v;
     if (v > 0.2) {
       EXPECT_EQ(rig.Count(EventKind::CommandLinked), 0);
       EXPECT_LT(worst, 6.0);

@@ -169,6 +169,36 @@ TEST(Linking, JoinsTwoAndThreePathsContinuously) {
   EXPECT_NEAR(three.goal.y, 3, 1e-9);
 }
 
+// The link rule's estimate |v|·Δc²/(8·curinc) at its limit and past it:
+// Test 5's step of 0.5 1/m links at 0.6 m/s (0.019 rad); turn(left)'s arc at
+// 1.2 1/m onto a straight at 0.3 m/s (0.054 rad) does not; 1.2 1/m at the
+// speed where the estimate is exactly the limit links, 1 % faster does not.
+TEST(Linking, TheHeadingErrorOfACurvatureStepAtTheLimitAndPastIt) {
+  EXPECT_NEAR(LinkHeadingError(0.6, 0.5, 1.0), 0.01875, 1e-12);
+  EXPECT_NEAR(LinkHeadingError(-0.6, 0.5, 1.0), 0.01875, 1e-12);  // reversing alike
+  EXPECT_LE(LinkHeadingError(0.6, 0.5, 1.0), kLinkHeadingError);
+  EXPECT_GT(LinkHeadingError(0.3, 1.2, 1.0), kLinkHeadingError);
+  const double at_limit = kLinkHeadingError * 8 / (1.2 * 1.2);
+  EXPECT_LE(LinkHeadingError(at_limit, 1.2, 1.0), kLinkHeadingError + 1e-12);
+  EXPECT_GT(LinkHeadingError(at_limit * 1.01, 1.2, 1.0), kLinkHeadingError);
+  // A slower wheel (Workpartner's curinc 0.8) makes the same step worse.
+  EXPECT_GT(LinkHeadingError(0.6, 0.5, 0.8), LinkHeadingError(0.6, 0.5, 1.0));
+  EXPECT_TRUE(std::isfinite(LinkHeadingError(0.3, 1.0, 0)));
+}
+
+// Δc over the next path's first kLinkCurvatureWindow metres against the end
+// curvature and the robot's: an arc of −0.6 after an end at +1.2 is a step
+// of 1.8; a straight that turns into an arc beyond the window counts as
+// straight.
+TEST(Linking, TheCurvatureStepIsTakenOverTheNextPathsFirstMetres) {
+  const RefPath arc = ArcPath({0, 0, 0}, -0.6, 1.0, 1);
+  EXPECT_NEAR(LinkCurvatureStep(arc, 1.2, 1.2), 1.8, 1e-9);
+  EXPECT_NEAR(LinkCurvatureStep(arc, 0.0, 1.3), 1.9, 1e-9);  // the robot's own counts
+  const RefPath late = JoinPaths(ArcPath({0, 0, 0}, 0, kLinkCurvatureWindow + 0.1, 1),
+                                 ArcPath({kLinkCurvatureWindow + 0.1, 0, 0}, 1.0, 1.0, 1));
+  EXPECT_NEAR(LinkCurvatureStep(late, 0.0, 0.0), 0.0, 1e-9);
+}
+
 TEST(Linking, TailStartsWhereTheRobotIs) {
   const RefPath line = ArcPath({0, 0, 0}, 0, 1.2, 1);
   const RefPath rest = Tail(line, 0.7);
