@@ -376,7 +376,9 @@ class Faults(unittest.TestCase):
                    b'{"jsonrpc":"2.0","id":1,"method":"feed","params":{"line":3}}',
                    b'{"jsonrpc":"2.0","id":{"a":1},"method":"status"}', b"\xff\xfe\x00garbage",
                    b'{"jsonrpc":"2.0","id":1,"method":"subscribe","params":{"from_tick":-4}}',
-                   b'{"jsonrpc":"2.0","id":1,"method":"break","params":{"name":[]}}']
+                   b'{"jsonrpc":"2.0","id":1,"method":"break","params":{"name":[]}}',
+                   # a wrong type read unchecked ended the host (type_error)
+                   b'{"jsonrpc":"2.0","id":1,"method":"subscribe","params":{"events":"yes"}}']
             sent = 0
             while sent < 100:
                 c.send_raw(bad[sent % len(bad)] + b"\n")

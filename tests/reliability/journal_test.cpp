@@ -161,9 +161,12 @@ TEST_F(Journal, WhatIsNotAJournalIsRefusedAndLeftAlone) {
 // lock), so neither calls the other's journal a crash.
 TEST_F(Journal, ASecondRunOnTheSameJournalIsRefusedWhileTheFirstGoes) {
   std::string previous;
-  auto first = ilmr::tools::RunJournal::Begin(Path("j"), {.task = "a"}, &previous);
+  ilmr::tools::JournalRecord a, b;
+  a.task = "a";
+  b.task = "b";
+  auto first = ilmr::tools::RunJournal::Begin(Path("j"), a, &previous);
   ASSERT_TRUE(first) << first.error();
-  auto second = ilmr::tools::RunJournal::Begin(Path("j"), {.task = "b"}, &previous);
+  auto second = ilmr::tools::RunJournal::Begin(Path("j"), b, &previous);
   ASSERT_FALSE(second);
   EXPECT_THAT(second.error(), HasSubstr("belongs to a run still going"));
   EXPECT_EQ(ilmr::tools::RunJournal::Read(Path("j"))->task, "a");
@@ -173,6 +176,13 @@ TEST_F(Journal, ReadRefusesWhatIsNotAJournal) {
   EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("a", "{\"state\":\"running\"}")));
   EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("b", "[1,2]")));
   EXPECT_FALSE(ilmr::tools::RunJournal::Read(Path("missing")));
+  // A version of another type (read unchecked, it threw and ended ilmr-run).
+  EXPECT_FALSE(
+      ilmr::tools::RunJournal::Read(Write("v", R"({"ilmr_journal":"1","state":"running"})")));
+  EXPECT_FALSE(
+      ilmr::tools::RunJournal::Read(Write("w", R"({"ilmr_journal":[1],"state":"ended"})")));
+  EXPECT_FALSE(
+      ilmr::tools::RunJournal::Read(Write("x", R"({"ilmr_journal":1.5,"state":"ended"})")));
   auto ok = ilmr::tools::RunJournal::Read(
       Write("c", R"({"ilmr_journal":1,"state":"ended","task":"x","pid":7,"t":"soon"})"));
   ASSERT_TRUE(ok);

@@ -108,6 +108,20 @@ TEST_F(Replay, AReplayThatDiffersSaysWhereFirst) {
   ASSERT_TRUE(b.ok) << b.error;
   EXPECT_FALSE(b.identical);
   EXPECT_THAT(b.difference, HasSubstr("trace line 501 "));
+  // A check of the wrong shape or a hash of the wrong type differs, and is
+  // said; reading it unchecked threw (nlohmann's type_error) and ended the
+  // process.
+  rec = nlohmann::json::parse(Slurp(Path("run.ilmrlog")));
+  rec["check"]["trace"][3] = 7;
+  Write("type.ilmrlog", rec.dump());
+  ReplayResult t = ReplayTask(Path("type.ilmrlog"), {}, err);
+  ASSERT_TRUE(t.ok) << t.error;
+  EXPECT_THAT(t.difference, HasSubstr("trace line 4 "));
+  rec["check"]["trace"] = 5;
+  Write("shape.ilmrlog", rec.dump());
+  ReplayResult sh = ReplayTask(Path("shape.ilmrlog"), {}, err);
+  ASSERT_TRUE(sh.ok) << sh.error;
+  EXPECT_THAT(sh.difference, HasSubstr("not a list of hashes"));
   // A fault that was not recorded: the events differ too.
   rec = nlohmann::json::parse(Slurp(Path("run.ilmrlog")));
   rec["inputs"]["faults"] = {"drive-stuck@2"};
@@ -122,6 +136,10 @@ TEST_F(Replay, BadRecordsAreRefused) {
   for (const std::string& text :
        {std::string("not json"), std::string("{}"),
         std::string(R"({"format":"ilmr-run-record","version":99})"),
+        // Fields of another type (read unchecked, they threw and ended ilmr-run).
+        std::string(R"({"format":3})"), std::string(R"({"format":["ilmr-run-record"]})"),
+        std::string(R"({"format":"ilmr-run-record","version":"1"})"),
+        std::string(R"({"format":"ilmr-run-record","version":1.5})"),
         std::string(R"({"format":"ilmr-run-record","version":1,"inputs":{"task":{}}})"),
         std::string(R"({"format":"ilmr-run-record","version":1,"inputs":{"task":{"path":"t.ilmr",)"
                     R"("bytes":"7"},"robot":{"name":"moro"},"world":{"name":"open"},"skills":[],)"

@@ -603,7 +603,14 @@ json PlannerLink::Call(Client& c, const std::string& method, const json& params,
         return fail(rpc::kInvalidParams, "`from_tick` must be a tick number (>= 0)");
       from = params["from_tick"].get<uint64_t>();
     }
-    c.events = params.value("events", true);
+    c.events = true;
+    if (params.contains("events")) {
+      // Checked before it is read: a get of another type throws, and no
+      // planner's message may end the robot's host (it did, BAD-INPUTS P-05).
+      if (!params["events"].is_boolean())
+        return fail(rpc::kInvalidParams, "`events` must be true or false");
+      c.events = params["events"].get<bool>();
+    }
     double pose_every = 0.1;
     if (params.contains("pose_every")) {
       if (!params["pose_every"].is_number() || params["pose_every"].get<double>() < 0)

@@ -43,7 +43,11 @@ Result<JournalRecord> RunJournal::Read(const std::string& path) {
   auto text = ReadFile(path);
   if (!text) return Error{text.error()};
   const nlohmann::json j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
-  if (!j.is_object() || j.value("ilmr_journal", 0) != kJournalVersion)
+  // Every field is type-checked before it is read: nlohmann's value() and
+  // get() throw on another type, and a file at FILE may hold anything.
+  const auto version = j.is_object() ? j.find("ilmr_journal") : j.end();
+  if (version == j.end() || !version->is_number_integer() ||
+      version->get<int64_t>() != kJournalVersion)
     return Error{"not an ilmr-run journal"};
   JournalRecord r;
   auto str = [&](const char* key, std::string& out) {

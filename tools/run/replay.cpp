@@ -273,11 +273,12 @@ Result<RunOptions> Materialise(const Json& in, const std::string& dir) {
 // The first recorded hash that the replay's lines do not give.
 std::string FirstDifference(const Json& want, const std::vector<std::string>& lines,
                             std::string_view what, bool events) {
+  if (!want.is_array()) return fmt::format("the record's {} check is not a list of hashes", what);
   const size_t n = std::min(want.size(), lines.size());
   for (size_t i = 0; i < n; ++i) {
     uint64_t tick = 0;
     const std::string line = events ? NormalEvent(lines[i], &tick) : lines[i];
-    if (want[i].get<std::string>() == Hex(Fnv1a(line))) continue;
+    if (want[i].is_string() && want[i].get<std::string>() == Hex(Fnv1a(line))) continue;
     if (events)
       return fmt::format("{} {} (tick {}) differs: replayed `{}`", what, i + 1, tick, line);
     const std::string t = line.substr(0, line.find(','));
@@ -298,13 +299,18 @@ ReplayResult ReplayTask(const std::string& path, const RunOptions& outputs, std:
     return r;
   }
   Json rec = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
-  if (rec.is_discarded() || !rec.is_object() || rec.value("format", "") != kFormat) {
+  // Each field's type is checked before it is read: value() and get() throw
+  // on another type, and a record file may hold anything.
+  const auto format = rec.is_object() ? rec.find("format") : rec.end();
+  if (format == rec.end() || !format->is_string() || format->get<std::string>() != kFormat) {
     r.error = fmt::format("not an ilmr-run record (format \"{}\")", kFormat);
     return r;
   }
-  if (rec.value("version", 0) != kVersion) {
-    r.error = fmt::format("record version {} (this ilmr-run reads {})", rec.value("version", 0),
-                          kVersion);
+  const auto version = rec.find("version");
+  if (version == rec.end() || !version->is_number_integer() ||
+      version->get<int64_t>() != kVersion) {
+    r.error = fmt::format("record version {} (this ilmr-run reads {})",
+                          version == rec.end() ? "missing" : version->dump(), kVersion);
     return r;
   }
   const std::string tmp = TempDir();
@@ -331,7 +337,8 @@ ReplayResult ReplayTask(const std::string& path, const RunOptions& outputs, std:
   r.ok = r.summary.loaded;
   if (!r.ok) r.error = r.summary.error;
   if (r.ok) {
-    const Json check = rec.value("check", Json::object());
+    const Json check =
+        rec.contains("check") && rec["check"].is_object() ? rec["check"] : Json::object();
     const std::vector<std::string> rows = Lines(trace), evs = Lines(events);
     r.trace_rows = rows.size();
     r.events = evs.size();
