@@ -327,7 +327,7 @@ class LinkRobot final : public Robot {
       if (!msg.is_object()) continue;
       if (msg.contains("id")) {
         replies_.push_back(std::move(msg));
-      } else if (msg.value("method", "") == "event") {
+      } else if (msg.value("method", json()) == "event") {  // any type, never a throw
         events_.Push(msg.value("params", json::object()));
       }
     }
