@@ -2,7 +2,8 @@
 # Runs one fuzz target of tests/fuzz for SECONDS of wall time:
 #   bash scripts/fuzz.sh TARGET SECONDS [libFuzzer options...]
 # TARGET is compile, image, model, world, run, link (the planner link of
-# `ilmr-run --listen`), lsp (ilmr-lsp's messages) or mcp (ilmr-mcp's). The targets are built with
+# `ilmr-run --listen`), lsp (ilmr-lsp's messages), mcp (ilmr-mcp's) or journal (the file of
+# `ilmr-run --journal`). The targets are built with
 # clang (libFuzzer, ASan, UBSan) into build-fuzz/; clang comes from Debian's
 # `clang` package, which the default build does not need, so this script
 # asks for it when it is missing. The working corpus build-fuzz/corpus/TARGET
@@ -13,7 +14,7 @@
 # Runs niced (ILMR_FUZZ_NICE, default 19): the machine is shared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-targets="compile image model world run link lsp mcp"
+targets="compile image model world run link lsp mcp journal"
 if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]]; then
   echo "usage: bash scripts/fuzz.sh TARGET SECONDS [libFuzzer options]; TARGET: $targets" >&2
   exit 2

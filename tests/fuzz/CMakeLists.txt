@@ -10,6 +10,7 @@
 #   link     planner-link bytes (ilmr-run --listen) over a Unix socket → a live robot
 #   lsp      editor messages (LSP frames or bodies) → ilmr-lsp's server
 #   mcp      agent lines (JSON-RPC) → ilmr-mcp's server
+#   journal  bytes at ilmr-run --journal FILE → RunJournal::Read, Begin, End
 # With clang each target links libFuzzer (-fsanitize=fuzzer); with another
 # compiler it links replay_main.cpp, which runs the files it is given once.
 if(NOT ILMR_FUZZ)
@@ -32,6 +33,7 @@ foreach(target compile image model world run)
 endforeach()
 # The message targets link the tool library they fuzz.
 ilmr_add_fuzz_target(link ilmr_live_host)
+ilmr_add_fuzz_target(journal ilmr_run_session)
 ilmr_add_fuzz_target(lsp ilmr_lsp ilmr_driver)
 if(TARGET ilmr_mcp)
   ilmr_add_fuzz_target(mcp ilmr_mcp ilmr_driver)
