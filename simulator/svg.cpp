@@ -116,10 +116,30 @@ std::string SvgPlot::Render() const {
     for (const Door& d : world_->doors) {
       seg(d.opening, "stroke=\"#e6a700\" stroke-width=\"2\" stroke-dasharray=\"2 3\"");
     }
-    for (const Rect& b : world_->boxes) {
+    auto box = [&](const Rect& b, bool taken) {
       std::string pts;
       for (Vec2 c : b.Corners()) pts += fmt::format("{:.1f},{:.1f} ", X(c.x), Y(c.y));
-      out += fmt::format("<polygon points=\"{}\" fill=\"#c8b08a\" stroke=\"#6b5a3a\"/>\n", pts);
+      if (!taken) {
+        out += fmt::format("<polygon points=\"{}\" fill=\"#c8b08a\" stroke=\"#6b5a3a\"/>\n", pts);
+        return;
+      }
+      out += fmt::format(
+          "<polygon points=\"{}\" fill=\"none\" stroke=\"#6b5a3a\" stroke-dasharray=\"3 3\"/>\n",
+          pts);
+      out += fmt::format(
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" fill=\"#6b5a3a\">taken</text>\n",
+          X(b.center.x + b.half_length) + 3, Y(b.center.y) + 3);
+    };
+    // A box is the same box at the end when its centre moved less than 1 cm.
+    auto among = [](const Rect& b, const std::vector<Rect>& list) {
+      return std::any_of(list.begin(), list.end(), [&](const Rect& o) {
+        return std::hypot(o.center.x - b.center.x, o.center.y - b.center.y) < 0.01;
+      });
+    };
+    for (const Rect& b : world_->boxes) box(b, end_boxes_ && !among(b, *end_boxes_));
+    if (end_boxes_) {
+      for (const Rect& b : *end_boxes_)
+        if (!among(b, world_->boxes)) box(b, false);
     }
     for (const Target& t : world_->targets) {
       out += fmt::format(

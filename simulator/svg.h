@@ -4,6 +4,7 @@
 // legend. World coordinates are metres with y up; the writer flips them.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,11 @@ class SvgPlot {
  public:
   explicit SvgPlot(std::string title = "") : title_(std::move(title)) {}
   void SetWorld(const World& world) { world_ = &world; }
+  // The boxes standing at the end of the run: a box of the world that is
+  // not among them (taken by manipulate(take)) is drawn as a dashed outline
+  // labelled "taken", one among them the world lacks (left somewhere else)
+  // filled. Without it the world's boxes are drawn where they stood.
+  void SetBoxesAtEnd(std::vector<Rect> boxes) { end_boxes_ = std::move(boxes); }
   // A dashed reference path (e.g. a Bezier path of a movement command).
   void AddReference(std::vector<Vec2> points, std::string label = "reference");
   // The driven trajectory (solid).
@@ -45,6 +51,7 @@ class SvgPlot {
   };
   std::string title_;
   const World* world_ = nullptr;
+  std::optional<std::vector<Rect>> end_boxes_;
   std::vector<Line> lines_;
   std::vector<Marker> markers_;
   double scale_ = 0;

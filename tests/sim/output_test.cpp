@@ -40,6 +40,32 @@ TEST(Svg, DrawsWorldPathsScaleBarAndLegend) {
   EXPECT_EQ(svg, plot.Render());
 }
 
+// A box the robot took is drawn as a dashed outline labelled "taken"; one it
+// left elsewhere is drawn where it stands; without the end state every box
+// of the world is drawn where it stood.
+TEST(Svg, ABoxTakenIsAnOutlineAndABoxLeftIsDrawnWhereItStands) {
+  const World w = BundledWorld("boxroom");
+  ASSERT_EQ(w.boxes.size(), 2u);
+  SvgPlot before;
+  before.SetWorld(w);
+  EXPECT_EQ(before.Render().find("taken"), std::string::npos);
+  SvgPlot after;
+  after.SetWorld(w);
+  Rect left = w.boxes[0];
+  left.center = {-3, 2};
+  after.SetBoxesAtEnd({w.boxes[1], left});
+  const std::string svg = after.Render();
+  size_t taken = 0, filled = 0;
+  for (size_t p = svg.find(">taken<"); p != std::string::npos; p = svg.find(">taken<", p + 1))
+    ++taken;
+  for (size_t p = svg.find("fill=\"#c8b08a\""); p != std::string::npos;
+       p = svg.find("fill=\"#c8b08a\"", p + 1))
+    ++filled;
+  EXPECT_EQ(taken, 1u);
+  EXPECT_EQ(filled, 2u);  // the box still standing and the one left at (−3, 2)
+  EXPECT_NE(svg.find("stroke-dasharray=\"3 3\""), std::string::npos);
+}
+
 TEST(Svg, SavesAndReportsUnwritablePaths) {
   SvgPlot plot;
   plot.AddTrajectory({{0, 0}, {1, 1}});

@@ -116,7 +116,8 @@ int Main(int argc, char** argv) {
   app.add_option("--trace", opts.trace_csv,
                  "write one CSV row per tick (t,x,y,h,v,curvature,ref_x,ref_y,...)");
   app.add_option("--plot", opts.plot_svg,
-                 "write the world, reference paths and driven trajectory as SVG");
+                 "write the world, reference paths and driven trajectory as SVG (a box the robot "
+                 "took is a dashed outline)");
   app.add_option("--events", opts.events_jsonl, "write the VM's trace as JSON lines");
   app.add_option("--report", opts.report_json, "write the summary as JSON");
   app.add_option("--robot-bus", opts.robot_bus,

@@ -343,6 +343,7 @@ std::string Session::WritePlot() {
   sim::SvgPlot plot(
       fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name));
   plot.SetWorld(loaded_.world);
+  plot.SetBoxesAtEnd(sim_.GetWorld().boxes);
   bool first = true;
   for (const motion::Plan& plan : env_.Plans()) {
     for (const motion::RefPath& seg : plan.segments) {
