@@ -635,6 +635,17 @@ TEST(TrustedDispatch, DivisionByZeroIsStillARuntimeError) {
   EXPECT_EQ(h.Value("after"), 0);
 }
 
+// A bound `while` in a loop body is reset when its cursor forks it, so the
+// second iteration's wait(inner) waits for the second inner loop (it passed
+// at once on the first one's status before).
+TEST(WhileRule, ABoundWhileInALoopBodyIsResetWhenItStarts) {
+  Harness h(CompileText(
+      "k = 0\ndone = 0\nwhile(k < 2)\nk = k + 1\nj = 0\ninner = while(j < 3)\nwait(0.1)\n"
+      "j = j + 1\nendwhile\nwait(inner)\ndone = done + j\nendwhile\n"));
+  ASSERT_TRUE(h.Run(1000));
+  EXPECT_EQ(h.Value("done"), 6);
+}
+
 // ---- the runaway detector (BAD-INPUTS S-11) ---------------------------------
 
 // A loop that yields at the instruction budget tick after tick is halted
@@ -663,17 +674,6 @@ TEST(RunawayLoop, ASpinningLoopIsHaltedAfterTheLimitAndTheOtherBlocksGoOn) {
 
 // A loop that waits in every iteration never counts as a runaway, however
 // long it runs; nor does a long computation below the limit.
-// A bound `while` in a loop body is reset when its cursor forks it, so the
-// second iteration's wait(inner) waits for the second inner loop (it passed
-// at once on the first one's status before).
-TEST(WhileRule, ABoundWhileInALoopBodyIsResetWhenItStarts) {
-  Harness h(CompileText(
-      "k = 0\ndone = 0\nwhile(k < 2)\nk = k + 1\nj = 0\ninner = while(j < 3)\nwait(0.1)\n"
-      "j = j + 1\nendwhile\nwait(inner)\ndone = done + j\nendwhile\n"));
-  ASSERT_TRUE(h.Run(1000));
-  EXPECT_EQ(h.Value("done"), 6);
-}
-
 TEST(RunawayLoop, ALoopThatWaitsOrEndsInTimeIsNever) {
   VmConfig cfg;
   cfg.runaway_ticks = 50;

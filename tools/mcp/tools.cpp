@@ -528,30 +528,30 @@ std::vector<Tool> MakeTools(Server& server) {
        }});
 
   const json control_out{{"done", {{"type", "boolean"}}}, {"why", {{"type", "string"}}}};
-  tools.push_back({"stop", "Stop the robot (controlled)",
+  // The controls that take only the session, one row each.
+  struct Control {
+    const char* name;
+    const char* title;
+    const char* description;
+  };
+  for (const Control& k : {
+           Control{"stop", "Stop the robot (controlled)",
                    "Suspends every movement: the robot decelerates to a standstill; `cont` "
-                   "resumes. Refused while a `priority = highest` block runs.",
-                   Object({{"session", SessionParam()}}, {"session"}),
-                   SessionOut(control_out, {"done"}), drives,
-                   [&live](Connection& c, const json& a) {
-                     return Structured(live.Control(c.id, a["session"], "stop", ""));
-                   }});
-  tools.push_back({"cont", "Continue after stop",
-                   "Resumes the movements `stop` suspended (also after a silence stop).",
-                   Object({{"session", SessionParam()}}, {"session"}),
-                   SessionOut(control_out, {"done"}), drives,
-                   [&live](Connection& c, const json& a) {
-                     return Structured(live.Control(c.id, a["session"], "cont", ""));
-                   }});
-  tools.push_back({"reset", "Reset a protective stop",
+                   "resumes. Refused while a `priority = highest` block runs."},
+           Control{"cont", "Continue after stop",
+                   "Resumes the movements `stop` suspended (also after a silence stop)."},
+           Control{"reset", "Reset a protective stop",
                    "Lifts a latched protective stop (the emergency stop, a drive or odometry "
                    "fault), which halted every task. Refused while the e-stop is still pressed. "
-                   "Nothing resumes: feed or load what should run next.",
-                   Object({{"session", SessionParam()}}, {"session"}),
-                   SessionOut(control_out, {"done"}), drives,
-                   [&live](Connection& c, const json& a) {
-                     return Structured(live.Control(c.id, a["session"], "reset", ""));
-                   }});
+                   "Nothing resumes: feed or load what should run next."},
+       }) {
+    const std::string verb = k.name;
+    tools.push_back(
+        {k.name, k.title, k.description, Object({{"session", SessionParam()}}, {"session"}),
+         SessionOut(control_out, {"done"}), drives, [&live, verb](Connection& c, const json& a) {
+           return Structured(live.Control(c.id, a["session"], verb, ""));
+         }});
+  }
   tools.push_back(
       {"break", "Break commands",
        "Ends the commands that match `name` (a command name, a bound variable), or every "
