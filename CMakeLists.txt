@@ -11,6 +11,8 @@
 #   ilmr_vm + ilmr_runtime + ilmr_hal <- ilmr_commands (runtime/commands/: the
 #     commands; they reach the robot only through the HAL)
 #   ilmr_hal <- ilmr_sim (simulator/: one HAL implementation), ilmr_ros2 (another)
+#   ilmr_commands + ilmr_sim <- ilmr_host (host/: RobotStack, the one stack and
+#     tick every way in drives; its pacer) <- ilmr_host_ros2 (+ ilmr_ros2)
 #   everything <- tools/ (ilmrc, ilmr-run, ilmr-lsp, ilmr-mcp), docs/gen, tests, bench.
 # All dependencies come from Debian packages through find_package; nothing is
 # downloaded at build time.
@@ -75,6 +77,7 @@ add_subdirectory(vm)
 add_subdirectory(runtime)
 add_subdirectory(simulator)
 add_subdirectory(runtime/commands)
+add_subdirectory(host)
 add_subdirectory(tools)
 add_subdirectory(docs/gen)
 

@@ -15,10 +15,10 @@ endif()
 
 # Latency: a variable's change to the started command, and the real-time
 # loop's tick lateness beside the OS timer's (bench/latency_bench.cpp).
-if(TARGET ilmr-run AND TARGET ilmr_sim)
+if(TARGET ilmr-run AND TARGET ilmr_host)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(ilmr_latency_bench latency_bench.cpp)
-  target_link_libraries(ilmr_latency_bench PRIVATE ilmr_vm ilmr_bytecode ilmr_sim
+  target_link_libraries(ilmr_latency_bench PRIVATE ilmr_vm ilmr_bytecode ilmr_host
                                                    benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(ilmr_latency_bench PRIVATE ILMR_RUN_PATH="$<TARGET_FILE:ilmr-run>")
   add_dependencies(ilmr_latency_bench ilmr-run)

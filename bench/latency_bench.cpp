@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "bench/bench_support.h"
-#include "simulator/pacer.h"
+#include "host/pacer.h"
 #include "vm/vm.h"
 
 extern char** environ;
@@ -159,7 +159,7 @@ struct Spinner {
   }
 };
 
-void Report(benchmark::State& state, const sim::LatenessSummary& l) {
+void Report(benchmark::State& state, const host::LatenessSummary& l) {
   state.counters["p50_us"] = l.p50_us;
   state.counters["p99_us"] = l.p99_us;
   state.counters["max_us"] = l.max_us;
@@ -183,7 +183,7 @@ void TimerFloor(benchmark::State& state, bool loaded, bool rt = false) {
     }
   }
   const double period = 0.01;
-  sim::LatenessRecorder rec(period);
+  host::LatenessRecorder rec(period);
   for (auto _ : state) {
     const auto t0 = Clock::now();
     const auto n = static_cast<int>(Seconds() / period);
@@ -207,7 +207,7 @@ void RealtimeLoop(benchmark::State& state, bool loaded, bool rt = false) {
   std::system(("mkdir -p " + dir).c_str());
   const std::string task = dir + "/wait.ilmr", report = dir + "/report.json";
   std::ofstream(task) << "wait(" << Seconds() << ")\n";
-  sim::LatenessSummary l;
+  host::LatenessSummary l;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     std::vector<std::string> args = {ILMR_RUN_PATH, "-q", "--realtime", "--report", report, task};

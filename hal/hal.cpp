@@ -256,6 +256,9 @@ void Hal::SuperviseFixes(const Reading<Odometry>& r) {
   fixes_seen_ = true;
   fixes_lost_ = false;
   if (!slip_window_.empty() && slip_window_.back().stamp >= fix->stamp) return;  // not new
+  // A fix taken before the last locate() is in the old frame: a stretch
+  // from it to the next would be the locate's jump, not a slip.
+  if (last_locate_ && fix->stamp <= *last_locate_) return;
   // A cusp reverses the odometer's sense: the stretch starts again (and
   // after a locate(), which moves the fixes' frame).
   const int dir = r.value.speed > 0.01 ? 1 : r.value.speed < -0.01 ? -1 : 0;
@@ -444,6 +447,7 @@ Verdict Hal::Locate(const Pose& pose) {
   }
   backend_.SetPose(pose);
   located_at_ = Now();
+  last_locate_ = Now();
   slip_window_.clear();
   return Verdict::Accept();
 }

@@ -368,7 +368,8 @@ class Hal {
   // The supervisor's memory: the last new odometry, whether a locate() moved
   // the pose since, and since when the drive has not followed.
   std::optional<Reading<Odometry>> last_odometry_;
-  std::optional<double> located_at_;  // locate(): until a reading after it
+  std::optional<double> located_at_;   // locate(): until a reading after it
+  std::optional<double> last_locate_;  // when the fixes' frame last moved
   std::optional<double> speed_off_since_, curvature_off_since_;
   // The slip watchdog's straight stretch: fixes with the odometer at them.
   struct FixSample {

@@ -1,6 +1,6 @@
 # simulator/: one implementation of the HAL (ilmr_hal): worlds, vehicle
 # kinematics, laser scanner, odometry and dead reckoning, fixes, battery,
-# collisions, the SVG and trace writers and the realtime pacer. The bundled
+# collisions, the SVG and trace writers. The bundled
 # worlds (worlds/*.world) are compiled in, as hal/ does with the robot models.
 file(GLOB ILMR_SIM_SOURCES CONFIGURE_DEPENDS *.cpp)
 file(GLOB ILMR_WORLD_FILES CONFIGURE_DEPENDS worlds/*.world)

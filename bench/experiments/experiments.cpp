@@ -34,6 +34,8 @@
 #include "bytecode/compile.h"
 #include "hal/hal.h"
 #include "hal/robot_model.h"
+#include "host/robot_stack.h"
+#include "host/sim_body.h"
 #include "runtime/commands/commands.h"
 #include "runtime/commands/runtime_env.h"
 #include "runtime/path_follower.h"
@@ -89,29 +91,26 @@ struct Trial {
   std::string why;
 };
 
-// The product's stack on one seed: simulator -> HAL -> RuntimeEnv -> VM.
+// The product's stack on one seed: the host's RobotStack on the simulator,
+// as ilmr-run builds it.
 class Stack {
  public:
   Stack(const Robot& robot, sim::World world, uint64_t seed)
       : robot_(robot),
-        sim_(std::move(world), robot.model, {.seed = seed}),
-        hal_(sim_, robot.model),
-        env_(hal_, robot.model) {
-    env_.SetTruthProbe([this]() -> std::optional<Pose2> { return TrueNav(); });
-    runtime::RegisterRuntimeCommands(registry_);
-    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(robot.model, &env_));
-    vm_->SetTrace(&trace_);
+        body_(std::move(world), robot.model, {.seed = seed}),
+        stack_(body_, robot.model) {
+    stack_.Machine().SetTrace(&trace_);
   }
-  ~Stack() { vm_->SetTrace(nullptr); }
 
   Pose2 TrueNav() const {
-    const hal::Pose p = sim_.WorldToNav(sim_.TruePose());
+    const hal::Pose p = *body_.TrueNavPose();
     return {p.x, p.y, p.h};
   }
   // The wheel turned to c0 at a standstill (the drive command through the HAL).
   void TurnWheel(double c0) {
-    (void)hal_.Drive(0, c0);
-    sim_.Advance(3.0);
+    (void)stack_.Hal().Drive(0, c0);
+    const double until = stack_.Now() + 3.0;
+    while (stack_.Now() + 1e-9 < until) stack_.StepWithoutTask();
   }
 
   // Ours: the task text through the compiler and the VM, as ilmr-run.
@@ -129,16 +128,15 @@ class Stack {
       t.why = "does not compile";
       return t;
     }
-    vm_->Load(*prog);
-    const double t_end = sim_.Now() + max_time;
-    while (!vm_->Finished() && sim_.Now() < t_end) {
-      vm_->Tick();
-      env_.Tick();
-      sim_.Advance(vm_->Dt());
+    program_ = std::move(*prog);
+    stack_.Load(program_);
+    const double t_end = stack_.Now() + max_time;
+    while (!stack_.Machine().Finished() && stack_.Now() < t_end) {
+      stack_.Step();
       const double d = deviation(*this);
       if (std::isfinite(d)) t.max_deviation = std::max(t.max_deviation, d);
-      if (sim_.CollisionCount() > 0) {
-        t.why = "collision";
+      if (stack_.Halt() != host::HaltCause::None) {
+        t.why = Contacts() > 0 ? "collision" : "protective stop";
         break;
       }
     }
@@ -147,18 +145,18 @@ class Stack {
       if (e.kind == EventKind::CommandEnded && e.outcome == Outcome::Failed) failed = true;
       if (e.kind == EventKind::CommandNote && t.why.empty()) t.why = e.subject + ": " + e.detail;
     }
-    t.done = vm_->Finished() && !failed && sim_.CollisionCount() == 0;
-    if (!env_.Plans().empty()) t.final_error = Distance(TrueNav(), env_.Plans().back().goal);
+    t.done = stack_.Machine().Finished() && !failed && stack_.Halt() == host::HaltCause::None;
+    if (!Env().Plans().empty()) t.final_error = Distance(TrueNav(), Env().Plans().back().goal);
     return t;
   }
 
   // The deviation from the running movement's plan (the joined path while
   // linking): what ilmr-run's report measures, here every physics step.
   static double FromRunningPlan(Stack& s) {
-    if (!s.env_.MovementActive() || s.env_.Plans().empty()) return std::nan("");
+    if (!s.Env().MovementActive() || s.Env().Plans().empty()) return std::nan("");
     const Pose2 p = s.TrueNav();
     double d = 1e300;
-    for (const RefPath& seg : s.env_.Plans().back().segments)
+    for (const RefPath& seg : s.Env().Plans().back().segments)
       d = std::min(d, DeviationFrom(seg, p.x, p.y));
     return d;
   }
@@ -173,32 +171,31 @@ class Stack {
   };
   Trial Drive(Tracker& tracker, const Plan& plan, double max_time = kMaxTrialTime) {
     Trial t;
-    double next = sim_.Now();
-    const double t_end = sim_.Now() + max_time;
-    while (!tracker.Done() && !tracker.Failed() && sim_.Now() < t_end) {
-      env_.Tick();
-      if (sim_.Now() + 1e-9 >= next) {
-        next = sim_.Now() + runtime::kControlPeriod;
+    double next = stack_.Now();
+    const double t_end = stack_.Now() + max_time;
+    while (!tracker.Done() && !tracker.Failed() && stack_.Now() < t_end) {
+      if (stack_.Now() + 1e-9 >= next) {
+        next = stack_.Now() + runtime::kControlPeriod;
         runtime::SensorFault fault;
-        if (auto s = env_.ReadState(&fault)) {
+        if (auto s = Env().ReadState(&fault)) {
           const MotionCommand cmd = tracker.Tick(*s);
-          if (!hal_.Drive(cmd.speed, cmd.curvature)) {
+          if (!stack_.Hal().Drive(cmd.speed, cmd.curvature)) {
             t.why = "drive refused";
             break;
           }
         }
       }
-      sim_.Advance(0.01);
+      stack_.StepWithoutTask();
       const Pose2 p = TrueNav();
       double d = 1e300;
       for (const RefPath& seg : plan.segments) d = std::min(d, DeviationFrom(seg, p.x, p.y));
       t.max_deviation = std::max(t.max_deviation, d);
-      if (sim_.CollisionCount() > 0) {
+      if (Contacts() > 0) {
         t.why = "collision";
         break;
       }
     }
-    t.done = tracker.Done() && sim_.CollisionCount() == 0;
+    t.done = tracker.Done() && Contacts() == 0;
     t.final_error = Distance(TrueNav(), plan.goal);
     return t;
   }
@@ -206,20 +203,19 @@ class Stack {
   // The measured state now (for planning from it).
   VehicleState State() {
     runtime::SensorFault fault;
-    auto s = env_.ReadState(&fault);
+    auto s = Env().ReadState(&fault);
     return s ? *s : VehicleState{};
   }
-  runtime::RuntimeEnv& Env() { return env_; }
-  sim::Simulator& Sim() { return sim_; }
+  runtime::RuntimeEnv& Env() { return stack_.Env(); }
+  sim::Simulator& Sim() { return body_.Sim(); }
+  size_t Contacts() const { return body_.Contacts(); }
 
  private:
   const Robot& robot_;
-  sim::Simulator sim_;
-  hal::Hal hal_;
-  runtime::RuntimeEnv env_;
-  CommandRegistry registry_;
-  std::unique_ptr<Vm> vm_;
+  host::SimBody body_;
   TraceRecorder trace_;
+  Program program_;
+  host::RobotStack stack_;
 };
 
 // Our PathFollower with ilmr-run's configuration on a given plan.

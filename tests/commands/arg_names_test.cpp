@@ -158,7 +158,7 @@ class ProbeCommand : public Command {
 TEST(ArgNames, ANameTheMatchedFormLacksIsNotedNotReadSilently) {
   Probe probe{{"c", "d", "x", "angle"}, {"side", "target", "nonsense"}, {}, {}};
   Rig rig("t = turn(c=0.5, d=90)\n");
-  rig.registry.Register(CommandId::Turn, [&probe](const CallSite&) {
+  rig.Registry().Register(CommandId::Turn, [&probe](const CallSite&) {
     return std::unique_ptr<Command>(new ProbeCommand(probe));
   });
   rig.Run(1);
@@ -184,7 +184,7 @@ TEST(ArgNames, ANameTheMatchedFormLacksIsNotedNotReadSilently) {
 TEST(ArgNames, TheFormIsKnownByItsParameters) {
   Probe probe{{}, {"side", "target", "d"}, {}, {}};
   Rig rig("t = turn(left)\n");
-  rig.registry.Register(CommandId::Turn, [&probe](const CallSite&) {
+  rig.Registry().Register(CommandId::Turn, [&probe](const CallSite&) {
     return std::unique_ptr<Command>(new ProbeCommand(probe));
   });
   rig.Run(1);

@@ -25,12 +25,7 @@ sim::World WorldText(const std::string& text) {
 void Rebuild(Rig& rig, const sim::World& world, uint64_t seed = 1,
              const std::function<void(RobotModel&)>& tweak = {}) {
   if (tweak) tweak(rig.model);
-  rig.vm->SetTrace(nullptr);
-  rig.sim = std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = seed});
-  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
-  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
-  rig.vm->SetTrace(&rig.trace);
+  rig.Rebuild(std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = seed}));
 }
 
 constexpr const char* kWallAhead = "name w\nstart 0 0 0\nwall 4 -3 4 3\n";
@@ -191,12 +186,7 @@ class NoScanner : public sim::Simulator {
 TEST(FailClosed, NoScanAtAllHoldsTheRobotAndFailsAfterTheStallTimeout) {
   Rig rig("obsavoid(on)\ng = goahead(3)\nwait(g)\n", "moro");
   rig.model.stall_timeout = 3;
-  rig.vm->SetTrace(nullptr);
-  rig.sim = std::make_unique<NoScanner>(World("open"), rig.model, sim::SimConfig{.seed = 1});
-  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
-  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
-  rig.vm->SetTrace(&rig.trace);
+  rig.Rebuild(std::make_unique<NoScanner>(World("open"), rig.model, sim::SimConfig{.seed = 1}));
   ASSERT_TRUE(rig.Run(20)) << rig.Notes();
   EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
   EXPECT_NE(rig.Notes().find("[RunScanMissing]"), std::string::npos) << rig.Notes();

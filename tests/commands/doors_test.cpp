@@ -20,12 +20,7 @@ constexpr double kPi = 3.141592653589793;
 void PlaceAt(Rig& rig, sim::World world, const hal::Pose& start) {
   world.start = start;
   world.has_start = true;
-  rig.vm->SetTrace(nullptr);
-  rig.sim = std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = 3});
-  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
-  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
-  rig.vm->SetTrace(&rig.trace);
+  rig.Rebuild(std::make_unique<sim::Simulator>(world, rig.model, sim::SimConfig{.seed = 3}));
 }
 
 // The opening's centre from a door variable (written half a robot length

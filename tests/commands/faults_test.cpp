@@ -167,18 +167,14 @@ namespace {
 TEST(ObsAvoid, StopModeStopsInFrontOfAWallAndWaits) {
   // The wall is 4 m ahead; the robot must stop within its security distance.
   Rig rig("obsavoid(stop)\ng = goahead(6)\n", "moro", "open");
-  rig.sim = std::make_unique<sim::Simulator>(
+  rig.Rebuild(std::make_unique<sim::Simulator>(
       [] {
         SourceManager sm;
         DiagnosticEngine diags;
         return sim::ParseWorld(sm, sm.Add("w.world", "name w\nstart 0 0 0\nwall 4 -2 4 2\n"),
                                diags);
       }(),
-      rig.model, sim::SimConfig{.seed = 1});
-  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
-  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
-  rig.vm->SetTrace(&rig.trace);
+      rig.model, sim::SimConfig{.seed = 1}));
   EXPECT_FALSE(rig.Run(30));  // blocked: the goahead waits for the way to clear
   EXPECT_EQ(rig.sim->CollisionCount(), 0u);
   EXPECT_LT(rig.Truth().x, 4.0 - rig.model.robot_length / 2);

@@ -1,7 +1,8 @@
-// A task running on the simulator through the real stack: source text
-// compiled (parse, check, lower), simulator → HAL → RuntimeEnv → VM with the
-// runtime's commands, ticked in lock-step on virtual time. Records the true
-// speed per tick and the VM's events so tests can assert what happened.
+// A task running on the simulator through the product's stack: source text
+// compiled (parse, check, lower) and run on the host's RobotStack over a
+// SimBody, one RobotStack::Step per tick on virtual time (what ilmr-run
+// runs). Records the true speed per tick and the VM's events so tests can
+// assert what happened.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 #include <vector>
 
 #include "bytecode/compile.h"
+#include "host/robot_stack.h"
+#include "host/sim_body.h"
 #include "runtime/commands/commands.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
@@ -37,11 +40,13 @@ inline sim::World World(const std::string& name) {
 struct Rig {
   RobotModel model;
   Program program;
-  std::unique_ptr<sim::Simulator> sim;
-  std::unique_ptr<hal::Hal> hal;
-  std::unique_ptr<runtime::RuntimeEnv> env;
-  CommandRegistry registry;
-  std::unique_ptr<Vm> vm;
+  std::unique_ptr<host::SimBody> body;
+  std::unique_ptr<host::RobotStack> stack;
+  // Views into the stack (valid until the next Rebuild).
+  sim::Simulator* sim = nullptr;
+  hal::Hal* hal = nullptr;
+  runtime::RuntimeEnv* env = nullptr;
+  Vm* vm = nullptr;
   TraceRecorder trace;
   std::vector<double> speeds;     // true speed after each tick
   std::vector<double> commanded;  // the HAL's drive speed after each tick
@@ -58,19 +63,24 @@ struct Rig {
     auto p = CompileSource(sm.Add("task.ilmr", source), opts, sm, diags);
     for (const auto& d : diags.All()) ADD_FAILURE() << FormatText(sm, d);
     if (p) program = *p;
-    sim = std::make_unique<sim::Simulator>(World(world), model, sim::SimConfig{.seed = seed});
-    hal = std::make_unique<hal::Hal>(*sim, model);
-    env = std::make_unique<runtime::RuntimeEnv>(*hal, model);
-    runtime::RegisterRuntimeCommands(registry);
-    vm = std::make_unique<Vm>(registry, runtime::VmConfigFor(model, env.get()));
+    Rebuild(std::make_unique<sim::Simulator>(World(world), model, sim::SimConfig{.seed = seed}));
+  }
+  // A new stack (on `model` as it is now) over `simulator`: another world or
+  // seed, or a test's own Simulator subclass.
+  void Rebuild(std::unique_ptr<sim::Simulator> simulator) {
+    stack.reset();
+    body = std::make_unique<host::SimBody>(std::move(simulator));
+    stack = std::make_unique<host::RobotStack>(*body, model);
+    sim = &body->Sim();
+    hal = &stack->Hal();
+    env = &stack->Env();
+    vm = &stack->Machine();
     vm->SetTrace(&trace);
   }
-  ~Rig() { vm->SetTrace(nullptr); }
+  CommandRegistry& Registry() { return stack->Registry(); }
 
   void Step() {
-    vm->Tick();
-    env->Tick();
-    sim->Advance(vm->Dt());
+    stack->Step();
     speeds.push_back(sim->Truth().speed);
     commanded.push_back(hal->LastDrive().speed);
   }

@@ -43,10 +43,11 @@ std::string Join(const std::vector<std::string>& ids) {
 
 TEST(RunIds, CommandsWithoutARobotSaySo) {
   Rig rig("speed(0.3)\ng = goahead(1)\na = actuator(brake,on)\n");
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, nullptr));
-  rig.vm->SetTrace(&rig.trace);
-  rig.vm->Load(rig.program);
-  rig.vm->Run(20);
+  Vm vm(rig.Registry(), runtime::VmConfigFor(rig.model, nullptr));
+  vm.SetTrace(&rig.trace);
+  vm.Load(rig.program);
+  vm.Run(20);
+  vm.SetTrace(nullptr);
   const auto ids = NoteIds(rig);
   ASSERT_EQ(ids.size(), 3u) << Join(ids);
   for (const auto& id : ids) EXPECT_EQ(id, "RunNoRobot");
@@ -83,12 +84,7 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
   sim::World w =
       sim::ParseWorld(sm, sm.Add("w.world", "name w\nstart 0 0 0\nwall 4 -3 4 3\n"), diags);
   rig.model.stall_timeout = 3;
-  rig.vm->SetTrace(nullptr);
-  rig.sim = std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1});
-  rig.hal = std::make_unique<hal::Hal>(*rig.sim, rig.model);
-  rig.env = std::make_unique<runtime::RuntimeEnv>(*rig.hal, rig.model);
-  rig.vm = std::make_unique<Vm>(rig.registry, runtime::VmConfigFor(rig.model, rig.env.get()));
-  rig.vm->SetTrace(&rig.trace);
+  rig.Rebuild(std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1}));
   ASSERT_TRUE(rig.Run(30)) << rig.Notes();
   const auto ids = NoteIds(rig);
   EXPECT_TRUE(Has(ids, "RunObstacleNote")) << rig.Notes();

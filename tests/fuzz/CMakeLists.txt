@@ -19,7 +19,7 @@ endif()
 # ilmr_add_fuzz_target(NAME LIBS...): fuzz_NAME from fuzz_NAME.cpp.
 function(ilmr_add_fuzz_target name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE ${ARGN} ilmr_commands ilmr_sim ilmr_bytecode)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN} ilmr_host ilmr_bytecode)
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

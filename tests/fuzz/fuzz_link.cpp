@@ -3,7 +3,7 @@
 // on a live robot (moro in the open world), over a real Unix socket, as
 // LiveHost drives it: the bytes arrive in chunks (the first byte picks the
 // chunk size, 1…64 bytes or all at once, so framing is exercised), one robot
-// tick and the link's AfterTick after each chunk, then 40 more ticks, then
+// tick (the link sees it as an observer of the stack) after each chunk, then 40 more ticks, then
 // the client hangs up and the robot gets 20 ticks to react.
 // Properties: never a crash, hang or uncaught exception; every line the
 // link writes back is a JSON-RPC 2.0 object (a reply with an id, or a
@@ -98,20 +98,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (::send(fd, data + at, n, MSG_NOSIGNAL) < 0) break;  // dropped by the link
     Service(*link);
     robot->Tick();
-    link->AfterTick();
     Drain(fd, got);
   }
   for (int i = 0; i < 40; ++i) {
     Service(*link);
     robot->Tick();
-    link->AfterTick();
     Drain(fd, got);
   }
   ::close(fd);
   for (int i = 0; i < 20; ++i) {
     Service(*link);
     robot->Tick();
-    link->AfterTick();
   }
   if (link->Clients() > 1) Violation("the link kept clients that hung up");
   return 0;

@@ -1,6 +1,6 @@
 // What the fuzz targets share: the robot models and worlds they run on
-// (loaded once), a bounded run of a verified Program through the real stack
-// (simulator → HAL → RuntimeEnv → VM, as ilmr-run builds it), and the
+// (loaded once), a bounded run of a verified Program through the product's
+// stack (the host's RobotStack over the simulator, as ilmr-run runs it), and the
 // oracle every run must satisfy. A broken property aborts, which libFuzzer
 // reports as a crash with the input that caused it.
 #pragma once
@@ -14,6 +14,8 @@
 #include "grammar/diagnostics.h"
 #include "hal/hal.h"
 #include "hal/robot_model.h"
+#include "host/robot_stack.h"
+#include "host/sim_body.h"
 #include "runtime/commands/commands.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
@@ -61,18 +63,12 @@ inline const sim::World& World(size_t which) {
 // curvature limits, whatever the program.
 inline void RunBounded(const Program& p, const RobotModel& model, const sim::World& world,
                        int ticks) {
-  sim::Simulator sim(world, model, sim::SimConfig{.seed = 1});
-  hal::Hal hal(sim, model);
-  runtime::RuntimeEnv env(hal, model);
-  CommandRegistry registry;
-  runtime::RegisterRuntimeCommands(registry);
-  Vm vm(registry, runtime::VmConfigFor(model, &env));
-  vm.Load(p);
-  for (int i = 0; i < ticks && !vm.Finished(); ++i) {
-    vm.Tick();
-    env.Tick();
-    sim.Advance(vm.Dt());
-    const hal::DriveCommand& d = hal.LastDrive();
+  host::SimBody body(world, model, sim::SimConfig{.seed = 1});
+  host::RobotStack stack(body, model);
+  stack.Load(p);
+  for (int i = 0; i < ticks && !stack.Machine().Finished(); ++i) {
+    stack.Step();
+    const hal::DriveCommand& d = stack.Hal().LastDrive();
     if (!std::isfinite(d.speed) || !std::isfinite(d.curvature))
       Violation("a non-finite drive command reached the HAL");
     if (std::abs(d.speed) > model.max_speed * (1 + 1e-9) + 1e-12)

@@ -26,7 +26,6 @@
 
 #include "grammar/limits.h"
 #include "hal/hal.h"
-#include "tests/common/null_backend.h"
 #include "tests/reliability/run_fixture.h"
 #include "tools/run/run_session.h"
 
@@ -630,57 +629,6 @@ TEST(ProtectiveStop, ThePressedEStopBrakesTheDriveAtMaxDecel) {
   EXPECT_LT(sim.Truth().speed, 0.5 - 0.1);
   sim.Advance(1.0);
   EXPECT_NEAR(sim.Truth().speed, 0, 1e-6) << "still commanded 0.5 m/s";
-}
-
-// BAD-INPUTS T-13, an error while stopping (the ROS 2 loop's last stop,
-// tools::RampToStop): the ramp falls by max_accel per control period to zero
-// and then stops at once; an error inside it ends the ramp there, the
-// immediate stop still follows, once, and the error is returned to be said.
-class RampBackend : public testing_support::NullBackend {
- public:
-  int throw_at = -1;  // the SetDrive call (0-based) that throws
-  std::vector<double> speeds;
-  void SetDrive(const hal::DriveCommand& c) override {
-    if (static_cast<int>(speeds.size()) == throw_at)
-      throw std::runtime_error("the cmd_vel writer is gone");
-    speeds.push_back(c.speed);
-  }
-};
-
-TEST(StopRamp, AnErrorInsideTheRampStillEndsInTheImmediateStopAndIsSaid) {
-  const RobotModel m = DefaultRobotModel();  // moro: max_accel 0.5 m/s^2
-  for (int throw_at : {-1, 3}) {
-    SCOPED_TRACE(throw_at);
-    RampBackend b;
-    b.throw_at = throw_at;
-    hal::Hal h(b, m);
-    ASSERT_TRUE(h.Drive(0.5, 0));
-    int waits = 0, stops = 0;
-    const std::string failed = tools::RampToStop(
-        h, m.max_accel, [&] { ++waits; }, [] { return false; }, [&] { ++stops; });
-    EXPECT_EQ(stops, 1);
-    if (throw_at < 0) {
-      EXPECT_EQ(failed, "");
-      ASSERT_GE(b.speeds.size(), 11u);  // 0.5, then 0.45 … 0 by 0.05 a period
-      EXPECT_NEAR(b.speeds[1], 0.45, 1e-9);
-      EXPECT_EQ(b.speeds.back(), 0);
-      EXPECT_GE(waits, 10);
-    } else {
-      EXPECT_THAT(failed, HasSubstr("the cmd_vel writer is gone"));
-      EXPECT_EQ(b.speeds.size(), 3u);  // 0.5, 0.45, 0.40: the fourth threw
-      EXPECT_EQ(waits, 2);
-    }
-  }
-  // Cut short (a second signal): no ramp, the immediate stop at once.
-  RampBackend b;
-  hal::Hal h(b, m);
-  ASSERT_TRUE(h.Drive(0.5, 0));
-  int stops = 0;
-  EXPECT_EQ(tools::RampToStop(
-                h, m.max_accel, [] {}, [] { return true; }, [&] { ++stops; }),
-            "");
-  EXPECT_EQ(stops, 1);
-  EXPECT_EQ(b.speeds.size(), 1u);
 }
 
 // The drive watchdog's cause: the wheels do not turn whatever is commanded.

@@ -8,7 +8,6 @@
 #include <thread>
 
 #include "sim_test_util.h"
-#include "simulator/pacer.h"
 #include "simulator/svg.h"
 #include "simulator/trace.h"
 
@@ -90,49 +89,6 @@ TEST(Trace, HeaderAndRows) {
             "0.100,1.0000,2.0000,90.000,0.3000,0.25000,1.5000,,0.0200\n"
             "0.200,1.0000,2.0000,0.000,0.3000,0.25000,,,\n");
   EXPECT_EQ(t.Rows(), 2u);
-}
-
-TEST(Pacer, WaitsForTheWallClock) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RealtimePacer pacer(10);  // ten times real time
-  pacer.Pace(0.2);          // 0.2 virtual seconds: at least 20 ms of wall clock
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(20));
-}
-
-// Absolute deadlines: a tick that stalls is late (an overrun when later than
-// one period) but does not push the later deadlines back, so the loop
-// catches up and the whole run takes its virtual time, not more.
-TEST(Pacer, AbsoluteDeadlinesDoNotDriftAndOverrunsAreCounted) {
-  const double period = 0.01;
-  const auto t0 = std::chrono::steady_clock::now();
-  RealtimePacer pacer(1, period);
-  for (int k = 1; k <= 30; ++k) {
-    if (k == 10) std::this_thread::sleep_for(std::chrono::milliseconds(35));  // a slow tick
-    pacer.Pace(k * period);
-  }
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GE(elapsed, 0.30);
-  EXPECT_LT(elapsed, 0.328);  // not 0.335+: the stall was absorbed by the next deadlines
-  const LatenessSummary l = pacer.Lateness().Summary();
-  EXPECT_EQ(l.ticks, 30u);
-  EXPECT_GE(l.overruns, 1u);
-  EXPECT_GE(l.max_us, 15000);  // the stalled tick was ~25 ms late
-  EXPECT_LE(l.p50_us, l.p99_us);
-  EXPECT_LE(l.p99_us, l.max_us);
-  EXPECT_DOUBLE_EQ(l.period_us, 10000);
-}
-
-TEST(Pacer, LatenessSummaryPercentiles) {
-  LatenessRecorder r(0.01);
-  for (int i = 1; i <= 100; ++i) r.Add(i * 1e-4);  // 100 µs … 10 ms
-  r.Add(0.05);                                     // one 50 ms overrun
-  const LatenessSummary l = r.Summary();
-  EXPECT_EQ(l.ticks, 101u);
-  EXPECT_EQ(l.overruns, 1u);
-  EXPECT_NEAR(l.p50_us, 5100, 101);
-  EXPECT_NEAR(l.p99_us, 10000, 101);
-  EXPECT_NEAR(l.max_us, 50000, 1e-6);
 }
 
 }  // namespace

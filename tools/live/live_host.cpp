@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "grammar/geometry.h"
-#include "simulator/pacer.h"
+#include "host/pacer.h"
 #include "tools/live/repl.h"
 
 namespace ilmr::live {
@@ -23,24 +23,6 @@ using Clock = std::chrono::steady_clock;
 volatile std::sig_atomic_t g_signal = 0;
 void OnSignal(int sig) {
   g_signal = sig;
-}
-
-// Runs `robot` to rest after a controlled stop, paced like the main loop.
-bool BringToRest(LiveRobot& robot, PlannerLink* link, double max_wait) {
-  robot.Session().Machine().OutsideStop();
-  const double deadline = robot.Now() + max_wait;
-  auto next = Clock::now();
-  const auto dt =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(robot.Dt()));
-  while (!robot.AtRest() && robot.Now() < deadline) {
-    robot.Tick();
-    if (link) link->AfterTick();
-    next += dt;
-    std::this_thread::sleep_until(next);
-  }
-  // One more tick so the final pose is reported at rest.
-  robot.Tick();
-  return robot.AtRest();
 }
 
 }  // namespace
@@ -76,25 +58,16 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGPIPE, SIG_IGN);
 
-  const auto dt =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(robot->Dt()));
-  auto next = Clock::now() + dt;
   bool stdin_open = opts.repl;
   uint64_t input_end_tick = 0;
   std::vector<pollfd> fds;
-  // Each tick's start against its absolute deadline (simulator/pacer.h).
-  sim::LatenessRecorder lateness(robot->Dt());
+  // Each tick's start against its absolute deadline (host/pacer.h); the
+  // planner link sees every tick as an observer of the robot's stack.
+  host::Pacer pacer(robot->Dt());
   for (;;) {
-    auto now = Clock::now();
-    while (now >= next) {
-      lateness.Add(std::chrono::duration<double>(Clock::now() - next).count());
+    while (pacer.Due(Clock::now())) {
+      pacer.Started();
       robot->Tick();
-      if (link) link->AfterTick();
-      next += dt;
-      // Far behind (a suspended process, an overloaded machine): resume
-      // pacing from now instead of running ticks in a burst (the late tick
-      // is counted as an overrun above).
-      if (now - next > std::chrono::seconds(1)) next = now + dt;
     }
     if (g_signal != 0) break;
     if (repl && repl->QuitRequested()) break;
@@ -109,7 +82,8 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
     fds.clear();
     if (stdin_open) fds.push_back({0, POLLIN, 0});
     if (link) link->AddFds(fds);
-    auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now());
+    auto wait =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(pacer.Deadline() - Clock::now());
     timespec ts{0, 0};
     if (wait.count() > 0) {
       ts.tv_sec = static_cast<time_t>(wait.count() / 1000000000);
@@ -126,7 +100,9 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
     (void)at;
   }
   if (repl && tty) fputs("\n", stdout);
-  const bool rest = BringToRest(*robot, link.get(), opts.max_rest_wait);
+  robot->Session().Machine().OutsideStop();
+  const host::RestResult stopped = robot->BringToRest(&pacer, opts.max_rest_wait);
+  const bool rest = stopped.at_rest;
   StatusInfo st = robot->Status();
   std::string end =
       fmt::format("{} at ({:.2f}, {:.2f}, {:.1f}°) after {:.2f} s; {} collision{}",
@@ -134,7 +110,7 @@ int RunLive(const HostOptions& opts, std::ostream& err) {
                   st.time, st.collisions, st.collisions == 1 ? "" : "s");
   repl.reset();
   link.reset();
-  const sim::LatenessSummary l = lateness.Summary();
+  const host::LatenessSummary l = pacer.Lateness().Summary();
   fmt::print(
       "realtime: {} ticks of {:.0f} µs; tick lateness p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} µs; "
       "{} overrun{} (ticks later than one period)\n",

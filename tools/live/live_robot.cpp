@@ -1,4 +1,5 @@
-// LiveRobot (live_robot.h): the simulated robot behind the live interpreter.
+// LiveRobot (live_robot.h): the simulated robot behind the live interpreter,
+// on the host's RobotStack.
 #include "tools/live/live_robot.h"
 
 #include <fmt/format.h>
@@ -11,7 +12,7 @@
 #include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
 #include "grammar/limits.h"
-#include "runtime/commands/commands.h"
+#include "host/sim_body.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
@@ -19,21 +20,12 @@
 namespace ilmr::live {
 
 struct LiveRobot::Parts {
-  Parts(sim::World w, RobotModel m, uint64_t seed, const std::vector<sim::Fault>& faults)
-      : world(std::move(w)),
-        model(std::move(m)),
-        sim(world, model, {.seed = seed}),
-        hal(sim, model),
-        env(hal, model) {
-    runtime::RegisterRuntimeCommands(registry);
-    for (const sim::Fault& f : faults) sim.InjectFault(f);
+  Parts(sim::World w, const RobotModel& m, uint64_t seed, const std::vector<sim::Fault>& faults)
+      : body(std::move(w), m, {.seed = seed}), stack(body, m, {.live = true}) {
+    for (const sim::Fault& f : faults) body.Sim().InjectFault(f);
   }
-  sim::World world;
-  RobotModel model;
-  sim::Simulator sim;
-  hal::Hal hal;
-  runtime::RuntimeEnv env;
-  CommandRegistry registry;
+  host::SimBody body;
+  host::RobotStack stack;
   std::unique_ptr<LiveSession> session;
 };
 
@@ -74,8 +66,7 @@ std::unique_ptr<LiveRobot> LiveRobot::Create(const LiveOptions& opts, std::ostre
   std::unique_ptr<LiveRobot> robot(new LiveRobot());
   robot->parts_ = std::make_unique<Parts>(std::move(world), setup->model, opts.seed, opts.faults);
   Parts& p = *robot->parts_;
-  p.session = std::make_unique<LiveSession>(p.registry, std::move(*setup),
-                                            runtime::VmConfigFor(p.model, &p.env));
+  p.session = std::make_unique<LiveSession>(p.stack.Machine(), std::move(*setup));
   robot->session_ = p.session.get();
   robot->session_->Machine().SetTrace(robot.get());
   if (!task_text.empty()) {
@@ -99,35 +90,25 @@ LiveRobot::~LiveRobot() {
 }
 
 void LiveRobot::Tick() {
-  Parts& p = *parts_;
-  HaltOnStop();  // a pressed e-stop halts every task before the tick runs (as ilmr-run)
-  session_->Tick();
-  p.env.Tick();
-  p.sim.Advance(session_->Machine().Dt());
-  if (p.sim.CollisionCount() > collisions_seen_) {
-    collisions_seen_ = p.sim.CollisionCount();
-    session_->Machine().OutsideBreak("");  // a protective stop of everything
-  }
-  HaltOnStop();  // a latch found during the tick
+  parts_->stack.Step();
 }
 
-// Once per stop: after it every input is refused until a reset, so nothing
-// can start that a second halt would have to end.
-void LiveRobot::HaltOnStop() {
-  const Parts& p = *parts_;
-  if (halted_ || !(p.sim.EStopPressed() || p.hal.InProtectiveStop())) return;
-  session_->Machine().OutsideBreak("");
-  halted_ = true;
+host::RestResult LiveRobot::BringToRest(host::Pacer* pacer, double max_wait) {
+  return host::BringToRest(parts_->stack, pacer, max_wait);
 }
 
 double LiveRobot::Dt() const {
-  return session_->Machine().Dt();
+  return parts_->stack.Dt();
 }
 double LiveRobot::Now() const {
-  return parts_->sim.Now();
+  return parts_->stack.Now();
 }
 uint64_t LiveRobot::TickCount() const {
   return session_->Machine().TickCount();
+}
+
+host::RobotStack& LiveRobot::Stack() {
+  return parts_->stack;
 }
 
 ControlResult LiveRobot::Refused() const {
@@ -165,7 +146,7 @@ LineResult LiveRobot::Load(std::string_view text) {
 // While a protective stop is latched nothing new may start: what is fed
 // now would run after a reset, which must resume nothing.
 std::optional<LineResult> LiveRobot::RefusedWhileLatched() const {
-  const auto& cause = parts_->hal.ProtectiveStopCause();
+  const auto& cause = parts_->stack.Hal().ProtectiveStopCause();
   if (!cause) return std::nullopt;
   DiagnosticEngine d;
   d.Emit(DiagId::RunInputRefused, SourceRange{},
@@ -178,10 +159,7 @@ std::optional<LineResult> LiveRobot::RefusedWhileLatched() const {
 }
 
 ControlResult LiveRobot::Reset() {
-  hal::Hal& hal = parts_->hal;
-  if (!hal.InProtectiveStop()) return {false, "no protective stop to reset"};
-  if (hal::Verdict v = hal.ResetProtectiveStop(); !v) return {false, v.reason};
-  halted_ = false;
+  if (hal::Verdict v = parts_->stack.ResetProtectiveStop(); !v) return {false, v.reason};
   return {true, {}};
 }
 
@@ -199,20 +177,21 @@ std::vector<VariableInfo> LiveRobot::Variables() const {
 
 StatusInfo LiveRobot::Status() const {
   const Vm& vm = session_->Machine();
-  const Parts& p = *parts_;
+  const sim::Simulator& sim = parts_->body.Sim();
+  const hal::Hal& hal = parts_->stack.Hal();
   StatusInfo s;
   s.tick = vm.TickCount();
-  s.time = p.sim.Now();
-  s.pose = p.sim.TruePose();
-  s.speed = p.sim.Truth().speed;
-  s.cmd_v = p.hal.LastDrive().speed;
+  s.time = sim.Now();
+  s.pose = sim.TruePose();
+  s.speed = sim.Truth().speed;
+  s.cmd_v = hal.LastDrive().speed;
   s.stopped = vm.Stopped();
   s.accepts_input = vm.AcceptsInput();
   s.queued = vm.QueuedMovements();
   s.held = session_->Held();
-  s.collisions = p.sim.CollisionCount();
-  if (const auto& cause = p.hal.ProtectiveStopCause()) s.protective_stop = cause->message;
-  s.estop_pressed = p.sim.EStopPressed();
+  s.collisions = sim.CollisionCount();
+  if (const auto& cause = hal.ProtectiveStopCause()) s.protective_stop = cause->message;
+  s.estop_pressed = sim.EStopPressed();
   const CommandRecord* holder = vm.MovementHolder();
   for (const CommandRecord* r : vm.CommandList()) {
     const CallSite& site = session_->Prog().sites[r->site];
@@ -232,7 +211,7 @@ StatusInfo LiveRobot::Status() const {
 }
 
 bool LiveRobot::AtRest() const {
-  return std::fabs(parts_->sim.Truth().speed) < 1e-3;
+  return parts_->stack.AtRest();
 }
 
 bool LiveRobot::Idle() const {

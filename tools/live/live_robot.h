@@ -1,6 +1,6 @@
-// The robot the live interpreter drives: the simulator, the HAL, the
-// runtime's commands and a LiveSession, ticked in lock-step (VM, runtime,
-// simulator: what ilmr-run does for a file) one VM tick at a time. It is the
+// The robot the live interpreter drives: the host's RobotStack on the
+// simulator (the stack, tick and safety rules ilmr-run runs a file on) with
+// a LiveSession feeding its VM, one tick at a time. It is the
 // one place the REPL and the planner link act on: input (lines, tasks,
 // stop / cont / break, refused while a `priority = highest` block runs),
 // status, variables, and the VM's events, kept in a bounded history so a
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hal/hal.h"
+#include "host/robot_stack.h"
 #include "simulator/simulator.h"
 #include "tools/live/live_session.h"
 #include "vm/trace.h"
@@ -86,11 +87,15 @@ class LiveRobot : public TraceSink {
                                            std::string& error);
   ~LiveRobot() override;
 
-  // One VM tick: VM, runtime env, simulator. A collision ends every command
-  // (a protective break) once per contact, and so does a protective stop the
-  // Hal latches (the e-stop, a drive or odometry fault, BAD-INPUTS H-13):
-  // every task is halted, and the stop holds until Reset().
+  // One RobotStack::Step (host/robot_stack.h): a contact halts every task
+  // (a protective break) once per contact, and so does a protective stop
+  // the Hal latches (the e-stop, a drive or odometry fault, BAD-INPUTS
+  // H-13): every task is halted, and the stop holds until Reset().
   void Tick();
+  // The host's controlled stop (host::BringToRest), paced by `pacer` if given.
+  host::RestResult BringToRest(host::Pacer* pacer, double max_wait);
+  // The stack, for observers of its steps (the planner link).
+  host::RobotStack& Stack();
   double Dt() const;
   double Now() const;
   uint64_t TickCount() const;
@@ -128,7 +133,6 @@ class LiveRobot : public TraceSink {
   LiveRobot() = default;
   ControlResult Refused() const;
   std::optional<LineResult> RefusedWhileLatched() const;
-  void HaltOnStop();
 
   std::unique_ptr<Parts> parts_;
   LiveSession* session_ = nullptr;
@@ -137,9 +141,6 @@ class LiveRobot : public TraceSink {
   bool dropped_any_ = false;
   std::vector<std::pair<int, Listener>> listeners_;
   int next_listener_ = 1;
-  size_t collisions_seen_ = 0;
-  // The e-stop or a latched protective stop has halted every task (HaltOnStop).
-  bool halted_ = false;
 };
 
 }  // namespace ilmr::live

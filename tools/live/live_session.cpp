@@ -31,11 +31,20 @@ LiveSession::LiveSession(const CommandRegistry& registry, RobotModel model, Skil
 
 LiveSession::LiveSession(const CommandRegistry& registry, TaskSetup setup, VmConfig config)
     : setup_(std::move(setup)) {
+  config.live = true;
+  owned_ = std::make_unique<Vm>(registry, config);
+  Start(*owned_);
+}
+
+LiveSession::LiveSession(Vm& vm, TaskSetup setup) : setup_(std::move(setup)) {
+  Start(vm);
+}
+
+void LiveSession::Start(Vm& vm) {
+  vm_ = &vm;
   CheckedSource empty;
   auto start = LowerVerified(empty, setup_, sm_);
   program_ = std::move(start.value());
-  config.live = true;
-  vm_ = std::make_unique<Vm>(registry, config);
   vm_->Load(program_);
 }
 

@@ -50,6 +50,9 @@ class LiveSession {
   LiveSession(const CommandRegistry& registry, RobotModel model, SkillTable skills,
               VmConfig config = {});
   LiveSession(const CommandRegistry& registry, TaskSetup setup, VmConfig config = {});
+  // On a VM of the caller's (a host::RobotStack's, made with `live`), which
+  // outlives the session.
+  LiveSession(Vm& vm, TaskSetup setup);
   ~LiveSession();
 
   // One line of input, without its newline.
@@ -68,6 +71,7 @@ class LiveSession {
   const TaskSetup& Setup() const { return setup_; }
 
  private:
+  void Start(Vm& vm);
   LineResult Accept(std::string text, bool whole_task);
   bool IsImmediateControl(const struct Ast& fragment);
   LineResult Reject(std::vector<Diagnostic> diags, std::string message);
@@ -78,7 +82,8 @@ class LiveSession {
   // LowerAppend's memory of program_ (which only grows), so a line costs
   // what the line costs.
   LowerCache lower_cache_;
-  std::unique_ptr<Vm> vm_;
+  std::unique_ptr<Vm> owned_;  // the session's own VM, when not given one
+  Vm* vm_ = nullptr;
   std::string pending_;     // lines of an unclosed if/while/check
   bool new_block_ = false;  // an empty line came: the next line starts a block
   uint32_t fragments_ = 0;

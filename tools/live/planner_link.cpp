@@ -132,9 +132,12 @@ std::string TokenFileFor(int port) {
 }
 
 PlannerLink::PlannerLink(LinkOptions opts, LiveRobot& robot)
-    : opts_(std::move(opts)), robot_(robot) {}
+    : opts_(std::move(opts)), robot_(robot) {
+  robot_.Stack().AddObserver(this);
+}
 
 PlannerLink::~PlannerLink() {
+  robot_.Stack().RemoveObserver(this);
   robot_.RemoveListener(listener_);
   for (auto& c : clients_)
     if (c->fd >= 0) close(c->fd);
@@ -325,7 +328,7 @@ void PlannerLink::ReadFrom(Client& c) {
   Flush(c);
 }
 
-void PlannerLink::AfterTick() {
+void PlannerLink::OnStep(const host::RobotStack& /*stack*/) {
   const auto now = Clock::now();
   const uint64_t tick = robot_.TickCount();
   std::optional<StatusInfo> status;

@@ -42,20 +42,22 @@ struct LinkOptions {
 // $XDG_RUNTIME_DIR (else $HOME) /ilmr-run-PORT.token.
 std::string TokenFileFor(int port);
 
-class PlannerLink {
+// An observer of the robot's stack: after each of its steps (and each step
+// of a controlled stop) it sends pose notifications and times out
+// half-written messages.
+class PlannerLink : public host::StepObserver {
  public:
   // Binds and listens; nullptr with `error` set when it cannot.
   static std::unique_ptr<PlannerLink> Open(const LinkOptions& opts, LiveRobot& robot,
                                            std::string& error);
-  ~PlannerLink();
+  ~PlannerLink() override;
   PlannerLink(const PlannerLink&) = delete;
   PlannerLink& operator=(const PlannerLink&) = delete;
 
   // The poll set: appends this link's descriptors; Ready() reads their revents.
   void AddFds(std::vector<pollfd>& fds);
   void Ready(const pollfd* fds, size_t n);
-  // After each robot tick: pose notifications, half-written message timeouts.
-  void AfterTick();
+  void OnStep(const host::RobotStack& stack) override;
   // What it listens on, and (TCP) the token file, for the startup banner.
   std::string Describe() const;
   size_t Clients() const { return clients_.size(); }

@@ -78,8 +78,6 @@ class SimRobot final : public Robot {
   SimRobot(std::unique_ptr<live::LiveRobot> robot, std::string describe)
       : robot_(std::move(robot)), describe_(std::move(describe)) {
     listener_ = robot_->AddListener([this](const Event& e) { events_.Push(live::EventJson(e)); });
-    dt_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(robot_->Dt()));
-    next_ = Clock::now() + dt_;
   }
   ~SimRobot() override { robot_->RemoveListener(listener_); }
 
@@ -100,20 +98,18 @@ class SimRobot final : public Robot {
   }
   json Status() override { return live::StatusJson(robot_->Status()); }
   void Advance(Clock::time_point now) override {
-    while (now >= next_) {
+    while (pacer_.Due(now)) {
+      pacer_.Started();
       robot_->Tick();
-      next_ += dt_;
-      // Far behind (a suspended process): resume pacing from now, no burst.
-      if (now - next_ > std::chrono::seconds(1)) next_ = now + dt_;
     }
   }
   void ForceStop() override { robot_->Session().Machine().OutsideStop(); }
+  // Unpaced: the session's robot comes to rest at once in robot time; the
+  // pacer then starts again from now.
   bool BringToRest(double max_wait) override {
-    const double deadline = robot_->Now() + max_wait;
-    while (!robot_->AtRest() && robot_->Now() < deadline) robot_->Tick();
-    robot_->Tick();  // the final pose at rest
-    next_ = Clock::now() + dt_;
-    return robot_->AtRest();
+    const bool rest = robot_->BringToRest(nullptr, max_wait).at_rest;
+    pacer_ = host::Pacer(robot_->Dt());
+    return rest;
   }
   double RobotTime() override { return robot_->Now(); }
   json TakeEvents(size_t& dropped) override { return events_.Take(dropped); }
@@ -125,8 +121,7 @@ class SimRobot final : public Robot {
   std::string describe_;
   int listener_ = 0;
   EventQueue events_;
-  Clock::duration dt_{};
-  Clock::time_point next_;
+  host::Pacer pacer_{robot_->Dt()};
 };
 
 // ---- the robot of an `ilmr-run --listen` -----------------------------------

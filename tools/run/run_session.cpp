@@ -30,8 +30,10 @@
 #include "grammar/geometry.h"
 #include "hal/robot_model.h"
 #include "hal/ros2/ros2_backend.h"
+#include "host/bus_body.h"
+#include "host/robot_stack.h"
+#include "host/sim_body.h"
 #include "runtime/commands/commands.h"
-#include "simulator/pacer.h"
 #include "simulator/simulator.h"
 #include "simulator/svg.h"
 #include "simulator/trace.h"
@@ -47,10 +49,6 @@ namespace {
 constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines (not a TTY)
 constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
 constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
-// The run ends with the robot at rest: below this speed (m/s), after the
-// controlled stop, it stands; the stop is given at most kMaxSettle s.
-constexpr double kAtRest = 1e-3;
-constexpr double kMaxSettle = 30.0;
 
 }  // namespace
 
@@ -65,15 +63,8 @@ namespace {
 // tick, brings the robot to its controlled stop first, and only then
 // formats this, so a run that ran out of memory still stops the robot.
 std::string AbortCause(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const std::bad_alloc&) {
-    return "out of memory";
-  } catch (const std::exception& x) {
-    return fmt::format("internal error: {}", x.what());
-  } catch (...) {
-    return "internal error";
-  }
+  const host::Thrown t = host::Describe(e);
+  return t.out_of_memory ? t.what : "internal error: " + t.what;
 }
 
 // A run that ended in a protective stop: its cause with the stop's id
@@ -211,14 +202,16 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   return true;
 }
 
-sim::Vec2 ToWorld(const sim::Simulator& sim, double x, double y) {
-  const hal::Pose p = sim.NavToWorld({x, y, 0});
+// What a tool shows of a reference point: in the world frame of the body's
+// state (the simulator's world; a robot's odometry frame).
+sim::Vec2 ToWorld(const host::Body& body, double x, double y) {
+  const hal::Pose p = body.NavToWorld({x, y, 0});
   return {p.x, p.y};
 }
 
 // SIGINT and SIGTERM while a run goes (on the simulator and on a robot): the
 // run ends with a controlled stop and writes its outputs (and its journal's
-// end); a second signal on a robot cuts the stop ramp short.
+// end); a second signal cuts the stop ramp short.
 std::atomic<int> g_bus_signal{0}, g_bus_signals{0};
 extern "C" void OnBusSignal(int sig) {
   g_bus_signal = sig;
@@ -230,29 +223,16 @@ std::string Interrupted(int sig) {
                      sig == SIGINT ? "SIGINT" : "SIGTERM");
 }
 
-// Everything that runs: simulator, HAL, runtime, VM, and what is recorded.
-class Session {
+// One run on the host's RobotStack over a body (the simulator or a ROS 2
+// robot), with what is recorded of it: the event sink, the trace, the
+// driven trajectory and the progress line, as an observer of every step.
+class Session : public host::StepObserver {
  public:
-  ~Session() {
-    // The VM may end what still runs when destroyed: nothing to trace then.
-    if (vm_) vm_->SetTrace(nullptr);
-  }
-  Session(const RunOptions& o, Loaded& l)
-      : opts_(o),
-        loaded_(l),
-        sim_(l.world, l.model, {.seed = o.seed}),
-        hal_(sim_, l.model),
-        env_(hal_, l.model) {
-    env_.SetTruthProbe([this]() -> std::optional<motion::Pose2> {
-      const hal::Pose p = sim_.WorldToNav(sim_.TruePose());
-      return motion::Pose2{p.x, p.y, p.h};
-    });
-    runtime::RegisterRuntimeCommands(registry_);
-    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
-    for (const sim::Fault& f : o.faults) sim_.InjectFault(f);
-  }
+  Session(const RunOptions& o, Loaded& l, host::Body& body, hal::HalConfig config = {})
+      : opts_(o), loaded_(l), body_(body), stack_(body, l.model, {.hal = config}) {}
 
   RunSummary Run(std::ostream& err);
+  void OnStep(const host::RobotStack& stack) override;
 
  private:
   // Opens --events and --trace before anything runs; an error names the file.
@@ -260,25 +240,23 @@ class Session {
   // Flushes and closes them; the first failed write, or empty.
   std::string CloseOutputs();
   void TraceRow();
-  void Progress(std::ostream& err, bool final);
-  std::string Active() const;
+  void Progress(bool final);
+  std::string ProgressLine() const;
   std::string WritePlot();
-  void Step();
-  void SettleAtRest(std::ostream& err, sim::RealtimePacer* pacer);
+  // The summary's figures of the body: the truth, or a robot's odometry.
+  void Collect(RunSummary& s) const;
+  void Conclude(RunSummary& s, const std::exception_ptr& aborted, double aborted_at, int sig) const;
 
   const RunOptions& opts_;
   Loaded& loaded_;
-  sim::Simulator sim_;
-  hal::Hal hal_;
-  runtime::RuntimeEnv env_;
-  CommandRegistry registry_;
-  std::unique_ptr<Vm> vm_;
-  std::unique_ptr<std::ofstream> events_file_, trace_file_;
+  host::Body& body_;
   std::unique_ptr<EventSink> sink_;
+  host::RobotStack stack_;
+  std::unique_ptr<std::ofstream> events_file_, trace_file_;
   std::unique_ptr<sim::TraceWriter> trace_;
   std::vector<sim::Vec2> driven_;
+  std::ostream* err_ = nullptr;
   double next_traj_ = 0, next_progress_ = 0;
-  bool settled_ = false;
 };
 
 std::string Session::OpenOutputs() {
@@ -289,7 +267,7 @@ std::string Session::OpenOutputs() {
     if (!*events_file_) return CannotWrite(opts_.events_jsonl);
     sink_ = std::make_unique<EventSink>(loaded_.program, events_file_.get());
   }
-  vm_->SetTrace(sink_.get());
+  stack_.Machine().SetTrace(sink_.get());
   if (!opts_.trace_csv.empty()) {
     errno = 0;
     trace_file_ = std::make_unique<std::ofstream>(opts_.trace_csv);
@@ -301,65 +279,93 @@ std::string Session::OpenOutputs() {
   return {};
 }
 
+void Session::OnStep(const host::RobotStack& stack) {
+  TraceRow();
+  const std::optional<host::BodyState> b = body_.State();
+  if (b && stack.Elapsed() + 1e-9 >= next_traj_) {
+    driven_.push_back({b->pose.x, b->pose.y});
+    next_traj_ = stack.Elapsed() + kTrajectoryEvery;
+  }
+  Progress(false);
+}
+
 void Session::TraceRow() {
-  if (!trace_) return;
-  const auto& truth = sim_.Truth();
-  const auto& s = env_.Sample();
+  const std::optional<host::BodyState> b = body_.State();
+  if (!trace_ || !b) return;
+  const auto& s = stack_.Env().Sample();
+  const hal::DriveCommand& drive = stack_.Hal().LastDrive();
   const double nan = std::nan("");
-  double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
+  double extra[6] = {nan, nan, nan, nan, drive.speed, drive.curvature};
   if (s.active) {
-    const hal::Pose r = sim_.NavToWorld({s.ref.x, s.ref.y, s.ref.h});
+    const hal::Pose r = body_.NavToWorld({s.ref.x, s.ref.y, s.ref.h});
     extra[0] = r.x;
     extra[1] = r.y;
     extra[2] = r.h * kDegPerRad;
     extra[3] = s.deviation;
   }
-  trace_->Row(sim_.Now(), truth.pose, truth.speed, truth.curvature, extra);
+  trace_->Row(stack_.Elapsed(), b->pose, b->speed, b->curvature, extra);
 }
 
-std::string Session::Active() const {
-  return fmt::format("{} active, {} queued", vm_->ActiveCommands(), vm_->QueuedMovements());
+std::string Session::ProgressLine() const {
+  const Vm& vm = stack_.Machine();
+  const host::BodyState b = body_.State().value_or(host::BodyState{});
+  const hal::Pose& p = b.pose;
+  if (body_.HasTruth()) {
+    return fmt::format(
+        "t={:7.1f}s  x={:7.2f} y={:7.2f} h={:7.1f}°  v={:5.2f}  {} active, {} queued",
+        stack_.Elapsed(), p.x, p.y, p.h * kDegPerRad, b.speed, vm.ActiveCommands(),
+        vm.QueuedMovements());
+  }
+  return fmt::format(
+      "t={:7.1f}s  odometry x={:7.2f} y={:7.2f} h={:7.1f}°  cmd v={:5.2f}  {} active  {}",
+      stack_.Elapsed(), p.x, p.y, p.h * kDegPerRad, stack_.Hal().LastDrive().speed,
+      vm.ActiveCommands(), body_.LinkStats());
 }
 
-void Session::Progress(std::ostream& err, bool final) {
+void Session::Progress(bool final) {
   using P = RunOptions::Progress;
-  if (opts_.progress == P::None) return;
+  if (opts_.progress == P::None || err_ == nullptr) return;
   const double every = opts_.progress == P::InPlace ? kProgressInPlace : kProgressEvery;
-  if (!final && sim_.Now() + 1e-9 < next_progress_) return;
-  next_progress_ = sim_.Now() + every;
-  const hal::Pose p = sim_.TruePose();
-  std::string line =
-      fmt::format("t={:7.1f}s  x={:7.2f} y={:7.2f} h={:7.1f}°  v={:5.2f}  {}", sim_.Now(), p.x, p.y,
-                  p.h * kDegPerRad, sim_.Truth().speed, Active());
+  if (!final && stack_.Elapsed() + 1e-9 < next_progress_) return;
+  next_progress_ = stack_.Elapsed() + every;
+  const std::string line = ProgressLine();
   if (opts_.progress == P::InPlace) {
-    err << '\r' << line << "\x1b[K" << (final ? "\n" : "") << std::flush;
+    *err_ << '\r' << line << "\x1b[K" << (final ? "\n" : "") << std::flush;
   } else if (!final) {
-    err << line << '\n';
+    *err_ << line << '\n';
   }
 }
 
 std::string Session::WritePlot() {
   if (opts_.plot_svg.empty()) return {};
+  auto* sim_body = dynamic_cast<host::SimBody*>(&body_);
   sim::SvgPlot plot(
-      fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name));
-  plot.SetWorld(loaded_.world);
-  plot.SetBoxesAtEnd(sim_.GetWorld().boxes);
+      sim_body != nullptr
+          ? fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name)
+          : fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name));
+  if (sim_body != nullptr) {
+    plot.SetWorld(loaded_.world);
+    plot.SetBoxesAtEnd(sim_body->Sim().GetWorld().boxes);
+  }
   bool first = true;
-  for (const motion::Plan& plan : env_.Plans()) {
+  for (const motion::Plan& plan : stack_.Env().Plans()) {
     for (const motion::RefPath& seg : plan.segments) {
       std::vector<sim::Vec2> pts;
-      for (const motion::RefPoint& q : seg.points) pts.push_back(ToWorld(sim_, q.x, q.y));
+      for (const motion::RefPoint& q : seg.points) pts.push_back(ToWorld(body_, q.x, q.y));
       plot.AddReference(std::move(pts), first ? "reference" : "");
       first = false;
     }
   }
-  plot.AddTrajectory(driven_, "driven");
+  plot.AddTrajectory(driven_, body_.HasTruth() ? "driven" : "driven (odometry)");
   if (!driven_.empty()) {
     plot.AddMarker(driven_.front(), "start", "#2ca02c");
     plot.AddMarker(driven_.back(), "end", "#1f77b4");
   }
-  for (const sim::SimEvent& e : sim_.Events()) {
-    if (e.kind == sim::SimEvent::Kind::Collision) plot.AddMarker({e.pose.x, e.pose.y}, "collision");
+  if (sim_body != nullptr) {
+    for (const sim::SimEvent& e : sim_body->Sim().Events()) {
+      if (e.kind == sim::SimEvent::Kind::Collision)
+        plot.AddMarker({e.pose.x, e.pose.y}, "collision");
+    }
   }
   if (auto saved = plot.Save(opts_.plot_svg); !saved) return saved.error();
   return {};
@@ -377,33 +383,77 @@ std::string Session::CloseOutputs() {
   return error;
 }
 
-// One tick of everything but the VM: the runtime, the simulated robot, and
-// what is recorded.
-void Session::Step() {
-  env_.Tick();
-  sim_.Advance(vm_->Dt());
-  TraceRow();
-  if (sim_.Now() + 1e-9 >= next_traj_) {
-    driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
-    next_traj_ = sim_.Now() + kTrajectoryEvery;
+void Session::Collect(RunSummary& s) const {
+  const host::BodyState b = body_.State().value_or(host::BodyState{});
+  const hal::Hal& hal = stack_.Hal();
+  s.sim_time = stack_.Elapsed();
+  s.distance = b.distance;
+  s.final_pose = b.pose;
+  s.commands_started = sink_->started;
+  s.commands_ended = sink_->ended;
+  s.commands_failed = sink_->failed;
+  s.notes = sink_->notes;
+  s.unfired_guards = sink_->unfired;
+  if (const auto& p = hal.ProtectiveStopCause()) {
+    s.protective_stop = p->message;
+    s.protective_stop_t = p->stamp - (stack_.Now() - stack_.Elapsed());
   }
+  auto* sim_body = dynamic_cast<const host::SimBody*>(&body_);
+  if (sim_body == nullptr) {
+    s.has_truth = false;
+    s.robot_bus = "ros2";
+    s.max_deviation = stack_.Env().MaxDeviation();
+    return;
+  }
+  const sim::Simulator& sim = sim_body->Sim();
+  s.final_speed = b.speed;
+  s.collisions = sim.CollisionCount();
+  s.max_deviation = stack_.Env().MaxTrueDeviation();
+  s.max_estimated_deviation = stack_.Env().MaxDeviation();
+  // What the Hal saw that no command failed on: fixes lost (the robot goes
+  // on on dead reckoning).
+  for (const hal::HalReport& r : hal.Reports()) {
+    if (r.sensor == hal::SensorId::NavFix)
+      s.notes.push_back(
+          fmt::format("t={:.2f} s navi: {} [{}]", r.stamp, r.message, Info(r.id).name));
+  }
+  s.sim_events = sim.Events();
+  for (const sim::Rect& box : sim.GetWorld().boxes) s.boxes.push_back(box.center);
+  s.boxes_carried = sim.CarriedBoxes().size();
 }
 
-// However the run ended (the task completed, stalled or failed, a collision,
-// --max-time), the robot is brought to a controlled stop: the environment's
-// ramp within max_accel, no jump to zero. The summary is taken at rest.
-// With --realtime the settling ticks are paced like the others (issue 17:
-// the stop takes its real time, and its ticks' lateness is counted).
-void Session::SettleAtRest(std::ostream& err, sim::RealtimePacer* pacer) {
-  const double until = sim_.Now() + kMaxSettle;
-  env_.BeginStop();
-  while (sim_.Now() < until) {
-    if (std::fabs(sim_.Truth().speed) < kAtRest && !env_.Stopping()) break;
-    Step();
-    Progress(err, false);
-    if (pacer != nullptr) pacer->Pace(sim_.Now());
+// Whether the run completed, and why not: the first cause in the order of
+// severity (an internal error, a signal, a contact, a failed command, a
+// protective stop, a stall, the time limit).
+void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double aborted_at,
+                       int sig) const {
+  const Vm& vm = stack_.Machine();
+  const hal::Hal& hal = stack_.Hal();
+  if (aborted) {
+    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
+  } else if (sig != 0) {
+    s.why = Interrupted(sig);
+  } else if (s.collisions > 0) {
+    s.why = "collision";
+    for (const auto& e : s.sim_events) {
+      if (e.kind == sim::SimEvent::Kind::Collision) {
+        s.why = fmt::format("collision at t={:.2f} s with {}", e.t, e.what);
+        break;
+      }
+    }
+  } else if (!sink_->first_failure.empty()) {
+    s.why = sink_->first_failure;
+  } else if (hal.InProtectiveStop()) {
+    s.why = ProtectiveStopWhy(hal);
+  } else if (vm.Stalled() && s.has_truth) {
+    s.stalled = true;
+    s.why = fmt::format("stalled at {}:{}: {}", vm.StallPos().line, vm.StallPos().col,
+                        vm.StallDetail());
+  } else if (!vm.Finished()) {
+    s.why = fmt::format("--max-time {} s reached", opts_.max_time);
+  } else {
+    s.completed = true;
   }
-  settled_ = std::fabs(sim_.Truth().speed) < kAtRest;
 }
 
 RunSummary Session::Run(std::ostream& err) {
@@ -412,10 +462,13 @@ RunSummary Session::Run(std::ostream& err) {
     failed.error = e;
     return failed;
   }
+  err_ = &err;
+  stack_.AddObserver(this);
   // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
-  vm_->Load(loaded_.program, Vm::ProgramTrust::Verified);
-  std::optional<sim::RealtimePacer> pacer;
-  if (opts_.realtime) pacer.emplace(1.0, vm_->Dt());
+  stack_.Load(loaded_.program, Vm::ProgramTrust::Verified);
+  // A real robot is always paced to the wall clock; the simulator with --realtime.
+  std::optional<host::Pacer> pacer;
+  if (opts_.realtime || !body_.HasTruth()) pacer.emplace(stack_.Dt());
   RunSummary s;
   s.loaded = true;
   std::exception_ptr aborted;  // what left a tick, if anything did
@@ -425,311 +478,37 @@ RunSummary Session::Run(std::ostream& err) {
   auto old_int = std::signal(SIGINT, OnBusSignal);
   auto old_term = std::signal(SIGTERM, OnBusSignal);
   try {
-    while (!vm_->Finished() && sim_.Now() < opts_.max_time && g_bus_signal == 0) {
-      // The e-stop (H-13) halts every task before the tick runs, so no
-      // command meets the latch first and fails on it (the Hal latches it in
-      // this tick's odometry read).
-      if ((sim_.EStopPressed() || hal_.InEStop()) && !vm_->Finished()) vm_->OutsideBreak("");
-      vm_->Tick();
-      Step();
-      Progress(err, false);
-      if (loaded_.journal != nullptr) loaded_.journal->Beat(sim_.Now());
-      if (pacer) pacer->Pace(sim_.Now());
-      if (sim_.CollisionCount() > 0 || !sink_->first_failure.empty()) break;
-      // A protective stop ends the run: the robot stays stopped. The running
-      // movement is given a control period to fail with the Hal's note.
-      if (hal_.InProtectiveStop() &&
-          sim_.Now() > hal_.ProtectiveStopCause()->stamp + runtime::kControlPeriod + vm_->Dt())
-        break;
+    const Vm& vm = stack_.Machine();
+    while (!vm.Finished() && stack_.Elapsed() < opts_.max_time && g_bus_signal == 0) {
+      stack_.Step();
+      if (loaded_.journal != nullptr) loaded_.journal->Beat(stack_.Elapsed());
+      if (pacer) pacer->Wait();
+      if (stack_.Halt() != host::HaltCause::None || !sink_->first_failure.empty()) break;
     }
   } catch (...) {
     aborted = std::current_exception();
-    aborted_at = sim_.Now();
+    aborted_at = stack_.Elapsed();
   }
   const int sig = g_bus_signal;
-  SettleAtRest(err, pacer ? &*pacer : nullptr);
+  // The robot is stopped before anything else is done (that could fail
+  // again). A second signal during the stop ends the ramp at once.
+  const host::RestResult rest = host::BringToRest(
+      stack_, pacer ? &*pacer : nullptr, host::kMaxSettle, [] { return g_bus_signals >= 2; });
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
-  Progress(err, true);
-  driven_.push_back({sim_.TruePose().x, sim_.TruePose().y});
-  s.sim_time = sim_.Now();
-  s.distance = sim_.TrueDistance();
-  s.final_pose = sim_.TruePose();
-  s.final_speed = sim_.Truth().speed;
-  s.collisions = sim_.CollisionCount();
-  s.max_deviation = env_.MaxTrueDeviation();
-  s.max_estimated_deviation = env_.MaxDeviation();
-  s.commands_started = sink_->started;
-  s.commands_ended = sink_->ended;
-  s.commands_failed = sink_->failed;
-  s.notes = sink_->notes;
-  // What the Hal saw that no command failed on: fixes lost (the robot goes
-  // on on dead reckoning).
-  for (const hal::HalReport& r : hal_.Reports()) {
-    if (r.sensor == hal::SensorId::NavFix)
-      s.notes.push_back(
-          fmt::format("t={:.2f} s navi: {} [{}]", r.stamp, r.message, Info(r.id).name));
-  }
-  if (!settled_)
-    s.notes.push_back(
-        fmt::format("the robot did not come to rest within {} s of the end", kMaxSettle));
-  s.unfired_guards = sink_->unfired;
-  if (const auto& p = hal_.ProtectiveStopCause()) {
-    s.protective_stop = p->message;
-    s.protective_stop_t = p->stamp;
-  }
-  s.sim_events = sim_.Events();
-  for (const sim::Rect& b : sim_.GetWorld().boxes) s.boxes.push_back(b.center);
-  s.boxes_carried = sim_.CarriedBoxes().size();
-  if (aborted) {
-    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
-  } else if (sig != 0) {
-    s.why = Interrupted(sig);
-  } else if (s.collisions > 0) {
-    s.why = "collision";
-    for (const auto& e : sim_.Events()) {
-      if (e.kind == sim::SimEvent::Kind::Collision) {
-        s.why = fmt::format("collision at t={:.2f} s with {}", e.t, e.what);
-        break;
-      }
-    }
-  } else if (!sink_->first_failure.empty()) {
-    s.why = sink_->first_failure;
-  } else if (hal_.InProtectiveStop()) {
-    s.why = ProtectiveStopWhy(hal_);
-  } else if (vm_->Stalled()) {
-    s.stalled = true;
-    s.why = fmt::format("stalled at {}:{}: {}", vm_->StallPos().line, vm_->StallPos().col,
-                        vm_->StallDetail());
-  } else if (!vm_->Finished()) {
-    s.why = fmt::format("--max-time {} s reached", opts_.max_time);
-  } else {
-    s.completed = true;
-  }
+  Progress(true);
+  if (const auto b = body_.State()) driven_.push_back({b->pose.x, b->pose.y});
+  Collect(s);
+  if (!rest.note.empty()) s.notes.push_back(rest.note);
+  for (const std::string& w : body_.Warnings()) s.notes.push_back("ros2: " + w);
+  Conclude(s, aborted, aborted_at, sig);
   s.output_error = CloseOutputs();
   if (std::string e = WritePlot(); s.output_error.empty()) s.output_error = e;
   return s;
 }
 
-// ---- a ROS 2 robot (--robot-bus ros2) --------------------------------------
-// The same runtime and VM on a Ros2Backend, ticked on the wall clock. There
-// is no ground truth: the trace, plot and summary show the odometry.
-
-class BusSession {
- public:
-  BusSession(const RunOptions& o, Loaded& l, ros2::Ros2Backend& bus)
-      : opts_(o), loaded_(l), bus_(bus), hal_(bus, l.model, Config(bus)), env_(hal_, l.model) {
-    runtime::RegisterRuntimeCommands(registry_);
-    vm_ = std::make_unique<Vm>(registry_, runtime::VmConfigFor(l.model, &env_));
-  }
-  ~BusSession() {
-    if (vm_) vm_->SetTrace(nullptr);
-  }
-  RunSummary Run(std::ostream& err);
-
- private:
-  static hal::HalConfig Config(const ros2::Ros2Backend& bus) {
-    hal::HalConfig c;
-    c.max_odometry_age = bus.SensorTimeout();
-    c.max_scan_age = bus.SensorTimeout();
-    return c;
-  }
-  void RampToStop(std::vector<std::string>& notes);
-
-  const RunOptions& opts_;
-  Loaded& loaded_;
-  ros2::Ros2Backend& bus_;
-  hal::Hal hal_;
-  runtime::RuntimeEnv env_;
-  CommandRegistry registry_;
-  std::unique_ptr<Vm> vm_;
-};
-
-// The controlled stop after the VM stopped ticking (RampToStop in
-// run_session.h); a second signal cuts it short. A failed ramp is a note.
-void BusSession::RampToStop(std::vector<std::string>& notes) {
-  const double dt = runtime::kControlPeriod;
-  const std::string failed = tools::RampToStop(
-      hal_, loaded_.model.max_accel,
-      [dt] { std::this_thread::sleep_for(std::chrono::duration<double>(dt)); },
-      [] { return g_bus_signals >= 2; }, [this] { bus_.StopNow(); });
-  if (!failed.empty())
-    notes.push_back(
-        fmt::format("the stop ramp failed ({}); the robot was stopped at once instead", failed));
-}
-
-RunSummary BusSession::Run(std::ostream& err) {
-  std::unique_ptr<std::ofstream> events_file, trace_file;
-  if (!opts_.events_jsonl.empty())
-    events_file = std::make_unique<std::ofstream>(opts_.events_jsonl);
-  EventSink sink(loaded_.program, events_file.get());
-  vm_->SetTrace(&sink);
-  std::unique_ptr<sim::TraceWriter> trace;
-  if (!opts_.trace_csv.empty()) {
-    trace_file = std::make_unique<std::ofstream>(opts_.trace_csv);
-    trace = std::make_unique<sim::TraceWriter>(
-        *trace_file,
-        std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
-  }
-  // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
-  vm_->Load(loaded_.program, Vm::ProgramTrust::Verified);
-  g_bus_signal = 0;
-  g_bus_signals = 0;
-  auto old_int = std::signal(SIGINT, OnBusSignal);
-  auto old_term = std::signal(SIGTERM, OnBusSignal);
-  RunSummary s;
-  s.loaded = true;
-  s.has_truth = false;
-  s.robot_bus = "ros2";
-  std::vector<sim::Vec2> driven;
-  const double t0 = bus_.Now();
-  double next = t0, next_progress = t0, next_traj = t0;
-  sim::LatenessRecorder lateness(vm_->Dt());
-  std::exception_ptr aborted;  // what left a tick, if anything did
-  double aborted_at = 0;
-  try {
-    while (!vm_->Finished() && bus_.Now() - t0 < opts_.max_time && g_bus_signal == 0) {
-      if ((bus_.EStopPressed() || hal_.InEStop()) && !vm_->Finished())
-        vm_->OutsideBreak("");  // H-13, before the tick (as in Session::Run)
-      vm_->Tick();
-      env_.Tick();
-      const double now = bus_.Now();
-      if (loaded_.journal != nullptr) loaded_.journal->Beat(now - t0);
-      const auto odo = bus_.LatestOdometry();
-      if (odo && now >= next_traj) {
-        driven.push_back({odo->value.pose.x, odo->value.pose.y});
-        next_traj = now + kTrajectoryEvery;
-      }
-      if (trace && odo) {
-        const auto& sm = env_.Sample();
-        const double nan = std::nan("");
-        double extra[6] = {nan, nan, nan, nan, hal_.LastDrive().speed, hal_.LastDrive().curvature};
-        if (sm.active) {
-          extra[0] = sm.ref.x;
-          extra[1] = sm.ref.y;
-          extra[2] = sm.ref.h * kDegPerRad;
-          extra[3] = sm.deviation;
-        }
-        trace->Row(now - t0, odo->value.pose, odo->value.speed, odo->value.curvature, extra);
-      }
-      if (opts_.progress != RunOptions::Progress::None && now >= next_progress) {
-        next_progress = now + (opts_.progress == RunOptions::Progress::InPlace ? kProgressInPlace
-                                                                               : kProgressEvery);
-        const hal::Pose p = odo ? odo->value.pose : hal::Pose{};
-        const ros2::BusStats st = bus_.Stats();
-        std::string line = fmt::format(
-            "t={:7.1f}s  odometry x={:7.2f} y={:7.2f} h={:7.1f}°  cmd v={:5.2f}  {} active  "
-            "[odom {} scan {} cmd {}]",
-            now - t0, p.x, p.y, p.h * kDegPerRad, hal_.LastDrive().speed, vm_->ActiveCommands(),
-            st.odometry, st.scans, st.cmd_sent);
-        if (opts_.progress == RunOptions::Progress::InPlace) {
-          err << '\r' << line << "\x1b[K" << std::flush;
-        } else {
-          err << line << '\n';
-        }
-      }
-      if (!sink.first_failure.empty()) break;
-      next += vm_->Dt();
-      const double behind = bus_.Now() - next;
-      if (behind < 0) std::this_thread::sleep_for(std::chrono::duration<double>(-behind));
-      // How late this tick starts against its deadline (an overrun when later
-      // than one period: reported in the summary, not absorbed).
-      lateness.Add(bus_.Now() - next);
-      if (behind > 0.5) next = bus_.Now();  // a stall: do not rush to catch up (counted above)
-    }
-  } catch (...) {
-    aborted = std::current_exception();
-    aborted_at = bus_.Now() - t0;
-  }
-  const int sig = g_bus_signal;
-  // The robot is stopped before anything else is done (that could fail
-  // again). A second signal during the ramp stops at once.
-  std::vector<std::string> ramp_notes;
-  RampToStop(ramp_notes);
-  s.tick_lateness = lateness.Summary();
-  if (opts_.progress == RunOptions::Progress::InPlace) err << '\n';
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
-  const auto odo = bus_.LatestOdometry();
-  if (odo) driven.push_back({odo->value.pose.x, odo->value.pose.y});
-  s.sim_time = bus_.Now() - t0;
-  s.distance = odo ? odo->value.distance : 0;
-  s.final_pose = odo ? odo->value.pose : hal::Pose{};
-  s.max_deviation = env_.MaxDeviation();
-  s.commands_started = sink.started;
-  s.commands_ended = sink.ended;
-  s.commands_failed = sink.failed;
-  s.notes = sink.notes;
-  s.notes.insert(s.notes.end(), ramp_notes.begin(), ramp_notes.end());
-  for (const std::string& w : bus_.Warnings()) s.notes.push_back("ros2: " + w);
-  s.unfired_guards = sink.unfired;
-  if (const auto& p = hal_.ProtectiveStopCause()) {
-    s.protective_stop = p->message;
-    s.protective_stop_t = p->stamp - t0;
-  }
-  if (aborted) {
-    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
-  } else if (sig != 0) {
-    s.why = Interrupted(sig);
-  } else if (!sink.first_failure.empty()) {
-    s.why = sink.first_failure;
-  } else if (hal_.InProtectiveStop()) {
-    s.why = ProtectiveStopWhy(hal_);
-  } else if (!vm_->Finished()) {
-    s.why = fmt::format("--max-time {} s reached", opts_.max_time);
-  } else {
-    s.completed = true;
-  }
-  if (trace_file) trace_file->flush();
-  if (!opts_.plot_svg.empty()) {
-    sim::SvgPlot plot(fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name));
-    bool first = true;
-    for (const motion::Plan& plan : env_.Plans()) {
-      for (const motion::RefPath& seg : plan.segments) {
-        std::vector<sim::Vec2> pts;
-        for (const motion::RefPoint& q : seg.points) pts.push_back({q.x, q.y});
-        plot.AddReference(std::move(pts), first ? "reference" : "");
-        first = false;
-      }
-    }
-    plot.AddTrajectory(driven, "driven (odometry)");
-    if (!driven.empty()) {
-      plot.AddMarker(driven.front(), "start", "#2ca02c");
-      plot.AddMarker(driven.back(), "end", "#1f77b4");
-    }
-    (void)plot.Save(opts_.plot_svg);
-  }
-  return s;
-}
-
 }  // namespace
-
-std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void()>& wait,
-                       const std::function<bool()>& cut_short,
-                       const std::function<void()>& stop_now) {
-  const double dt = runtime::kControlPeriod;
-  std::exception_ptr failed;
-  try {
-    double v = hal.LastDrive().speed;
-    while (v != 0 && !cut_short()) {
-      const double mag = std::max(0.0, std::abs(v) - max_accel * dt);
-      v = std::copysign(mag, v);
-      if (!hal.Drive(mag == 0 ? 0 : v, hal.LastDrive().curvature)) hal.Stop();
-      wait();
-    }
-  } catch (...) {
-    failed = std::current_exception();  // nothing here may throw again
-  }
-  stop_now();
-  if (!failed) return {};
-  // Said only after the robot is stopped; formatting allocates.
-  try {
-    return AbortCause(failed);
-  } catch (...) {
-    return "out of memory";
-  }
-}
 
 namespace {
 
@@ -759,7 +538,11 @@ RunSummary RunOnBus(const RunOptions& opts, Loaded& l, std::ostream& err) {
           Info(DiagId::RosNoRobot).name);
       return fail;
     }
-    BusSession session(opts, l, bus);
+    host::BusBody body(bus);
+    hal::HalConfig config;
+    config.max_odometry_age = bus.SensorTimeout();
+    config.max_scan_age = bus.SensorTimeout();
+    Session session(opts, l, body, config);
     RunSummary s = session.Run(err);
     s.robot = l.model.name;
     s.world = fmt::format("ROS 2 domain {}", ro.domain);
@@ -850,7 +633,9 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
     for (const auto& d : diags.All()) err << FormatText(l.sources, d) << '\n';
   }
   RunSummary s = Journaled(opts, l, l.world.name, err, [&] {
-    Session session(opts, l);
+    host::SimBody body(l.world, l.model, {.seed = opts.seed});
+    for (const sim::Fault& f : opts.faults) body.Sim().InjectFault(f);
+    Session session(opts, l, body);
     return session.Run(err);
   });
   if (!s.loaded) return s;
@@ -882,7 +667,7 @@ namespace {
 std::string LatenessLines(const RunSummary& s) {
   std::string out;
   if (s.tick_lateness) {
-    const sim::LatenessSummary& l = *s.tick_lateness;
+    const host::LatenessSummary& l = *s.tick_lateness;
     out += fmt::format(
         "  realtime: {} ticks of {:.0f} µs; tick lateness p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} "
         "µs; {} overrun{} (ticks later than one period)\n",
@@ -908,7 +693,7 @@ ReportJson PoseJson(const hal::Pose& p) {
 // The real-time fields, at the end of a report.
 void AddLateness(ReportJson& j, const RunSummary& s) {
   if (s.tick_lateness) {
-    const sim::LatenessSummary& l = *s.tick_lateness;
+    const host::LatenessSummary& l = *s.tick_lateness;
     j["tick_lateness_us"] = {
         {"p50", Fixed(l.p50_us, 1)}, {"p99", Fixed(l.p99_us, 1)}, {"max", Fixed(l.max_us, 1)}};
     j["ticks_paced"] = l.ticks;

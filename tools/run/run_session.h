@@ -1,13 +1,14 @@
-// One simulated run of a task (what `ilmr-run` does, callable from tests):
-// load the task (source, checked and lowered, or a verified .ilmrb image),
-// the robot model and the world; build simulator → HAL → runtime env → VM
-// with the runtime's commands; tick VM, env and simulator in lock-step on
-// virtual time until the task ends (completed or stalled), something fails
-// (a collision, a failed command, a runtime error) or the time limit is
-// reached; then bring the robot to a controlled stop and collect, at rest, what
-// the summary, the report, the per-tick trace, the SVG plot and the event
-// log need. Deterministic for a seed: nothing here reads a clock except the
-// optional realtime pacer.
+// One run of a task (what `ilmr-run` does, callable from tests): load the
+// task (source, checked and lowered, or a verified .ilmrb image), the robot
+// model and the world; run it on the host's RobotStack (host/robot_stack.h)
+// over the simulator on virtual time, or over a ROS 2 robot on the wall
+// clock, until the task ends (completed or stalled), something fails (a
+// failed command, a runtime error), the stack halts it (a contact, the
+// e-stop, a protective stop) or the time limit is reached; then bring the
+// robot to the host's controlled stop and collect, at rest, what the
+// summary, the report, the per-tick trace, the SVG plot and the event log
+// need. Deterministic for a seed on the simulator: nothing here reads a
+// clock except the optional realtime pacer.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +19,7 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "simulator/pacer.h"
+#include "host/pacer.h"
 #include "simulator/simulator.h"
 
 namespace ilmr::tools {
@@ -46,17 +47,6 @@ struct RunOptions {
   // --journal FILE: the run journal and crash record (journal.h, H-14).
   std::string journal;
 };
-
-// The controlled stop of a real robot after its loop stopped: the speed
-// falls by max_accel every control period (`wait` sleeps one; Hal lets a
-// slowing command through any motion block) until zero or `cut_short`, then
-// `stop_now` (a zero the robot acknowledges). An error inside the ramp
-// (BAD-INPUTS T-13) ends the ramp there, `stop_now` still runs, and the
-// error is returned (empty when the ramp ended normally): the stop is never
-// left half done, and nothing recurses.
-std::string RampToStop(hal::Hal& hal, double max_accel, const std::function<void()>& wait,
-                       const std::function<bool()>& cut_short,
-                       const std::function<void()>& stop_now);
 
 struct RunSummary {
   bool loaded = false;  // false: usage or input error (exit 2), see `error`
@@ -92,7 +82,7 @@ struct RunSummary {
   std::string output_error;
   // A real-time loop (--realtime, --robot-bus ros2): how late its ticks
   // started against their absolute deadlines; and what --rt obtained.
-  std::optional<sim::LatenessSummary> tick_lateness;
+  std::optional<host::LatenessSummary> tick_lateness;
   std::string rt;
   // The Hal latched a protective stop (a drive or odometry fault): why and
   // when. The run then failed; nothing restarted the robot.

@@ -1,10 +1,10 @@
-// The realtime pacer (see pacer.h).
-#include "simulator/pacer.h"
+// The host's pacer (see pacer.h).
+#include "host/pacer.h"
 
 #include <algorithm>
 #include <thread>
 
-namespace ilmr::sim {
+namespace ilmr::host {
 
 void LatenessRecorder::Add(double late_s) {
   // Kept as float (6,000 ticks a minute); the maximum is of the same values,
@@ -33,18 +33,30 @@ LatenessSummary LatenessRecorder::Summary() const {
   return s;
 }
 
-RealtimePacer::RealtimePacer(double speedup, double period_s)
-    : start_(std::chrono::steady_clock::now()),
-      speedup_(speedup > 0 ? speedup : 1.0),
-      lateness_(period_s / (speedup > 0 ? speedup : 1.0)) {}
+namespace {
 
-double RealtimePacer::Pace(double sim_time) {
-  const auto due = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(sim_time / speedup_));
-  std::this_thread::sleep_until(due);
-  const double late = std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
-  lateness_.Add(late);
-  return std::max(0.0, late);
+double WallPeriod(double period_s, double speedup) {
+  return period_s / (speedup > 0 ? speedup : 1.0);
 }
 
-}  // namespace ilmr::sim
+}  // namespace
+
+Pacer::Pacer(double period_s, double speedup)
+    : period_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(WallPeriod(period_s, speedup)))),
+      next_(Clock::now() + period_),
+      lateness_(WallPeriod(period_s, speedup)) {}
+
+void Pacer::Wait() {
+  std::this_thread::sleep_until(next_);
+  Started();
+}
+
+void Pacer::Started() {
+  const Clock::time_point now = Clock::now();
+  lateness_.Add(std::chrono::duration<double>(now - next_).count());
+  next_ += period_;
+  if (now - next_ > std::chrono::duration<double>(kResyncAfter)) next_ = now + period_;
+}
+
+}  // namespace ilmr::host
