@@ -12,14 +12,12 @@
 namespace ilmr::host {
 
 RobotStack::RobotStack(Body& body, const RobotModel& model, StackOptions options)
-    : model_(model), body_(body), hal_(body.Backend(), model_, options.hal), env_(hal_, model_) {
-  if (body_.HasTruth()) {
-    env_.SetTruthProbe([this]() -> std::optional<motion::Pose2> {
-      const std::optional<hal::Pose> p = body_.TrueNavPose();
-      if (!p) return std::nullopt;
-      return motion::Pose2{p->x, p->y, p->h};
-    });
-  }
+    : model_(model),
+      body_(body),
+      hal_(body.Backend(), model_, options.hal),
+      env_(hal_, model_),
+      motion_(body) {
+  env_.SetMotionObserver(&motion_);
   runtime::RegisterRuntimeCommands(registry_);
   VmConfig config = runtime::VmConfigFor(model_, &env_);
   config.live = options.live;

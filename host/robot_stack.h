@@ -26,7 +26,9 @@
 //     the running movement has had one control period to fail with the
 //     HAL's note; from the moment it latched, the HAL refuses every drive
 //     command that does not slow the robot down.
-//  7. The observers see the step (trace, plot, progress, journal).
+//  7. The observers see the step (trace, plot, progress, the planner link).
+// What the tools show of the motion (plans, the running path's reference
+// point and deviations) is recorded by the stack's MotionRecorder.
 // A halt (1, 5, 6) is protective: nothing resumes by itself, the halted
 // tasks stay halted, and while the HAL's stop is latched only
 // ResetProtectiveStop() (refused while the e-stop is pressed) lifts it.
@@ -42,6 +44,7 @@
 #include "hal/hal.h"
 #include "hal/robot_model.h"
 #include "host/body.h"
+#include "host/motion_recorder.h"
 #include "host/pacer.h"
 #include "runtime/commands/commands.h"
 #include "vm/vm.h"
@@ -108,6 +111,9 @@ class RobotStack {
   // The runtime's commands; a test may register its own over one.
   CommandRegistry& Registry() { return registry_; }
   const RobotModel& Model() const { return model_; }
+  // What the tools show of the motion: plans, the latest controller step,
+  // the largest deviations.
+  const MotionRecorder& Motion() const { return motion_; }
 
   // The body's clock (virtual time in the simulator, the wall clock on a
   // robot) and the time since the stack was made.
@@ -126,6 +132,7 @@ class RobotStack {
   Body& body_;
   hal::Hal hal_;
   runtime::RuntimeEnv env_;
+  MotionRecorder motion_;
   CommandRegistry registry_;
   std::unique_ptr<Vm> vm_;
   std::vector<StepObserver*> observers_;

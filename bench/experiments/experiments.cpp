@@ -146,17 +146,18 @@ class Stack {
       if (e.kind == EventKind::CommandNote && t.why.empty()) t.why = e.subject + ": " + e.detail;
     }
     t.done = stack_.Machine().Finished() && !failed && stack_.Halt() == host::HaltCause::None;
-    if (!Env().Plans().empty()) t.final_error = Distance(TrueNav(), Env().Plans().back().goal);
+    if (!Motion().Plans().empty())
+      t.final_error = Distance(TrueNav(), Motion().Plans().back().goal);
     return t;
   }
 
   // The deviation from the running movement's plan (the joined path while
   // linking): what ilmr-run's report measures, here every physics step.
   static double FromRunningPlan(Stack& s) {
-    if (!s.Env().MovementActive() || s.Env().Plans().empty()) return std::nan("");
+    if (!s.Env().MovementActive() || s.Motion().Plans().empty()) return std::nan("");
     const Pose2 p = s.TrueNav();
     double d = 1e300;
-    for (const RefPath& seg : s.Env().Plans().back().segments)
+    for (const RefPath& seg : s.Motion().Plans().back().segments)
       d = std::min(d, DeviationFrom(seg, p.x, p.y));
     return d;
   }
@@ -207,6 +208,7 @@ class Stack {
     return s ? *s : VehicleState{};
   }
   runtime::RuntimeEnv& Env() { return stack_.Env(); }
+  const host::MotionRecorder& Motion() const { return stack_.Motion(); }
   sim::Simulator& Sim() { return body_.Sim(); }
   size_t Contacts() const { return body_.Contacts(); }
 

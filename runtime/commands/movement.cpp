@@ -45,7 +45,7 @@ Pose PlannedMovement::FinalPose() const {
 
 CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
   env.BeginStop();
-  env.SetSample({});
+  env.NoteControlEnded();
   env.MovementEnded();
   ctx.Note(std::move(note));
   return CommandStatus::Failed;
@@ -80,7 +80,7 @@ CommandStatus PlannedMovement::Start(CommandContext& ctx) {
     plan.goal = link_plan_->goal;
     if (auto d = env->TakeAdvanceStop()) plan = motion::AdvanceStop(plan, *d);
     start_odometer_ = env->LastOdometry() ? env->LastOdometry()->distance : -1;
-    env->AddPlan(plan);
+    env->NotePlan(plan);
     Follow(std::move(plan), rest ? rest->second : 0, *env);
     return CommandStatus::Running;
   }
@@ -102,7 +102,7 @@ CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
   // Moving on from a halted predecessor keeps the speed it still has.
   int dir = plan->segments.empty() ? 1 : plan->segments.front().direction;
   double v0 = (s.speed * dir > 0) ? std::abs(s.speed) : 0.0;
-  env.AddPlan(*plan);
+  env.NotePlan(*plan);
   Follow(std::move(*plan), v0, env);
   return CommandStatus::Running;
 }
@@ -164,7 +164,7 @@ bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion
       *status = Fail(ctx, env, NoteWithId(DiagId::RunNoPath, back.error()));
       return true;
     }
-    env.AddPlan(*back);
+    env.NotePlan(*back);
     Follow(std::move(*back), s.speed, env);
   }
   return false;
@@ -178,7 +178,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   if (std::string note = SensorFaultNote(env); !note.empty()) return Fail(ctx, env, note);
   UpdateDistance(ctx, env);
   if (auto p = Replan(*s, ctx, env)) {
-    env.AddPlan(*p);
+    env.NotePlan(*p);
     Follow(std::move(*p), s->speed, env);
   }
   if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) return st;
@@ -191,8 +191,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   const auto& segs = follower_->plan().segments;
   if (follower_->segment() < segs.size()) {
     const motion::RefPath& seg = segs[follower_->segment()];
-    env.SetSample({true, env.Now(), motion::PointAt(seg, pr.s), pr.deviation,
-                   env.TrueDeviation(seg, pr.index)});
+    env.NoteControl(seg, pr);
   }
   hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
   if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));
@@ -212,7 +211,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
 CommandStatus PlannedMovement::Finish(CommandContext& ctx, RuntimeEnv& env,
                                       const motion::VehicleState& s) {
   ctx.SetPose({s.pose.x, s.pose.y, s.pose.h});
-  env.SetSample({});
+  env.NoteControlEnded();
   env.SetLastGoal(goal_);
   env.ReleaseMotion(this);
   env.MovementEnded();
@@ -224,7 +223,7 @@ void PlannedMovement::Halt(CommandContext& ctx) {
   halted_ = true;
   if (env == nullptr) return;
   if (env->OwnsMotion(this) || follower_) env->BeginStop();
-  env->SetSample({});
+  env->NoteControlEnded();
   if (env->LastOdometry()) {
     const hal::Pose& p = env->LastOdometry()->pose;
     ctx.SetPose({p.x, p.y, p.h});

@@ -327,29 +327,6 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
   return v;
 }
 
-void RuntimeEnv::AddPlan(const motion::Plan& plan) {
-  if (plans_.size() >= kMaxKeptPlans) return;
-  plans_.push_back(plan);
-}
-
-void RuntimeEnv::SetSample(const ControlSample& s) {
-  sample_ = s;
-  if (s.active) max_deviation_ = std::max(max_deviation_, s.deviation);
-  if (s.active && std::isfinite(s.true_deviation))
-    max_true_deviation_ = std::max(max_true_deviation_, s.true_deviation);
-}
-
-double RuntimeEnv::TrueDeviation(const motion::RefPath& path, size_t hint) const {
-  if (!truth_) return std::numeric_limits<double>::quiet_NaN();
-  const std::optional<motion::Pose2> p = truth_();
-  if (!p) return std::numeric_limits<double>::quiet_NaN();
-  return motion::FindProgress(path, *p, hint).deviation;
-}
-
-double RuntimeEnv::MaxTrueDeviation() const {
-  return truth_ ? max_true_deviation_ : std::numeric_limits<double>::quiet_NaN();
-}
-
 std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, SensorFault* fault) {
   const auto seen = hal_.ReadTargets();
   if (seen.faulty()) {

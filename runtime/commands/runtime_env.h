@@ -11,7 +11,6 @@
 #pragma once
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -36,8 +35,6 @@ inline constexpr double kControlPeriod = 0.1;  // s
 // A reading is brought forward to the control instant by at most this much
 // (s); an older one is already refused as stale by the HAL's checks.
 inline constexpr double kMaxPredictedAge = 0.5;
-// Plans kept for tools (plots); older ones beyond this are dropped.
-inline constexpr size_t kMaxKeptPlans = 2000;
 // Open-ended movements report this much path left (they never link).
 inline constexpr double kOpenEndedRemaining = 1e9;  // m
 
@@ -47,6 +44,19 @@ enum class ObsAvoidMode : uint8_t { Off, On, Stop };
 struct SensorFault {
   DiagId id{};
   std::string message;
+};
+
+// What a tool watches of the motion: every plan a movement begins to
+// follow, and each controller step of the running movement (the segment it
+// follows and its progress there, of the estimated pose).
+class MotionObserver {
+ public:
+  virtual ~MotionObserver() = default;
+  virtual void OnPlan(const motion::Plan& plan) = 0;
+  virtual void OnControl(double t, const motion::RefPath& segment,
+                         const motion::PathProgress& progress) = 0;
+  // No movement steps a controller now (it ended, failed or was halted).
+  virtual void OnControlEnded() = 0;
 };
 
 class RuntimeEnv : public CommandEnv {
@@ -201,30 +211,20 @@ class RuntimeEnv : public CommandEnv {
   // it (a movement started in the same tick plans from it).
   hal::Verdict Locate(const motion::Pose2& p);
 
-  // What tools read: every plan a movement began to follow, and the latest
-  // controller period (reference point, deviation) of the running movement.
-  struct ControlSample {
-    bool active = false;
-    double t = 0;
-    motion::RefPoint ref;
-    double deviation = 0;  // of the estimated pose (what the controller sees)
-    // Of the true pose, when a truth probe is set (NaN otherwise).
-    double true_deviation = std::numeric_limits<double>::quiet_NaN();
-  };
-  void AddPlan(const motion::Plan& plan);
-  const std::vector<motion::Plan>& Plans() const { return plans_; }
-  void SetSample(const ControlSample& s);
-  const ControlSample& Sample() const { return sample_; }
-  // The largest deviation of the estimated pose from the running path.
-  double MaxDeviation() const { return max_deviation_; }
-  // A host with a ground truth (the simulator) gives the true pose in the
-  // runtime's frame. For reports only: nothing steers by it.
-  using TruthProbe = std::function<std::optional<motion::Pose2>()>;
-  void SetTruthProbe(TruthProbe probe) { truth_ = std::move(probe); }
-  // The true pose's distance from `path` near index `hint`; NaN without a probe.
-  double TrueDeviation(const motion::RefPath& path, size_t hint) const;
-  // The largest true deviation (NaN without a probe).
-  double MaxTrueDeviation() const;
+  // What tools watch (the host's recorder, host/motion_recorder.h): every
+  // plan a movement begins to follow and each controller step of the
+  // running movement. Nothing steers by it; without an observer it costs
+  // nothing.
+  void SetMotionObserver(MotionObserver* o) { motion_observer_ = o; }
+  void NotePlan(const motion::Plan& plan) {
+    if (motion_observer_ != nullptr) motion_observer_->OnPlan(plan);
+  }
+  void NoteControl(const motion::RefPath& segment, const motion::PathProgress& progress) {
+    if (motion_observer_ != nullptr) motion_observer_->OnControl(Now(), segment, progress);
+  }
+  void NoteControlEnded() {
+    if (motion_observer_ != nullptr) motion_observer_->OnControlEnded();
+  }
   bool MovementActive() const { return owner_ != nullptr; }
 
   // The last odometry pose (for recording and the tool's progress line).
@@ -271,17 +271,13 @@ class RuntimeEnv : public CommandEnv {
   std::vector<ReportedDoor> doors_;
   std::optional<hal::Odometry> last_odo_;
   std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
-  std::vector<motion::Plan> plans_;
   motion::AvoidanceBehaviour avoidance_;
   const void* avoid_owner_ = nullptr;
   uint64_t map_seq_ = UINT64_MAX;
   motion::SeenMap seen_;
   uint64_t seen_seq_ = UINT64_MAX;
   double last_scan_stamp_ = -1;  // the latest usable scan obstacle avoidance read
-  ControlSample sample_;
-  double max_deviation_ = 0;
-  TruthProbe truth_;
-  double max_true_deviation_ = 0;
+  MotionObserver* motion_observer_ = nullptr;
 };
 
 // The note of a runtime refusal: the diagnostic's message and its [Id].

@@ -119,7 +119,7 @@ TEST(Test4, DrivesAroundTheBoxAndReachesTheGoalOnEveryVehicleWhereItFits) {
     // It left the straight to pass the box (0.5 m wide): the reference paths
     // it followed reach beside it.
     double widest = 0;
-    for (const motion::Plan& p : rig.env->Plans())
+    for (const motion::Plan& p : rig.Motion().Plans())
       for (const motion::RefPath& seg : p.segments)
         for (const motion::RefPoint& q : seg.points) widest = std::max(widest, std::abs(q.y));
     EXPECT_GT(widest, 0.25 + rig.model.robot_width / 2) << robot;

@@ -189,7 +189,7 @@ TEST(Vehicles, EveryBundledRobotDrivesAnArcAndAStraight) {
             "yard");
     ASSERT_TRUE(rig.Run(120)) << robot;
     EXPECT_EQ(rig.Ok("t"), Outcome::Done) << robot;
-    EXPECT_LE(rig.env->MaxDeviation(), 0.1) << robot;
+    EXPECT_LE(rig.Motion().MaxDeviation(), 0.1) << robot;
     EXPECT_EQ(rig.sim->CollisionCount(), 0u) << robot;
   }
 }

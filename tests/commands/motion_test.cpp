@@ -53,11 +53,11 @@ TEST(Readings, SquareTracksAtTheWorstReadingAge) {
     double worst = 0;
     while (!rig.vm->Finished() && rig.sim->Now() < 200) {
       rig.Step();
-      const auto& sample = rig.env->Sample();
-      if (!sample.active || rig.env->Plans().empty()) continue;
+      const auto& sample = rig.Motion().Latest();
+      if (!sample.active || rig.Motion().Plans().empty()) continue;
       const motion::Pose2 t = TrueNav(rig);
       double d = 1e9;
-      for (const auto& seg : rig.env->Plans().back().segments)
+      for (const auto& seg : rig.Motion().Plans().back().segments)
         d = std::min(d, motion::DeviationFrom(seg, t.x, t.y));
       worst = std::max(worst, d);
     }
@@ -81,10 +81,10 @@ TEST(Linking, AtHighSpeedTracksLikeOneJoinedPath) {
     double slowest = 1e9;
     while (!rig.vm->Finished() && rig.sim->Now() < 60) {
       rig.Step();
-      if (!rig.env->MovementActive() || rig.env->Plans().empty()) continue;
+      if (!rig.env->MovementActive() || rig.Motion().Plans().empty()) continue;
       const motion::Pose2 t = TrueNav(rig);
       double d = 1e9;
-      for (const auto& seg : rig.env->Plans().back().segments)
+      for (const auto& seg : rig.Motion().Plans().back().segments)
         d = std::min(d, motion::DeviationFrom(seg, t.x, t.y));
       worst = std::max(worst, d);
       if (rig.sim->Now() > 2 && rig.sim->Now() < 12)

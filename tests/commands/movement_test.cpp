@@ -36,7 +36,7 @@ TEST(Turn, ExactFormOnMoroTracksWithinTheSeedsBound) {
   Rig rig("locate(0,0,0)\nspeed(0.4)\nt = turn(d=90,c=0.6)\nwait(t)\n");
   ASSERT_TRUE(rig.Run());
   EXPECT_EQ(rig.Ok("t"), Outcome::Done);
-  EXPECT_LE(rig.env->MaxDeviation(), 0.08);
+  EXPECT_LE(rig.Motion().MaxDeviation(), 0.08);
   EXPECT_NEAR(rig.Truth().h * kDeg, 90, 8);
   // The arc of radius 1/0.6 ends at (r, r).
   EXPECT_NEAR(rig.Truth().x, 1 / 0.6, 0.15);
@@ -78,7 +78,7 @@ TEST(Linking, ThreeMovementsWithoutAStop) {
   // 1.2 + the arc's radius 2 ahead, radius 2 + 1.2 to the left.
   EXPECT_NEAR(rig.Truth().x, 3.2, 0.15);
   EXPECT_NEAR(rig.Truth().y, 3.2, 0.15);
-  EXPECT_LE(rig.env->MaxDeviation(), 0.1);
+  EXPECT_LE(rig.Motion().MaxDeviation(), 0.1);
 }
 
 // No link across a curvature step the steering cannot make without the
@@ -119,8 +119,8 @@ TEST(UseGoalPos, PlansFromThePreviousGoalNotTheMeasuredPose) {
             "b = goahead(6)\nwait(b)\n");
     rig.env->SetLastGoal({0, 0.3, 0});
     ASSERT_TRUE(rig.Run());
-    ASSERT_FALSE(rig.env->Plans().empty());
-    EXPECT_NEAR(rig.env->Plans()[0].segments[0].Start().y, goalpos ? 0.3 : 0.0, 0.01);
+    ASSERT_FALSE(rig.Motion().Plans().empty());
+    EXPECT_NEAR(rig.Motion().Plans()[0].segments[0].Start().y, goalpos ? 0.3 : 0.0, 0.01);
     EXPECT_NEAR(rig.Truth().x, 6.0, 0.1) << goalpos;
     // The controller pulls the robot over to the goal's line (it overshoots
     // a lateral step: see the report), or keeps it on its own.
@@ -201,7 +201,7 @@ TEST(Record, FollowPathRetracesAReversalInTheRecording) {
   EXPECT_EQ(cusps, 2);
   // Followed backwards with a negative speed: reversing, then forwards over
   // the reversed piece, then reversing again: three segments.
-  const motion::Plan& plan = rig.env->Plans().back();
+  const motion::Plan& plan = rig.Motion().Plans().back();
   ASSERT_EQ(plan.segments.size(), 3u);
   EXPECT_EQ(plan.segments[0].direction, -1);
   EXPECT_EQ(plan.segments[1].direction, 1);

@@ -78,6 +78,7 @@ struct Rig {
     vm->SetTrace(&trace);
   }
   CommandRegistry& Registry() { return stack->Registry(); }
+  const host::MotionRecorder& Motion() const { return stack->Motion(); }
 
   void Step() {
     stack->Step();

@@ -35,8 +35,8 @@ TEST(Test2, TurnLeftInTheLCorridorTakesTheCornerLikeTheSeed) {
     if (rig.vm->TickCount() == 0) rig.vm->Load(rig.program);
     while (!rig.vm->Finished() && rig.sim->Now() < 90) {
       rig.Step();
-      if (rig.env->Plans().empty()) continue;
-      const motion::Plan& plan = rig.env->Plans().back();
+      if (rig.Motion().Plans().empty()) continue;
+      const motion::Plan& plan = rig.Motion().Plans().back();
       const hal::Pose p = rig.Truth();  // world = task frame here (no locate)
       // The foot of the true pose on the plan (segment by segment).
       double best = 1e9;
@@ -52,7 +52,7 @@ TEST(Test2, TurnLeftInTheLCorridorTakesTheCornerLikeTheSeed) {
         }
       }
       // The committed turn plan, while the turn runs.
-      if (rig.env->Plans().size() > 1 && rig.Var("t").Get(Field::Status) == 0) {
+      if (rig.Motion().Plans().size() > 1 && rig.Var("t").Get(Field::Status) == 0) {
         dev.x = std::max(dev.x, std::abs(p.x - at.x));
         dev.y = std::max(dev.y, std::abs(p.y - at.y));
       }
@@ -66,7 +66,7 @@ TEST(Test2, TurnLeftInTheLCorridorTakesTheCornerLikeTheSeed) {
     EXPECT_GT(rig.Truth().y, 0.7);
     EXPECT_NEAR(rig.Truth().h, 90 * kDeg, 5 * kDeg);
     done += rig.Ok("t") == Outcome::Done;
-    measured = std::max(measured, rig.env->MaxDeviation());
+    measured = std::max(measured, rig.Motion().MaxDeviation());
     worst.x = std::max(worst.x, dev.x);
     worst.y = std::max(worst.y, dev.y);
   }
@@ -107,8 +107,8 @@ TEST(Test2, TurnLeftInTheOpenTurnsAtOnceWhereTheRoomBesideWasSeen) {
   // planned at once (no straight first). (From a standstill with straight
   // wheels MoRo tracks it within 0.31 m, the controller's figure,
   // docs/MOTION.md.)
-  ASSERT_FALSE(rig.env->Plans().empty());
-  const motion::RefPath& first = rig.env->Plans().back().segments.front();
+  ASSERT_FALSE(rig.Motion().Plans().empty());
+  const motion::RefPath& first = rig.Motion().Plans().back().segments.front();
   EXPECT_NEAR(first.points.front().curvature, 0.9 * 1.333, 0.01);
   const double r = 1 / (0.9 * 1.333);
   const double x0 = first.points.front().x;
@@ -123,10 +123,10 @@ TEST(Test2, TurnLeftFromAStandstillGoesOnUntilItHasSeenBesideItself) {
   Rig rig("speed(0.3)\nt = turn(left)\nwait(t)\n", "moro", "open");
   ASSERT_TRUE(rig.Run(60)) << rig.Notes();
   EXPECT_EQ(rig.Ok("t"), Outcome::Done);
-  ASSERT_FALSE(rig.env->Plans().empty());
+  ASSERT_FALSE(rig.Motion().Plans().empty());
   // The committed plan: straight on about the scanner's distance ahead of
   // the axle, then the quarter turn (the space it sweeps then all seen).
-  const motion::RefPath& seg = rig.env->Plans().back().segments.front();
+  const motion::RefPath& seg = rig.Motion().Plans().back().segments.front();
   double straight = 0;
   for (const motion::RefPoint& p : seg.points) {
     if (std::abs(p.curvature) > 0.5) break;

@@ -32,6 +32,7 @@
 #include "hal/ros2/ros2_backend.h"
 #include "host/bus_body.h"
 #include "host/robot_stack.h"
+#include "host/run_outputs.h"
 #include "host/sim_body.h"
 #include "runtime/commands/commands.h"
 #include "simulator/simulator.h"
@@ -48,7 +49,6 @@ namespace {
 
 constexpr double kProgressEvery = 10.0;   // sim-seconds between progress lines (not a TTY)
 constexpr double kProgressInPlace = 0.5;  // sim-seconds between in-place updates (TTY)
-constexpr double kTrajectoryEvery = 0.1;  // s between plotted trajectory points
 
 }  // namespace
 
@@ -77,74 +77,6 @@ std::string ProtectiveStopWhy(const hal::Hal& hal) {
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
-
-// Counts what the summary needs and writes the JSON lines of --events.
-class EventSink : public TraceSink {
- public:
-  EventSink(const Program& p, std::ostream* jsonl) : prog_(p), out_(jsonl) {
-    // Without --events only what the summary counts is built (issue 15:
-    // an always-on trace halved a loop's speed).
-    if (out_ == nullptr) {
-      SetInterest(EventBit(EventKind::CommandStarted) | EventBit(EventKind::CommandEnded) |
-                  EventBit(EventKind::CommandNote) | EventBit(EventKind::RuntimeError) |
-                  EventBit(EventKind::GuardDropped) | EventBit(EventKind::GuardFired));
-    }
-  }
-  void OnEvent(const Event& e) override {
-    if (out_ != nullptr) *out_ << FormatEventJson(e, prog_.files) << '\n';
-    switch (e.kind) {
-      case EventKind::CommandStarted:
-        ++started;
-        break;
-      case EventKind::CommandEnded:
-        ++ended;
-        if (e.outcome == Outcome::Failed) {
-          ++failed;
-          if (first_failure.empty())
-            first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
-        }
-        break;
-      case EventKind::CommandNote:
-        notes.push_back(Where(e) + " " + e.subject + ": " + e.detail);
-        last_note_subject_ = e.subject;
-        last_note_ = e.detail;
-        break;
-      case EventKind::RuntimeError:
-        ++runtime_errors;
-        if (first_failure.empty()) first_failure = Where(e) + " runtime error: " + e.detail;
-        break;
-      case EventKind::GuardDropped:
-        // Once per guard statement (a guard in a loop is dropped per
-        // iteration), and only if it never fired in any of them: Figure 27's
-        // `if(doors == 5)` is dropped in iterations 1-4 and fires in the fifth.
-        if (std::find(unfired.begin(), unfired.end(), Where(e)) == unfired.end() &&
-            std::find(fired_.begin(), fired_.end(), Where(e)) == fired_.end())
-          unfired.push_back(Where(e));
-        break;
-      case EventKind::GuardFired:
-        if (std::find(fired_.begin(), fired_.end(), Where(e)) == fired_.end()) {
-          fired_.push_back(Where(e));
-          std::erase(unfired, Where(e));
-        }
-        break;
-      default:
-        break;
-    }
-  }
-  size_t started = 0, ended = 0, failed = 0, runtime_errors = 0;
-  std::string first_failure;
-  std::vector<std::string> notes, unfired;
-
- private:
-  static std::string Where(const Event& e) { return fmt::format("{}:{}", e.pos.line, e.pos.col); }
-  std::string LastNote(const Event& e) const {
-    return last_note_subject_ == e.subject && !last_note_.empty() ? ": " + last_note_ : "";
-  }
-  const Program& prog_;
-  std::ostream* out_;
-  std::string last_note_subject_, last_note_;
-  std::vector<std::string> fired_;  // guard statements that fired at least once
-};
 
 struct Loaded {
   Program program;
@@ -202,13 +134,6 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   return true;
 }
 
-// What a tool shows of a reference point: in the world frame of the body's
-// state (the simulator's world; a robot's odometry frame).
-sim::Vec2 ToWorld(const host::Body& body, double x, double y) {
-  const hal::Pose p = body.NavToWorld({x, y, 0});
-  return {p.x, p.y};
-}
-
 // SIGINT and SIGTERM while a run goes (on the simulator and on a robot): the
 // run ends with a controlled stop and writes its outputs (and its journal's
 // end); a second signal cuts the stop ramp short.
@@ -224,8 +149,8 @@ std::string Interrupted(int sig) {
 }
 
 // One run on the host's RobotStack over a body (the simulator or a ROS 2
-// robot), with what is recorded of it: the event sink, the trace, the
-// driven trajectory and the progress line, as an observer of every step.
+// robot), with the host's outputs (host/run_outputs.h) and the progress
+// line, an observer of every step.
 class Session : public host::StepObserver {
  public:
   Session(const RunOptions& o, Loaded& l, host::Body& body, hal::HalConfig config = {})
@@ -239,7 +164,6 @@ class Session : public host::StepObserver {
   std::string OpenOutputs();
   // Flushes and closes them; the first failed write, or empty.
   std::string CloseOutputs();
-  void TraceRow();
   void Progress(bool final);
   std::string ProgressLine() const;
   std::string WritePlot();
@@ -250,60 +174,38 @@ class Session : public host::StepObserver {
   const RunOptions& opts_;
   Loaded& loaded_;
   host::Body& body_;
-  std::unique_ptr<EventSink> sink_;
+  std::unique_ptr<host::EventLog> sink_;
   host::RobotStack stack_;
   std::unique_ptr<std::ofstream> events_file_, trace_file_;
-  std::unique_ptr<sim::TraceWriter> trace_;
-  std::vector<sim::Vec2> driven_;
+  std::unique_ptr<host::TickTrace> trace_;
+  host::DrivenPath driven_;
   std::ostream* err_ = nullptr;
-  double next_traj_ = 0, next_progress_ = 0;
+  double next_progress_ = 0;
 };
 
 std::string Session::OpenOutputs() {
-  sink_ = std::make_unique<EventSink>(loaded_.program, nullptr);
+  sink_ = std::make_unique<host::EventLog>(loaded_.program, nullptr);
   if (!opts_.events_jsonl.empty()) {
     errno = 0;
     events_file_ = std::make_unique<std::ofstream>(opts_.events_jsonl);
     if (!*events_file_) return CannotWrite(opts_.events_jsonl);
-    sink_ = std::make_unique<EventSink>(loaded_.program, events_file_.get());
+    sink_ = std::make_unique<host::EventLog>(loaded_.program, events_file_.get());
   }
   stack_.Machine().SetTrace(sink_.get());
   if (!opts_.trace_csv.empty()) {
     errno = 0;
     trace_file_ = std::make_unique<std::ofstream>(opts_.trace_csv);
     if (!*trace_file_) return CannotWrite(opts_.trace_csv);
-    trace_ = std::make_unique<sim::TraceWriter>(
-        *trace_file_,
-        std::vector<std::string>{"ref_x", "ref_y", "ref_h", "deviation", "cmd_v", "cmd_c"});
+    trace_ = std::make_unique<host::TickTrace>(*trace_file_);
+    stack_.AddObserver(trace_.get());
   }
+  stack_.AddObserver(&driven_);
+  stack_.AddObserver(this);
   return {};
 }
 
-void Session::OnStep(const host::RobotStack& stack) {
-  TraceRow();
-  const std::optional<host::BodyState> b = body_.State();
-  if (b && stack.Elapsed() + 1e-9 >= next_traj_) {
-    driven_.push_back({b->pose.x, b->pose.y});
-    next_traj_ = stack.Elapsed() + kTrajectoryEvery;
-  }
+void Session::OnStep(const host::RobotStack& /*stack*/) {
   Progress(false);
-}
-
-void Session::TraceRow() {
-  const std::optional<host::BodyState> b = body_.State();
-  if (!trace_ || !b) return;
-  const auto& s = stack_.Env().Sample();
-  const hal::DriveCommand& drive = stack_.Hal().LastDrive();
-  const double nan = std::nan("");
-  double extra[6] = {nan, nan, nan, nan, drive.speed, drive.curvature};
-  if (s.active) {
-    const hal::Pose r = body_.NavToWorld({s.ref.x, s.ref.y, s.ref.h});
-    extra[0] = r.x;
-    extra[1] = r.y;
-    extra[2] = r.h * kDegPerRad;
-    extra[3] = s.deviation;
-  }
-  trace_->Row(stack_.Elapsed(), b->pose, b->speed, b->curvature, extra);
 }
 
 std::string Session::ProgressLine() const {
@@ -338,37 +240,15 @@ void Session::Progress(bool final) {
 
 std::string Session::WritePlot() {
   if (opts_.plot_svg.empty()) return {};
-  auto* sim_body = dynamic_cast<host::SimBody*>(&body_);
-  sim::SvgPlot plot(
-      sim_body != nullptr
-          ? fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name)
-          : fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name));
-  if (sim_body != nullptr) {
-    plot.SetWorld(loaded_.world);
-    plot.SetBoxesAtEnd(sim_body->Sim().GetWorld().boxes);
+  if (body_.HasTruth()) {
+    return host::WritePlot(
+        stack_, driven_, &loaded_.world,
+        fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name),
+        opts_.plot_svg);
   }
-  bool first = true;
-  for (const motion::Plan& plan : stack_.Env().Plans()) {
-    for (const motion::RefPath& seg : plan.segments) {
-      std::vector<sim::Vec2> pts;
-      for (const motion::RefPoint& q : seg.points) pts.push_back(ToWorld(body_, q.x, q.y));
-      plot.AddReference(std::move(pts), first ? "reference" : "");
-      first = false;
-    }
-  }
-  plot.AddTrajectory(driven_, body_.HasTruth() ? "driven" : "driven (odometry)");
-  if (!driven_.empty()) {
-    plot.AddMarker(driven_.front(), "start", "#2ca02c");
-    plot.AddMarker(driven_.back(), "end", "#1f77b4");
-  }
-  if (sim_body != nullptr) {
-    for (const sim::SimEvent& e : sim_body->Sim().Events()) {
-      if (e.kind == sim::SimEvent::Kind::Collision)
-        plot.AddMarker({e.pose.x, e.pose.y}, "collision");
-    }
-  }
-  if (auto saved = plot.Save(opts_.plot_svg); !saved) return saved.error();
-  return {};
+  return host::WritePlot(
+      stack_, driven_, nullptr,
+      fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name), opts_.plot_svg);
 }
 
 std::string Session::CloseOutputs() {
@@ -402,14 +282,14 @@ void Session::Collect(RunSummary& s) const {
   if (sim_body == nullptr) {
     s.has_truth = false;
     s.robot_bus = "ros2";
-    s.max_deviation = stack_.Env().MaxDeviation();
+    s.max_deviation = stack_.Motion().MaxDeviation();
     return;
   }
   const sim::Simulator& sim = sim_body->Sim();
   s.final_speed = b.speed;
   s.collisions = sim.CollisionCount();
-  s.max_deviation = stack_.Env().MaxTrueDeviation();
-  s.max_estimated_deviation = stack_.Env().MaxDeviation();
+  s.max_deviation = stack_.Motion().MaxTrueDeviation();
+  s.max_estimated_deviation = stack_.Motion().MaxDeviation();
   // What the Hal saw that no command failed on: fixes lost (the robot goes
   // on on dead reckoning).
   for (const hal::HalReport& r : hal.Reports()) {
@@ -463,7 +343,6 @@ RunSummary Session::Run(std::ostream& err) {
     return failed;
   }
   err_ = &err;
-  stack_.AddObserver(this);
   // LoadTask's program passed the verifier (the compile pipeline, ReadImageFile).
   stack_.Load(loaded_.program, Vm::ProgramTrust::Verified);
   // A real robot is always paced to the wall clock; the simulator with --realtime.
@@ -498,7 +377,7 @@ RunSummary Session::Run(std::ostream& err) {
   std::signal(SIGTERM, old_term);
   if (pacer) s.tick_lateness = pacer->Lateness().Summary();
   Progress(true);
-  if (const auto b = body_.State()) driven_.push_back({b->pose.x, b->pose.y});
+  driven_.Close(stack_);
   Collect(s);
   if (!rest.note.empty()) s.notes.push_back(rest.note);
   for (const std::string& w : body_.Warnings()) s.notes.push_back("ros2: " + w);
