@@ -2,6 +2,11 @@
 # *_test.cpp files build into one executable named after the folder and link
 # only the libraries that folder's CMakeLists.txt names. gtest_discover_tests
 # registers every TEST with ctest.
+#
+# Files. A test writes only into a folder of its own and removes it:
+# tests/common/temp_dir.h (TempDir, mkdtemp under $TMPDIR or /tmp) in C++,
+# fs.mkdtempSync + rmSync in Node, tempfile.TemporaryDirectory in Python.
+# No test uses a fixed path in /tmp; a full run leaves nothing there.
 include(GoogleTest)
 set(ILMR_TEST_DATA "${PROJECT_SOURCE_DIR}")
 

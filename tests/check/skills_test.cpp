@@ -1,30 +1,12 @@
 // The skill table: loading folders (sorted, I/O errors as diagnostics),
 // case-insensitive lookup, duplicates, task skills, copies sharing files.
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-
 #include "check_helpers.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / fmt::format("ilmr-skills-{}", std::rand());
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-  }
-};
+using test::TempDir;
 
 TEST(SkillTable, LoadsTheStdlibSortedAndFindsAnyCase) {
   SourceManager sm;
@@ -51,7 +33,7 @@ TEST(SkillTable, MissingFolderIsADiagnosticNotACrash) {
 }
 
 TEST(SkillTable, FolderFilesInNameOrderDuplicatesAndStrayStatements) {
-  TempDir dir;
+  const TempDir dir("ilmr-skills");
   dir.Write("b.ilmr", "Two:\ngoahead(2)\n");
   dir.Write("a.ilmr", "One:\ngoahead(1)\n\nTwo:\ngoahead(3)\n");
   dir.Write("c.ilmr", "goahead(9)\n\nThree:\ngoahead(3)\n");
@@ -59,14 +41,14 @@ TEST(SkillTable, FolderFilesInNameOrderDuplicatesAndStrayStatements) {
   SourceManager sm;
   DiagnosticEngine diags;
   SkillTable t;
-  t.LoadDir(dir.path.string(), sm, diags);
+  t.LoadDir(dir.Path().string(), sm, diags);
   EXPECT_EQ(t.Names(), (std::vector<std::string_view>{"one", "two", "three"}));
   ASSERT_EQ(diags.All().size(), 2u);
   EXPECT_EQ(diags.All()[0].id, DiagId::CheckDuplicateSkill);  // b.ilmr's Two
-  EXPECT_EQ(sm.File(diags.All()[0].range.file).Name(), (dir.path / "b.ilmr").string());
+  EXPECT_EQ(sm.File(diags.All()[0].range.file).Name(), (dir.Path() / "b.ilmr").string());
   EXPECT_EQ(diags.All()[1].id, DiagId::CheckSkillFileHasTask);
   // The first definition wins.
-  EXPECT_EQ(sm.File(t.At(t.Find("two")).name_range.file).Name(), (dir.path / "a.ilmr").string());
+  EXPECT_EQ(sm.File(t.At(t.Find("two")).name_range.file).Name(), (dir.Path() / "a.ilmr").string());
 }
 
 TEST(SkillTable, CopiesShareLibraryFilesAndKeepTaskSkillsApart) {
@@ -89,12 +71,12 @@ TEST(SkillTable, CopiesShareLibraryFilesAndKeepTaskSkillsApart) {
 }
 
 TEST(SkillTable, CheckLibraryFindsErrorsInUnreachedSkills) {
-  TempDir dir;
+  const TempDir dir("ilmr-skills");
   dir.Write("bad.ilmr", "Bad:\ngoahed(1)\n");
   SourceManager sm;
   DiagnosticEngine diags;
   SkillTable t;
-  t.LoadDir(dir.path.string(), sm, diags);
+  t.LoadDir(dir.Path().string(), sm, diags);
   ASSERT_TRUE(diags.All().empty());
   CheckLibrary(t, RobotModel{}, sm, diags);
   ASSERT_EQ(diags.All().size(), 1u);

@@ -14,8 +14,10 @@
 #include <string>
 
 #include "grammar/result.h"
+#include "tests/common/temp_dir.h"
 
 namespace fs = std::filesystem;
+using ilmr::test::TempDir;
 
 namespace {
 
@@ -95,11 +97,8 @@ TEST(Ilmrc, EveryInvalidExampleReportsTheErrorItIsNamedFor) {
 }
 
 TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
-  fs::path tmp = fs::temp_directory_path() / "ilmrc_cli_unknown.ilmr";
-  {
-    std::ofstream os(tmp);
-    os << "speed(0.3)\n  goahed(3)\n";
-  }
+  const TempDir dir("ilmrc-cli");
+  const fs::path tmp = dir.Write("unknown.ilmr", "speed(0.3)\n  goahed(3)\n");
   CliRun r = Ilmrc("check " + tmp.string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find(tmp.string() + ":2:3: error: unknown command or skill `goahed`"),
@@ -119,7 +118,6 @@ TEST(Ilmrc, UnknownCommandPrintsFileLineColAndSuggestion) {
   EXPECT_EQ(all[0]["id"], "CheckUnknownCommand");
   EXPECT_EQ(all[0]["range"]["start"], (nlohmann::json{{"line", 2}, {"col", 3}}));
   EXPECT_EQ(all[0]["fixit"]["replacement"], "goahead");
-  fs::remove(tmp);
 }
 
 TEST(Ilmrc, ExitCodesSeparateInputErrorsFromUsageErrors) {
@@ -135,61 +133,43 @@ TEST(Ilmrc, ExitCodesSeparateInputErrorsFromUsageErrors) {
 }
 
 TEST(Ilmrc, RobotOptionOverridesTheTasksComment) {
-  fs::path tmp = fs::temp_directory_path() / "ilmrc_cli_robot.ilmr";
-  {
-    std::ofstream os(tmp);
-    os << "// robot: workpartner\nturn(d=90,c=0.6)\n";
-  }
+  const TempDir dir("ilmrc-cli");
+  const fs::path tmp = dir.Write("robot.ilmr", "// robot: workpartner\nturn(d=90,c=0.6)\n");
   // 0.6 1/m is beyond Workpartner's 0.25 but within MoRo's 1.33.
   CliRun wp = Ilmrc("check " + tmp.string());
   EXPECT_EQ(wp.status, 1) << wp.out;
   EXPECT_NE(wp.out.find("[CheckCurvatureAboveMax]"), std::string::npos) << wp.out;
   EXPECT_EQ(Ilmrc("check --robot moro " + tmp.string()).status, 0);
-  fs::remove(tmp);
 }
 
 TEST(Ilmrc, SkillsOptionTakesOneFolderAndLeavesTheTaskAPositional) {
-  fs::path dir = fs::temp_directory_path() / "ilmrc_cli_skills";
-  fs::create_directories(dir);
-  {
-    std::ofstream os(dir / "wiggle.ilmr");
-    os << "Wiggle:\ngoahead(0.2)\ngoahead(-0.2)\n";
-  }
-  fs::path task = fs::temp_directory_path() / "ilmrc_cli_wiggle.ilmr";
-  {
-    std::ofstream os(task);
-    os << "w = wiggle\nwait(w)\n";
-  }
-  CliRun r = Ilmrc("check --skills " + dir.string() + " " + task.string());
+  const TempDir dir("ilmrc-cli");
+  dir.Write("skills/wiggle.ilmr", "Wiggle:\ngoahead(0.2)\ngoahead(-0.2)\n");
+  const std::string task = dir.Write("wiggle.ilmr", "w = wiggle\nwait(w)\n");
+  CliRun r = Ilmrc("check --skills " + dir.File("skills") + " " + task);
   EXPECT_EQ(r.status, 0) << r.out;
-  CliRun without = Ilmrc("check " + task.string());
+  CliRun without = Ilmrc("check " + task);
   EXPECT_EQ(without.status, 1) << without.out;
-  fs::remove_all(dir);
-  fs::remove(task);
 }
 
 TEST(Ilmrc, CompileThenDisasmWorksOnEveryValidExample) {
+  const TempDir dir("ilmrc-cli");
   for (const auto& f : Files("grammar/examples/valid")) {
-    fs::path out = fs::temp_directory_path() / (f.stem().string() + ".ilmrb");
-    CliRun c = Ilmrc("compile " + f.string() + " -o " + out.string());
+    const std::string out = dir.File(f.stem().string() + ".ilmrb");
+    CliRun c = Ilmrc("compile " + f.string() + " -o " + out);
     ASSERT_EQ(c.status, 0) << f << "\n" << c.out;
-    CliRun d = Ilmrc("disasm " + out.string());
+    CliRun d = Ilmrc("disasm " + out);
     EXPECT_EQ(d.status, 0) << f << "\n" << d.out;
     EXPECT_FALSE(d.out.empty());
-    fs::remove(out);
   }
 }
 
 TEST(Ilmrc, DisasmRejectsAGarbageImage) {
-  fs::path tmp = fs::temp_directory_path() / "garbage.ilmrb";
-  {
-    std::ofstream os(tmp, std::ios::binary);
-    os << "ILMRB\0garbage-that-is-not-an-image";
-  }
-  CliRun r = Ilmrc("disasm " + tmp.string());
+  const TempDir dir("ilmrc-cli");
+  const std::string tmp = dir.Write("garbage.ilmrb", "ILMRB\0garbage-that-is-not-an-image");
+  CliRun r = Ilmrc("disasm " + tmp);
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("[ImageInvalid]"), std::string::npos) << r.out;
-  fs::remove(tmp);
 }
 
 }  // namespace

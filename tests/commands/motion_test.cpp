@@ -11,6 +11,7 @@
 
 #include "rig.h"
 #include "runtime/ref_path.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr::test {
 namespace {
@@ -153,10 +154,11 @@ TEST(SaturationFix, OnePlaceDecidesWhichVehicleGetsIt) {
 
 // ---- followwall (item 7) ----
 
+// A world file in the test process's folder (the rig loads worlds by
+// path), removed at exit.
 std::string WorldFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
+  static const TempDir dir("ilmr-motion");
+  return dir.Write(name, text);
 }
 
 // The distance of the true reference point from the wall y = a·x + b (world).

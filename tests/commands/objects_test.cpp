@@ -8,24 +8,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "hal/body.h"
 #include "tests/commands/rig.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr::test {
 namespace {
 
-namespace fs = std::filesystem;
-
-// A world file in the temp folder (the rig loads worlds by path).
+// A world file in the test process's folder (the rig loads worlds by
+// path), removed at exit.
 std::string WorldFile(const std::string& name, const std::string& text) {
-  fs::path d = fs::temp_directory_path() / ("ilmr_objects_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  fs::path p = d / (name + ".world");
-  std::ofstream(p) << text;
-  return p.string();
+  static const TempDir dir("ilmr-objects");
+  return dir.Write(name + ".world", text);
 }
 
 // The robot's front centre in the world, from the simulator's ground truth.

@@ -10,6 +10,7 @@
 #include "grammar/command_catalog.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr::docs {
 namespace {
@@ -108,7 +109,8 @@ int RunDocs(const std::string& args) {
 }
 
 TEST(Tool, CheckFailsOnADriftedFileAndWriteRepairsIt) {
-  std::string path = testing::TempDir() + "/language_copy.md";
+  const test::TempDir dir("ilmr-docs");
+  const std::string path = dir.File("language_copy.md");
   std::string text = Read("docs/LANGUAGE.md");
   auto drifted = ReplaceSection(text, "commands", "stale\n");
   ASSERT_TRUE(drifted.ok());
@@ -119,7 +121,7 @@ TEST(Tool, CheckFailsOnADriftedFileAndWriteRepairsIt) {
   auto repaired = ReadFile(path);
   ASSERT_TRUE(repaired.ok());
   EXPECT_EQ(*repaired, text);
-  EXPECT_EQ(RunDocs("--check " + testing::TempDir() + "/does_not_exist.md"), 2);
+  EXPECT_EQ(RunDocs("--check " + dir.File("does_not_exist.md")), 2);
 }
 
 }  // namespace

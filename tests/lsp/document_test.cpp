@@ -52,10 +52,10 @@ TEST(LspDocument, IncrementalEdits) {
 
 TEST(LspUri, PercentEncodingRoundTrips) {
   EXPECT_EQ(UriToPath("file:///home/a%20b/x.ilmr"), "/home/a b/x.ilmr");
-  EXPECT_EQ(UriToPath("file://localhost/tmp/x"), "/tmp/x");
+  EXPECT_EQ(UriToPath("file://localhost/srv/x"), "/srv/x");
   EXPECT_FALSE(UriToPath("untitled:Untitled-1").has_value());
-  EXPECT_EQ(PathToUri("/tmp/Größe x.ilmr"), "file:///tmp/Gr%C3%B6%C3%9Fe%20x.ilmr");
-  EXPECT_EQ(UriToPath(PathToUri("/tmp/Größe x.ilmr")), "/tmp/Größe x.ilmr");
+  EXPECT_EQ(PathToUri("/home/Größe x.ilmr"), "file:///home/Gr%C3%B6%C3%9Fe%20x.ilmr");
+  EXPECT_EQ(UriToPath(PathToUri("/home/Größe x.ilmr")), "/home/Größe x.ilmr");
   EXPECT_EQ(UriToPath("file:///bad%zz%"), "/bad%zz%");
 }
 

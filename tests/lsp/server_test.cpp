@@ -6,21 +6,31 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "grammar/command_catalog.h"
 #include "grammar/result.h"
+#include "tests/common/temp_dir.h"
 #include "tools/lsp/catalog_text.h"
 #include "tools/lsp/semantic_legend.h"
 #include "tools/lsp/textmate.h"
+#include "tools/lsp/uri.h"
 
 namespace ilmr::lsp {
 namespace {
 
-const char* kUri = "file:///tmp/ilmr-lsp-unit/task.ilmr";
+// The test process's workspace folder, removed at exit: the task document
+// lives there, and so do the files a test puts beside it.
+const test::TempDir& Workspace() {
+  static const test::TempDir dir("ilmr-lsp-unit");
+  return dir;
+}
+// The URI of the task document every test opens.
+const std::string& TaskUri() {
+  static const std::string uri = PathToUri(Workspace().File("task.ilmr"));
+  return uri;
+}
 
 struct Harness {
   std::vector<Json> out;
@@ -53,17 +63,20 @@ struct Harness {
     ADD_FAILURE() << "no reply to " << method;
     return nullptr;
   }
-  void Open(const std::string& text, const char* uri = kUri) {
+  void Open(const std::string& text, const std::string& uri = TaskUri()) {
     Notify(
         "textDocument/didOpen",
         {{"textDocument", {{"uri", uri}, {"languageId", "ilmr"}, {"version", 1}, {"text", text}}}});
   }
   Json At(const char* method, uint32_t line, uint32_t ch, Json extra = Json::object()) {
-    Json p = {{"textDocument", {{"uri", kUri}}}, {"position", {{"line", line}, {"character", ch}}}};
+    Json p = {{"textDocument", {{"uri", TaskUri()}}},
+              {"position", {{"line", line}, {"character", ch}}}};
     p.update(extra);
     return Request(method, p);
   }
-  Json Pull() { return Request("textDocument/diagnostic", {{"textDocument", {{"uri", kUri}}}}); }
+  Json Pull() {
+    return Request("textDocument/diagnostic", {{"textDocument", {{"uri", TaskUri()}}}});
+  }
   std::vector<std::string> Codes() {
     std::vector<std::string> codes;
     Json r = Pull();
@@ -115,15 +128,14 @@ TEST(LspServer, RobotFromSettingsThenDirective) {
            Json::parse(R"({"settings": {"ilmr": {"robot": "diffdrive"}}})"));
   EXPECT_EQ(h.Codes(), std::vector<std::string>{"CheckSpeedAboveMax"});
   h.Notify("textDocument/didChange",
-           {{"textDocument", {{"uri", kUri}, {"version", 2}}},
+           {{"textDocument", {{"uri", TaskUri()}, {"version", 2}}},
             {"contentChanges", {{{"text", "// robot: moro\nspeed(0.7)\n"}}}}});
   EXPECT_TRUE(h.Codes().empty());
 }
 
 TEST(LspServer, RobotIniPathRelativeToTheDocument) {
-  std::string dir = "/tmp/ilmr-lsp-unit";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/slow.ini") << "[PARAMETERS]\nmax_speed 0.2\ndefault_speed 0.1\n[END]\n";
+  const std::string ini =
+      Workspace().Write("slow.ini", "[PARAMETERS]\nmax_speed 0.2\ndefault_speed 0.1\n[END]\n");
   Harness h;
   h.Open("// robot: slow.ini\nspeed(0.3)\n");
   Json items = h.Pull()["items"];
@@ -131,11 +143,10 @@ TEST(LspServer, RobotIniPathRelativeToTheDocument) {
   EXPECT_EQ(items[0]["code"], "CheckSpeedAboveMax");
   EXPECT_NE(items[0]["message"].get<std::string>().find("±0.2"), std::string::npos);
   // The ROBO.INI changes on disk: the watched-file event re-checks with it.
-  std::ofstream(dir + "/slow.ini") << "[PARAMETERS]\nmax_speed 0.4\ndefault_speed 0.1\n[END]\n";
+  Workspace().Write("slow.ini", "[PARAMETERS]\nmax_speed 0.4\ndefault_speed 0.1\n[END]\n");
   EXPECT_EQ(h.Pull()["items"].size(), 1u);  // cached until told
-  h.Notify(
-      "workspace/didChangeWatchedFiles",
-      Json::parse(R"({"changes": [{"uri": "file:///tmp/ilmr-lsp-unit/slow.ini", "type": 2}]})"));
+  h.Notify("workspace/didChangeWatchedFiles",
+           {{"changes", Json::array({{{"uri", PathToUri(ini)}, {"type", 2}}})}});
   EXPECT_TRUE(h.Codes().empty());
 }
 
@@ -209,7 +220,7 @@ TEST(LspServer, DefinitionReferencesAndRenameInOneFile) {
   Harness h;
   h.Open("Go(d):\ngoahead(d)\nturn(left)\n");
   h.Notify("textDocument/didChange",
-           {{"textDocument", {{"uri", kUri}, {"version", 2}}},
+           {{"textDocument", {{"uri", TaskUri()}, {"version", 2}}},
             {"contentChanges", {{{"text", "go(2)\nn = 1\nn = n + 1\n\nGo(d):\ngoahead(d)\n"}}}}});
   Json def = h.At("textDocument/definition", 0, 1);
   EXPECT_EQ(def["range"]["start"]["line"], 4);
@@ -221,7 +232,7 @@ TEST(LspServer, DefinitionReferencesAndRenameInOneFile) {
   Json refs = h.At("textDocument/references", 1, 0, {{"context", {{"includeDeclaration", true}}}});
   EXPECT_EQ(refs.size(), 3u);
   Json edit = h.At("textDocument/rename", 5, 8, {{"newName", "dist"}});
-  EXPECT_EQ(edit["changes"][kUri].size(), 2u);
+  EXPECT_EQ(edit["changes"][TaskUri()].size(), 2u);
   Json bad = h.At("textDocument/rename", 1, 0, {{"newName", "9lives"}});
   EXPECT_EQ(bad["error"]["code"], kInvalidParams);
   Json cmd = h.At("textDocument/prepareRename", 5, 2);
@@ -231,13 +242,13 @@ TEST(LspServer, DefinitionReferencesAndRenameInOneFile) {
 TEST(LspServer, FoldingAndSymbols) {
   Harness h;
   h.Open("// a\n// b\nif(1 < 2)\n  stop\nendif\n\nn = while(1 < 2)\nstop\nendwhile\nS:\nstop\n");
-  Json folds = h.Request("textDocument/foldingRange", {{"textDocument", {{"uri", kUri}}}});
+  Json folds = h.Request("textDocument/foldingRange", {{"textDocument", {{"uri", TaskUri()}}}});
   std::set<std::pair<int, int>> got;
   for (const Json& f : folds) got.insert({f["startLine"].get<int>(), f["endLine"].get<int>()});
   EXPECT_TRUE(got.count({0, 1}));  // comments
   EXPECT_TRUE(got.count({2, 4}));  // if … endif
   EXPECT_TRUE(got.count({6, 8}));  // while … endwhile
-  Json syms = h.Request("textDocument/documentSymbol", {{"textDocument", {{"uri", kUri}}}});
+  Json syms = h.Request("textDocument/documentSymbol", {{"textDocument", {{"uri", TaskUri()}}}});
   // Flat SymbolInformation: this client did not offer hierarchy.
   std::set<std::string> names;
   for (const Json& s : syms) names.insert(s["name"]);
@@ -249,7 +260,7 @@ TEST(LspServer, FoldingAndSymbols) {
 TEST(LspServer, SemanticTokensAreSortedAndTyped) {
   Harness h;
   h.Open("speed(0.3) // go\nif(1 < 2)\nendif\n");
-  Json r = h.Request("textDocument/semanticTokens/full", {{"textDocument", {{"uri", kUri}}}});
+  Json r = h.Request("textDocument/semanticTokens/full", {{"textDocument", {{"uri", TaskUri()}}}});
   std::vector<int> d = r["data"];
   ASSERT_EQ(d.size() % 5, 0u);
   // speed, 0.3, comment, if, 1, 2, endif

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <thread>
 
+#include "tests/common/temp_dir.h"
 #include "tools/mcp/server.h"
 
 extern char** environ;
@@ -80,12 +81,6 @@ class Attach : public ::testing::Test {
                            {"id", 0},
                            {"method", "initialize"},
                            {"params", {{"protocolVersion", "2025-06-18"}}}});
-    dir_ = std::filesystem::temp_directory_path() / ("ilmr-mcp-attach-" + RandomHex(6));
-    std::filesystem::create_directories(dir_);
-  }
-  ~Attach() override {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
   }
   static ServerOptions Options() {
     ServerOptions o;
@@ -137,7 +132,9 @@ class Attach : public ::testing::Test {
   Server server_;
   Connection conn_;
   int id_ = 0;
-  std::filesystem::path dir_;
+  // The socket and token files of the test's ilmr-run, removed after it.
+  test::TempDir tmp_{"ilmr-mcp-attach"};
+  const std::filesystem::path dir_ = tmp_.Path();
 };
 
 TEST_F(Attach, TheRobotOfAnIlmrRunListenOnAUnixSocket) {

@@ -14,24 +14,18 @@
 #include <sstream>
 #include <string>
 
+#include "tests/common/temp_dir.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr::testing_support {
 
-// A folder of its own for each test, removed after it.
+// A folder of its own for each test (tests/common/temp_dir.h), removed
+// after it.
 class TempDirTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("ilmr_reliability_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Path(const std::string& name) const { return tmp_.File(name); }
   std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(Path(name), std::ios::binary) << text;
-    return Path(name);
+    return tmp_.Write(name, text);
   }
   // Runs `task` (written to task.ilmr) with the other options of `o`
   // through ilmr-run's code path; what it writes to stderr goes to `err`.
@@ -43,7 +37,8 @@ class TempDirTest : public ::testing::Test {
     if (err != nullptr) *err = out.str();
     return s;
   }
-  std::filesystem::path dir_;
+  test::TempDir tmp_{"ilmr-reliability"};
+  const std::filesystem::path dir_ = tmp_.Path();
 };
 
 // A finished shell command: its exit status (-1: killed) and its stdout and

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bytecode/compile.h"
+#include "tests/common/temp_dir.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/run/run_session.h"
 
@@ -26,10 +27,10 @@ std::string Src(const std::string& rel) {
   return std::string(ILMR_SOURCE_DIR) + "/" + rel;
 }
 
-fs::path TempDir() {
-  fs::path d = fs::temp_directory_path() / ("ilmr_run_tests_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+// The test process's folder for inputs and outputs, removed at exit.
+const fs::path& TempDir() {
+  static const test::TempDir dir("ilmr-run-tests");
+  return dir.Path();
 }
 
 std::string Write(const std::string& name, const std::string& text) {

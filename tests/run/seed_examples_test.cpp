@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "simulator/trace.h"
+#include "tests/common/temp_dir.h"
 #include "tools/run/run_session.h"
 
 namespace ilmr::tools {
@@ -28,10 +29,10 @@ std::string Example(const std::string& name) {
   return std::string(ILMR_SOURCE_DIR) + "/examples/" + name;
 }
 
+// `name` in the test process's folder, removed at exit.
 fs::path Temp(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("ilmr_seed_examples_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
+  static const test::TempDir dir("ilmr-seed-examples");
+  return dir.Path() / name;
 }
 
 struct ExampleRun {

@@ -12,6 +12,7 @@
 #include "grammar/limits.h"
 #include "simulator/occupancy_map.h"
 #include "simulator/scanner.h"
+#include "tests/common/temp_dir.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace ilmr::sim::testing {
@@ -19,10 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Dir() {
-  fs::path d = fs::temp_directory_path() / ("ilmr_map_tests_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+// The test process's folder for map files, removed at exit.
+const fs::path& Dir() {
+  static const test::TempDir dir("ilmr-map-tests");
+  return dir.Path();
 }
 
 std::string Put(const std::string& name, const std::string& bytes) {

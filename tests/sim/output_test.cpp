@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdio>
 #include <sstream>
 #include <thread>
 
@@ -11,6 +10,7 @@
 #include "simulator/pacer.h"
 #include "simulator/svg.h"
 #include "simulator/trace.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr::sim {
 namespace {
@@ -69,11 +69,10 @@ TEST(Svg, ABoxTakenIsAnOutlineAndABoxLeftIsDrawnWhereItStands) {
 TEST(Svg, SavesAndReportsUnwritablePaths) {
   SvgPlot plot;
   plot.AddTrajectory({{0, 0}, {1, 1}});
-  const std::string path = ::testing::TempDir() + "/ilmr_plot_test.svg";
-  auto ok = plot.Save(path);
+  const test::TempDir dir("ilmr-svg");
+  auto ok = plot.Save(dir.File("plot.svg"));
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(*ok, plot.Render().size());
-  std::remove(path.c_str());
   auto bad = plot.Save("/nonexistent-dir/x.svg");
   EXPECT_FALSE(bad);
   EXPECT_NE(bad.error().find("/nonexistent-dir/x.svg"), std::string::npos);

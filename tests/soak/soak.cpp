@@ -30,6 +30,7 @@
 #include "simulator/geometry.h"
 #include "simulator/vehicle.h"
 #include "simulator/world.h"
+#include "tests/common/temp_dir.h"
 #include "tools/run/run_session.h"
 
 namespace {
@@ -117,8 +118,8 @@ int main(int argc, char** argv) {
   for (const auto& d : diags.All()) std::cerr << FormatText(sm, d) << '\n';
   if (!model || !w) return 2;
 
-  const fs::path dir = fs::temp_directory_path() / ("ilmr_soak_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  // Each run's trace, read back for the clearance; the folder goes at the end.
+  const test::TempDir dir("ilmr-soak");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Run> runs;
   for (uint64_t seed = first; seed < first + seeds; ++seed) {
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
     o.robot = robot;
     o.seed = seed;
     o.max_time = max_time;
-    o.trace_csv = (dir / "trace.csv").string();
+    o.trace_csv = dir.File("trace.csv");
     std::ostringstream err;
     Run r;
     r.seed = seed;
@@ -150,7 +151,6 @@ int main(int argc, char** argv) {
         r.s.sim_time, r.s.collisions, r.clearance, r.at, r.target_clearance, r.target_at);
     runs.push_back(std::move(r));
   }
-  fs::remove_all(dir);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
