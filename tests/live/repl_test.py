@@ -1,6 +1,7 @@
 """The REPL of `ilmr-run --live`: in a real terminal (tmux: type, read the screen) and scripted.
 
-Bounded in time; the tmux server is private to the test (-L) and killed at the end.
+Bounded in time; the tmux server is private to the test (its socket in the test's temporary
+folder, -S) and killed at the end, so nothing is left in /tmp.
 """
 import os
 import shutil
@@ -13,12 +14,12 @@ ILMR_RUN = os.environ.get("ILMR_RUN", "ilmr-run")
 
 
 class Tmux:
-    def __init__(self, command):
-        self.sock = f"ilmr-repl-{os.getpid()}-{time.monotonic_ns()}"
+    def __init__(self, command, folder):
+        self.sock = os.path.join(folder, "tmux.sock")
         self.tmux(["new-session", "-d", "-x", "120", "-y", "40", command])
 
     def tmux(self, args, **kw):
-        return subprocess.run(["tmux", "-L", self.sock, *args], check=True, timeout=10,
+        return subprocess.run(["tmux", "-S", self.sock, *args], check=True, timeout=10,
                               capture_output=True, text=True, **kw)
 
     def keys(self, *keys):
@@ -41,7 +42,7 @@ class Tmux:
         raise AssertionError("the screen never showed it:\n" + self.screen())
 
     def kill(self):
-        subprocess.run(["tmux", "-L", self.sock, "kill-server"], timeout=10,
+        subprocess.run(["tmux", "-S", self.sock, "kill-server"], timeout=10,
                        capture_output=True)
 
 
@@ -50,7 +51,7 @@ class Terminal(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory(prefix="ilmr-repl-")
         self.out = os.path.join(self.dir.name, "exit")
-        self.t = Tmux(f"{ILMR_RUN} --live; echo exit=$? > {self.out}; sleep 60")
+        self.t = Tmux(f"{ILMR_RUN} --live; echo exit=$? > {self.out}; sleep 60", self.dir.name)
 
     def tearDown(self):
         self.t.kill()

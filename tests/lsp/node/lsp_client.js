@@ -11,9 +11,18 @@ const rpc = require('vscode-languageserver-protocol/node');
 const SERVER = process.env.ILMR_LSP;
 if (!SERVER) throw new Error('set ILMR_LSP to the ilmr-lsp binary');
 
-// A scratch workspace: a skill folder with one skill and a task file.
+// Every scratch workspace of this test process, removed when it exits
+// (passed or failed): a test run leaves nothing in the temporary directory.
+const workspaces = [];
+process.on('exit', () => {
+  for (const root of workspaces) fs.rmSync(root, { recursive: true, force: true });
+});
+
+// A scratch workspace: a fresh folder under the temporary directory holding
+// `files` (name -> text), e.g. a skill folder with one skill and a task file.
 function makeWorkspace(files) {
   const root = fs.mkdtempSync(path.join(os.tmpdir(), 'ilmr-lsp-test-'));
+  workspaces.push(root);
   for (const [name, text] of Object.entries(files)) {
     const p = path.join(root, name);
     fs.mkdirSync(path.dirname(p), { recursive: true });

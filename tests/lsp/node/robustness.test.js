@@ -7,8 +7,16 @@
 const test = require('node:test');
 const assert = require('node:assert/strict');
 const { spawn } = require('node:child_process');
+const fs = require('node:fs');
+const os = require('node:os');
+const path = require('node:path');
 
 const SERVER = process.env.ILMR_LSP;
+
+// The documents' folder: fresh, empty, and removed after the tests.
+const DIR = fs.mkdtempSync(path.join(os.tmpdir(), 'ilmr-lsp-robust-'));
+test.after(() => fs.rmSync(DIR, { recursive: true, force: true }));
+const uriOf = (name) => 'file://' + path.join(DIR, name);
 
 class Raw {
   constructor() {
@@ -107,7 +115,7 @@ test('bad input gets error replies, never a crash or a hang', { timeout: 90000 }
   await t.next((m) => m.method === 'window/logMessage' && /not open/.test(m.params.message));
 
   // Out-of-range positions are clamped; negative ones are refused.
-  const uri = 'file:///tmp/ilmr-robust.ilmr';
+  const uri = uriOf('robust.ilmr');
   t.send({ jsonrpc: '2.0', method: 'textDocument/didOpen', params: { textDocument: { uri, languageId: 'ilmr', version: 1, text: 'speed(9)\n' } } });
   await t.next((m) => m.method === 'textDocument/publishDiagnostics' && m.params.uri === uri);
   const far = await t.request(6, 'textDocument/hover', { textDocument: { uri }, position: { line: 999, character: 999 } });
@@ -124,10 +132,11 @@ test('bad input gets error replies, never a crash or a hang', { timeout: 90000 }
   const line = 'goahead(1)\n';
   const big = line.repeat(Math.ceil(10e6 / line.length));
   const started = Date.now();
-  t.send({ jsonrpc: '2.0', method: 'textDocument/didOpen', params: { textDocument: { uri: 'file:///tmp/big.ilmr', languageId: 'ilmr', version: 1, text: big } } });
-  const bigDiags = await t.next((m) => m.method === 'textDocument/publishDiagnostics' && m.params.uri === 'file:///tmp/big.ilmr', 60000);
+  const bigUri = uriOf('big.ilmr');
+  t.send({ jsonrpc: '2.0', method: 'textDocument/didOpen', params: { textDocument: { uri: bigUri, languageId: 'ilmr', version: 1, text: big } } });
+  const bigDiags = await t.next((m) => m.method === 'textDocument/publishDiagnostics' && m.params.uri === bigUri, 60000);
   assert.ok(Array.isArray(bigDiags.params.diagnostics));
-  const hover = await t.request(8, 'textDocument/hover', { textDocument: { uri: 'file:///tmp/big.ilmr' }, position: { line: 500000, character: 2 } });
+  const hover = await t.request(8, 'textDocument/hover', { textDocument: { uri: bigUri }, position: { line: 500000, character: 2 } });
   assert.match(hover.result.contents.value, /goahead/);
   console.log(`10 MB document: diagnostics and a hover in ${Date.now() - started} ms`);
 

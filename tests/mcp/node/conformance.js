@@ -33,18 +33,23 @@ async function main() {
     });
     server.on('exit', (code) => reject(new Error(`ilmr-mcp exited ${code}: ${log}`)));
   });
+  // The suite's results go to a folder of its own, removed whatever happens.
   const out = fs.mkdtempSync(path.join(os.tmpdir(), 'ilmr-mcp-conformance-'));
-  const suite = spawn(process.execPath, [SUITE, 'server', '--url', url, '--expected-failures', BASELINE, '-o', out],
-                      { stdio: ['ignore', 'inherit', 'inherit'] });
-  const timer = setTimeout(() => { fail(`the suite ran past ${LIMIT_MS} ms`); suite.kill('SIGKILL'); }, LIMIT_MS);
-  const code = await new Promise((r) => suite.on('exit', (c) => r(c)));
-  clearTimeout(timer);
+  let code;
+  try {
+    const suite = spawn(process.execPath, [SUITE, 'server', '--url', url, '--expected-failures', BASELINE, '-o', out],
+                        { stdio: ['ignore', 'inherit', 'inherit'] });
+    const timer = setTimeout(() => { fail(`the suite ran past ${LIMIT_MS} ms`); suite.kill('SIGKILL'); }, LIMIT_MS);
+    code = await new Promise((r) => suite.on('exit', (c) => r(c)));
+    clearTimeout(timer);
+  } finally {
+    fs.rmSync(out, { recursive: true, force: true });
+  }
   if (code !== 0) fail(`the conformance suite exited ${code} (a failure not in ${path.basename(BASELINE)}, or a listed one that now passes)`);
   const stopped = new Promise((r) => server.on('exit', (c) => r(c)));
   server.kill('SIGTERM');
   const serverCode = await Promise.race([stopped, new Promise((r) => setTimeout(() => r('timeout'), 10000))]);
   if (serverCode !== 0) { fail(`ilmr-mcp did not end cleanly on SIGTERM: ${serverCode}\n${log}`); server.kill('SIGKILL'); }
-  fs.rmSync(out, { recursive: true, force: true });
 }
 
 main().catch((e) => { fail(e.stack || String(e)); process.exit(1); });
