@@ -1,7 +1,10 @@
 # tests/: GoogleTest suites through ctest, one folder per layer. Each folder's
 # *_test.cpp files build into one executable named after the folder and link
 # only the libraries that folder's CMakeLists.txt names. gtest_discover_tests
-# registers every TEST with ctest.
+# registers every TEST with ctest, named Suite.Test; a parameterised test is
+# Prefix/Suite.Test/NAME, NAME from its INSTANTIATE_TEST_SUITE_P's name
+# generator (NO_PRETTY_VALUES: the parameter's printed bytes never enter a
+# name, so `ctest --rerun-failed` can find the test again).
 #
 # Files. A test writes only into a folder of its own and removes it:
 # tests/common/temp_dir.h (TempDir, mkdtemp under $TMPDIR or /tmp) in C++,
@@ -21,7 +24,7 @@ function(ilmr_add_test_suite name)
   target_compile_definitions(${name}_tests PRIVATE ILMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    ILMR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300)
+                       NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endfunction()
 
 # ilmr_node_fixture(PREFIX WHAT): the Node packages of this folder's node/

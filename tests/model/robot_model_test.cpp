@@ -289,6 +289,7 @@ TEST(BadLines, UnknownParameterIsKeptWithAWarningAndSuggestion) {
 }
 
 struct BadCase {
+  const char* name;  // the test's name: ctest lists Values/OutOfRange.…/NAME
   const char* line;
   DiagId id;
 };
@@ -307,21 +308,28 @@ TEST_P(OutOfRange, IsRejectedAtItsLineAndTheDefaultKept) {
   EXPECT_TRUE(std::isfinite(p->model.max_time_to_search));
 }
 
-INSTANTIATE_TEST_SUITE_P(Values, OutOfRange,
-                         testing::Values(BadCase{"max_curvature 0", DiagId::ModelValueOutOfRange},
-                                         BadCase{"max_curvature -1", DiagId::ModelValueOutOfRange},
-                                         BadCase{"max_curvature nan", DiagId::ModelValueOutOfRange},
-                                         BadCase{"curinc inf", DiagId::ModelValueOutOfRange},
-                                         BadCase{"max_time_to_search 1e999",
-                                                 DiagId::ModelBadNumber},
-                                         BadCase{"curinc fast", DiagId::ModelBadNumber},
-                                         BadCase{"curinc 0.8.1", DiagId::ModelBadNumber}));
+INSTANTIATE_TEST_SUITE_P(
+    Values, OutOfRange,
+    testing::Values(BadCase{"ZeroCurvature", "max_curvature 0", DiagId::ModelValueOutOfRange},
+                    BadCase{"NegativeCurvature", "max_curvature -1", DiagId::ModelValueOutOfRange},
+                    BadCase{"NanCurvature", "max_curvature nan", DiagId::ModelValueOutOfRange},
+                    BadCase{"InfiniteCurinc", "curinc inf", DiagId::ModelValueOutOfRange},
+                    BadCase{"OverflowingSearchTime", "max_time_to_search 1e999",
+                            DiagId::ModelBadNumber},
+                    BadCase{"WordForCurinc", "curinc fast", DiagId::ModelBadNumber},
+                    BadCase{"TwoDecimalPoints", "curinc 0.8.1", DiagId::ModelBadNumber}),
+    [](const testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
-class SyntaxError : public testing::TestWithParam<std::string> {};
+struct BadLine {
+  const char* name;  // the test's name: ctest lists Lines/SyntaxError.…/NAME
+  const char* line;
+};
+
+class SyntaxError : public testing::TestWithParam<BadLine> {};
 
 // M-03: no partial merge; the max_speed of 0.7 above the bad line is not used.
 TEST_P(SyntaxError, RejectsTheFileWholeAtItsLine) {
-  auto p = ParseParam(GetParam());
+  auto p = ParseParam(GetParam().line);
   ASSERT_EQ(p->diags.All().size(), 2u) << p->Messages();
   EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelBadLine) << p->Messages();
   EXPECT_EQ(p->diags.All()[1].id, DiagId::ModelFileRejected) << p->Messages();
@@ -331,8 +339,11 @@ TEST_P(SyntaxError, RejectsTheFileWholeAtItsLine) {
   EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
 }
 
-INSTANTIATE_TEST_SUITE_P(Lines, SyntaxError,
-                         testing::Values("curinc", "3curinc 1", "[PARAMETERS", "\x01\x02"));
+INSTANTIATE_TEST_SUITE_P(
+    Lines, SyntaxError,
+    testing::Values(BadLine{"KeyWithoutValue", "curinc"}, BadLine{"DigitBeforeKey", "3curinc 1"},
+                    BadLine{"UnclosedSection", "[PARAMETERS"}, BadLine{"ControlBytes", "\x01\x02"}),
+    [](const testing::TestParamInfo<BadLine>& p) { return std::string(p.param.name); });
 
 TEST(BadLines, NegativeMaxSpeedKeepsTheDefault) {
   auto p = Parse("[PARAMETERS]\nmax_speed -0.8\n[END]\n");

@@ -10,7 +10,7 @@ target_link_libraries(ros2_tests PRIVATE ilmr_ros2 GTest::gtest GTest::gtest_mai
 target_compile_definitions(ros2_tests PRIVATE ILMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(ros2_tests PROPERTIES CROSSCOMPILING_EMULATOR "${ILMR_NETNS}")
 gtest_discover_tests(ros2_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 60)
+                     NO_PRETTY_VALUES PROPERTIES TIMEOUT 60)
 
 add_executable(ilmr-ros2-probe ros2_probe.cpp)
 target_link_libraries(ilmr-ros2-probe PRIVATE ilmr_ros2 fmt::fmt)

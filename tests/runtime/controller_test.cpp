@@ -94,7 +94,10 @@ TEST_P(Tracking, StraightArcAndSCurve) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(ForwardsAndReverse, Tracking, ::testing::Values(1, -1));
+INSTANTIATE_TEST_SUITE_P(ForwardsAndReverse, Tracking, ::testing::Values(1, -1),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::string(p.param > 0 ? "Forwards" : "Reverse");
+                         });
 
 TEST(Tracking, RecoversFromAnOffset) {
   const VehicleParams moro;
