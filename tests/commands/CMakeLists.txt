@@ -1,2 +1,3 @@
-ilmr_add_test_suite(commands ilmr_commands ilmr_sim ilmr_bytecode)
+ilmr_add_test_suite(commands ilmr_commands ilmr_sim ilmr_bytecode
+  SLOW Test4.WorkpartnerWhereNoDetourFitsHoldsAndFailsWithoutACollision)
 target_include_directories(commands_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -18,7 +18,7 @@ endif()
 
 ilmr_node_fixture(lsp "the LSP client and grammar tests")
 if(lsp_node_dir)
-  ilmr_add_node_test(NAME lsp_client FIXTURE lsp TIMEOUT 180
+  ilmr_add_node_test(NAME lsp_client FIXTURE lsp TIMEOUT 180 LABELS slow
     WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node"
     ENVIRONMENT "ILMR_LSP=$<TARGET_FILE:ilmr-lsp>;NODE_PATH=${lsp_node_dir}/node_modules;ILMR_DATA_DIR=${ILMR_DATA_DIR}"
     COMMAND "${ILMR_NODE}" --test --test-reporter=spec

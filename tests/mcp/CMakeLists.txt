@@ -11,7 +11,13 @@
 #                     `ilmr-mcp --http` on loopback, with the expected failures
 #                     of conformance-baseline.yml (docs/MCP.md says why each).
 # scripts/install-deps.sh installs node and npm.
-ilmr_add_test_suite(mcp ilmr_mcp)
+# Live sessions drive in real time; Attach reaches an ilmr-run --listen
+# over a Unix socket and loopback TCP.
+ilmr_add_test_suite(mcp ilmr_mcp
+  SLOW Live.FedLinesDriveTheRobotWhileItRuns Live.StopHaltsTheRobotAndContResumesIt
+       Silence.ASilentAgentsRobotIsBroughtToAControlledStop
+  REALTIME Live.* Silence.* TimeLimit.* Attach.TheRobotOfAnIlmrRunListen*
+  NETWORK Attach.*)
 if(TARGET mcp_tests)
   add_dependencies(mcp_tests ilmr-mcp ilmr-run)
   target_compile_definitions(mcp_tests PRIVATE ILMR_MCP_BIN="$<TARGET_FILE:ilmr-mcp>"
@@ -20,13 +26,13 @@ endif()
 
 ilmr_node_fixture(mcp "the MCP client tests")
 if(mcp_node_dir)
-  ilmr_add_node_test(NAME mcp_sdk_client FIXTURE mcp TIMEOUT 180
+  ilmr_add_node_test(NAME mcp_sdk_client FIXTURE mcp TIMEOUT 180 LABELS slow realtime network
     WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/node"
     ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;ILMR_SOURCE_DIR=${PROJECT_SOURCE_DIR};NODE_PATH=${mcp_node_dir}/node_modules"
     COMMAND "${ILMR_NODE}" --test --test-reporter=spec
             "${CMAKE_CURRENT_SOURCE_DIR}/node/client.test.js")
 
-  ilmr_add_node_test(NAME mcp_conformance FIXTURE mcp TIMEOUT 240
+  ilmr_add_node_test(NAME mcp_conformance FIXTURE mcp TIMEOUT 240 LABELS slow network
     WORKING_DIRECTORY "${mcp_node_dir}"
     ENVIRONMENT "ILMR_MCP=$<TARGET_FILE:ilmr-mcp>;MCP_BASELINE=${CMAKE_CURRENT_SOURCE_DIR}/node/conformance-baseline.yml;MCP_NODE_MODULES=${mcp_node_dir}/node_modules"
     COMMAND "${ILMR_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/node/conformance.js")

@@ -11,6 +11,12 @@ target_compile_definitions(ros2_tests PRIVATE ILMR_SOURCE_DIR="${PROJECT_SOURCE_
 set_target_properties(ros2_tests PROPERTIES CROSSCOMPILING_EMULATOR "${ILMR_NETNS}")
 gtest_discover_tests(ros2_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
                      NO_PRETTY_VALUES PROPERTIES TIMEOUT 60)
+# Labels (tests/CMakeLists.txt): all in a network namespace; the bus tests
+# wait on DDS in real time.
+ilmr_label_tests(ros2_tests
+  SLOW Ros2Bus.StaleOdometryBlocksMotionAndZeroesTheCommand Ros2Bus.MissingOrNonFiniteScansBlockMotion
+  REALTIME Ros2Bus.*
+  NETWORK *)
 
 add_executable(ilmr-ros2-probe ros2_probe.cpp)
 target_link_libraries(ilmr-ros2-probe PRIVATE ilmr_ros2 fmt::fmt)
@@ -23,5 +29,6 @@ foreach(case drive kill nan jump foreign sigint harmful estop)
                    "$<TARGET_FILE:ilmr-run>" "$<TARGET_FILE:ilmr-sim-node>"
                    "$<TARGET_FILE:ilmr-ros2-probe>" "${CMAKE_CURRENT_BINARY_DIR}/e2e-${case}")
   set_tests_properties(ros2.e2e.${case} PROPERTIES TIMEOUT 150 WORKING_DIRECTORY
-                                                   "${PROJECT_SOURCE_DIR}")
+                                                   "${PROJECT_SOURCE_DIR}"
+                                                   LABELS "slow;realtime;network")
 endforeach()

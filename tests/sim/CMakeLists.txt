@@ -1,1 +1,2 @@
-ilmr_add_test_suite(sim ilmr_sim)
+ilmr_add_test_suite(sim ilmr_sim
+  REALTIME Pacer.WaitsForTheWallClock Pacer.AbsoluteDeadlinesDoNotDriftAndOverrunsAreCounted)
