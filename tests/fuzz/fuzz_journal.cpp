@@ -18,6 +18,7 @@
 #include <string>
 
 #include "fuzz_stack.h"
+#include "tests/common/temp_dir.h"
 #include "tools/run/journal.h"
 
 namespace {
@@ -29,14 +30,11 @@ std::string Slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// The process's folder for the journal, removed at exit.
 const std::string& Dir() {
-  static const std::string dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("ilmr-fuzz-journal-" + std::to_string(getpid()));
-    fs::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+  static const ilmr::test::TempDir dir("ilmr-fuzz-journal");
+  static const std::string path = dir.Path().string();
+  return path;
 }
 
 }  // namespace

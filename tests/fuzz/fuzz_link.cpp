@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "fuzz_stack.h"
+#include "tests/common/temp_dir.h"
 #include "tools/live/live_robot.h"
 #include "tools/live/planner_link.h"
 
@@ -69,7 +70,9 @@ void Service(ilmr::live::PlannerLink& link) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace ilmr;
   if (size == 0 || size > 8192) return 0;
-  static const std::string path = "/tmp/ilmr-fuzz-link-" + std::to_string(::getpid()) + ".sock";
+  // The socket lives in the process's own temporary folder, removed at exit.
+  static const ilmr::test::TempDir dir("ilmr-fuzz-link");
+  static const std::string path = dir.File("link.sock");
   live::LiveOptions lo;
   lo.robot = "moro";
   lo.world = "open";
