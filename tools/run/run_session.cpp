@@ -604,24 +604,20 @@ std::string FormatSummary(const RunSummary& s) {
         "\n  robot {} over {} (no ground truth: odometry figures, collisions not known)\n"
         "  time {:.2f} s, odometry distance {:.2f} m, final odometry pose ({:.2f}, {:.2f}, "
         "{:.1f}°)\n"
-        "  max deviation from the reference path {:.3f} m (odometry)\n"
-        "  commands started {}, ended {} ({} failed)\n",
+        "  max deviation from the reference path {:.3f} m (odometry)\n",
         s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
-        s.final_pose.h * kDegPerRad, s.max_deviation, s.commands_started, s.commands_ended,
-        s.commands_failed);
-    for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
-    for (const auto& n : s.notes) out += "  note " + n + "\n";
-    return out + LatenessLines(s);
+        s.final_pose.h * kDegPerRad, s.max_deviation);
+  } else {
+    out += fmt::format(
+        "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
+        "{:.2f}, {:.1f}°)\n"
+        "  max deviation from the reference path {:.3f} m (true pose; estimated {:.3f} m), "
+        "collisions {}\n",
+        s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
+        s.final_pose.h * kDegPerRad, s.max_deviation, s.max_estimated_deviation, s.collisions);
   }
-  out += fmt::format(
-      "\n  robot {} in world {}\n  sim time {:.2f} s, distance {:.2f} m, final pose ({:.2f}, "
-      "{:.2f}, {:.1f}°)\n"
-      "  max deviation from the reference path {:.3f} m (true pose; estimated {:.3f} m), "
-      "collisions {}\n"
-      "  commands started {}, ended {} ({} failed)\n",
-      s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
-      s.final_pose.h * kDegPerRad, s.max_deviation, s.max_estimated_deviation, s.collisions,
-      s.commands_started, s.commands_ended, s.commands_failed);
+  out += fmt::format("  commands started {}, ended {} ({} failed)\n", s.commands_started,
+                     s.commands_ended, s.commands_failed);
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
   for (const auto& n : s.notes) out += "  note " + n + "\n";
   return out + LatenessLines(s);
