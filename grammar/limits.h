@@ -57,20 +57,8 @@ inline constexpr size_t kMaxFibers = 100000;
 // a 16 MiB task lowers to far less.
 inline constexpr size_t kMaxImageBytes = 64u << 20;
 
-// ---- the live interpreter and its planner link (ilmr-run --live / --listen)
-// One JSON-RPC message is one line of at most this many bytes; a `load` of a
-// larger task is refused (start it with --task instead). 1 MiB holds a task
-// of ~20,000 lines.
-inline constexpr size_t kMaxRpcMessageBytes = 1u << 20;
-// Bytes queued for one client that does not read; past it the client is
-// dropped rather than buffered without bound (a subscriber to every event
-// of a busy robot writes ~100 KiB/s).
-inline constexpr size_t kMaxRpcBacklogBytes = 4u << 20;
-// A message left half-written this long (no newline) gets an error reply
-// and is discarded, so a stuck client cannot hold a partial message forever.
-inline constexpr int kRpcPartialMessageMs = 2000;
-// Clients connected at once (one controls, the others watch).
-inline constexpr size_t kMaxRpcClients = 16;
+// ---- the live interpreter (ilmr-run --live / --listen). The planner link's
+// JSON-RPC limits are tools/rpc/limits.h's, ilmr-mcp's tools/mcp/limits.h's.
 // VM events kept for `subscribe` from an earlier tick.
 inline constexpr size_t kLiveEventHistory = 65536;
 // ROS map_server maps read as worlds (simulator/occupancy_map.h). A
@@ -81,34 +69,6 @@ inline constexpr size_t kMaxMapFileBytes = 64u << 20;
 // Wall segments an occupancy grid may turn into: the scanner ray-casts
 // every beam against every segment, so more would make the simulator crawl.
 inline constexpr size_t kMaxMapSegments = 50000;
-
-// ---- ilmr-mcp, the Model Context Protocol server (tools/mcp, docs/MCP.md)
-// One MCP message (a stdio line or an HTTP request body). A task text of
-// kMaxMcpTaskBytes JSON-escaped fits with room for the envelope; a larger
-// message is answered with an error and skipped in bounded chunks.
-inline constexpr size_t kMaxMcpMessageBytes = 4u << 20;
-// The task text of check_task / simulate_task and a live session's task:
-// what the planner link's `load` takes (kMaxRpcMessageBytes), ~20,000 lines.
-inline constexpr size_t kMaxMcpTaskBytes = 1u << 20;
-// Live sessions open at once over all clients: each is a simulated robot
-// ticked at 100 Hz on a machine the agent shares.
-inline constexpr size_t kMaxMcpLiveSessions = 4;
-// MCP clients (Streamable HTTP sessions) at once.
-inline constexpr size_t kMaxMcpClients = 16;
-// Virtual time one simulate_task may run (its `max_time`): ~1 min of CPU
-// at most, so a looping task cannot hold the server.
-inline constexpr double kMaxMcpSimTime = 3600;
-// Robot time a live session may run before it is stopped (controlled) and
-// ended: an abandoned session does not drive for ever.
-inline constexpr double kMaxMcpSessionTime = 3600;
-// Seconds without a call on a live session before its robot is brought to a
-// controlled stop (--silence-timeout may shorten it, never lengthen it past
-// kMaxMcpSilenceS).
-inline constexpr double kMcpSilenceS = 60;
-inline constexpr double kMaxMcpSilenceS = 3600;
-// Events one live session keeps between two calls; older ones are dropped
-// and the next answer says how many.
-inline constexpr size_t kMaxMcpPendingEvents = 4096;
 
 // ---- reliability and safety (issue 10) -----------------------------------
 // Obstacle segments a `.world` file may give (a wall polyline's segments, 4

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <thread>
 
-#include "grammar/limits.h"
+#include "tools/mcp/limits.h"
 #include "tools/mcp/server.h"
 
 namespace ilmr::mcp {

@@ -1,6 +1,6 @@
 // ilmr-mcp's protocol core in process (tools/mcp/server.h): the lifecycle,
 // every tool, resource and the prompt, argument checking, malformed
-// messages, the limits of grammar/limits.h.
+// messages, the limits of tools/mcp/limits.h.
 #include "tools/mcp/server.h"
 
 #include <gtest/gtest.h>
@@ -9,10 +9,10 @@
 
 #include "docs/gen/docs_gen.h"
 #include "grammar/diagnostic_help.h"
-#include "grammar/limits.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 #include "simulator/world.h"
+#include "tools/mcp/limits.h"
 
 namespace ilmr::mcp {
 namespace {

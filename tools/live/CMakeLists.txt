@@ -15,6 +15,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 add_library(ilmr_live_host STATIC live_robot.cpp json_forms.cpp planner_link.cpp repl.cpp
                                   live_host.cpp)
-target_link_libraries(ilmr_live_host PUBLIC ilmr_live ilmr_host ilmr_driver
+target_link_libraries(ilmr_live_host PUBLIC ilmr_live ilmr_host ilmr_driver ilmr_rpc
                                             nlohmann_json::nlohmann_json
                                      PRIVATE PkgConfig::LIBEDIT fmt::fmt)

@@ -1,15 +1,10 @@
 // The planner link (planner_link.h): sockets, framing, JSON-RPC dispatch.
 #include "tools/live/planner_link.h"
 
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <netdb.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,25 +15,14 @@
 #include "grammar/limits.h"
 #include "tools/live/json_forms.h"
 #include "tools/random_hex.h"
+#include "tools/rpc/limits.h"
+#include "tools/rpc/rpc.h"
+#include "tools/rpc/socket.h"
 
 namespace ilmr::live {
 
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
-
-// JSON-RPC error codes (docs/LIVE.md lists them).
-namespace rpc {
-constexpr int kParseError = -32700;
-constexpr int kInvalidRequest = -32600;
-constexpr int kMethodNotFound = -32601;
-constexpr int kInvalidParams = -32602;
-constexpr int kTooLarge = -32000;
-constexpr int kNotController = -32001;
-constexpr int kNotAuthenticated = -32002;
-constexpr int kRefused = -32003;
-constexpr int kIncomplete = -32004;
-constexpr int kUnknownSession = -32005;
-}  // namespace rpc
 
 struct PlannerLink::Client {
   uint64_t id = 0;
@@ -84,21 +68,10 @@ bool Mutating(const std::string& method) {
          method == "break" || method == "reset";
 }
 
-json Error(const json& id, int code, const std::string& message, json data = nullptr) {
-  json e{{"code", code}, {"message", message}};
-  if (!data.is_null()) e["data"] = std::move(data);
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(e)}};
-}
-
-json Notification(const std::string& method, json params) {
-  return {{"jsonrpc", "2.0"}, {"method", method}, {"params", std::move(params)}};
-}
-
-bool SetNonBlocking(int fd) {
-  int flags = fcntl(fd, F_GETFL, 0);
-  return flags >= 0 && fcntl(fd, F_SETFL, flags | O_NONBLOCK) == 0 &&
-         fcntl(fd, F_SETFD, FD_CLOEXEC) == 0;
-}
+// The link's JSON-RPC: `"id": null` is a request, params an object, one
+// message per line.
+constexpr rpc::Dialect kDialect{
+    .null_id = true, .array_params = false, .framing_hint = "one message per line"};
 
 bool SameToken(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
@@ -148,79 +121,21 @@ PlannerLink::~PlannerLink() {
 std::unique_ptr<PlannerLink> PlannerLink::Open(const LinkOptions& opts, LiveRobot& robot,
                                                std::string& error) {
   std::unique_ptr<PlannerLink> link(new PlannerLink(opts, robot));
-  const std::string& a = opts.listen;
-  if (a.rfind("unix:", 0) == 0) {
-    std::string path = a.substr(5);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    if (path.empty() || path.size() >= sizeof addr.sun_path)
-      return error = fmt::format("bad unix socket path `{}`", path), nullptr;
-    std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
-    int fd = socket(AF_UNIX, SOCK_STREAM, 0);
-    // A socket file nobody answers on is a leftover of an earlier run.
-    struct stat st {};
-    if (lstat(path.c_str(), &st) == 0 && S_ISSOCK(st.st_mode)) {
-      int probe = socket(AF_UNIX, SOCK_STREAM, 0);
-      bool live = connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-      close(probe);
-      if (live) {
-        close(fd);
-        return error = fmt::format("`{}` is in use by another server", path), nullptr;
-      }
-      unlink(path.c_str());
-    }
-    mode_t old = umask(0177);  // the socket file: owner only
-    int rc = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-    umask(old);
-    if (rc != 0 || listen(fd, 16) != 0 || !SetNonBlocking(fd)) {
-      error = fmt::format("cannot listen on `{}`: {}", path, strerror(errno));
-      close(fd);
-      return nullptr;
-    }
-    link->listen_fd_ = fd;
-    link->unix_path_ = path;
-    link->describe_ = fmt::format("listening on unix:{} (owner only)", path);
-  } else if (a.rfind("tcp:", 0) == 0) {
-    std::string rest = a.substr(4);
-    size_t colon = rest.rfind(':');
-    if (colon == std::string::npos)
-      return error = fmt::format("bad address `{}`: expected tcp:HOST:PORT", a), nullptr;
-    std::string host = rest.substr(0, colon);
-    std::string port = rest.substr(colon + 1);
-    if (host.empty()) host = "127.0.0.1";
-    if (host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
-    addrinfo hints{};
-    hints.ai_family = AF_UNSPEC;
-    hints.ai_socktype = SOCK_STREAM;
-    hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-    addrinfo* res = nullptr;
-    if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr)
-      return error = fmt::format("bad address `{}`", a), nullptr;
-    int fd = socket(res->ai_family, SOCK_STREAM, 0);
-    int one = 1;
-    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    int rc = bind(fd, res->ai_addr, res->ai_addrlen);
-    freeaddrinfo(res);
-    if (rc != 0 || listen(fd, 16) != 0 || !SetNonBlocking(fd)) {
-      error = fmt::format("cannot listen on `{}`: {}", a, strerror(errno));
-      close(fd);
-      return nullptr;
-    }
-    sockaddr_storage bound{};
-    socklen_t len = sizeof bound;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);
-    int bound_port =
-        ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
-                                          : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
-    link->tcp_ = true;
-    link->listen_fd_ = fd;
-    link->token_ = tools::RandomHex(32);  // 256 bits
-    std::string file = opts.token_file.empty() ? TokenFileFor(bound_port) : opts.token_file;
-    if (!WriteTokenFile(file, link->token_, error)) return nullptr;
-    link->describe_ = fmt::format("listening on tcp:{}:{}; token in {} (call auth first)", host,
-                                  bound_port, file);
+  std::optional<rpc::Address> a = rpc::ParseAddress(opts.listen, error);
+  if (!a) return nullptr;
+  link->listen_fd_ = rpc::Listen(*a, error);
+  if (link->listen_fd_ < 0) return nullptr;
+  if (a->kind == rpc::Address::Kind::kUnix) {
+    link->unix_path_ = a->path;
+    link->describe_ = fmt::format("listening on unix:{} (owner only)", a->path);
   } else {
-    return error = fmt::format("bad address `{}`: expected unix:PATH or tcp:HOST:PORT", a), nullptr;
+    const int port = rpc::BoundPort(link->listen_fd_);
+    link->tcp_ = true;
+    link->token_ = tools::RandomHex(32);  // 256 bits
+    std::string file = opts.token_file.empty() ? TokenFileFor(port) : opts.token_file;
+    if (!WriteTokenFile(file, link->token_, error)) return nullptr;
+    link->describe_ =
+        fmt::format("listening on tcp:{}:{}; token in {} (call auth first)", a->host, port, file);
   }
   PlannerLink* self = link.get();
   link->listener_ = robot.AddListener([self](const Event& e) { self->OnEvent(e); });
@@ -260,16 +175,8 @@ void PlannerLink::Ready(const pollfd* fds, size_t n) {
 
 void PlannerLink::Accept() {
   for (;;) {
-    int fd = accept(listen_fd_, nullptr, nullptr);
+    int fd = rpc::Accept(listen_fd_);
     if (fd < 0) return;
-    if (!SetNonBlocking(fd)) {
-      close(fd);
-      continue;
-    }
-    if (tcp_) {
-      int one = 1;
-      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    }
     auto c = std::make_unique<Client>();
     c->id = next_id_++;
     c->fd = fd;
@@ -278,8 +185,8 @@ void PlannerLink::Accept() {
     c->session = tools::RandomHex(16);
     c->answered = std::make_shared<Answers>();
     if (clients_.size() >= limits::kMaxRpcClients) {
-      Reply(*c, Error(nullptr, rpc::kRefused,
-                      fmt::format("too many clients (at most {})", limits::kMaxRpcClients)));
+      Reply(*c, rpc::Error(nullptr, rpc::kRefused,
+                           fmt::format("too many clients (at most {})", limits::kMaxRpcClients)));
       Flush(*c);
       close(fd);
       continue;
@@ -307,9 +214,9 @@ void PlannerLink::ReadFrom(Client& c) {
       } else if (c.in.size() + part.size() > limits::kMaxRpcMessageBytes) {
         c.in.clear();
         c.discarding = nl == std::string_view::npos;
-        Reply(c, Error(nullptr, rpc::kTooLarge,
-                       fmt::format("message longer than {} bytes; discarded",
-                                   limits::kMaxRpcMessageBytes)));
+        Reply(c, rpc::Error(nullptr, rpc::kTooLarge,
+                            fmt::format("message longer than {} bytes; discarded",
+                                        limits::kMaxRpcMessageBytes)));
       } else {
         if (c.in.empty() && nl == std::string_view::npos) c.partial_since = Clock::now();
         c.in.append(part);
@@ -338,9 +245,9 @@ void PlannerLink::OnStep(const host::RobotStack& /*stack*/) {
     if (!c.in.empty() &&
         now - c.partial_since > std::chrono::milliseconds(limits::kRpcPartialMessageMs)) {
       c.in.clear();
-      Reply(c, Error(nullptr, rpc::kIncomplete,
-                     fmt::format("half-written message (no newline for {} ms); discarded",
-                                 limits::kRpcPartialMessageMs)));
+      Reply(c, rpc::Error(nullptr, rpc::kIncomplete,
+                          fmt::format("half-written message (no newline for {} ms); discarded",
+                                      limits::kRpcPartialMessageMs)));
     }
     if (opts_.heartbeat_s > 0 && controller_ == c.id &&
         now - c.heard > std::chrono::duration<double>(opts_.heartbeat_s)) {
@@ -349,8 +256,8 @@ void PlannerLink::OnStep(const host::RobotStack& /*stack*/) {
     if (c.pose_every > 0 && tick >= c.next_pose) {
       c.next_pose = tick + c.pose_every;
       if (!status) status = robot_.Status();
-      Reply(c, Notification("pose", PoseJson(tick, status->time, status->pose, status->speed,
-                                             status->cmd_v)));
+      Reply(c, rpc::Notify("pose", PoseJson(tick, status->time, status->pose, status->speed,
+                                            status->cmd_v)));
     }
     if (!c.closed) Flush(c);
   }
@@ -362,14 +269,14 @@ void PlannerLink::OnEvent(const Event& e) {
   bool made = false;
   for (auto& c : clients_) {
     if (c->closed || !c->events) continue;
-    if (!made) n = Notification("event", EventJson(e)), made = true;
+    if (!made) n = rpc::Notify("event", EventJson(e)), made = true;
     Reply(*c, n);
   }
 }
 
 void PlannerLink::Reply(Client& c, const json& msg) {
   if (c.closed) return;
-  c.out += msg.dump(-1, ' ', false, json::error_handler_t::replace);
+  c.out += rpc::Dump(msg);
   c.out += '\n';
   if (c.out.size() - c.out_sent > limits::kMaxRpcBacklogBytes)
     Drop(c, fmt::format("it stopped reading ({} bytes unread)", c.out.size() - c.out_sent));
@@ -422,7 +329,7 @@ std::string PlannerLink::ReleaseControl(Client& c, const std::string& why, bool 
 void PlannerLink::Expire(Client& c) {
   const std::string said = ReleaseControl(
       c, fmt::format("sent nothing for {} s (--heartbeat)", opts_.heartbeat_s), true);
-  Reply(c, Notification("control", {{"control", "released"}, {"why", said}}));
+  Reply(c, rpc::Notify("control", {{"control", "released"}, {"why", said}}));
 }
 
 void PlannerLink::Reap() {
@@ -432,32 +339,25 @@ void PlannerLink::Reap() {
 bool PlannerLink::TakeControl(Client& c, json& error) {
   if (controller_ == 0) controller_ = c.id;
   if (controller_ == c.id) return true;
-  error = {{"code", rpc::kNotController},
-           {"message", fmt::format("read-only: client {} controls the robot", controller_)}};
+  error = rpc::ErrorObject(rpc::kNotController,
+                           fmt::format("read-only: client {} controls the robot", controller_));
   return false;
 }
 
 void PlannerLink::Handle(Client& c, std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line.find_first_not_of(" \t") == std::string_view::npos) return;
-  json msg = json::parse(line, nullptr, false);
-  if (msg.is_discarded())
-    return Reply(c, Error(nullptr, rpc::kParseError, "malformed JSON; one message per line"));
-  if (!msg.is_object())
-    return Reply(c, Error(nullptr, rpc::kInvalidRequest,
-                          "a request is one JSON object (batches are not supported)"));
-  json id = msg.contains("id") ? msg["id"] : json(nullptr);
-  const bool notification = !msg.contains("id");
-  if (!id.is_null() && !id.is_string() && !id.is_number_integer())
-    return Reply(c, Error(nullptr, rpc::kInvalidRequest, "`id` must be a string or an integer"));
-  if (msg.value("jsonrpc", json()) != "2.0" || !msg.contains("method") ||
-      !msg["method"].is_string())
-    return Reply(c, Error(id, rpc::kInvalidRequest,
-                          "a request has \"jsonrpc\": \"2.0\", a string `method` and an `id`"));
-  json params = msg.value("params", json::object());
-  if (!params.is_object())
-    return Reply(c, Error(id, rpc::kInvalidParams, "`params` must be an object"));
-  const std::string method = msg["method"].get<std::string>();
+  rpc::Message msg = rpc::Decode(line, kDialect);
+  // The link sends no requests: a response to it is ignored.
+  if (msg.kind == rpc::Message::Kind::kResponse) return;
+  if (msg.kind == rpc::Message::Kind::kInvalid) {
+    if (!msg.body.is_null()) Reply(c, msg.body);
+    return;
+  }
+  const json& id = msg.id;
+  const json& params = msg.params;
+  const std::string& method = msg.method;
+  const bool notification = msg.kind == rpc::Message::Kind::kNotification;
   // A retry: the same id again. Only requests with an id that change state
   // are remembered (a notification has no reply to repeat).
   const bool remember = !notification && Mutating(method) && c.authed;
@@ -468,10 +368,11 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
     for (const Answered& a : *c.answered) {
       if (a.id != key) continue;
       if (a.request != request) {
-        return Reply(c, Error(id, rpc::kInvalidRequest,
-                              fmt::format("id {} was already used for another request; a retry "
-                                          "repeats the request, a new request needs a new id",
-                                          key)));
+        return Reply(c,
+                     rpc::Error(id, rpc::kInvalidRequest,
+                                fmt::format("id {} was already used for another request; a retry "
+                                            "repeats the request, a new request needs a new id",
+                                            key)));
       }
       return Reply(c, a.reply);  // answered before: not run twice
     }
@@ -479,10 +380,7 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
   bool is_error = false;
   json result = Call(c, method, params, is_error);
   json reply;
-  if (!notification && is_error)
-    reply = {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(result)}};
-  else if (!notification)
-    reply = {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
+  if (!notification) reply = is_error ? rpc::Error(id, std::move(result)) : rpc::Reply(id, result);
   if (remember) {
     c.answered->push_back({key, request, reply});
     if (c.answered->size() > kRememberedRequests) c.answered->pop_front();
@@ -495,7 +393,7 @@ void PlannerLink::Handle(Client& c, std::string_view line) {
   if (c.replay_from) {
     bool truncated = false;
     for (const Event& e : robot_.EventsFrom(*c.replay_from, truncated))
-      Reply(c, Notification("event", EventJson(e)));
+      Reply(c, rpc::Notify("event", EventJson(e)));
     c.replay_from.reset();
   }
 }
@@ -506,11 +404,11 @@ bool StringParam(const json& params, const char* key, std::string& out, json& er
                  bool required) {
   if (!params.contains(key)) {
     if (!required) return true;
-    error = {{"code", rpc::kInvalidParams}, {"message", fmt::format("missing `{}`", key)}};
+    error = rpc::ErrorObject(rpc::kInvalidParams, fmt::format("missing `{}`", key));
     return false;
   }
   if (!params[key].is_string()) {
-    error = {{"code", rpc::kInvalidParams}, {"message", fmt::format("`{}` must be a string", key)}};
+    error = rpc::ErrorObject(rpc::kInvalidParams, fmt::format("`{}` must be a string", key));
     return false;
   }
   out = params[key].get<std::string>();
@@ -523,7 +421,7 @@ json PlannerLink::Call(Client& c, const std::string& method, const json& params,
   json error;
   auto fail = [&](int code, std::string message) {
     is_error = true;
-    return json{{"code", code}, {"message", std::move(message)}};
+    return rpc::ErrorObject(code, message);
   };
   auto failed = [&] {
     is_error = true;

@@ -8,7 +8,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(ilmr_lsp STATIC analysis.cpp assist.cpp catalog_text.cpp diagnostics.cpp
                             document.cpp navigation.cpp server.cpp textmate.cpp transport.cpp
                             uri.cpp workspace.cpp)
-target_link_libraries(ilmr_lsp PUBLIC ilmr_bytecode nlohmann_json::nlohmann_json)
+target_link_libraries(ilmr_lsp PUBLIC ilmr_bytecode ilmr_rpc nlohmann_json::nlohmann_json)
 target_compile_definitions(ilmr_lsp PUBLIC ILMR_LSP_VERSION="${PROJECT_VERSION}")
 
 add_executable(ilmr-lsp main.cpp)

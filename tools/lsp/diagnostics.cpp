@@ -110,11 +110,9 @@ Json Server::Diagnostics(const OpenDocument& d, const Analysis& a) {
 void Server::Publish(OpenDocument& d) {
   Analysis& a = Analyzed(d);
   d.published = true;
-  send_(Json{
-      {"jsonrpc", "2.0"},
-      {"method", "textDocument/publishDiagnostics"},
-      {"params",
-       {{"uri", d.doc.Uri()}, {"version", d.doc.Version()}, {"diagnostics", Diagnostics(d, a)}}}});
+  send_(rpc::Notify(
+      "textDocument/publishDiagnostics",
+      {{"uri", d.doc.Uri()}, {"version", d.doc.Version()}, {"diagnostics", Diagnostics(d, a)}}));
 }
 
 Json Server::PullDiagnostics(const Json& params) {

@@ -15,24 +15,19 @@ Server::Server(Sender send, Settings defaults) : send_(std::move(send)) {
 }
 
 void Server::Reply(const Json& id, Json result) {
-  send_(Json{{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}});
+  send_(rpc::Reply(id, std::move(result)));
 }
 
 void Server::ReplyError(const Json& id, int code, const std::string& message) {
-  send_(Json{{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}});
+  send_(rpc::Error(id, code, message));
 }
 
 void Server::SendRequest(const std::string& method, Json params) {
-  send_(Json{{"jsonrpc", "2.0"},
-             {"id", fmt::format("ilmr-{}", next_request_id_++)},
-             {"method", method},
-             {"params", std::move(params)}});
+  send_(rpc::Call(fmt::format("ilmr-{}", next_request_id_++), method, std::move(params)));
 }
 
 void Server::Log(int type, const std::string& message) {
-  send_(Json{{"jsonrpc", "2.0"},
-             {"method", "window/logMessage"},
-             {"params", {{"type", type}, {"message", message}}}});
+  send_(rpc::Notify("window/logMessage", {{"type", type}, {"message", message}}));
 }
 
 void Server::BadFrame(const std::string& why) {
@@ -40,46 +35,26 @@ void Server::BadFrame(const std::string& why) {
 }
 
 void Server::Handle(std::string_view body) {
-  Json msg = Json::parse(body, nullptr, /*allow_exceptions=*/false);
-  if (msg.is_discarded()) {
-    ReplyError(nullptr, kParseError, "the message is not valid JSON");
+  rpc::Message m = rpc::Decode(body, kDialect);
+  if (m.kind == rpc::Message::Kind::kInvalid) {
+    if (!m.body.is_null()) send_(m.body);
     return;
   }
+  // A response to one of our requests (registerCapability, refresh).
+  if (m.kind == rpc::Message::Kind::kResponse) return;
   try {
-    Dispatch(msg);
+    Dispatch(m);
   } catch (const std::exception& e) {
     // Dispatch answers every request itself; this is the last guard.
     Log(1, fmt::format("ilmr-lsp: internal error: {}", e.what()));
   }
 }
 
-void Server::Dispatch(const Json& msg) {
-  if (!msg.is_object()) {
-    ReplyError(nullptr, kInvalidRequest, "a message must be a JSON-RPC object");
-    return;
-  }
-  bool has_id = msg.contains("id");
-  Json id = has_id ? msg["id"] : Json();
-  if (has_id && !id.is_number_integer() && !id.is_string() && !id.is_null()) {
-    ReplyError(nullptr, kInvalidRequest, "`id` must be a number or a string");
-    return;
-  }
-  if (!msg.contains("method")) {
-    // A response to one of our requests (registerCapability, refresh).
-    if (has_id && (msg.contains("result") || msg.contains("error"))) return;
-    ReplyError(has_id ? id : Json(), kInvalidRequest, "a message without `method`");
-    return;
-  }
-  if (!msg["method"].is_string()) {
-    ReplyError(has_id ? id : Json(), kInvalidRequest, "`method` must be a string");
-    return;
-  }
-  const std::string method = msg["method"];
-  Json params = msg.contains("params") && !msg["params"].is_null() ? msg["params"] : Json::object();
-  if (!params.is_object() && !params.is_array()) {
-    if (has_id) ReplyError(id, kInvalidParams, "`params` must be an object or an array");
-    return;
-  }
+void Server::Dispatch(const rpc::Message& m) {
+  const Json& id = m.id;
+  const std::string& method = m.method;
+  const Json& params = m.params;
+  const bool has_id = m.kind == rpc::Message::Kind::kRequest;
   if (!has_id) {
     try {
       Notification(method, params);
@@ -139,7 +114,7 @@ Json Server::Request(const std::string& method, const Json& params) {
       return (this->*handler)(params);
     }
   }
-  throw RpcError{kMethodNotFound, fmt::format("unknown method `{}`", method)};
+  throw RpcError{kMethodNotFound, fmt::format("no method `{}`", method)};
 }
 
 void Server::Notification(const std::string& method, const Json& params) {
@@ -288,9 +263,8 @@ void Server::DidClose(const Json& params) {
   ws_.Documents().erase(uri);
   ws_.FileChanged(Workspace::DocPath(uri));
   // Clear the squiggles of a closed file.
-  send_(Json{{"jsonrpc", "2.0"},
-             {"method", "textDocument/publishDiagnostics"},
-             {"params", {{"uri", uri}, {"diagnostics", Json::array()}}}});
+  send_(rpc::Notify("textDocument/publishDiagnostics",
+                    {{"uri", uri}, {"diagnostics", Json::array()}}));
 }
 
 void Server::DidChangeWatchedFiles(const Json& params) {

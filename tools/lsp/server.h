@@ -19,21 +19,23 @@
 #include <string_view>
 
 #include "tools/lsp/workspace.h"
+#include "tools/rpc/rpc.h"
 
 namespace ilmr::lsp {
 
 using Json = nlohmann::json;
 
-// JSON-RPC and LSP error codes.
-enum ErrorCode : int {
-  kParseError = -32700,
-  kInvalidRequest = -32600,
-  kMethodNotFound = -32601,
-  kInvalidParams = -32602,
-  kInternalError = -32603,
-  kServerNotInitialized = -32002,
-  kRequestFailed = -32803,
-};
+// JSON-RPC and LSP error codes: rpc::kCodes (tools/rpc/codes.def).
+using rpc::kInternalError;
+using rpc::kInvalidParams;
+using rpc::kInvalidRequest;
+using rpc::kMethodNotFound;
+using rpc::kParseError;
+using rpc::kRequestFailed;
+inline constexpr int kServerNotInitialized = rpc::kNotInitialized;
+// JSON-RPC as the LSP speaks it: `params` may be an array, `"id": null` is
+// an id.
+inline constexpr rpc::Dialect kDialect{.null_id = true, .array_params = true, .framing_hint = {}};
 
 // A request handler's way to fail with a JSON-RPC error.
 struct RpcError {
@@ -59,7 +61,7 @@ class Server {
   Workspace& Space() { return ws_; }
 
  private:
-  void Dispatch(const Json& msg);
+  void Dispatch(const rpc::Message& m);
   Json Request(const std::string& method, const Json& params);
   void Notification(const std::string& method, const Json& params);
   void Reply(const Json& id, Json result);

@@ -14,6 +14,7 @@
 #include "grammar/command_catalog.h"
 #include "grammar/files.h"
 #include "grammar/geometry.h"
+#include "grammar/limits.h"
 #include "grammar/result.h"
 #include "hal/robot_model.h"
 #include "simulator/svg.h"

@@ -2,14 +2,9 @@
 // the planner link of an `ilmr-run --listen`, behind one interface.
 #include "tools/mcp/live.h"
 
-#include <arpa/inet.h>
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <netdb.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +21,9 @@
 #include "tools/live/json_forms.h"
 #include "tools/live/live_robot.h"
 #include "tools/mcp/server.h"
+#include "tools/rpc/limits.h"
+#include "tools/rpc/rpc.h"
+#include "tools/rpc/socket.h"
 
 namespace ilmr::mcp {
 
@@ -126,10 +124,6 @@ class SimRobot final : public Robot {
 
 // ---- the robot of an `ilmr-run --listen` -----------------------------------
 
-void SetNonBlocking(int fd) {
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
-}
-
 // How long one call on the planner link may take before the link counts as
 // broken (the live host answers between 10 ms ticks).
 constexpr int kLinkReplyMs = 5000;
@@ -140,73 +134,16 @@ class LinkRobot final : public Robot {
                                             const std::string& token_file, std::string& error) {
     std::unique_ptr<LinkRobot> r(new LinkRobot());
     r->address_ = address;
-    if (address.rfind("unix:", 0) == 0) {
-      std::string path = address.substr(5);
-      sockaddr_un addr{};
-      addr.sun_family = AF_UNIX;
-      if (path.empty() || path.size() >= sizeof addr.sun_path)
-        return error = fmt::format("bad unix socket path `{}`", path), nullptr;
-      std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
-      r->fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-      if (connect(r->fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-        return error = fmt::format("cannot connect to `{}`: {}", address, strerror(errno)), nullptr;
-      SetNonBlocking(r->fd_);
-    } else if (address.rfind("tcp:", 0) == 0) {
-      std::string rest = address.substr(4);
-      size_t colon = rest.rfind(':');
-      if (colon == std::string::npos)
-        return error = fmt::format("bad address `{}`: expected tcp:HOST:PORT", address), nullptr;
-      std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
-      if (host.empty()) host = "127.0.0.1";
-      addrinfo hints{};
-      hints.ai_family = AF_UNSPEC;
-      hints.ai_socktype = SOCK_STREAM;
-      hints.ai_flags = AI_NUMERICHOST | AI_NUMERICSERV;
-      addrinfo* res = nullptr;
-      if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) != 0 || res == nullptr)
-        return error = fmt::format("bad address `{}`: a numeric loopback host and port", address),
-               nullptr;
-      // An agent may only reach a robot on this machine: loopback only.
-      bool loopback = false;
-      if (res->ai_family == AF_INET)
-        loopback =
-            (ntohl(reinterpret_cast<sockaddr_in*>(res->ai_addr)->sin_addr.s_addr) >> 24) == 127;
-      else if (res->ai_family == AF_INET6)
-        loopback = IN6_IS_ADDR_LOOPBACK(&reinterpret_cast<sockaddr_in6*>(res->ai_addr)->sin6_addr);
-      if (!loopback) {
-        freeaddrinfo(res);
-        return error = fmt::format(
-                   "`{}` is not a loopback address; ilmr-mcp attaches only to an "
-                   "ilmr-run on this machine",
-                   address),
-               nullptr;
-      }
-      r->fd_ = socket(res->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
-      int rc = connect(r->fd_, res->ai_addr, res->ai_addrlen);
-      freeaddrinfo(res);
-      if (rc != 0)
-        return error = fmt::format("cannot connect to `{}`: {}", address, strerror(errno)), nullptr;
-      SetNonBlocking(r->fd_);
-      std::ifstream in(token_file);
-      std::string token;
-      if (token_file.empty() || !(in >> token))
-        return error = fmt::format(
-                   "`{}` needs its token: give token_file (ilmr-run's "
-                   "--token-file)",
-                   address),
-               nullptr;
-      json a = r->Call("auth", {{"token", token}});
-      if (a.contains("error"))
-        return error = fmt::format("`{}` refused the token: {}", address,
-                                   a["error"].value("message", "?")),
-               nullptr;
-    } else {
+    if (!address.starts_with("unix:") && !address.starts_with("tcp:"))
       return error = fmt::format(
-                 "bad attach address `{}`: expected sim, unix:PATH or "
-                 "tcp:127.0.0.1:PORT",
-                 address),
+                 "bad attach address `{}`: expected sim, unix:PATH or tcp:127.0.0.1:PORT", address),
              nullptr;
-    }
+    std::optional<rpc::Address> a = rpc::ParseAddress(address, error);
+    if (!a) return nullptr;
+    // An agent may only reach a robot on this machine: loopback only.
+    r->fd_ = rpc::Connect(*a, error, rpc::ConnectOptions{.loopback_only = true});
+    if (r->fd_ < 0) return nullptr;
+    if (a->kind == rpc::Address::Kind::kTcp && !r->Authenticate(token_file, error)) return nullptr;
     json st = r->Call("status", json::object());
     if (!st.contains("result"))
       return error = fmt::format("`{}` did not answer `status`: {}", address, r->broken_), nullptr;
@@ -262,11 +199,25 @@ class LinkRobot final : public Robot {
                                                             : broken_)};
   }
 
+  // TCP: `auth` with the token of `token_file` (ilmr-run's --token-file).
+  bool Authenticate(const std::string& token_file, std::string& error) {
+    std::ifstream in(token_file);
+    std::string token;
+    if (token_file.empty() || !(in >> token)) {
+      error =
+          fmt::format("`{}` needs its token: give token_file (ilmr-run's --token-file)", address_);
+      return false;
+    }
+    json a = Call("auth", {{"token", token}});
+    if (!a.contains("error")) return true;
+    error = fmt::format("`{}` refused the token: {}", address_, a["error"].value("message", "?"));
+    return false;
+  }
+
   json Call(const std::string& method, const json& params) {
     if (!broken_.empty()) return {{"error", {{"message", broken_}}}};
     const uint64_t id = next_id_++;
-    std::string line =
-        json{{"jsonrpc", "2.0"}, {"id", id}, {"method", method}, {"params", params}}.dump() + "\n";
+    std::string line = rpc::Dump(rpc::Call(id, method, params)) + "\n";
     size_t sent = 0;
     const auto deadline = Clock::now() + std::chrono::milliseconds(kLinkReplyMs);
     while (sent < line.size()) {
@@ -317,14 +268,12 @@ class LinkRobot final : public Robot {
       break;
     }
     for (size_t nl = in_.find('\n'); nl != std::string::npos; nl = in_.find('\n')) {
-      json msg = json::parse(in_.substr(0, nl), nullptr, false);
+      rpc::Message msg = rpc::Decode(std::string_view(in_).substr(0, nl));
       in_.erase(0, nl + 1);
-      if (!msg.is_object()) continue;
-      if (msg.contains("id")) {
-        replies_.push_back(std::move(msg));
-      } else if (msg.value("method", json()) == "event") {  // any type, never a throw
-        events_.Push(msg.value("params", json::object()));
-      }
+      if (msg.kind == rpc::Message::Kind::kResponse)
+        replies_.push_back(std::move(msg.body));
+      else if (msg.kind == rpc::Message::Kind::kNotification && msg.method == "event")
+        events_.Push(std::move(msg.params));
     }
   }
 

@@ -31,9 +31,9 @@
 #include <string>
 #include <thread>
 
-#include "grammar/limits.h"
 #include "hal/robot_model.h"
 #include "simulator/world.h"
+#include "tools/mcp/limits.h"
 
 namespace ilmr::mcp {
 

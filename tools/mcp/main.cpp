@@ -7,9 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "grammar/limits.h"
 #include "tools/cli_checks.h"
 #include "tools/ilmrc_driver.h"
+#include "tools/mcp/limits.h"
 #include "tools/mcp/server.h"
 #include "tools/mcp/transports.h"
 

@@ -6,21 +6,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "grammar/limits.h"
+#include "tools/mcp/limits.h"
 
 namespace ilmr::mcp {
 
-json RpcError(const json& id, int code, const std::string& message, json data) {
-  json e{{"code", code}, {"message", message}};
-  if (!data.is_null()) e["data"] = std::move(data);
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", std::move(e)}};
-}
-
 namespace {
 
-json Reply(const json& id, json result) {
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
-}
+using rpc::Reply;
 
 std::string TypeOf(const json& v) {
   if (v.is_null()) return "null";
@@ -146,13 +138,11 @@ void Server::Disconnected(Connection& c) {
 
 std::optional<json> Server::HandleText(Connection& c, std::string_view text) {
   if (text.size() > limits::kMaxMcpMessageBytes)
-    return RpcError(nullptr, rpc::kTooLarge,
-                    fmt::format("message is {} bytes long; the limit is {} "
-                                "(limits::kMaxMcpMessageBytes)",
-                                text.size(), limits::kMaxMcpMessageBytes));
-  json msg = json::parse(text, nullptr, false);
-  if (msg.is_discarded()) return RpcError(nullptr, rpc::kParseError, "malformed JSON");
-  return Handle(c, msg);
+    return rpc::Error(nullptr, rpc::kTooLarge,
+                      fmt::format("message is {} bytes long; the limit is {} "
+                                  "(limits::kMaxMcpMessageBytes)",
+                                  text.size(), limits::kMaxMcpMessageBytes));
+  return Dispatch(c, rpc::Decode(text, kDialect));
 }
 
 json Server::Initialize(Connection& c, const json& params) {
@@ -179,41 +169,31 @@ json Server::Initialize(Connection& c, const json& params) {
 }
 
 std::optional<json> Server::Handle(Connection& c, const json& msg) {
-  // (Not value("jsonrpc", ""): it throws when the member is there with
-  // another type — `"jsonrpc": 3`, found by the fuzz target mcp.)
-  if (!msg.is_object() || !msg.contains("jsonrpc") || msg["jsonrpc"] != "2.0")
-    return RpcError(nullptr, rpc::kInvalidRequest,
-                    msg.is_array() ? "batches are not supported (MCP 2025-06-18)"
-                                   : "not a JSON-RPC 2.0 message object");
-  const bool has_id = msg.contains("id");
-  const json id = has_id ? msg["id"] : json(nullptr);
-  if (has_id && !id.is_string() && !id.is_number_integer() && !id.is_number_unsigned())
-    return RpcError(nullptr, rpc::kInvalidRequest, "`id` must be a string or an integer");
-  if (!msg.contains("method")) {
-    // A response to a request of ours: the server sends none, so ignore it.
-    if (msg.contains("result") || msg.contains("error")) return std::nullopt;
-    return RpcError(id, rpc::kInvalidRequest, "no `method`");
+  return Dispatch(c, rpc::Validate(msg, kDialect));
+}
+
+std::optional<json> Server::Dispatch(Connection& c, const rpc::Message& m) {
+  if (m.kind == rpc::Message::Kind::kInvalid) {
+    if (m.body.is_null()) return std::nullopt;
+    return m.body;
   }
-  if (!msg["method"].is_string())
-    return RpcError(id, rpc::kInvalidRequest, "`method` must be a string");
-  const std::string method = msg["method"];
-  json params = msg.value("params", json::object());
-  if (!params.is_object()) {
-    if (!has_id) return std::nullopt;
-    return RpcError(id, rpc::kInvalidParams, "`params` must be an object");
-  }
-  if (!has_id) return std::nullopt;  // notifications: initialized, cancelled, …: nothing to do
+  // Responses (the server sends no requests) and notifications
+  // (initialized, cancelled, …): nothing to do, nothing to answer.
+  if (m.kind != rpc::Message::Kind::kRequest) return std::nullopt;
+  const json& id = m.id;
+  const std::string& method = m.method;
+  const json& params = m.params;
 
   try {
     if (method == "initialize") {
       if (!params.contains("protocolVersion") || !params["protocolVersion"].is_string())
-        return RpcError(id, rpc::kInvalidParams, "initialize needs `protocolVersion`");
+        return rpc::Error(id, rpc::kInvalidParams, "initialize needs `protocolVersion`");
       return Reply(id, Initialize(c, params));
     }
     if (method == "ping") return Reply(id, json::object());
     if (!c.initialized)
-      return RpcError(id, rpc::kNotInitialized,
-                      fmt::format("`{}` before `initialize`; initialize first", method));
+      return rpc::Error(id, rpc::kNotInitialized,
+                        fmt::format("`{}` before `initialize`; initialize first", method));
     if (method == "tools/list") {
       json list = json::array();
       for (const Tool& t : tools_) {
@@ -241,13 +221,13 @@ std::optional<json> Server::Handle(Connection& c, const json& msg) {
       return Reply(id, {{"resourceTemplates", json::array()}});
     if (method == "resources/read") {
       if (!params.contains("uri") || !params["uri"].is_string())
-        return RpcError(id, rpc::kInvalidParams, "resources/read needs `uri`");
+        return rpc::Error(id, rpc::kInvalidParams, "resources/read needs `uri`");
       const std::string uri = params["uri"];
       auto r = std::find_if(resources_.begin(), resources_.end(),
                             [&](const Resource& x) { return x.uri == uri; });
       if (r == resources_.end())
-        return RpcError(id, rpc::kResourceNotFound, fmt::format("no resource `{}`", uri),
-                        {{"uri", uri}});
+        return rpc::Error(id, rpc::kResourceNotFound, fmt::format("no resource `{}`", uri),
+                          {{"uri", uri}});
       json content{{"uri", r->uri}, {"mimeType", r->mime_type}};
       if (r->binary)
         content["blob"] = Base64(r->read());
@@ -258,24 +238,24 @@ std::optional<json> Server::Handle(Connection& c, const json& msg) {
     if (method == "prompts/list") return Reply(id, {{"prompts", PromptList()}});
     if (method == "prompts/get") {
       if (!params.contains("name") || !params["name"].is_string())
-        return RpcError(id, rpc::kInvalidParams, "prompts/get needs `name`");
+        return rpc::Error(id, rpc::kInvalidParams, "prompts/get needs `name`");
       json args = params.value("arguments", json::object());
       if (!args.is_object())
-        return RpcError(id, rpc::kInvalidParams, "`arguments` must be an object");
+        return rpc::Error(id, rpc::kInvalidParams, "`arguments` must be an object");
       std::string error;
       auto p = PromptGet(params["name"], args, opts_.data_dir, error);
-      if (!error.empty()) return RpcError(id, rpc::kInvalidParams, error);
+      if (!error.empty()) return rpc::Error(id, rpc::kInvalidParams, error);
       if (!p)
-        return RpcError(id, rpc::kInvalidParams,
-                        fmt::format("no prompt `{}`; prompts/list has write_task",
-                                    params["name"].get<std::string>()));
+        return rpc::Error(id, rpc::kInvalidParams,
+                          fmt::format("no prompt `{}`; prompts/list has write_task",
+                                      params["name"].get<std::string>()));
       return Reply(id, *p);
     }
-    return RpcError(id, rpc::kMethodNotFound, fmt::format("no method `{}`", method));
+    return rpc::MethodNotFound(id, method);
   } catch (const ToolError& e) {
-    return RpcError(id, rpc::kInvalidParams, e.message);
+    return rpc::Error(id, rpc::kInvalidParams, e.message);
   } catch (const std::exception& e) {
-    return RpcError(id, rpc::kInternalError, fmt::format("internal error: {}", e.what()));
+    return rpc::Error(id, rpc::kInternalError, fmt::format("internal error: {}", e.what()));
   }
 }
 

@@ -30,6 +30,7 @@
 
 #include "tools/mcp/live.h"
 #include "tools/random_hex.h"
+#include "tools/rpc/rpc.h"
 
 namespace ilmr::mcp {
 
@@ -40,22 +41,9 @@ using json = nlohmann::json;
 inline constexpr std::string_view kProtocolVersions[] = {"2025-11-25", "2025-06-18", "2025-03-26"};
 inline constexpr std::string_view kServerName = "ilmr-mcp";
 
-// JSON-RPC error codes.
-namespace rpc {
-inline constexpr int kParseError = -32700;
-inline constexpr int kInvalidRequest = -32600;
-inline constexpr int kMethodNotFound = -32601;
-inline constexpr int kInvalidParams = -32602;
-inline constexpr int kInternalError = -32603;
-// An MCP message over limits::kMaxMcpMessageBytes (skipped).
-inline constexpr int kTooLarge = -32000;
-// A request before `initialize` (or a second `initialize`).
-inline constexpr int kNotInitialized = -32002;
-// resources/read of a URI the server does not have (MCP's code).
-inline constexpr int kResourceNotFound = -32002;
-}  // namespace rpc
-
-json RpcError(const json& id, int code, const std::string& message, json data = nullptr);
+// JSON-RPC as MCP speaks it: an id is never null (MCP 2025-06-18), params
+// an object; the codes are rpc::kCodes (tools/rpc/codes.def).
+inline constexpr rpc::Dialect kDialect{.null_id = false, .array_params = false, .framing_hint = {}};
 
 struct ServerOptions {
   LiveOptions live;  // live sessions: silence timeout, limits
@@ -126,6 +114,8 @@ class Server {
   const ServerOptions& Options() const { return opts_; }
 
  private:
+  // A message Validate (or Decode) has read: the reply, if any.
+  std::optional<json> Dispatch(Connection& c, const rpc::Message& m);
   json Initialize(Connection& c, const json& params);
   json CallTool(Connection& c, const json& params);
   json ReadResource(const json& params);

@@ -18,6 +18,7 @@
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/live/live_session.h"
+#include "tools/mcp/limits.h"
 #include "tools/mcp/server.h"
 #include "tools/run/run_session.h"
 

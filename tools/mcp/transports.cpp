@@ -15,7 +15,7 @@
 #include <ostream>
 #include <thread>
 
-#include "grammar/limits.h"
+#include "tools/mcp/limits.h"
 
 namespace ilmr::mcp {
 namespace {
@@ -118,10 +118,10 @@ int ServeStdio(Server& server, std::ostream& log) {
       if (nl == std::string_view::npos) break;
       data.remove_prefix(nl + 1);
       if (discarding) {
-        ok = answer(RpcError(nullptr, rpc::kTooLarge,
-                             fmt::format("message of {} bytes skipped; the limit is {} "
-                                         "(limits::kMaxMcpMessageBytes)",
-                                         discarded, limits::kMaxMcpMessageBytes)));
+        ok = answer(rpc::Error(nullptr, rpc::kTooLarge,
+                               fmt::format("message of {} bytes skipped; the limit is {} "
+                                           "(limits::kMaxMcpMessageBytes)",
+                                           discarded, limits::kMaxMcpMessageBytes)));
         discarding = false;
         discarded = 0;
         continue;
@@ -235,9 +235,9 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
   http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     if (req.has_header("Origin") && !IsLoopbackOrigin(req.get_header_value("Origin"))) {
       JsonReply(res, 403,
-                RpcError(nullptr, rpc::kInvalidRequest,
-                         fmt::format("Origin `{}` refused: ilmr-mcp serves local clients only",
-                                     req.get_header_value("Origin"))));
+                rpc::Error(nullptr, rpc::kInvalidRequest,
+                           fmt::format("Origin `{}` refused: ilmr-mcp serves local clients only",
+                                       req.get_header_value("Origin"))));
       return httplib::Server::HandlerResponse::Handled;
     }
     if (req.has_header("MCP-Protocol-Version")) {
@@ -246,8 +246,8 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
       for (std::string_view k : kProtocolVersions) known = known || v == k;
       if (!known) {
         JsonReply(res, 400,
-                  RpcError(nullptr, rpc::kInvalidRequest,
-                           fmt::format("unsupported MCP-Protocol-Version `{}`", v)));
+                  rpc::Error(nullptr, rpc::kInvalidRequest,
+                             fmt::format("unsupported MCP-Protocol-Version `{}`", v)));
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -258,12 +258,12 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
     const std::string type = req.get_header_value("Content-Type");
     if (type.find("application/json") == std::string::npos) {
       JsonReply(res, 415,
-                RpcError(nullptr, rpc::kInvalidRequest, "Content-Type must be application/json"));
+                rpc::Error(nullptr, rpc::kInvalidRequest, "Content-Type must be application/json"));
       return;
     }
     json msg = json::parse(req.body, nullptr, false);
     if (msg.is_discarded()) {
-      JsonReply(res, 400, RpcError(nullptr, rpc::kParseError, "malformed JSON"));
+      JsonReply(res, 400, rpc::ParseError(kDialect));
       return;
     }
     std::shared_ptr<HttpClient> client;
@@ -291,10 +291,10 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
       }
       if (clients.size() >= limits::kMaxMcpClients) {
         JsonReply(res, 503,
-                  RpcError(msg.value("id", json()), rpc::kInvalidRequest,
-                           fmt::format("{} MCP sessions are open and each drives a robot, "
-                                       "the limit (limits::kMaxMcpClients); DELETE one first",
-                                       clients.size())));
+                  rpc::Error(msg.value("id", json()), rpc::kInvalidRequest,
+                             fmt::format("{} MCP sessions are open and each drives a robot, "
+                                         "the limit (limits::kMaxMcpClients); DELETE one first",
+                                         clients.size())));
         return;
       }
       client = std::make_shared<HttpClient>();
@@ -302,16 +302,16 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
     } else {
       if (sid.empty()) {
         JsonReply(res, 400,
-                  RpcError(nullptr, rpc::kInvalidRequest,
-                           "no Mcp-Session-Id header: send `initialize` first"));
+                  rpc::Error(nullptr, rpc::kInvalidRequest,
+                             "no Mcp-Session-Id header: send `initialize` first"));
         return;
       }
       std::lock_guard<std::mutex> lock(mu);
       auto it = clients.find(sid);
       if (it == clients.end()) {
         JsonReply(res, 404,
-                  RpcError(nullptr, rpc::kInvalidRequest,
-                           "unknown or ended session: initialize a new one"));
+                  rpc::Error(nullptr, rpc::kInvalidRequest,
+                             "unknown or ended session: initialize a new one"));
         return;
       }
       client = it->second;
@@ -340,8 +340,8 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
   http.Get("/mcp", [](const httplib::Request&, httplib::Response& res) {
     res.set_header("Allow", "POST, DELETE");
     JsonReply(res, 405,
-              RpcError(nullptr, rpc::kInvalidRequest,
-                       "ilmr-mcp offers no server-to-client stream; POST requests to /mcp"));
+              rpc::Error(nullptr, rpc::kInvalidRequest,
+                         "ilmr-mcp offers no server-to-client stream; POST requests to /mcp"));
   });
   http.Delete("/mcp", [&](const httplib::Request& req, httplib::Response& res) {
     const std::string sid = req.get_header_value("Mcp-Session-Id");
@@ -356,7 +356,7 @@ int ServeHttp(Server& server, const HttpOptions& opts, std::ostream& log) {
     }
     if (!client) {
       JsonReply(res, sid.empty() ? 400 : 404,
-                RpcError(nullptr, rpc::kInvalidRequest, "no such session"));
+                rpc::Error(nullptr, rpc::kInvalidRequest, "no such session"));
       return;
     }
     end_client(client);
