@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace ilmr::rpc {
@@ -30,6 +33,26 @@ TEST(Codes, TheTableKeepsJsonRpcsOwnCodesAndServerCodesInTheirRanges) {
   EXPECT_EQ(kMethodNotFound, -32601);
   EXPECT_EQ(kInvalidParams, -32602);
   EXPECT_EQ(kInternalError, -32603);
+}
+
+// docs/LIVE.md's error table lists exactly the codes codes.def gives the
+// link (its own and JSON-RPC's), so neither drifts from the other.
+TEST(Codes, TheLinksDocsListItsCodes) {
+  std::ifstream in(ILMR_SOURCE_DIR "/docs/LIVE.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const size_t at = doc.find("### Errors");
+  ASSERT_NE(at, std::string::npos);
+  const std::string table = doc.substr(at, doc.find("\n### ", at + 1) - at);
+  std::set<int> documented, table_codes;
+  const std::regex row(R"(\n\| (-32\d\d\d) \|)");
+  for (auto it = std::sregex_iterator(table.begin(), table.end(), row);
+       it != std::sregex_iterator(); ++it)
+    documented.insert(std::stoi((*it)[1]));
+  for (const CodeInfo& c : kCodes)
+    if (c.who == "all" || c.who.find("link") != std::string_view::npos) table_codes.insert(c.code);
+  EXPECT_EQ(documented, table_codes);
 }
 
 TEST(Builders, EachMessageHasItsMembers) {
