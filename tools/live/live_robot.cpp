@@ -21,7 +21,7 @@ namespace ilmr::live {
 
 struct LiveRobot::Parts {
   Parts(sim::World w, const RobotModel& m, uint64_t seed, const std::vector<sim::Fault>& faults)
-      : body(std::move(w), m, {.seed = seed}), stack(body, m, {.live = true}) {
+      : body(std::move(w), m, {.seed = seed}), stack(body, m, {.hal = {}, .live = true}) {
     for (const sim::Fault& f : faults) body.Sim().InjectFault(f);
   }
   host::SimBody body;
