@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "grammar/limits.h"
+#include "simulator/limits.h"
 #include "grammar/result.h"
 
 namespace ilmr::sim {

@@ -14,6 +14,7 @@
 #include "grammar/ascii.h"
 #include "grammar/geometry.h"
 #include "grammar/limits.h"
+#include "simulator/limits.h"
 #include "grammar/result.h"
 #include "simulator/occupancy_map.h"
 

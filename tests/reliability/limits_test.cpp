@@ -3,6 +3,7 @@
 // start pose in collision, and a robot model that is missing or has a
 // syntax error (the whole file rejected, the conservative defaults used).
 #include "grammar/limits.h"
+#include "simulator/limits.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "grammar/limits.h"
+#include "simulator/limits.h"
 #include "simulator/occupancy_map.h"
 #include "simulator/scanner.h"
 #include "tests/common/temp_dir.h"

@@ -12,6 +12,7 @@
 #include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
 #include "grammar/limits.h"
+#include "tools/live/limits.h"
 #include "host/sim_body.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
