@@ -65,15 +65,8 @@ std::optional<DiagId> DiagIdFromName(std::string_view name) {
   return std::nullopt;
 }
 
-std::string WithDiagId(DiagId id, std::string_view message) {
-  return fmt::format("{} [{}]", message, Info(id).name);
-}
-
-std::optional<DiagId> TrailingDiagId(std::string_view message) {
-  if (message.size() < 3 || message.back() != ']') return std::nullopt;
-  const size_t open = message.rfind('[');
-  if (open == std::string_view::npos || open == 0 || message[open - 1] != ' ') return std::nullopt;
-  return DiagIdFromName(message.substr(open + 1, message.size() - open - 2));
+std::string ErrorText(const Error& e) {
+  return e.id ? fmt::format("{} [{}]", e.message, Info(*e.id).name) : e.message;
 }
 
 Diagnostic& DiagnosticEngine::Add(DiagId id, SourceRange range, std::string message) {

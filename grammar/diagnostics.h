@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "grammar/enum_names.h"
+#include "grammar/result.h"
 #include "grammar/source.h"
 
 namespace ilmr {
@@ -38,16 +39,15 @@ std::string_view SeverityName(Severity s);
 // Looks an id up by its printed name; nullopt when there is none.
 std::optional<DiagId> DiagIdFromName(std::string_view name);
 
-// A run-time message in the form every runtime_error event and command note
-// has: the template of `id` filled from args, then ` [Id]` (tools and the
-// language server match the id, as they match check-time ones).
-std::string WithDiagId(DiagId id, std::string_view message);
+// A run-time error: `id` with its template filled from args.
 template <typename... Args>
-std::string RunMessage(DiagId id, const Args&... args) {
-  return WithDiagId(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
+Error RunError(DiagId id, const Args&... args) {
+  return Error(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
 }
-// The registered id a message ends with (` [Id]`), if any.
-std::optional<DiagId> TrailingDiagId(std::string_view message);
+// An error as users see it, in the form every runtime_error event and
+// command note has: the message, then ` [Id]` when it has one (tools and the
+// language server match the id, as they match check-time ones).
+std::string ErrorText(const Error& e);
 
 struct FixIt {
   SourceRange range;

@@ -1,15 +1,30 @@
-// Result<T>: a value or an error message, for errors that cross a library
-// boundary (file I/O, image loading). Exceptions are for programmer errors.
+// Result<T>: a value or an error, for errors that cross a library boundary
+// (file I/O, image loading, the motion planner). Exceptions are for
+// programmer errors.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
 
 namespace ilmr {
 
+enum class DiagId : uint16_t;
+
+// An error: its registry id (grammar/diagnostics.def) and its message, the
+// id's template filled (RunError). The id travels with the message to every
+// place that shows it; nothing parses it back from text. Libraries with no
+// registry rows of their own (file I/O, images) give none: their callers
+// wrap the message in one (CliIo, ImageInvalid).
 struct Error {
+  Error() = default;
+  Error(std::string text) : message(std::move(text)) {}  // NOLINT(google-explicit-constructor)
+  Error(const char* text) : message(text) {}             // NOLINT(google-explicit-constructor)
+  Error(DiagId which, std::string text) : id(which), message(std::move(text)) {}
+  std::optional<DiagId> id;
   std::string message;
 };
 
@@ -25,6 +40,8 @@ class Result {
   T& operator*() { return value(); }
   T* operator->() { return &value(); }
   const std::string& error() const { return std::get<1>(v_).message; }
+  // The error with its id.
+  const Error& err() const { return std::get<1>(v_); }
 
  private:
   std::variant<T, Error> v_;

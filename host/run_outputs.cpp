@@ -33,18 +33,25 @@ void EventLog::OnEvent(const Event& e) {
       ++ended;
       if (e.outcome == Outcome::Failed) {
         ++failed;
-        if (first_failure.empty())
+        if (first_failure.empty()) {
           first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
+          if (!LastNote(e).empty()) first_failure_id = last_note_id_;
+        }
       }
       break;
     case EventKind::CommandNote:
       notes.push_back(Where(e) + " " + e.subject + ": " + e.detail);
       last_note_subject_ = e.subject;
       last_note_ = e.detail;
+      note_ids.push_back(e.id);
+      last_note_id_ = e.id;
       break;
     case EventKind::RuntimeError:
       ++runtime_errors;
-      if (first_failure.empty()) first_failure = Where(e) + " runtime error: " + e.detail;
+      if (first_failure.empty()) {
+        first_failure = Where(e) + " runtime error: " + e.detail;
+        first_failure_id = e.id;
+      }
       break;
     case EventKind::GuardDropped:
       // Once per guard statement (a guard in a loop is dropped per

@@ -8,6 +8,7 @@
 
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,10 @@ class EventLog : public TraceSink {
   size_t started = 0, ended = 0, failed = 0, runtime_errors = 0;
   // `line:col `cmd` failed: note` of the first failed command or runtime error.
   std::string first_failure;
-  std::vector<std::string> notes;    // `line:col cmd: text`
-  std::vector<std::string> unfired;  // `line:col` of guards that never fired
+  std::optional<DiagId> first_failure_id;       // its registry id, if it has one
+  std::vector<std::string> notes;               // `line:col cmd: text`
+  std::vector<std::optional<DiagId>> note_ids;  // each note's registry id
+  std::vector<std::string> unfired;             // `line:col` of guards that never fired
 
  private:
   static std::string Where(const Event& e);
@@ -39,6 +42,7 @@ class EventLog : public TraceSink {
   const Program& prog_;
   std::ostream* out_;
   std::string last_note_subject_, last_note_;
+  std::optional<DiagId> last_note_id_;
   std::vector<std::string> fired_;  // guard statements that fired at least once
 };
 

@@ -412,7 +412,7 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
 
 Result<Plan> RejoinPlan(const Pose2& robot, const Plan& rest_in, int speed_sign,
                         const PlanLimits& lim) {
-  if (rest_in.segments.empty()) return Error{"nothing left of the path to rejoin"};
+  if (rest_in.segments.empty()) return RunError(DiagId::RunRejoinNothingLeft);
   const Plan rest = RestFromRobot(rest_in, robot);
   const RefPath& seg = rest.segments.front();
   auto with_tail = [&](Plan head, double s) {
@@ -583,7 +583,7 @@ void AvoidanceBehaviour::Reset() {
   free_since_ = 0;
   last_step_ = -1e9;
   last_check_ = -1e9;
-  reason_.clear();
+  reason_ = {};
   fault_ = false;
 }
 
@@ -618,10 +618,10 @@ bool AvoidanceBehaviour::ResumeBlocked(const VehicleState& s, const Plan& rest, 
   return back && CheckPath(*back, Area(v), cfg_.body, map).has_value();
 }
 
-AvoidanceBehaviour::Decision AvoidanceBehaviour::Hold(std::string note) {
+AvoidanceBehaviour::Decision AvoidanceBehaviour::Hold(Error note) {
   Decision d{Output::Stop, {}, {}};
   follower_.reset();
-  if (state_ != State::Holding || note != reason_) d.note = note;
+  if (state_ != State::Holding || note.message != reason_.message) d.note = note;
   state_ = State::Holding;
   reason_ = std::move(note);
   return d;
@@ -641,20 +641,17 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::StartDetour(const VehicleState&
   follower_->SetSpeed(set_speed);
   hand_back_ = detour->hand_back;
   state_ = State::Avoiding;
-  reason_.clear();
+  reason_ = {};
   Decision d{Output::Drive, follower_->Tick(s), {}};
-  d.note = fmt::format(
-      "obstacle {:.2f} m ahead on the path; obstacle avoidance drives around it {:.2f} m to the {}",
-      std::max(0.0, hit.s - cfg_.body.front), std::abs(detour->offset),
-      detour->offset > 0 ? "left" : "right");
+  d.note = RunError(DiagId::RunObstacleDetour, std::max(0.0, hit.s - cfg_.body.front),
+                    std::abs(detour->offset), detour->offset > 0 ? "left" : "right");
   return d;
 }
 
 AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleState& s,
                                                       const Plan& rest, bool plan_changed,
                                                       ScanState scan, bool new_map,
-                                                      double set_speed,
-                                                      const std::string& scan_note) {
+                                                      double set_speed, const Error& scan_note) {
   const double dt = std::clamp(now - last_step_, 0.0, 0.5);
   // A gap in the calls: the movement was stopped and continued, or is new.
   if (now - last_step_ > 0.5) {
@@ -681,8 +678,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       std::abs(s.speed) >= kStandstill) {
     if (auto g = GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
                           cfg_.follower.controller.dt, map_.Points())) {
-      return stall(Hold(fmt::format(
-          "obstacle {:.2f} m ahead on the way the robot is driving (off its path); stopping", *g)));
+      return stall(Hold(RunError(DiagId::RunObstacleOffPath, *g)));
     }
   }
   const double v = std::max(std::abs(s.speed), set_speed);
@@ -697,30 +693,27 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
         Decision d = StartDetour(s, rest, *hit, set_speed);
         if (d.out == Output::Drive) return d;
       }
-      return stall(
-          Hold(fmt::format("obstacle {:.2f} m ahead on the path; stopping until the way is free{}",
-                           std::max(0.0, hit->s - cfg_.body.front),
-                           cfg_.drive_around ? " (no way around it)" : "")));
+      return stall(Hold(RunError(DiagId::RunObstacleAhead, std::max(0.0, hit->s - cfg_.body.front),
+                                 cfg_.drive_around ? " (no way around it)" : "")));
     }
     case State::Avoiding: {
       if (due) {
         const Plan ahead = follower_->Rest();
         if (auto hit = CheckPath(ahead, Area(v), cfg_.body, map_.Points())) {
-          return stall(Hold(fmt::format(
-              "obstacle {:.2f} m ahead on the way around; stopping until the way is free",
-              std::max(0.0, hit->s - cfg_.body.front))));
+          return stall(
+              Hold(RunError(DiagId::RunObstacleOnDetour, std::max(0.0, hit->s - cfg_.body.front))));
         }
       }
       follower_->SetSpeed(set_speed);
       Decision d{Output::Drive, follower_->Tick(s), {}};
       if (follower_->status() == FollowStatus::Failed) {
-        return stall(Hold("the way around the obstacle was lost: " + follower_->failure()));
+        return stall(Hold(RunError(DiagId::RunDetourLost, follower_->failure())));
       }
       if (Progress(*follower_) >= hand_back_ - 1e-6 || follower_->status() == FollowStatus::Done) {
         follower_.reset();
         state_ = State::Watching;
         free_since_ = now;
-        return {Output::HandBack, {}, "obstacle passed; the movement rejoins its path"};
+        return {Output::HandBack, {}, RunError(DiagId::RunObstaclePassed)};
       }
       return d;
     }
@@ -732,9 +725,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
         if (!hit && !ResumeBlocked(s, rest, v)) {
           state_ = State::Waiting;
           free_since_ = now;
-          d.note =
-              fmt::format("the way is free; the movement goes on after a {:.1f} s security wait",
-                          cfg_.security_wait);
+          d.note = RunError(DiagId::RunWayFree, cfg_.security_wait);
         } else if (cfg_.drive_around && std::abs(s.speed) < kStandstill &&
                    !GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
                              cfg_.follower.controller.dt, map_.Points())) {
@@ -748,7 +739,7 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       if (due && (CheckPath(RestFromRobot(rest, s.pose), Area(v), cfg_.body, map_.Points()) ||
                   ResumeBlocked(s, rest, v))) {
         state_ = State::Holding;
-        return stall({Output::Stop, {}, "the way is blocked again; waiting"});
+        return stall({Output::Stop, {}, RunError(DiagId::RunWayBlockedAgain)});
       }
       if (now - free_since_ + 1e-9 >= cfg_.security_wait) {
         state_ = State::Watching;

@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "grammar/diagnostics.h"
 #include "grammar/enum_names.h"
 #include "runtime/path_follower.h"
 #include "runtime/planner.h"
@@ -257,7 +258,7 @@ class AvoidanceBehaviour {
   struct Decision {
     Output out = Output::Pass;
     MotionCommand cmd;
-    std::string note;  // set when something changed (for the trace)
+    Error note;  // set when something changed (for the trace)
   };
   struct Config {
     FollowerConfig follower;
@@ -282,14 +283,14 @@ class AvoidanceBehaviour {
   // `new_map` when a new scan entered the map; `set_speed` the speed
   // setting's magnitude; `scan_note` the reason when the scan is unusable.
   Decision Step(double now, const VehicleState& s, const Plan& rest, bool plan_changed,
-                ScanState scan, bool new_map, double set_speed, const std::string& scan_note);
+                ScanState scan, bool new_map, double set_speed, const Error& scan_note);
 
   // Seconds the movement has been held (stopped or waiting) since it last
   // drove freely for a while.
   double HeldFor() const { return held_total_; }
 
  private:
-  Decision Hold(std::string note);
+  Decision Hold(Error note);
   bool ResumeBlocked(const VehicleState& s, const Plan& rest, double v) const;
   Decision StartDetour(const VehicleState& s, const Plan& rest, const PathHit& hit,
                        double set_speed);
@@ -305,7 +306,7 @@ class AvoidanceBehaviour {
   double held_total_ = 0;
   double free_since_ = 0;
   double last_step_ = -1e9;
-  std::string reason_;  // why the movement is held
+  Error reason_;        // why the movement is held
   bool fault_ = false;  // held for an unusable scan
 };
 

@@ -58,8 +58,8 @@ const FormSpec* CommandContext::MatchedForm() const {
 
 void CommandContext::NoteMisread(std::string_view name) const {
   const FormSpec* form = MatchedForm();
-  vm_.CommandNote(rec_, RunMessage(DiagId::RunParamNotInForm, Spec(Id()).name, name,
-                                   form != nullptr ? form->syntax : "?"));
+  vm_.CommandNote(rec_, RunError(DiagId::RunParamNotInForm, Spec(Id()).name, name,
+                                 form != nullptr ? form->syntax : "?"));
 }
 
 const ArgValue* CommandContext::Arg(std::string_view name) const {
@@ -149,8 +149,13 @@ bool CommandContext::SetVariablePose(std::string_view name, const Pose& p) {
   return true;
 }
 
-void CommandContext::Note(std::string text) {
-  vm_.CommandNote(rec_, std::move(text));
+void CommandContext::Note(const Error& note) {
+  vm_.CommandNote(rec_, note);
+}
+
+CommandStatus CommandContext::Fail(const Error& why) {
+  Note(why);
+  return CommandStatus::Failed;
 }
 
 }  // namespace ilmr

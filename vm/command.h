@@ -23,6 +23,7 @@
 
 #include "bytecode/program.h"
 #include "grammar/command_catalog.h"
+#include "grammar/diagnostics.h"
 #include "grammar/geometry.h"
 
 namespace ilmr {
@@ -134,8 +135,15 @@ class CommandContext {
   // Writes x, y, h and status 1 into the global variable `name` (lowercase),
   // as savepos(name) does; false when the program has no such variable.
   bool SetVariablePose(std::string_view name, const Pose& p);
-  // A line for the trace (why a command failed or refused its arguments).
-  void Note(std::string text);
+  // A line for the trace (why a command failed or refused its arguments),
+  // with its registry id.
+  void Note(const Error& note);
+  // Notes why the command fails and returns Failed: `return ctx.Fail(...)`.
+  CommandStatus Fail(const Error& why);
+  template <typename... Args>
+  CommandStatus Fail(DiagId id, const Args&... args) {
+    return Fail(RunError(id, args...));
+  }
 
  private:
   Vm& vm_;

@@ -39,8 +39,8 @@ uint64_t WaitTicks(double seconds, double hz) {
 // compiler then stores them to the stack on every instruction (what cost
 // the compiled loop 230 → 246 instructions an iteration, issue 15).
 template <typename... Args>
-[[gnu::cold, gnu::noinline]] void RunFailure(std::string& out, DiagId id, Args... args) {
-  out = RunMessage(id, args...);
+[[gnu::cold, gnu::noinline]] void RunFailure(Error& out, DiagId id, Args... args) {
+  out = RunError(id, args...);
 }
 
 }  // namespace

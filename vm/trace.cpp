@@ -39,6 +39,11 @@ std::string_view OutcomeName(Outcome o) {
   return NameIn(kOutcomeNames, o);
 }
 
+void SetError(Event& e, const Error& err) {
+  e.detail = ErrorText(err);
+  e.id = err.id;
+}
+
 std::string FormatEventText(const Event& e) {
   std::string out =
       fmt::format("{:>6} {:>3}:{:<3} {}", e.tick, e.pos.line, e.pos.col, EventName(e.kind));
@@ -63,8 +68,8 @@ std::string FormatEventJson(const Event& e, const std::vector<std::string>& file
   // JSON has no inf or nan.
   if (e.has_value) j["value"] = std::isfinite(e.value) ? nlohmann::ordered_json(e.value) : nullptr;
   if (!e.detail.empty()) j["detail"] = e.detail;
-  // A runtime error's or a command note's registry id (its detail ends with [Id]).
-  if (auto id = TrailingDiagId(e.detail)) j["id"] = std::string(Info(*id).name);
+  // A runtime error's or a command note's registry id.
+  if (e.id) j["id"] = std::string(Info(*e.id).name);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

@@ -7,11 +7,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "bytecode/program.h"
+#include "grammar/diagnostics.h"
 
 namespace ilmr {
 
@@ -35,8 +37,15 @@ struct Event {
   Outcome outcome = Outcome::None;
   bool has_value = false;
   double value = 0;
+  // The text shown after the event. A runtime error's or a command note's
+  // ends with ` [Id]`, and `id` holds that registry id (SetError): tools
+  // read the field, never the text.
   std::string detail;
+  std::optional<DiagId> id;
 };
+
+// Makes `e` show `err`: its text (ErrorText) as the detail, its id as the id.
+void SetError(Event& e, const Error& err);
 
 // A set of event kinds, one bit per EventKind.
 using EventMask = uint64_t;

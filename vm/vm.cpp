@@ -33,7 +33,7 @@ void Vm::Load(const Program& program, ProgramTrust trust) {
   vars_.assign(program.variables.size(), VarFields{});
   if (program.main_block >= program.blocks.size()) {
     TraceTask(EventKind::RuntimeError,
-              [](Event& e) { e.detail = RunMessage(DiagId::RunNoMainBlock); });
+              [](Event& e) { SetError(e, RunError(DiagId::RunNoMainBlock)); });
     finished_ = true;
     return;
   }

@@ -225,7 +225,7 @@ class Vm {
   // A command writes a global variable it names in an argument
   // (savepos(name)); false when the program has no variable of that name.
   bool WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value);
-  void CommandNote(CommandRecord& rec, std::string text);
+  void CommandNote(CommandRecord& rec, const Error& note);
   const CallSite& SiteOf(const CommandRecord& rec) const { return prog_->sites[rec.site]; }
 
  private:
@@ -253,7 +253,7 @@ class Vm {
   void CompleteFiber(Fiber& f, Outcome outcome);
   void ChildDone(uint32_t parent);
   void KillFiber(Fiber& f, Outcome outcome);
-  void FiberError(Fiber& f, std::string detail);
+  void FiberError(Fiber& f, const Error& error);
   bool IsAncestor(uint32_t maybe_ancestor, uint32_t fiber) const;
   uint32_t EnclosingWhile(uint32_t fiber) const;
 
@@ -275,7 +275,7 @@ class Vm {
   bool StartAllowed(const Fiber& f, uint32_t site);
   void StartSite(Fiber& f, uint32_t site, bool wait);
   bool EvalArgs(CommandRecord& rec);
-  bool EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& err);
+  bool EvalExpr(uint32_t entry, const Fiber& owner, double& out, Error& err);
   void BeginCommand(CommandRecord& rec);
   void GrantLock();
   void TryLink(CommandRecord& running);
@@ -410,7 +410,7 @@ class Vm {
   Fiber scratch_;  // evaluates argument expressions
   double ret_value_ = 0;
   uint32_t at_pc_ = 0;  // the instruction calling out (break, priority): its statement
-  std::string exec_error_;
+  Error exec_error_;
   bool runaway_ = false;  // exec_error_ is the runaway detector's: halt the account
   uint64_t starts_tick_ = 0;
   uint32_t starts_ = 0;

@@ -37,7 +37,7 @@ bool Vm::StartAllowed(const Fiber& f, uint32_t site) {
         e.fiber = f.id;
         e.site = site;
         e.subject = std::string(Spec(s.command).name);
-        e.detail = RunMessage(DiagId::RunCommandStartLimit, config_.max_starts_per_tick);
+        SetError(e, RunError(DiagId::RunCommandStartLimit, config_.max_starts_per_tick));
       });
     }
   }
@@ -62,7 +62,7 @@ void Vm::StartSite(Fiber& f, uint32_t site, bool wait) {
   if (auto v = BoundVar(s.binding)) ClearVar(*v);
   rec.cmd = registry_.Create(s);
   if (rec.cmd == nullptr) {
-    CommandNote(rec, RunMessage(DiagId::RunNoImplementation, Spec(s.command).name));
+    CommandNote(rec, RunError(DiagId::RunNoImplementation, Spec(s.command).name));
     EndCommand(rec, Outcome::Failed, false);
     return;
   }
@@ -94,9 +94,10 @@ bool Vm::EvalArgs(CommandRecord& rec) {
         v.number = a.number;
         break;
       case SiteArg::Kind::Expr: {
-        std::string err;
+        Error err;
         if (!EvalExpr(a.index, owner, v.number, err)) {
-          CommandNote(rec, fmt::format("argument {}: {}", a.param + 1, err));
+          err.message = fmt::format("argument {}: {}", a.param + 1, err.message);
+          CommandNote(rec, err);
           return false;
         }
         break;
@@ -121,7 +122,7 @@ bool Vm::EvalArgs(CommandRecord& rec) {
   return true;
 }
 
-bool Vm::EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& err) {
+bool Vm::EvalExpr(uint32_t entry, const Fiber& owner, double& out, Error& err) {
   scratch_.pc = entry;
   scratch_.sp = 0;
   scratch_.state = FiberState::Runnable;
@@ -135,14 +136,14 @@ bool Vm::EvalExpr(uint32_t entry, const Fiber& owner, double& out, std::string& 
   }
   err = st == ExecStatus::Error
             ? std::move(exec_error_)
-            : RunMessage(DiagId::RunOpcodeInExpression, "a suspending instruction");
+            : RunError(DiagId::RunOpcodeInExpression, "a suspending instruction");
   return false;
 }
 
 void Vm::BeginCommand(CommandRecord& rec) {
   if (!EvalArgs(rec)) {
     TraceCommand(EventKind::RuntimeError, rec, [this, &rec](Event& e) {
-      e.detail = RunMessage(DiagId::RunArgumentsFailed, Spec(prog_->sites[rec.site].command).name);
+      SetError(e, RunError(DiagId::RunArgumentsFailed, Spec(prog_->sites[rec.site].command).name));
     });
     EndCommand(rec, Outcome::Failed, false);
     return;
@@ -337,8 +338,8 @@ bool Vm::WriteNamed(CommandRecord& rec, std::string_view name, Field field, doub
   return false;
 }
 
-void Vm::CommandNote(CommandRecord& rec, std::string text) {
-  TraceCommand(EventKind::CommandNote, rec, [&](Event& e) { e.detail = std::move(text); });
+void Vm::CommandNote(CommandRecord& rec, const Error& note) {
+  TraceCommand(EventKind::CommandNote, rec, [&](Event& e) { SetError(e, note); });
 }
 
 }  // namespace ilmr

@@ -234,11 +234,11 @@ void Vm::KillFiber(Fiber& f, Outcome outcome) {
   }
 }
 
-void Vm::FiberError(Fiber& f, std::string detail) {
+void Vm::FiberError(Fiber& f, const Error& error) {
   TraceFiber(EventKind::RuntimeError, f, [&](Event& e) {
     e.pos = StmtPos(f, f.pc);
     e.outcome = Outcome::Failed;
-    e.detail = std::move(detail);
+    SetError(e, error);
   });
   KillFiber(f, Outcome::Failed);
   GrantLock();

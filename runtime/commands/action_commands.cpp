@@ -95,7 +95,7 @@ class SensorCmd : public RobotCommand {
     if (name == "gyro") {
       SensorFault fault;
       auto st = env.ReadState(&fault);
-      if (!fault.message.empty()) return Fail(ctx, fault.message);
+      if (!fault.message.empty()) return Fail(ctx, fault);
       if (!st) return CommandStatus::Running;
       ctx.SetValue(motion::Rad2Deg(st->pose.h));
       return CommandStatus::Done;
@@ -193,10 +193,10 @@ class FindTargetCmd : public RobotCommand {
       }
     } else {
       SensorFault fault;
-      std::string why;
+      Error why;
       auto fix = env.LocateObject(sensor, object, &fault, &why);
-      if (!fault.message.empty()) return Fail(ctx, env, fault.message);
-      if (!why.empty()) return Fail(ctx, env, why);
+      if (!fault.message.empty()) return Fail(ctx, env, fault);
+      if (!why.message.empty()) return Fail(ctx, env, why);
       if (fix) {
         found = fix->surface;
         ctx.SetValue(fix->width);
@@ -222,7 +222,7 @@ class FindTargetCmd : public RobotCommand {
   }
 
   // Fails; while the search turns, only once the robot stands.
-  CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
+  CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, Error note) {
     if (searching_ && env.OwnsMotion(this)) {
       StopSearch(env);
       stopping_ = true;
@@ -243,7 +243,7 @@ class FindTargetCmd : public RobotCommand {
     const auto& odo = env.LastOdometry();
     const bool still = odo && std::abs(odo->speed) < 0.01 && !env.Stopping();
     if (!still) return CommandStatus::Running;
-    if (!pending_failure_.empty()) return RobotCommand::Fail(ctx, pending_failure_);
+    if (!pending_failure_.message.empty()) return RobotCommand::Fail(ctx, pending_failure_);
     return CommandStatus::Done;
   }
 
@@ -293,7 +293,7 @@ class FindTargetCmd : public RobotCommand {
 
   bool searching_ = false;
   bool stopping_ = false;
-  std::string pending_failure_;
+  Error pending_failure_;
   double last_drive_ = -1;
   double turned_ = 0;
   double last_h_ = 0;
@@ -309,7 +309,7 @@ class InitCmd : public RobotCommand {
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
-    if (!fault.message.empty()) return Fail(ctx, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, fault);
     std::vector<std::string> wanted;
     for (const ArgValue* a : ctx.ArgsFor("subsystem")) {
       std::string name = DeviceName(ctx, *a, env.Model());

@@ -46,7 +46,7 @@ class LocateCmd : public RobotCommand {
     }
     const motion::Pose2 p{x, y, motion::Deg2Rad(h)};
     hal::Verdict v = env.Locate(p);
-    if (!v) return Fail(ctx, RefusalNote(v.id, v.reason));
+    if (!v) return Fail(ctx, Error(v.id, v.reason));
     ctx.SetPose({p.x, p.y, p.h});
     return CommandStatus::Done;
   }
@@ -54,7 +54,7 @@ class LocateCmd : public RobotCommand {
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
-    if (!fault.message.empty()) return Fail(ctx, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, fault);
     if (!s) return CommandStatus::Running;
     const std::string field = WordArg(ctx, "field");
     const double v = field == "x"   ? s->pose.x
@@ -116,7 +116,7 @@ class SavePosCmd : public RobotCommand {
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
-    if (!fault.message.empty()) return Fail(ctx, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, fault);
     if (!s) return CommandStatus::Running;
     motion::Pose2 p = s->pose;
     if (!DeviceArg(ctx, "device", env.Model()).empty()) {

@@ -102,9 +102,9 @@ class FollowWall : public PlannedMovement {
     return PlanAlongWall(start, env);
   }
 
-  std::string SensorFaultNote(RuntimeEnv& env) override {
+  Error SensorFaultNote(RuntimeEnv& env) override {
     auto scan = env.Hal().ReadScan();
-    return scan.faulty() ? FaultNote(scan) : std::string();
+    return scan.faulty() ? FaultNote(scan) : Error();
   }
 
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,

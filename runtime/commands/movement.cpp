@@ -43,12 +43,11 @@ Pose PlannedMovement::FinalPose() const {
   return {goal_.x, goal_.y, goal_.h};
 }
 
-CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, std::string note) {
+CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, const Error& why) {
   env.BeginStop();
   env.NoteControlEnded();
   env.MovementEnded();
-  ctx.Note(std::move(note));
-  return CommandStatus::Failed;
+  return ctx.Fail(why);
 }
 
 void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv& env) {
@@ -86,7 +85,7 @@ CommandStatus PlannedMovement::Start(CommandContext& ctx) {
   }
   SensorFault fault;
   auto s = env->ReadState(&fault);
-  if (!fault.message.empty()) return Fail(ctx, *env, fault.message);
+  if (!fault.message.empty()) return Fail(ctx, *env, fault);
   if (!s) return CommandStatus::Running;  // no odometry yet: begin on a later tick
   return Begin(ctx, *env, *s);
 }
@@ -96,7 +95,7 @@ CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
   motion::Pose2 start = s.pose;
   if (env.UseGoalPos() && env.LastGoal()) start = *env.LastGoal();
   Result<motion::Plan> plan = MakePlan(start, ctx, env);
-  if (!plan) return Fail(ctx, env, NoteWithId(DiagId::RunNoPath, plan.error()));
+  if (!plan) return Fail(ctx, env, NoteWithId(DiagId::RunNoPath, plan.err()));
   if (auto d = env.TakeAdvanceStop()) *plan = motion::AdvanceStop(*plan, *d);
   start_odometer_ = env.LastOdometry() ? env.LastOdometry()->distance : 0;
   // Moving on from a halted predecessor keeps the speed it still has.
@@ -113,7 +112,7 @@ CommandStatus PlannedMovement::Tick(CommandContext& ctx) {
   if (!follower_) {
     SensorFault fault;
     auto s = env->ReadState(&fault);
-    if (!fault.message.empty()) return Fail(ctx, *env, fault.message);
+    if (!fault.message.empty()) return Fail(ctx, *env, fault);
     if (s) return Begin(ctx, *env, *s);
     if (waiting_since_ < 0) waiting_since_ = env->Now();
     if (env->Now() - waiting_since_ >= env->Model().stall_timeout) {
@@ -155,13 +154,13 @@ bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion
     *status = Fail(ctx, env, g.note);
     return true;
   }
-  if (!g.note.empty()) ctx.Note(g.note);
+  if (!g.note.message.empty()) ctx.Note(g.note);
   if (g.kind == Kind::Held) return true;
   if (g.kind == Kind::Rejoin) {
     Result<motion::Plan> back =
         motion::RejoinPlan(s.pose, follower_->Rest(), SpeedSign(env), Limits(env));
     if (!back) {
-      *status = Fail(ctx, env, NoteWithId(DiagId::RunNoPath, back.error()));
+      *status = Fail(ctx, env, NoteWithId(DiagId::RunNoPath, back.err()));
       return true;
     }
     env.NotePlan(*back);
@@ -173,9 +172,9 @@ bool PlannedMovement::Blocked(CommandContext& ctx, RuntimeEnv& env, const motion
 CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env) {
   SensorFault fault;
   auto s = env.ReadState(&fault);
-  if (!fault.message.empty()) return Fail(ctx, env, fault.message);
+  if (!fault.message.empty()) return Fail(ctx, env, fault);
   if (!s) return CommandStatus::Running;
-  if (std::string note = SensorFaultNote(env); !note.empty()) return Fail(ctx, env, note);
+  if (Error note = SensorFaultNote(env); !note.message.empty()) return Fail(ctx, env, note);
   UpdateDistance(ctx, env);
   if (auto p = Replan(*s, ctx, env)) {
     env.NotePlan(*p);
@@ -194,7 +193,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
     env.NoteControl(seg, pr);
   }
   hal::Verdict v = env.Hal().Drive(cmd.speed, cmd.curvature);
-  if (!v) return Fail(ctx, env, RefusalNote(v.id, v.reason));
+  if (!v) return Fail(ctx, env, Error(v.id, v.reason));
   // The follower lost its path (or met non-finite input) and has stopped
   // the robot: the movement ends failed, never stands forever.
   if (follower_->status() == motion::FollowStatus::Failed) {

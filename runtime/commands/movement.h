@@ -57,14 +57,14 @@ class PlannedMovement : public MovementCommand {
   }
   // A sensor the movement depends on besides odometry (followwall: the
   // scanner) that is stale or non-finite: the note to stop and fail with.
-  virtual std::string SensorFaultNote(RuntimeEnv& /*env*/) { return {}; }
+  virtual Error SensorFaultNote(RuntimeEnv& /*env*/) { return {}; }
   // The sign of the set speed (negative: reverse driving).
   int SpeedSign(const RuntimeEnv& env) const { return motion::SpeedSign(env.Speed()); }
   double Travelled() const { return travelled_; }
   motion::PlanLimits Limits(const RuntimeEnv& env) const;
 
  private:
-  CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, std::string note);
+  CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, const Error& why);
   CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s);
   CommandStatus ControlStep(CommandContext& ctx, RuntimeEnv& env);
   CommandStatus Finish(CommandContext& ctx, RuntimeEnv& env, const motion::VehicleState& s);

@@ -76,7 +76,7 @@ class Turn : public PlannedMovement {
     const double cmax = env.Model().max_curvature;
     if (ctx.FormHas("target")) {
       Result<Pose2> goal = VariableGoal(ctx);
-      if (!goal) return Error{goal.error()};
+      if (!goal) return goal.err();
       return motion::PlanGotoXY(start, goal->x, goal->y, motion::Rad2Deg(goal->h), true,
                                 SpeedSign(env), Limits(env));
     }
@@ -105,7 +105,7 @@ class SideTurn : public PlannedMovement {
     auto scan = env.Hal().ReadScan();
     if (!scan.ok() && scan.status != hal::ReadStatus::Pending) {
       return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
-                           "the turn needs the scanner: " + ScanFault(scan))};
+                           "the turn needs the scanner: " + ErrorText(ScanFault(scan)))};
     }
     if (SpeedSign(env) < 0) {
       return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
@@ -114,7 +114,7 @@ class SideTurn : public PlannedMovement {
     if (scan.ok()) {
       last_seq_ = scan.reading->seq;
       if (auto p = TryTurn(start, scan.value(), last_seq_, env)) return std::move(*p);
-      if (!note_.empty()) return Error{note_};
+      if (!note_.message.empty()) return note_;
     }
     committed_ = false;
     straight_from_ = start;
@@ -140,7 +140,7 @@ class SideTurn : public PlannedMovement {
     last_seq_ = scan.reading->seq;
     last_look_ = env.Now();
     if (auto p = TryTurn(s.pose, scan.value(), last_seq_, env)) return std::move(*p);
-    if (note_.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
+    if (note_.message.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
     }
@@ -148,15 +148,15 @@ class SideTurn : public PlannedMovement {
   }
 
   // A refusal found on the way, or the scanner failing, stops and fails it.
-  std::string SensorFaultNote(RuntimeEnv& env) override {
-    if (!note_.empty()) return note_;
+  Error SensorFaultNote(RuntimeEnv& env) override {
+    if (!note_.message.empty()) return note_;
     if (committed_) return {};
     auto scan = env.Hal().ReadScan();
-    return scan.faulty() ? FaultNote(scan) : std::string();
+    return scan.faulty() ? FaultNote(scan) : Error();
   }
 
  private:
-  static std::string ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
+  static Error ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
     return scan.faulty() ? FaultNote(scan) : Refusal(DiagId::RunScanMissing);
   }
 
@@ -198,7 +198,7 @@ class SideTurn : public PlannedMovement {
   std::string side_word_ = "left";
   int side_ = 1;
   bool committed_ = true;
-  std::string note_;
+  Error note_;
   uint64_t last_seq_ = UINT64_MAX;
   double last_look_ = -1e9;
   double searched_from_ = 0;
@@ -217,7 +217,7 @@ class GotoXY : public PlannedMovement {
     std::optional<double> h;
     if (ctx.FormHas("target")) {
       Result<Pose2> goal = VariableGoal(ctx);
-      if (!goal) return Error{goal.error()};
+      if (!goal) return goal.err();
       x = goal->x;
       y = goal->y;
       h = motion::Rad2Deg(goal->h);
@@ -305,12 +305,12 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
   const std::string object = WordArg(ctx, "target");
   const bool sized = TargetSensor(ctx, env) == "scanner";
   SensorFault fault;
-  std::string cannot;
+  Error cannot;
   auto fix = env.LocateObject(sized ? "scanner" : "camera", object, &fault, &cannot);
   if (!fix) {
-    *why = !fault.message.empty() ? fault.message
-           : !cannot.empty()      ? cannot
-                                  : fmt::format("the robot does not see `{}`", object);
+    *why = !fault.message.empty()    ? ErrorText(fault)
+           : !cannot.message.empty() ? ErrorText(cannot)
+                                     : fmt::format("the robot does not see `{}`", object);
     return std::nullopt;
   }
   // The scanner gives the face's normal: arrive square to it.
@@ -378,15 +378,15 @@ class FollowTarget : public PlannedMovement {
   // The camera (or scanner) that sees the target going stale or non-finite
   // fails the movement with the HAL's note and stops the robot, rather than
   // drive on to where the target was last seen (BAD-INPUTS H-01).
-  std::string SensorFaultNote(RuntimeEnv& env) override {
+  Error SensorFaultNote(RuntimeEnv& env) override {
     if (sensor_.empty()) return {};
     if (sensor_ == "scanner") {
       if (!env.Hal().ReadScan().faulty()) return {};
     }
     SensorFault fault;
-    std::string cannot;
+    Error cannot;
     env.LocateObject(sensor_, object_, &fault, &cannot);
-    return fault.message;
+    return fault;
   }
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
                              RuntimeEnv& env) override {

@@ -7,10 +7,10 @@ namespace ilmr::runtime {
 
 CommandStatus RequestCommand::Begin(CommandContext& ctx, RuntimeEnv& env) {
   BuiltRequest b = build_(ctx, env);
-  if (!b.refused.empty()) return Fail(ctx, std::move(b.refused));
+  if (!b.refused.message.empty()) return Fail(ctx, b.refused);
   value_ = b.request.value;
   hal::Verdict v = env.Hal().Submit(b.request, &id_);
-  if (!v) return Fail(ctx, RefusalNote(v.id, v.reason));
+  if (!v) return Fail(ctx, Error(v.id, v.reason));
   return CommandStatus::Running;
 }
 

@@ -20,7 +20,7 @@ namespace ilmr::runtime {
 // name with kind Actuator and `refused` set).
 struct BuiltRequest {
   hal::Request request;
-  std::string refused;  // non-empty: the note to fail with
+  Error refused;  // a non-empty message: the note to fail with
 };
 
 class RequestCommand : public RobotCommand {

@@ -30,10 +30,7 @@ class RobotCommand : public Command {
   virtual CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) { return Step(ctx, env); }
   // Commands that wait for something (a reading, an acknowledgement) go on here.
   virtual CommandStatus Step(CommandContext&, RuntimeEnv&) { return CommandStatus::Done; }
-  static CommandStatus Fail(CommandContext& ctx, std::string note) {
-    ctx.Note(std::move(note));
-    return CommandStatus::Failed;
-  }
+  static CommandStatus Fail(CommandContext& ctx, const Error& why) { return ctx.Fail(why); }
   double started_ = 0;
 };
 

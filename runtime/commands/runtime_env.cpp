@@ -13,13 +13,9 @@
 
 namespace ilmr::runtime {
 
-std::string RefusalNote(DiagId id, const std::string& message) {
-  return WithDiagId(id, message);
-}
-
-std::string NoteWithId(DiagId id, std::string note) {
-  if (note.empty() || TrailingDiagId(note)) return note;
-  return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), note));
+Error NoteWithId(DiagId id, Error note) {
+  if (note.message.empty() || note.id) return note;
+  return RunError(id, note.message);
 }
 
 namespace {
@@ -29,11 +25,6 @@ namespace {
 constexpr double kRecordMovingSpeed = 0.03;
 constexpr double kRecordCuspGap = 0.05;
 
-// Obstacle avoidance's own notes (a hold, a detour, the way free) as
-// RunObstacleNote; a note that already names its id (a missing scan) stays.
-std::string ObstacleNote(std::string note) {
-  return NoteWithId(DiagId::RunObstacleNote, std::move(note));
-}
 }  // namespace
 
 RuntimeEnv* EnvOf(CommandContext& ctx) {
@@ -185,8 +176,7 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
     const bool stale = odo.status == hal::ReadStatus::Stale;
     const DiagId id = stale ? DiagId::RunSensorStale : DiagId::RunSensorNonFinite;
     if (fault != nullptr) {
-      fault->id = id;
-      fault->message =
+      *fault =
           stale ? Refusal(id, "odometry", fmt::format("{:.2f}", odo.age)) : Refusal(id, "odometry");
     }
     BeginStop();
@@ -226,7 +216,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
   // obstacle" (fail closed).
   const auto scan = hal_.ReadScan();
   motion::ScanState state = motion::ScanState::Ok;
-  std::string why;
+  Error why;
   bool new_map = false;
   switch (scan.status) {
     case hal::ReadStatus::Pending:
@@ -262,26 +252,26 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       avoidance_.Step(Now(), s, rest, plan_changed, state, new_map, std::abs(speed_), why);
   switch (d.out) {
     case motion::AvoidanceBehaviour::Output::Pass:
-      return {Kind::Drive, ObstacleNote(d.note)};
+      return {Kind::Drive, d.note};
     case motion::AvoidanceBehaviour::Output::Drive: {
       TakeMotion(owner);
       const hal::Verdict v = hal_.Drive(d.cmd.speed, d.cmd.curvature);
       if (!v) {
         BeginStop();
-        return {Kind::Fail, RefusalNote(v.id, v.reason)};
+        return {Kind::Fail, Error(v.id, v.reason)};
       }
-      return {Kind::Held, ObstacleNote(d.note)};
+      return {Kind::Held, d.note};
     }
     case motion::AvoidanceBehaviour::Output::Stop:
       BeginStop();
-      return {Kind::Held, ObstacleNote(d.note)};
+      return {Kind::Held, d.note};
     case motion::AvoidanceBehaviour::Output::HandBack:
-      return {Kind::Rejoin, ObstacleNote(d.note)};
+      return {Kind::Rejoin, d.note};
     case motion::AvoidanceBehaviour::Output::Fail:
       BeginStop();
       return {Kind::Fail,
               Refusal(DiagId::RunMovementStalled, fmt::format("{:.1f}", avoidance_.HeldFor()),
-                      "obstacle avoidance: " + d.note)};
+                      "obstacle avoidance: " + d.note.message)};
   }
   return {};
 }
@@ -330,7 +320,7 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
 std::optional<motion::Pose2> RuntimeEnv::SeeObject(std::string_view object, SensorFault* fault) {
   const auto seen = hal_.ReadTargets();
   if (seen.faulty()) {
-    if (fault != nullptr) *fault = {seen.fault_id, FaultNote(seen)};
+    if (fault != nullptr) *fault = FaultNote(seen);
     return std::nullopt;
   }
   if (!seen.ok() || !last_odo_) return std::nullopt;
@@ -367,15 +357,14 @@ namespace {
 template <typename T>
 bool ReadFault(const hal::SensorRead<T>& r, SensorFault* fault) {
   if (!r.faulty()) return false;
-  if (fault != nullptr) *fault = {r.fault_id, FaultNote(r)};
+  if (fault != nullptr) *fault = FaultNote(r);
   return true;
 }
 }  // namespace
 
 std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view sensor,
                                                               std::string_view object,
-                                                              SensorFault* fault,
-                                                              std::string* why) {
+                                                              SensorFault* fault, Error* why) {
   const ObjectSpec* spec = model_.FindObject(object);
   auto front = Front();
   if (sensor == "camera") {

@@ -41,10 +41,8 @@ inline constexpr double kOpenEndedRemaining = 1e9;  // m
 enum class ObsAvoidMode : uint8_t { Off, On, Stop };
 
 // Why a reading could not be used, as the note a command fails with.
-struct SensorFault {
-  DiagId id{};
-  std::string message;
-};
+// Why a reading could not be used, with its id; an empty message when it could.
+using SensorFault = Error;
 
 // What a tool watches of the motion: every plan a movement begins to
 // follow, and each controller step of the running movement (the segment it
@@ -134,7 +132,7 @@ class RuntimeEnv : public CommandEnv {
       Fail,    // held beyond stall_timeout: the movement fails with `note`
     };
     Kind kind = Kind::Drive;
-    std::string note;  // for the trace, when something changed
+    Error note;  // for the trace, when something changed
   };
   // Called by the movement `owner` every controller period before it drives,
   // with the measured state and its follower; `plan_changed` after it
@@ -173,7 +171,7 @@ class RuntimeEnv : public CommandEnv {
   // nullopt when not in view; `fault` set for a stale or non-finite
   // reading, `why` when the sensor cannot see such an object at all.
   std::optional<ObjectFix> LocateObject(std::string_view sensor, std::string_view object,
-                                        SensorFault* fault, std::string* why);
+                                        SensorFault* fault, Error* why);
   // The front of the body ahead of the reference point (hal/body.h).
   double FrontOffset() const;
   // The body along the heading from the reference point (hal/body.h): what
@@ -280,23 +278,22 @@ class RuntimeEnv : public CommandEnv {
   MotionObserver* motion_observer_ = nullptr;
 };
 
-// The note of a runtime refusal: the diagnostic's message and its [Id].
-std::string RefusalNote(DiagId id, const std::string& message);
+// A runtime refusal: `id` with its template filled from args.
 template <typename... Args>
-std::string Refusal(DiagId id, const Args&... args) {
-  return RefusalNote(id, fmt::format(fmt::runtime(Info(id).tmpl), args...));
+Error Refusal(DiagId id, const Args&... args) {
+  return RunError(id, args...);
 }
 
-// The note of a stale or invalid reading: the HAL's message with its [Id].
+// The error of a stale or invalid reading: the HAL's message with its id.
 template <typename T>
-std::string FaultNote(const hal::SensorRead<T>& r) {
-  return RefusalNote(r.fault_id, r.fault);
+Error FaultNote(const hal::SensorRead<T>& r) {
+  return Error(r.fault_id, r.fault);
 }
 
-// A message from the motion layer (planner, follower, avoidance) as a note:
-// kept when it already ends with an id, else `id`'s template (one `{}`)
-// filled with it.
-std::string NoteWithId(DiagId id, std::string note);
+// An error of the motion layer (planner, follower, avoidance) as a note:
+// kept when it has an id, else `id`'s template (one `{}`) filled with its
+// message.
+Error NoteWithId(DiagId id, Error note);
 
 // The environment of a command's context (commands are only registered
 // together with a RuntimeEnv; a null env makes the command fail).

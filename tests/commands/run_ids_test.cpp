@@ -24,7 +24,7 @@ std::vector<std::string> NoteIds(const Rig& rig) {
   std::vector<std::string> ids;
   for (const Event& e : rig.trace.Events()) {
     if (e.kind != EventKind::CommandNote && e.kind != EventKind::RuntimeError) continue;
-    auto id = TrailingDiagId(e.detail);
+    const auto id = e.id;
     EXPECT_TRUE(id.has_value()) << "a note without an id: " << FormatEventText(e);
     if (id) ids.emplace_back(Info(*id).name);
   }
@@ -77,7 +77,7 @@ TEST(RunIds, FindtargetsFailuresHaveTheirIds) {
   }
 }
 
-TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
+TEST(RunIds, ObstacleAvoidancesNotesHaveTheirIds) {
   Rig rig("obsavoid(stop)\ng = goahead(6)\nwait(g)\n");
   SourceManager sm;
   DiagnosticEngine diags;
@@ -87,7 +87,7 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
   rig.Rebuild(std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1}));
   ASSERT_TRUE(rig.Run(30)) << rig.Notes();
   const auto ids = NoteIds(rig);
-  EXPECT_TRUE(Has(ids, "RunObstacleNote")) << rig.Notes();
+  EXPECT_TRUE(Has(ids, "RunObstacleAhead")) << rig.Notes();
   EXPECT_EQ(ids.back(), "RunMovementStalled") << rig.Notes();
 }
 
@@ -98,7 +98,7 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
 TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
   using runtime::NoteWithId;
   using runtime::Refusal;
-  const std::pair<DiagId, std::string> cases[] = {
+  const std::pair<DiagId, Error> cases[] = {
       {DiagId::RunSensorNoReading, Refusal(DiagId::RunSensorNoReading, "inductive", 10.0)},
       {DiagId::RunInitTimeout, Refusal(DiagId::RunInitTimeout, "a navigation fix", 10.0)},
       {DiagId::RunTargetNoRoom, Refusal(DiagId::RunTargetNoRoom, "door", 0.35)},
@@ -109,24 +109,24 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
       {DiagId::RunRequestRefused, Refusal(DiagId::RunRequestRefused, std::string("gripper busy"))},
       {DiagId::RunFollowFailed,
        NoteWithId(DiagId::RunFollowFailed,
-                  "the robot is 1.20 m from its path (more than 1.00 m); stopped")},
-      // A motion-layer message that already names its id keeps it.
+                  Error("the robot is 1.20 m from its path (more than 1.00 m); stopped"))},
+      // A motion-layer error that already has its id keeps it.
       {DiagId::RunValueOutOfRange,
        NoteWithId(DiagId::RunNoPath,
                   Refusal(DiagId::RunValueOutOfRange, "followtarget distance", -1, 0, "inf"))},
   };
-  for (const auto& [id, text] : cases) {
-    EXPECT_EQ(TrailingDiagId(text), id) << text;
-    EXPECT_EQ(text.find("{}"), std::string::npos) << text;
+  for (const auto& [id, e] : cases) {
+    EXPECT_EQ(e.id, id) << e.message;
+    EXPECT_EQ(e.message.find("{}"), std::string::npos) << e.message;
   }
-  EXPECT_EQ(Refusal(DiagId::RunSpeedLimited, 0.8, 0.3),
+  EXPECT_EQ(ErrorText(Refusal(DiagId::RunSpeedLimited, 0.8, 0.3)),
             "speed 0.80 m/s is limited to 0.30 m/s in this mode [RunSpeedLimited]");
 }
 
 // The sources: a note or a command failure is never free text (a string
 // literal or a bare fmt::format) in vm/ or runtime/commands/; it is built
-// with RunMessage / Refusal / RefusalNote / NoteWithId, or passes on a
-// message that already has its id (a SensorFault's, a Verdict's).
+// as an Error with its id (RunError / Refusal / FaultNote / NoteWithId), or
+// passes on one that already has its id (a SensorFault, a Verdict's).
 TEST(RunIds, NoFreeTextNotesInTheSources) {
   const std::regex free_text(R"((Note|Fail|Refuse)\(\s*(ctx,\s*)?(\*?env,\s*)?(fmt::format|")|)"
                              R"(FiberError\([^,]*,\s*(fmt::format|")|)"

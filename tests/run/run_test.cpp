@@ -470,7 +470,7 @@ TEST(ReactionLatency, AnObstacleFoundByObsavoidSlowsTheDriveInTheSameTick) {
   ASSERT_NE(found, UINT64_MAX);
   EXPECT_GT(t.v[found - 1], 0.45);
   EXPECT_EQ(FirstSlowdown(t.v, 50), found);
-  EXPECT_NE(NoteTick(t.events, "[RunObstacleNote]"), UINT64_MAX);
+  EXPECT_NE(NoteTick(t.events, "[RunObstacleAhead]"), UINT64_MAX);
 }
 
 TEST(ReactionLatency, AStaleSensorSlowsTheDriveInTheTickItGoesStale) {

@@ -676,7 +676,7 @@ TEST(RuntimeErrors, CommandWithoutAnImplementationFails) {
   for (const Event& e : rec.Events()) {
     if (e.kind != EventKind::CommandNote) continue;
     noted = true;
-    EXPECT_EQ(TrailingDiagId(e.detail), DiagId::RunNoImplementation) << e.detail;
+    EXPECT_EQ(e.id, DiagId::RunNoImplementation) << e.detail;
   }
   EXPECT_TRUE(noted);
 }

@@ -24,10 +24,12 @@ std::vector<std::string> Ids(const std::vector<Event>& events) {
   std::vector<std::string> ids;
   for (const Event& e : events) {
     if (e.kind != EventKind::RuntimeError && e.kind != EventKind::CommandNote) continue;
-    auto id = TrailingDiagId(e.detail);
+    const auto id = e.id;
     EXPECT_TRUE(id.has_value()) << "emitted without an id: " << FormatEventText(e);
     if (!id) continue;
     EXPECT_EQ(Info(*id).name.substr(0, 3), "Run") << e.detail;
+    // The text shows it at the end.
+    EXPECT_TRUE(e.detail.ends_with(" [" + std::string(Info(*id).name) + "]")) << e.detail;
     // The JSON form gives it as a field.
     EXPECT_NE(FormatEventJson(e, {}).find("\"id\":\"" + std::string(Info(*id).name) + "\""),
               std::string::npos);
@@ -44,13 +46,18 @@ std::vector<std::string> RunIds(Program p, uint64_t ticks = 10) {
 
 using Ids_ = std::vector<std::string>;
 
-TEST(RunIds, WithDiagIdAndTrailingDiagIdRoundTrip) {
-  const std::string m = RunMessage(DiagId::RunTooManyBlocks, 7);
-  EXPECT_EQ(m, "more than 7 blocks running at once (limits::kMaxFibers) [RunTooManyBlocks]");
-  EXPECT_EQ(TrailingDiagId(m), DiagId::RunTooManyBlocks);
-  EXPECT_FALSE(TrailingDiagId("free text"));
-  EXPECT_FALSE(TrailingDiagId("an unknown [NoSuchId]"));
-  EXPECT_FALSE(TrailingDiagId("[RunDivisionByZero]"));  // not after a message
+TEST(RunIds, AnErrorCarriesItsIdAndShowsItAtTheEnd) {
+  const Error e = RunError(DiagId::RunTooManyBlocks, 7);
+  EXPECT_EQ(e.id, DiagId::RunTooManyBlocks);
+  EXPECT_EQ(e.message, "more than 7 blocks running at once (limits::kMaxFibers)");
+  EXPECT_EQ(ErrorText(e),
+            "more than 7 blocks running at once (limits::kMaxFibers) [RunTooManyBlocks]");
+  // An error of a library without registry rows shows its message only.
+  EXPECT_EQ(ErrorText(Error("free text")), "free text");
+  Event ev;
+  SetError(ev, e);
+  EXPECT_EQ(ev.id, DiagId::RunTooManyBlocks);
+  EXPECT_EQ(ev.detail, ErrorText(e));
 }
 
 TEST(RunIds, MalformedCode) {

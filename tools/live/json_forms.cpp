@@ -84,7 +84,7 @@ nlohmann::json EventJson(const Event& e) {
   if (e.outcome != Outcome::None) j["outcome"] = std::string(OutcomeName(e.outcome));
   if (e.has_value) j["value"] = Number(e.value);
   if (!e.detail.empty()) j["detail"] = e.detail;
-  if (auto id = TrailingDiagId(e.detail)) j["id"] = std::string(Info(*id).name);
+  if (e.id) j["id"] = std::string(Info(*e.id).name);
   return j;
 }
 

@@ -67,11 +67,17 @@ std::string AbortCause(const std::exception_ptr& e) {
   return t.out_of_memory ? t.what : "internal error: " + t.what;
 }
 
-// A run that ended in a protective stop: its cause with the stop's id
-// (RunEStop for the emergency stop, else RunProtectiveStop).
-std::string ProtectiveStopWhy(const hal::Hal& hal) {
-  const DiagId id = hal.InEStop() ? DiagId::RunEStop : DiagId::RunProtectiveStop;
-  return fmt::format("{} [{}]", hal.ProtectiveStopCause()->message, Info(id).name);
+// A run that ended in a protective stop: its cause with the cause's own id
+// (RunEStop, RunOdometryJump, RunDriveNotFollowing, …), as the HAL latched it.
+Error ProtectiveStopWhy(const hal::Hal& hal) {
+  const hal::HalReport& cause = *hal.ProtectiveStopCause();
+  return Error(cause.id, cause.message);
+}
+
+// Sets why the run did not complete, and its id.
+void SetWhy(RunSummary& s, const Error& why) {
+  s.why = ErrorText(why);
+  s.why_id = why.id;
 }
 
 bool EndsWith(std::string_view s, std::string_view suffix) {
@@ -273,6 +279,7 @@ void Session::Collect(RunSummary& s) const {
   s.commands_ended = sink_->ended;
   s.commands_failed = sink_->failed;
   s.notes = sink_->notes;
+  s.note_ids = sink_->note_ids;
   s.unfired_guards = sink_->unfired;
   if (const auto& p = hal.ProtectiveStopCause()) {
     s.protective_stop = p->message;
@@ -293,9 +300,11 @@ void Session::Collect(RunSummary& s) const {
   // What the Hal saw that no command failed on: fixes lost (the robot goes
   // on on dead reckoning).
   for (const hal::HalReport& r : hal.Reports()) {
-    if (r.sensor == hal::SensorId::NavFix)
+    if (r.sensor == hal::SensorId::NavFix) {
       s.notes.push_back(
-          fmt::format("t={:.2f} s navi: {} [{}]", r.stamp, r.message, Info(r.id).name));
+          fmt::format("t={:.2f} s navi: {}", r.stamp, ErrorText(Error(r.id, r.message))));
+      s.note_ids.push_back(r.id);
+    }
   }
   s.sim_events = sim.Events();
   for (const sim::Rect& box : sim.GetWorld().boxes) s.boxes.push_back(box.center);
@@ -310,7 +319,7 @@ void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double 
   const Vm& vm = stack_.Machine();
   const hal::Hal& hal = stack_.Hal();
   if (aborted) {
-    s.why = RunMessage(DiagId::RunAborted, aborted_at, AbortCause(aborted));
+    SetWhy(s, RunError(DiagId::RunAborted, aborted_at, AbortCause(aborted)));
   } else if (sig != 0) {
     s.why = Interrupted(sig);
   } else if (s.collisions > 0) {
@@ -323,8 +332,9 @@ void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double 
     }
   } else if (!sink_->first_failure.empty()) {
     s.why = sink_->first_failure;
+    s.why_id = sink_->first_failure_id;
   } else if (hal.InProtectiveStop()) {
-    s.why = ProtectiveStopWhy(hal);
+    SetWhy(s, ProtectiveStopWhy(hal));
   } else if (vm.Stalled() && s.has_truth) {
     s.stalled = true;
     s.why = fmt::format("stalled at {}:{}: {}", vm.StallPos().line, vm.StallPos().col,
@@ -379,8 +389,14 @@ RunSummary Session::Run(std::ostream& err) {
   Progress(true);
   driven_.Close(stack_);
   Collect(s);
-  if (!rest.note.empty()) s.notes.push_back(rest.note);
-  for (const std::string& w : body_.Warnings()) s.notes.push_back("ros2: " + w);
+  if (!rest.note.empty()) {
+    s.notes.push_back(rest.note);
+    s.note_ids.push_back(std::nullopt);
+  }
+  for (const std::string& w : body_.Warnings()) {
+    s.notes.push_back("ros2: " + w);
+    s.note_ids.push_back(std::nullopt);
+  }
   Conclude(s, aborted, aborted_at, sig);
   s.output_error = CloseOutputs();
   if (std::string e = WritePlot(); s.output_error.empty()) s.output_error = e;
@@ -488,7 +504,10 @@ RunSummary Journaled(const RunOptions& opts, Loaded& l, std::string_view world, 
   l.journal = &*journal;
   RunSummary s = run();
   l.journal = nullptr;
-  if (!previous.empty()) s.notes.insert(s.notes.begin(), previous);
+  if (!previous.empty()) {
+    s.notes.insert(s.notes.begin(), previous);
+    s.note_ids.insert(s.note_ids.begin(), DiagId::RunPreviousRunDidNotEnd);
+  }
   if (!journal->End(s.completed ? "completed" : s.why, s.sim_time) && s.output_error.empty())
     s.output_error = CannotWrite(opts.journal);
   return s;
@@ -585,13 +604,13 @@ void AddLateness(ReportJson& j, const RunSummary& s) {
 // The registry ids (issue 7, item 9) of the failure and of each note, in the
 // notes' order; null where a line carries none (a ROS 2 bus warning).
 void AddDiagIds(ReportJson& j, const RunSummary& s) {
-  auto id = [](const std::string& text) -> ReportJson {
-    auto i = TrailingDiagId(text);
+  auto id = [](const std::optional<DiagId>& i) -> ReportJson {
     return i ? ReportJson(std::string(Info(*i).name)) : ReportJson(nullptr);
   };
-  j["why_id"] = id(s.why);
+  j["why_id"] = id(s.why_id);
   ReportJson ids = ReportJson::array();
-  for (const auto& n : s.notes) ids.push_back(id(n));
+  for (size_t i = 0; i < s.notes.size(); ++i)
+    ids.push_back(id(i < s.note_ids.size() ? s.note_ids[i] : std::nullopt));
   j["note_ids"] = std::move(ids);
 }
 

@@ -54,7 +54,8 @@ struct RunSummary {
   bool completed = false;
   // The task's cursor waited for what nothing could do (Vm::Stalled).
   bool stalled = false;
-  std::string why;  // why not completed
+  std::string why;               // why not completed
+  std::optional<DiagId> why_id;  // its registry id, if it has one
   std::string robot, world;
   double sim_time = 0;
   double distance = 0;
@@ -66,7 +67,8 @@ struct RunSummary {
   double max_deviation = 0;
   double max_estimated_deviation = 0;
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
-  std::vector<std::string> notes;  // command notes, `line:col cmd: text`
+  std::vector<std::string> notes;               // command notes, `line:col cmd: text`
+  std::vector<std::optional<DiagId>> note_ids;  // each note's registry id, in order
   std::vector<std::string> unfired_guards;
   // What the simulator saw: its events (collisions, low battery, charging),
   // the boxes standing in the world at the end (centres, world frame) and
