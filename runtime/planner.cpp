@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "grammar/diagnostics.h"
+
 namespace ilmr::motion {
 
 double Plan::Length() const {
@@ -29,9 +31,8 @@ void AppendSegment(Plan& plan, RefPath segment) {
 
 namespace {
 
-std::string TooLong(std::string_view what, double length) {
-  return fmt::format("{} of {:.1f} m is longer than the {:.0f} m one movement may plan", what,
-                     length, kMaxPathLength);
+Error TooLong(std::string_view what, double length) {
+  return RunError(DiagId::RunPlanTooLong, what, length, kMaxPathLength);
 }
 
 }  // namespace
@@ -39,8 +40,8 @@ std::string TooLong(std::string_view what, double length) {
 Result<Plan> PlanGoahead(const Pose2& start, std::optional<double> d, int speed_sign,
                          const PlanLimits& lim) {
   const double dist = d.value_or(kOpenEndedLength);
-  if (!std::isfinite(dist)) return Error{"goahead with a non-finite distance"};
-  if (std::abs(dist) > kMaxPathLength) return Error{TooLong("goahead", std::abs(dist))};
+  if (!std::isfinite(dist)) return RunError(DiagId::RunPlanNotFinite, "goahead", "distance");
+  if (std::abs(dist) > kMaxPathLength) return TooLong("goahead", std::abs(dist));
   const int dir = (dist < 0 ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
   Plan plan;
   plan.goal = start;
@@ -100,8 +101,7 @@ Result<Plan> ReverseAndTurn(const Pose2& start, const Pose2& goal, int dir, cons
     c_used = -c;
   }
   if (steps == 0) {
-    return Error{fmt::format("no admissible path to ({:.2f}, {:.2f}) after backing up {:.1f} m",
-                             goal.x, goal.y, kMaxReverseSteps * kReverseStep)};
+    return RunError(DiagId::RunPlanNoReverse, goal.x, goal.y, kMaxReverseSteps * kReverseStep);
   }
   const double len = steps * kReverseStep;
   Plan plan;
@@ -115,16 +115,16 @@ Result<Plan> ReverseAndTurn(const Pose2& start, const Pose2& goal, int dir, cons
 
 Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, int speed_sign,
                       const PlanLimits& lim) {
-  if (!Finite({angle_deg, curvature})) return Error{"turn with a non-finite angle or curvature"};
-  if (std::abs(curvature) < 1e-9) return Error{"turn curvature 0 cannot turn; use goahead"};
+  if (!Finite({angle_deg, curvature}))
+    return RunError(DiagId::RunPlanNotFinite, "turn", "angle or curvature");
+  if (std::abs(curvature) < 1e-9) return RunError(DiagId::RunPlanZeroCurvature);
   if (std::abs(curvature) > lim.max_curvature * (1 + 1e-9)) {
-    return Error{fmt::format("curvature {} 1/m is beyond the robot's maximum of {} 1/m",
-                             std::abs(curvature), lim.max_curvature)};
+    return RunError(DiagId::RunPlanCurvatureAboveMax, std::abs(curvature), lim.max_curvature);
   }
   const int dir = speed_sign < 0 ? -1 : 1;
   const double a = Deg2Rad(angle_deg);
   const double length = std::abs(a) / std::abs(curvature);
-  if (length > kMaxPathLength) return Error{TooLong("the turn's arc", length)};
+  if (length > kMaxPathLength) return TooLong("the turn's arc", length);
   const double c = (a < 0 ? -1 : 1) * dir * std::abs(curvature);
   Plan plan;
   plan.goal = start;
@@ -134,13 +134,14 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
 
 Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
                         bool allow_reverse, int speed_sign, const PlanLimits& lim) {
-  if (!Finite({x, y, h_deg.value_or(0)})) return Error{"gotoxy with a non-finite coordinate"};
+  if (!Finite({x, y, h_deg.value_or(0)}))
+    return RunError(DiagId::RunPlanNotFinite, "gotoxy", "coordinate");
   const int dir = speed_sign < 0 ? -1 : 1;
   if (Distance(start.x, start.y, x, y) < 1e-3) {
-    return Error{fmt::format("goal ({:.2f}, {:.2f}) is the current position", x, y)};
+    return RunError(DiagId::RunPlanGoalIsStart, x, y);
   }
   const double trajdist = Distance(start.x, start.y, x, y);
-  if (trajdist > kMaxPathLength) return Error{TooLong("the way to the goal", trajdist)};
+  if (trajdist > kMaxPathLength) return TooLong("the way to the goal", trajdist);
   const double bearing = std::atan2(y - start.y, x - start.x);
   const Pose2 goal{x, y, h_deg ? WrapAngle(Deg2Rad(*h_deg)) : TravelHeading(bearing, dir)};
   RefPath path = BezierPath(start, goal, dir, lim);
@@ -150,10 +151,7 @@ Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<do
     return plan;
   }
   if (allow_reverse) return ReverseAndTurn(start, goal, dir, lim);
-  return Error{fmt::format(
-      "path to ({:.2f}, {:.2f}) needs curvature {:.3f} 1/m, beyond the robot's maximum of {} 1/m; "
-      "add `r` to allow reversing",
-      x, y, path.MaxAbsCurvature(), lim.max_curvature)};
+  return RunError(DiagId::RunPlanNeedsReverse, x, y, path.MaxAbsCurvature(), lim.max_curvature);
 }
 
 Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::optional<double> dh_deg,
@@ -201,7 +199,7 @@ Result<Plan> FollowRecorded(std::span<const Point2> pts, std::span<const Recorde
     AppendSegment(plan, PolylinePath(p, t, base_dir * r.dir, lim.spacing));
   }
   if (plan.segments.empty() || plan.segments.front().points.size() < 2)
-    return Error{"followpath needs a path of at least two distinct points"};
+    return RunError(DiagId::RunPlanTooFewPoints);
   return plan;
 }
 
@@ -212,24 +210,23 @@ Result<Plan> PlanFollowPath(std::span<const Point2> points, bool reverse, bool b
                             std::span<const RecordedTravel> travel) {
   std::vector<Point2> pts(points.begin(), points.end());
   for (const Point2& p : pts) {
-    if (!Finite({p.x, p.y})) return Error{"followpath over a path with a non-finite point"};
+    if (!Finite({p.x, p.y})) return RunError(DiagId::RunPlanNotFinite, "followpath", "point");
   }
   double length = 0;
   for (size_t i = 1; i < pts.size(); ++i) {
     length += Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
   }
-  if (length > kMaxPathLength) return Error{TooLong("the path", length)};
+  if (length > kMaxPathLength) return TooLong("the path", length);
   const int dir = (reverse ? -1 : 1) * (speed_sign < 0 ? -1 : 1);
   if (!travel.empty() && travel.size() == pts.size()) {
     for (const RecordedTravel& t : travel) {
-      if (!std::isfinite(t.h)) return Error{"followpath over a path with a non-finite heading"};
+      if (!std::isfinite(t.h)) return RunError(DiagId::RunPlanNotFinite, "followpath", "heading");
     }
     return FollowRecorded(pts, travel, backwards, dir, lim);
   }
   if (backwards) std::reverse(pts.begin(), pts.end());
   RefPath path = PolylinePath(pts, dir, lim.spacing);
-  if (path.points.size() < 2)
-    return Error{"followpath needs a path of at least two distinct points"};
+  if (path.points.size() < 2) return RunError(DiagId::RunPlanTooFewPoints);
   Plan plan;
   AppendSegment(plan, std::move(path));
   return plan;
@@ -287,10 +284,7 @@ Result<Plan> JoinPath(const Pose2& start, const Plan& path, const PlanLimits& li
       return plan;
     }
   }
-  return Error{fmt::format(
-      "the robot is {:.2f} m from the path and no way onto it within the curvature limit was "
-      "found",
-      best)};
+  return RunError(DiagId::RunPlanNoWayOnto, best);
 }
 
 Plan LinkPlans(const Plan& rest, const Plan& next) {

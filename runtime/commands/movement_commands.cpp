@@ -36,7 +36,7 @@ constexpr double kOnStraight = 0.05;
 constexpr double kFollowTargetReplan = 0.5;
 
 Result<Plan> NotFinite(std::string_view what) {
-  return Error{fmt::format("`{}` is not a finite number; the movement is refused", what)};
+  return RunError(DiagId::RunMoveNotFinite, what);
 }
 
 // goahead([distance])
@@ -58,14 +58,11 @@ class Goahead : public PlannedMovement {
 // A goal pose from a variable, or an error saying it holds none.
 Result<Pose2> VariableGoal(const CommandContext& ctx) {
   const ArgValue* v = VariableArg(ctx, "target");
-  if (v == nullptr) return Error{"no target variable was given"};
+  if (v == nullptr) return RunError(DiagId::RunNoTargetVariable);
   // The variable's current fields: a savepos() or sensor that wrote it
   // after this movement was queued counts.
   auto p = PoseOf(ctx.Variable(v->index));
-  if (!p)
-    return Error{
-        "the target variable holds no pose (no command wrote x, y, h into it); the movement is "
-        "refused"};
+  if (!p) return RunError(DiagId::RunTargetNoPose);
   return *p;
 }
 
@@ -257,8 +254,7 @@ class FollowPath : public PlannedMovement {
     if (name.empty()) name = FirstArgText(ctx.SourceText());
     const std::vector<motion::Point2>* pts = env.FindPath(name);
     if (pts == nullptr) {
-      return Error{fmt::format(
-          "no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
+      return RunError(DiagId::RunPathUnknown, name);
     }
     // A recorded path is followed as it was driven (its headings and cusps).
     Result<Plan> path =
@@ -347,7 +343,7 @@ class Approach : public PlannedMovement {
     }
     std::string why;
     auto target = TargetNow(ctx, env, &why);
-    if (!target) return Error{fmt::format("approach: {}; the movement is refused", why)};
+    if (!target) return RunError(DiagId::RunApproachNoTarget, why);
     return PlanTowards(start, target->surface, d, SpeedSign(env), Limits(env), env.FrontOffset(),
                        target->along_heading);
   }

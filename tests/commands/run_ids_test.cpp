@@ -53,11 +53,11 @@ TEST(RunIds, CommandsWithoutARobotSaySo) {
   for (const auto& id : ids) EXPECT_EQ(id, "RunNoRobot");
 }
 
-TEST(RunIds, APlanThatCannotBeMadeIsRunNoPath) {
+TEST(RunIds, APlanThatCannotBeMadeHasThePlannersId) {
   Rig rig("c = 0\nt = turn(d=90, c=c)\nwait(t)\n");
   ASSERT_TRUE(rig.Run(10)) << rig.Notes();
   EXPECT_EQ(rig.Ok("t"), Outcome::Failed);
-  EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunNoPath"}) << rig.Notes();
+  EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunPlanZeroCurvature"}) << rig.Notes();
   EXPECT_NE(rig.Notes().find("curvature 0"), std::string::npos) << rig.Notes();
 }
 
@@ -110,6 +110,16 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
       {DiagId::RunFollowFailed,
        NoteWithId(DiagId::RunFollowFailed,
                   Error("the robot is 1.20 m from its path (more than 1.00 m); stopped"))},
+      {DiagId::RunObstacleOnDetour, RunError(DiagId::RunObstacleOnDetour, 0.8)},
+      {DiagId::RunDetourLost, RunError(DiagId::RunDetourLost, "the robot is 1.20 m from its path")},
+      {DiagId::RunMoveNotFinite, RunError(DiagId::RunMoveNotFinite, "distance")},
+      {DiagId::RunNoTargetVariable, RunError(DiagId::RunNoTargetVariable)},
+      {DiagId::RunTargetNoPose, RunError(DiagId::RunTargetNoPose)},
+      {DiagId::RunPathUnknown, RunError(DiagId::RunPathUnknown, "p1")},
+      {DiagId::RunApproachNoTarget,
+       RunError(DiagId::RunApproachNoTarget, "the robot does not see `door`")},
+      // A message with no id of its own is wrapped in the caller's.
+      {DiagId::RunNoPath, NoteWithId(DiagId::RunNoPath, Error("free text"))},
       // A motion-layer error that already has its id keeps it.
       {DiagId::RunValueOutOfRange,
        NoteWithId(DiagId::RunNoPath,

@@ -519,6 +519,8 @@ TEST_F(FaultInjection, AnObstacleTheMapLacksIsSeenByTheScannerAndNotHit) {
   EXPECT_EQ(avoid.collisions, 0u) << Notes(avoid);
   EXPECT_TRUE(avoid.completed) << Notes(avoid);
   EXPECT_THAT(Notes(avoid), HasSubstr("drives around it"));
+  EXPECT_THAT(Notes(avoid), HasSubstr("[RunObstacleDetour]"));
+  EXPECT_THAT(Notes(avoid), HasSubstr("[RunObstaclePassed]"));
   tools::RunSummary blind = Run("speed(0.3)\ng = goahead(5)\nwait(g)\n", {}, 120, world);
   EXPECT_EQ(blind.collisions, 1u) << Notes(blind);
   EXPECT_THAT(blind.why, HasSubstr("collision at t="));

@@ -159,8 +159,8 @@ TEST_F(Replay, IlmrRunRecordsAndReplays) {
   const std::string task = std::string(ILMR_SOURCE_DIR) + "/examples/square.ilmr";
   Exec rec = Sh(run + "--seed 5 --fault odometry-jump@20:2 --record " + Path("r.ilmrlog") +
                 " --trace " + Path("a.csv") + " " + task);
-  EXPECT_EQ(rec.code, 1) << rec.out;  // the jump is a protective stop
-  EXPECT_THAT(rec.out, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_EQ(rec.code, 1) << rec.out;  // the jump is a protective stop, reported with its own id
+  EXPECT_THAT(rec.out, HasSubstr("[RunOdometryJump]"));
   Exec rep = Sh(run + "--replay " + Path("r.ilmrlog") + " --trace " + Path("b.csv"));
   EXPECT_EQ(rep.code, 0) << rep.out;
   EXPECT_THAT(rep.out, HasSubstr("replay: identical to the recording"));

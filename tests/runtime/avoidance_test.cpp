@@ -196,7 +196,7 @@ TEST(Behaviour, AnUnusableScanIsAStopNeverAPass) {
     const Plan rest = Straight(10);
     auto d = b.Step(0, {{0, 0, 0}, 0.3, 0}, rest, true, bad, false, 0.3, "why");
     EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
-    EXPECT_EQ(d.note, "why");
+    EXPECT_EQ(d.note.message, "why");
     // ...every period, and past the stall timeout it fails.
     AvoidanceBehaviour::Decision last;
     for (double t = 0.1; t < 31; t += 0.1) {
@@ -215,16 +215,40 @@ TEST(Behaviour, StopModeHoldsThenHandsBackAfterTheSecurityWait) {
   b.Map().Update(box, {0.96, 0, 0}, 8, {0, 0, 0});
   auto d = b.Step(0, {{0, 0, 0}, 0, 0}, rest, true, ScanState::Ok, true, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
-  EXPECT_NE(d.note.find("obstacle"), std::string::npos);
+  EXPECT_NE(d.note.message.find("obstacle"), std::string::npos);
+  EXPECT_EQ(d.note.id, DiagId::RunObstacleAhead);
   // The box is taken away: free, then the security wait, then hand back.
   b.Map().Update({}, {0.96, 0, 0}, 8, {0, 0, 0});
   d = b.Step(0.3, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
   EXPECT_EQ(b.GetState(), AvoidanceBehaviour::State::Waiting);
+  EXPECT_EQ(d.note.id, DiagId::RunWayFree);
   d = b.Step(0.8, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, false, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
   d = b.Step(1.31, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, false, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::HandBack);
+}
+
+TEST(Behaviour, AWayBlockedAgainDuringTheSecurityWaitKeepsHolding) {
+  AvoidanceBehaviour b = Behaviour(false);
+  const Plan rest = Straight(10);
+  std::vector<Point2> box{{1.5, 0}};
+  b.Map().Update(box, {0.96, 0, 0}, 8, {0, 0, 0});
+  b.Step(0, {{0, 0, 0}, 0, 0}, rest, true, ScanState::Ok, true, 0.3, "");
+  b.Map().Update({}, {0.96, 0, 0}, 8, {0, 0, 0});
+  b.Step(0.3, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
+  ASSERT_EQ(b.GetState(), AvoidanceBehaviour::State::Waiting);
+  b.Map().Update(box, {0.96, 0, 0}, 8, {0, 0, 0});
+  auto d = b.Step(0.6, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  EXPECT_EQ(b.GetState(), AvoidanceBehaviour::State::Holding);
+  EXPECT_EQ(d.note.id, DiagId::RunWayBlockedAgain) << d.note.message;
+}
+
+TEST(Rejoin, NothingLeftOfThePathIsRefusedWithItsId) {
+  auto p = RejoinPlan({0, 0, 0}, Plan{}, 1, Lim());
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.err().id, DiagId::RunRejoinNothingLeft);
 }
 
 TEST(Guard, StopsARobotOffItsPathBeforeItsBodyReachesAPoint) {
@@ -243,7 +267,8 @@ TEST(Guard, StopsARobotOffItsPathBeforeItsBodyReachesAPoint) {
   EXPECT_FALSE(CheckPath(from_here, CheckAreaFor(1.333, 0.3, 0.6), body, b.Map().Points()));
   auto d = b.Step(0, {robot, 0.3, 0}, rest, true, ScanState::Ok, false, 0.3, "");
   EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
-  EXPECT_NE(d.note.find("off its path"), std::string::npos) << d.note;
+  EXPECT_NE(d.note.message.find("off its path"), std::string::npos) << d.note.message;
+  EXPECT_EQ(d.note.id, DiagId::RunObstacleOffPath);
   // Standing there, it does not drive on while the point is in its way.
   for (double t = 0.1; t < 3; t += 0.1) {
     d = b.Step(t, {robot, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");

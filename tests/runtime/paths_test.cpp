@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "grammar/diagnostics.h"
 #include "runtime/planner.h"
 #include "runtime/ref_path.h"
 
@@ -354,6 +355,43 @@ TEST(Progress, FindsIndexDeviationAndEnd) {
   EXPECT_NEAR(p.remaining, 1.0, 1e-9);
   EXPECT_FALSE(p.passed_end);
   EXPECT_TRUE(FindProgress(line, {2.1, 0, 0}, p.index).passed_end);
+}
+
+// Every refusal of the planner is a registry row: its id travels with it
+// (the movement's note shows it, the report's note_ids name it).
+TEST(Planner, EveryRefusalHasItsRegistryId) {
+  const PlanLimits lim{1.333, kRefSpacing};
+  const PlanLimits tight{0.25, kRefSpacing};
+  const double nan = std::nan("");
+  const std::vector<Point2> one{{1, 1}};
+  const std::vector<Point2> bad{{0, 0}, {nan, 1}};
+  const std::vector<Point2> far_pts{{0, 0}, {2000, 0}};
+  const Plan line = *PlanGoahead({0, 0, 0}, 10.0, 1, lim);
+  const std::pair<DiagId, Result<Plan>> cases[] = {
+      {DiagId::RunPlanNotFinite, PlanGoahead({0, 0, 0}, nan, 1, lim)},
+      {DiagId::RunPlanTooLong, PlanGoahead({0, 0, 0}, 1e6, 1, lim)},
+      {DiagId::RunPlanNotFinite, PlanTurn({0, 0, 0}, nan, 1, 1, lim)},
+      {DiagId::RunPlanZeroCurvature, PlanTurn({0, 0, 0}, 90, 0, 1, lim)},
+      {DiagId::RunPlanCurvatureAboveMax, PlanTurn({0, 0, 0}, 90, 5, 1, lim)},
+      {DiagId::RunPlanTooLong, PlanTurn({0, 0, 0}, 1e5, 0.01, 1, lim)},
+      {DiagId::RunPlanNotFinite, PlanGotoXY({0, 0, 0}, nan, 1, std::nullopt, false, 1, lim)},
+      {DiagId::RunPlanGoalIsStart, PlanGotoXY({0, 0, 0}, 0, 0, std::nullopt, false, 1, lim)},
+      {DiagId::RunPlanTooLong, PlanGotoXY({0, 0, 0}, 5000, 0, std::nullopt, false, 1, lim)},
+      {DiagId::RunPlanNeedsReverse, PlanGotoXY({0, 0, 0}, 1.0, 1.0, 90.0, false, 1, tight)},
+      {DiagId::RunPlanTooFewPoints, PlanFollowPath(one, false, false, 1, lim)},
+      {DiagId::RunPlanNotFinite, PlanFollowPath(bad, false, false, 1, lim)},
+      {DiagId::RunPlanTooLong, PlanFollowPath(far_pts, false, false, 1, lim)},
+      {DiagId::RunPlanNoWayOnto, JoinPath({0, 0.5, -kPi / 2}, line, PlanLimits{0.05, kRefSpacing})},
+  };
+  for (const auto& [id, r] : cases) {
+    ASSERT_FALSE(r.ok()) << Info(id).name;
+    EXPECT_EQ(r.err().id, id) << r.error();
+    EXPECT_EQ(r.error().find("{}"), std::string::npos) << r.error();
+  }
+  // A goal the reversing manoeuvre cannot reach either: RunPlanNoReverse.
+  auto r = PlanGotoXY({0, 0, 0}, 0.0, 0.3, 0.0, true, 1, PlanLimits{0.02, kRefSpacing});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.err().id, DiagId::RunPlanNoReverse) << r.error();
 }
 
 }  // namespace
