@@ -134,15 +134,17 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
 }
 
 // The sources: a note or a command failure is never free text (a string
-// literal or a bare fmt::format) in vm/ or runtime/commands/; it is built
-// as an Error with its id (RunError / Refusal / FaultNote / NoteWithId), or
-// passes on one that already has its id (a SensorFault, a Verdict's).
+// literal or a bare fmt::format) in vm/, runtime/ (the planner, the
+// avoidance) or runtime/commands/; it is built as an Error with its id
+// (RunError / Refusal / FaultNote / NoteWithId), or passes on one that
+// already has its id (a SensorFault, a Verdict's).
 TEST(RunIds, NoFreeTextNotesInTheSources) {
   const std::regex free_text(R"((Note|Fail|Refuse)\(\s*(ctx,\s*)?(\*?env,\s*)?(fmt::format|")|)"
                              R"(FiberError\([^,]*,\s*(fmt::format|")|)"
+                             R"(Error\{\s*(fmt::format|")|)"
                              R"(detail\s*=\s*(fmt::format|"[^"]*")\s*;)");
   int files = 0;
-  for (const char* dir : {"vm", "runtime/commands"}) {
+  for (const char* dir : {"vm", "runtime", "runtime/commands"}) {
     for (const auto& e : fs::directory_iterator(fs::path(ILMR_SOURCE_DIR) / dir)) {
       if (e.path().extension() != ".cpp") continue;
       auto text = ReadFile(e.path().string());
