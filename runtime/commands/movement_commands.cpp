@@ -36,7 +36,7 @@ constexpr double kOnStraight = 0.05;
 constexpr double kFollowTargetReplan = 0.5;
 
 Result<Plan> NotFinite(std::string_view what) {
-  return Error{fmt::format("`{}` is not a finite number; the movement is refused", what)};
+  return RunError(DiagId::RunMoveNotFinite, what);
 }
 
 // goahead([distance])
@@ -58,14 +58,11 @@ class Goahead : public PlannedMovement {
 // A goal pose from a variable, or an error saying it holds none.
 Result<Pose2> VariableGoal(const CommandContext& ctx) {
   const ArgValue* v = VariableArg(ctx, "target");
-  if (v == nullptr) return Error{"no target variable was given"};
+  if (v == nullptr) return RunError(DiagId::RunNoTargetVariable);
   // The variable's current fields: a savepos() or sensor that wrote it
   // after this movement was queued counts.
   auto p = PoseOf(ctx.Variable(v->index));
-  if (!p)
-    return Error{
-        "the target variable holds no pose (no command wrote x, y, h into it); the movement is "
-        "refused"};
+  if (!p) return RunError(DiagId::RunTargetNoPose);
   return *p;
 }
 
@@ -76,7 +73,7 @@ class Turn : public PlannedMovement {
     const double cmax = env.Model().max_curvature;
     if (ctx.FormHas("target")) {
       Result<Pose2> goal = VariableGoal(ctx);
-      if (!goal) return Error{goal.error()};
+      if (!goal) return goal.err();
       return motion::PlanGotoXY(start, goal->x, goal->y, motion::Rad2Deg(goal->h), true,
                                 SpeedSign(env), Limits(env));
     }
@@ -105,7 +102,7 @@ class SideTurn : public PlannedMovement {
     auto scan = env.Hal().ReadScan();
     if (!scan.ok() && scan.status != hal::ReadStatus::Pending) {
       return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
-                           "the turn needs the scanner: " + ScanFault(scan))};
+                           "the turn needs the scanner: " + ErrorText(ScanFault(scan)))};
     }
     if (SpeedSign(env) < 0) {
       return Error{Refusal(DiagId::RunTurnNoRoom, side_word_,
@@ -114,7 +111,7 @@ class SideTurn : public PlannedMovement {
     if (scan.ok()) {
       last_seq_ = scan.reading->seq;
       if (auto p = TryTurn(start, scan.value(), last_seq_, env)) return std::move(*p);
-      if (!note_.empty()) return Error{note_};
+      if (!note_.message.empty()) return note_;
     }
     committed_ = false;
     straight_from_ = start;
@@ -140,7 +137,7 @@ class SideTurn : public PlannedMovement {
     last_seq_ = scan.reading->seq;
     last_look_ = env.Now();
     if (auto p = TryTurn(s.pose, scan.value(), last_seq_, env)) return std::move(*p);
-    if (note_.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
+    if (note_.message.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
     }
@@ -148,15 +145,15 @@ class SideTurn : public PlannedMovement {
   }
 
   // A refusal found on the way, or the scanner failing, stops and fails it.
-  std::string SensorFaultNote(RuntimeEnv& env) override {
-    if (!note_.empty()) return note_;
+  Error SensorFaultNote(RuntimeEnv& env) override {
+    if (!note_.message.empty()) return note_;
     if (committed_) return {};
     auto scan = env.Hal().ReadScan();
-    return scan.faulty() ? FaultNote(scan) : std::string();
+    return scan.faulty() ? FaultNote(scan) : Error();
   }
 
  private:
-  static std::string ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
+  static Error ScanFault(const hal::SensorRead<hal::LaserScan>& scan) {
     return scan.faulty() ? FaultNote(scan) : Refusal(DiagId::RunScanMissing);
   }
 
@@ -198,7 +195,7 @@ class SideTurn : public PlannedMovement {
   std::string side_word_ = "left";
   int side_ = 1;
   bool committed_ = true;
-  std::string note_;
+  Error note_;
   uint64_t last_seq_ = UINT64_MAX;
   double last_look_ = -1e9;
   double searched_from_ = 0;
@@ -217,7 +214,7 @@ class GotoXY : public PlannedMovement {
     std::optional<double> h;
     if (ctx.FormHas("target")) {
       Result<Pose2> goal = VariableGoal(ctx);
-      if (!goal) return Error{goal.error()};
+      if (!goal) return goal.err();
       x = goal->x;
       y = goal->y;
       h = motion::Rad2Deg(goal->h);
@@ -257,8 +254,7 @@ class FollowPath : public PlannedMovement {
     if (name.empty()) name = FirstArgText(ctx.SourceText());
     const std::vector<motion::Point2>* pts = env.FindPath(name);
     if (pts == nullptr) {
-      return Error{fmt::format(
-          "no path `{}` was recorded or created; record(name) or createpath(name, …) first", name)};
+      return RunError(DiagId::RunPathUnknown, name);
     }
     // A recorded path is followed as it was driven (its headings and cusps).
     Result<Plan> path =
@@ -305,12 +301,12 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
   const std::string object = WordArg(ctx, "target");
   const bool sized = TargetSensor(ctx, env) == "scanner";
   SensorFault fault;
-  std::string cannot;
+  Error cannot;
   auto fix = env.LocateObject(sized ? "scanner" : "camera", object, &fault, &cannot);
   if (!fix) {
-    *why = !fault.message.empty() ? fault.message
-           : !cannot.empty()      ? cannot
-                                  : fmt::format("the robot does not see `{}`", object);
+    *why = !fault.message.empty()    ? ErrorText(fault)
+           : !cannot.message.empty() ? ErrorText(cannot)
+                                     : fmt::format("the robot does not see `{}`", object);
     return std::nullopt;
   }
   // The scanner gives the face's normal: arrive square to it.
@@ -347,7 +343,7 @@ class Approach : public PlannedMovement {
     }
     std::string why;
     auto target = TargetNow(ctx, env, &why);
-    if (!target) return Error{fmt::format("approach: {}; the movement is refused", why)};
+    if (!target) return RunError(DiagId::RunApproachNoTarget, why);
     return PlanTowards(start, target->surface, d, SpeedSign(env), Limits(env), env.FrontOffset(),
                        target->along_heading);
   }
@@ -378,15 +374,15 @@ class FollowTarget : public PlannedMovement {
   // The camera (or scanner) that sees the target going stale or non-finite
   // fails the movement with the HAL's note and stops the robot, rather than
   // drive on to where the target was last seen (BAD-INPUTS H-01).
-  std::string SensorFaultNote(RuntimeEnv& env) override {
+  Error SensorFaultNote(RuntimeEnv& env) override {
     if (sensor_.empty()) return {};
     if (sensor_ == "scanner") {
       if (!env.Hal().ReadScan().faulty()) return {};
     }
     SensorFault fault;
-    std::string cannot;
+    Error cannot;
     env.LocateObject(sensor_, object_, &fault, &cannot);
-    return fault.message;
+    return fault;
   }
   std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
                              RuntimeEnv& env) override {

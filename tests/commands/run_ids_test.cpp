@@ -24,7 +24,7 @@ std::vector<std::string> NoteIds(const Rig& rig) {
   std::vector<std::string> ids;
   for (const Event& e : rig.trace.Events()) {
     if (e.kind != EventKind::CommandNote && e.kind != EventKind::RuntimeError) continue;
-    auto id = TrailingDiagId(e.detail);
+    const auto id = e.id;
     EXPECT_TRUE(id.has_value()) << "a note without an id: " << FormatEventText(e);
     if (id) ids.emplace_back(Info(*id).name);
   }
@@ -53,11 +53,11 @@ TEST(RunIds, CommandsWithoutARobotSaySo) {
   for (const auto& id : ids) EXPECT_EQ(id, "RunNoRobot");
 }
 
-TEST(RunIds, APlanThatCannotBeMadeIsRunNoPath) {
+TEST(RunIds, APlanThatCannotBeMadeHasThePlannersId) {
   Rig rig("c = 0\nt = turn(d=90, c=c)\nwait(t)\n");
   ASSERT_TRUE(rig.Run(10)) << rig.Notes();
   EXPECT_EQ(rig.Ok("t"), Outcome::Failed);
-  EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunNoPath"}) << rig.Notes();
+  EXPECT_EQ(NoteIds(rig), std::vector<std::string>{"RunPlanZeroCurvature"}) << rig.Notes();
   EXPECT_NE(rig.Notes().find("curvature 0"), std::string::npos) << rig.Notes();
 }
 
@@ -77,7 +77,7 @@ TEST(RunIds, FindtargetsFailuresHaveTheirIds) {
   }
 }
 
-TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
+TEST(RunIds, ObstacleAvoidancesNotesHaveTheirIds) {
   Rig rig("obsavoid(stop)\ng = goahead(6)\nwait(g)\n");
   SourceManager sm;
   DiagnosticEngine diags;
@@ -87,7 +87,7 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
   rig.Rebuild(std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1}));
   ASSERT_TRUE(rig.Run(30)) << rig.Notes();
   const auto ids = NoteIds(rig);
-  EXPECT_TRUE(Has(ids, "RunObstacleNote")) << rig.Notes();
+  EXPECT_TRUE(Has(ids, "RunObstacleAhead")) << rig.Notes();
   EXPECT_EQ(ids.back(), "RunMovementStalled") << rig.Notes();
 }
 
@@ -98,7 +98,7 @@ TEST(RunIds, ObstacleAvoidancesNotesAreRunObstacleNote) {
 TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
   using runtime::NoteWithId;
   using runtime::Refusal;
-  const std::pair<DiagId, std::string> cases[] = {
+  const std::pair<DiagId, Error> cases[] = {
       {DiagId::RunSensorNoReading, Refusal(DiagId::RunSensorNoReading, "inductive", 10.0)},
       {DiagId::RunInitTimeout, Refusal(DiagId::RunInitTimeout, "a navigation fix", 10.0)},
       {DiagId::RunTargetNoRoom, Refusal(DiagId::RunTargetNoRoom, "door", 0.35)},
@@ -109,30 +109,42 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
       {DiagId::RunRequestRefused, Refusal(DiagId::RunRequestRefused, std::string("gripper busy"))},
       {DiagId::RunFollowFailed,
        NoteWithId(DiagId::RunFollowFailed,
-                  "the robot is 1.20 m from its path (more than 1.00 m); stopped")},
-      // A motion-layer message that already names its id keeps it.
+                  Error("the robot is 1.20 m from its path (more than 1.00 m); stopped"))},
+      {DiagId::RunObstacleOnDetour, RunError(DiagId::RunObstacleOnDetour, 0.8)},
+      {DiagId::RunDetourLost, RunError(DiagId::RunDetourLost, "the robot is 1.20 m from its path")},
+      {DiagId::RunMoveNotFinite, RunError(DiagId::RunMoveNotFinite, "distance")},
+      {DiagId::RunNoTargetVariable, RunError(DiagId::RunNoTargetVariable)},
+      {DiagId::RunTargetNoPose, RunError(DiagId::RunTargetNoPose)},
+      {DiagId::RunPathUnknown, RunError(DiagId::RunPathUnknown, "p1")},
+      {DiagId::RunApproachNoTarget,
+       RunError(DiagId::RunApproachNoTarget, "the robot does not see `door`")},
+      // A message with no id of its own is wrapped in the caller's.
+      {DiagId::RunNoPath, NoteWithId(DiagId::RunNoPath, Error("free text"))},
+      // A motion-layer error that already has its id keeps it.
       {DiagId::RunValueOutOfRange,
        NoteWithId(DiagId::RunNoPath,
                   Refusal(DiagId::RunValueOutOfRange, "followtarget distance", -1, 0, "inf"))},
   };
-  for (const auto& [id, text] : cases) {
-    EXPECT_EQ(TrailingDiagId(text), id) << text;
-    EXPECT_EQ(text.find("{}"), std::string::npos) << text;
+  for (const auto& [id, e] : cases) {
+    EXPECT_EQ(e.id, id) << e.message;
+    EXPECT_EQ(e.message.find("{}"), std::string::npos) << e.message;
   }
-  EXPECT_EQ(Refusal(DiagId::RunSpeedLimited, 0.8, 0.3),
+  EXPECT_EQ(ErrorText(Refusal(DiagId::RunSpeedLimited, 0.8, 0.3)),
             "speed 0.80 m/s is limited to 0.30 m/s in this mode [RunSpeedLimited]");
 }
 
 // The sources: a note or a command failure is never free text (a string
-// literal or a bare fmt::format) in vm/ or runtime/commands/; it is built
-// with RunMessage / Refusal / RefusalNote / NoteWithId, or passes on a
-// message that already has its id (a SensorFault's, a Verdict's).
+// literal or a bare fmt::format) in vm/, runtime/ (the planner, the
+// avoidance) or runtime/commands/; it is built as an Error with its id
+// (RunError / Refusal / FaultNote / NoteWithId), or passes on one that
+// already has its id (a SensorFault, a Verdict's).
 TEST(RunIds, NoFreeTextNotesInTheSources) {
   const std::regex free_text(R"((Note|Fail|Refuse)\(\s*(ctx,\s*)?(\*?env,\s*)?(fmt::format|")|)"
                              R"(FiberError\([^,]*,\s*(fmt::format|")|)"
+                             R"(Error\{\s*(fmt::format|")|)"
                              R"(detail\s*=\s*(fmt::format|"[^"]*")\s*;)");
   int files = 0;
-  for (const char* dir : {"vm", "runtime/commands"}) {
+  for (const char* dir : {"vm", "runtime", "runtime/commands"}) {
     for (const auto& e : fs::directory_iterator(fs::path(ILMR_SOURCE_DIR) / dir)) {
       if (e.path().extension() != ".cpp") continue;
       auto text = ReadFile(e.path().string());
