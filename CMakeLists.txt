@@ -2,7 +2,7 @@
 # Each folder is one layer with its own CMakeLists.txt; layers only reach down.
 # The link graph (A <- B: B links A):
 #   ilmr_lang (grammar/: tables, pose and geometry, limits)
-#     <- ilmr_model (hal/: robot model) <- ilmr_hal (hal/: the HAL interface)
+#     <- ilmr_model (model/: robot model) <- ilmr_hal (hal/: the HAL interface)
 #     <- ilmr_syntax, ilmr_frontend (frontend/: lexer, parser, checker; + model)
 #     <- ilmr_isa (bytecode/: opcode table, Program) <- ilmr_bytecode (lowering,
 #        images, verifier, disassembler, compile; + frontend)
@@ -10,7 +10,7 @@
 #   ilmr_model <- ilmr_runtime (runtime/: motion, planner, avoidance: pure math)
 #   ilmr_vm + ilmr_runtime + ilmr_hal <- ilmr_commands (runtime/commands/: the
 #     commands; they reach the robot only through the HAL)
-#   ilmr_hal <- ilmr_sim (simulator/: one HAL implementation), ilmr_ros2 (another)
+#   ilmr_hal <- ilmr_sim (simulator/: one HAL implementation), ilmr_ros2 (ros2/: another)
 #   ilmr_commands + ilmr_sim <- ilmr_host (host/: RobotStack, the one stack and
 #     tick every way in drives; its pacer) <- ilmr_host_ros2 (+ ilmr_ros2)
 #   everything <- tools/ (ilmrc, ilmr-run, ilmr-lsp, ilmr-mcp), docs/gen, tests, bench.
@@ -70,12 +70,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(ILMR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(grammar)
+add_subdirectory(model)
 add_subdirectory(hal)
 add_subdirectory(frontend)
 add_subdirectory(bytecode)
 add_subdirectory(vm)
 add_subdirectory(runtime)
 add_subdirectory(simulator)
+add_subdirectory(ros2)
 add_subdirectory(runtime/commands)
 add_subdirectory(host)
 add_subdirectory(tools)

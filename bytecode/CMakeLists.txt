@@ -7,7 +7,7 @@
 # structs and their small helpers (program.cpp). The VM links only this
 # (it runs Programs; it knows no frontend). ilmr_bytecode adds everything
 # that reads text or the checked AST: it depends on frontend/ and
-# hal/robot_model.
+# model/robot_model.
 add_library(ilmr_isa STATIC program.cpp)
 target_link_libraries(ilmr_isa PUBLIC ilmr_lang)
 

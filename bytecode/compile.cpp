@@ -15,7 +15,7 @@
 #include "frontend/parser.h"
 #include "frontend/skills.h"
 #include "grammar/limits.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 

@@ -26,7 +26,7 @@
 #include "grammar/diagnostics.h"
 #include "grammar/result.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 

@@ -16,7 +16,7 @@
 #include "frontend/checker.h"
 #include "frontend/skills.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 

@@ -80,7 +80,7 @@
 #include "frontend/skills.h"
 #include "grammar/diagnostics.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 

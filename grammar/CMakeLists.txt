@@ -7,7 +7,7 @@
 # Depends on fmt (and nlohmann-json for the JSON form of diagnostics);
 # everything else depends on it.
 add_library(ilmr_lang STATIC source.cpp diagnostics.cpp diagnostic_help.cpp command_catalog.cpp
-                            result.cpp files.cpp)
+                            catalog_reference.cpp result.cpp files.cpp)
 target_include_directories(ilmr_lang PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(ilmr_lang PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json)

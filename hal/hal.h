@@ -26,7 +26,7 @@
 #include "grammar/diagnostics.h"
 #include "grammar/enum_names.h"
 #include "grammar/geometry.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr::hal {
 
@@ -171,7 +171,7 @@ class RobotBackend {
   // The acknowledgement of `id` once it is there (then it is consumed).
   virtual std::optional<Ack> TakeAck(RequestId id) = 0;
   // The robot's own reason to refuse motion now, or nullopt (the simulator
-  // has none; hal/ros2 does). While it is set, Hal::Drive refuses every
+  // has none; ros2 does). While it is set, Hal::Drive refuses every
   // command that does not slow the robot down, so a controlled stop still
   // ramps to zero.
   virtual std::optional<MotionBlock> MotionBlocked() const { return std::nullopt; }
@@ -311,7 +311,7 @@ class Hal {
   // fails at its next control period and the runtime ramps the robot to a
   // standstill within max_accel (a halt is never a jump to zero). Only an
   // explicit ResetProtectiveStop lifts it — nothing restarts by itself. A
-  // backend that blocks motion on its own (hal/ros2's jump check) is left to
+  // backend that blocks motion on its own (ros2's jump check) is left to
   // say why. The emergency stop (H-13) latches one too (cause RunEStop),
   // seen at the next odometry read or drive command, so within one tick;
   // the host then halts every task. Releasing the e-stop lifts nothing: a

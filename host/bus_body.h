@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "hal/ros2/ros2_backend.h"
+#include "ros2/ros2_backend.h"
 #include "host/body.h"
 
 namespace ilmr::host {

@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "host/body.h"
 #include "host/motion_recorder.h"
 #include "host/pacer.h"

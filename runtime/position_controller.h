@@ -15,7 +15,7 @@
 
 #include <cstddef>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
 

@@ -51,7 +51,7 @@ case $target in
     seed_text "0" grammar/examples/valid/*.ilmr grammar/examples/invalid/*.ilmr examples/*.ilmr \
       stdlib_skills/*.ilmr
     ;;
-  model) seed_text "" hal/models/*.ini ;;
+  model) seed_text "" model/models/*.ini ;;
   world) seed_text "" simulator/worlds/*.world ;;
   image)
     for f in grammar/examples/valid/*.ilmr examples/*.ilmr; do

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "grammar/geometry.h"
-#include "hal/body.h"
+#include "model/body.h"
 
 namespace ilmr::sim {
 

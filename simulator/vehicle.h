@@ -16,7 +16,7 @@
 #pragma once
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/geometry.h"
 
 namespace ilmr::sim {

@@ -14,7 +14,7 @@
 #include "frontend/ast_dump.h"
 #include "frontend/parser.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "tools/cli_checks.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/ilmrc_image.h"

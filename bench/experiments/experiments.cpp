@@ -33,7 +33,7 @@
 
 #include "bytecode/compile.h"
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "host/robot_stack.h"
 #include "host/sim_body.h"
 #include "runtime/commands/commands.h"

@@ -19,14 +19,13 @@ struct GeneratedSection {
   std::string (*generate)();
 };
 
-// Every generated section: `commands` (from the command catalog),
+// Every generated section: `commands` (ilmr::CommandReference,
+// grammar/catalog_reference.h, from the command catalog),
 // `parameters` (from the robot model's known parameters) and `fields` (from
 // grammar/fields.def).
 std::span<const GeneratedSection> Sections();
 const GeneratedSection* FindSection(std::string_view name);
 
-// The command reference of docs/LANGUAGE.md, from ilmr::Catalog().
-std::string CommandReference();
 // The [PARAMETERS] table of docs/ROBOT_MODEL.md, from KnownParameters().
 std::string ParameterReference();
 // The variable fields table of docs/LANGUAGE.md, from grammar/fields.def.

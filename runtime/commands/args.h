@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "grammar/ascii.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "runtime/pose2.h"
 #include "vm/command.h"
 

@@ -16,7 +16,7 @@
 #include <map>
 #include <optional>
 
-#include "hal/body.h"
+#include "model/body.h"
 #include "runtime/commands/args.h"
 #include "runtime/commands/factories.h"
 #include "runtime/commands/movement.h"

@@ -168,7 +168,7 @@ class SideTurn : public PlannedMovement {
     const auto& odo = env.LastOdometry();
     const Pose2 robot = odo ? Pose2{odo->pose.x, odo->pose.y, odo->pose.h} : pose;
     env.NoteScan(scan, seq, robot);
-    // The body from the model (hal/body.h), not from where the scanner is:
+    // The body from the model (model/body.h), not from where the scanner is:
     // a linked turn plans from the running movement's goal, not from the
     // robot, and the scanner's offset from that pose says nothing of the body.
     const motion::BodyExtent body = env.Body();

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hal/body.h"
+#include "model/body.h"
 #include "runtime/commands/scan_features.h"
 #include "runtime/commands/scan_objects.h"
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "runtime/avoidance.h"
 #include "runtime/path_follower.h"
 #include "runtime/pose2.h"
@@ -172,9 +172,9 @@ class RuntimeEnv : public CommandEnv {
   // reading, `why` when the sensor cannot see such an object at all.
   std::optional<ObjectFix> LocateObject(std::string_view sensor, std::string_view object,
                                         SensorFault* fault, Error* why);
-  // The front of the body ahead of the reference point (hal/body.h).
+  // The front of the body ahead of the reference point (model/body.h).
   double FrontOffset() const;
-  // The body along the heading from the reference point (hal/body.h): what
+  // The body along the heading from the reference point (model/body.h): what
   // obstacle avoidance and turn(left|right) sweep along a path.
   motion::BodyExtent Body() const;
   // The robot's front centre now (dead-reckoning frame), or nullopt before

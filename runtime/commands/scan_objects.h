@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
 

@@ -15,7 +15,7 @@
 #include "frontend/checker.h"
 #include "frontend/parser.h"
 #include "frontend/skills.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "tests/common/source_files.h"
 
 namespace ilmr::test {

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "hal/body.h"
+#include "model/body.h"
 #include "tests/commands/rig.h"
 #include "tests/common/temp_dir.h"
 

@@ -7,9 +7,10 @@
 #include <fstream>
 
 #include "docs/gen/docs_gen.h"
+#include "grammar/catalog_reference.h"
 #include "grammar/command_catalog.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "tests/common/temp_dir.h"
 
 namespace ilmr::docs {

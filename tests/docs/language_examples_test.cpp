@@ -9,7 +9,7 @@
 #include "frontend/parser.h"
 #include "frontend/skills.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 namespace {

@@ -13,7 +13,7 @@
 #include "bytecode/program.h"
 #include "grammar/diagnostics.h"
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "host/robot_stack.h"
 #include "host/sim_body.h"
 #include "runtime/commands/commands.h"

@@ -34,9 +34,9 @@ std::string Corpus(std::initializer_list<const char*> dirs, bool any_text) {
 }
 
 TEST(DiagnosticRegistry, EveryIdIsEmittedAndTested) {
-  const std::string sources = Corpus(
-      {"grammar", "frontend", "hal", "bytecode", "vm", "runtime", "simulator", "tools", "docs/gen"},
-      false);
+  const std::string sources = Corpus({"grammar", "frontend", "model", "hal", "bytecode", "vm",
+                                      "runtime", "simulator", "ros2", "host", "tools", "docs/gen"},
+                                     false);
   const std::string tests = Corpus({"tests", "grammar/examples"}, true);
   ASSERT_FALSE(sources.empty());
   for (size_t i = 0; i < static_cast<size_t>(DiagId::kCount); ++i) {

@@ -1,6 +1,6 @@
 // The small vocabularies have one source each (issue 16): the ASCII case
 // fold (grammar/ascii.h), the pose, π and the angle wrap
-// (grammar/geometry.h), the default robot and world (hal/robot_model.h,
+// (grammar/geometry.h), the default robot and world (model/robot_model.h,
 // simulator/world.h), the command loop's rate (grammar/limits.h) and the
 // catalog's "handled by the VM" / "ends at once" columns, and the names of
 // each small enum (grammar/enum_names.h). Each test reads
@@ -24,7 +24,7 @@
 #include "grammar/geometry.h"
 #include "grammar/limits.h"
 #include "hal/hal.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "runtime/avoidance.h"
 #include "simulator/simulator.h"
 #include "tools/live/live_session.h"
@@ -40,8 +40,8 @@ namespace fs = std::filesystem;
 // relative to the source dir.
 std::vector<std::string> ProductSources() {
   std::vector<std::string> out;
-  for (const char* dir : {"grammar", "hal", "frontend", "bytecode", "vm", "runtime", "simulator",
-                          "tools", "docs/gen"}) {
+  for (const char* dir : {"grammar", "model", "hal", "frontend", "bytecode", "vm", "runtime",
+                          "simulator", "ros2", "host", "tools", "docs/gen"}) {
     for (const auto& e : fs::recursive_directory_iterator(test::SourceDir() / dir)) {
       const std::string ext = e.path().extension().string();
       if (ext == ".cpp" || ext == ".h") {
@@ -114,7 +114,7 @@ TEST(Vocabulary, OnePoseOnePiOneWrap) {
 }
 
 TEST(Vocabulary, OneDefaultRobotAndWorld) {
-  EXPECT_EQ(FilesMatching(std::regex(R"("moro")"), {"hal/robot_model.h"}), Files{})
+  EXPECT_EQ(FilesMatching(std::regex(R"("moro")"), {"model/robot_model.h"}), Files{})
       << "the default robot spelled again; use kDefaultRobot";
   EXPECT_EQ(FilesMatching(std::regex(R"(= "open"|"open"\))"), {"simulator/world.h"}), Files{})
       << "the default world spelled again; use sim::kDefaultWorld";
@@ -124,13 +124,13 @@ TEST(Vocabulary, OneDefaultRobotAndWorld) {
 
 // BAD-INPUTS T-10: a wall-clock jump (NTP) has no effect because every
 // timeout, age and pacing deadline uses the monotonic (steady_clock) or the
-// virtual clock. The wall-clock reads are the stamp hal/ros2 writes into
+// virtual clock. The wall-clock reads are the stamp ros2 writes into
 // outgoing ROS headers (ROS's convention) and the start time a run journal
 // records for people (tools/run/journal.cpp, H-14); neither times anything.
 TEST(Vocabulary, NothingIsTimedByTheWallClock) {
   EXPECT_EQ(FilesMatching(std::regex(R"(system_clock|high_resolution_clock|gettimeofday|)"
                                      R"(CLOCK_REALTIME|\btime\(nullptr\)|std::time\()"),
-                          {"hal/ros2/convert.cpp", "hal/ros2/convert.h", "tools/run/journal.cpp"}),
+                          {"ros2/convert.cpp", "ros2/convert.h", "tools/run/journal.cpp"}),
             Files{})
       << "a wall-clock read; time with steady_clock or the virtual clock";
 }

@@ -7,10 +7,10 @@
 
 #include <regex>
 
-#include "docs/gen/docs_gen.h"
+#include "grammar/catalog_reference.h"
 #include "grammar/diagnostic_help.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/world.h"
 #include "tools/mcp/limits.h"
 
@@ -311,7 +311,7 @@ TEST_F(Mcp, ResourcesCoverTheLanguageRobotsWorldsAndSkills) {
 TEST_F(Mcp, TheCatalogResourceIsGeneratedFromTheCatalog) {
   Init();
   json r = Request("resources/read", {{"uri", "ilmr://catalog"}});
-  EXPECT_EQ(r["result"]["contents"][0]["text"], docs::CommandReference());
+  EXPECT_EQ(r["result"]["contents"][0]["text"], ilmr::CommandReference());
   json lang = Request("resources/read", {{"uri", "ilmr://language"}});
   EXPECT_EQ(lang["result"]["contents"][0]["text"], Slurp("docs/LANGUAGE.md"));
 }
@@ -359,7 +359,7 @@ TEST_F(Mcp, TheWriteTaskPromptCarriesCatalogRulesRobotAndWorld) {
   EXPECT_NE(text.find("drive to the door on the left"), std::string::npos);
   EXPECT_NE(text.find("## The movement lock"), std::string::npos);
   EXPECT_NE(text.find("## Blocks and cursors"), std::string::npos);
-  EXPECT_NE(text.find(docs::CommandReference()), std::string::npos);
+  EXPECT_NE(text.find(ilmr::CommandReference()), std::string::npos);
   EXPECT_NE(text.find("\"speed_mps\""), std::string::npos);
   EXPECT_NE(text.find("\"name\": \"office\""), std::string::npos);
   EXPECT_EQ(Request("prompts/get", {{"name", "write_task"}})["error"]["code"], rpc::kInvalidParams);

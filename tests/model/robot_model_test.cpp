@@ -1,7 +1,7 @@
 // The robot model: the bundled robots load cleanly with the seed's geometry,
 // Figure 39 parses in both its forms, every kind of bad line gives its own
 // warning at its line with the default kept, and no input crashes.
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 #include <gtest/gtest.h>
 
@@ -466,7 +466,7 @@ TEST(Load, UnknownBareNameIsAnError) {
 }
 
 TEST(Load, ReadsAFileFromDisk) {
-  auto p = Load(ILMR_SOURCE_DIR "/hal/models/workpartner.ini");
+  auto p = Load(ILMR_SOURCE_DIR "/model/models/workpartner.ini");
   EXPECT_EQ(p->diags.All().size(), 0u) << p->Messages();
   EXPECT_EQ(p->model.name, "workpartner");
   EXPECT_EQ(p->model.Fingerprint(), Load("workpartner")->model.Fingerprint());

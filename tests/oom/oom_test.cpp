@@ -29,7 +29,7 @@
 #include "bytecode/compile.h"
 #include "bytecode/image.h"
 #include "bytecode/verify.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/world.h"
 #include "tools/cli_checks.h"
 #include "tools/run/run_session.h"
@@ -200,7 +200,7 @@ TEST(OutOfMemory, ImageLoadFailsCleanlyAtEveryAllocation) {
 }
 
 TEST(OutOfMemory, RobotModelAndWorldFailCleanlyAtEveryAllocation) {
-  const std::string ini = test::ReadText(test::SourceDir() / "hal/models/workpartner.ini");
+  const std::string ini = test::ReadText(test::SourceDir() / "model/models/workpartner.ini");
   auto model = [&]() -> uint64_t {
     SourceManager sm;
     DiagnosticEngine diags;

@@ -15,7 +15,7 @@
 #include "grammar/diagnostics.h"
 #include "grammar/limits.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/vehicle.h"
 #include "simulator/world.h"
 

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <string>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 #include "tests/reliability/run_fixture.h"

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/ros2/convert.h"
-#include "hal/ros2/dds.h"
+#include "ros2/convert.h"
+#include "ros2/dds.h"
 
 namespace ilmr::ros2 {
 

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
-#include "hal/ros2/convert.h"
-#include "hal/ros2/dds.h"
-#include "hal/ros2/ros2_backend.h"
+#include "model/robot_model.h"
+#include "ros2/convert.h"
+#include "ros2/dds.h"
+#include "ros2/ros2_backend.h"
 #include "tests/ros2/fake_robot.h"
 
 namespace ilmr::ros2 {

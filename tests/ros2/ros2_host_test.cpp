@@ -11,7 +11,7 @@
 #include <string>
 
 #include "bytecode/compile.h"
-#include "hal/ros2/ros2_backend.h"
+#include "ros2/ros2_backend.h"
 #include "host/bus_body.h"
 #include "host/pacer.h"
 #include "host/robot_stack.h"

@@ -14,8 +14,8 @@
 #include <string>
 #include <thread>
 
-#include "hal/ros2/convert.h"
-#include "hal/ros2/dds.h"
+#include "ros2/convert.h"
+#include "ros2/dds.h"
 
 namespace {
 

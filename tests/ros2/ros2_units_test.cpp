@@ -9,8 +9,8 @@
 
 #include "grammar/result.h"
 #include "hal/hal.h"
-#include "hal/ros2/convert.h"
-#include "hal/ros2/ros2_options.h"
+#include "ros2/convert.h"
+#include "ros2/ros2_options.h"
 #include "tests/common/null_backend.h"
 
 namespace ilmr::ros2 {

@@ -8,7 +8,7 @@
 
 #include "grammar/diagnostics.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/geometry.h"
 #include "simulator/vehicle.h"
 #include "simulator/world.h"

@@ -22,7 +22,7 @@
 #include "grammar/diagnostics.h"
 #include "grammar/enum_names.h"
 #include "grammar/source.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "vm/vm.h"
 
 namespace ilmr {

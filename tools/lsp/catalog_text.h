@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "grammar/command_catalog.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr::lsp {
 

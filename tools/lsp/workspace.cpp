@@ -7,7 +7,7 @@
 #include "frontend/lexer_directive.h"
 #include "grammar/files.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "tools/lsp/uri.h"
 
 namespace ilmr::lsp {

@@ -10,7 +10,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(ilmr_mcp STATIC server.cpp tools.cpp content.cpp live.cpp transports.cpp)
-target_link_libraries(ilmr_mcp PUBLIC ilmr_rpc ilmr_live_host ilmr_run_session ilmr_docs ilmr_driver
+target_link_libraries(ilmr_mcp PUBLIC ilmr_rpc ilmr_live_host ilmr_run_session ilmr_driver
                                       nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                                PRIVATE fmt::fmt)
 target_include_directories(ilmr_mcp PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
 // ilmr-mcp's resources and its prompt (server.h). Everything is made from
 // the project's own tables and files when it is read, so it is what the
-// checker and the simulator use: the command catalog (docs::CommandReference,
+// checker and the simulator use: the command catalog (ilmr::CommandReference,
 // the generator of docs/LANGUAGE.md's reference), the bundled robot models
 // and worlds (their loaders), the world plots (the simulator's SvgPlot, as
 // in docs/worlds/), the skill folder the tools load.
@@ -10,13 +10,13 @@
 #include <cmath>
 #include <filesystem>
 
-#include "docs/gen/docs_gen.h"
+#include "grammar/catalog_reference.h"
 #include "grammar/command_catalog.h"
 #include "grammar/files.h"
 #include "grammar/geometry.h"
 #include "grammar/limits.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/svg.h"
 #include "simulator/world.h"
 #include "tools/mcp/server.h"
@@ -153,7 +153,7 @@ std::vector<Resource> MakeResources(const std::string& data_dir) {
   out.push_back({"ilmr://catalog", "catalog", "ILMR command catalog",
                  "Every command with its forms, argument ranges, what it writes when bound and an "
                  "example; generated from the catalog the checker uses",
-                 "text/markdown", [] { return docs::CommandReference(); }});
+                 "text/markdown", [] { return ilmr::CommandReference(); }});
   for (std::string_view r : BundledRobotNames()) {
     std::string name(r);
     out.push_back({"ilmr://robots/" + name, "robot-" + name, "Robot model " + name,
@@ -274,7 +274,7 @@ std::optional<json> PromptGet(const std::string& name, const json& args,
                  w.erase("world_file");
                  return w.dump(2);
                }()),
-      fmt::arg("catalog", docs::CommandReference()));
+      fmt::arg("catalog", ilmr::CommandReference()));
   return json{{"description", fmt::format("An ILMR task for {} in {}: {}", robot, world, order)},
               {"messages",
                json::array({{{"role", "user"}, {"content", {{"type", "text"}, {"text", text}}}}})}};

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "grammar/geometry.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/world.h"
 #include "tools/live/json_forms.h"
 #include "tools/live/live_robot.h"

@@ -31,7 +31,7 @@
 #include <string>
 #include <thread>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/world.h"
 #include "tools/mcp/limits.h"
 

@@ -14,7 +14,7 @@
 #include "frontend/lexer_directive.h"
 #include "grammar/diagnostic_help.h"
 #include "grammar/limits.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/live/live_session.h"

@@ -21,7 +21,7 @@
 #include <iostream>
 #include <optional>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/faults.h"
 #include "simulator/world.h"
 #include "tools/cli_checks.h"

@@ -17,7 +17,7 @@
 #include "frontend/lexer_directive.h"
 #include "grammar/files.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 #include "simulator/faults.h"
 #include "simulator/world.h"
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hal/ros2/ros2_options.h"
+#include "ros2/ros2_options.h"
 
 namespace ilmr::ros2 {
 

@@ -1,7 +1,7 @@
 // The robot model's tables and everything around the parser: the known
 // parameters (one row each: field, unit, range, meaning), kind names,
 // lookups, the canonical ROBO.INI form and its fingerprint, the bundled
-// robots compiled in from hal/models/*.ini, and LoadRobotModel.
+// robots compiled in from model/models/*.ini, and LoadRobotModel.
 #include <fmt/ranges.h>
 
 #include <algorithm>
@@ -10,11 +10,11 @@
 #include "grammar/ascii.h"
 #include "grammar/limits.h"
 #include "grammar/result.h"
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr {
 
-// Generated from hal/models/*.ini by cmake/embed_files.cmake: {stem, text}.
+// Generated from model/models/*.ini by cmake/embed_files.cmake: {stem, text}.
 extern const std::span<const std::pair<std::string_view, std::string_view>> kBundledModels;
 
 namespace {

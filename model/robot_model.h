@@ -151,7 +151,7 @@ const OptionalParameterSpec* FindOptionalParameter(std::string_view name);
 // Fingerprint() hashes it.
 std::string FormatRobotModel(const RobotModel& model);
 
-// The names of the bundled robots (hal/models/*.ini).
+// The names of the bundled robots (model/models/*.ini).
 std::vector<std::string_view> BundledRobotNames();
 // The ROBO.INI text of a bundled robot, or nullopt.
 std::optional<std::string_view> BundledRobotText(std::string_view name);

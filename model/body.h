@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 namespace ilmr::hal {
 

@@ -1,5 +1,5 @@
 // The DDS helpers (see dds.h).
-#include "hal/ros2/dds.h"
+#include "ros2/dds.h"
 
 #include <fmt/format.h>
 

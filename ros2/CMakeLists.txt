@@ -1,16 +1,16 @@
-# hal/ros2/: the HAL backend for a ROS 2 robot over Cyclone DDS (no ROS
+# ros2/: the HAL backend for a ROS 2 robot over Cyclone DDS (no ROS
 # installation). The ROS message types are IDL (ros2_msgs.idl) compiled at
 # build time by Cyclone's idlc into C (ros2_msgs.c/.h in the build tree).
 enable_language(C)
 find_package(CycloneDDS REQUIRED)
 find_program(ILMR_IDLC idlc REQUIRED)
-set(ILMR_ROS2_GEN "${CMAKE_CURRENT_BINARY_DIR}/gen/hal/ros2")
+set(ILMR_ROS2_GEN "${CMAKE_CURRENT_BINARY_DIR}/gen/ros2")
 add_custom_command(
   OUTPUT "${ILMR_ROS2_GEN}/ros2_msgs.c" "${ILMR_ROS2_GEN}/ros2_msgs.h"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${ILMR_ROS2_GEN}"
   COMMAND ${ILMR_IDLC} -o "${ILMR_ROS2_GEN}" "${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs.idl"
   DEPENDS ros2_msgs.idl
-  COMMENT "idlc: ROS 2 message types (hal/ros2/ros2_msgs.idl)"
+  COMMENT "idlc: ROS 2 message types (ros2/ros2_msgs.idl)"
   VERBATIM)
 add_library(ilmr_ros2_msgs STATIC "${ILMR_ROS2_GEN}/ros2_msgs.c")
 # Generated C: the project's C++ warning flags do not apply.

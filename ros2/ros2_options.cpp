@@ -1,5 +1,5 @@
 // The ROS 2 bus options' table, parser and printer (see ros2_options.h).
-#include "hal/ros2/ros2_options.h"
+#include "ros2/ros2_options.h"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // HAL ↔ ROS 2 message conversions (see convert.h).
-#include "hal/ros2/convert.h"
+#include "ros2/convert.h"
 
 #include <algorithm>
 #include <chrono>

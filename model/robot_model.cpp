@@ -6,7 +6,7 @@
 // their section's shape, so the one-row-per-line form and the seed's
 // flattened one-line form both parse. The tables, canonical form and
 // loading live in robot_model_tables.cpp.
-#include "hal/robot_model.h"
+#include "model/robot_model.h"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // The ROS 2 HAL backend (see ros2_backend.h): one bus thread takes what
 // arrives and republishes cmd_vel; the runtime's thread reads the latest
 // values under the mutex.
-#include "hal/ros2/ros2_backend.h"
+#include "ros2/ros2_backend.h"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "grammar/geometry.h"
-#include "hal/ros2/convert.h"
+#include "ros2/convert.h"
 
 namespace ilmr::ros2 {
 

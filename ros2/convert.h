@@ -8,8 +8,8 @@
 #include <string_view>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
-#include "hal/ros2/ros2_msgs.h"
+#include "model/robot_model.h"
+#include "ros2/ros2_msgs.h"
 
 namespace ilmr::ros2 {
 

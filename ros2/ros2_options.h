@@ -1,4 +1,4 @@
-// The options of the ROS 2 robot bus (hal/ros2): topic names, frames, QoS,
+// The options of the ROS 2 robot bus (ros2): topic names, frames, QoS,
 // the cmd_vel form and rates, with ROS 2's defaults. One table (kOptionTable
 // in ros2_options.cpp) gives every option's name, default and meaning;
 // `ilmr-run --ros2 KEY=VALUE`, `ilmr-sim-node --ros2 KEY=VALUE` and

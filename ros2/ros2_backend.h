@@ -36,9 +36,9 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "hal/robot_model.h"
-#include "hal/ros2/dds.h"
-#include "hal/ros2/ros2_options.h"
+#include "model/robot_model.h"
+#include "ros2/dds.h"
+#include "ros2/ros2_options.h"
 
 namespace ilmr::ros2 {
 
