@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "ros2/ros2_backend.h"
 #include "host/body.h"
+#include "ros2/ros2_backend.h"
 
 namespace ilmr::host {
 

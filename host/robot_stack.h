@@ -42,10 +42,10 @@
 #include <vector>
 
 #include "hal/hal.h"
-#include "model/robot_model.h"
 #include "host/body.h"
 #include "host/motion_recorder.h"
 #include "host/pacer.h"
+#include "model/robot_model.h"
 #include "runtime/commands/commands.h"
 #include "vm/vm.h"
 

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "grammar/limits.h"
-#include "simulator/limits.h"
 #include "grammar/result.h"
+#include "simulator/limits.h"
 
 namespace ilmr::sim {
 namespace {

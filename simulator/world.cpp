@@ -14,8 +14,8 @@
 #include "grammar/ascii.h"
 #include "grammar/geometry.h"
 #include "grammar/limits.h"
-#include "simulator/limits.h"
 #include "grammar/result.h"
+#include "simulator/limits.h"
 #include "simulator/occupancy_map.h"
 
 namespace ilmr::sim {

@@ -33,9 +33,9 @@
 
 #include "bytecode/compile.h"
 #include "hal/hal.h"
-#include "model/robot_model.h"
 #include "host/robot_stack.h"
 #include "host/sim_body.h"
+#include "model/robot_model.h"
 #include "runtime/commands/commands.h"
 #include "runtime/commands/runtime_env.h"
 #include "runtime/path_follower.h"

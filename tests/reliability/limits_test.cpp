@@ -3,7 +3,6 @@
 // start pose in collision, and a robot model that is missing or has a
 // syntax error (the whole file rejected, the conservative defaults used).
 #include "grammar/limits.h"
-#include "simulator/limits.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,6 +18,7 @@
 #include <string>
 
 #include "model/robot_model.h"
+#include "simulator/limits.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 #include "tests/reliability/run_fixture.h"

@@ -11,10 +11,10 @@
 #include <string>
 
 #include "bytecode/compile.h"
-#include "ros2/ros2_backend.h"
 #include "host/bus_body.h"
 #include "host/pacer.h"
 #include "host/robot_stack.h"
+#include "ros2/ros2_backend.h"
 #include "tests/ros2/fake_robot.h"
 
 namespace ilmr::ros2 {

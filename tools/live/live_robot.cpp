@@ -12,11 +12,11 @@
 #include "grammar/ascii.h"
 #include "grammar/command_catalog.h"
 #include "grammar/limits.h"
-#include "tools/live/limits.h"
 #include "host/sim_body.h"
 #include "simulator/simulator.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
+#include "tools/live/limits.h"
 
 namespace ilmr::live {
 
