@@ -30,7 +30,10 @@ struct BusRun {
   std::unique_ptr<host::RobotStack> stack;
   host::Pacer pacer{0.01};
 
+  // The fake robot stands (whatever /cmd_vel says: its wheels do not turn).
   explicit BusRun(const std::string& source) {
+    robot.v = 0;
+    robot.omega = 0;
     SourceManager sm;
     DiagnosticEngine diags;
     auto p = CompileSource(sm.Add("task.ilmr", source), CompileOptions{}, sm, diags);
@@ -58,8 +61,6 @@ struct BusRun {
 // the latch outlives the release and only a reset lifts it.
 TEST(Ros2Host, TheEStopHaltsEveryTaskAndOnlyAResetLiftsIt) {
   BusRun r("wait(100)\n");
-  r.robot.v = 0;
-  r.robot.omega = 0;
   r.StepFor(0.3);
   ASSERT_EQ(r.stack->Halt(), host::HaltCause::None);
   EStopButton button;
@@ -88,8 +89,6 @@ TEST(Ros2Host, TheEStopHaltsEveryTaskAndOnlyAResetLiftsIt) {
 // fails with its note, and then every task is halted.
 TEST(Ros2Host, ADriveThatDoesNotFollowIsAProtectiveStopThatHaltsEveryTask) {
   BusRun r("speed(0.3)\ng = goahead(5)\n\nwait(100)\n");
-  r.robot.v = 0;
-  r.robot.omega = 0;
   r.StepFor(5);
   ASSERT_EQ(r.stack->Halt(), host::HaltCause::ProtectiveStop);
   ASSERT_TRUE(r.stack->Hal().ProtectiveStopCause().has_value());
@@ -103,8 +102,6 @@ TEST(Ros2Host, ADriveThatDoesNotFollowIsAProtectiveStopThatHaltsEveryTask) {
 // control period to zero, and the stop ends in the immediate zero.
 TEST(Ros2Host, TheControlledStopRampsTheCmdVelToZero) {
   BusRun r("wait(100)\n");
-  r.robot.v = 0;
-  r.robot.omega = 0;
   r.StepFor(0.2);
   ASSERT_TRUE(r.stack->Hal().Drive(0.5, 0));
   r.StepFor(0.2);
