@@ -10,7 +10,6 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
@@ -21,7 +20,6 @@
 #include <new>
 #include <nlohmann/json.hpp>
 #include <ostream>
-#include <thread>
 
 #include "bytecode/compile.h"
 #include "bytecode/lower.h"
@@ -34,10 +32,7 @@
 #include "host/sim_body.h"
 #include "model/robot_model.h"
 #include "ros2/ros2_backend.h"
-#include "runtime/commands/commands.h"
 #include "simulator/simulator.h"
-#include "simulator/svg.h"
-#include "simulator/trace.h"
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/run/journal.h"
