@@ -121,13 +121,13 @@ RestResult BringToRest(RobotStack& stack, Pacer* pacer, double max_wait,
   bool cut = false;
   try {
     runtime::RuntimeEnv& env = stack.Env();
-    env.BeginStop();
+    env.Drive().BeginStop();
     // Bounded in robot time and, should the robot's clock stand still, in
     // steps (one tick of robot time each).
     const double until = stack.Now() + max_wait;
     const auto max_steps = static_cast<long>(std::ceil(max_wait / stack.Dt())) + 1;
     for (long step = 0; step < max_steps && stack.Now() < until; ++step) {
-      if (stack.AtRest() && !env.Stopping()) break;
+      if (stack.AtRest() && !env.Drive().Stopping()) break;
       if (cut_short && cut_short()) {
         cut = true;
         break;

@@ -154,7 +154,7 @@ class Stack {
   // The deviation from the running movement's plan (the joined path while
   // linking): what ilmr-run's report measures, here every physics step.
   static double FromRunningPlan(Stack& s) {
-    if (!s.Env().MovementActive() || s.Motion().Plans().empty()) return std::nan("");
+    if (!s.Env().Drive().Active() || s.Motion().Plans().empty()) return std::nan("");
     const Pose2 p = s.TrueNav();
     double d = 1e300;
     for (const RefPath& seg : s.Motion().Plans().back().segments)

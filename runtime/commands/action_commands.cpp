@@ -62,7 +62,7 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
   std::optional<DoorSighting> best;
   for (const DoorSighting& d : FindDoors(scan, {r.x, r.y, r.h}, lo, hi)) {
     if ((side != 0 && d.side != side) || d.distance > kDoorSearchRange) continue;
-    if (statement != nullptr && env.DoorReported(*statement, d.pose)) continue;
+    if (statement != nullptr && env.Doors().Reported(*statement, d.pose)) continue;
     if (!best || d.distance < best->distance) best = d;
   }
   return best;
@@ -126,7 +126,7 @@ class SensorCmd : public RobotCommand {
       last_seq_ = scan.reading->seq;
       auto door = NextDoor(env, scan.value(), s, &ctx.Site().pos);
       if (!door) return CommandStatus::Running;
-      env.ReportDoor(ctx.Site().pos, door->pose);
+      env.Doors().Report(ctx.Site().pos, door->pose);
       const motion::Pose2 goal = DoorGoal(env, door->pose);
       ctx.SetPose({goal.x, goal.y, goal.h});
       // The door itself is its opening: `Door == MyDoor` compares the
@@ -223,7 +223,7 @@ class FindTargetCmd : public RobotCommand {
 
   // Fails; while the search turns, only once the robot stands.
   CommandStatus Fail(CommandContext& ctx, RuntimeEnv& env, Error note) {
-    if (searching_ && env.OwnsMotion(this)) {
+    if (searching_ && env.Drive().Owns(this)) {
       StopSearch(env);
       stopping_ = true;
       pending_failure_ = std::move(note);
@@ -234,14 +234,14 @@ class FindTargetCmd : public RobotCommand {
   }
 
   void StopSearch(RuntimeEnv& env) {
-    if (searching_ && env.OwnsMotion(this)) env.BeginStop();
+    if (searching_ && env.Drive().Owns(this)) env.Drive().BeginStop();
     searching_ = false;
   }
 
   // After a search turn found the object: done when the robot stands.
   CommandStatus Settle(CommandContext& ctx, RuntimeEnv& env) {
     const auto& odo = env.LastOdometry();
-    const bool still = odo && std::abs(odo->speed) < 0.01 && !env.Stopping();
+    const bool still = odo && std::abs(odo->speed) < 0.01 && !env.Drive().Stopping();
     if (!still) return CommandStatus::Running;
     if (!pending_failure_.message.empty()) return RobotCommand::Fail(ctx, pending_failure_);
     return CommandStatus::Done;
@@ -249,15 +249,15 @@ class FindTargetCmd : public RobotCommand {
 
   // One step of the search turn (see the class comment).
   CommandStatus Search(CommandContext& ctx, RuntimeEnv& env, const std::string& object) {
-    if (searching_ && !env.OwnsMotion(this)) searching_ = false;  // a movement took over
+    if (searching_ && !env.Drive().Owns(this)) searching_ = false;  // a movement took over
     const auto& odo = env.LastOdometry();
     if (!odo) return CommandStatus::Running;
     if (!searching_) {
-      if (env.Now() - started_ < kSearchStartAfter || env.MovementActive() || env.Stopping() ||
-          turned_ >= kSearchFullTurn) {
+      if (env.Now() - started_ < kSearchStartAfter || env.Drive().Active() ||
+          env.Drive().Stopping() || turned_ >= kSearchFullTurn) {
         return CommandStatus::Running;
       }
-      env.TakeMotion(this);
+      env.Drive().Take(this);
       searching_ = true;
       last_h_ = odo->pose.h;
     }

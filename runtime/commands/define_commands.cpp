@@ -25,10 +25,10 @@ class SpeedCmd : public RobotCommand {
     const double vmax = env.Model().max_speed;
     if (!std::isfinite(v) || std::abs(v) > vmax)
       return Fail(ctx, Refusal(DiagId::RunSpeedAboveMax, v, vmax));
-    if (FlagArg(ctx, "w") && env.MovementActive()) {
-      env.SetSpeedAfterMovement(v);
+    if (FlagArg(ctx, "w") && env.Drive().Active()) {
+      env.Settings().SetSpeedAfterMovement(v);
     } else {
-      env.SetSpeed(v);
+      env.Settings().SetSpeed(v);
     }
     ctx.SetValue(v);
     return CommandStatus::Done;
@@ -69,7 +69,7 @@ class LocateCmd : public RobotCommand {
 // use(abspos|goalpos)
 class UseCmd : public RobotCommand {
   CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
-    env.SetUseGoalPos(WordArg(ctx, "start") == "goalpos");
+    env.Settings().SetUseGoalPos(WordArg(ctx, "start") == "goalpos");
     return CommandStatus::Done;
   }
 };
@@ -81,7 +81,7 @@ class AdvanceStopCmd : public RobotCommand {
     if (!std::isfinite(d) || d < 0) {
       return Fail(ctx, Refusal(DiagId::RunValueOutOfRange, "advancestop distance", d, 0, "∞"));
     }
-    env.SetAdvanceStop(d);
+    env.Settings().SetAdvanceStop(d);
     return CommandStatus::Done;
   }
 };
@@ -90,9 +90,9 @@ class AdvanceStopCmd : public RobotCommand {
 class ObsAvoidCmd : public RobotCommand {
   CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string m = WordArg(ctx, "mode");
-    env.SetObsAvoid(m == "on"     ? ObsAvoidMode::On
-                    : m == "stop" ? ObsAvoidMode::Stop
-                                  : ObsAvoidMode::Off);
+    env.Settings().SetObsAvoid(m == "on"     ? ObsAvoidMode::On
+                               : m == "stop" ? ObsAvoidMode::Stop
+                                             : ObsAvoidMode::Off);
     return CommandStatus::Done;
   }
 };
@@ -101,12 +101,12 @@ class ObsAvoidCmd : public RobotCommand {
 class RecordCmd : public RobotCommand {
   CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     if (ctx.FormHas("close")) {
-      auto len = env.CloseRecording();
+      auto len = env.Paths().CloseRecording(env.LastOdometry());
       if (!len) return Fail(ctx, Refusal(DiagId::RunRecordNotOpen));
       ctx.SetDist(*len);
       return CommandStatus::Done;
     }
-    env.StartRecording(WordArg(ctx, "path"));
+    env.Paths().StartRecording(WordArg(ctx, "path"), env.LastOdometry());
     return CommandStatus::Done;
   }
 };
@@ -126,7 +126,6 @@ class SavePosCmd : public RobotCommand {
       p = motion::AdvanceOnArc(p, 0, r);
     }
     const std::string name = WordArg(ctx, "name");
-    env.SavePosition(name, p);
     // `name` becomes a pose variable: gotoxy(name), turn(name), approach(name).
     ctx.SetVariablePose(name, {p.x, p.y, p.h});
     ctx.SetPose({p.x, p.y, p.h});
@@ -148,7 +147,7 @@ class CreatePathCmd : public RobotCommand {
     double len = 0;
     for (size_t i = 1; i < pts.size(); ++i)
       len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
-    env.SetPath(WordArg(ctx, "name"), std::move(pts));
+    env.Paths().SetPath(WordArg(ctx, "name"), std::move(pts));
     ctx.SetDist(len);
     return CommandStatus::Done;
   }
@@ -165,9 +164,10 @@ class MoveModeCmd : public RequestCommand {
     if (s != CommandStatus::Done) return s;
     auto limit = env.Hal().ReadDevice("speed_limit");
     if (limit.ok() && std::isfinite(limit.value()) && limit.value() >= 0) {
-      env.SetSpeedCap(std::min(limit.value(), env.Model().max_speed));
-      if (std::abs(env.SetSpeedValue()) > env.SpeedCap()) {
-        ctx.Note(Refusal(DiagId::RunSpeedLimited, env.SetSpeedValue(), env.SpeedCap()));
+      env.Settings().SetSpeedCap(std::min(limit.value(), env.Model().max_speed));
+      if (std::abs(env.Settings().SetSpeedValue()) > env.Settings().SpeedCap()) {
+        ctx.Note(Refusal(DiagId::RunSpeedLimited, env.Settings().SetSpeedValue(),
+                         env.Settings().SpeedCap()));
       }
     }
     return s;

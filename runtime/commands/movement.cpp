@@ -19,10 +19,11 @@ constexpr double kCuspSpeed = 0.01;
 bool SteersOnto(const motion::Plan& next, RuntimeEnv& env) {
   const motion::RefPath& first = next.segments.front();
   if (first.empty()) return true;
-  const double end = env.PathEndCurvature();
+  const double end = env.Drive().PathEndCurvature();
   const double now = env.LastOdometry() ? env.LastOdometry()->curvature : end;
   // The speed the next movement drives at, not only the braking one's now.
-  const double v = std::max(std::abs(env.Hal().LastDrive().speed), std::abs(env.Speed()));
+  const double v =
+      std::max(std::abs(env.Hal().LastDrive().speed), std::abs(env.Settings().Speed()));
   return motion::LinkHeadingError(v, motion::LinkCurvatureStep(first, end, now),
                                   env.Model().curinc) <= motion::kLinkHeadingError;
 }
@@ -44,9 +45,9 @@ Pose PlannedMovement::FinalPose() const {
 }
 
 CommandStatus PlannedMovement::Fail(CommandContext& ctx, RuntimeEnv& env, const Error& why) {
-  env.BeginStop();
+  env.Drive().BeginStop();
   env.NoteControlEnded();
-  env.MovementEnded();
+  env.Settings().MovementEnded();
   return ctx.Fail(why);
 }
 
@@ -55,15 +56,15 @@ void PlannedMovement::Follow(motion::Plan plan, double initial_speed, RuntimeEnv
   cfg.open_ended = ExtendsAtEnd();
   goal_ = plan.goal;
   if (!plan.empty() && !plan.segments.back().empty()) {
-    env.SetPathEndCurvature(plan.segments.back().points.back().curvature);
+    env.Drive().SetPathEndCurvature(plan.segments.back().points.back().curvature);
   }
   // A movement that continues a moving robot starts from the curvature last
   // commanded (the measured one lags it).
   follower_.emplace(std::move(plan), cfg, std::abs(initial_speed), env.Hal().LastDrive().curvature);
-  follower_->SetSpeed(std::abs(env.Speed()));
+  follower_->SetSpeed(std::abs(env.Settings().Speed()));
   stepped_ = false;
   replanned_ = true;
-  env.TakeMotion(this);
+  env.Drive().Take(this);
   next_control_ = env.Now();
 }
 
@@ -73,11 +74,11 @@ CommandStatus PlannedMovement::Start(CommandContext& ctx) {
     ctx.Note(Refusal(DiagId::RunNoRobot, "movement commands"));
     return CommandStatus::Failed;
   }
-  auto rest = env->TakeRest();
+  auto rest = env->Drive().TakeRest();
   if (ctx.LinkedFrom() != nullptr && link_plan_) {
     motion::Plan plan = rest ? motion::LinkPlans(rest->first, *link_plan_) : *link_plan_;
     plan.goal = link_plan_->goal;
-    if (auto d = env->TakeAdvanceStop()) plan = motion::AdvanceStop(plan, *d);
+    if (auto d = env->Settings().TakeAdvanceStop()) plan = motion::AdvanceStop(plan, *d);
     start_odometer_ = env->LastOdometry() ? env->LastOdometry()->distance : -1;
     env->NotePlan(plan);
     Follow(std::move(plan), rest ? rest->second : 0, *env);
@@ -93,10 +94,10 @@ CommandStatus PlannedMovement::Start(CommandContext& ctx) {
 CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
                                      const motion::VehicleState& s) {
   motion::Pose2 start = s.pose;
-  if (env.UseGoalPos() && env.LastGoal()) start = *env.LastGoal();
+  if (env.Settings().UseGoalPos() && env.Settings().LastGoal()) start = *env.Settings().LastGoal();
   Result<motion::Plan> plan = MakePlan(start, ctx, env);
   if (!plan) return Fail(ctx, env, NoteWithId(DiagId::RunNoPath, plan.err()));
-  if (auto d = env.TakeAdvanceStop()) *plan = motion::AdvanceStop(*plan, *d);
+  if (auto d = env.Settings().TakeAdvanceStop()) *plan = motion::AdvanceStop(*plan, *d);
   start_odometer_ = env.LastOdometry() ? env.LastOdometry()->distance : 0;
   // Moving on from a halted predecessor keeps the speed it still has.
   int dir = plan->segments.empty() ? 1 : plan->segments.front().direction;
@@ -181,8 +182,8 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
     Follow(std::move(*p), s->speed, env);
   }
   if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) return st;
-  if (!env.OwnsMotion(this)) env.TakeMotion(this);
-  follower_->SetSpeed(std::abs(env.Speed()));
+  if (!env.Drive().Owns(this)) env.Drive().Take(this);
+  follower_->SetSpeed(std::abs(env.Settings().Speed()));
   const motion::MotionCommand cmd = follower_->Tick(*s);
   stepped_ = true;
   const motion::PathProgress& pr = follower_->progress();
@@ -211,9 +212,9 @@ CommandStatus PlannedMovement::Finish(CommandContext& ctx, RuntimeEnv& env,
                                       const motion::VehicleState& s) {
   ctx.SetPose({s.pose.x, s.pose.y, s.pose.h});
   env.NoteControlEnded();
-  env.SetLastGoal(goal_);
-  env.ReleaseMotion(this);
-  env.MovementEnded();
+  env.Settings().SetLastGoal(goal_);
+  env.Drive().Release(this);
+  env.Settings().MovementEnded();
   return CommandStatus::Done;
 }
 
@@ -221,19 +222,19 @@ void PlannedMovement::Halt(CommandContext& ctx) {
   RuntimeEnv* env = EnvOf(ctx);
   halted_ = true;
   if (env == nullptr) return;
-  if (env->OwnsMotion(this) || follower_) env->BeginStop();
+  if (env->Drive().Owns(this) || follower_) env->Drive().BeginStop();
   env->NoteControlEnded();
   if (env->LastOdometry()) {
     const hal::Pose& p = env->LastOdometry()->pose;
     ctx.SetPose({p.x, p.y, p.h});
   }
-  env->MovementEnded();
+  env->Settings().MovementEnded();
 }
 
 void PlannedMovement::Suspend(CommandContext& ctx) {
   suspended_ = true;
   RuntimeEnv* env = EnvOf(ctx);
-  if (env != nullptr && env->OwnsMotion(this)) env->BeginStop();
+  if (env != nullptr && env->Drive().Owns(this)) env->Drive().BeginStop();
 }
 
 void PlannedMovement::Resume(CommandContext& ctx) {
@@ -249,10 +250,10 @@ bool PlannedMovement::HandOver(const MovementCommand& /*next*/, CommandContext& 
   if (env == nullptr || !follower_ || !stepped_) return false;
   UpdateDistance(ctx, *env);
   ctx.SetPose({goal_.x, goal_.y, goal_.h});
-  env->OfferRest(follower_->Rest(), env->Hal().LastDrive().speed);
-  env->SetLastGoal(goal_);
-  env->ReleaseMotion(this);
-  env->MovementEnded();
+  env->Drive().OfferRest(follower_->Rest(), env->Hal().LastDrive().speed);
+  env->Settings().SetLastGoal(goal_);
+  env->Drive().Release(this);
+  env->Settings().MovementEnded();
   return true;
 }
 

@@ -59,7 +59,7 @@ class PlannedMovement : public MovementCommand {
   // scanner) that is stale or non-finite: the note to stop and fail with.
   virtual Error SensorFaultNote(RuntimeEnv& /*env*/) { return {}; }
   // The sign of the set speed (negative: reverse driving).
-  int SpeedSign(const RuntimeEnv& env) const { return motion::SpeedSign(env.Speed()); }
+  int SpeedSign(const RuntimeEnv& env) const { return motion::SpeedSign(env.Settings().Speed()); }
   double Travelled() const { return travelled_; }
   motion::PlanLimits Limits(const RuntimeEnv& env) const;
 

@@ -182,7 +182,7 @@ class SideTurn : public PlannedMovement {
       return t.plan;
     }
     // Room to stop (max_accel) and a margin before what blocks the way.
-    const double v = std::abs(env.Speed());
+    const double v = std::abs(env.Settings().Speed());
     const double stopping = v * v / (2 * m.max_accel) + v * motion::kCheckPeriod + 0.3;
     if (t.free_ahead < stopping + motion::kTurnStep) {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
@@ -252,14 +252,14 @@ class FollowPath : public PlannedMovement {
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
     std::string name = WordArg(ctx, "path");
     if (name.empty()) name = FirstArgText(ctx.SourceText());
-    const std::vector<motion::Point2>* pts = env.FindPath(name);
+    const std::vector<motion::Point2>* pts = env.Paths().FindPath(name);
     if (pts == nullptr) {
       return RunError(DiagId::RunPathUnknown, name);
     }
     // A recorded path is followed as it was driven (its headings and cusps).
     Result<Plan> path =
         motion::PlanFollowPath(*pts, FlagArg(ctx, "reverse"), FlagArg(ctx, "backwards"),
-                               SpeedSign(env), Limits(env), env.FindPathTravel(name));
+                               SpeedSign(env), Limits(env), env.Paths().FindPathTravel(name));
     if (!path) return path;
     // From an off-path start (Figure 56, after a reverse turn) it joins the path.
     return motion::JoinPath(start, *path, Limits(env));

@@ -1,5 +1,4 @@
-// The runtime's shared state and the drive output between movements (see
-// runtime_env.h).
+// What the runtime's commands share while a task runs (runtime_env.h).
 #include "runtime/commands/runtime_env.h"
 
 #include <fmt/format.h>
@@ -18,21 +17,17 @@ Error NoteWithId(DiagId id, Error note) {
   return RunError(id, note.message);
 }
 
-namespace {
-// A recording: the robot moves (forwards or reversing) above this speed
-// (m/s; the odometry's noise at a standstill stays below it), and a cusp
-// within this distance (m) of the last point moves that point there.
-constexpr double kRecordMovingSpeed = 0.03;
-constexpr double kRecordCuspGap = 0.05;
-
-}  // namespace
-
 RuntimeEnv* EnvOf(CommandContext& ctx) {
   return dynamic_cast<RuntimeEnv*>(ctx.Env());
 }
 
 RuntimeEnv::RuntimeEnv(hal::Hal& hal, const RobotModel& model)
-    : hal_(hal), model_(model), speed_(model.default_speed), speed_cap_(model.max_speed) {}
+    : hal_(hal),
+      model_(model),
+      settings_(model_),
+      drive_(hal, model_.max_accel),
+      paths_(model_.pos_interval),
+      doors_(model_.pose_tolerance) {}
 
 motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
   motion::FollowerConfig c = motion::FollowerConfigFrom(model_);
@@ -45,119 +40,10 @@ motion::FollowerConfig RuntimeEnv::FollowerConfig() const {
 
 void RuntimeEnv::Tick() {
   Refresh();
-  ForgetDoorsAway();
+  if (last_odo_) doors_.ForgetAway({last_odo_->pose.x, last_odo_->pose.y, last_odo_->pose.h});
   StepSeen();
-  StepRamp();
-  StepRecording();
-}
-
-bool RuntimeEnv::DoorReported(const SourcePos& statement, const motion::Pose2& centre) const {
-  return std::any_of(doors_.begin(), doors_.end(), [&](const ReportedDoor& d) {
-    return d.statement == statement && motion::Distance(d.centre, centre) < model_.pose_tolerance;
-  });
-}
-
-void RuntimeEnv::ReportDoor(const SourcePos& statement, const motion::Pose2& centre) {
-  if (!DoorReported(statement, centre)) doors_.push_back({statement, centre});
-}
-
-// A reported door is forgotten once the robot has been away from it: farther
-// than kDoorAwayDistance, beyond a search's reach (kDoorSearchRange) by a
-// margin, so the door is out of reach when it is forgotten and is reported
-// again only after the robot comes back within reach.
-void RuntimeEnv::ForgetDoorsAway() {
-  if (!last_odo_ || doors_.empty()) return;
-  const motion::Pose2 r{last_odo_->pose.x, last_odo_->pose.y, last_odo_->pose.h};
-  std::erase_if(doors_, [&](const ReportedDoor& d) {
-    return motion::Distance(d.centre, r) > kDoorAwayDistance;
-  });
-}
-
-void RuntimeEnv::MovementEnded() {
-  if (pending_speed_) speed_ = *pending_speed_;
-  pending_speed_.reset();
-}
-
-std::optional<double> RuntimeEnv::TakeAdvanceStop() {
-  auto d = advance_stop_;
-  advance_stop_.reset();
-  return d;
-}
-
-void RuntimeEnv::TakeMotion(const void* owner) {
-  owner_ = owner;
-  ramp_ = false;
-}
-
-void RuntimeEnv::ReleaseMotion(const void* owner) {
-  if (owner_ == owner) owner_ = nullptr;
-}
-
-void RuntimeEnv::BeginStop() {
-  owner_ = nullptr;
-  if (ramp_) return;
-  ramp_ = true;
-  ramp_speed_ = hal_.LastDrive().speed;
-  next_ramp_ = hal_.Now();
-}
-
-void RuntimeEnv::OfferRest(motion::Plan rest, double speed) {
-  rest_.emplace(std::move(rest), speed);
-}
-
-std::optional<std::pair<motion::Plan, double>> RuntimeEnv::TakeRest() {
-  auto r = std::move(rest_);
-  rest_.reset();
-  return r;
-}
-
-// The controlled stop: the commanded speed falls by max_accel per second.
-void RuntimeEnv::StepRamp() {
-  if (!ramp_ || owner_ != nullptr || hal_.Now() + 1e-9 < next_ramp_) return;
-  next_ramp_ = hal_.Now() + kControlPeriod;
-  const double dv = model_.max_accel * kControlPeriod;
-  const double mag = std::max(0.0, std::abs(ramp_speed_) - dv);
-  ramp_speed_ = std::copysign(mag, ramp_speed_);
-  if (!hal_.Drive(ramp_speed_, hal_.LastDrive().curvature)) hal_.Stop();
-  if (mag <= 0) ramp_ = false;
-}
-
-void RuntimeEnv::StepRecording() {
-  if (!recording_ || !last_odo_) return;
-  OpenRecording& rec = *recording_;
-  const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
-  const double h = last_odo_->pose.h;
-  auto& pts = rec.points;
-  const double v = last_odo_->speed;
-  const int moving = v > kRecordMovingSpeed ? 1 : v < -kRecordMovingSpeed ? -1 : 0;
-  if (pts.empty()) {
-    pts.push_back(p);
-    rec.travel.push_back({h, moving < 0 ? -1 : 1});
-    rec.dir = moving;
-    return;
-  }
-  if (moving != 0 && rec.dir == 0) {
-    // It moves off: the first point's direction is how it left.
-    rec.dir = moving;
-    if (pts.size() == 1) rec.travel.front().dir = moving;
-  }
-  if (moving != 0 && moving != rec.dir) {
-    // A cusp: it stopped and moves the other way now, a few mm from where it
-    // stopped. That place ends the piece driven so far.
-    if (motion::Distance(pts.back().x, pts.back().y, p.x, p.y) > kRecordCuspGap) {
-      pts.push_back(p);
-      rec.travel.push_back({h, rec.dir});
-    } else if (pts.size() >= 2) {
-      pts.back() = p;
-      rec.travel.back().h = h;
-    }
-    rec.dir = moving;
-    return;
-  }
-  if (motion::Distance(pts.back().x, pts.back().y, p.x, p.y) >= model_.pos_interval) {
-    pts.push_back(p);
-    rec.travel.push_back({h, rec.dir < 0 ? -1 : 1});
-  }
+  drive_.Step();
+  paths_.Step(last_odo_);
 }
 
 void RuntimeEnv::Refresh() {
@@ -179,7 +65,7 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
       *fault =
           stale ? Refusal(id, "odometry", fmt::format("{:.2f}", odo.age)) : Refusal(id, "odometry");
     }
-    BeginStop();
+    drive_.BeginStop();
     return std::nullopt;
   }
   Refresh();
@@ -195,7 +81,7 @@ std::optional<motion::VehicleState> RuntimeEnv::ReadState(SensorFault* fault) {
 RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::VehicleState& s,
                                          const motion::PathFollower& follower, bool plan_changed) {
   using Kind = Subsumed::Kind;
-  if (obsavoid_ == ObsAvoidMode::Off) {
+  if (settings_.ObsAvoid() == ObsAvoidMode::Off) {
     avoid_owner_ = nullptr;
     return {};
   }
@@ -209,7 +95,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
   cfg.robot_width = model_.robot_width;
   cfg.max_curvature = model_.max_curvature;
   cfg.stall_timeout = model_.stall_timeout;
-  cfg.drive_around = obsavoid_ == ObsAvoidMode::On;
+  cfg.drive_around = settings_.ObsAvoid() == ObsAvoidMode::On;
   cfg.body = Body();
 
   // The laser map: every new scan enters it. No usable scan is never "no
@@ -248,27 +134,27 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
       break;
   }
   const motion::Plan rest = follower.Rest();
-  const auto d =
-      avoidance_.Step(Now(), s, rest, plan_changed, state, new_map, std::abs(speed_), why);
+  const auto d = avoidance_.Step(Now(), s, rest, plan_changed, state, new_map,
+                                 std::abs(settings_.SetSpeedValue()), why);
   switch (d.out) {
     case motion::AvoidanceBehaviour::Output::Pass:
       return {Kind::Drive, d.note};
     case motion::AvoidanceBehaviour::Output::Drive: {
-      TakeMotion(owner);
+      drive_.Take(owner);
       const hal::Verdict v = hal_.Drive(d.cmd.speed, d.cmd.curvature);
       if (!v) {
-        BeginStop();
+        drive_.BeginStop();
         return {Kind::Fail, Error(v.id, v.reason)};
       }
       return {Kind::Held, d.note};
     }
     case motion::AvoidanceBehaviour::Output::Stop:
-      BeginStop();
+      drive_.BeginStop();
       return {Kind::Held, d.note};
     case motion::AvoidanceBehaviour::Output::HandBack:
       return {Kind::Rejoin, d.note};
     case motion::AvoidanceBehaviour::Output::Fail:
-      BeginStop();
+      drive_.BeginStop();
       return {Kind::Fail,
               Refusal(DiagId::RunMovementStalled, fmt::format("{:.1f}", avoidance_.HeldFor()),
                       "obstacle avoidance: " + d.note.message)};
@@ -299,7 +185,7 @@ void RuntimeEnv::NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion
 bool RuntimeEnv::SensorFaultNow() {
   const auto odo = hal_.ReadOdometry();
   if (odo.faulty()) return true;
-  if (obsavoid_ == ObsAvoidMode::Off || last_scan_stamp_ < 0 ||
+  if (settings_.ObsAvoid() == ObsAvoidMode::Off || last_scan_stamp_ < 0 ||
       Now() - last_scan_stamp_ <= hal_.Config().max_scan_age)
     return false;
   const auto scan = hal_.ReadScan();
@@ -313,7 +199,7 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
   seen_.Clear();  // the old cells are in the old frame
   seen_seq_ = UINT64_MAX;
   if (last_odo_) last_odo_->pose = {p.x, p.y, p.h};
-  last_goal_ = p;
+  settings_.SetLastGoal(p);
   return v;
 }
 
@@ -370,7 +256,7 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
   if (sensor == "camera") {
     const auto seen = hal_.ReadTargets();
     if (ReadFault(seen, fault)) {
-      BeginStop();
+      drive_.BeginStop();
       return std::nullopt;
     }
     if (!seen.ok() || !front || !last_odo_) return std::nullopt;
@@ -402,7 +288,7 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
   }
   const auto scan = hal_.ReadScan();
   if (ReadFault(scan, fault)) {
-    BeginStop();
+    drive_.BeginStop();
     return std::nullopt;
   }
   if (!scan.ok() || !front || !last_odo_) return std::nullopt;
@@ -415,63 +301,6 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
                      motion::Distance(front->x, front->y, o.surface.x, o.surface.y)};
   }
   return std::nullopt;
-}
-
-void RuntimeEnv::StartRecording(std::string name) {
-  recording_ = OpenRecording{std::move(name), {}, {}, 0};
-  StepRecording();
-}
-
-std::optional<double> RuntimeEnv::CloseRecording() {
-  if (!recording_) return std::nullopt;
-  auto& pts = recording_->points;
-  auto& travel = recording_->travel;
-  if (last_odo_) {
-    // The path ends where the robot stands. A last piece much shorter than
-    // pos_interval would be a sharp kink for followpath (its direction is
-    // the odometry's noise): the last point moves there instead — unless
-    // that point ends a piece driven the other way (a cusp).
-    const motion::Point2 p{last_odo_->pose.x, last_odo_->pose.y};
-    const double h = last_odo_->pose.h;
-    const int dir = recording_->dir < 0 ? -1 : 1;
-    const double gap = pts.empty() ? 0 : motion::Distance(pts.back().x, pts.back().y, p.x, p.y);
-    const bool cusp_before = pts.size() >= 2 && travel.back().dir != dir;
-    if (pts.size() >= 2 && gap < model_.pos_interval / 2 && !cusp_before) {
-      pts.back() = p;
-      travel.back().h = h;
-    } else if (pts.empty() || gap > kRecordCuspGap) {
-      pts.push_back(p);
-      travel.push_back({h, dir});
-    }
-  }
-  double len = 0;
-  for (size_t i = 1; i < pts.size(); ++i)
-    len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
-  paths_[recording_->name] = std::move(pts);
-  path_travel_[recording_->name] = std::move(travel);
-  recording_.reset();
-  return len;
-}
-
-void RuntimeEnv::SetPath(const std::string& name, std::vector<motion::Point2> pts) {
-  paths_[name] = std::move(pts);
-  path_travel_.erase(name);
-}
-
-std::span<const motion::RecordedTravel> RuntimeEnv::FindPathTravel(const std::string& name) const {
-  auto it = path_travel_.find(name);
-  if (it == path_travel_.end()) return {};
-  return it->second;
-}
-
-const std::vector<motion::Point2>* RuntimeEnv::FindPath(const std::string& name) const {
-  auto it = paths_.find(name);
-  return it == paths_.end() ? nullptr : &it->second;
-}
-
-const motion::Pose2* RuntimeEnv::FindPosition(const std::string& name) const {
-  auto it = positions_.find(name);
-  return it == positions_.end() ? nullptr : &it->second;
 }
 
 }  // namespace ilmr::runtime

@@ -1,27 +1,27 @@
 // RuntimeEnv: what the runtime's elementary commands share while a task
-// runs — the HAL (the only way to the robot), the robot model, and the motion
-// state the define commands set for the movements: the speed setting and a
-// pending `speed(v,w)`, `use(goalpos)` with the last goal pose, a pending
-// `advancestop`, the obstacle-avoidance mode, the open recording, recorded and
-// created paths and saved positions by name, doors already reported. It also
-// owns the drive output between movements: at most one movement drives at a
-// time (TakeMotion); when none does, a started stop ramp decelerates the
-// robot within max_accel (a halt is never a jump to zero). The host calls
-// Tick() once per VM tick, after Vm::Tick() and before the robot advances.
+// runs. It owns the HAL's view for the commands (the only way to the robot)
+// and the robot model, and composes the parts that are types of their own:
+// the define commands' settings for the movements (MotionSettings), who
+// drives and the stop ramp (DriveArbiter), and what a task stores by name
+// (PathStore, DoorStore; a saved position is a pose variable). What needs several of them stays
+// here: the readings brought forward to the control instant, the space the
+// scanner has seen, objects found by a sensor, locate(), and obstacle
+// avoidance's subsumption step (which reads the scan, the seen space, the
+// settings and takes the drive). The host calls Tick() once per VM tick,
+// after Vm::Tick() and before the robot advances.
 #pragma once
 
-#include <algorithm>
-#include <limits>
-#include <map>
+#include <cstdint>
 #include <optional>
-#include <span>
 #include <string>
 #include <utility>
-#include <vector>
 
 #include "hal/hal.h"
 #include "model/robot_model.h"
 #include "runtime/avoidance.h"
+#include "runtime/commands/drive_arbiter.h"
+#include "runtime/commands/motion_settings.h"
+#include "runtime/commands/stores.h"
 #include "runtime/path_follower.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
@@ -30,17 +30,12 @@
 
 namespace ilmr::runtime {
 
-// Period of the position controller and of the stop ramp (seed: 100 ms).
-inline constexpr double kControlPeriod = 0.1;  // s
 // A reading is brought forward to the control instant by at most this much
 // (s); an older one is already refused as stale by the HAL's checks.
 inline constexpr double kMaxPredictedAge = 0.5;
 // Open-ended movements report this much path left (they never link).
 inline constexpr double kOpenEndedRemaining = 1e9;  // m
 
-enum class ObsAvoidMode : uint8_t { Off, On, Stop };
-
-// Why a reading could not be used, as the note a command fails with.
 // Why a reading could not be used, with its id; an empty message when it could.
 using SensorFault = Error;
 
@@ -69,36 +64,15 @@ class RuntimeEnv : public CommandEnv {
   // ---- host ----
   void Tick();
 
-  // ---- speed ----
-  // The set speed, within the vehicle's current mode's limit (movemode).
-  double Speed() const { return std::clamp(speed_, -speed_cap_, speed_cap_); }
-  double SetSpeedValue() const { return speed_; }
-  // movemode: the robot reported a new speed limit for its mode.
-  void SetSpeedCap(double cap) { speed_cap_ = cap; }
-  double SpeedCap() const { return speed_cap_; }
-  void SetSpeed(double v) { speed_ = v; }
-  void SetSpeedAfterMovement(double v) { pending_speed_ = v; }
-  // A movement ended (done, linked or halted): `speed(v,w)` takes effect.
-  void MovementEnded();
+  // ---- the parts ----
+  MotionSettings& Settings() { return settings_; }
+  const MotionSettings& Settings() const { return settings_; }
+  DriveArbiter& Drive() { return drive_; }
+  const DriveArbiter& Drive() const { return drive_; }
+  PathStore& Paths() { return paths_; }
+  DoorStore& Doors() { return doors_; }
 
-  // ---- planning state ----
-  bool UseGoalPos() const { return use_goalpos_; }
-  void SetUseGoalPos(bool on) { use_goalpos_ = on; }
-  const std::optional<motion::Pose2>& LastGoal() const { return last_goal_; }
-  void SetLastGoal(const motion::Pose2& p) { last_goal_ = p; }
-  void SetAdvanceStop(double d) { advance_stop_ = d; }
-  // The pending advancestop distance, consumed by the next movement.
-  std::optional<double> TakeAdvanceStop();
-  ObsAvoidMode ObsAvoid() const { return obsavoid_; }
-  void SetObsAvoid(ObsAvoidMode m) { obsavoid_ = m; }
-
-  // ---- drive ownership ----
-  void TakeMotion(const void* owner);
-  void ReleaseMotion(const void* owner);
-  bool OwnsMotion(const void* owner) const { return owner_ == owner; }
-  // Starts the controlled stop (the owner, if any, gives up the drive).
-  void BeginStop();
-  bool Stopping() const { return ramp_; }
+  // ---- readings ----
   // A sensor the running movement depends on has just gone stale or
   // non-finite (odometry; the scanner while obstacle avoidance is on): the
   // movement's controller step runs now, so the protective stop starts in
@@ -106,17 +80,6 @@ class RuntimeEnv : public CommandEnv {
   // "Timing"). Cheap between faults: one odometry read, and the scanner read
   // only once its last scan is older than the HAL's limit.
   bool SensorFaultNow();
-  // Linking: the running movement leaves the rest of its plan and its speed
-  // for the next one, which takes them when it starts.
-  void OfferRest(motion::Plan rest, double speed);
-  std::optional<std::pair<motion::Plan, double>> TakeRest();
-  // The vehicle curvature the running movement's path ends on (published
-  // whenever it starts following a plan), so that the next one links only
-  // where the steering can change its curvature to the next path's in time.
-  void SetPathEndCurvature(double c) { path_end_curvature_ = c; }
-  double PathEndCurvature() const { return path_end_curvature_; }
-
-  // ---- readings ----
   // The vehicle state from odometry, brought forward from the reading's
   // stamp to now on its speed and curvature; nullopt while none is published
   // yet. A stale or non-finite reading sets `fault` and starts the stop.
@@ -181,32 +144,9 @@ class RuntimeEnv : public CommandEnv {
   // the first odometry.
   std::optional<motion::Point2> Front() const;
 
-  // ---- paths and positions ----
-  void StartRecording(std::string name);
-  // Closes the recording: the length of the recorded path (m), or nullopt
-  // when none was open.
-  std::optional<double> CloseRecording();
-  bool Recording() const { return recording_.has_value(); }
-  void SetPath(const std::string& name, std::vector<motion::Point2> pts);
-  const std::vector<motion::Point2>* FindPath(const std::string& name) const;
-  // How a recorded path was driven, one per point (its heading and
-  // direction there: motion::PlanFollowPath follows it as driven); empty
-  // for a created path.
-  std::span<const motion::RecordedTravel> FindPathTravel(const std::string& name) const;
-  void SavePosition(const std::string& name, const motion::Pose2& p) { positions_[name] = p; }
-  const motion::Pose2* FindPosition(const std::string& name) const;
-
-  // ---- doors (sensor(scanner,door…), docs/LANGUAGE.md "Doors") ----
-  // The doors each statement's searches reported (by the statement's source
-  // position; a door by the centre of its opening). A search skips the
-  // doors its statement reported — also those of an earlier run of the same
-  // statement — until the robot has been farther than kDoorAwayDistance
-  // from them; Tick() forgets those. Other statements do not see them.
-  bool DoorReported(const SourcePos& statement, const motion::Pose2& centre) const;
-  void ReportDoor(const SourcePos& statement, const motion::Pose2& centre);
-
   // locate(x, y, h): the pose holds from now until odometry published after
-  // it (a movement started in the same tick plans from it).
+  // it (a movement started in the same tick plans from it); it is the last
+  // goal for use(goalpos) and clears the seen space (a new frame).
   hal::Verdict Locate(const motion::Pose2& p);
 
   // What tools watch (the host's recorder, host/motion_recorder.h): every
@@ -223,50 +163,20 @@ class RuntimeEnv : public CommandEnv {
   void NoteControlEnded() {
     if (motion_observer_ != nullptr) motion_observer_->OnControlEnded();
   }
-  bool MovementActive() const { return owner_ != nullptr; }
 
   // The last odometry pose (for recording and the tool's progress line).
   const std::optional<hal::Odometry>& LastOdometry() const { return last_odo_; }
 
  private:
   void Refresh();
-  void StepRamp();
   void StepSeen();
-  void StepRecording();
-  void ForgetDoorsAway();
 
   hal::Hal& hal_;
   RobotModel model_;
-  double speed_;
-  double speed_cap_;
-  std::optional<double> pending_speed_;
-  bool use_goalpos_ = false;
-  std::optional<motion::Pose2> last_goal_;
-  std::optional<double> advance_stop_;
-  ObsAvoidMode obsavoid_ = ObsAvoidMode::Off;
-
-  const void* owner_ = nullptr;
-  bool ramp_ = false;
-  double ramp_speed_ = 0;
-  double next_ramp_ = 0;
-  std::optional<std::pair<motion::Plan, double>> rest_;
-  double path_end_curvature_ = 0;
-
-  struct OpenRecording {
-    std::string name;
-    std::vector<motion::Point2> points;
-    std::vector<motion::RecordedTravel> travel;  // one per point
-    int dir = 0;                                 // the direction moving now; 0 before it moved
-  };
-  std::optional<OpenRecording> recording_;
-  std::map<std::string, std::vector<motion::RecordedTravel>> path_travel_;
-  std::map<std::string, std::vector<motion::Point2>> paths_;
-  std::map<std::string, motion::Pose2> positions_;
-  struct ReportedDoor {
-    SourcePos statement;
-    motion::Pose2 centre;
-  };
-  std::vector<ReportedDoor> doors_;
+  MotionSettings settings_;
+  DriveArbiter drive_;
+  PathStore paths_;
+  DoorStore doors_;
   std::optional<hal::Odometry> last_odo_;
   std::optional<std::pair<motion::Pose2, double>> located_;  // pose, when
   motion::AvoidanceBehaviour avoidance_;

@@ -82,7 +82,7 @@ TEST(Linking, AtHighSpeedTracksLikeOneJoinedPath) {
     double slowest = 1e9;
     while (!rig.vm->Finished() && rig.sim->Now() < 60) {
       rig.Step();
-      if (!rig.env->MovementActive() || rig.Motion().Plans().empty()) continue;
+      if (!rig.env->Drive().Active() || rig.Motion().Plans().empty()) continue;
       const motion::Pose2 t = TrueNav(rig);
       double d = 1e9;
       for (const auto& seg : rig.Motion().Plans().back().segments)

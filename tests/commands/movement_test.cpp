@@ -117,7 +117,7 @@ TEST(UseGoalPos, PlansFromThePreviousGoalNotTheMeasuredPose) {
   for (bool goalpos : {true, false}) {
     Rig rig(std::string(goalpos ? "use(goalpos)\n" : "use(abspos)\n") +
             "b = goahead(6)\nwait(b)\n");
-    rig.env->SetLastGoal({0, 0.3, 0});
+    rig.env->Settings().SetLastGoal({0, 0.3, 0});
     ASSERT_TRUE(rig.Run());
     ASSERT_FALSE(rig.Motion().Plans().empty());
     EXPECT_NEAR(rig.Motion().Plans()[0].segments[0].Start().y, goalpos ? 0.3 : 0.0, 0.01);
@@ -194,7 +194,7 @@ TEST(Record, FollowPathRetracesAReversalInTheRecording) {
   ASSERT_TRUE(rig.Run(300));
   EXPECT_EQ(rig.Ok("c"), Outcome::Done) << rig.Notes();
   EXPECT_EQ(rig.Ok("f"), Outcome::Done) << rig.Notes();
-  const auto travel = rig.env->FindPathTravel("p1");
+  const auto travel = rig.env->Paths().FindPathTravel("p1");
   ASSERT_FALSE(travel.empty());
   int cusps = 0;
   for (size_t i = 2; i < travel.size(); ++i) cusps += travel[i].dir != travel[i - 1].dir;

@@ -160,7 +160,7 @@ TEST(Test7, TheWayOutLearntAsPath1IsDrivenAgainWithFollowpath) {
   Rig learn(text.str(), "moro", "lab");
   ASSERT_TRUE(learn.Run(300)) << learn.Notes();
   ASSERT_EQ(learn.sim->CollisionCount(), 0u);
-  const std::vector<motion::Point2>* path = learn.env->FindPath("path_1");
+  const std::vector<motion::Point2>* path = learn.env->Paths().FindPath("path_1");
   ASSERT_NE(path, nullptr);
   ASSERT_GT(path->size(), 10u);
   double length = 0;
@@ -171,7 +171,7 @@ TEST(Test7, TheWayOutLearntAsPath1IsDrivenAgainWithFollowpath) {
   const hal::Pose end = learn.Truth();
 
   Rig again("obsavoid(on)\nf = followpath(path_1)\nwait(f)\n", "moro", "lab", 2);
-  again.env->SetPath("path_1", *path);
+  again.env->Paths().SetPath("path_1", *path);
   ASSERT_TRUE(again.Run(300)) << again.Notes();
   EXPECT_EQ(again.Ok("f"), Outcome::Done) << again.Notes();
   EXPECT_EQ(again.sim->CollisionCount(), 0u);

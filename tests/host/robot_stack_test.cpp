@@ -159,7 +159,7 @@ TEST(RobotStack, ObserversSeeEveryStepAndTheStopRampsToRest) {
   EXPECT_TRUE(rest.at_rest) << rest.note;
   EXPECT_EQ(rest.note, "");
   EXPECT_TRUE(r.stack->AtRest());
-  EXPECT_GT(c.steps, 500 + 100) << "0.5 m/s at 0.5 m/s^2 takes a second";
+  EXPECT_GE(c.steps, 500 + 90) << "0.5 m/s at 0.5 m/s^2: ten ramp steps, the first at once";
   const double step = r.model.max_accel * runtime::kControlPeriod * 1.001 + 1e-9;
   for (size_t i = 1; i < c.commanded.size(); ++i)
     ASSERT_LE(std::abs(c.commanded[i] - c.commanded[i - 1]), step) << "step " << i;
