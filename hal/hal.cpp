@@ -118,7 +118,11 @@ std::string Fill(DiagId id, auto&&... args) {
 }  // namespace
 
 Hal::Hal(RobotBackend& backend, const RobotModel& model, HalConfig config)
-    : backend_(backend), model_(model), config_(config) {}
+    : backend_(backend),
+      model_(model),
+      config_(config),
+      field_(FieldConfigFrom(model)),
+      field_limit_(model.max_speed) {}
 
 template <typename T>
 SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>& r, double max_age,
@@ -430,14 +434,106 @@ Verdict Hal::Drive(double speed, double curvature) {
     if (protective_) return Verdict::Refuse(DiagId::RunProtectiveStop, protective_->message);
     if (auto block = backend_.MotionBlocked()) return Refuse(block->id, block->reason);
   }
-  last_drive_ = {speed, curvature};
+  request_ = {speed, curvature};
+  last_drive_ = FieldShaped(0);
+  shaping_ = std::abs(last_drive_.speed) + 1e-12 < std::abs(speed);
   backend_.SetDrive(last_drive_);
   return Verdict::Accept();
 }
 
 void Hal::Stop() {
+  request_.speed = 0;
   last_drive_.speed = 0;
   backend_.SetDrive(last_drive_);
+}
+
+namespace {
+// Below this speed (m/s) the field allows, it stops the robot: creeping up
+// to the margin would never end. Twice it, the way counts as clear again.
+constexpr double kFieldCreep = 0.02;
+}  // namespace
+
+DriveCommand Hal::FieldShaped(double dt) const {
+  const double want = std::abs(request_.speed);
+  const double lim = field_stopped_ ? 0.0 : field_limit_;
+  const bool same_way = std::signbit(request_.speed) == std::signbit(last_drive_.speed);
+  const double last = same_way ? std::abs(last_drive_.speed) : 0.0;
+  double out = want;
+  if (lim < want) {
+    // The field limits: brake down to it, or rise to it after a stop.
+    out = lim <= last ? std::max(lim, last - field_.brake * dt)
+                      : std::min(lim, last + field_.accel * dt);
+    out = std::min(out, want);
+  } else if (shaping_ && last < want) {
+    // The field let go: the speed rises within max_accel to the request.
+    out = std::min(want, last + field_.accel * dt);
+  }
+  return {std::copysign(out, request_.speed), request_.curvature};
+}
+
+void Hal::GuardField() {
+  if (!field_.on) return;
+  const double now = Now();
+  const double dt = field_guarded_at_ < 0 ? 0 : now - field_guarded_at_;
+  field_guarded_at_ = now;
+  const auto scan = backend_.LatestScan();
+  const auto odo = backend_.LatestOdometry();
+  const int dir = request_.speed > 0 ? 1 : request_.speed < 0 ? -1 : 0;
+  // A scan the field can read: finite, and in the frame the odometry is in.
+  const bool usable = scan && odo && AllFinite(scan->value) && AllFinite(odo->value) &&
+                      (!last_locate_ || scan->stamp >= *last_locate_);
+  if (usable && dir != 0) {
+    const LaserScan& s = scan->value;
+    const Pose& r = odo->value.pose;
+    const double ch = std::cos(r.h), sh = std::sin(r.h);
+    field_points_.clear();
+    for (int i = 0; i < LaserScan::kBeams; ++i) {
+      if (!(s.ranges[i] < s.max_range)) continue;
+      const double a = s.origin.h + LaserScan::BeamAngle(i);
+      const double wx = s.origin.x + s.ranges[i] * std::cos(a) - r.x;
+      const double wy = s.origin.y + s.ranges[i] * std::sin(a) - r.y;
+      field_points_.push_back({ch * wx + sh * wy, -sh * wx + ch * wy});
+    }
+    const double reach = StopDistance(field_, request_.speed) + 0.02;
+    const double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
+    double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
+    if (lim < kFieldCreep) lim = 0;
+    field_limit_ = lim;
+    if (lim == 0 && !field_stopped_) {
+      field_stopped_ = true;
+      field_stopped_at_ = now;
+      field_clear_since_.reset();
+      reports_.push_back(
+          {DiagId::RunFieldStop,
+           Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
+                dir > 0 ? "front" : "rear", fmt::format("{:.2f}", std::abs(last_drive_.speed))),
+           now, SensorId::Scanner});
+    } else if (field_stopped_ && lim >= 2 * kFieldCreep) {
+      if (!field_clear_since_) field_clear_since_ = now;
+      if (now - *field_clear_since_ >= field_.hold - 1e-9) {
+        field_stopped_ = false;
+        reports_.push_back({DiagId::RunFieldClear,
+                            Fill(DiagId::RunFieldClear, fmt::format("{:.1f}", field_.hold)), now,
+                            SensorId::Scanner});
+      }
+    } else if (field_stopped_) {
+      field_clear_since_.reset();
+    }
+  } else if (dir == 0) {
+    // Nothing asked to move: no stop to hold (a halted movement's ramp ended).
+    field_stopped_ = false;
+    field_limit_ = model_.max_speed;
+  }
+  if (field_stopped_ && !protective_ && now - field_stopped_at_ > field_.timeout) {
+    LatchProtectiveStop(DiagId::RunFieldHeld,
+                        Fill(DiagId::RunFieldHeld, fmt::format("{:.0f}", field_.timeout)));
+  }
+  const DriveCommand out = FieldShaped(dt);
+  shaping_ = std::abs(out.speed) + 1e-12 < std::abs(request_.speed);
+  if (out.speed != last_drive_.speed || out.curvature != last_drive_.curvature) {
+    last_drive_ = out;
+    backend_.SetDrive(last_drive_);
+  }
 }
 
 Verdict Hal::Locate(const Pose& pose) {

@@ -26,6 +26,7 @@
 #include "grammar/diagnostics.h"
 #include "grammar/enum_names.h"
 #include "grammar/geometry.h"
+#include "hal/protective_field.h"
 #include "model/robot_model.h"
 
 namespace ilmr::hal {
@@ -293,7 +294,22 @@ class Hal {
   Verdict Drive(double speed, double curvature);
   // A controlled stop: speed 0, curvature kept (the backend decelerates).
   void Stop();
+  // What went to the robot last: the request as the protective field let it.
   const DriveCommand& LastDrive() const { return last_drive_; }
+
+  // The protective field (hal/protective_field.h), once per tick before the
+  // robot advances: measures the way ahead of the last request against the
+  // latest scan and brings the command within what the robot can stop from
+  // (a slow-down, a stop, the resume after the hold). Drive() applies the
+  // same limit at once. Its stops and resumes are Reports() of the scanner
+  // (RunFieldStop, RunFieldClear); a stop that does not clear within
+  // stall_timeout latches the protective stop (RunFieldHeld).
+  void GuardField();
+  const FieldConfig& Field() const { return field_; }
+  // The speed the field allows now (m/s; the model's max_speed when the way
+  // is free or the field is off) and whether it holds the robot stopped.
+  double FieldLimit() const { return field_limit_; }
+  bool FieldStopped() const { return field_stopped_; }
   Verdict Locate(const Pose& pose);
 
   // Checks the request against the robot model; on success it goes to the
@@ -387,6 +403,20 @@ class Hal {
   double repeat_odometer_ = 0;
   bool scan_stuck_ = false;
   std::string stuck_message_;
+  // The protective field: its configuration, the request the task made
+  // (last_drive_ is what the field let through), the limit now, and its
+  // stop: since when it holds, since when the way is clear again.
+  FieldConfig field_;
+  DriveCommand request_;
+  double field_limit_ = 0;
+  bool field_stopped_ = false;
+  double field_stopped_at_ = 0;
+  std::optional<double> field_clear_since_;
+  double field_guarded_at_ = -1;
+  bool shaping_ = false;                  // the field holds the command below the request
+  std::vector<FieldPoint> field_points_;  // scratch
+  // Applies the limit to the request: the command for the robot.
+  DriveCommand FieldShaped(double dt) const;
 };
 
 // A scanner that repeats the same scan this many times in a row while the

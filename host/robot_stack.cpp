@@ -49,6 +49,7 @@ void RobotStack::Step() {
   // 2-4. The VM, the runtime, the body.
   vm_->Tick();
   env_.Tick();
+  hal_.GuardField();
   body_.Advance(vm_->Dt());
   // 5. A new contact.
   if (const size_t c = body_.Contacts(); c > contacts_seen_) {
@@ -71,6 +72,7 @@ void RobotStack::Step() {
 
 void RobotStack::StepWithoutTask() {
   env_.Tick();
+  hal_.GuardField();
   body_.Advance(vm_->Dt());
   Notify();
 }

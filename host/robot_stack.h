@@ -18,6 +18,10 @@
 //     HAL, which refuses whatever could harm the robot.
 //  3. The runtime ticks: the stop ramp between movements, the seen-space
 //     map, an open recording.
+//  3a. The protective field guards the drive (hal/protective_field.h): the
+//     command that goes to the robot is what it can stop from before
+//     anything on the way its body sweeps — slowed, stopped, or resumed
+//     after the hold; it never stops a task, only the robot.
 //  4. The body advances one tick (the simulator its virtual time; a real
 //     robot moves on by itself while the pacer waits).
 //  5. A new contact of the body (a collision) halts every task.

@@ -99,6 +99,12 @@ struct RobotModel {
   double clearance_min = 0, clearance_max = 1;       // m
   double stall_timeout = 30;                         // s, a movement held longer fails
   double sensor_timeout = 0.5;                       // s, staleness that stops a real robot
+  // The protective field (hal/protective_field.h): on unless the file says 0.
+  double field = 1;
+  double field_margin = 0.05;    // m, left before an obstacle at a stop
+  double field_side = 0.03;      // m, widening of the footprint on each side
+  double field_reaction = 0.25;  // s, a scan period and a tick
+  double field_hold = 1.0;       // s, the way clear before motion resumes
 
   const DeviceSpec* FindDevice(std::string_view name) const;
   const DeviceSpec* FindDeviceById(int id) const;

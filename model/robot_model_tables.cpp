@@ -72,6 +72,16 @@ constexpr ParameterSpec kParameters[] = {
      "a movement held longer than this (obstacle avoidance, a missing reading) fails with a note"},
     {"sensor_timeout", "", &M::sensor_timeout, "s", 0.05, 10,
      "no odometry or scan for this long stops a real robot (ROS 2 bus)"},
+    {"field", "", &M::field, "", 0, 1,
+     "the protective field: 1 on, 0 off (only the model file can turn it off)"},
+    {"field_margin", "", &M::field_margin, "m", 0.02, 1,
+     "what the protective field leaves between the body and an obstacle at a stop"},
+    {"field_side", "", &M::field_side, "m", 0, 0.5,
+     "the protective field's widening of the footprint on each side"},
+    {"field_reaction", "", &M::field_reaction, "s", 0.05, 2,
+     "the protective field's reaction time (a scan period and a tick) in the stopping distance"},
+    {"field_hold", "", &M::field_hold, "s", 0, 60,
+     "how long the way must be clear before motion resumes after a protective-field stop"},
 };
 
 // The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).

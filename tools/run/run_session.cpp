@@ -280,6 +280,20 @@ void Session::Collect(RunSummary& s) const {
     s.protective_stop = p->message;
     s.protective_stop_t = p->stamp - (stack_.Now() - stack_.Elapsed());
   }
+  // The protective field: off only by the model file, which the summary
+  // says first; its stops and resumes, where they happened.
+  if (!hal.Field().on) {
+    s.notes.insert(s.notes.begin(), ErrorText(RunError(DiagId::RunFieldOff, hal.Model().source)));
+    s.note_ids.insert(s.note_ids.begin(), DiagId::RunFieldOff);
+  }
+  for (const hal::HalReport& r : hal.Reports()) {
+    if (r.id == DiagId::RunFieldStop || r.id == DiagId::RunFieldClear) {
+      s.notes.push_back(fmt::format("t={:.2f} s field: {}",
+                                    r.stamp - (stack_.Now() - stack_.Elapsed()),
+                                    ErrorText(Error(r.id, r.message))));
+      s.note_ids.push_back(r.id);
+    }
+  }
   auto* sim_body = dynamic_cast<const host::SimBody*>(&body_);
   if (sim_body == nullptr) {
     s.has_truth = false;
