@@ -1,8 +1,11 @@
 // The robot model (seed Figure 31/39, ROBO.INI): what the robot has and what
 // it may do. The static checker reads its ranges, the runtime its control
-// parameters, the simulator its geometry and vehicle kind. Loading never
-// fails: a missing or corrupt file, or a bad line, falls back to the built-in
-// defaults with a warning naming file, line and what was assumed.
+// parameters, the simulator its geometry and vehicle kind. Loading fails
+// closed: a missing or corrupt file falls back to the conservative built-in
+// model, a bad value to its key's conservative value (the model is then
+// *degraded*: slower and narrower, never wider), and a value no conservative
+// value exists for (the geometry) refuses the model. Each problem is a
+// diagnostic naming file, line and what was assumed.
 #pragma once
 
 #include <cstdint>
@@ -59,13 +62,28 @@ struct ObjectSpec {
 // comment name one.
 inline constexpr std::string_view kDefaultRobot = "moro";
 
+// Why a model is degraded: one problem of its file, as its diagnostic said
+// it (line 0 when the problem is the file as a whole: missing, rejected).
+struct ModelReason {
+  uint32_t line = 0, col = 0;
+  std::string key;  // the key it concerns (`max_speed`), or empty
+  std::string message;
+  DiagId id{};
+};
+
 struct RobotModel {
   std::string name = std::string(kDefaultRobot);
-  std::string source;  // file it came from, or "built-in"
-  // No valid file was read (missing, unreadable or rejected whole): these
-  // are ConservativeRobotModel()'s values, speed capped at
-  // limits::kDegradedMaxSpeed (BAD-INPUTS M-01, M-03).
+  std::string source;  // file it came from (`<bundled>/NAME.ini` for a bundled one)
+  // A value of the file was bad, misspelt or contradictory (each key then
+  // has its conservative value, and the speed is capped at
+  // limits::kDegradedMaxSpeed), or no valid file was read at all
+  // (ConservativeRobotModel()): BAD-INPUTS M-01, M-03, M-04, M-05, M-07.
   bool degraded = false;
+  std::vector<ModelReason> reasons;  // why degraded, in file order
+  // The file gave a value no conservative value exists for (ModelRefused,
+  // ModelDeviceRange): this model must not be used; LoadRobotModel gives
+  // nullopt. ParseRobotModel's result then holds the conservative model.
+  bool refused = false;
   VehicleKind vehicle = VehicleKind::FrontSteered;
 
   std::vector<DeviceSpec> devices;
@@ -113,38 +131,57 @@ struct RobotModel {
 
 std::string_view VehicleKindName(VehicleKind k);
 
-// A known [PARAMETERS] entry: the RobotModel field it sets, its unit, the
-// closed range it must lie in, and one line of meaning. One table; the loader,
-// docs/ROBOT_MODEL.md (checked by a test) and tools read it.
-struct ParameterSpec {
-  std::string_view name;   // the field name, as written in [PARAMETERS]
-  std::string_view alias;  // another accepted spelling (seed's `lowbattery`), or empty
-  double RobotModel::*field;
-  std::string_view unit;
-  double min;
-  double max;
-  std::string_view help;
-};
-std::span<const ParameterSpec> KnownParameters();
-// The spec whose name or alias is `name` (case-insensitive), or nullptr.
-const ParameterSpec* FindKnownParameter(std::string_view name);
+// What a bad entry of a [PARAMETERS] key becomes — out of range, not a
+// number, misspelt (an unknown key near it counts as this key, missing), or
+// contradictory (a min above its max, default_speed above max_speed):
+//   Conservative  the key's `conservative` value (the model is degraded); a
+//                 range end whose `pair` is good collapses onto it instead
+//                 (a range of one point, never wider than the file meant)
+//   Derived       dropped: the simulator derives it (the model is degraded)
+//   Refuse        no value is safe to assume (geometry): the model is refused
+// clang-format off
+#define ILMR_ON_BAD(X) X(Conservative, "conservative") X(Derived, "derived") X(Refuse, "refuse")
+// clang-format on
+enum class OnBad : uint8_t { ILMR_ON_BAD(ILMR_ENUMERATOR) };
+inline constexpr std::string_view kOnBadNames[] = {ILMR_ON_BAD(ILMR_ENUM_NAME)};
 
-// Vehicle geometry the simulator reads from [PARAMETERS] when a file gives
-// it, and otherwise derives from robot_length, robot_width and max_accel
-// (docs/SIMULATOR.md). No RobotModel field: a valid value stays in
-// `parameters`; one out of range or not a number is dropped with a warning,
-// so the derived value applies. Not "unknown": the loader does not warn.
-struct OptionalParameterSpec {
-  std::string_view name;
+// A [PARAMETERS] key: the RobotModel field it sets (or none: the simulator's
+// optional geometry, kept in `parameters` and derived when absent), its
+// unit, the closed range it must lie in, what a bad entry becomes, and one
+// line of meaning. The model's one key table (robot_model_tables.cpp); the
+// loader, ConservativeRobotModel(), docs/ROBOT_MODEL.md (checked by a test)
+// and tools read it.
+struct ParameterSpec {
+  std::string_view name;      // the field name, as written in [PARAMETERS]
+  std::string_view alias;     // another accepted spelling (seed's `lowbattery`), or empty
+  double RobotModel::*field;  // nullptr: an optional key, see `derived`
   std::string_view unit;
   double min;
   double max;
-  std::string_view derived;  // what applies when the file does not give it
+  OnBad on_bad;
+  double conservative;       // OnBad::Conservative: what a bad entry becomes
+  std::string_view pair;     // the other end of a min…max range, or empty
+  std::string_view derived;  // field == nullptr: what applies when the file does not give it
   std::string_view help;
 };
-std::span<const OptionalParameterSpec> OptionalParameters();
-// The spec named `name` (case-insensitive), or nullptr.
-const OptionalParameterSpec* FindOptionalParameter(std::string_view name);
+// Every key of the table, those with a field first.
+std::span<const ParameterSpec> ModelKeys();
+// The keys with a RobotModel field.
+std::span<const ParameterSpec> KnownParameters();
+// The simulator's vehicle geometry, read from `parameters` when a file gives
+// it and otherwise derived from robot_length, robot_width and max_accel
+// (docs/SIMULATOR.md): the keys without a field.
+std::span<const ParameterSpec> OptionalParameters();
+// The key whose name or alias is `name` (case-insensitive), or nullptr.
+const ParameterSpec* FindModelKey(std::string_view name);
+// The same among KnownParameters() / OptionalParameters().
+const ParameterSpec* FindKnownParameter(std::string_view name);
+const ParameterSpec* FindOptionalParameter(std::string_view name);
+std::string_view OnBadName(OnBad r);
+
+// "workpartner (model/models/workpartner.ini)": the model and the file it
+// came from, for messages that refuse something because of its limits.
+std::string ModelWhere(const RobotModel& model);
 
 // The canonical ROBO.INI text of a model: sections in a fixed order, rows
 // sorted by name, every known parameter. Parsing it gives the same model;
@@ -159,21 +196,24 @@ std::optional<std::string_view> BundledRobotText(std::string_view name);
 // The bundled moro model, parsed once (the robot when none is named).
 const RobotModel& DefaultRobotModel();
 // What a missing, unreadable or rejected ROBO.INI falls back to: moro's
-// geometry and sensors with the most conservative envelope — speed at most
-// limits::kDegradedMaxSpeed, default speed 0.1 m/s, max_curvature 1 1/m —
-// named `defaults`, source "built-in (degraded)", `degraded` set. Never
-// "typical" values: a typo in a file can only make the robot slower.
+// geometry and sensors with every key of OnBad::Conservative at its
+// conservative value (max_speed limits::kDegradedMaxSpeed, default_speed
+// 0.1 m/s, max_curvature 0.2 1/m, …), named `defaults`, source "built-in
+// (degraded)", `degraded` set. Never "typical" values.
 const RobotModel& ConservativeRobotModel();
 
-// Parses ROBO.INI text. Problems in values become warnings in `diags` (file
-// `file`) and the value keeps its default. A syntax error (a line that is no
-// row of its section, a malformed `[TAG`) or more than kMaxModelWarnings
-// problems reject the file whole (ModelFileRejected, no partial merge): the
-// result is ConservativeRobotModel().
+// Parses ROBO.INI text. Problems become diagnostics in `diags` (file
+// `file`), in line order. A bad, misspelt or contradictory value takes its
+// key's OnBad rule and degrades the model (`reasons`); one of OnBad::Refuse,
+// or a device row with min above max, refuses it (`refused`, an Error). A
+// syntax error (a line that is no row of its section, a malformed `[TAG`) or
+// more than kMaxModelWarnings problems reject the file whole
+// (ModelFileRejected, no partial merge): the result is
+// ConservativeRobotModel().
 RobotModel ParseRobotModel(const SourceManager& sm, FileId file, DiagnosticEngine& diags);
 // `--robot NAME|FILE`: a bundled name, else a file path. A missing file gives
 // ModelFileMissing and ConservativeRobotModel(); an unknown bare name (no `/`
-// or `.`) gives ModelUnknownRobot and nullopt.
+// or `.`) gives ModelUnknownRobot and nullopt, a refused file nullopt.
 std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceManager& sm,
                                          DiagnosticEngine& diags);
 

@@ -1,5 +1,5 @@
-// The robot model's tables and everything around the parser: the known
-// parameters (one row each: field, unit, range, meaning), kind names,
+// The robot model's tables and everything around the parser: the key table
+// (one row each: field, unit, range, what a bad entry becomes, meaning), kind names,
 // lookups, the canonical ROBO.INI form and its fingerprint, the bundled
 // robots compiled in from model/models/*.ini, and LoadRobotModel.
 #include <fmt/ranges.h>
@@ -21,70 +21,111 @@ namespace {
 
 using M = RobotModel;
 
-// Every known [PARAMETERS] entry. Ranges are closed; a lower bound like 0.01
-// stands for "positive" (a zero speed limit or curvature would stop the robot).
-constexpr ParameterSpec kParameters[] = {
-    {"max_time_to_search", "", &M::max_time_to_search, "s", 0, 3600,
-     "how long sensor() and findtarget() look before they fail"},
-    {"default_speed", "", &M::default_speed, "m/s", 0, 10,
-     "speed of movements before any speed() command; at most max_speed"},
-    {"max_speed", "", &M::max_speed, "m/s", 0.01, 10,
-     "largest speed forwards or backwards; speed(v) must be within ±max_speed"},
-    {"pos_interval", "", &M::pos_interval, "m", 0.01, 100, "spacing of the points record() stores"},
-    {"max_curvature", "", &M::max_curvature, "1/m", 0.01, 100,
-     "tightest turn, 1/(turning radius); turn(c=…) must be within ±max_curvature"},
-    {"curinc", "", &M::curinc, "1/(m·s)", 0.01, 100,
-     "largest rate of change of curvature (Δc of the position controller)"},
-    {"robot_length", "", &M::robot_length, "m", 0.01, 100, "length of the body"},
-    {"robot_width", "", &M::robot_width, "m", 0.01, 100,
-     "width of the body; obstacle avoidance checks 1.2 × robot_width"},
-    {"followwall_d", "", &M::followwall_d, "m", 0.01, 100,
-     "distance followwall() keeps when none is given"},
-    {"bs_security", "", &M::bs_security, "m", 0, 100,
-     "security distance of the scanner: closer obstacles stop the robot"},
-    {"link_distance", "", &M::link_distance, "m", 0, 100,
-     "distance left when a running movement links to the next queued one"},
-    {"pose_tolerance", "", &M::pose_tolerance, "m", 0.001, 100,
-     "two poses within this distance are `==`"},
-    {"approach_d", "", &M::approach_d, "m", 0, 100,
-     "distance approach() stops from its target when none is given"},
-    {"max_accel", "", &M::max_accel, "m/s²", 0.01, 100,
-     "largest acceleration and deceleration; every halt is a ramp within it"},
-    {"steering_lag", "", &M::steering_lag, "s", 0, 10,
-     "time constant of the steering's first-order lag (simulator)"},
-    {"scanner_range", "", &M::scanner_range, "m", 0.1, 1000,
-     "range of the laser scanner (simulator)"},
-    {"scanner_noise", "", &M::scanner_noise, "m", 0, 10,
-     "standard deviation of a scanner reading (simulator)"},
-    {"low_battery", "lowbattery", &M::low_battery, "V", 0, 1000,
-     "battery voltage below which tasks should recharge (`If(Battery<lowbattery)`)"},
-    {"body_roll_min", "", &M::body_roll_min, "deg", -90, 90, "smallest roll bodypose(r=…) may ask"},
-    {"body_roll_max", "", &M::body_roll_max, "deg", -90, 90, "largest roll bodypose(r=…) may ask"},
-    {"body_pitch_min", "", &M::body_pitch_min, "deg", -90, 90,
-     "smallest pitch bodypose(p=…) may ask"},
-    {"body_pitch_max", "", &M::body_pitch_max, "deg", -90, 90,
-     "largest pitch bodypose(p=…) may ask"},
-    {"clearance_min", "", &M::clearance_min, "m", 0, 10,
-     "smallest road clearance bodypose(rc=…) may ask"},
-    {"clearance_max", "", &M::clearance_max, "m", 0, 10,
-     "largest road clearance bodypose(rc=…) may ask"},
-    {"stall_timeout", "", &M::stall_timeout, "s", 0.1, 86400,
-     "a movement held longer than this (obstacle avoidance, a missing reading) fails with a note"},
-    {"sensor_timeout", "", &M::sensor_timeout, "s", 0.05, 10,
-     "no odometry or scan for this long stops a real robot (ROS 2 bus)"},
-};
+constexpr OnBad kCons = OnBad::Conservative;
+constexpr OnBad kDerived = OnBad::Derived;
+constexpr OnBad kRefuse = OnBad::Refuse;
+constexpr double kNone = 0;  // no conservative value (OnBad::Derived, OnBad::Refuse)
 
-// The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).
-constexpr OptionalParameterSpec kOptionalParameters[] = {
-    {"wheelbase", "m", 0.01, 100, "0.65 × robot_length",
+// The model's key table: every [PARAMETERS] key, one row each. Ranges are
+// closed; a lower bound like 0.01 stands for "positive" (a zero speed limit
+// or curvature would stop the robot). `conservative` is what a bad entry
+// becomes: each is at most (or, for a distance kept from obstacles, at
+// least) every bundled robot's own value, so a typo can only make a robot
+// slower or narrower (tests/model/fail_closed_test.cpp checks each key).
+// clang-format off
+constexpr ParameterSpec kKeys[] = {
+    // name, alias, field, unit, min, max, on_bad, conservative, pair, derived, help
+    {"max_time_to_search", "", &M::max_time_to_search, "s", 0, 3600, kCons, 5, "", "",
+     "how long sensor() and findtarget() look before they fail"},
+    {"default_speed", "", &M::default_speed, "m/s", 0, 10, kCons, 0.1, "", "",
+     "speed of movements before any speed() command; at most max_speed"},
+    {"max_speed", "", &M::max_speed, "m/s", 0.01, 10, kCons, limits::kDegradedMaxSpeed, "", "",
+     "largest speed forwards or backwards; speed(v) must be within ±max_speed"},
+    {"pos_interval", "", &M::pos_interval, "m", 0.01, 100, kCons, 0.2, "", "",
+     "spacing of the points record() stores"},
+    {"max_curvature", "", &M::max_curvature, "1/m", 0.01, 100, kCons, 0.2, "", "",
+     "tightest turn, 1/(turning radius); turn(c=…) must be within ±max_curvature"},
+    {"curinc", "", &M::curinc, "1/(m·s)", 0.01, 100, kCons, 0.5, "", "",
+     "largest rate of change of curvature (Δc of the position controller)"},
+    {"robot_length", "", &M::robot_length, "m", 0.01, 100, kRefuse, kNone, "", "",
+     "length of the body"},
+    {"robot_width", "", &M::robot_width, "m", 0.01, 100, kRefuse, kNone, "", "",
+     "width of the body; obstacle avoidance checks 1.2 × robot_width"},
+    {"followwall_d", "", &M::followwall_d, "m", 0.01, 100, kCons, 1, "", "",
+     "distance followwall() keeps when none is given"},
+    {"bs_security", "", &M::bs_security, "m", 0, 100, kCons, 1, "", "",
+     "security distance of the scanner: closer obstacles stop the robot"},
+    {"link_distance", "", &M::link_distance, "m", 0, 100, kCons, 0.3, "", "",
+     "distance left when a running movement links to the next queued one"},
+    {"pose_tolerance", "", &M::pose_tolerance, "m", 0.001, 100, kCons, 0.3, "", "",
+     "two poses within this distance are `==`"},
+    {"approach_d", "", &M::approach_d, "m", 0, 100, kCons, 0.5, "", "",
+     "distance approach() stops from its target when none is given"},
+    {"max_accel", "", &M::max_accel, "m/s²", 0.01, 100, kCons, 0.2, "", "",
+     "largest acceleration and deceleration; every halt is a ramp within it"},
+    {"steering_lag", "", &M::steering_lag, "s", 0, 10, kCons, 0.3, "", "",
+     "time constant of the steering's first-order lag (simulator)"},
+    {"scanner_range", "", &M::scanner_range, "m", 0.1, 1000, kCons, 10, "", "",
+     "range of the laser scanner (simulator)"},
+    {"scanner_noise", "", &M::scanner_noise, "m", 0, 10, kCons, 0.02, "", "",
+     "standard deviation of a scanner reading (simulator)"},
+    {"low_battery", "lowbattery", &M::low_battery, "V", 0, 1000, kCons, 24, "", "",
+     "battery voltage below which tasks should recharge (`If(Battery<lowbattery)`)"},
+    {"body_roll_min", "", &M::body_roll_min, "deg", -90, 90, kCons, 0, "body_roll_max", "",
+     "smallest roll bodypose(r=…) may ask"},
+    {"body_roll_max", "", &M::body_roll_max, "deg", -90, 90, kCons, 0, "body_roll_min", "",
+     "largest roll bodypose(r=…) may ask"},
+    {"body_pitch_min", "", &M::body_pitch_min, "deg", -90, 90, kCons, 0, "body_pitch_max", "",
+     "smallest pitch bodypose(p=…) may ask"},
+    {"body_pitch_max", "", &M::body_pitch_max, "deg", -90, 90, kCons, 0, "body_pitch_min", "",
+     "largest pitch bodypose(p=…) may ask"},
+    {"clearance_min", "", &M::clearance_min, "m", 0, 10, kCons, 0, "clearance_max", "",
+     "smallest road clearance bodypose(rc=…) may ask"},
+    {"clearance_max", "", &M::clearance_max, "m", 0, 10, kCons, 0, "clearance_min", "",
+     "largest road clearance bodypose(rc=…) may ask"},
+    {"stall_timeout", "", &M::stall_timeout, "s", 0.1, 86400, kCons, 10, "", "",
+     "a movement held longer than this (obstacle avoidance, a missing reading) fails with a note"},
+    {"sensor_timeout", "", &M::sensor_timeout, "s", 0.05, 10, kCons, 0.25, "", "",
+     "no odometry or scan for this long stops a real robot (ROS 2 bus)"},
+    // The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).
+    {"wheelbase", "", nullptr, "m", 0.01, 100, kRefuse, kNone, "", "0.65 × robot_length",
      "front_steered: rear axle to front wheel (simulator)"},
-    {"articulation", "m", 0.01, 100, "0.25 × robot_length",
+    {"articulation", "", nullptr, "m", 0.01, 100, kRefuse, kNone, "", "0.25 × robot_length",
      "articulated: joint to each axle (simulator)"},
-    {"track", "m", 0.01, 100, "0.8 × robot_width", "distance of the odometry wheels (simulator)"},
-    {"footprint_offset", "m", -100, 100, "by vehicle: 0.3 × length, −articulation, 0",
+    {"track", "", nullptr, "m", 0.01, 100, kRefuse, kNone, "", "0.8 × robot_width",
+     "distance of the odometry wheels (simulator)"},
+    {"footprint_offset", "", nullptr, "m", -100, 100, kRefuse, kNone, "",
+     "by vehicle: 0.3 × length, −articulation, 0",
      "footprint centre ahead of the reference point (simulator)"},
-    {"max_decel", "m/s²", 0.01, 100, "1.5 × max_accel", "braking limit (simulator)"},
+    {"max_decel", "", nullptr, "m/s²", 0.01, 100, kDerived, kNone, "", "1.5 × max_accel",
+     "braking limit (simulator)"},
 };
+// clang-format on
+
+// The rows with a field come first.
+constexpr size_t kFieldKeys = [] {
+  size_t n = 0;
+  while (n < std::size(kKeys) && kKeys[n].field != nullptr) ++n;
+  return n;
+}();
+static_assert(
+    [] {
+      for (size_t i = kFieldKeys; i < std::size(kKeys); ++i) {
+        if (kKeys[i].field != nullptr) return false;
+      }
+      return true;
+    }(),
+    "the keys with a field come first in kKeys");
+static_assert(
+    [] {
+      for (const auto& k : kKeys) {
+        if (k.on_bad == OnBad::Conservative && (k.conservative < k.min || k.conservative > k.max))
+          return false;
+        if (k.on_bad == OnBad::Derived && k.field != nullptr) return false;
+      }
+      return true;
+    }(),
+    "a conservative value lies inside its key's range; only optional keys are derived");
 
 template <typename Map>
 std::optional<double> Lookup(const Map& map, std::string_view name) {
@@ -119,28 +160,46 @@ std::string_view VehicleKindName(VehicleKind k) {
   return NameIn(kVehicleKindNames, k);
 }
 
-std::span<const ParameterSpec> KnownParameters() {
-  return kParameters;
+std::string_view OnBadName(OnBad r) {
+  return NameIn(kOnBadNames, r);
 }
 
-const ParameterSpec* FindKnownParameter(std::string_view name) {
+std::span<const ParameterSpec> ModelKeys() {
+  return kKeys;
+}
+
+std::span<const ParameterSpec> KnownParameters() {
+  return ModelKeys().first(kFieldKeys);
+}
+
+std::span<const ParameterSpec> OptionalParameters() {
+  return ModelKeys().subspan(kFieldKeys);
+}
+
+const ParameterSpec* FindModelKey(std::string_view name) {
   std::string n = AsciiLower(name);
-  for (const auto& p : kParameters) {
+  for (const auto& p : kKeys) {
     if (p.name == n || (!p.alias.empty() && p.alias == n)) return &p;
   }
   return nullptr;
 }
 
-std::span<const OptionalParameterSpec> OptionalParameters() {
-  return kOptionalParameters;
+const ParameterSpec* FindKnownParameter(std::string_view name) {
+  const ParameterSpec* p = FindModelKey(name);
+  return p != nullptr && p->field != nullptr ? p : nullptr;
 }
 
-const OptionalParameterSpec* FindOptionalParameter(std::string_view name) {
-  std::string n = AsciiLower(name);
-  for (const auto& p : kOptionalParameters) {
-    if (p.name == n) return &p;
-  }
-  return nullptr;
+const ParameterSpec* FindOptionalParameter(std::string_view name) {
+  const ParameterSpec* p = FindModelKey(name);
+  return p != nullptr && p->field == nullptr ? p : nullptr;
+}
+
+std::string ModelWhere(const RobotModel& m) {
+  constexpr std::string_view kBundled = "<bundled>/";
+  std::string file = m.source;
+  if (file.empty()) return m.name;
+  if (file.rfind(kBundled, 0) == 0) file = "model/models/" + file.substr(kBundled.size());
+  return fmt::format("{} ({})", m.name, file);
 }
 
 const DeviceSpec* RobotModel::FindDevice(std::string_view n) const {
@@ -197,7 +256,7 @@ std::string FormatRobotModel(const RobotModel& m) {
   out += "[IDENTIFIERS]\n";
   FormatRows(out, m.identifiers, false);
   out += "[PARAMETERS]\n";
-  for (const auto& p : kParameters) out += fmt::format("{} {}\n", p.name, m.*p.field);
+  for (const auto& p : KnownParameters()) out += fmt::format("{} {}\n", p.name, m.*p.field);
   FormatRows(out, m.parameters, true);
   out += "[END]\n";
   return out;
@@ -231,7 +290,6 @@ const RobotModel& DefaultRobotModel() {
           sm, sm.Add("<bundled>/" + std::string(kDefaultRobot) + ".ini", std::string(*text)),
           diags);
     }
-    m.source = "built-in";
     return m;
   }();
   return model;
@@ -243,13 +301,10 @@ const RobotModel& ConservativeRobotModel() {
     m.name = "defaults";
     m.source = "built-in (degraded)";
     m.degraded = true;
-    m.max_speed = limits::kDegradedMaxSpeed;
-    m.default_speed = std::min(m.default_speed, 0.1);
-    m.max_curvature = std::min(m.max_curvature, 1.0);
-    for (auto [key, value] :
-         {std::pair{"max_speed", m.max_speed}, std::pair{"default_speed", m.default_speed},
-          std::pair{"max_curvature", m.max_curvature}}) {
-      m.parameters[key] = value;
+    for (const auto& k : KnownParameters()) {
+      if (k.on_bad != OnBad::Conservative) continue;
+      m.*k.field = k.conservative;
+      m.parameters[std::string(k.name)] = k.conservative;
     }
     return m;
   }();
@@ -260,7 +315,9 @@ std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceMa
                                          DiagnosticEngine& diags) {
   if (auto text = BundledRobotText(name_or_file)) {
     FileId f = sm.Add("<bundled>/" + AsciiLower(name_or_file) + ".ini", std::string(*text));
-    return ParseRobotModel(sm, f, diags);
+    RobotModel m = ParseRobotModel(sm, f, diags);
+    if (m.refused) return std::nullopt;
+    return m;
   }
   bool path = name_or_file.find_first_of("/.") != std::string_view::npos;
   if (!path) {
@@ -272,12 +329,16 @@ std::optional<RobotModel> LoadRobotModel(std::string_view name_or_file, SourceMa
   }
   auto text = ReadFile(std::string(name_or_file));
   if (!text) {
-    diags.Emit(DiagId::ModelFileMissing, SourceRange{}, name_or_file, text.error(),
-               limits::kDegradedMaxSpeed);
-    return ConservativeRobotModel();
+    const Diagnostic& d = diags.Emit(DiagId::ModelFileMissing, SourceRange{}, name_or_file,
+                                     text.error(), limits::kDegradedMaxSpeed);
+    RobotModel m = ConservativeRobotModel();
+    m.reasons.push_back({0, 0, "", d.message, DiagId::ModelFileMissing});
+    return m;
   }
   FileId f = sm.Add(std::string(name_or_file), std::move(*text));
-  return ParseRobotModel(sm, f, diags);
+  RobotModel m = ParseRobotModel(sm, f, diags);
+  if (m.refused) return std::nullopt;
+  return m;
 }
 
 }  // namespace ilmr

@@ -65,9 +65,15 @@ TEST(GeneratedDocs, RangesNameTheirRobotModelParameter) {
 
 TEST(GeneratedDocs, EveryKnownParameterIsInTheTable) {
   std::string table = ParameterReference();
-  for (const auto& p : KnownParameters()) {
+  for (const auto& p : ModelKeys()) {
     EXPECT_NE(table.find("| `" + std::string(p.name) + "`"), std::string::npos) << p.name;
   }
+  // Each row says what a bad entry of its key becomes (the key table's rule).
+  EXPECT_NE(table.find("| a bad entry becomes |"), std::string::npos);
+  EXPECT_NE(table.find("| `wheelbase` | m | 0.65 × robot_length | 0.01…100 | **refused** |"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| `max_speed` | m/s | 0.8 | 0.01…10 | 0.2 |"), std::string::npos) << table;
 }
 
 TEST(Sections, ExtractAndReplace) {

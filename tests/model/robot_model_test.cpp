@@ -278,6 +278,9 @@ TEST(Syntax, EveryKnownParameterIsSettableByItsFieldName) {
   }
 }
 
+// M-07: a misspelt key counts as the key it meant, missing: its
+// conservative value applies even beside the right key, and the model is
+// degraded. The unknown key is still kept for tasks to read.
 TEST(BadLines, UnknownParameterIsKeptWithAWarningAndSuggestion) {
   auto p = ParseParam("max_sped 0.5");
   ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
@@ -285,7 +288,8 @@ TEST(BadLines, UnknownParameterIsKeptWithAWarningAndSuggestion) {
   EXPECT_EQ(p->Line(0), 3u);
   EXPECT_NE(p->diags.All()[0].message.find("did you mean `max_speed`"), std::string::npos);
   EXPECT_EQ(p->model.FindParameter("max_sped"), 0.5);
-  EXPECT_DOUBLE_EQ(p->model.max_speed, 0.7);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+  EXPECT_TRUE(p->model.degraded);
 }
 
 struct BadCase {
@@ -294,18 +298,31 @@ struct BadCase {
   DiagId id;
 };
 
+// gtest prints a case by its line, not its bytes.
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << "`" << c.line << "`";
+}
+
 class OutOfRange : public testing::TestWithParam<BadCase> {};
 
-TEST_P(OutOfRange, IsRejectedAtItsLineAndTheDefaultKept) {
+// M-04: the bad value is refused at its line, the key takes its
+// conservative value (the key table's), and the degraded model's speed is
+// capped: 0.7 becomes 0.2 m/s.
+TEST_P(OutOfRange, IsRejectedAtItsLineAndTheConservativeValueTaken) {
   auto p = ParseParam(GetParam().line);
   ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
   EXPECT_EQ(p->diags.All()[0].id, GetParam().id) << p->Messages();
   EXPECT_EQ(p->Line(0), 3u);
+  EXPECT_TRUE(p->model.degraded);
   const RobotModel defaults;
-  EXPECT_DOUBLE_EQ(p->model.max_curvature, defaults.max_curvature);
-  EXPECT_DOUBLE_EQ(p->model.curinc, defaults.curinc);
-  EXPECT_DOUBLE_EQ(p->model.max_speed, 0.7);
-  EXPECT_TRUE(std::isfinite(p->model.max_time_to_search));
+  const std::string key =
+      std::string(GetParam().line).substr(0, std::string(GetParam().line).find(' '));
+  for (const char* name : {"max_curvature", "curinc", "max_time_to_search"}) {
+    const ParameterSpec& spec = *FindKnownParameter(name);
+    EXPECT_DOUBLE_EQ(p->model.*spec.field, key == name ? spec.conservative : defaults.*spec.field)
+        << name;
+  }
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -324,6 +341,10 @@ struct BadLine {
   const char* name;  // the test's name: ctest lists Lines/SyntaxError.…/NAME
   const char* line;
 };
+
+void PrintTo(const BadLine& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class SyntaxError : public testing::TestWithParam<BadLine> {};
 
@@ -345,29 +366,41 @@ INSTANTIATE_TEST_SUITE_P(
                     BadLine{"UnclosedSection", "[PARAMETERS"}, BadLine{"ControlBytes", "\x01\x02"}),
     [](const testing::TestParamInfo<BadLine>& p) { return std::string(p.param.name); });
 
-TEST(BadLines, NegativeMaxSpeedKeepsTheDefault) {
+TEST(BadLines, NegativeMaxSpeedTakesTheConservativeValue) {
   auto p = Parse("[PARAMETERS]\nmax_speed -0.8\n[END]\n");
   ASSERT_EQ(p->diags.All().size(), 1u);
   EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelValueOutOfRange);
   EXPECT_EQ(p->Line(0), 2u);
-  EXPECT_DOUBLE_EQ(p->model.max_speed, RobotModel{}.max_speed);
-  EXPECT_NE(p->diags.All()[0].message.find("assuming 0.8"), std::string::npos) << p->Messages();
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+  EXPECT_NE(p->diags.All()[0].message.find("assuming 0.2, the conservative value"),
+            std::string::npos)
+      << p->Messages();
+  ASSERT_EQ(p->model.reasons.size(), 1u);
+  EXPECT_EQ(p->model.reasons[0].line, 2u);
+  EXPECT_EQ(p->model.reasons[0].key, "max_speed");
+  EXPECT_EQ(p->model.reasons[0].id, DiagId::ModelValueOutOfRange);
 }
 
-TEST(BadLines, DefaultSpeedAboveMaxSpeedIsClamped) {
+// M-05: a contradiction degrades the model: the conservative default_speed.
+TEST(BadLines, DefaultSpeedAboveMaxSpeedDegrades) {
   auto p = Parse("[PARAMETERS]\nmax_speed 0.5\ndefault_speed 0.6\n[END]\n");
   ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
   EXPECT_EQ(p->diags.All()[0].id, DiagId::ModelValueOutOfRange);
   EXPECT_EQ(p->Line(0), 3u);
-  EXPECT_DOUBLE_EQ(p->model.default_speed, 0.5);
+  EXPECT_DOUBLE_EQ(p->model.default_speed, 0.1);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+  EXPECT_TRUE(p->model.degraded);
 }
 
-TEST(BadLines, BodyRangeMinAboveMaxRestoresTheDefaults) {
+// M-05: a min above its max is a range of one point (the end nearer the
+// conservative 0), never the wider defaults.
+TEST(BadLines, BodyRangeMinAboveMaxCollapsesToOnePoint) {
   auto p = Parse("[PARAMETERS]\nbody_roll_min 20\nbody_roll_max 10\n[END]\n");
   ASSERT_EQ(p->diags.All().size(), 1u) << p->Messages();
   EXPECT_EQ(p->Line(0), 2u);
-  EXPECT_DOUBLE_EQ(p->model.body_roll_min, -30);
-  EXPECT_DOUBLE_EQ(p->model.body_roll_max, 30);
+  EXPECT_DOUBLE_EQ(p->model.body_roll_min, 10);
+  EXPECT_DOUBLE_EQ(p->model.body_roll_max, 10);
+  EXPECT_TRUE(p->model.degraded);
 }
 
 TEST(BadLines, DeviceRowsProblems) {
@@ -389,7 +422,10 @@ TEST(BadLines, DeviceRowsProblems) {
                                                    {DiagId::ModelBadNumber, 6},
                                                    {DiagId::ModelValueOutOfRange, 7}};
   EXPECT_EQ(got, want) << p->Messages();
-  EXPECT_DOUBLE_EQ(p->model.FindDevice("sonar")->min, 2);
+  // M-10: min above max refuses the model (an error); a bad end collapses
+  // onto the other (wheel 0…0).
+  EXPECT_TRUE(p->model.refused);
+  EXPECT_TRUE(p->diags.HasErrors());
   EXPECT_EQ(p->model.FindDevice("gyro")->id, 7);
   EXPECT_DOUBLE_EQ(p->model.FindDevice("wheel")->max, 0);
   EXPECT_EQ(p->model.FindDevice("bigcount")->count, 1);
@@ -415,20 +451,24 @@ TEST(BadLines, SectionsAndRobotKeys) {
   for (size_t i = 0; i < p->diags.All().size(); ++i)
     got.push_back({p->diags.All()[i].id, p->Line(i)});
   std::vector<std::pair<DiagId, uint32_t>> want = {
-      {DiagId::ModelBadLine, 1},     {DiagId::ModelUnknownSection, 2}, {DiagId::ModelBadKeyword, 5},
+      {DiagId::ModelBadLine, 1},     {DiagId::ModelUnknownSection, 2}, {DiagId::ModelRefused, 5},
       {DiagId::ModelBadLine, 6},     {DiagId::ModelDuplicateName, 9},  {DiagId::ModelBadLine, 10},
       {DiagId::ModelMissingEnd, 10}, {DiagId::ModelFileRejected, 1}};
   EXPECT_EQ(got, want) << p->Messages();
   EXPECT_TRUE(p->model.degraded);
   EXPECT_NE(p->diags.All()[0].message.find("stray 1"), std::string::npos);
   // Without the syntax errors (lines 1 and 10) the rest is read: an unknown
-  // [ROBOT] key is a warning only (M-07).
+  // section and an unknown [ROBOT] key degrade the model (M-07), a bad
+  // vehicle refuses it (its kinematics cannot be guessed).
   auto q = Parse(
       "[WHEELS]\nfoo 1 2 3\n[ROBOT]\nvehicle hovercraft\ncolour red\n"
       "[IDENTIFIERS]\non 1\non 2\n[END]\n");
-  EXPECT_FALSE(q->model.degraded) << q->Messages();
-  EXPECT_EQ(q->model.vehicle, VehicleKind::FrontSteered);
+  EXPECT_TRUE(q->model.refused) << q->Messages();
+  EXPECT_TRUE(q->model.degraded) << q->Messages();
+  EXPECT_EQ(q->model.reasons.size(), 2u) << q->Messages();
   EXPECT_EQ(q->model.FindIdentifier("on"), 2.0);
+  auto v = Parse("[ROBOT]\nvehicel articulated\n[END]\n");
+  EXPECT_TRUE(v->model.refused) << v->Messages();
 }
 
 TEST(BadLines, WarningsNameTheFileAndLine) {
@@ -520,13 +560,17 @@ TEST(Robustness, RandomBytesAndTruncationsNeverCrash) {
   }
 }
 
+// At the limit the file is read to its end (max_speed 0.5 is read), but
+// each unknown key degrades it, so the speed is capped.
 TEST(Robustness, AtTheWarningLimitNothingIsCut) {
   std::string text = "[PARAMETERS]\n";
   for (size_t i = 0; i < limits::kMaxModelWarnings; ++i) text += fmt::format("max_sped{} 1\n", i);
   auto p = Parse(text + "max_speed 0.5\n[END]\n");
   EXPECT_EQ(p->diags.All().size(), limits::kMaxModelWarnings);
-  EXPECT_DOUBLE_EQ(p->model.max_speed, 0.5);
-  EXPECT_FALSE(p->model.degraded);
+  EXPECT_EQ(p->model.source, "ROBO.INI");
+  EXPECT_EQ(p->model.reasons.size(), limits::kMaxModelWarnings);
+  EXPECT_DOUBLE_EQ(p->model.max_speed, limits::kDegradedMaxSpeed);
+  EXPECT_TRUE(p->model.degraded);
 }
 
 TEST(Robustness, OnePastTheWarningLimitTheRestIsIgnored) {

@@ -303,24 +303,38 @@ TEST(RobotModelWarnings, SimulatorGeometryIsNotUnknown) {
   EXPECT_DOUBLE_EQ(p.footprint_offset, -0.1);
 }
 
-TEST(RobotModelWarnings, BadGeometryIsRefusedAndTheDerivedValueApplies) {
+// M-04: geometry has no conservative value, so a zero wheelbase (or a
+// misspelt one) refuses the model: it never reaches the simulator's
+// division by the wheelbase; a bad max_decel is dropped and derived.
+TEST(RobotModelWarnings, BadGeometryRefusesTheModelAndABadBrakingLimitIsDerived) {
   SourceManager sm;
   DiagnosticEngine diags;
   RobotModel m = ParseRobotModel(
       sm, sm.Add("geo.ini", "[PARAMETERS]\nwheelbase 0\nmax_decel nan\n[END]\n"), diags);
   ASSERT_EQ(diags.All().size(), 2u);
-  EXPECT_EQ(diags.All()[0].id, DiagId::ModelValueOutOfRange);
-  EXPECT_THAT(diags.All()[0].message, HasSubstr("0.65 × robot_length (derived)"));
+  EXPECT_EQ(diags.All()[0].id, DiagId::ModelRefused);
+  EXPECT_THAT(FormatText(sm, diags.All()[0]), HasSubstr("geo.ini:2:11: error: parameter "
+                                                        "`wheelbase` = 0 is outside 0.01…100"));
   EXPECT_EQ(diags.All()[1].id, DiagId::ModelValueOutOfRange);
+  EXPECT_THAT(diags.All()[1].message, HasSubstr("1.5 × max_accel (derived)"));
+  EXPECT_TRUE(m.refused);
   EXPECT_EQ(m.parameters.count("wheelbase"), 0u);
   auto p = sim::VehicleParams::FromModel(m);
-  EXPECT_DOUBLE_EQ(p.wheelbase, 0.65 * m.robot_length);
-  EXPECT_DOUBLE_EQ(p.max_decel, 1.5 * m.max_accel);
-  // A misspelling still gets the warning, with the geometry names offered.
+  EXPECT_GT(p.wheelbase, 0);
+  DiagnosticEngine brake;
+  RobotModel d =
+      ParseRobotModel(sm, sm.Add("brake.ini", "[PARAMETERS]\nmax_decel nan\n[END]\n"), brake);
+  EXPECT_FALSE(d.refused);
+  EXPECT_TRUE(d.degraded);
+  EXPECT_DOUBLE_EQ(sim::VehicleParams::FromModel(d).max_decel, 1.5 * d.max_accel);
+  // A misspelling counts as the key it meant, missing: refused too.
   DiagnosticEngine typo;
-  ParseRobotModel(sm, sm.Add("typo.ini", "[PARAMETERS]\nwheelbse 0.9\n[END]\n"), typo);
+  RobotModel t =
+      ParseRobotModel(sm, sm.Add("typo.ini", "[PARAMETERS]\nwheelbse 0.9\n[END]\n"), typo);
   ASSERT_EQ(typo.All().size(), 1u);
-  EXPECT_THAT(typo.All()[0].message, HasSubstr("did you mean `wheelbase`?"));
+  EXPECT_THAT(typo.All()[0].message,
+              HasSubstr("unknown parameter `wheelbse`, most likely `wheelbase`"));
+  EXPECT_TRUE(t.refused);
 }
 
 }  // namespace
