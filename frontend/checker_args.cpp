@@ -139,7 +139,15 @@ FormMatch Checker::MatchFrom(const FormSpec& form, const std::vector<Arg>& args,
     ArgFit fit = Fit(p, a);
     if (p.optional) {
       FormMatch skip = MatchFrom(form, args, ai, pi + 1, rep, m);
-      if (fit.kind == FitKind::No) return skip;
+      if (fit.kind == FitKind::No) {
+        // Nothing after it took this argument either: say what belongs
+        // here (`speed(0.5,0.5)`: argument 2 must be `w`), not the count.
+        if (skip.failed && skip.placed == ai && skip.failure.id == DiagId::CheckArgCount) {
+          skip.failure =
+              Pending(DiagId::CheckArgKind, a.range, ai + 1, cmd_name_, AcceptText(p), ArgText(a));
+        }
+        return skip;
+      }
       FormMatch take = m;
       place(take, pi, std::move(fit));
       take = MatchFrom(form, args, ai + 1, pi + 1, rep, std::move(take));
@@ -398,6 +406,8 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
   // Point at the value, not at a `c=` key in front of it.
   SourceRange at = arg.value ? arg.value->range : arg.range;
   auto out = [&](double lo, double hi) { return v < lo || v > hi; };
+  // A limit refused names the model and the file it came from.
+  const std::string where = ModelWhere(model_);
   // The fix-it of an out-of-range value: the nearest value the robot allows.
   auto clamp = [&](Diagnostic& d, double lo, double hi) {
     d.fixit = FixIt{at, fmt::format("{}", v < lo ? lo : hi)};
@@ -407,12 +417,12 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
       break;
     case RangeKind::Speed:
       if (std::fabs(v) > model_.max_speed)
-        clamp(diags_.Emit(DiagId::CheckSpeedAboveMax, at, v, model_.max_speed), -model_.max_speed,
-              model_.max_speed);
+        clamp(diags_.Emit(DiagId::CheckSpeedAboveMax, at, v, model_.max_speed, where),
+              -model_.max_speed, model_.max_speed);
       break;
     case RangeKind::Curvature:
       if (std::fabs(v) > model_.max_curvature)
-        clamp(diags_.Emit(DiagId::CheckCurvatureAboveMax, at, v, model_.max_curvature),
+        clamp(diags_.Emit(DiagId::CheckCurvatureAboveMax, at, v, model_.max_curvature, where),
               -model_.max_curvature, model_.max_curvature);
       break;
     case RangeKind::HeadingDeg:
@@ -421,19 +431,19 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
     case RangeKind::BodyRoll:
       if (out(model_.body_roll_min, model_.body_roll_max))
         clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "roll", v, model_.body_roll_min,
-                          model_.body_roll_max, p.unit),
+                          model_.body_roll_max, p.unit, where),
               model_.body_roll_min, model_.body_roll_max);
       break;
     case RangeKind::BodyPitch:
       if (out(model_.body_pitch_min, model_.body_pitch_max))
         clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "pitch", v, model_.body_pitch_min,
-                          model_.body_pitch_max, p.unit),
+                          model_.body_pitch_max, p.unit, where),
               model_.body_pitch_min, model_.body_pitch_max);
       break;
     case RangeKind::Clearance:
       if (out(model_.clearance_min, model_.clearance_max))
         clamp(diags_.Emit(DiagId::CheckBodyPoseOutOfRange, at, "clearance", v, model_.clearance_min,
-                          model_.clearance_max, p.unit),
+                          model_.clearance_max, p.unit, where),
               model_.clearance_min, model_.clearance_max);
       break;
     case RangeKind::ActuatorValue:
@@ -441,7 +451,8 @@ void Checker::CheckRange(const Stmt& s, const CommandSpec& spec, const ParamSpec
         if (other.role != ArgRole::Sensor) continue;
         const DeviceSpec* dev = model_.FindDeviceById(other.device_id);
         if (dev && out(dev->min, dev->max))
-          clamp(diags_.Emit(DiagId::CheckActuatorOutOfRange, at, v, dev->name, dev->min, dev->max),
+          clamp(diags_.Emit(DiagId::CheckActuatorOutOfRange, at, v, dev->name, dev->min, dev->max,
+                            where),
                 dev->min, dev->max);
       }
       break;

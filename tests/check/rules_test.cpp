@@ -354,12 +354,26 @@ TEST(CheckRules, SkillNamesAreSuggestedToo) {
             "unknown command or skill `go_chager`; did you mean `go_charger`?");
 }
 
+// `speed(0.5,0.5)` has the right count; what is wrong is the second
+// argument, which must be the flag `w` (issue 27, "Also").
+TEST(CheckRules, AWrongOptionalArgumentIsNamedNotCounted) {
+  auto c = CheckText("speed(0.5,0.5)\n");
+  ASSERT_EQ(c->diags.All().size(), 1u) << c->Text();
+  EXPECT_EQ(c->diags.All()[0].id, DiagId::CheckArgKind) << c->Text();
+  EXPECT_EQ(c->diags.All()[0].message, "argument 2 of `speed` must be `w`, found `0.5`");
+  auto three = CheckText("speed(0.5,w,1)\n");
+  ASSERT_EQ(three->diags.All().size(), 1u) << three->Text();
+  EXPECT_EQ(three->diags.All()[0].id, DiagId::CheckArgCount) << three->Text();
+}
+
 TEST(CheckRules, MessagesNameTheLimits) {
   auto c = CheckText("speed(1.5)\nturn(d=90,c=2)\nwait(-2)\n");
   ASSERT_EQ(c->diags.All().size(), 3u) << c->Text();
-  EXPECT_EQ(c->diags.All()[0].message, "speed 1.5 m/s is beyond the robot's limit of ±0.8 m/s");
+  // A static limit refusal names the model and its file (issue 27).
+  EXPECT_EQ(c->diags.All()[0].message,
+            "speed 1.5 m/s is beyond the maximum ±0.8 m/s of moro (model/models/moro.ini)");
   EXPECT_EQ(c->diags.All()[1].message,
-            "curvature 2 1/m is beyond the robot's maximum of 1.333 1/m");
+            "curvature 2 1/m is beyond the maximum ±1.333 1/m of moro (model/models/moro.ini)");
   EXPECT_EQ(c->diags.All()[2].message, "`wait(-2)` with a negative time");
 }
 

@@ -34,7 +34,7 @@ local ok, err = pcall(function()
   if d2.lnum ~= 2 or d2.col ~= 6 then
     fail(string.format('speed diagnostic at %d:%d code %s', d2.lnum, d2.col, tostring(code(d2))))
   end
-  if not d2.message:find("beyond the robot's limit of ±0.8 m/s", 1, true) then fail('message ' .. d2.message) end
+  if not d2.message:find("beyond the maximum ±0.8 m/s of moro", 1, true) then fail('message ' .. d2.message) end
   if d2.severity ~= vim.diagnostic.severity.ERROR then fail('severity ' .. d2.severity) end
   io.stdout:write('lsp_nvim: ok (' .. #diags .. ' diagnostics; ' .. d1.message .. ')\n')
   for _, c in pairs(vim.lsp.get_active_clients()) do c.stop() end
