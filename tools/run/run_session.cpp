@@ -75,6 +75,18 @@ void SetWhy(RunSummary& s, const Error& why) {
   s.why_id = why.id;
 }
 
+// The robot and its model, for the summary and the report.
+void SetModel(RunSummary& s, const RobotModel& m) {
+  s.robot = m.name;
+  const std::string where = ModelWhere(m);
+  const size_t open = where.find(" (");
+  s.model_file =
+      open == std::string::npos ? m.source : where.substr(open + 2, where.size() - open - 3);
+  s.model_degraded = m.degraded;
+  s.model_reasons = m.reasons;
+  s.model_max_speed = m.max_speed;
+}
+
 bool EndsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
@@ -114,7 +126,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
                  m->Fingerprint());
     }
     print();
-    if (!m) return error = "unknown robot", false;
+    if (!m) return error = "cannot load the robot model", false;
     out.model = *m;
     return true;
   }
@@ -434,7 +446,7 @@ RunSummary RunOnBus(const RunOptions& opts, Loaded& l, std::ostream& err) {
     config.max_scan_age = bus.SensorTimeout();
     Session session(opts, l, body, config);
     RunSummary s = session.Run(err);
-    s.robot = l.model.name;
+    SetModel(s, l.model);
     s.world = fmt::format("ROS 2 domain {}", ro.domain);
     return s;
   } catch (const ros2::DdsError& e) {
@@ -532,7 +544,7 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
     return session.Run(err);
   });
   if (!s.loaded) return s;
-  s.robot = l.model.name;
+  SetModel(s, l.model);
   s.world = l.world.name;
   return s;
 }
@@ -583,6 +595,19 @@ ReportJson PoseJson(const hal::Pose& p) {
   return {{"x", Fixed(p.x, 4)}, {"y", Fixed(p.y, 4)}, {"h_deg", Fixed(p.h * kDegPerRad, 3)}};
 }
 
+// The robot model: its file, whether it is degraded, and why.
+ReportJson ModelJson(const RunSummary& s) {
+  ReportJson reasons = ReportJson::array();
+  for (const ModelReason& r : s.model_reasons) {
+    reasons.push_back({{"line", r.line},
+                       {"col", r.col},
+                       {"key", r.key},
+                       {"message", r.message},
+                       {"id", std::string(Info(r.id).name)}});
+  }
+  return {{"file", s.model_file}, {"degraded", s.model_degraded}, {"reasons", std::move(reasons)}};
+}
+
 // The real-time fields, at the end of a report.
 void AddLateness(ReportJson& j, const RunSummary& s) {
   if (s.tick_lateness) {
@@ -613,6 +638,7 @@ void AddDiagIds(ReportJson& j, const RunSummary& s) {
 
 std::string FormatSummary(const RunSummary& s) {
   std::string out = s.completed ? "completed" : "not completed: " + s.why;
+  if (s.model_degraded) out += " (robot model degraded)";
   if (!s.has_truth) {
     out += fmt::format(
         "\n  robot {} over {} (no ground truth: odometry figures, collisions not known)\n"
@@ -630,6 +656,18 @@ std::string FormatSummary(const RunSummary& s) {
         s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
         s.final_pose.h * kDegPerRad, s.max_deviation, s.max_estimated_deviation, s.collisions);
   }
+  if (s.model_degraded) {
+    out += fmt::format(
+        "  robot model {} is degraded: {} problem{}; the conservative envelope applies (speed at "
+        "most {} m/s)\n",
+        s.model_file, s.model_reasons.size(), s.model_reasons.size() == 1 ? "" : "s",
+        s.model_max_speed);
+    for (const ModelReason& r : s.model_reasons) {
+      out += r.line > 0 ? fmt::format("    line {}:{}: {} [{}]\n", r.line, r.col, r.message,
+                                      Info(r.id).name)
+                        : fmt::format("    {} [{}]\n", r.message, Info(r.id).name);
+    }
+  }
   out += fmt::format("  commands started {}, ended {} ({} failed)\n", s.commands_started,
                      s.commands_ended, s.commands_failed);
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
@@ -646,6 +684,7 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   j["why"] = s.why;
   j["task"] = opts.task;
   j["robot"] = s.robot;
+  j["model"] = ModelJson(s);
   if (!s.has_truth) {
     // A real robot: what needs the truth (collisions, true distance and
     // pose) is absent; the odometry's figures are named as such.

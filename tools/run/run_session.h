@@ -20,6 +20,7 @@
 
 #include "hal/hal.h"
 #include "host/pacer.h"
+#include "model/robot_model.h"
 #include "simulator/simulator.h"
 
 namespace ilmr::tools {
@@ -57,6 +58,13 @@ struct RunSummary {
   std::string why;               // why not completed
   std::optional<DiagId> why_id;  // its registry id, if it has one
   std::string robot, world;
+  // The robot model's file (ModelWhere's, a bundled model's under
+  // model/models/), and why it is degraded (empty when it is not): the
+  // summary and the report flag a degraded model (BAD-INPUTS M-01…M-07).
+  std::string model_file;
+  bool model_degraded = false;
+  std::vector<ModelReason> model_reasons;
+  double model_max_speed = 0;
   double sim_time = 0;
   double distance = 0;
   hal::Pose final_pose;    // world frame, true pose, at rest (the run ends after a controlled stop)
