@@ -140,8 +140,9 @@ std::string WritePlot(const RobotStack& stack, const DrivenPath& driven, const s
   }
   if (sim_body != nullptr) {
     for (const sim::SimEvent& e : sim_body->Sim().Events()) {
-      if (e.kind == sim::SimEvent::Kind::Collision)
-        plot.AddMarker({e.pose.x, e.pose.y}, "collision");
+      if (e.IsContact())
+        plot.AddMarker({e.pose.x, e.pose.y},
+                       e.kind == sim::SimEvent::Kind::Collision ? "collision" : "contact");
     }
   }
   if (auto saved = plot.Save(path); !saved) return saved.error();

@@ -1,6 +1,7 @@
 // The simulator as a RobotStack's body: it owns the sim::Simulator (or a
 // test's subclass of it), and one tick advances its virtual time; the state
-// the tools show is the ground truth, contacts are its collisions.
+// the tools show is the ground truth, contacts are its contacts (collisions
+// and those while the robot stood).
 #pragma once
 
 #include <memory>
@@ -28,7 +29,9 @@ class SimBody final : public Body {
     return sim_->WorldToNav(sim_->TruePose());
   }
   hal::Pose NavToWorld(const hal::Pose& p) const override { return sim_->NavToWorld(p); }
-  size_t Contacts() const override { return sim_->CollisionCount(); }
+  // Every contact, those while the robot stood too (a person walking into
+  // it): the host halts on each new one.
+  size_t Contacts() const override { return sim_->ContactCount(); }
 
   sim::Simulator& Sim() { return *sim_; }
   const sim::Simulator& Sim() const { return *sim_; }

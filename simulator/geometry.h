@@ -123,4 +123,16 @@ inline double PointSegmentDistance(Vec2 p, const Segment& s) {
   return Norm(p - (s.a + u * e));
 }
 
+// Whether the circle of radius r at c touches the rectangle (overlaps an
+// edge or lies inside it).
+inline bool RectTouchesCircle(const Rect& rect, Vec2 c, double r) {
+  const Vec2 d = c - rect.center;
+  const double lx = d.x * std::cos(rect.h) + d.y * std::sin(rect.h);
+  const double ly = -d.x * std::sin(rect.h) + d.y * std::cos(rect.h);
+  // The nearest point of the rectangle, in its own frame.
+  const double ox = std::max(std::abs(lx) - rect.half_length, 0.0);
+  const double oy = std::max(std::abs(ly) - rect.half_width, 0.0);
+  return ox * ox + oy * oy <= r * r;
+}
+
 }  // namespace ilmr::sim

@@ -59,9 +59,14 @@ std::optional<std::string> StartObstruction(const World& world, const RobotModel
   }
   if (auto body = world.ChargerBody(); body && body->Contains(fp.center)) return "the charger";
   const double reach = std::hypot(fp.half_length, fp.half_width);
-  for (const Segment& s : world.Obstacles()) {
+  const std::vector<Segment> obstacles = world.Obstacles();
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const Segment& s = obstacles[i];
     if (PointSegmentDistance(fp.center, s) > reach || !RectTouchesSegment(fp, s)) continue;
-    return fmt::format("obstacle ({:.2f}, {:.2f})-({:.2f}, {:.2f})", s.a.x, s.a.y, s.b.x, s.b.y);
+    return world.ObstacleName(i);
+  }
+  for (const Target& t : world.targets) {
+    if (RectTouchesCircle(fp, t.PositionAt(0), t.radius)) return t.Label();
   }
   return std::nullopt;
 }
@@ -211,6 +216,11 @@ size_t Simulator::CollisionCount() const {
   }));
 }
 
+size_t Simulator::ContactCount() const {
+  return static_cast<size_t>(std::count_if(events_.begin(), events_.end(),
+                                           [](const SimEvent& e) { return e.IsContact(); }));
+}
+
 // The wheels' true increments with noise, summed until the next dead
 // reckoning update.
 void Simulator::StepOdometry(const VehicleState& before) {
@@ -326,9 +336,9 @@ void Simulator::StepBattery(double ds) {
   low_reported_ = voltage_ < model_.low_battery;
 }
 
-// The footprint against every wall and box edge; touching one is an event
-// when contact begins, and (by default) stops the robot where it was.
-const Segment* Simulator::Touching(const Rect& fp) const {
+// The footprint against every wall, box and charger edge, then every target
+// (people too) where it stands now: the first one it touches.
+std::optional<size_t> Simulator::Touching(const Rect& fp) const {
   const double reach = std::hypot(fp.half_length, fp.half_width);
   const Vec2 c = fp.center;
   const double cscale = 1 + reach + std::abs(c.x) + std::abs(c.y);
@@ -343,31 +353,45 @@ const Segment* Simulator::Touching(const Rect& fp) const {
     const double m = reach + 1e-9 * (cscale + b.scale);
     if (c.x < b.x0 - m || c.x > b.x1 + m || c.y < b.y0 - m || c.y > b.y1 + m) continue;
     if (PointSegmentDistance(c, s) > reach) continue;
-    if (RectTouchesSegment(fp, s)) return &s;
+    if (RectTouchesSegment(fp, s)) return i;
   }
-  return nullptr;
+  for (size_t i = 0; i < world_.targets.size(); ++i) {
+    const Target& t = world_.targets[i];
+    if (RectTouchesCircle(fp, t.PositionAt(Now()), t.radius)) return obstacles_.size() + i;
+  }
+  return std::nullopt;
 }
 
+std::string Simulator::Describe(size_t touched) const {
+  if (touched < obstacles_.size()) return world_.ObstacleName(touched);
+  return world_.targets[touched - obstacles_.size()].Label();
+}
+
+// Touching something is an event when contact begins: a collision when the
+// robot moved in this step, a contact when it stood (something walked into
+// it). By default a robot that moved into it stops where it was.
 void Simulator::CheckCollision(const VehicleState& before) {
   const Rect fp = Footprint(params_, truth_.pose);
-  const Segment* hit = Touching(fp);
-  if (hit == nullptr) {
+  const std::optional<size_t> hit = Touching(fp);
+  if (!hit) {
     // Contact ends only once the robot is clear by kContactRelease, so a
     // robot pushing against a wall is one collision, not one per step.
     Rect grown = fp;
     grown.half_length += kContactRelease;
     grown.half_width += kContactRelease;
-    if (in_contact_ && Touching(grown) != nullptr) return;
+    if (in_contact_ && Touching(grown)) return;
     in_contact_ = false;
     return;
   }
+  const bool moved =
+      &before != &truth_ && (truth_.pose.x != before.pose.x || truth_.pose.y != before.pose.y ||
+                             truth_.pose.h != before.pose.h);
   if (!in_contact_) {
-    events_.push_back({SimEvent::Kind::Collision, Now(), truth_.pose,
-                       fmt::format("obstacle ({:.2f}, {:.2f})-({:.2f}, {:.2f})", hit->a.x, hit->a.y,
-                                   hit->b.x, hit->b.y)});
+    events_.push_back({moved ? SimEvent::Kind::Collision : SimEvent::Kind::Contact, Now(),
+                       truth_.pose, Describe(*hit), moved ? std::abs(truth_.speed) : 0.0});
   }
   in_contact_ = true;
-  if (config_.stop_on_collision && &before != &truth_) {
+  if (config_.stop_on_collision && moved) {
     const double steer = truth_.steer, c = truth_.curvature, cc = truth_.curvature_cmd;
     truth_ = before;
     truth_.speed = 0;
@@ -500,6 +524,9 @@ std::string Simulator::ApplyManipulate(const std::string& what) {
   auto free_at = [&](const Rect& r) {
     for (const Segment& s : obstacles_) {
       if (RectTouchesSegment(r, s)) return false;
+    }
+    for (const Target& t : world_.targets) {
+      if (RectTouchesCircle(r, t.PositionAt(Now()), t.radius)) return false;
     }
     return true;
   };

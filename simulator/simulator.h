@@ -65,9 +65,14 @@ struct SimConfig {
   bool stop_on_collision = true;
 };
 
+// A contact is the robot's footprint touching a solid thing of the world (a
+// wall, a box, the charger's body, a target or a person): a Collision when
+// the robot moved in that step, a Contact when it stood (a person walking
+// into the parked robot). Both are listed; only collisions count as such.
 // clang-format off
 #define ILMR_SIM_EVENT_KINDS(X) \
-  X(Collision, "collision") X(LowBattery, "low_battery") X(Charging, "charging")
+  X(Collision, "collision") X(LowBattery, "low_battery") X(Charging, "charging") \
+  X(Contact, "contact")
 // clang-format on
 struct SimEvent {
   enum class Kind : uint8_t { ILMR_SIM_EVENT_KINDS(ILMR_ENUMERATOR) };
@@ -75,7 +80,10 @@ struct SimEvent {
   Kind kind = Kind::Collision;
   double t = 0;
   hal::Pose pose;    // true pose of the robot
-  std::string what;  // e.g. "wall (0.00, 2.00)-(10.00, 2.00)"
+  std::string what;  // e.g. "wall (0.00, 2.00)-(10.00, 2.00)", "person p1"
+  double speed = 0;  // m/s of the robot when a contact began (0: it stood)
+  // A Collision or a Contact.
+  bool IsContact() const { return kind == Kind::Collision || kind == Kind::Contact; }
 };
 std::string_view SimEventKindName(SimEvent::Kind k);
 
@@ -154,7 +162,10 @@ class Simulator : public hal::RobotBackend {
   double TrueDistance() const { return truth_.distance; }
   const hal::Pose& DeadReckoning() const { return dr_pose_; }
   const std::vector<SimEvent>& Events() const { return events_; }
+  // Contacts that began while the robot moved, and all contacts (those while
+  // it stood too).
   size_t CollisionCount() const;
+  size_t ContactCount() const;
   bool InContact() const { return in_contact_; }
   // What manipulate(take|getball) holds: boxes on the load platform (at
   // most kMaxCarriedBoxes, the last taken on top) and a ball.
@@ -215,7 +226,12 @@ class Simulator : public hal::RobotBackend {
   void PublishTargets();
   void StepBattery(double ds);
   void CheckCollision(const VehicleState& before);
-  const Segment* Touching(const Rect& footprint) const;
+  // What the footprint touches: an index into obstacles_, then into
+  // world_.targets after them; nullopt when nothing.
+  std::optional<size_t> Touching(const Rect& footprint) const;
+  // What Touching's index names: "wall (…)-(…)", "box at (…)", "the charger",
+  // "person NAME" or "target NAME".
+  std::string Describe(size_t touched) const;
   void ServeRequests();
   // The request's effect; an error is the robot's reason for refusing it.
   std::string Apply(const hal::Request& r);

@@ -1,7 +1,9 @@
 // The `.world` parser and the bundled worlds. One element per line; the
 // element table below is the whole vocabulary (docs/SIMULATOR.md lists the
 // same rows, and a test checks that). After reading, doors cut their gaps
-// into the walls they lie on.
+// into the walls they lie on. Worlds fail closed: every line that does not
+// parse is an error (reported, and the parser goes on to the next line), and
+// LoadWorld refuses a world with any error, bundled or not.
 #include "simulator/world.h"
 
 #include <algorithm>
@@ -35,8 +37,12 @@ constexpr WorldElementSpec kWorldElements[] = {
      "finders"},
     {"box", "box CX CY LENGTH WIDTH [H_DEG]", "a rectangular obstacle, centre, size and heading"},
     {"target", "target NAME COLOR X Y [RADIUS] [path SPEED X Y ...]",
-     "a coloured round target (radius 0.15 m by default); with a path it moves back and forth "
-     "along start point and path points at SPEED"},
+     "a coloured round target (radius 0.15 m by default), solid to the scanner and the robot's "
+     "body; with a path it moves back and forth along start point and path points at SPEED (a "
+     "target that moves is a person)"},
+    {"person", "person NAME COLOR X Y [RADIUS] [path SPEED X Y ...]",
+     "a person, standing or (with a path) walking: a target of radius 0.25 m by default that "
+     "contacts name as `person NAME`"},
     {"charger", "charger X Y H_DEG [WIDTH DEPTH]",
      "the charging station: the centre of its docking face, looking along H_DEG; its body "
      "(0.5 x 0.3 m by default) is an obstacle with retro-reflectors; a robot whose front stands "
@@ -68,6 +74,7 @@ class WorldParser {
   bool ParseDoor();
   bool ParseBox();
   bool ParseTarget();
+  bool ParsePerson();
   bool ParseCharger();
   bool ParseMap();
 
@@ -82,6 +89,12 @@ class WorldParser {
   bool AddSegments(size_t n);
   SourceRange LineRange() const;
   void CutDoors();
+  // The file's first byte that is no text (a control byte other than a tab
+  // or a line end), refused with WorldNotText; false when there is one.
+  bool IsText(const SourceFile& f);
+  // After the last line: the start pose on a free cell of every map loaded
+  // (WorldStartOutsideMap, WorldMapStartNotFree).
+  void CheckStartOnMaps();
   template <typename T>
   std::string UniqueName(const std::vector<T>& taken, std::string name, std::string_view what);
 
@@ -94,13 +107,17 @@ class WorldParser {
   size_t warnings_ = 0;
   bool gave_up_ = false;
   size_t segments_ = 0;
+  size_t elements_ = 0;      // lines with an element (known or not)
+  bool start_line_ = false;  // a `start` line, even one refused
   std::vector<Segment> raw_walls_;
+  std::vector<OccupancyGrid> grids_;  // of the `map` lines, for the start check
+  SourceRange charger_at_;
 };
 
 const WorldParser::ParseFn WorldParser::kParsers[] = {
-    &WorldParser::ParseName,    &WorldParser::ParseStart, &WorldParser::ParseWall,
-    &WorldParser::ParseDoor,    &WorldParser::ParseBox,   &WorldParser::ParseTarget,
-    &WorldParser::ParseCharger, &WorldParser::ParseMap,
+    &WorldParser::ParseName,   &WorldParser::ParseStart,   &WorldParser::ParseWall,
+    &WorldParser::ParseDoor,   &WorldParser::ParseBox,     &WorldParser::ParseTarget,
+    &WorldParser::ParsePerson, &WorldParser::ParseCharger, &WorldParser::ParseMap,
 };
 static_assert(std::size(WorldParser::kParsers) == std::size(kWorldElements));
 
@@ -193,10 +210,13 @@ bool WorldParser::ParseName() {
 
 // start = "start" X Y H_DEG
 bool WorldParser::ParseStart() {
+  start_line_ = true;
   double v[3];
   if (tokens_.size() != 4) return Fail(current_->syntax);
   if (!Numbers(1, 3, v)) return false;
-  if (world_.has_start && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "start");
+  if (world_.has_start && Budget()) {
+    diags_.Emit(DiagId::WorldDuplicate, LineRange(), "start", sm_.Begin(world_.start_at).line);
+  }
   world_.start = {v[0], v[1], Deg2Rad(v[2])};
   world_.has_start = true;
   world_.start_at = LineRange();
@@ -264,10 +284,22 @@ bool WorldParser::ParseBox() {
   return true;
 }
 
+// person = "person" NAME COLOR X Y [ RADIUS ] [ "path" SPEED X Y { X Y } ]
+bool WorldParser::ParsePerson() {
+  return ParseTarget();
+}
+
 // target = "target" NAME COLOR X Y [ RADIUS ] [ "path" SPEED X Y { X Y } ]
 bool WorldParser::ParseTarget() {
   if (tokens_.size() < 5) return Fail(current_->syntax);
-  Target t{std::string(tokens_[1].text), std::string(tokens_[2].text), {}, 0.15, 0, {}};
+  const bool person = current_->keyword == "person";
+  Target t{std::string(tokens_[1].text),
+           std::string(tokens_[2].text),
+           {},
+           person ? 0.25 : 0.15,
+           0,
+           {},
+           person};
   double v[2];
   if (!Numbers(3, 2, v)) return false;
   t.position = {v[0], v[1]};
@@ -282,6 +314,7 @@ bool WorldParser::ParseTarget() {
       return Fail(current_->syntax);
     }
     if (!Number(i + 1, &t.speed)) return false;
+    if (t.speed < 0) return Fail(current_->syntax);
     std::vector<double> p(n);
     if (!Numbers(i + 2, n, p.data())) return false;
     for (size_t k = 0; k + 1 < n; k += 2) t.path.push_back({p[k], p[k + 1]});
@@ -296,12 +329,15 @@ bool WorldParser::ParseCharger() {
   double v[5] = {0, 0, 0, 0.5, 0.3};
   if (tokens_.size() != 4 && tokens_.size() != 6) return Fail(current_->syntax);
   if (!Numbers(1, tokens_.size() - 1, v)) return false;
-  if (world_.charger && Budget()) diags_.Emit(DiagId::WorldDuplicate, LineRange(), "charger");
+  if (world_.charger && Budget()) {
+    diags_.Emit(DiagId::WorldDuplicate, LineRange(), "charger", sm_.Begin(charger_at_).line);
+  }
   if (!world_.charger && !AddSegments(4)) return false;
   if (v[3] < 0.1 || v[3] > 2 || v[4] < 0.1 || v[4] > 2) {
     if (Budget()) diags_.Emit(DiagId::WorldChargerSize, LineRange(), v[3], v[4]);
-    v[3] = 0.5, v[4] = 0.3;
+    return false;
   }
+  charger_at_ = LineRange();
   world_.charger = hal::Pose{v[0], v[1], Deg2Rad(v[2])};
   world_.charger_width = v[3];
   world_.charger_depth = v[4];
@@ -318,6 +354,7 @@ bool WorldParser::ParseMap() {
   if (!grid) return false;
   for (const Segment& s : GridWalls(*grid, diags_, where)) world_.walls_from_map.push_back(s);
   world_.map_source = p.string();
+  grids_.push_back(std::move(*grid));
   return true;
 }
 
@@ -370,16 +407,50 @@ void WorldParser::CutDoors() {
   world_.walls_from_map.clear();
 }
 
+bool WorldParser::IsText(const SourceFile& f) {
+  const std::string_view text = f.Text();
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 || c == '\t' || c == '\n' || c == '\r') continue;
+    const auto at = static_cast<uint32_t>(i);
+    diags_.Emit(DiagId::WorldNotText, SourceRange{file_, at, at + 1}, static_cast<unsigned>(c));
+    return false;
+  }
+  return true;
+}
+
+void WorldParser::CheckStartOnMaps() {
+  const Vec2 start{world_.start.x, world_.start.y};
+  const SourceRange at = world_.has_start ? world_.start_at : SourceRange{file_, 0, 0};
+  for (const OccupancyGrid& g : grids_) {
+    int col = 0, row = 0;
+    if (!g.CellOf(start, &col, &row)) {
+      const Vec2 lo = g.Corner(0, 0), hi = g.Corner(g.width, g.height);
+      diags_.Emit(DiagId::WorldStartOutsideMap, at, start.x, start.y, std::min(lo.x, hi.x),
+                  std::max(lo.x, hi.x), std::min(lo.y, hi.y), std::max(lo.y, hi.y));
+    } else if (g.At(col, row) != OccupancyGrid::kFree) {
+      diags_.Emit(DiagId::WorldMapStartNotFree, at, start.x, start.y,
+                  g.At(col, row) == OccupancyGrid::kOccupied ? "an occupied" : "an unknown");
+    }
+  }
+}
+
 World WorldParser::Run() {
   const SourceFile& f = sm_.File(file_);
   world_.source = f.Name();
+  if (!IsText(f)) return std::move(world_);
   for (uint32_t line = 1; line <= f.LineCount() && !gave_up_; ++line) {
     Tokenize(f.LineText(line), f.LineStart(line));
-    if (!tokens_.empty()) ParseLine();
+    if (!tokens_.empty()) ++elements_, ParseLine();
   }
   tokens_.clear();
+  if (elements_ == 0) {
+    diags_.Emit(DiagId::WorldEmpty, SourceRange{file_, 0, 0});
+    return std::move(world_);
+  }
   CutDoors();
-  if (!world_.has_start) diags_.Emit(DiagId::WorldNoStart, SourceRange{file_, 0, 0});
+  if (!start_line_) diags_.Emit(DiagId::WorldNoStart, SourceRange{file_, 0, 0});
+  CheckStartOnMaps();
   return std::move(world_);
 }
 
@@ -427,6 +498,23 @@ std::vector<Segment> World::Obstacles() const {
   return out;
 }
 
+std::string World::ObstacleName(size_t i) const {
+  if (i < walls.size()) {
+    const Segment& s = walls[i];
+    return fmt::format("wall ({:.2f}, {:.2f})-({:.2f}, {:.2f})", s.a.x, s.a.y, s.b.x, s.b.y);
+  }
+  i -= walls.size();
+  if (i / 4 < boxes.size()) {
+    const Vec2 c = boxes[i / 4].center;
+    return fmt::format("box at ({:.2f}, {:.2f})", c.x, c.y);
+  }
+  return "the charger";
+}
+
+std::string Target::Label() const {
+  return (IsPerson() ? "person " : "target ") + name;
+}
+
 void World::Bounds(Vec2* lo, Vec2* hi) const {
   *lo = {start.x, start.y};
   *hi = *lo;
@@ -455,12 +543,20 @@ std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& s
   w.name = std::filesystem::path(yaml_path).stem().string();
   w.source = yaml_path;
   w.map_source = yaml_path;
+  const size_t errors = diags.ErrorCount();
   w.walls = GridWalls(*grid, diags, SourceRange{});
   w.has_start = true;
   int col = 0, row = 0;
-  if (!grid->CellOf({0, 0}, &col, &row) || grid->At(col, row) != OccupancyGrid::kFree) {
-    diags.Emit(DiagId::WorldMapStartNotFree, SourceRange{}, 0, 0);
+  if (!grid->CellOf({0, 0}, &col, &row)) {
+    const Vec2 lo = grid->Corner(0, 0), hi = grid->Corner(grid->width, grid->height);
+    diags.Emit(DiagId::WorldStartOutsideMap, SourceRange{}, 0, 0, std::min(lo.x, hi.x),
+               std::max(lo.x, hi.x), std::min(lo.y, hi.y), std::max(lo.y, hi.y));
+  } else if (grid->At(col, row) != OccupancyGrid::kFree) {
+    diags.Emit(DiagId::WorldMapStartNotFree, SourceRange{}, 0, 0,
+               grid->At(col, row) == OccupancyGrid::kOccupied ? "an occupied" : "an unknown");
   }
+  // A map with its walls cut short, or the start off its free cells, is refused.
+  if (diags.ErrorCount() > errors) return std::nullopt;
   return w;
 }
 
@@ -486,7 +582,9 @@ std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
                                DiagnosticEngine& diags) {
   if (auto text = BundledWorldText(name_or_file)) {
     const FileId id = sm.Add(std::string(name_or_file) + ".world", std::string(*text));
+    const size_t errors = diags.ErrorCount();
     World w = ParseWorld(sm, id, diags);
+    if (diags.ErrorCount() > errors) return std::nullopt;
     w.source = "bundled";
     if (w.name.empty()) w.name = std::string(name_or_file);
     return w;
@@ -510,7 +608,8 @@ std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
   const FileId id = sm.Add(std::string(name_or_file), std::move(*text));
   const size_t errors = diags.ErrorCount();
   World w = ParseWorld(sm, id, diags);
-  // An error (a limit, a map that did not load) refuses the world whole:
+  // An error (a line that does not parse, a limit, a map that did not load,
+  // an empty or binary file, a start off the map) refuses the world whole:
   // a world with some of its walls missing is never run.
   if (diags.ErrorCount() > errors) return std::nullopt;
   if (w.name.empty()) w.name = std::string(name_or_file);

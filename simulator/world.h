@@ -1,9 +1,14 @@
 // Simulated worlds: walls, door openings, boxes, coloured targets (which may
 // move along a path), a charging station and the start pose, read from the
-// line-based `.world` format documented in docs/SIMULATOR.md. Parsing never
-// fails: a bad line becomes a warning with file:line and is ignored. The
-// bundled worlds (simulator/worlds/*.world) are compiled in, so
-// `LoadWorld("office", …)` works from anywhere; a file path works too.
+// line-based `.world` format documented in docs/SIMULATOR.md. Worlds fail
+// closed (BAD-INPUTS W-01, W-04, W-05): a line that does not parse (an
+// unknown element, a bad, NaN or infinite number, the wrong number of
+// values), an empty or binary file, a start off the map's free cells is an
+// error with file:line:col, and LoadWorld refuses the world whole: a world
+// with a wall missing is never run. ParseWorld reports every bad line (it
+// goes on to the next one, up to kMaxWorldWarnings). The bundled worlds
+// (simulator/worlds/*.world) are compiled in, so `LoadWorld("office", …)`
+// works from anywhere; a file path works too.
 #pragma once
 
 #include <cstddef>
@@ -20,8 +25,9 @@
 
 namespace ilmr::sim {
 
-// Warnings one world file may produce before the parser gives up on the rest
-// of it: a binary file must give a short report, not one line per byte.
+// Problems one world file may produce before the parser gives up on the rest
+// of it (WorldTooManyWarnings, and the world is refused): a garbage file must
+// give a short report, not one line per line.
 inline constexpr size_t kMaxWorldWarnings = 100;
 // A door opening is 0.8–1.2 m wide (doors narrower or wider are warned about).
 inline constexpr double kMinDoorWidth = 0.8;
@@ -39,7 +45,9 @@ struct Door {
 };
 
 // A coloured round target; with a path it moves back and forth along
-// [position, path...] at `speed`.
+// [position, path...] at `speed`. A `person` line is a target too (radius
+// 0.25 m by default); a target that walks is taken for a person as well.
+// Every target is solid: the scanner sees it and the robot's body hits it.
 struct Target {
   std::string name;
   std::string color;
@@ -47,8 +55,13 @@ struct Target {
   double radius = 0.15;
   double speed = 0;
   std::vector<Vec2> path;
+  bool person = false;  // a `person` line
   // Where it is at virtual time t.
   Vec2 PositionAt(double t) const;
+  bool Moves() const { return !path.empty() && speed > 0; }
+  bool IsPerson() const { return person || Moves(); }
+  // What a contact with it names: "person NAME" or "target NAME".
+  std::string Label() const;
 };
 
 struct World {
@@ -75,9 +88,12 @@ struct World {
   // Map walls while parsing (doors do not cut them); empty afterwards.
   std::vector<Segment> walls_from_map;
 
-  // Walls, the edges of boxes and the charger: what the scanner sees and the
-  // robot hits.
+  // Walls, the edges of boxes and the charger, in that order: what the
+  // scanner sees and the robot hits as segments (targets are circles).
   std::vector<Segment> Obstacles() const;
+  // What Obstacles()[i] is part of: "wall (x, y)-(x, y)", "box at (x, y)" or
+  // "the charger".
+  std::string ObstacleName(size_t i) const;
   // The edges the scanner sees as retro-reflectors (the charger's).
   std::vector<Segment> Reflectors() const;
   std::optional<Rect> ChargerBody() const;
@@ -95,13 +111,16 @@ struct WorldElementSpec {
 };
 std::span<const WorldElementSpec> WorldElements();
 
-// A `map FILE.yaml` line loads a map_server map (relative to the world
-// file's folder) into `sm`, so its diagnostics point into it.
+// The one parser of `.world` text: every problem goes to `diags` (errors for
+// what refuses the world). A `map FILE.yaml` line loads a map_server map
+// (relative to the world file's folder) into `sm`, so its diagnostics point
+// into it. Use LoadWorld, which refuses a world with an error.
 World ParseWorld(SourceManager& sm, FileId file, DiagnosticEngine& diags);
 
 // A map_server map (`.yaml`) as a world of its own: the occupied cells'
-// walls, the start at (0, 0) heading 0 (WorldMapStartNotFree when that cell
-// is not free). nullopt after an error.
+// walls, the start at (0, 0) heading 0. nullopt after an error: the map
+// missing or corrupt, too many walls, (0, 0) outside the grid
+// (WorldStartOutsideMap) or not a free cell (WorldMapStartNotFree).
 std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& sm,
                                   DiagnosticEngine& diags);
 
@@ -116,8 +135,9 @@ std::optional<std::string_view> BundledWorldText(std::string_view name);
 // `--world NAME|FILE`: a bundled name, else a file path (`.yaml`: a
 // map_server map, else a `.world` file). An unknown bare name
 // gives WorldUnknown, an unreadable file WorldFileMissing; both nullopt, as
-// is a file with an error (WorldTooManySegments, WorldCoordinateTooLarge, a
-// map that does not load): a world is used whole or not at all.
+// is a world with any error (a bad line, WorldEmpty, WorldNotText,
+// WorldTooManySegments, a map that does not load, a start off the map): a
+// world is used whole or not at all.
 // sim::LoadWorldFor (simulator.h) also refuses a start pose in collision.
 std::optional<World> LoadWorld(std::string_view name_or_file, SourceManager& sm,
                                DiagnosticEngine& diags);

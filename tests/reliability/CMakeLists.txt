@@ -8,4 +8,8 @@ ilmr_add_test_suite(reliability ilmr_run_session
            Journal.AnInterruptedRunStopsWritesItsReportAndEndsItsJournal)
 if(TARGET reliability_tests)
   add_dependencies(reliability_tests ilmrc ilmr-run)
+  # worlds_fail_closed_test: ilmr-sim-node refuses a bad world as ilmr-run does.
+  if(TARGET ilmr-sim-node)
+    add_dependencies(reliability_tests ilmr-sim-node)
+  endif()
 endif()

@@ -212,7 +212,7 @@ TEST_F(SafetyLimits, AStartPoseOnAWallIsRefusedAndOneClearOfItIsAccepted) {
   // moro: 1.2 m x 0.6 m; a wall 0.2 m to the left of the centre line cuts it.
   auto on = LoadFor(Write("on.world", "start 0 0 0\nwall -5 0.2 5 0.2\n"));
   EXPECT_FALSE(on->world.has_value());
-  EXPECT_THAT(on->Text(), HasSubstr("obstacle (-5.00, 0.20)-(5.00, 0.20)"));
+  EXPECT_THAT(on->Text(), HasSubstr("wall (-5.00, 0.20)-(5.00, 0.20)"));
   auto clear = LoadFor(Write("clear.world", "start 0 0 0\nwall -5 0.5 5 0.5\n"));
   EXPECT_TRUE(clear->world.has_value()) << clear->Text();
   // The bundled worlds all start clear for every bundled robot.

@@ -180,7 +180,7 @@ TEST(OccupancyMap, AtTheCellLimitAndOnePast) {
   EXPECT_TRUE(HasDiag(past, DiagId::WorldMapTooLarge));
 }
 
-TEST(OccupancyMap, TooManyWallsAreCutAtTheLimit) {
+TEST(OccupancyMap, TooManyWallsAreAnErrorAtTheLimit) {
   // A checkerboard: every cell edge is a wall.
   OccupancyGrid g;
   g.width = 300;
@@ -196,17 +196,25 @@ TEST(OccupancyMap, TooManyWallsAreCutAtTheLimit) {
   DiagnosticEngine d;
   EXPECT_EQ(GridWalls(g, d, {}).size(), limits::kMaxMapSegments);
   EXPECT_TRUE(HasDiag(d, DiagId::WorldMapTooManyWalls));
+  // An error: the world the map is part of is refused, not run with walls missing.
+  EXPECT_EQ(d.ErrorCount(), 1u);
 }
 
-TEST(OccupancyMap, StartOnAnOccupiedCellIsWarned) {
+TEST(OccupancyMap, AStartOnAnOccupiedCellOrOffTheGridIsRefused) {
   std::string s = "P2 2 2 255\n0 0\n0 0\n";
   Put("full.pgm", s);
   const std::string yaml = Put("full.yaml", "image: full.pgm\nresolution: 1\norigin: [-1,-1,0]\n");
   SourceManager sm;
   DiagnosticEngine d;
-  auto w = LoadWorld(yaml, sm, d);
-  ASSERT_TRUE(w.has_value());
+  EXPECT_FALSE(LoadWorld(yaml, sm, d).has_value());
   EXPECT_TRUE(HasDiag(d, DiagId::WorldMapStartNotFree));
+  EXPECT_NE(FirstMessage(sm, d).find("the start (0, 0) is an occupied cell"), std::string::npos)
+      << FirstMessage(sm, d);
+  // (0, 0) is not on this map at all.
+  const std::string away = Put("away.yaml", "image: full.pgm\nresolution: 1\norigin: [5, 5, 0]\n");
+  DiagnosticEngine d2;
+  EXPECT_FALSE(LoadWorld(away, sm, d2).has_value());
+  EXPECT_TRUE(HasDiag(d2, DiagId::WorldStartOutsideMap));
 }
 
 }  // namespace

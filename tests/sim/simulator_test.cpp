@@ -122,6 +122,68 @@ TEST(Simulator, BoxesAreObstacles) {
   EXPECT_EQ(sim.CollisionCount(), 1u);
 }
 
+// Issue 27 item 1: targets and people are solid. A person standing on the
+// path is hit (a collision, named, with the robot's speed), not driven
+// through; the scanner sees a standing target as it sees a moving one.
+TEST(Simulator, APersonStandingOnThePathIsACollision) {
+  Simulator sim(Text("start 0 0 0\nperson p1 red 5 0\n"), Robot("moro"), {.seed = 1});
+  sim.SetDrive({0.5, 0});
+  sim.Advance(20);
+  ASSERT_EQ(sim.CollisionCount(), 1u);
+  ASSERT_EQ(sim.ContactCount(), 1u);
+  const SimEvent& e = sim.Events()[0];
+  EXPECT_EQ(e.kind, SimEvent::Kind::Collision);
+  EXPECT_EQ(e.what, "person p1");
+  EXPECT_NEAR(e.speed, 0.5, 0.01);
+  // The front touches the person's near side (x = 4.75) and stops there.
+  const double front = sim.Params().footprint_offset + sim.Params().length / 2;
+  EXPECT_NEAR(e.pose.x + front, 4.75, 0.02);
+  EXPECT_LT(sim.TruePose().x + front, 4.75);
+  EXPECT_TRUE(sim.InContact());
+}
+
+TEST(Simulator, AStandingTargetIsSolidAndSeenByTheScanner) {
+  Simulator sim(Text("start 0 0 0\ntarget t red 4 0 0.2\n"), Robot("moro"), {.seed = 1});
+  const hal::LaserScan scan = sim.CastScan(nullptr);
+  const double ahead = scan.ranges[hal::LaserScan::kBeams / 2];
+  const hal::Pose eye = sim.ScannerMount();
+  EXPECT_NEAR(ahead, 4 - 0.2 - eye.x, 0.01);
+  sim.SetDrive({0.3, 0});
+  sim.Advance(20);
+  ASSERT_EQ(sim.CollisionCount(), 1u);
+  EXPECT_EQ(sim.Events()[0].what, "target t");
+}
+
+TEST(Simulator, APersonWalkingIntoTheParkedRobotIsAContactNotACollision) {
+  // The person walks along x = 0.3 across the standing robot's footprint.
+  Simulator sim(Text("start 0 0 0\ntarget p2 red 0.3 -3 0.25 path 0.5 0.3 3\n"), Robot("moro"),
+                {.seed = 1});
+  sim.Advance(10);
+  EXPECT_EQ(sim.CollisionCount(), 0u);
+  ASSERT_EQ(sim.ContactCount(), 1u);
+  const SimEvent& e = sim.Events()[0];
+  EXPECT_EQ(e.kind, SimEvent::Kind::Contact);
+  EXPECT_EQ(e.what, "person p2");  // a target that walks is a person
+  EXPECT_EQ(e.speed, 0);
+  // It met the footprint's side (y = -0.3) less the person's radius.
+  EXPECT_NEAR(e.t, (3 - 0.3 - 0.25) / 0.5, 0.02);
+  EXPECT_DOUBLE_EQ(sim.TruePose().x, 0);
+}
+
+TEST(Simulator, ContactsNameWhatTheyTouch) {
+  Simulator wall(Text("start 0 0 0\nwall 3 -5 3 5\n"), Robot("moro"), {.seed = 1});
+  Simulator box(Text("start 0 0 0\nbox 3 0 0.5 0.5\n"), Robot("moro"), {.seed = 1});
+  Simulator dock(Text("start 0 0 0\ncharger 3 0 180\n"), Robot("moro"), {.seed = 1});
+  for (Simulator* s : {&wall, &box, &dock}) {
+    s->SetDrive({0.4, 0});
+    s->Advance(15);
+    ASSERT_EQ(s->CollisionCount(), 1u);
+  }
+  EXPECT_EQ(wall.Events()[0].what, "wall (3.00, -5.00)-(3.00, 5.00)");
+  EXPECT_EQ(box.Events()[0].what, "box at (3.00, 0.00)");
+  EXPECT_EQ(dock.Events()[0].what, "the charger");
+}
+
 TEST(Simulator, BatteryDrainsWithDistanceAndTime) {
   SimConfig cfg{.seed = 1};
   Simulator still(BundledWorld("open"), Robot("moro"), cfg);

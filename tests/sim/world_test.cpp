@@ -1,11 +1,15 @@
 // World files: the bundled worlds parse cleanly and have what their
-// description promises; bad lines become warnings with file:line.
+// description promises; bad lines are errors with file:line:col, each one
+// reported, and a world with any error is refused (worlds fail closed;
+// tests/reliability/worlds_fail_closed_test.cpp runs each case through
+// ilmr-run).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "sim_test_util.h"
+#include "tests/common/temp_dir.h"
 
 namespace ilmr::sim {
 namespace {
@@ -95,30 +99,56 @@ TEST(World, ElementsParse) {
   EXPECT_NEAR(w.charger->h, -std::numbers::pi / 2, 1e-12);
 }
 
-TEST(World, BadLinesAreWarningsWithFileAndLine) {
+TEST(World, BadLinesAreErrorsWithFileLineAndColumn) {
   SourceManager sm;
   DiagnosticEngine d;
   const World w = WorldFromText(
       "start 0 0 0\nwal 0 0 1 1\nwall 0 0 1\nbox 1 x 1 1\ndoor 0 5 3 5\ndoor 10 10 11 10\n"
       "start 1 1 1\nwall 0 0 4 0\n",
       sm, d, "bad.world");
-  EXPECT_EQ(d.ErrorCount(), 0u);
+  // Each bad line is an error of its own; a door of an odd width or on no
+  // wall is only warned about (it cuts no more wall than it says).
+  EXPECT_EQ(d.ErrorCount(), 4u);
   EXPECT_TRUE(HasDiag(d, DiagId::WorldUnknownElement));
   EXPECT_TRUE(HasDiag(d, DiagId::WorldBadLine));
   EXPECT_TRUE(HasDiag(d, DiagId::WorldBadNumber));
   EXPECT_TRUE(HasDiag(d, DiagId::WorldDoorWidth));
   EXPECT_TRUE(HasDiag(d, DiagId::WorldDoorNotOnWall));
   EXPECT_TRUE(HasDiag(d, DiagId::WorldDuplicate));
-  // The good lines still count.
+  // The parser read on past each bad line.
   EXPECT_EQ(w.walls.size(), 1u);
-  EXPECT_DOUBLE_EQ(w.start.x, 1);
   const std::string first = FormatText(sm, d.All()[0]);
   EXPECT_NE(first.find("bad.world:2:1:"), std::string::npos) << first;
   EXPECT_NE(first.find("did you mean `wall`"), std::string::npos) << first;
   EXPECT_NE(first.find("[WorldUnknownElement]"), std::string::npos) << first;
+  EXPECT_NE(first.find("bad.world:2:1: error:"), std::string::npos) << first;
   const std::string second = FormatText(sm, d.All()[1]);
-  EXPECT_NE(second.find("bad.world:3:"), std::string::npos) << second;
+  EXPECT_NE(second.find("bad.world:3:1: error: cannot parse `wall 0 0 1`"), std::string::npos)
+      << second;
   EXPECT_NE(second.find("wall X1 Y1 X2 Y2"), std::string::npos) << second;
+  const std::string third = FormatText(sm, d.All()[2]);
+  EXPECT_NE(third.find("bad.world:4:7: error: `x` is not a finite number"), std::string::npos)
+      << third;
+  // Through LoadWorld the same text is refused.
+  SourceManager sm2;
+  DiagnosticEngine d2;
+  test::TempDir dir("ilmr-world-test");
+  EXPECT_FALSE(LoadWorld(dir.Write("bad.world", sm.File(0).Text()), sm2, d2).has_value());
+}
+
+TEST(World, APersonIsATargetThatContactsNameAsAPerson) {
+  SourceManager sm;
+  DiagnosticEngine d;
+  const World w = WorldFromText(
+      "start 0 0 0\nperson p1 red 5 0\ntarget ball red 3 3\ntarget walker blue 0 5 0.3 path 0.5 "
+      "4 5\n",
+      sm, d);
+  EXPECT_EQ(d.All().size(), 0u);
+  ASSERT_EQ(w.targets.size(), 3u);
+  EXPECT_DOUBLE_EQ(w.targets[0].radius, 0.25);
+  EXPECT_EQ(w.targets[0].Label(), "person p1");
+  EXPECT_EQ(w.targets[1].Label(), "target ball");
+  EXPECT_EQ(w.targets[2].Label(), "person walker");  // a target that walks
 }
 
 // BAD-INPUTS W-07: degenerate geometry is normalised with a warning, the
@@ -159,12 +189,18 @@ TEST(World, MissingStartIsAWarning) {
 
 TEST(World, GarbageGivesAShortReport) {
   std::string junk;
-  for (int i = 0; i < 5000; ++i) junk += "\x01\xff zz\n";
+  for (int i = 0; i < 5000; ++i) junk += "\xff zz\n";
   SourceManager sm;
   DiagnosticEngine d;
-  WorldFromText(junk + std::string("\0\0", 2), sm, d);
+  WorldFromText(junk, sm, d);
   EXPECT_TRUE(HasDiag(d, DiagId::WorldTooManyWarnings));
   EXPECT_LE(d.All().size(), kMaxWorldWarnings + 2);
+  EXPECT_GT(d.ErrorCount(), kMaxWorldWarnings);  // each a refusal (and WorldNoStart)
+  // A binary file: one error at its first control byte, not one per line.
+  DiagnosticEngine b;
+  WorldFromText(junk + std::string("\x01\0\0", 3), sm, b);
+  EXPECT_EQ(b.All().size(), 1u);
+  EXPECT_TRUE(HasDiag(b, DiagId::WorldNotText));
 }
 
 TEST(World, UnknownNameAndMissingFile) {

@@ -65,7 +65,7 @@ TEST(BundledWorlds, EveryChargerHasRoomToDock) {
   }
 }
 
-TEST(Charger, BodyIsAnObstacleWithReflectorsAndABadSizeIsWarned) {
+TEST(Charger, BodyIsAnObstacleWithReflectorsAndABadSizeIsRefused) {
   SourceManager sm;
   DiagnosticEngine d;
   World w = WorldFromText("start 0 0 0\ncharger 3 0 180 0.6 0.4\n", sm, d);
@@ -78,7 +78,9 @@ TEST(Charger, BodyIsAnObstacleWithReflectorsAndABadSizeIsWarned) {
   DiagnosticEngine bad;
   World b = WorldFromText("start 0 0 0\ncharger 3 0 180 5 0.01\n", sm, bad);
   EXPECT_TRUE(HasDiag(bad, DiagId::WorldChargerSize));
-  EXPECT_NEAR(b.charger_width, 0.5, 1e-12);
+  // No smaller default body in its place: the world is refused.
+  EXPECT_EQ(bad.ErrorCount(), 1u);
+  EXPECT_FALSE(b.charger.has_value());
 }
 
 }  // namespace

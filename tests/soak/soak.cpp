@@ -1,16 +1,19 @@
 // ilmr_soak: the obstacle-course soak (issue 10 deliverable 4). Runs one
 // task on many seeds through ilmr-run's own code path (tools::RunTask) and
-// counts what matters on a robot: collisions (aim 0), completions, stalls,
-// other failures, --max-time reached, and the worst clearance — the
-// smallest distance between the robot's footprint and any wall, box edge,
-// the charger or a (moving) target over every tick of every run. Every
+// counts what matters on a robot: collisions (aim 0) with anything solid —
+// walls, boxes, the charger, targets and people, as the simulator counts
+// them — and contacts while the robot stood (a person walking into it),
+// completions, stalls, other failures, --max-time reached, and the worst
+// clearance — the smallest distance between the robot's footprint and any
+// wall, box edge, the charger or a (moving) target over every tick of every
+// run. Every
 // run that did not complete is listed with the ilmr-run command that
 // replays it exactly (the simulation is deterministic for a seed).
 //
 //   ilmr_soak [--seeds N] [--first S] [--task FILE] [--world W] [--robot R]
 //             [--max-time T] [--check]
-// --check: exit 1 when any run collided or ended without a note saying why
-// (a failure is allowed, a silent or colliding one is not).
+// --check: exit 1 when any run collided, had a contact, or ended without a
+// note saying why (a failure is allowed, a silent or touching one is not).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -61,8 +64,7 @@ struct Run {
   uint64_t seed = 0;
   tools::RunSummary s;
   // The smallest distance to a wall, box or the charger, and to a target
-  // (a target walks; the simulator does not count a target touching the
-  // robot as a collision, so it is counted here), and when.
+  // (people walk), and when; touching one is a contact the simulator counts.
   double clearance = std::numeric_limits<double>::infinity();
   double at = 0;
   double target_clearance = std::numeric_limits<double>::infinity();
@@ -140,22 +142,24 @@ int main(int argc, char** argv) {
     }
     MeasureClearance(o.trace_csv, *w, *model, &r);
     fmt::print(
-        "seed {:4}  {:<10} t={:6.1f} s  collisions {}  clearance {:.3f} m (t={:.1f}), "
+        "seed {:4}  {:<10} t={:6.1f} s  collisions {}  contacts {}  clearance {:.3f} m (t={:.1f}), "
         "to a target {:.3f} m (t={:.1f})\n",
         seed,
         r.s.completed                     ? "completed"
         : r.s.collisions > 0              ? "COLLISION"
+        : !r.s.contacts.empty()           ? "CONTACT"
         : r.s.stalled                     ? "stalled"
         : r.s.why.find("--max-time") == 0 ? "max-time"
                                           : "failed",
-        r.s.sim_time, r.s.collisions, r.clearance, r.at, r.target_clearance, r.target_at);
+        r.s.sim_time, r.s.collisions, r.s.contacts.size(), r.clearance, r.at, r.target_clearance,
+        r.target_at);
     runs.push_back(std::move(r));
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   size_t completed = 0, collided = 0, stalled = 0, failed = 0, timed_out = 0, silent = 0;
-  size_t touched = 0;
+  size_t touched = 0, contacted = 0, people = 0;
   double worst = std::numeric_limits<double>::infinity(), sim_total = 0;
   double worst_target = std::numeric_limits<double>::infinity();
   uint64_t worst_seed = 0, worst_target_seed = 0;
@@ -166,8 +170,16 @@ int main(int argc, char** argv) {
     if (r.target_clearance < worst_target)
       worst_target = r.target_clearance, worst_target_seed = r.seed;
     if (r.target_clearance <= 0) ++touched;
+    for (const sim::SimEvent& c : r.s.contacts) {
+      if (c.what.starts_with("person ")) {
+        ++people;
+        break;
+      }
+    }
     if (r.s.collisions > 0) {
       ++collided;
+    } else if (!r.s.contacts.empty()) {
+      ++contacted;
     } else if (r.s.completed) {
       ++completed;
       times.push_back(r.s.sim_time);
@@ -183,19 +195,21 @@ int main(int argc, char** argv) {
   std::sort(times.begin(), times.end());
   fmt::print(
       "\n{} runs of {} in {} on {} (seeds {}…{}), {:.0f} simulated s in {:.1f} s wall\n"
-      "  completed {}  collisions {}  stalled {}  failed {}  max-time {}\n"
+      "  completed {}  collisions {}  contacts standing {}  stalled {}  failed {}  max-time {}\n"
+      "  runs with a person touched (moving or standing) {}\n"
       "  worst clearance {:.3f} m to walls and boxes (seed {}), {:.3f} m to a moving target "
       "(seed {}); a target touched the robot in {} runs\n"
       "  median completion time {:.1f} s\n",
       runs.size(), fs::path(task).filename().string(), world, robot, first, first + seeds - 1,
-      sim_total, wall_s, completed, collided, stalled, failed, timed_out, worst, worst_seed,
-      worst_target, worst_target_seed, touched, times.empty() ? 0.0 : times[times.size() / 2]);
+      sim_total, wall_s, completed, collided, contacted, stalled, failed, timed_out, people, worst,
+      worst_seed, worst_target, worst_target_seed, touched,
+      times.empty() ? 0.0 : times[times.size() / 2]);
   for (const Run& r : runs) {
     if (r.s.completed) continue;
     fmt::print(
         "  seed {}: {}\n    replay: ilmr-run --robot {} --world {} --seed {} --max-time {} {}\n",
         r.seed, r.s.why, robot, world, r.seed, max_time, task);
   }
-  if (check && (collided > 0 || silent > 0)) return 1;
+  if (check && (collided > 0 || contacted > 0 || silent > 0)) return 1;
   return 0;
 }

@@ -302,6 +302,9 @@ void Session::Collect(RunSummary& s) const {
     }
   }
   s.sim_events = sim.Events();
+  for (const sim::SimEvent& e : s.sim_events) {
+    if (e.IsContact()) s.contacts.push_back(e);
+  }
   for (const sim::Rect& box : sim.GetWorld().boxes) s.boxes.push_back(box.center);
   s.boxes_carried = sim.CarriedBoxes().size();
 }
@@ -317,14 +320,15 @@ void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double 
     SetWhy(s, RunError(DiagId::RunAborted, aborted_at, AbortCause(aborted)));
   } else if (sig != 0) {
     s.why = Interrupted(sig);
-  } else if (s.collisions > 0) {
-    s.why = "collision";
-    for (const auto& e : s.sim_events) {
-      if (e.kind == sim::SimEvent::Kind::Collision) {
-        s.why = fmt::format("collision at t={:.2f} s with {}", e.t, e.what);
-        break;
-      }
-    }
+  } else if (!s.contacts.empty()) {
+    // The first collision, else the first contact (the robot stood).
+    const auto first = std::find_if(s.contacts.begin(), s.contacts.end(), [](const auto& e) {
+      return e.kind == sim::SimEvent::Kind::Collision;
+    });
+    const sim::SimEvent& e = first != s.contacts.end() ? *first : s.contacts.front();
+    s.why = e.kind == sim::SimEvent::Kind::Collision
+                ? fmt::format("collision at t={:.2f} s with {} at {:.2f} m/s", e.t, e.what, e.speed)
+                : fmt::format("contact at t={:.2f} s with {} while the robot stood", e.t, e.what);
   } else if (!sink_->first_failure.empty()) {
     s.why = sink_->first_failure;
     s.why_id = sink_->first_failure_id;
@@ -611,6 +615,17 @@ void AddDiagIds(ReportJson& j, const RunSummary& s) {
 
 }  // namespace
 
+namespace {
+// One contact of the summary: "contact t=4.46 s: person p1, robot at 0.50 m/s
+// (a collision)" or "…, robot standing".
+std::string ContactLine(const sim::SimEvent& c) {
+  if (c.kind == sim::SimEvent::Kind::Collision)
+    return fmt::format("contact t={:.2f} s: {}, robot at {:.2f} m/s (a collision)", c.t, c.what,
+                       c.speed);
+  return fmt::format("contact t={:.2f} s: {}, robot standing", c.t, c.what);
+}
+}  // namespace
+
 std::string FormatSummary(const RunSummary& s) {
   std::string out = s.completed ? "completed" : "not completed: " + s.why;
   if (!s.has_truth) {
@@ -630,6 +645,7 @@ std::string FormatSummary(const RunSummary& s) {
         s.robot, s.world, s.sim_time, s.distance, s.final_pose.x, s.final_pose.y,
         s.final_pose.h * kDegPerRad, s.max_deviation, s.max_estimated_deviation, s.collisions);
   }
+  for (const sim::SimEvent& c : s.contacts) out += "  " + ContactLine(c) + "\n";
   out += fmt::format("  commands started {}, ended {} ({} failed)\n", s.commands_started,
                      s.commands_ended, s.commands_failed);
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
@@ -663,6 +679,14 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
     j["final_pose"] = PoseJson(s.final_pose);
     j["final_speed_mps"] = Fixed(s.final_speed, 4);
     j["collisions"] = s.collisions;
+    ReportJson contacts = ReportJson::array();
+    for (const sim::SimEvent& c : s.contacts) {
+      contacts.push_back({{"t", Fixed(c.t, 2)},
+                          {"what", c.what},
+                          {"speed_mps", Fixed(c.speed, 2)},
+                          {"collision", c.kind == sim::SimEvent::Kind::Collision}});
+    }
+    j["contacts"] = std::move(contacts);
     j["max_deviation_m"] = Fixed(s.max_deviation, 4);
     j["max_estimated_deviation_m"] = Fixed(s.max_estimated_deviation, 4);
   }

@@ -61,7 +61,12 @@ struct RunSummary {
   double distance = 0;
   hal::Pose final_pose;    // world frame, true pose, at rest (the run ends after a controlled stop)
   double final_speed = 0;  // m/s when the summary was taken (0 at rest)
+  // Contacts of the robot's footprint with anything solid (walls, boxes, the
+  // charger, targets, people), in order: collisions are those that began
+  // while the robot moved; a contact while it stood (a person walking into
+  // the parked robot) is listed and is no collision.
   size_t collisions = 0;
+  std::vector<sim::SimEvent> contacts;
   // From the reference path: of the true pose (the simulator's), and of the
   // estimated pose the controller steered by.
   double max_deviation = 0;
