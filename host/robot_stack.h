@@ -20,7 +20,9 @@
 //     map, an open recording.
 //  4. The body advances one tick (the simulator its virtual time; a real
 //     robot moves on by itself while the pacer waits).
-//  5. A new contact of the body (a collision) halts every task.
+//  5. A new contact of the body halts every task: a collision (the robot
+//     moved into a wall, a box, the charger, a target or a person) or a
+//     contact while it stood (a person walked into it).
 //  6. A protective stop the HAL latched (the drive does not follow, the
 //     odometry jumps, a critical battery, the e-stop) halts every task once
 //     the running movement has had one control period to fail with the

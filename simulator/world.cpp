@@ -543,16 +543,21 @@ std::optional<World> LoadMapWorld(const std::string& yaml_path, SourceManager& s
   w.name = std::filesystem::path(yaml_path).stem().string();
   w.source = yaml_path;
   w.map_source = yaml_path;
+  // Its diagnostics point at the YAML file, which LoadOccupancyMap added to `sm`.
+  SourceRange at{};
+  for (FileId f = 0; f < sm.FileCount(); ++f) {
+    if (sm.File(f).Name() == yaml_path) at = {f, 0, 0};
+  }
   const size_t errors = diags.ErrorCount();
-  w.walls = GridWalls(*grid, diags, SourceRange{});
+  w.walls = GridWalls(*grid, diags, at);
   w.has_start = true;
   int col = 0, row = 0;
   if (!grid->CellOf({0, 0}, &col, &row)) {
     const Vec2 lo = grid->Corner(0, 0), hi = grid->Corner(grid->width, grid->height);
-    diags.Emit(DiagId::WorldStartOutsideMap, SourceRange{}, 0, 0, std::min(lo.x, hi.x),
-               std::max(lo.x, hi.x), std::min(lo.y, hi.y), std::max(lo.y, hi.y));
+    diags.Emit(DiagId::WorldStartOutsideMap, at, 0, 0, std::min(lo.x, hi.x), std::max(lo.x, hi.x),
+               std::min(lo.y, hi.y), std::max(lo.y, hi.y));
   } else if (grid->At(col, row) != OccupancyGrid::kFree) {
-    diags.Emit(DiagId::WorldMapStartNotFree, SourceRange{}, 0, 0,
+    diags.Emit(DiagId::WorldMapStartNotFree, at, 0, 0,
                grid->At(col, row) == OccupancyGrid::kOccupied ? "an occupied" : "an unknown");
   }
   // A map with its walls cut short, or the start off its free cells, is refused.

@@ -162,12 +162,25 @@ TEST(ObsAvoid, AOneMetreDoorApproachedOffCentreIsPassed) {
 TEST(ObsAvoid, StopModeHoldsAndGoesOnWhenTheWayClears) {
   // The wall is there for 6 s only (a scanner blind spot would be a fault:
   // instead the scanner sees a box that is taken away): modelled by a NaN-free
-  // world change is not possible, so obsavoid(stop) with a target crossing.
+  // world change is not possible, so obsavoid(stop) with a person crossing
+  // the path 1.5 m ahead of the robot's front while it approaches. (People
+  // are solid since issue 27: the crossing used to start at y = -3, reach the
+  // line after the robot's front had passed it and walk through its flank
+  // without it ever stopping.)
   Rig rig("obsavoid(stop)\nspeed(0.3)\ng = goahead(4)\nwait(g)\n", "moro");
-  Rebuild(rig, WorldText("name c\nstart 0 0 0\ntarget p red 2.5 -3 0.3 path 0.25 2.5 3\n"));
+  Rebuild(rig, WorldText("name c\nstart 0 0 0\ntarget p red 2.5 -1.5 0.3 path 0.25 2.5 3\n"));
   ASSERT_TRUE(rig.Run(120)) << rig.Notes();
   EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
   EXPECT_NEAR(rig.Truth().x, 4.0, 0.1);
+  EXPECT_EQ(rig.sim->ContactCount(), 0u);
+  // It held (stood) for the person and went on.
+  size_t stood = 0, moved_after = 0;
+  for (size_t i = 200; i < rig.speeds.size(); ++i) {
+    if (rig.speeds[i] < 0.01) ++stood;
+    if (stood > 100 && rig.speeds[i] > 0.25) ++moved_after;
+  }
+  EXPECT_GT(stood, 100u);
+  EXPECT_GT(moved_after, 100u);
 }
 
 }  // namespace

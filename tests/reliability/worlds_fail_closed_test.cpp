@@ -172,6 +172,10 @@ TEST_F(WorldsFailClosed, AStartOutsideTheMapOrOnAnUnknownCellIsRefused) {
   l->world = sim::LoadWorldFor(Path("ring.yaml"), DefaultRobotModel(), l->sm, l->diags);
   EXPECT_FALSE(l->world.has_value());
   EXPECT_TRUE(l->Has(DiagId::WorldMapStartNotFree)) << l->Text();
+  EXPECT_THAT(l->Text(), HasSubstr("ring.yaml:1:1: error: the start (0, 0) is an occupied cell"));
+  Exec r = Run("ring.yaml");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("[WorldMapStartNotFree]"));
 }
 
 // ---- W-01: a missing or corrupt map --------------------------------------------
@@ -182,11 +186,11 @@ TEST_F(WorldsFailClosed, AMissingOrCorruptMapIsRefused) {
   Write("corrupt.yaml", "image: corrupt.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
   Write("nan.yaml", "image: corrupt.pgm\nresolution: nan\norigin: [0, 0, 0]\n");
   ExpectRefused("a.world", "start 0 0 0\nmap noimage.yaml\n", DiagId::WorldMapImage,
-                "noimage.yaml:1:8: error: cannot read the map image");
+                "noimage.yaml:1:1: error: cannot read the map image");
   ExpectRefused("b.world", "start 0 0 0\nmap corrupt.yaml\n", DiagId::WorldMapBadPgm,
                 "error: malformed PGM image");
   ExpectRefused("c.world", "start 0 0 0\nmap nan.yaml\n", DiagId::WorldMapBadValue,
-                "nan.yaml:2:13: error: `resolution` of the map is `nan`");
+                "nan.yaml:2:1: error: `resolution` of the map is `nan`");
   Exec direct = Run("corrupt.yaml");
   EXPECT_EQ(direct.code, 2) << direct.out;
   EXPECT_THAT(direct.out, HasSubstr("[WorldMapBadPgm]"));
