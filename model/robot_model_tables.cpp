@@ -91,7 +91,7 @@ constexpr ParameterSpec kKeys[] = {
     // with the wider margins and the longer hold.
     {"field", "", &M::field, "", 0, 1, kCons, 1, "", "",
      "the protective field: 1 on, 0 off (only the model file can turn it off)"},
-    {"field_margin", "", &M::field_margin, "m", 0.02, 1, kCons, 0.1, "", "",
+    {"field_margin", "", &M::field_margin, "m", 0.01, 1, kCons, 0.1, "", "",
      "what the protective field leaves between the body and an obstacle at a stop"},
     {"field_side", "", &M::field_side, "m", 0, 0.5, kCons, 0.05, "", "",
      "the protective field's widening of the footprint on each side"},
