@@ -172,6 +172,49 @@ TEST_F(Journal, ASecondRunOnTheSameJournalIsRefusedWhileTheFirstGoes) {
   EXPECT_EQ(ilmr::tools::RunJournal::Read(Path("j"))->task, "a");
 }
 
+// Crashes in a row: each keeps its own record (until 2026-12-25 the second
+// overwrote the first's FILE.crashed), the newest at FILE.crashed and the
+// earlier ones numbered, bounded at kCrashRecordsKept. A run that begins
+// and never ends (its RunJournal dropped without End) is a crash for the
+// next.
+TEST_F(Journal, EachCrashKeepsItsOwnRecordUpToTheBound) {
+  namespace t = ilmr::tools;
+  const std::string j = Path("robot.journal");
+  ASSERT_EQ(t::kCrashRecordsKept, 5);
+  std::string previous;
+  for (int run = 1; run <= 7; ++run) {
+    t::JournalRecord r;
+    r.task = "run" + std::to_string(run);
+    auto journal = t::RunJournal::Begin(j, r, &previous);
+    ASSERT_TRUE(journal) << journal.error();
+    if (run == 1) {
+      EXPECT_TRUE(previous.empty());
+    } else {
+      EXPECT_THAT(previous, HasSubstr("the previous run of `run" + std::to_string(run - 1) + "`"));
+      EXPECT_THAT(previous, HasSubstr("crash record `" + j + ".crashed`"));
+    }
+    if (run == 2) {
+      // Two crashes in a row: both records are there.
+      EXPECT_EQ(t::RunJournal::Read(j + ".crashed")->task, "run1");
+    }
+    if (run == 3) {
+      EXPECT_EQ(t::RunJournal::Read(j + ".crashed")->task, "run2");
+      EXPECT_EQ(t::RunJournal::Read(j + ".crashed.1")->task, "run1");
+    }
+  }  // run 7 "crashes" too; nothing has moved it yet
+  // Runs 1…6 crashed and were found: the last five are kept, newest first.
+  for (int n = 0; n < t::kCrashRecordsKept; ++n) {
+    const std::string path = t::CrashRecordPath(j, n);
+    EXPECT_EQ(path, n == 0 ? j + ".crashed" : j + ".crashed." + std::to_string(n));
+    auto rec = t::RunJournal::Read(path);
+    ASSERT_TRUE(rec) << path;
+    EXPECT_EQ(rec->task, "run" + std::to_string(6 - n)) << path;
+    EXPECT_EQ(rec->state, "running");
+  }
+  EXPECT_FALSE(fs::exists(j + ".crashed.5"));
+  EXPECT_EQ(t::RunJournal::Read(j)->task, "run7");
+}
+
 TEST_F(Journal, ReadRefusesWhatIsNotAJournal) {
   EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("a", "{\"state\":\"running\"}")));
   EXPECT_FALSE(ilmr::tools::RunJournal::Read(Write("b", "[1,2]")));

@@ -146,10 +146,12 @@ int Main(int argc, char** argv) {
                  "run a --record FILE again and check that the trace and events are bit for bit "
                  "the recorded ones (exit 0), else say where they first differ (exit 1); "
                  "--trace/--events/--plot/--report may name outputs");
-  app.add_option("--journal", opts.journal,
-                 "keep FILE (JSON) saying what this run is doing, rewritten about once a second; "
-                 "a FILE an earlier run left unfinished (a crash, a power loss) is kept as "
-                 "FILE.crashed and reported, and nothing of that run is resumed");
+  app.add_option(
+      "--journal", opts.journal,
+      "keep FILE (JSON) saying what this run is doing, rewritten about once a second; "
+      "a FILE an earlier run left unfinished (a crash, a power loss) is kept as "
+      "FILE.crashed (older ones as FILE.crashed.1 … .4) and reported, and nothing of that run "
+      "is resumed");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
   bool live = false;

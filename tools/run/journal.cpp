@@ -39,6 +39,27 @@ std::string Warning(const JournalRecord& r, const std::string& crashed) {
 
 }  // namespace
 
+std::string CrashRecordPath(const std::string& journal, int n) {
+  return n == 0 ? journal + ".crashed" : fmt::format("{}.crashed.{}", journal, n);
+}
+
+Result<std::string> KeepCrashRecord(const std::string& journal) {
+  // The older records move up one number (the oldest one past the bound is
+  // replaced); a record that is not there is no error.
+  for (int n = kCrashRecordsKept - 1; n > 0; --n) {
+    const std::string from = CrashRecordPath(journal, n - 1), to = CrashRecordPath(journal, n);
+    if (std::rename(from.c_str(), to.c_str()) != 0 && errno != ENOENT) {
+      return Error{fmt::format("cannot keep the crash record `{}`: {}", to, std::strerror(errno))};
+    }
+  }
+  const std::string crashed = CrashRecordPath(journal, 0);
+  if (std::rename(journal.c_str(), crashed.c_str()) != 0) {
+    return Error{
+        fmt::format("cannot keep the crash record `{}`: {}", crashed, std::strerror(errno))};
+  }
+  return crashed;
+}
+
 Result<JournalRecord> RunJournal::Read(const std::string& path) {
   auto text = ReadFile(path);
   if (!text) return Error{text.error()};
@@ -103,12 +124,9 @@ Result<RunJournal> RunJournal::Begin(const std::string& path, JournalRecord run,
     if (old->state == "running") {
       // The earlier process ended without writing its end: a crash, a
       // kill or a power loss.
-      const std::string crashed = path + ".crashed";
-      if (std::rename(path.c_str(), crashed.c_str()) != 0) {
-        return Error{
-            fmt::format("cannot keep the crash record `{}`: {}", crashed, std::strerror(errno))};
-      }
-      *previous = Warning(*old, crashed);
+      auto crashed = KeepCrashRecord(path);
+      if (!crashed) return Error{crashed.error()};
+      *previous = Warning(*old, *crashed);
     }
   }
   journal.run_.state = "running";

@@ -3,8 +3,9 @@
 // (a temporary file renamed over it) when a run starts, about once a second
 // of robot time while it runs, and when it ends. A power loss or a crash
 // leaves it saying "running", so the next ilmr-run given the same FILE
-// finds it: it keeps it as the crash record (FILE.crashed, replacing an
-// older one), warns (RunPreviousRunDidNotEnd) and starts idle. Anything at
+// finds it: it keeps it as the crash record (FILE.crashed; the records of
+// earlier crashes move to FILE.crashed.1 … FILE.crashed.4, the last
+// kCrashRecordsKept in all), warns (RunPreviousRunDidNotEnd) and starts idle. Anything at
 // FILE that is not a journal is refused, never moved; FILE.lock, held while
 // a run goes, keeps a second run off the same journal. Nothing of
 // the earlier run is resumed; it runs the task it was given, from a drive at
@@ -31,10 +32,24 @@ struct JournalRecord {
   std::string outcome;  // when ended: "completed" or why not
 };
 
+// How many crash records one journal keeps: one per crash, the newest at
+// FILE.crashed, older ones numbered up to FILE.crashed.4 (bounded, so a
+// robot that crashes again and again does not fill its disk).
+inline constexpr int kCrashRecordsKept = 5;
+
+// The path of crash record `n` of `journal` (0 the newest: FILE.crashed;
+// then FILE.crashed.1 …).
+std::string CrashRecordPath(const std::string& journal, int n);
+// Moves the journal at `journal` to FILE.crashed, the older records one
+// number up (the oldest past kCrashRecordsKept is replaced); the new
+// record's path, or why it could not be kept.
+Result<std::string> KeepCrashRecord(const std::string& journal);
+
 class RunJournal {
  public:
   // Starts the journal of this run at `path`. When the journal there says
-  // "running", it is moved to `path`.crashed and `*previous` says so
+  // "running", it is kept as the newest crash record (KeepCrashRecord) and
+  // `*previous` says so
   // (RunPreviousRunDidNotEnd, with its [Id]); else `*previous` is left
   // empty. An error when `path` holds anything but a journal, another run
   // holds it, or it cannot be written.
