@@ -311,6 +311,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         NEED(1);
         double t = stack[--sp];
         if (!std::isfinite(t)) FAIL(DiagId::RunWaitNonFinite);
+        if (t < 0) NoteNegativeWait(f, pc, t);
         pc += kWidth<OpCode::WaitTime>;
         uint64_t n = WaitTicks(t, config_.tick_hz);
         if (n > 0) {

@@ -213,6 +213,14 @@ SourcePos Vm::StmtPos(const Fiber& f, uint32_t pc) const {
   return PosAt(*prog_, pc, prog_->blocks[f.block].pos);
 }
 
+void Vm::NoteNegativeWait(const Fiber& f, uint32_t pc, double seconds) {
+  TraceFiber(EventKind::CommandNote, f, [&](Event& e) {
+    e.pos = StmtPos(f, pc);
+    e.subject = "wait";
+    SetError(e, RunError(DiagId::RunWaitNegative, fmt::format("{:g}", seconds)));
+  });
+}
+
 std::string Vm::BlockLabel(uint32_t block) const {
   uint32_t s = prog_->blocks[block].label;
   return s < prog_->strings.size() ? prog_->strings[s] : std::string("block");

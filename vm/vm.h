@@ -364,6 +364,9 @@ class Vm {
   std::string BlockLabel(uint32_t block) const;
   // The statement the code at `pc` of f belongs to (the line table).
   SourcePos StmtPos(const Fiber& f, uint32_t pc) const;
+  // A `wait(t)` whose time came out negative at run time: a note with its
+  // id (RunWaitNegative), then no wait. Off the dispatch loop's hot path.
+  [[gnu::cold, gnu::noinline]] void NoteNegativeWait(const Fiber& f, uint32_t pc, double seconds);
 
   const CommandRegistry& registry_;
   VmConfig config_;

@@ -1,7 +1,8 @@
 // The generated sections of the docs: the command reference expanded from
 // the command catalog, the robot-model parameter table expanded from
 // KnownParameters(), the markers that delimit them in a markdown file, and a
-// small line diff for `ilmr-docs --check`.
+// small line diff for `ilmr-docs --check`; the fault kinds from the
+// simulator's fault table.
 #include "docs/gen/docs_gen.h"
 
 #include <fmt/format.h>
@@ -16,6 +17,7 @@
 #include "grammar/command_catalog.h"
 #include "grammar/fields.h"
 #include "model/robot_model.h"
+#include "simulator/faults.h"
 
 namespace ilmr::docs {
 namespace {
@@ -27,6 +29,8 @@ constexpr GeneratedSection kSections[] = {
      &ParameterReference},
     {"fields", "the variable fields table of docs/LANGUAGE.md (from grammar/fields.def)",
      &FieldReference},
+    {"faults", "the fault kinds of docs/RELIABILITY.md (from simulator/faults.cpp's table)",
+     &sim::FaultReference},
 };
 
 std::vector<std::string_view> SplitLines(std::string_view s) {

@@ -43,6 +43,10 @@ TEST(GeneratedDocs, RobotModelParameterTableIsUpToDate) {
   ExpectUpToDate("docs/ROBOT_MODEL.md", "parameters");
 }
 
+TEST(GeneratedDocs, ReliabilityFaultKindsAreUpToDate) {
+  ExpectUpToDate("docs/RELIABILITY.md", "faults");
+}
+
 TEST(GeneratedDocs, EveryCatalogCommandHasItsHeadingExampleAndForms) {
   std::string ref = CommandReference();
   for (const auto& c : Catalog()) {

@@ -146,9 +146,75 @@ TEST_F(FaultInjection, TheSyntaxParsesAndFormatsEveryKindAndRefusesBadSpecs) {
   EXPECT_EQ(sim::FormatFault(*f), "odometry-jump@3:2.5,until=9");
   for (const char* bad :
        {"scanner-frozen", "laser-frozen@1", "scanner-frozen@-1", "scanner-frozen@nan",
-        "scanner-frozen@1:2", "odometry-jump@1:x", "scanner-nan@5:until=4", "battery-drop@1:0"}) {
+        "scanner-frozen@1:2", "odometry-jump@1:x", "scanner-nan@5:until=4", "battery-drop@1:0",
+        "drive-stuck@1,2", "battery-drop@1,0.5", "drive-stuck@1,",
+        "drive-stuck@1:", "battery-drop@1:0.5,until=2,until=3"}) {
     EXPECT_FALSE(sim::ParseFault(bad).ok()) << bad;
   }
+}
+
+// What --help and docs/RELIABILITY.md give, KIND@T[:VALUE][,until=U], is what
+// the parser takes, for kinds with a value and without (until 2026-12-25
+// `drive-stuck@1.2,until=2.5` was refused); the older `KIND@T:until=U` is
+// still read. Every form formats to the canonical one and parses back.
+TEST_F(FaultInjection, TheDocumentedSyntaxIsAcceptedForEveryKind) {
+  EXPECT_EQ(sim::kFaultSyntax, "KIND@T[:VALUE][,until=U]");
+  for (const sim::FaultSpec& k : sim::FaultSpecs()) {
+    std::vector<std::string> forms = {std::string(k.name) + "@1.2,until=2.5",
+                                      std::string(k.name) + "@1.2:until=2.5"};
+    if (!k.arg.empty()) forms.push_back(std::string(k.name) + "@1.2:0.5,until=2.5");
+    for (const std::string& spec : forms) {
+      auto f = sim::ParseFault(spec);
+      ASSERT_TRUE(f.ok()) << spec << ": " << f.error();
+      EXPECT_EQ(f->kind, k.kind) << spec;
+      EXPECT_DOUBLE_EQ(f->from, 1.2) << spec;
+      EXPECT_DOUBLE_EQ(f->until, 2.5) << spec;
+      const std::string canonical = sim::FormatFault(*f);
+      EXPECT_NE(canonical.find(",until=2.5"), std::string::npos) << canonical;
+      auto again = sim::ParseFault(canonical);
+      ASSERT_TRUE(again.ok()) << canonical << ": " << again.error();
+      EXPECT_EQ(sim::FormatFault(*again), canonical);
+    }
+  }
+  EXPECT_EQ(sim::FormatFault(*sim::ParseFault("drive-stuck@1.2,until=2.5")),
+            "drive-stuck@1.2,until=2.5");
+  auto v = sim::ParseFault("battery-drop@1:0.5,until=4.8");
+  ASSERT_TRUE(v.ok());
+  EXPECT_DOUBLE_EQ(v->value, 0.5);
+  // The help lists every kind, with VALUE where it takes one; so does the
+  // generated kinds table of docs/RELIABILITY.md.
+  const std::string help = sim::FaultKindsHelp(), ref = sim::FaultReference();
+  for (const sim::FaultSpec& k : sim::FaultSpecs()) {
+    const std::string name(k.name);
+    EXPECT_NE(help.find(k.arg.empty() ? name : name + ":VALUE ("), std::string::npos) << name;
+    EXPECT_NE(ref.find("| `" + name + "` |"), std::string::npos) << name;
+  }
+  // Through ilmr-run: the documented form runs; its --help gives the syntax.
+  const std::string task = Write("d.ilmr", kDrive);
+  testing_support::Exec r = testing_support::Sh(std::string(ILMR_BINARY_DIR) +
+                                                "/tools/run/ilmr-run -q --max-time 5 --fault "
+                                                "drive-stuck@1.2,until=2.5 " +
+                                                task);
+  EXPECT_THAT(r.out, Not(HasSubstr("CliBadFault"))) << r.out;
+  testing_support::Exec h =
+      testing_support::Sh(std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run --help");
+  EXPECT_THAT(h.out, HasSubstr("KIND@T[:VALUE][,until=U]"));
+  testing_support::Exec bad = testing_support::Sh(
+      std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q --fault drive-stuck@1,2 " + task);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.out, HasSubstr("`drive-stuck` takes no value, only `,until=U`; expected "
+                                 "KIND@T[:VALUE][,until=U] with KIND one of"));
+}
+
+// A `wait` whose time is computed negative at run time (a literal one is
+// refused by the checker): a note with its id, the cursor goes on at once,
+// and the task completes. Until 2026-12-25 nothing was said.
+TEST_F(FaultInjection, ANegativeComputedWaitIsANote) {
+  tools::RunSummary s = Run("t = 1\nwait(t - 3)\ng = goahead(0.5)\nwait(g)\n", {}, 30);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_THAT(Notes(s), HasSubstr("2:1 wait: `wait(-2)` with a negative time from the task's "
+                                  "values; it does not wait (as `wait(0)`) [RunWaitNegative]"));
+  EXPECT_LT(s.sim_time, 3.0);
 }
 
 // ---- sensors: a controlled stop within the timeout and one tick -------------

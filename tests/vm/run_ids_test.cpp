@@ -166,6 +166,26 @@ TEST(RunIds, ArithmeticAndWaits) {
   }
 }
 
+// A negative time computed at run time (a literal one is CheckNegativeWait
+// before the run): a note with its id, no wait, and the task goes on.
+TEST(RunIds, ANegativeWaitIsANoteAndDoesNotWait) {
+  Asm a;
+  uint32_t b = a.TopBlock(1);
+  a.WaitT(b, -2.5);
+  a.End(b);
+  Harness h(a.Finish());
+  h.Run(3);
+  EXPECT_EQ(Ids(h.trace.Events()), Ids_{"RunWaitNegative"});
+  EXPECT_TRUE(h.vm->Finished());
+  for (const Event& e : h.trace.Events()) {
+    if (e.kind != EventKind::CommandNote) continue;
+    EXPECT_EQ(e.subject, "wait");
+    EXPECT_EQ(e.detail,
+              "`wait(-2.5)` with a negative time from the task's values; it does not wait (as "
+              "`wait(0)`) [RunWaitNegative]");
+  }
+}
+
 TEST(RunIds, LimitsAndTheScheduler) {
   {
     Asm a;

@@ -133,10 +133,11 @@ int Main(int argc, char** argv) {
                  "docs/ROS2.md); repeatable")
       ->allow_extra_args(false);
   std::vector<std::string> fault_specs;
-  app.add_option("--fault", fault_specs,
-                 "inject a fault into the simulated robot: KIND@T[:VALUE][,until=U] (seconds); "
-                 "repeatable; KIND: " +
-                     ilmr::sim::FaultNames() + " (docs/RELIABILITY.md has what each does)")
+  app.add_option(
+         "--fault", fault_specs,
+         "inject a fault into the simulated robot: " + std::string(ilmr::sim::kFaultSyntax) +
+             " (seconds); repeatable; KIND: " + ilmr::sim::FaultKindsHelp() +
+             " (docs/RELIABILITY.md has what each does)")
       ->allow_extra_args(false);
   std::string record, replay;
   app.add_option("--record", record,
@@ -190,7 +191,7 @@ int Main(int argc, char** argv) {
     if (!f) {
       fmt::print(stderr, "ilmr-run: error: {} [CliBadFault]\n",
                  fmt::format(fmt::runtime(ilmr::Info(ilmr::DiagId::CliBadFault).tmpl), spec,
-                             f.error(), ilmr::sim::FaultNames()));
+                             f.error(), ilmr::sim::kFaultSyntax, ilmr::sim::FaultNames()));
       return kExitUsage;
     }
     opts.faults.push_back(*f);
