@@ -14,9 +14,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "simulator/faults.h"
 #include "tests/reliability/run_fixture.h"
@@ -149,6 +151,66 @@ TEST_F(Replay, BadRecordsAreRefused) {
     EXPECT_FALSE(r.error.empty()) << text;
   }
   EXPECT_FALSE(ReplayTask(Path("missing.ilmrlog"), {}, err).ok);
+}
+
+// A record field of the wrong type is refused naming the field and what
+// it holds, never with nlohmann-json's exception text (until 2026-12-25:
+// "malformed record: [json.exception.type_error.302] type must be number,
+// but is string").
+TEST_F(Replay, AFieldOfTheWrongTypeIsNamed) {
+  std::ostringstream err;
+  RunOptions o = Original();
+  o.faults.clear();
+  ASSERT_TRUE(RecordTask(o, Path("run.ilmrlog"), err).loaded) << err.str();
+  const auto good = nlohmann::json::parse(Slurp(Path("run.ilmrlog")));
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string said;
+  };
+  const std::vector<Case> cases = {
+      {[](auto& j) { j["inputs"]["seed"] = "99"; },
+       "`inputs.seed` is the string \"99\", not a whole number >= 0"},
+      {[](auto& j) { j["inputs"]["seed"] = -1; }, "`inputs.seed` is the number -1, not a whole"},
+      {[](auto& j) { j["inputs"]["max_time"] = "60"; },
+       "`inputs.max_time` is the string \"60\", not a number"},
+      {[](auto& j) { j["inputs"]["faults"] = {7}; },
+       "`inputs.faults[0]` is the number 7, not a string"},
+      {[](auto& j) { j["inputs"]["faults"] = "drive-stuck@1"; },
+       "`inputs.faults` is the string \"drive-stuck@1\", not a list"},
+      {[](auto& j) { j["inputs"]["skills"][0]["files"] = nlohmann::json::object(); },
+       "`inputs.skills[0].files` is an object, not a list"},
+      {[](auto& j) { j["inputs"]["task"]["path"] = 3; },
+       "`inputs.task.path` is the number 3, not a string"},
+      {[](auto& j) { j["inputs"]["robot"] = 3; }, "`inputs.robot` is the number 3, not a file"},
+      {[](auto& j) { j["inputs"].erase("seed"); }, "`inputs.seed` is missing"},
+  };
+  for (const Case& c : cases) {
+    auto rec = good;
+    c.edit(rec);
+    ReplayResult r = ReplayTask(Write("bad.ilmrlog", rec.dump()), {}, err);
+    EXPECT_FALSE(r.ok) << c.said;
+    EXPECT_THAT(r.error, HasSubstr(c.said));
+    EXPECT_THAT(r.error, ::testing::Not(HasSubstr("json.exception")));
+  }
+}
+
+// Replayed events, notes and the report name the task's own path (as
+// recorded), not the replay's private folder (until 2026-12-25 they named
+// /tmp/ilmr-replay-XXXXXX/task/task.ilmr).
+TEST_F(Replay, ReplayedEventsNameTheTasksOwnPath) {
+  std::ostringstream err;
+  RunOptions o = Original();
+  ASSERT_TRUE(RecordTask(o, Path("run.ilmrlog"), err).loaded) << err.str();
+  RunOptions out;
+  out.events_jsonl = Path("replay.jsonl");
+  ReplayResult r = ReplayTask(Path("run.ilmrlog"), out, err);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.identical) << r.difference;
+  const std::string events = Slurp(Path("replay.jsonl"));
+  EXPECT_THAT(events, HasSubstr("\"file\":\"" + o.task + "\""));
+  EXPECT_THAT(events, HasSubstr("\"file\":\"" + Path("skills/hop.ilmr") + "\""));
+  EXPECT_THAT(events, ::testing::Not(HasSubstr("ilmr-replay-")));
+  EXPECT_EQ(nlohmann::json::parse(FormatReportJson(r.summary, r.options))["task"], o.task);
 }
 
 using testing_support::Exec;

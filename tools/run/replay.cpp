@@ -217,56 +217,114 @@ RunSummary RecordTask(const RunOptions& opts, const std::string& path, std::ostr
 
 namespace {
 
-// Writes the record's inputs below `dir` and the options that run them.
+// A field of the record, type-checked before it is read (nlohmann's at()
+// and get() throw on another type, and a record may hold anything): the
+// error names the field by its path in the record and says what it holds.
+struct Field {
+  const Json* j = nullptr;
+  std::string where;  // e.g. "inputs.seed"
+
+  Field At(const char* key) const {
+    Field f{nullptr, where + "." + key};
+    if (j != nullptr && j->is_object()) {
+      if (auto it = j->find(key); it != j->end()) f.j = &*it;
+    }
+    return f;
+  }
+  Field At(size_t i) const { return {&(*j)[i], fmt::format("{}[{}]", where, i)}; }
+  Error Wrong(std::string_view want) const {
+    if (j == nullptr) return Error{fmt::format("malformed record: `{}` is missing", where)};
+    return Error{fmt::format("malformed record: `{}` is {}, not {}", where, Holds(), want)};
+  }
+  std::string Holds() const {
+    if (j->is_string()) return fmt::format("the string {}", j->dump());
+    if (j->is_number_float() || j->is_number_integer())
+      return fmt::format("the number {}", j->dump());
+    return fmt::format("{} {}", j->is_array() || j->is_object() ? "an" : "a", j->type_name());
+  }
+  Result<std::string> String() const {
+    if (j == nullptr || !j->is_string()) return Wrong("a string");
+    return j->get<std::string>();
+  }
+  Result<size_t> Array() const {
+    if (j == nullptr || !j->is_array()) return Wrong("a list");
+    return j->size();
+  }
+};
+
+// Writes the record's inputs below `dir` and the options that run them;
+// each written file's recorded path goes into shown_paths.
 Result<RunOptions> Materialise(const Json& in, const std::string& dir) {
   RunOptions o;
-  auto put = [&](const Json& entry, const std::string& sub) -> Result<std::string> {
-    auto bytes = Bytes(entry);
-    if (!bytes) return Error{bytes.error()};
-    const std::string name = fs::path(entry.value("path", "file")).filename().string();
+  const Field inputs{&in, "inputs"};
+  auto put = [&](const Field& entry, const std::string& sub) -> Result<std::string> {
+    if (entry.j == nullptr || !entry.j->is_object()) return entry.Wrong("a file entry");
+    auto bytes = Bytes(*entry.j);
+    if (!bytes) return Error{fmt::format("`{}`: {}", entry.where, bytes.error())};
+    std::string recorded = "file";
+    if (const Field path = entry.At("path"); path.j != nullptr) {
+      auto p = path.String();
+      if (!p) return Error{p.error()};
+      recorded = *p;
+    }
+    const std::string name = fs::path(recorded).filename().string();
     const fs::path p = fs::path(dir) / sub / (name.empty() ? "file" : name);
     std::error_code ec;
     fs::create_directories(p.parent_path(), ec);
     if (!WriteText(p.string(), *bytes)) return Error{fmt::format("cannot write `{}`", p.string())};
+    o.shown_paths.emplace_back(p.string(), recorded);
     return p.string();
   };
-  auto named = [&](const Json& entry, const std::string& sub) -> Result<std::string> {
-    if (entry.is_object() && entry.contains("name") && entry["name"].is_string())
-      return entry["name"].get<std::string>();
+  auto named = [&](const Field& entry, const std::string& sub) -> Result<std::string> {
+    if (const Field name = entry.At("name"); name.j != nullptr) return name.String();
     return put(entry, sub);
   };
-  try {
-    auto task = put(in.at("task"), "task");
-    if (!task) return Error{task.error()};
-    o.task = *task;
-    auto robot = named(in.at("robot"), "robot");
-    if (!robot) return Error{robot.error()};
-    o.robot = *robot;
-    auto world = named(in.at("world"), "world");
-    if (!world) return Error{world.error()};
-    o.world = *world;
-    int k = 0;
-    for (const Json& s : in.at("skills")) {
-      const std::string sub = fmt::format("skills{}", k++);
-      for (const Json& f : s.at("files")) {
-        auto p = put(f, sub);
-        if (!p) return Error{p.error()};
-      }
-      o.skill_dirs.push_back((fs::path(dir) / sub).string());
-      std::error_code ec;
-      fs::create_directories(o.skill_dirs.back(), ec);
+  auto task = put(inputs.At("task"), "task");
+  if (!task) return Error{task.error()};
+  o.task = *task;
+  auto robot = named(inputs.At("robot"), "robot");
+  if (!robot) return Error{robot.error()};
+  o.robot = *robot;
+  auto world = named(inputs.At("world"), "world");
+  if (!world) return Error{world.error()};
+  o.world = *world;
+  const Field skills = inputs.At("skills");
+  auto dirs = skills.Array();
+  if (!dirs) return Error{dirs.error()};
+  for (size_t k = 0; k < *dirs; ++k) {
+    const Field folder = skills.At(k);
+    const std::string sub = fmt::format("skills{}", k);
+    const Field files = folder.At("files");
+    auto n = files.Array();
+    if (!n) return Error{n.error()};
+    for (size_t i = 0; i < *n; ++i) {
+      auto p = put(files.At(i), sub);
+      if (!p) return Error{p.error()};
     }
-    o.seed = in.at("seed").get<uint64_t>();
-    o.max_time = in.at("max_time").get<double>();
-    for (const Json& f : in.at("faults")) {
-      auto fault = sim::ParseFault(f.get<std::string>());
-      if (!fault) return Error{fmt::format("fault `{}`: {}", f.get<std::string>(), fault.error())};
-      o.faults.push_back(*fault);
-    }
-  } catch (const Json::exception& e) {
-    return Error{fmt::format("malformed record: {}", e.what())};
+    o.skill_dirs.push_back((fs::path(dir) / sub).string());
+    std::error_code ec;
+    fs::create_directories(o.skill_dirs.back(), ec);
+    if (auto d = folder.At("dir").String()) o.shown_paths.emplace_back(o.skill_dirs.back(), *d);
   }
-  if (!(o.max_time > 0) || !std::isfinite(o.max_time)) return Error{"malformed record: max_time"};
+  const Field seed = inputs.At("seed");
+  if (seed.j == nullptr || !seed.j->is_number_unsigned()) return seed.Wrong("a whole number >= 0");
+  o.seed = seed.j->get<uint64_t>();
+  const Field max_time = inputs.At("max_time");
+  if (max_time.j == nullptr || !max_time.j->is_number()) return max_time.Wrong("a number");
+  o.max_time = max_time.j->get<double>();
+  if (!(o.max_time > 0) || !std::isfinite(o.max_time))
+    return Error{fmt::format("malformed record: `inputs.max_time` is {}, not a time > 0",
+                             max_time.j->dump())};
+  const Field faults = inputs.At("faults");
+  auto nf = faults.Array();
+  if (!nf) return Error{nf.error()};
+  for (size_t i = 0; i < *nf; ++i) {
+    auto spec = faults.At(i).String();
+    if (!spec) return Error{spec.error()};
+    auto fault = sim::ParseFault(*spec);
+    if (!fault) return Error{fmt::format("fault `{}`: {}", *spec, fault.error())};
+    o.faults.push_back(*fault);
+  }
   return o;
 }
 

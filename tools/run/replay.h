@@ -9,8 +9,11 @@
 // same code path (RunTask) and compares: identical means every trace row
 // and event line is byte-for-byte the recorded one (the simulation is
 // deterministic for a seed); otherwise it says the first row or event that
-// differs, with its tick. The file is one JSON object (format
-// "ilmr-run-record", version 1; docs/RELIABILITY.md). Live input
+// differs, with its tick. The replayed events, notes and report name the
+// recorded paths of the inputs (RunOptions::shown_paths), not the private
+// folder; a field of the wrong type is refused naming the field and what it
+// holds. The file is one JSON object (format "ilmr-run-record", version 1;
+// docs/RELIABILITY.md). Live input
 // (--live, --listen) is not recorded: those runs cannot be recorded yet.
 #pragma once
 

@@ -94,7 +94,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   SourceManager& sm = out.sources;
   DiagnosticEngine diags;
   auto print = [&] {
-    for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+    for (const auto& d : diags.All()) err << ShownPaths(opts, FormatText(sm, d)) << '\n';
   };
   if (EndsWith(opts.task, ".ilmrb")) {
     const FileId image = sm.Add(opts.task, "");
@@ -131,6 +131,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   if (!task->ok()) return error = task->error, false;
   out.model = task->setup->model;
   out.program = std::move(*task->program);
+  for (std::string& f : out.program.files) f = ShownPaths(opts, f);
   if (world_name.empty()) world_name = WorldComment(sm.File(task->source.file).Text());
   return true;
 }
@@ -242,14 +243,15 @@ void Session::Progress(bool final) {
 std::string Session::WritePlot() {
   if (opts_.plot_svg.empty()) return {};
   if (body_.HasTruth()) {
-    return host::WritePlot(
-        stack_, driven_, &loaded_.world,
-        fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name),
-        opts_.plot_svg);
+    return host::WritePlot(stack_, driven_, &loaded_.world,
+                           fmt::format("{} — {} in {}", ShownPaths(opts_, opts_.task),
+                                       loaded_.model.name, loaded_.world.name),
+                           opts_.plot_svg);
   }
-  return host::WritePlot(
-      stack_, driven_, nullptr,
-      fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name), opts_.plot_svg);
+  return host::WritePlot(stack_, driven_, nullptr,
+                         fmt::format("{} — {} over ROS 2 (odometry)", ShownPaths(opts_, opts_.task),
+                                     loaded_.model.name),
+                         opts_.plot_svg);
 }
 
 std::string Session::CloseOutputs() {
@@ -639,12 +641,22 @@ std::string FormatSummary(const RunSummary& s) {
 
 // The report (--report, ilmr-mcp's simulate_task): nlohmann-json, keys in
 // this order, figures rounded as the text summary rounds them.
+std::string ShownPaths(const RunOptions& opts, std::string text) {
+  for (const auto& [written, recorded] : opts.shown_paths) {
+    if (written.empty()) continue;
+    for (size_t at = text.find(written); at != std::string::npos;
+         at = text.find(written, at + recorded.size()))
+      text.replace(at, written.size(), recorded);
+  }
+  return text;
+}
+
 std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   ReportJson j;
   j["completed"] = s.completed;
   if (s.has_truth) j["stalled"] = s.stalled;
   j["why"] = s.why;
-  j["task"] = opts.task;
+  j["task"] = ShownPaths(opts, opts.task);
   j["robot"] = s.robot;
   if (!s.has_truth) {
     // A real robot: what needs the truth (collisions, true distance and

@@ -16,6 +16,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hal/hal.h"
@@ -42,11 +43,18 @@ struct RunOptions {
   // ("ros2", wall-clock time; docs/ROS2.md) with its KEY=VALUE options.
   std::string robot_bus = "sim";
   std::vector<std::string> ros2_options;
-  // Faults the simulator injects (--fault KIND@T[:ARGS], simulator/faults.h).
+  // Faults the simulator injects (--fault KIND@T[:VALUE][,until=U], simulator/faults.h).
   std::vector<sim::Fault> faults;
   // --journal FILE: the run journal and crash record (journal.h, H-14).
   std::string journal;
+  // A replay's inputs (replay.h): each file or folder as written into the
+  // replay's private folder, and the path it had when it was recorded. The
+  // events, notes, diagnostics, report and plot name the recorded path.
+  std::vector<std::pair<std::string, std::string>> shown_paths;
 };
+
+// `text` with every path of opts.shown_paths as it was recorded.
+std::string ShownPaths(const RunOptions& opts, std::string text);
 
 struct RunSummary {
   bool loaded = false;  // false: usage or input error (exit 2), see `error`
