@@ -150,6 +150,7 @@ SensorRead<T> Hal::Check(SensorId s, Seen& seen, const std::optional<Reading<T>>
                   Fill(DiagId::RunSensorStale, name, fmt::format("{:.2f}", out.age)));
   }
   seen.faulty = false;
+  seen.valid_once = true;
   out.status = ReadStatus::Ok;
   out.is_new = r->seq != seen.seq;
   seen.seq = r->seq;
@@ -191,6 +192,8 @@ void Hal::Supervise(const Reading<Odometry>& r) {
                                fmt::format("{:.2f}", dt), fmt::format("{:.2f}", possible)));
     }
   }
+  const std::optional<double> previous =
+      last_odometry_ ? std::optional<double>(last_odometry_->stamp) : std::nullopt;
   last_odometry_ = r;
   // The drive watchdog: the command is reached within the acceleration
   // (and steering-rate) limits, plus drive_follow_time.
@@ -202,6 +205,7 @@ void Hal::Supervise(const Reading<Odometry>& r) {
   if (speed_off && !speed_off_since_) speed_off_since_ = now;
   const double speed_grace =
       config_.drive_follow_time + std::abs(cmd_v) / std::max(model_.max_accel, 1e-3);
+  SuperviseSteering(o, now, previous ? std::max(now - *previous, 0.0) : 0.0);
   const bool curv_off = std::abs(o.speed) > 0.05 && std::abs(last_drive_.speed) > 0.05 &&
                         std::abs(o.curvature - last_drive_.curvature) > config_.curvature_tolerance;
   if (!curv_off) curvature_off_since_.reset();
@@ -225,13 +229,41 @@ void Hal::Supervise(const Reading<Odometry>& r) {
         DiagId::RunDriveNotFollowing,
         Fill(DiagId::RunDriveNotFollowing, fmt::format("{:.2f}", cmd_v),
              fmt::format("{:.2f}", o.speed), fmt::format("{:.1f}", now - *speed_off_since_)));
-  } else if (curvature_off_since_ && now - *curvature_off_since_ > curv_grace) {
+  } else if (steer_off_since_ && now - *steer_off_since_ > config_.steering_follow_time) {
     LatchProtectiveStop(
-        DiagId::RunDriveNotFollowing,
-        fmt::format("the steering does not follow its command: commanded curvature {:.2f} 1/m, "
-                    "measured {:.2f} 1/m for {:.1f} s",
-                    last_drive_.curvature, o.curvature, now - *curvature_off_since_));
+        DiagId::RunSteeringNotFollowing,
+        Fill(DiagId::RunSteeringNotFollowing, fmt::format("{:.2f}", last_drive_.curvature),
+             fmt::format("{:.2f}", steer_expected_), fmt::format("{:.2f}", o.curvature),
+             fmt::format("{:.1f}", now - *steer_off_since_)));
+  } else if (curvature_off_since_ && now - *curvature_off_since_ > curv_grace) {
+    // The slower rule, for a steering the model above does not describe.
+    LatchProtectiveStop(
+        DiagId::RunSteeringNotFollowing,
+        Fill(DiagId::RunSteeringNotFollowing, fmt::format("{:.2f}", last_drive_.curvature),
+             fmt::format("{:.2f}", last_drive_.curvature), fmt::format("{:.2f}", o.curvature),
+             fmt::format("{:.1f}", now - *curvature_off_since_)));
   }
+}
+
+void Hal::SuperviseSteering(const Odometry& o, double now, double dt) {
+  // Where the steering should be: the command approached at curinc, then
+  // the first-order lag (the simulator's vehicle, and a real actuator's
+  // first approximation). The command of this interval may have changed
+  // anywhere in it: that change is allowed on top of the tolerance.
+  const double cmd = std::clamp(last_drive_.curvature, -model_.max_curvature, model_.max_curvature);
+  const double goal_before = steer_goal_;
+  steer_goal_ += std::clamp(cmd - steer_goal_, -model_.curinc * dt, model_.curinc * dt);
+  const double k = model_.steering_lag > 0 ? 1 - std::exp(-dt / model_.steering_lag) : 1;
+  steer_expected_ += k * (steer_goal_ - steer_expected_);
+  const double allowance = config_.steering_tolerance + std::abs(steer_goal_ - goal_before);
+  // Off: farther from the command than the steering should be by now (a
+  // steering quicker than the model is no fault), while the robot drives.
+  const bool driving = std::abs(o.speed) > config_.steering_min_speed &&
+                       std::abs(last_drive_.speed) > config_.steering_min_speed;
+  const bool off = driving && std::isfinite(o.curvature) &&
+                   std::abs(o.curvature - cmd) > std::abs(steer_expected_ - cmd) + allowance;
+  if (!off) steer_off_since_.reset();
+  if (off && !steer_off_since_) steer_off_since_ = now;
 }
 
 void Hal::SuperviseFixes(const Reading<Odometry>& r) {
@@ -319,6 +351,7 @@ Verdict Hal::ResetProtectiveStop() {
   slip_window_.clear();
   speed_off_since_.reset();
   curvature_off_since_.reset();
+  steer_off_since_.reset();
   last_odometry_.reset();
   return Verdict::Accept();
 }
@@ -345,20 +378,27 @@ SensorRead<LaserScan> Hal::ReadScan() {
     const bool was_stuck = scan_stuck_;
     scan_stuck_ = ScanStuck(r.value());
     if (scan_stuck_ && !was_stuck) {
-      const Odometry o = backend_.LatestOdometry()->value;  // ScanStuck needs one (a copy)
-      const std::string moved =
-          fmt::format("{:.2f} m and turned {:.1f}°", o.distance - repeat_odometer_,
-                      Rad2Deg(std::abs(WrapAngle(o.pose.h - repeat_pose_->h))));
-      reports_.push_back(
-          {DiagId::RunSensorStuck,
-           Fill(DiagId::RunSensorStuck, SensorName(SensorId::Scanner), scan_repeats_ + 1, moved),
-           Now(), SensorId::Scanner});
+      const std::string_view name = SensorName(SensorId::Scanner);
+      if (stuck_by_stamp_) {
+        reports_.push_back({DiagId::RunSensorStuckStanding,
+                            Fill(DiagId::RunSensorStuckStanding, name, stamp_repeats_ + 1,
+                                 fmt::format("{:.2f} s", *repeat_acquired_)),
+                            Now(), SensorId::Scanner});
+      } else {
+        const Odometry o = backend_.LatestOdometry()->value;  // ScanStuck needs one (a copy)
+        const std::string moved =
+            fmt::format("{:.2f} m and turned {:.1f}°", o.distance - repeat_odometer_,
+                        Rad2Deg(std::abs(WrapAngle(o.pose.h - repeat_pose_->h))));
+        reports_.push_back({DiagId::RunSensorStuck,
+                            Fill(DiagId::RunSensorStuck, name, scan_repeats_ + 1, moved), Now(),
+                            SensorId::Scanner});
+      }
       stuck_message_ = reports_.back().message;
     }
   }
   if (scan_stuck_) {
     r.status = ReadStatus::Invalid;
-    r.fault_id = DiagId::RunSensorStuck;
+    r.fault_id = stuck_by_stamp_ ? DiagId::RunSensorStuckStanding : DiagId::RunSensorStuck;
     r.fault = stuck_message_;
     r.reading.reset();
     seen.faulty = true;
@@ -368,21 +408,42 @@ SensorRead<LaserScan> Hal::ReadScan() {
 
 bool Hal::ScanStuck(const LaserScan& scan) {
   const auto odo = backend_.LatestOdometry();
-  // A scan with (almost) no echo looks the same wherever the robot is (an
-  // open field): it cannot tell a stuck scanner.
-  const auto echoes = std::count_if(scan.ranges.begin(), scan.ranges.end(),
-                                    [&](double r) { return r < scan.max_range; });
-  if (echoes < kStuckMinEchoes || scan.ranges != repeated_ranges_ || !odo || !repeat_pose_) {
+  const bool same = have_repeat_ && scan.ranges == repeated_ranges_;
+  // The scanner's own stamp: repeated with the ranges, one scan is sent again.
+  const bool same_stamp =
+      same && scan.acquired && repeat_acquired_ && *scan.acquired <= *repeat_acquired_;
+  stamp_repeats_ = same_stamp ? stamp_repeats_ + 1 : 0;
+  repeat_acquired_ = scan.acquired;
+  if (!same) {
+    have_repeat_ = true;
     repeated_ranges_ = scan.ranges;
     scan_repeats_ = 0;
     repeat_pose_ = odo ? std::optional<Pose>(odo->value.pose) : std::nullopt;
     repeat_odometer_ = odo ? odo->value.distance : 0;
     return false;
   }
+  if (!repeat_pose_ && odo) {
+    // The repeats began before the first odometry: they count from here.
+    repeat_pose_ = odo->value.pose;
+    repeat_odometer_ = odo->value.distance;
+    scan_repeats_ = -1;  // this scan is the first of them
+  }
   ++scan_repeats_;
-  const double moved = odo->value.distance - repeat_odometer_;
-  const double turned = std::abs(WrapAngle(odo->value.pose.h - repeat_pose_->h));
-  return scan_repeats_ + 1 >= kStuckScans && (moved >= kStuckMove || turned >= kStuckTurn);
+  // While the robot moves: a scan with (almost) no echo looks the same
+  // wherever the robot is (an open field), so it cannot tell.
+  const auto echoes = std::count_if(scan.ranges.begin(), scan.ranges.end(),
+                                    [&](double r) { return r < scan.max_range; });
+  if (scan_repeats_ + 1 >= kStuckScans && echoes >= kStuckMinEchoes && odo && repeat_pose_) {
+    const double moved = odo->value.distance - repeat_odometer_;
+    const double turned = std::abs(WrapAngle(odo->value.pose.h - repeat_pose_->h));
+    if (moved >= kStuckMove || turned >= kStuckTurn) {
+      stuck_by_stamp_ = false;
+      return true;
+    }
+  }
+  // Moving or standing: new readings of one scan under its own stamp.
+  stuck_by_stamp_ = stamp_repeats_ + 1 >= kStuckScans;
+  return stuck_by_stamp_;
 }
 SensorRead<NavFix> Hal::ReadFix() {
   return Check(SensorId::NavFix, seen_[static_cast<int>(SensorId::NavFix)], backend_.LatestFix(),
@@ -429,10 +490,83 @@ Verdict Hal::Drive(double speed, double curvature) {
   if (!slows) {
     if (protective_) return Verdict::Refuse(DiagId::RunProtectiveStop, protective_->message);
     if (auto block = backend_.MotionBlocked()) return Refuse(block->id, block->reason);
+    if (!sources_ready_ && !SuperviseSources(/*motion_wanted=*/true)) {
+      if (protective_) return Verdict::Refuse(DiagId::RunProtectiveStop, protective_->message);
+      Verdict held = Verdict::Accept();
+      held.held = true;
+      return held;
+    }
   }
   last_drive_ = {speed, curvature};
   backend_.SetDrive(last_drive_);
   return Verdict::Accept();
+}
+
+bool Hal::SuperviseSources(bool motion_wanted) {
+  if (sources_ready_) return true;
+  // The reads mark a valid reading (Check); a stuck scan is not one.
+  (void)ReadOdometry();
+  if (backend_.HasScanner()) (void)ReadScan();
+  const bool odometry = seen_[static_cast<int>(SensorId::Odometry)].valid_once;
+  const bool scanner =
+      !backend_.HasScanner() || seen_[static_cast<int>(SensorId::Scanner)].valid_once;
+  sources_ready_ = odometry && scanner;
+  if (!sources_ready_ && motion_wanted) AwaitSources();
+  return sources_ready_;
+}
+
+namespace {
+// What a source gave instead of a valid reading, for RunSensorNeverValid.
+template <typename T>
+std::string_view WhatInstead(const SensorRead<T>& r) {
+  if (r.status == ReadStatus::Pending) return "nothing was published";
+  if (r.status == ReadStatus::Stale) return "every reading was too old";
+  switch (r.fault_id) {
+    case DiagId::RunSensorNonFinite:
+      return "its readings were non-finite";
+    case DiagId::RunSensorOutOfRange:
+      return "its readings were out of range";
+    default:
+      return "its readings were stuck";
+  }
+}
+}  // namespace
+
+void Hal::AwaitSources() {
+  struct Source {
+    SensorId id;
+    double timeout;
+  };
+  std::vector<Source> missing;
+  if (!seen_[static_cast<int>(SensorId::Odometry)].valid_once)
+    missing.push_back({SensorId::Odometry, config_.max_odometry_age});
+  if (backend_.HasScanner() && !seen_[static_cast<int>(SensorId::Scanner)].valid_once)
+    missing.push_back({SensorId::Scanner, config_.max_scan_age});
+  if (missing.empty()) return;
+  const double now = Now();
+  if (!held_since_) {
+    held_since_ = now;
+    std::string names;
+    double wait = missing.front().timeout;
+    for (const Source& m : missing) {
+      names += fmt::format("{}`{}`", names.empty() ? "" : " and ", SensorName(m.id));
+      wait = std::min(wait, m.timeout);
+    }
+    reports_.push_back({DiagId::RunAwaitingSensors,
+                        Fill(DiagId::RunAwaitingSensors, names, fmt::format("{:.1f}", wait)), now,
+                        missing.front().id});
+  }
+  if (protective_) return;
+  for (const Source& m : missing) {
+    if (now - *held_since_ <= m.timeout + 1e-9) continue;
+    const std::string_view instead =
+        m.id == SensorId::Odometry ? WhatInstead(ReadOdometry()) : WhatInstead(ReadScan());
+    LatchProtectiveStop(
+        DiagId::RunSensorNeverValid,
+        Fill(DiagId::RunSensorNeverValid, fmt::format("sensor `{}`", SensorName(m.id)),
+             fmt::format("{:.1f}", m.timeout), instead));
+    return;
+  }
 }
 
 void Hal::Stop() {

@@ -6,9 +6,12 @@
 // readings with a timestamp and sequence number, and the runtime looks at them
 // each tick; a reading that is not there yet is simply looked at again next
 // tick. `Hal` reports stale or non-finite readings (RunSensorStale,
-// RunSensorNonFinite) instead of handing them out, and refuses requests that
+// RunSensorNonFinite) instead of handing them out, refuses requests that
 // could harm the robot (speed, curvature, actuator and body-pose ranges of the
-// robot model) with a reason. Time is virtual: only `Now()` tells it.
+// robot model) with a reason, holds every motion until the safety sources
+// have given a valid reading (H-02), and latches the protective stop of its
+// watchdogs (drive, steering, odometry jump, stuck or never-valid sensors,
+// battery, e-stop). Time is virtual: only `Now()` tells it.
 //
 // Units: metres, seconds, radians (heading 0 = +x, counter-clockwise
 // positive), metres per second, 1/m for curvature (positive turns left).
@@ -68,6 +71,11 @@ struct LaserScan {
   std::array<float, kBeams> intensity{};
   double max_range = 30;
   Pose origin;
+  // When the scanner took the scan, by its own clock (a ROS header.stamp;
+  // the simulator's virtual time), nullopt when the driver gives none. Not
+  // the reading's stamp (when it arrived): a stuck driver that republishes
+  // one scan sends it with fresh arrival stamps, but its own stays put.
+  std::optional<double> acquired;
   static double BeamAngle(int i) { return kFirstAngle + i * kStep; }
 };
 
@@ -179,6 +187,10 @@ class RobotBackend {
   // e-stop circuit stops the drive by itself; the Hal latches a protective
   // stop on it (RunEStop) that outlives the release.
   virtual bool EStopPressed() const { return false; }
+  // Whether the robot has a scanner that is a safety source (the Hal holds
+  // motion until it has given a valid reading, H-02); ros2's
+  // `require_scan=false` robot has none.
+  virtual bool HasScanner() const { return true; }
 };
 
 // Which reading a check is about (names as the diagnostics print them).
@@ -248,6 +260,16 @@ struct HalConfig {
   double slip_tolerance = 0.05;
   double slip_fraction = 0.03;
   double slip_max_turn = 0.1;
+  // The steering watchdog (a steering that does not follow, named before
+  // the path deviation or contact it causes): the Hal follows where the
+  // steering should be by now — the command approached at curinc, through
+  // the first-order steering_lag — and latches a protective stop
+  // (RunSteeringNotFollowing) when the measured curvature stays further
+  // than steering_tolerance (1/m) from it for steering_follow_time while
+  // the robot drives (|speed| above steering_min_speed).
+  double steering_tolerance = 0.15;
+  double steering_follow_time = 0.5;
+  double steering_min_speed = 0.05;
 };
 
 // A problem the Hal detected: a stale or non-finite reading, or a refused
@@ -264,6 +286,9 @@ struct Verdict {
   bool ok = true;
   DiagId id{};
   std::string reason;
+  // Accepted but held: the command did not reach the robot, which stands
+  // until every safety source has given a valid reading (Hal::Drive, H-02).
+  bool held = false;
   explicit operator bool() const { return ok; }
   static Verdict Accept() { return {}; }
   static Verdict Refuse(DiagId id, std::string reason) { return {false, id, std::move(reason)}; }
@@ -290,10 +315,25 @@ class Hal {
   // finite, and, while the backend blocks motion, zero or slower than the
   // last command in the same direction; a refused command leaves the previous one
   // in force.
+  // Before every safety source (odometry, the scanner when the robot has
+  // one) has given one valid reading since start-up (BAD-INPUTS H-02; Nav2
+  // collision monitor's source timeout), a command that does not slow the
+  // robot is accepted but held (Verdict::held): it does not reach the
+  // robot, which stands, and the movement waits (RunAwaitingSensors, once);
+  // a source still without one its max age (HalConfig) after the first
+  // held command is a protective stop (RunSensorNeverValid).
   Verdict Drive(double speed, double curvature);
   // A controlled stop: speed 0, curvature kept (the backend decelerates).
   void Stop();
   const DriveCommand& LastDrive() const { return last_drive_; }
+  // The start-up rule of Drive, once a tick from the host (RobotStack):
+  // until every safety source has given a valid reading, reads them, and
+  // while `motion_wanted` (a movement holds the lock, perhaps without
+  // driving: obstacle avoidance holds the robot on a missing scan) notes
+  // the wait and, past the timeout, latches the protective stop. True once
+  // every source has given one (from then on it does nothing).
+  bool SuperviseSources(bool motion_wanted);
+  bool SourcesReady() const { return sources_ready_; }
   Verdict Locate(const Pose& pose);
 
   // Checks the request against the robot model; on success it goes to the
@@ -333,6 +373,7 @@ class Hal {
   struct Seen {
     uint64_t seq = 0;
     bool faulty = false;
+    bool valid_once = false;  // a valid reading was handed out since start-up
   };
   template <typename T>
   SensorRead<T> Check(SensorId s, Seen& seen, const std::optional<Reading<T>>& r, double max_age,
@@ -351,6 +392,10 @@ class Hal {
   // the robot moved; reported once, until a different scan comes.
   bool ScanStuck(const LaserScan& scan);
   void LatchProtectiveStop(DiagId id, std::string message);
+  // SuperviseSources' wait, from a held motion command or the host.
+  void AwaitSources();
+  // The steering watchdog, on each new odometry (`dt` since the last).
+  void SuperviseSteering(const Odometry& o, double now, double dt);
   // Latches the protective stop when the e-stop is pressed.
   void SuperviseEStop();
 
@@ -387,12 +432,28 @@ class Hal {
   double repeat_odometer_ = 0;
   bool scan_stuck_ = false;
   std::string stuck_message_;
+  bool have_repeat_ = false;
+  // The last scan's own stamp, and how many new scans in a row repeated
+  // both its ranges and that stamp.
+  std::optional<double> repeat_acquired_;
+  int stamp_repeats_ = 0;
+  bool stuck_by_stamp_ = false;  // judged by the stamp (standing too), not by motion
+  // H-02: whether every safety source has given a valid reading; when the
+  // first motion command was held waiting for them.
+  bool sources_ready_ = false;
+  std::optional<double> held_since_;
+  // The steering watchdog: where the steering should be (the command at
+  // curinc, then the lag), and since when the measurement is off it.
+  double steer_goal_ = 0, steer_expected_ = 0;
+  std::optional<double> steer_off_since_;
 };
 
 // A scanner that repeats the same scan this many times in a row while the
 // robot moves at least kStuckMove m or kStuckTurn rad is stuck (a real
 // scanner's noise makes consecutive scans differ); only scans with at least
-// kStuckMinEchoes echoes are compared.
+// kStuckMinEchoes echoes are compared. Standing or not, one that repeats
+// the same ranges this many times with its own stamp (LaserScan::acquired)
+// not advancing while new readings come is stuck too (RunSensorStuckStanding).
 inline constexpr int kStuckScans = 5;
 inline constexpr int kStuckMinEchoes = 10;
 inline constexpr double kStuckMove = 0.05;

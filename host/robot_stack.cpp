@@ -46,8 +46,10 @@ void RobotStack::Step() {
     HaltAll(HaltCause::EStop);
     latch_halted_ = true;
   }
-  // 2-4. The VM, the runtime, the body.
+  // 2-4. The VM (and the start-up rule of the safety sources), the runtime,
+  // the body.
   vm_->Tick();
+  hal_.SuperviseSources(vm_->MovementHolder() != nullptr);
   env_.Tick();
   body_.Advance(vm_->Dt());
   // 5. A new contact.

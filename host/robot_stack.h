@@ -15,7 +15,12 @@
 //     is pressed, or the HAL has latched it, every task is halted before the
 //     VM ticks, so no command meets the latch first and fails on it.
 //  2. The VM ticks: commands start, run and end; movements drive through the
-//     HAL, which refuses whatever could harm the robot.
+//     HAL, which refuses whatever could harm the robot. Until every safety
+//     source (odometry, the scanner) has given one valid reading, the HAL
+//     holds every motion command (BAD-INPUTS H-02): while a movement holds
+//     the lock — driving or held by obstacle avoidance — the wait is noted
+//     (RunAwaitingSensors) and, past the source's timeout, it is the
+//     protective stop of rule 6 (RunSensorNeverValid).
 //  3. The runtime ticks: the stop ramp between movements, the seen-space
 //     map, an open recording.
 //  4. The body advances one tick (the simulator its virtual time; a real

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "host/body.h"
 #include "simulator/simulator.h"
@@ -13,8 +14,11 @@ namespace ilmr::host {
 
 class SimBody final : public Body {
  public:
-  SimBody(sim::World world, const RobotModel& model, sim::SimConfig config = {})
-      : sim_(std::make_unique<sim::Simulator>(std::move(world), model, config)) {}
+  // `faults` act from the start (Simulator's constructor).
+  SimBody(sim::World world, const RobotModel& model, sim::SimConfig config = {},
+          std::vector<sim::Fault> faults = {})
+      : sim_(std::make_unique<sim::Simulator>(std::move(world), model, config, std::move(faults))) {
+  }
   explicit SimBody(std::unique_ptr<sim::Simulator> sim) : sim_(std::move(sim)) {}
 
   hal::RobotBackend& Backend() override { return *sim_; }

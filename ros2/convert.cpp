@@ -73,6 +73,8 @@ std::optional<hal::LaserScan> HalScanOf(const LaserScanMsg& m, const hal::Pose& 
   hal::LaserScan s;
   s.max_range = m.range_max;
   s.origin = origin;
+  // The scanner's own stamp (the Hal's stuck check: one scan sent again keeps it).
+  if (const double t = SecondsOf(m.header.stamp); std::isfinite(t) && t > 0) s.acquired = t;
   const double rmin = std::isfinite(m.range_min) ? std::max(0.0f, m.range_min) : 0.0;
   for (int i = 0; i < hal::LaserScan::kBeams; ++i) {
     const double a = hal::LaserScan::BeamAngle(i);

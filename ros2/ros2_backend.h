@@ -88,6 +88,9 @@ class Ros2Backend : public hal::RobotBackend {
   std::optional<hal::MotionBlock> MotionBlocked() const override;
   // The last std_msgs/Bool on estop_topic (false until one came).
   bool EStopPressed() const override;
+  // `require_scan=false`: a robot without a scanner, whose motion the Hal
+  // does not hold for a first scan.
+  bool HasScanner() const override { return opts_.require_scan; }
 
  private:
   void Loop();

@@ -18,6 +18,9 @@ printf 'wait(3)\nb = sensor(battery)\nwait(b)\n' > bat.ilmr
 printf 'speed(0.4)\nlocmode(odo)\ng = goahead(8)\nwait(g)\n' > slip.ilmr
 printf 'g = followtarget(user,1)\nwait(g)\n' > cam.ilmr
 printf 'start 0 0 0\ntarget user yellow 5 1 0.25 path 0.2 15 1\n' > user.world
+printf 'obsavoid(on)\nwait(2)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n' > late.ilmr
+printf 'name c\nstart 0 0 0\nwall -1 -1.5 12 -1.5\nwall -1 1.5 12 1.5\n' > corr.world
+printf 'speed(0.5)\ng = gotoxy(6,1)\nwait(g)\n' > corr.ilmr
 run() { # fault task world at [robot]
   local f=$1 t=$2 w=$3 at=$4 robot=${5:-moro}
   $R -q --max-time 60 --robot $robot --world $w --fault $f --trace tr.csv --report rep.json $t > out.txt 2>&1
@@ -51,4 +54,14 @@ run wheel-slip@0:1.1 slip.ilmr open 0
 run wheel-slip@0:1.1 drive.ilmr open 0
 run battery-drop@2:0.5 $ROOT/examples/find_door.ilmr office 2
 run request-lost@0 req.ilmr open 0
-run estop@3:until=4 drive.ilmr open 3
+run estop@3,until=4 drive.ilmr open 3
+# No motion before sensing (issue 27, item 6): sources that never give a
+# valid reading from start-up, a scanner stuck while standing, a steering
+# stuck on a curve toward a wall.
+run scanner-frozen@0 avoid.ilmr wall.world 0
+run scanner-nan@0 avoid.ilmr wall.world 0
+run scanner-range@0 avoid.ilmr wall.world 0
+run scanner-frozen@0 drive.ilmr wall.world 0
+run odometry-frozen@0 drive.ilmr open 0
+run scanner-stuck@0 late.ilmr wall.world 0
+run steering-stuck@1.5 corr.ilmr corr.world 1.5

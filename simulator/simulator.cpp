@@ -92,7 +92,8 @@ bool LoadWorldFor(std::string_view name_or_file, const RobotModel& model, World&
   return true;
 }
 
-Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
+Simulator::Simulator(World world, const RobotModel& model, SimConfig config,
+                     std::vector<Fault> faults)
     : world_(std::move(world)),
       model_(model),
       params_(VehicleParams::FromModel(model)),
@@ -106,6 +107,7 @@ Simulator::Simulator(World world, const RobotModel& model, SimConfig config)
       fix_rng_(Rng::Stream(config.seed, 2)),
       camera_rng_(Rng::Stream(config.seed, 3)) {
   if (!(config_.dt > 0) || !std::isfinite(config_.dt)) config_.dt = 0.01;
+  faults_ = std::move(faults);
   Rng setup = Rng::Stream(config.seed, 4);
   scale_left_ = 1 + setup.Normal(0, config_.odo_scale_sigma);
   scale_right_ = 1 + setup.Normal(0, config_.odo_scale_sigma);
@@ -278,6 +280,7 @@ hal::LaserScan Simulator::CastScan(Rng* noise) const {
   hal::LaserScan s = Scan(ScannerPose(truth_.pose), obstacle_index_, circles, model_.scanner_range,
                           model_.scanner_noise, noise, reflectors_);
   s.origin = ScannerPose(dr_pose_);
+  s.acquired = Now();
   return s;
 }
 

@@ -135,7 +135,10 @@ bool LoadWorldFor(std::string_view name_or_file, const RobotModel& model, World&
 
 class Simulator : public hal::RobotBackend {
  public:
-  Simulator(World world, const RobotModel& model, SimConfig config = {});
+  // `faults` act from the start: on the readings published at start-up too
+  // (so `scanner-frozen@0` is no scan ever; InjectFault's come after them).
+  Simulator(World world, const RobotModel& model, SimConfig config = {},
+            std::vector<Fault> faults = {});
 
   // One physics step of config().dt.
   void Step();

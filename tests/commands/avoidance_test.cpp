@@ -183,15 +183,24 @@ class NoScanner : public sim::Simulator {
   std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return std::nullopt; }
 };
 
-TEST(FailClosed, NoScanAtAllHoldsTheRobotAndFailsAfterTheStallTimeout) {
+// No scan ever (BAD-INPUTS H-02): obstacle avoidance holds the robot, and
+// the Hal, which has had no valid scan max_scan_age (1.5 s) after the
+// movement asked for motion, latches the protective stop that halts the
+// task before stall_timeout; the robot never drove off. (Until 2026-12-25
+// the movement failed after stall_timeout, RunMovementStalled.)
+TEST(FailClosed, NoScanAtAllHoldsTheRobotUntilTheProtectiveStop) {
   Rig rig("obsavoid(on)\ng = goahead(3)\nwait(g)\n", "moro");
   rig.model.stall_timeout = 3;
   rig.Rebuild(std::make_unique<NoScanner>(World("open"), rig.model, sim::SimConfig{.seed = 1}));
-  ASSERT_TRUE(rig.Run(20)) << rig.Notes();
-  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  rig.Run(20);
   EXPECT_NE(rig.Notes().find("[RunScanMissing]"), std::string::npos) << rig.Notes();
-  EXPECT_NE(rig.Notes().find("[RunMovementStalled]"), std::string::npos) << rig.Notes();
-  EXPECT_LT(rig.sim->TrueDistance(), 0.05);  // it never drove off
+  EXPECT_EQ(rig.stack->Halt(), host::HaltCause::ProtectiveStop);
+  ASSERT_TRUE(rig.hal->InProtectiveStop());
+  EXPECT_EQ(rig.hal->ProtectiveStopCause()->id, DiagId::RunSensorNeverValid);
+  EXPECT_NEAR(rig.hal->ProtectiveStopCause()->stamp, 1.5, 0.11);
+  EXPECT_EQ(rig.Notes().find("[RunMovementStalled]"), std::string::npos) << rig.Notes();
+  EXPECT_LT(rig.sim->TrueDistance(), 1e-3);  // it never drove off
+  for (double v : rig.commanded) EXPECT_EQ(v, 0);
 }
 
 }  // namespace

@@ -180,6 +180,14 @@ class RampBackend : public testing_support::NullBackend {
   int throw_at = -1;  // the SetDrive call (0-based) that throws
   std::vector<double> speeds;
   double Now() const override { return now; }
+  // Valid readings from the start: the ramp is under test, not the Hal's
+  // start-up rule (no motion before the first valid readings, H-02).
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override {
+    return hal::Reading<hal::Odometry>{{}, now, 1};
+  }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override {
+    return hal::Reading<hal::LaserScan>{{}, now, 2};
+  }
   void SetDrive(const hal::DriveCommand& c) override {
     if (static_cast<int>(speeds.size()) == throw_at)
       throw std::runtime_error("the cmd_vel writer is gone");

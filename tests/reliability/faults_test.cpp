@@ -436,7 +436,9 @@ TEST_F(FaultInjection, WheelSlipIsAProtectiveStopWhileFixesCome) {
     SCOPED_TRACE(task);
     tools::RunSummary s = Run(task, {"wheel-slip@0:1.1"}, 60);
     EXPECT_FALSE(s.completed);
-    EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+    // Named by its cause (the movement's note says it met the stop).
+    EXPECT_THAT(s.why, HasSubstr("[RunDriveNotFollowing]"));
+    EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
     EXPECT_THAT(s.protective_stop, HasSubstr("the wheels slip"));
     // Fixes from t = 1 s (x ≈ 0.25 m); 10 % over a metre passes the
     // tolerance (5 cm + 3 %) after one more metre at 0.5 m/s, at the next
@@ -492,7 +494,8 @@ TEST_F(FaultInjection, AnOdometryJumpIsAProtectiveStopThatIsNeverLifted) {
   tools::RunSummary s = Run("speed(0.5)\ng = goahead(6)\nwait(g)\nh = goahead(6)\nwait(h)\n",
                             {"odometry-jump@3:1.5"}, 30);
   EXPECT_FALSE(s.completed);
-  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.why, HasSubstr("[RunOdometryJump]"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
   EXPECT_THAT(s.protective_stop, HasSubstr("odometry jumped 1.5"));
   EXPECT_NEAR(s.protective_stop_t, 3.0, 0.1 + 0.011);
   // The stop begins in the control period the jump was read in (a ramp
@@ -505,7 +508,8 @@ TEST_F(FaultInjection, ADriveThatDoesNotFollowIsAProtectiveStop) {
   const hal::HalConfig hal;
   tools::RunSummary s = Run(kDrive, {"drive-stuck@3"}, 30);
   EXPECT_FALSE(s.completed);
-  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.why, HasSubstr("[RunDriveNotFollowing]"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
   EXPECT_THAT(s.protective_stop, HasSubstr("the drive does not follow its command"));
   // moro (max_accel 0.5 m/s^2) commanded 0.5 m/s: the stuck wheels brake it
   // below the tolerance (0.05 + 0.25 m/s) within 0.6 s, then the grace is
@@ -522,7 +526,106 @@ TEST_F(FaultInjection, AStuckSteeringIsAProtectiveStop) {
   tools::RunSummary s = Run("speed(0.4)\ng = gotoxy(3,3)\nwait(g)\n", {"steering-stuck@1"}, 60);
   EXPECT_FALSE(s.completed);
   EXPECT_THAT(s.protective_stop, HasSubstr("the steering does not follow")) << Notes(s);
+  EXPECT_EQ(s.why_id, DiagId::RunSteeringNotFollowing) << s.why;
   ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+}
+
+// ---- no motion before sensing (issue 27, item 6) ----------------------------
+
+constexpr const char* kWall = "name w\nstart 0 0 0\nwall 4 -3 4 3\n";
+
+// BAD-INPUTS H-02 through ilmr-run's path: a safety source (odometry, the
+// scanner) that never gives a valid reading from start-up (the fault from
+// t = 0 acts on the first readings too). Until 2026-12-25, with
+// `scanner-nan@0` and obsavoid(on) the robot was commanded 0.1 m/s for
+// 0.35 s and drove 18 mm; without obsavoid it drove into the wall. Now no
+// motion command reaches the robot: the movement waits with a note and,
+// past the source's timeout (1.5 s scanner, 0.5 s odometry), the run ends in
+// the protective stop with its own id.
+TEST_F(FaultInjection, NoMotionBeforeEverySafetySourceHasGivenAValidReading) {
+  const std::string wall = Write("wall.world", kWall);
+  struct Case {
+    const char* fault;
+    const char* sensor;
+    double timeout;
+  };
+  for (const Case& c :
+       {Case{"scanner-frozen@0", "scanner", 1.5}, Case{"scanner-nan@0", "scanner", 1.5},
+        Case{"scanner-range@0", "scanner", 1.5}, Case{"odometry-frozen@0", "odometry", 0.5}}) {
+    for (const char* task : {kAvoid, kDrive}) {
+      SCOPED_TRACE(std::string(c.fault) + " " + task);
+      tools::RunSummary s = Run(task, {c.fault}, 20, wall);
+      EXPECT_FALSE(s.completed);
+      EXPECT_EQ(s.collisions, 0u);
+      EXPECT_LT(s.distance, 1e-3) << Notes(s);
+      for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+      EXPECT_THAT(Notes(s), HasSubstr("waiting for `" + std::string(c.sensor) + "`"));
+      EXPECT_THAT(Notes(s), HasSubstr("[RunAwaitingSensors]"));
+      EXPECT_EQ(s.why_id, DiagId::RunSensorNeverValid) << s.why;
+      EXPECT_THAT(s.protective_stop,
+                  HasSubstr("sensor `" + std::string(c.sensor) + "` gave no valid reading within"));
+      EXPECT_NEAR(s.protective_stop_t, c.timeout, 0.15) << s.protective_stop;
+    }
+  }
+  // A non-finite odometry fails the movement at once (fail closed, as
+  // before): nothing moved either.
+  tools::RunSummary nan = Run(kDrive, {"odometry-nan@0"}, 20, wall);
+  EXPECT_EQ(nan.why_id, DiagId::RunSensorNonFinite) << nan.why;
+  EXPECT_LT(nan.distance, 1e-3);
+  for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+  // A task that never moves is not held: nothing waits for the scanner.
+  tools::RunSummary b = Run("wait(1)\nb = sensor(battery)\nwait(b)\n", {"scanner-frozen@0"}, 10);
+  EXPECT_TRUE(b.completed) << b.why;
+  EXPECT_THAT(Notes(b), Not(HasSubstr("RunAwaitingSensors")));
+}
+
+// A source that comes late but within its timeout: the movement waited and
+// then went on, with the note (the scanner's first valid scan at 1 s).
+TEST_F(FaultInjection, AMovementWaitsForTheFirstValidScanAndThenGoesOn) {
+  tools::RunSummary s = Run(kDrive, {"scanner-nan@0:until=0.9"}, 60);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_THAT(Notes(s), HasSubstr("[RunAwaitingSensors]"));
+  for (const Row& r : rows_) {
+    if (r.t < 0.99) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+  }
+}
+
+// A scanner stuck while the robot stands (H-05, judged from the scan's own
+// content and stamps: the same ranges under one scanner stamp while new
+// readings come): its scans are invalid before the robot moves. Until
+// 2026-12-25 only a stuck scan while moving was judged, so `wait(2)` then a
+// movement drove 0.18 m on the stuck scan. Now it is judged at the fifth
+// repeat (0.8 s) and the robot never moves. (A movement that starts at
+// once still drives until the fifth repeat: 0.31 m, as before.)
+TEST_F(FaultInjection, AScannerStuckWhileStandingIsJudgedBeforeTheRobotMoves) {
+  const std::string wall = Write("wall.world", kWall);
+  tools::RunSummary s = Run("obsavoid(on)\nwait(2)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n",
+                            {"scanner-stuck@0"}, 20, wall);
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_THAT(Notes(s), HasSubstr("t=0.80 s scanner: sensor `scanner` repeated the same scan 5 "
+                                  "times with its own timestamp standing at 0.00 s"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorStuckStanding]"));
+  EXPECT_LT(s.distance, 1e-3) << Notes(s);
+  for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+}
+
+// A steering that sticks on a curve toward a wall is named, with its own
+// id, before what it causes: the run ends in the protective stop with 0
+// contacts. Until 2026-12-25 `steering-stuck@1.5` on this curve ran into
+// the corridor's wall at 9.17 s, reported as a collision only.
+TEST_F(FaultInjection, AStuckSteeringIsNamedBeforeTheContactItCauses) {
+  const std::string corridor =
+      Write("corr.world", "name c\nstart 0 0 0\nwall -1 -1.5 12 -1.5\nwall -1 1.5 12 1.5\n");
+  for (const char* at :
+       {"steering-stuck@0.5", "steering-stuck@1", "steering-stuck@1.5", "steering-stuck@2"}) {
+    SCOPED_TRACE(at);
+    tools::RunSummary s = Run("speed(0.5)\ng = gotoxy(6,1)\nwait(g)\n", {at}, 30, corridor);
+    EXPECT_FALSE(s.completed);
+    EXPECT_EQ(s.collisions, 0u) << s.why;
+    EXPECT_EQ(s.why_id, DiagId::RunSteeringNotFollowing) << s.why;
+    EXPECT_THAT(s.protective_stop, HasSubstr("the steering does not follow its command"));
+  }
 }
 
 // H-13 through ilmr-run's path: every task halts in the tick the e-stop is

@@ -201,6 +201,14 @@ class BlockingBackend : public testing_support::NullBackend {
  public:
   void SetDrive(const hal::DriveCommand& cmd) override { sent.push_back(cmd); }
   std::optional<hal::MotionBlock> MotionBlocked() const override { return block; }
+  // Valid readings from the start (the block is under test, not the Hal's
+  // start-up rule, H-02).
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override {
+    return hal::Reading<hal::Odometry>{{}, 0, 1};
+  }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override {
+    return hal::Reading<hal::LaserScan>{{}, 0, 2};
+  }
 
   std::optional<hal::MotionBlock> block;
   std::vector<hal::DriveCommand> sent;

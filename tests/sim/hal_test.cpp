@@ -6,6 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
+#include <vector>
+
 #include "sim_test_util.h"
 #include "tests/common/null_backend.h"
 
@@ -243,6 +247,166 @@ TEST(Hal, LocateRefusesNonFinitePoses) {
   EXPECT_FALSE(r.hal.Locate({std::nan(""), 0, 0}));
   EXPECT_TRUE(r.hal.Locate({1, 2, 0}));
   EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().x, 1);
+}
+
+// A backend whose clock and readings the test sets.
+struct ClockBackend : ilmr::testing_support::NullBackend {
+  double now = 0;
+  bool scanner = true;
+  std::optional<hal::Reading<hal::LaserScan>> scan;
+  std::optional<hal::Reading<hal::Odometry>> odo;
+  std::vector<hal::DriveCommand> sent;
+  double Now() const override { return now; }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override { return scan; }
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override { return odo; }
+  void SetDrive(const hal::DriveCommand& c) override { sent.push_back(c); }
+  bool HasScanner() const override { return scanner; }
+};
+
+hal::Reading<hal::LaserScan> WallScan(double stamp, uint64_t seq, std::optional<double> acquired) {
+  hal::LaserScan s;
+  s.ranges.fill(2.0);  // a wall all round: plenty of echoes
+  s.acquired = acquired;
+  return {s, stamp, seq};
+}
+
+int Count(const hal::Hal& hal, DiagId id) {
+  int n = 0;
+  for (const auto& r : hal.Reports()) n += r.id == id;
+  return n;
+}
+
+// BAD-INPUTS H-02: before every safety source has given a valid reading no
+// motion command reaches the robot; the command is accepted but held, the
+// wait noted once; once they have, commands pass.
+TEST(Hal, MotionIsHeldUntilEverySafetySourceHasGivenAValidReading) {
+  ClockBackend b;
+  hal::Hal hal(b, Robot("moro"));
+  b.odo = hal::Reading<hal::Odometry>{{}, 0, 1};
+  hal::Verdict v = hal.Drive(0.3, 0);
+  EXPECT_TRUE(v.ok);
+  EXPECT_TRUE(v.held);
+  EXPECT_TRUE(b.sent.empty());
+  EXPECT_EQ(hal.LastDrive().speed, 0);
+  EXPECT_EQ(Count(hal, DiagId::RunAwaitingSensors), 1);
+  EXPECT_THAT(hal.Reports().back().message, ::testing::HasSubstr("waiting for `scanner`"));
+  // A stop always passes.
+  EXPECT_TRUE(hal.Drive(0, 0).ok);
+  EXPECT_EQ(b.sent.size(), 1u);
+  b.now = 0.5;
+  b.odo = hal::Reading<hal::Odometry>{{}, 0.5, 2};
+  EXPECT_TRUE(hal.Drive(0.3, 0).held);
+  EXPECT_EQ(Count(hal, DiagId::RunAwaitingSensors), 1);  // noted once
+  b.scan = WallScan(0.5, 3, 0.5);
+  v = hal.Drive(0.3, 0);
+  EXPECT_TRUE(v.ok);
+  EXPECT_FALSE(v.held);
+  EXPECT_TRUE(hal.SourcesReady());
+  ASSERT_EQ(b.sent.size(), 2u);
+  EXPECT_EQ(b.sent.back().speed, 0.3);
+  EXPECT_FALSE(hal.InProtectiveStop());
+}
+
+// ...and a source still without one its max age after the first held
+// command is a protective stop with its own id; a robot without a scanner
+// (ros2's require_scan=false) waits for its odometry only.
+TEST(Hal, ASourceThatNeverGivesAValidReadingIsAProtectiveStop) {
+  ClockBackend b;
+  hal::Hal hal(b, Robot("moro"));
+  b.odo = hal::Reading<hal::Odometry>{{}, 0, 1};
+  b.now = 0.2;
+  EXPECT_FALSE(hal.SuperviseSources(/*motion_wanted=*/false));
+  EXPECT_EQ(Count(hal, DiagId::RunAwaitingSensors), 0);  // nothing wants motion yet
+  EXPECT_FALSE(hal.SuperviseSources(/*motion_wanted=*/true));
+  EXPECT_EQ(Count(hal, DiagId::RunAwaitingSensors), 1);
+  b.now = 1.7;  // 1.5 s (max_scan_age) after the wait began
+  b.odo = hal::Reading<hal::Odometry>{{}, 1.7, 2};
+  EXPECT_FALSE(hal.SuperviseSources(true));
+  EXPECT_FALSE(hal.InProtectiveStop());
+  b.now = 1.8;
+  b.odo = hal::Reading<hal::Odometry>{{}, 1.8, 3};
+  EXPECT_FALSE(hal.Drive(0.3, 0).ok);
+  ASSERT_TRUE(hal.InProtectiveStop());
+  EXPECT_EQ(hal.ProtectiveStopCause()->id, DiagId::RunSensorNeverValid);
+  EXPECT_THAT(hal.ProtectiveStopCause()->message,
+              ::testing::HasSubstr("sensor `scanner` gave no valid reading within 1.5 s of the "
+                                   "first motion command (nothing was published)"));
+  EXPECT_EQ(hal.Drive(0.3, 0).id, DiagId::RunProtectiveStop);
+  EXPECT_TRUE(b.sent.empty());
+
+  ClockBackend n;
+  n.scanner = false;
+  hal::Hal no_scanner(n, Robot("moro"));
+  EXPECT_TRUE(no_scanner.Drive(0.2, 0).held);  // no odometry yet
+  n.odo = hal::Reading<hal::Odometry>{{}, 0, 1};
+  EXPECT_FALSE(no_scanner.Drive(0.2, 0).held);
+  EXPECT_EQ(n.sent.size(), 1u);
+}
+
+// H-05 while standing: the same ranges under one scanner stamp of its own,
+// while new readings arrive, are a stuck scanner after kStuckScans; the
+// same ranges with advancing stamps while standing are not (a scanner
+// without noise in a still room).
+TEST(Hal, AScanRepeatedWithItsOwnStampIsStuckWhileStanding) {
+  ClockBackend b;
+  hal::Hal hal(b, Robot("moro"));
+  b.odo = hal::Reading<hal::Odometry>{{}, 0, 1};
+  for (int i = 0; i < 2 * hal::kStuckScans; ++i) {
+    b.now = 0.2 * i;
+    b.odo = hal::Reading<hal::Odometry>{{}, b.now, static_cast<uint64_t>(100 + i)};
+    b.scan = WallScan(b.now, static_cast<uint64_t>(i + 1), b.now);  // its own stamp advances
+    EXPECT_TRUE(hal.ReadScan().ok()) << i;
+  }
+  for (int i = 0; i < hal::kStuckScans; ++i) {
+    b.now += 0.2;
+    b.odo = hal::Reading<hal::Odometry>{{}, b.now, static_cast<uint64_t>(200 + i)};
+    b.scan = WallScan(b.now, static_cast<uint64_t>(50 + i), 7.0);  // one scan sent again
+    const auto r = hal.ReadScan();
+    EXPECT_EQ(r.ok(), i + 1 < hal::kStuckScans) << i;
+    if (!r.ok()) EXPECT_EQ(r.fault_id, DiagId::RunSensorStuckStanding);
+  }
+  EXPECT_EQ(Count(hal, DiagId::RunSensorStuckStanding), 1);
+  EXPECT_THAT(hal.Reports().back().message,
+              ::testing::HasSubstr("repeated the same scan 5 times with its own timestamp standing "
+                                   "at 7.00 s"));
+}
+
+// The steering watchdog follows where the steering should be by now: a
+// steering that follows the model is no fault, one that stays put while
+// the robot drives is a protective stop with its own id within
+// steering_follow_time of leaving the tolerance.
+TEST(Hal, AStuckSteeringIsAProtectiveStopOfItsOwn) {
+  const RobotModel model = Robot("moro");
+  ClockBackend b;
+  b.scan = WallScan(0, 1, 0);
+  hal::Hal hal(b, model);
+  double measured = 0;
+  uint64_t seq = 1;
+  auto odometry = [&](double t) {
+    b.now = t;
+    hal::Odometry o;
+    o.speed = 0.4;
+    o.curvature = measured;
+    b.odo = hal::Reading<hal::Odometry>{o, t, ++seq};
+    (void)hal.ReadOdometry();
+  };
+  odometry(0);
+  ASSERT_TRUE(hal.Drive(0.4, 0.8).ok);
+  // A steering that follows: curinc 1 1/m/s, so it takes 0.8 s (and the lag).
+  for (double t = 0.1; t < 3; t += 0.1) {
+    measured = std::min(0.8, std::max(0.0, t - 0.1) * model.curinc);
+    odometry(t);
+  }
+  EXPECT_FALSE(hal.InProtectiveStop()) << hal.ProtectiveStopCause()->message;
+  // Now it sticks at 0.8 while the command goes to -0.8.
+  ASSERT_TRUE(hal.Drive(0.4, -0.8).ok);
+  double t = 3;
+  while (!hal.InProtectiveStop() && t < 6) odometry(t += 0.1);
+  ASSERT_TRUE(hal.InProtectiveStop());
+  EXPECT_EQ(hal.ProtectiveStopCause()->id, DiagId::RunSteeringNotFollowing);
+  EXPECT_LT(t, 3 + 1.5);  // the old rule took a full swing (1.6 s) + lag + 1 s
+  EXPECT_THAT(hal.ProtectiveStopCause()->message,
+              ::testing::HasSubstr("commanded curvature -0.80 1/m"));
 }
 
 }  // namespace

@@ -295,13 +295,17 @@ void Session::Collect(RunSummary& s) const {
   s.max_deviation = stack_.Motion().MaxTrueDeviation();
   s.max_estimated_deviation = stack_.Motion().MaxDeviation();
   // What the Hal saw that no command failed on: fixes lost (the robot goes
-  // on on dead reckoning).
+  // on on dead reckoning), a movement held for the first valid readings
+  // (H-02), a scanner stuck while the robot stood.
   for (const hal::HalReport& r : hal.Reports()) {
-    if (r.sensor == hal::SensorId::NavFix) {
-      s.notes.push_back(
-          fmt::format("t={:.2f} s navi: {}", r.stamp, ErrorText(Error(r.id, r.message))));
-      s.note_ids.push_back(r.id);
-    }
+    const bool note = r.sensor == hal::SensorId::NavFix || r.id == DiagId::RunAwaitingSensors ||
+                      r.id == DiagId::RunSensorStuckStanding;
+    if (!note) continue;
+    s.notes.push_back(fmt::format(
+        "t={:.2f} s {}: {}", r.stamp - (stack_.Now() - stack_.Elapsed()),
+        r.sensor == hal::SensorId::NavFix ? std::string_view("navi") : hal::SensorName(r.sensor),
+        ErrorText(Error(r.id, r.message))));
+    s.note_ids.push_back(r.id);
   }
   s.sim_events = sim.Events();
   for (const sim::Rect& box : sim.GetWorld().boxes) s.boxes.push_back(box.center);
@@ -327,10 +331,13 @@ void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double 
         break;
       }
     }
-  } else if (!sink_->first_failure.empty()) {
+  } else if (!sink_->first_failure.empty() &&
+             !(hal.InProtectiveStop() && sink_->first_failure_id == DiagId::RunProtectiveStop)) {
     s.why = sink_->first_failure;
     s.why_id = sink_->first_failure_id;
   } else if (hal.InProtectiveStop()) {
+    // Named by its cause, with the cause's id, also when a movement failed
+    // on it first (its note, RunProtectiveStop, is among the notes).
     SetWhy(s, ProtectiveStopWhy(hal));
   } else if (vm.Stalled() && s.has_truth) {
     s.stalled = true;
@@ -528,8 +535,8 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
     for (const auto& d : diags.All()) err << FormatText(l.sources, d) << '\n';
   }
   RunSummary s = Journaled(opts, l, l.world.name, err, [&] {
-    host::SimBody body(l.world, l.model, {.seed = opts.seed});
-    for (const sim::Fault& f : opts.faults) body.Sim().InjectFault(f);
+    // The faults act from the start: on the readings of start-up too.
+    host::SimBody body(l.world, l.model, {.seed = opts.seed}, opts.faults);
     Session session(opts, l, body);
     return session.Run(err);
   });

@@ -59,14 +59,13 @@ class SimNode {
           double cmd_timeout, const std::vector<sim::Fault>& faults)
       : model_(model),
         opts_(std::move(opts)),
-        sim_(std::move(world), model_, config),
+        // ilmr-run's faults (simulator/faults.h), in the simulator from its
+        // start-up readings on: what it does not publish the node does not
+        // either, and readings keep their age.
+        sim_(std::move(world), model_, config, faults),
         hal_(sim_, model_),
         cmd_timeout_(cmd_timeout),
         participant_(MakeParticipant(opts_.domain)) {
-    // ilmr-run's faults (simulator/faults.h), injected into the simulator:
-    // what it does not publish the node does not either, and readings keep
-    // their age.
-    for (const sim::Fault& f : faults) sim_.InjectFault(f);
     const dds_entity_t p = participant_.get();
     // What ROS 2 publishers use: odometry with the default QoS, sensor
     // data best effort, tf reliable (depth 100), tf_static transient local.
