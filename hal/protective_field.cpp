@@ -39,14 +39,14 @@ FieldConfig FieldConfigFrom(const RobotModel& m) {
 
 double StopDistance(const FieldConfig& c, double v) {
   v = std::abs(v);
-  return v * c.reaction + v * v / (2 * c.accel) + c.margin;
+  return v * c.reaction + v * v / (2 * c.brake) + c.margin;
 }
 
 double AllowedSpeed(const FieldConfig& c, double free) {
   const double room = free - c.margin;
   if (room <= 0) return 0;
   // v t + v^2 / 2a = room
-  const double t = c.reaction, a = c.accel;
+  const double t = c.reaction, a = c.brake;
   return a * (-t + std::sqrt(t * t + 2 * room / a));
 }
 

@@ -8,8 +8,10 @@
 // field measures the free travel along it (m, to the first scan echo the
 // swept footprint would touch) and allows the speed from which the robot
 // stops short of that echo by `field_margin`:
-//     v · field_reaction + v² / (2 · max_accel) + field_margin ≤ free travel
-// (the reaction covers a scan period and a tick). Where that allows less
+//     v · field_reaction + v² / (2 · max_decel) + field_margin ≤ free travel
+// (the reaction covers the tick and the drive's latency: each tick the field
+// measures the last scan from the robot's pose now, so a standing obstacle
+// is where the scan put it; one that moves is not foreseen). Where that allows less
 // than the request, the robot slows (the slow-down zone) with its
 // curvature kept; where it allows next to nothing, the field stops the
 // robot (the stop zone): a note (RunFieldStop), the speed brought down at
@@ -29,13 +31,13 @@ namespace ilmr::hal {
 
 struct FieldConfig {
   bool on = true;
-  double margin = 0.05;    // m, what is left before the echo at a stop
-  double side = 0.05;      // m, on each side of the footprint
-  double reaction = 0.25;  // s, a scan period and a tick
-  double hold = 1.0;       // s, the way clear before motion resumes
-  double timeout = 30;     // s, a stop zone that does not clear latches
-  double accel = 0.5;      // m/s², of the stopping distance and the resume
-  double brake = 0.75;     // m/s², the speed falls at most this fast
+  double margin = 0.05;   // m, what is left before the echo at a stop
+  double side = 0.05;     // m, on each side of the footprint
+  double reaction = 0.1;  // s, the tick and the drive's latency
+  double hold = 1.0;      // s, the way clear before motion resumes
+  double timeout = 30;    // s, a stop zone that does not clear latches
+  double accel = 0.5;     // m/s², the resume after a stop
+  double brake = 0.75;    // m/s², the stopping distance; the speed falls at most this fast
   // The body about the reference point (model/body.h).
   double front = 0.84, rear = 0.36, half_width = 0.3;
 };

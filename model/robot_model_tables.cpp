@@ -96,7 +96,7 @@ constexpr ParameterSpec kKeys[] = {
     {"field_side", "", &M::field_side, "m", 0, 0.5, kCons, 0.05, "", "",
      "the protective field's widening of the footprint on each side"},
     {"field_reaction", "", &M::field_reaction, "s", 0.05, 2, kCons, 0.4, "", "",
-     "the protective field's reaction time (a scan period and a tick) in the stopping distance"},
+     "the protective field's reaction time (the tick and the drive's latency) in the stopping distance"},
     {"field_hold", "", &M::field_hold, "s", 0, 60, kCons, 2, "", "",
      "how long the way must be clear before motion resumes after a protective-field stop"},
     // The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).

@@ -169,5 +169,30 @@ TEST(ProtectiveField, SlowsAheadOfTheStopInARampNotAJump) {
   EXPECT_EQ(run.rig.sim->CollisionCount(), 0u);
 }
 
+// A person standing on the way walks slowly off it: the field stops the
+// robot before the person, and once the way has been clear for field_hold
+// the movement goes on by itself and completes, touching nothing.
+TEST(ProtectiveField, ResumesAfterTheWayHasBeenClearForTheHold) {
+  test::Rig rig("speed(0.3)\ng = goahead(6)\nwait(g)\n");
+  SourceManager sm;
+  DiagnosticEngine diags;
+  sim::World w = sim::ParseWorld(
+      sm, sm.Add("w.world", "name walkoff\nstart 0 0 0\nperson p1 red 3 0 path 0.04 3 3\n"), diags);
+  ASSERT_FALSE(diags.HasErrors());
+  rig.Rebuild(std::make_unique<sim::Simulator>(w, rig.model, sim::SimConfig{.seed = 1}));
+  ASSERT_TRUE(rig.Run(80)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done);
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  const auto& r = rig.hal->Reports();
+  const auto stop =
+      std::find_if(r.begin(), r.end(), [](const auto& x) { return x.id == DiagId::RunFieldStop; });
+  const auto clear =
+      std::find_if(r.begin(), r.end(), [](const auto& x) { return x.id == DiagId::RunFieldClear; });
+  ASSERT_NE(stop, r.end());
+  ASSERT_NE(clear, r.end());
+  EXPECT_GE(clear->stamp - stop->stamp, rig.model.field_hold);
+  EXPECT_GT(rig.Truth().x, 5.9);
+}
+
 }  // namespace
 }  // namespace ilmr

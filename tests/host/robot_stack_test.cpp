@@ -32,8 +32,11 @@ struct TaskRun {
   std::unique_ptr<RobotStack> stack;
   TraceRecorder trace;
 
+  // `field`: the model's protective field (off to let the body touch what
+  // the field would stop it before).
   TaskRun(const std::string& source, const std::string& world_text,
-          const std::vector<std::string>& faults = {}) {
+          const std::vector<std::string>& faults = {}, bool field = true) {
+    model.field = field ? 1 : 0;
     SourceManager sm;
     DiagnosticEngine diags;
     auto p = CompileSource(sm.Add("task.ilmr", source), CompileOptions{}, sm, diags);
@@ -86,7 +89,7 @@ TEST(RobotStack, TheEStopHaltsEveryTaskBeforeTheTick) {
 
 // Rule 5: a contact halts every task.
 TEST(RobotStack, AContactHaltsEveryTask) {
-  TaskRun r(kTwoBlocks, "name w\nstart 0 0 0\nwall 1.5 -2 1.5 2\n");
+  TaskRun r(kTwoBlocks, "name w\nstart 0 0 0\nwall 1.5 -2 1.5 2\n", {}, /*field=*/false);
   r.StepUntilHalt(30);
   EXPECT_EQ(r.stack->Halt(), HaltCause::Contact);
   EXPECT_GE(r.body->Contacts(), 1u);
@@ -180,6 +183,14 @@ class RampBackend : public testing_support::NullBackend {
   int throw_at = -1;  // the SetDrive call (0-based) that throws
   std::vector<double> speeds;
   double Now() const override { return now; }
+  // Valid readings from the start: the ramp is under test, not the Hal's
+  // start-up rule (no motion before the first valid readings, H-02).
+  std::optional<hal::Reading<hal::Odometry>> LatestOdometry() const override {
+    return hal::Reading<hal::Odometry>{{}, now, 1};
+  }
+  std::optional<hal::Reading<hal::LaserScan>> LatestScan() const override {
+    return hal::Reading<hal::LaserScan>{{}, now, 2};
+  }
   void SetDrive(const hal::DriveCommand& c) override {
     if (static_cast<int>(speeds.size()) == throw_at)
       throw std::runtime_error("the cmd_vel writer is gone");

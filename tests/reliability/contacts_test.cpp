@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "model/robot_model.h"
 #include "tests/reliability/run_fixture.h"
 
 namespace {
@@ -31,13 +32,42 @@ class Contacts : public testing_support::TempDirTest {
     o.max_time = 60;
     return RunIn(o, task);
   }
+  // A bundled robot's model file with the protective field turned off, so
+  // that the body can touch what the field would stop it before.
+  std::string FieldOff(const std::string& robot) {
+    std::string text(*BundledRobotText(robot));
+    const size_t at = text.find("[PARAMETERS]\n");
+    text.insert(at + 13, "field 0\n");
+    return Write(robot + "_nofield.ini", text);
+  }
 };
 
 constexpr const char* kPersonOnPath = "name person_on_path\nstart 0 0 0\nperson p1 red 5 0\n";
 
-TEST_F(Contacts, APersonStandingOnThePathIsACollisionTheRunFailsOn) {
+// Obstacle avoidance off: the protective field stops the robot before the
+// person, on every vehicle; the stop zone never clears, so the run ends in
+// the protective stop (RunFieldHeld), touching nothing.
+TEST_F(Contacts, APersonStandingOnThePathIsNeverTouched) {
   for (const char* robot : {"moro", "workpartner", "diffdrive"}) {
     tools::RunSummary s = RunInWorld(kPersonOnPath, "speed(0.5)\ngoahead(8)\n", robot);
+    ASSERT_TRUE(s.loaded) << s.error;
+    EXPECT_FALSE(s.completed) << robot;
+    EXPECT_EQ(s.collisions, 0u) << robot;
+    EXPECT_TRUE(s.contacts.empty()) << robot;
+    EXPECT_THAT(s.why, HasSubstr("protective field")) << robot;
+    const std::string text = tools::FormatSummary(s);
+    EXPECT_THAT(text, HasSubstr("[RunFieldStop]")) << robot;
+    EXPECT_LT(s.final_pose.x, 4.75) << robot;
+  }
+}
+
+TEST_F(Contacts, APersonStandingOnThePathIsACollisionTheRunFailsOn) {
+  for (const char* robot : {"moro", "workpartner", "diffdrive"}) {
+    tools::RunOptions o;
+    o.world = Write("w.world", kPersonOnPath);
+    o.robot = FieldOff(robot);
+    o.max_time = 60;
+    tools::RunSummary s = RunIn(o, "speed(0.5)\ngoahead(8)\n");
     ASSERT_TRUE(s.loaded) << s.error;
     EXPECT_FALSE(s.completed) << robot;
     EXPECT_EQ(s.collisions, 1u) << robot;
@@ -52,6 +82,7 @@ TEST_F(Contacts, APersonStandingOnThePathIsACollisionTheRunFailsOn) {
     EXPECT_THAT(text, HasSubstr("collisions 1\n"));
     EXPECT_THAT(text, HasSubstr(": person p1, robot at 0.5"));
     EXPECT_THAT(text, HasSubstr("m/s (a collision)\n"));
+    EXPECT_THAT(text, HasSubstr("[RunFieldOff]")) << "the summary says the field is off";
   }
 }
 
@@ -77,8 +108,9 @@ TEST_F(Contacts, IlmrRunShowsThemInTheSummaryAndTheReport) {
   const std::string world = Write("p.world", kPersonOnPath);
   const std::string task = Write("go.ilmr", "speed(0.5)\ngoahead(8)\n");
   const std::string report = Path("r.json");
-  Exec r = testing_support::Sh(std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q --world " +
-                                   world + " --report " + report + " " + task,
+  Exec r = testing_support::Sh(std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q --robot " +
+                                   FieldOff("moro") + " --world " + world + " --report " + report +
+                                   " " + task,
                                30);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("not completed: collision at t="));

@@ -146,9 +146,75 @@ TEST_F(FaultInjection, TheSyntaxParsesAndFormatsEveryKindAndRefusesBadSpecs) {
   EXPECT_EQ(sim::FormatFault(*f), "odometry-jump@3:2.5,until=9");
   for (const char* bad :
        {"scanner-frozen", "laser-frozen@1", "scanner-frozen@-1", "scanner-frozen@nan",
-        "scanner-frozen@1:2", "odometry-jump@1:x", "scanner-nan@5:until=4", "battery-drop@1:0"}) {
+        "scanner-frozen@1:2", "odometry-jump@1:x", "scanner-nan@5:until=4", "battery-drop@1:0",
+        "drive-stuck@1,2", "battery-drop@1,0.5", "drive-stuck@1,",
+        "drive-stuck@1:", "battery-drop@1:0.5,until=2,until=3"}) {
     EXPECT_FALSE(sim::ParseFault(bad).ok()) << bad;
   }
+}
+
+// What --help and docs/RELIABILITY.md give, KIND@T[:VALUE][,until=U], is what
+// the parser takes, for kinds with a value and without (until 2026-12-25
+// `drive-stuck@1.2,until=2.5` was refused); the older `KIND@T:until=U` is
+// still read. Every form formats to the canonical one and parses back.
+TEST_F(FaultInjection, TheDocumentedSyntaxIsAcceptedForEveryKind) {
+  EXPECT_EQ(sim::kFaultSyntax, "KIND@T[:VALUE][,until=U]");
+  for (const sim::FaultSpec& k : sim::FaultSpecs()) {
+    std::vector<std::string> forms = {std::string(k.name) + "@1.2,until=2.5",
+                                      std::string(k.name) + "@1.2:until=2.5"};
+    if (!k.arg.empty()) forms.push_back(std::string(k.name) + "@1.2:0.5,until=2.5");
+    for (const std::string& spec : forms) {
+      auto f = sim::ParseFault(spec);
+      ASSERT_TRUE(f.ok()) << spec << ": " << f.error();
+      EXPECT_EQ(f->kind, k.kind) << spec;
+      EXPECT_DOUBLE_EQ(f->from, 1.2) << spec;
+      EXPECT_DOUBLE_EQ(f->until, 2.5) << spec;
+      const std::string canonical = sim::FormatFault(*f);
+      EXPECT_NE(canonical.find(",until=2.5"), std::string::npos) << canonical;
+      auto again = sim::ParseFault(canonical);
+      ASSERT_TRUE(again.ok()) << canonical << ": " << again.error();
+      EXPECT_EQ(sim::FormatFault(*again), canonical);
+    }
+  }
+  EXPECT_EQ(sim::FormatFault(*sim::ParseFault("drive-stuck@1.2,until=2.5")),
+            "drive-stuck@1.2,until=2.5");
+  auto v = sim::ParseFault("battery-drop@1:0.5,until=4.8");
+  ASSERT_TRUE(v.ok());
+  EXPECT_DOUBLE_EQ(v->value, 0.5);
+  // The help lists every kind, with VALUE where it takes one; so does the
+  // generated kinds table of docs/RELIABILITY.md.
+  const std::string help = sim::FaultKindsHelp(), ref = sim::FaultReference();
+  for (const sim::FaultSpec& k : sim::FaultSpecs()) {
+    const std::string name(k.name);
+    EXPECT_NE(help.find(k.arg.empty() ? name : name + ":VALUE ("), std::string::npos) << name;
+    EXPECT_NE(ref.find("| `" + name + "` |"), std::string::npos) << name;
+  }
+  // Through ilmr-run: the documented form runs; its --help gives the syntax.
+  const std::string task = Write("d.ilmr", kDrive);
+  testing_support::Exec r = testing_support::Sh(std::string(ILMR_BINARY_DIR) +
+                                                "/tools/run/ilmr-run -q --max-time 5 --fault "
+                                                "drive-stuck@1.2,until=2.5 " +
+                                                task);
+  EXPECT_THAT(r.out, Not(HasSubstr("CliBadFault"))) << r.out;
+  testing_support::Exec h =
+      testing_support::Sh(std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run --help");
+  EXPECT_THAT(h.out, HasSubstr("KIND@T[:VALUE][,until=U]"));
+  testing_support::Exec bad = testing_support::Sh(
+      std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run -q --fault drive-stuck@1,2 " + task);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.out, HasSubstr("`drive-stuck` takes no value, only `,until=U`; expected "
+                                 "KIND@T[:VALUE][,until=U] with KIND one of"));
+}
+
+// A `wait` whose time is computed negative at run time (a literal one is
+// refused by the checker): a note with its id, the cursor goes on at once,
+// and the task completes. Until 2026-12-25 nothing was said.
+TEST_F(FaultInjection, ANegativeComputedWaitIsANote) {
+  tools::RunSummary s = Run("t = 1\nwait(t - 3)\ng = goahead(0.5)\nwait(g)\n", {}, 30);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_THAT(Notes(s), HasSubstr("2:1 wait: `wait(-2)` with a negative time from the task's "
+                                  "values; it does not wait (as `wait(0)`) [RunWaitNegative]"));
+  EXPECT_LT(s.sim_time, 3.0);
 }
 
 // ---- sensors: a controlled stop within the timeout and one tick -------------
@@ -370,7 +436,9 @@ TEST_F(FaultInjection, WheelSlipIsAProtectiveStopWhileFixesCome) {
     SCOPED_TRACE(task);
     tools::RunSummary s = Run(task, {"wheel-slip@0:1.1"}, 60);
     EXPECT_FALSE(s.completed);
-    EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+    // Named by its cause (the movement's note says it met the stop).
+    EXPECT_THAT(s.why, HasSubstr("[RunDriveNotFollowing]"));
+    EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
     EXPECT_THAT(s.protective_stop, HasSubstr("the wheels slip"));
     // Fixes from t = 1 s (x ≈ 0.25 m); 10 % over a metre passes the
     // tolerance (5 cm + 3 %) after one more metre at 0.5 m/s, at the next
@@ -426,7 +494,8 @@ TEST_F(FaultInjection, AnOdometryJumpIsAProtectiveStopThatIsNeverLifted) {
   tools::RunSummary s = Run("speed(0.5)\ng = goahead(6)\nwait(g)\nh = goahead(6)\nwait(h)\n",
                             {"odometry-jump@3:1.5"}, 30);
   EXPECT_FALSE(s.completed);
-  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.why, HasSubstr("[RunOdometryJump]"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
   EXPECT_THAT(s.protective_stop, HasSubstr("odometry jumped 1.5"));
   EXPECT_NEAR(s.protective_stop_t, 3.0, 0.1 + 0.011);
   // The stop begins in the control period the jump was read in (a ramp
@@ -439,7 +508,8 @@ TEST_F(FaultInjection, ADriveThatDoesNotFollowIsAProtectiveStop) {
   const hal::HalConfig hal;
   tools::RunSummary s = Run(kDrive, {"drive-stuck@3"}, 30);
   EXPECT_FALSE(s.completed);
-  EXPECT_THAT(s.why, HasSubstr("[RunProtectiveStop]"));
+  EXPECT_THAT(s.why, HasSubstr("[RunDriveNotFollowing]"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunProtectiveStop]"));
   EXPECT_THAT(s.protective_stop, HasSubstr("the drive does not follow its command"));
   // moro (max_accel 0.5 m/s^2) commanded 0.5 m/s: the stuck wheels brake it
   // below the tolerance (0.05 + 0.25 m/s) within 0.6 s, then the grace is
@@ -456,7 +526,106 @@ TEST_F(FaultInjection, AStuckSteeringIsAProtectiveStop) {
   tools::RunSummary s = Run("speed(0.4)\ng = gotoxy(3,3)\nwait(g)\n", {"steering-stuck@1"}, 60);
   EXPECT_FALSE(s.completed);
   EXPECT_THAT(s.protective_stop, HasSubstr("the steering does not follow")) << Notes(s);
+  EXPECT_EQ(s.why_id, DiagId::RunSteeringNotFollowing) << s.why;
   ExpectNoRestartAfter(s.protective_stop_t + 0.1 + 0.011);
+}
+
+// ---- no motion before sensing (issue 27, item 6) ----------------------------
+
+constexpr const char* kWall = "name w\nstart 0 0 0\nwall 4 -3 4 3\n";
+
+// BAD-INPUTS H-02 through ilmr-run's path: a safety source (odometry, the
+// scanner) that never gives a valid reading from start-up (the fault from
+// t = 0 acts on the first readings too). Until 2026-12-25, with
+// `scanner-nan@0` and obsavoid(on) the robot was commanded 0.1 m/s for
+// 0.35 s and drove 18 mm; without obsavoid it drove into the wall. Now no
+// motion command reaches the robot: the movement waits with a note and,
+// past the source's timeout (1.5 s scanner, 0.5 s odometry), the run ends in
+// the protective stop with its own id.
+TEST_F(FaultInjection, NoMotionBeforeEverySafetySourceHasGivenAValidReading) {
+  const std::string wall = Write("wall.world", kWall);
+  struct Case {
+    const char* fault;
+    const char* sensor;
+    double timeout;
+  };
+  for (const Case& c :
+       {Case{"scanner-frozen@0", "scanner", 1.5}, Case{"scanner-nan@0", "scanner", 1.5},
+        Case{"scanner-range@0", "scanner", 1.5}, Case{"odometry-frozen@0", "odometry", 0.5}}) {
+    for (const char* task : {kAvoid, kDrive}) {
+      SCOPED_TRACE(std::string(c.fault) + " " + task);
+      tools::RunSummary s = Run(task, {c.fault}, 20, wall);
+      EXPECT_FALSE(s.completed);
+      EXPECT_EQ(s.collisions, 0u);
+      EXPECT_LT(s.distance, 1e-3) << Notes(s);
+      for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+      EXPECT_THAT(Notes(s), HasSubstr("waiting for `" + std::string(c.sensor) + "`"));
+      EXPECT_THAT(Notes(s), HasSubstr("[RunAwaitingSensors]"));
+      EXPECT_EQ(s.why_id, DiagId::RunSensorNeverValid) << s.why;
+      EXPECT_THAT(s.protective_stop,
+                  HasSubstr("sensor `" + std::string(c.sensor) + "` gave no valid reading within"));
+      EXPECT_NEAR(s.protective_stop_t, c.timeout, 0.15) << s.protective_stop;
+    }
+  }
+  // A non-finite odometry fails the movement at once (fail closed, as
+  // before): nothing moved either.
+  tools::RunSummary nan = Run(kDrive, {"odometry-nan@0"}, 20, wall);
+  EXPECT_EQ(nan.why_id, DiagId::RunSensorNonFinite) << nan.why;
+  EXPECT_LT(nan.distance, 1e-3);
+  for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+  // A task that never moves is not held: nothing waits for the scanner.
+  tools::RunSummary b = Run("wait(1)\nb = sensor(battery)\nwait(b)\n", {"scanner-frozen@0"}, 10);
+  EXPECT_TRUE(b.completed) << b.why;
+  EXPECT_THAT(Notes(b), Not(HasSubstr("RunAwaitingSensors")));
+}
+
+// A source that comes late but within its timeout: the movement waited and
+// then went on, with the note (the scanner's first valid scan at 1 s).
+TEST_F(FaultInjection, AMovementWaitsForTheFirstValidScanAndThenGoesOn) {
+  tools::RunSummary s = Run(kDrive, {"scanner-nan@0:until=0.9"}, 60);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_THAT(Notes(s), HasSubstr("[RunAwaitingSensors]"));
+  for (const Row& r : rows_) {
+    if (r.t < 0.99) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+  }
+}
+
+// A scanner stuck while the robot stands (H-05, judged from the scan's own
+// content and stamps: the same ranges under one scanner stamp while new
+// readings come): its scans are invalid before the robot moves. Until
+// 2026-12-25 only a stuck scan while moving was judged, so `wait(2)` then a
+// movement drove 0.18 m on the stuck scan. Now it is judged at the fifth
+// repeat (0.8 s) and the robot never moves. (A movement that starts at
+// once still drives until the fifth repeat: 0.31 m, as before.)
+TEST_F(FaultInjection, AScannerStuckWhileStandingIsJudgedBeforeTheRobotMoves) {
+  const std::string wall = Write("wall.world", kWall);
+  tools::RunSummary s = Run("obsavoid(on)\nwait(2)\nspeed(0.5)\ng = goahead(10)\nwait(g)\n",
+                            {"scanner-stuck@0"}, 20, wall);
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_THAT(Notes(s), HasSubstr("t=0.80 s scanner: sensor `scanner` repeated the same scan 5 "
+                                  "times with its own timestamp standing at 0.00 s"));
+  EXPECT_THAT(Notes(s), HasSubstr("[RunSensorStuckStanding]"));
+  EXPECT_LT(s.distance, 1e-3) << Notes(s);
+  for (const Row& r : rows_) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+}
+
+// A steering that sticks on a curve toward a wall is named, with its own
+// id, before what it causes: the run ends in the protective stop with 0
+// contacts. Until 2026-12-25 `steering-stuck@1.5` on this curve ran into
+// the corridor's wall at 9.17 s, reported as a collision only.
+TEST_F(FaultInjection, AStuckSteeringIsNamedBeforeTheContactItCauses) {
+  const std::string corridor =
+      Write("corr.world", "name c\nstart 0 0 0\nwall -1 -1.5 12 -1.5\nwall -1 1.5 12 1.5\n");
+  for (const char* at :
+       {"steering-stuck@0.5", "steering-stuck@1", "steering-stuck@1.5", "steering-stuck@2"}) {
+    SCOPED_TRACE(at);
+    tools::RunSummary s = Run("speed(0.5)\ng = gotoxy(6,1)\nwait(g)\n", {at}, 30, corridor);
+    EXPECT_FALSE(s.completed);
+    EXPECT_EQ(s.collisions, 0u) << s.why;
+    EXPECT_EQ(s.why_id, DiagId::RunSteeringNotFollowing) << s.why;
+    EXPECT_THAT(s.protective_stop, HasSubstr("the steering does not follow its command"));
+  }
 }
 
 // H-13 through ilmr-run's path: every task halts in the tick the e-stop is
@@ -521,9 +690,12 @@ TEST_F(FaultInjection, AnObstacleTheMapLacksIsSeenByTheScannerAndNotHit) {
   EXPECT_THAT(Notes(avoid), HasSubstr("drives around it"));
   EXPECT_THAT(Notes(avoid), HasSubstr("[RunObstacleDetour]"));
   EXPECT_THAT(Notes(avoid), HasSubstr("[RunObstaclePassed]"));
+  // Without obstacle avoidance the protective field stops the robot before
+  // the box the map lacks (the scanner sees it); it never clears.
   tools::RunSummary blind = Run("speed(0.3)\ng = goahead(5)\nwait(g)\n", {}, 120, world);
-  EXPECT_EQ(blind.collisions, 1u) << Notes(blind);
-  EXPECT_THAT(blind.why, HasSubstr("collision at t="));
+  EXPECT_EQ(blind.collisions, 0u) << Notes(blind);
+  EXPECT_THAT(blind.why, HasSubstr("protective field"));
+  EXPECT_THAT(Notes(blind), HasSubstr("[RunFieldStop]"));
 }
 
 // A press shorter than the stop: the circuit keeps the drive cut after the

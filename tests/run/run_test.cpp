@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bytecode/compile.h"
+#include "model/robot_model.h"
 #include "tests/common/temp_dir.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/run/run_session.h"
@@ -185,12 +186,22 @@ TEST(RunSession, RuntimeRefusalIsAFailureSayingWhy) {
 
 TEST(RunSession, CollisionIsAFailure) {
   RunOptions o;
+  // The protective field would stop the robot before the wall: a model
+  // without it lets it touch.
+  std::string model(*BundledRobotText("moro"));
+  model.insert(model.find("[PARAMETERS]\n") + 13, "field 0\n");
+  o.robot = Write("nofield.ini", model);
   o.world = Write("wall.world", "name wall\nstart 0 0 0\nwall 2 -2 2 2\n");
   o.task = Write("crash.ilmr", "goahead(5)\n");
   RunSummary s = RunLib(o);
   EXPECT_FALSE(s.completed);
   EXPECT_GE(s.collisions, 1u);
   EXPECT_NE(s.why.find("collision"), std::string::npos);
+  // With the field (the default) it stops short and touches nothing.
+  o.robot = "moro";
+  o.max_time = 10;
+  RunSummary field = RunLib(o);
+  EXPECT_EQ(field.collisions, 0u);
 }
 
 TEST(RunSession, ImageRunsLikeItsSource) {

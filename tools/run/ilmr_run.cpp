@@ -133,10 +133,11 @@ int Main(int argc, char** argv) {
                  "docs/ROS2.md); repeatable")
       ->allow_extra_args(false);
   std::vector<std::string> fault_specs;
-  app.add_option("--fault", fault_specs,
-                 "inject a fault into the simulated robot: KIND@T[:VALUE][,until=U] (seconds); "
-                 "repeatable; KIND: " +
-                     ilmr::sim::FaultNames() + " (docs/RELIABILITY.md has what each does)")
+  app.add_option(
+         "--fault", fault_specs,
+         "inject a fault into the simulated robot: " + std::string(ilmr::sim::kFaultSyntax) +
+             " (seconds); repeatable; KIND: " + ilmr::sim::FaultKindsHelp() +
+             " (docs/RELIABILITY.md has what each does)")
       ->allow_extra_args(false);
   std::string record, replay;
   app.add_option("--record", record,
@@ -146,10 +147,12 @@ int Main(int argc, char** argv) {
                  "run a --record FILE again and check that the trace and events are bit for bit "
                  "the recorded ones (exit 0), else say where they first differ (exit 1); "
                  "--trace/--events/--plot/--report may name outputs");
-  app.add_option("--journal", opts.journal,
-                 "keep FILE (JSON) saying what this run is doing, rewritten about once a second; "
-                 "a FILE an earlier run left unfinished (a crash, a power loss) is kept as "
-                 "FILE.crashed and reported, and nothing of that run is resumed");
+  app.add_option(
+      "--journal", opts.journal,
+      "keep FILE (JSON) saying what this run is doing, rewritten about once a second; "
+      "a FILE an earlier run left unfinished (a crash, a power loss) is kept as "
+      "FILE.crashed (older ones as FILE.crashed.1 … .4) and reported, and nothing of that run "
+      "is resumed");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "no progress line");
   bool live = false;
@@ -188,7 +191,7 @@ int Main(int argc, char** argv) {
     if (!f) {
       fmt::print(stderr, "ilmr-run: error: {} [CliBadFault]\n",
                  fmt::format(fmt::runtime(ilmr::Info(ilmr::DiagId::CliBadFault).tmpl), spec,
-                             f.error(), ilmr::sim::FaultNames()));
+                             f.error(), ilmr::sim::kFaultSyntax, ilmr::sim::FaultNames()));
       return kExitUsage;
     }
     opts.faults.push_back(*f);

@@ -106,7 +106,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   SourceManager& sm = out.sources;
   DiagnosticEngine diags;
   auto print = [&] {
-    for (const auto& d : diags.All()) err << FormatText(sm, d) << '\n';
+    for (const auto& d : diags.All()) err << ShownPaths(opts, FormatText(sm, d)) << '\n';
   };
   if (EndsWith(opts.task, ".ilmrb")) {
     const FileId image = sm.Add(opts.task, "");
@@ -143,6 +143,7 @@ bool LoadTask(const RunOptions& opts, Loaded& out, std::string& world_name, std:
   if (!task->ok()) return error = task->error, false;
   out.model = task->setup->model;
   out.program = std::move(*task->program);
+  for (std::string& f : out.program.files) f = ShownPaths(opts, f);
   if (world_name.empty()) world_name = WorldComment(sm.File(task->source.file).Text());
   return true;
 }
@@ -254,14 +255,15 @@ void Session::Progress(bool final) {
 std::string Session::WritePlot() {
   if (opts_.plot_svg.empty()) return {};
   if (body_.HasTruth()) {
-    return host::WritePlot(
-        stack_, driven_, &loaded_.world,
-        fmt::format("{} — {} in {}", opts_.task, loaded_.model.name, loaded_.world.name),
-        opts_.plot_svg);
+    return host::WritePlot(stack_, driven_, &loaded_.world,
+                           fmt::format("{} — {} in {}", ShownPaths(opts_, opts_.task),
+                                       loaded_.model.name, loaded_.world.name),
+                           opts_.plot_svg);
   }
-  return host::WritePlot(
-      stack_, driven_, nullptr,
-      fmt::format("{} — {} over ROS 2 (odometry)", opts_.task, loaded_.model.name), opts_.plot_svg);
+  return host::WritePlot(stack_, driven_, nullptr,
+                         fmt::format("{} — {} over ROS 2 (odometry)", ShownPaths(opts_, opts_.task),
+                                     loaded_.model.name),
+                         opts_.plot_svg);
 }
 
 std::string Session::CloseOutputs() {
@@ -319,13 +321,17 @@ void Session::Collect(RunSummary& s) const {
   s.max_deviation = stack_.Motion().MaxTrueDeviation();
   s.max_estimated_deviation = stack_.Motion().MaxDeviation();
   // What the Hal saw that no command failed on: fixes lost (the robot goes
-  // on on dead reckoning).
+  // on on dead reckoning), a movement held for the first valid readings
+  // (H-02), a scanner stuck while the robot stood.
   for (const hal::HalReport& r : hal.Reports()) {
-    if (r.sensor == hal::SensorId::NavFix) {
-      s.notes.push_back(
-          fmt::format("t={:.2f} s navi: {}", r.stamp, ErrorText(Error(r.id, r.message))));
-      s.note_ids.push_back(r.id);
-    }
+    const bool note = r.sensor == hal::SensorId::NavFix || r.id == DiagId::RunAwaitingSensors ||
+                      r.id == DiagId::RunSensorStuckStanding;
+    if (!note) continue;
+    s.notes.push_back(fmt::format(
+        "t={:.2f} s {}: {}", r.stamp - (stack_.Now() - stack_.Elapsed()),
+        r.sensor == hal::SensorId::NavFix ? std::string_view("navi") : hal::SensorName(r.sensor),
+        ErrorText(Error(r.id, r.message))));
+    s.note_ids.push_back(r.id);
   }
   s.sim_events = sim.Events();
   for (const sim::SimEvent& e : s.sim_events) {
@@ -355,10 +361,21 @@ void Session::Conclude(RunSummary& s, const std::exception_ptr& aborted, double 
     s.why = e.kind == sim::SimEvent::Kind::Collision
                 ? fmt::format("collision at t={:.2f} s with {} at {:.2f} m/s", e.t, e.what, e.speed)
                 : fmt::format("contact at t={:.2f} s with {} while the robot stood", e.t, e.what);
-  } else if (!sink_->first_failure.empty()) {
+  } else if (s.collisions > 0) {
+    s.why = "collision";
+    for (const auto& e : s.sim_events) {
+      if (e.kind == sim::SimEvent::Kind::Collision) {
+        s.why = fmt::format("collision at t={:.2f} s with {}", e.t, e.what);
+        break;
+      }
+    }
+  } else if (!sink_->first_failure.empty() &&
+             !(hal.InProtectiveStop() && sink_->first_failure_id == DiagId::RunProtectiveStop)) {
     s.why = sink_->first_failure;
     s.why_id = sink_->first_failure_id;
   } else if (hal.InProtectiveStop()) {
+    // Named by its cause, with the cause's id, also when a movement failed
+    // on it first (its note, RunProtectiveStop, is among the notes).
     SetWhy(s, ProtectiveStopWhy(hal));
   } else if (vm.Stalled() && s.has_truth) {
     s.stalled = true;
@@ -556,8 +573,8 @@ RunSummary RunTask(const RunOptions& opts, std::ostream& err) {
     for (const auto& d : diags.All()) err << FormatText(l.sources, d) << '\n';
   }
   RunSummary s = Journaled(opts, l, l.world.name, err, [&] {
-    host::SimBody body(l.world, l.model, {.seed = opts.seed});
-    for (const sim::Fault& f : opts.faults) body.Sim().InjectFault(f);
+    // The faults act from the start: on the readings of start-up too.
+    host::SimBody body(l.world, l.model, {.seed = opts.seed}, opts.faults);
     Session session(opts, l, body);
     return session.Run(err);
   });
@@ -707,12 +724,22 @@ std::string FormatSummary(const RunSummary& s) {
 
 // The report (--report, ilmr-mcp's simulate_task): nlohmann-json, keys in
 // this order, figures rounded as the text summary rounds them.
+std::string ShownPaths(const RunOptions& opts, std::string text) {
+  for (const auto& [written, recorded] : opts.shown_paths) {
+    if (written.empty()) continue;
+    for (size_t at = text.find(written); at != std::string::npos;
+         at = text.find(written, at + recorded.size()))
+      text.replace(at, written.size(), recorded);
+  }
+  return text;
+}
+
 std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   ReportJson j;
   j["completed"] = s.completed;
   if (s.has_truth) j["stalled"] = s.stalled;
   j["why"] = s.why;
-  j["task"] = opts.task;
+  j["task"] = ShownPaths(opts, opts.task);
   j["robot"] = s.robot;
   j["model"] = ModelJson(s);
   if (!s.has_truth) {
