@@ -602,6 +602,9 @@ DriveCommand Hal::FieldShaped(double dt) const {
     // The field let go: the speed rises within max_accel to the request.
     out = std::min(want, last + field_.accel * dt);
   }
+  // Held at a standstill by the field, the steering holds too: turning an
+  // articulated body (or a diff-drive in place) sweeps it at no speed.
+  if (out == 0 && lim < want) return {std::copysign(0.0, request_.speed), last_drive_.curvature};
   return {std::copysign(out, request_.speed), request_.curvature};
 }
 
