@@ -109,21 +109,7 @@ TEST_F(SafetyLimits, StartsAtTheLimitRunInOneTickAndOnePastTheLastWaitsOneTick) 
 
 // ---- defect 12: the limits of a world ------------------------------------
 
-struct Loaded {
-  std::optional<sim::World> world;
-  SourceManager sm;
-  DiagnosticEngine diags;
-  bool Has(DiagId id) const {
-    for (const auto& d : diags.All())
-      if (d.id == id) return true;
-    return false;
-  }
-  std::string Text() const {
-    std::string out;
-    for (const auto& d : diags.All()) out += FormatText(sm, d) + "\n";
-    return out;
-  }
-};
+using Loaded = testing_support::LoadedWorld;
 
 std::unique_ptr<Loaded> LoadFor(const std::string& path,
                                 const RobotModel& m = DefaultRobotModel()) {

@@ -11,9 +11,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
+#include "grammar/diagnostics.h"
+#include "grammar/source.h"
+#include "simulator/world.h"
 #include "tests/common/temp_dir.h"
 #include "tools/run/run_session.h"
 
@@ -61,5 +65,22 @@ inline Exec Sh(const std::string& cmd, int seconds = 60) {
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+// A world as sim::LoadWorld gave it, with the diagnostics it reported.
+struct LoadedWorld {
+  std::optional<sim::World> world;
+  SourceManager sm;
+  DiagnosticEngine diags;
+  bool Has(DiagId id) const {
+    for (const auto& d : diags.All())
+      if (d.id == id) return true;
+    return false;
+  }
+  std::string Text() const {
+    std::string out;
+    for (const auto& d : diags.All()) out += FormatText(sm, d) + "\n";
+    return out;
+  }
+};
 
 }  // namespace ilmr::testing_support

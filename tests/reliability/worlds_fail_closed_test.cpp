@@ -28,21 +28,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using testing_support::Exec;
 
-struct Loaded {
-  std::optional<sim::World> world;
-  SourceManager sm;
-  DiagnosticEngine diags;
-  bool Has(DiagId id) const {
-    for (const auto& d : diags.All())
-      if (d.id == id) return true;
-    return false;
-  }
-  std::string Text() const {
-    std::string out;
-    for (const auto& d : diags.All()) out += FormatText(sm, d) + "\n";
-    return out;
-  }
-};
+using Loaded = testing_support::LoadedWorld;
 
 class WorldsFailClosed : public testing_support::TempDirTest {
  protected:
