@@ -619,32 +619,70 @@ void Hal::GuardField() {
   // A scan the field can read: finite, and in the frame the odometry is in.
   const bool usable = scan && odo && AllFinite(scan->value) && AllFinite(odo->value) &&
                       (!last_locate_ || scan->stamp >= *last_locate_);
+  if (usable) {
+    // Every new scan, moving or not: a robot about to start needs to know
+    // what moved while it stood.
+    const LaserScan& s = scan->value;
+    moving_.Add(s.origin, s.ranges, s.max_range, LaserScan::kFirstAngle, LaserScan::kStep,
+                s.acquired.value_or(scan->stamp), field_.noise);
+  }
   if (usable && dir != 0) {
     const LaserScan& s = scan->value;
     const Pose& r = odo->value.pose;
     const double ch = std::cos(r.h), sh = std::sin(r.h);
+    // A point of the odometry frame in the robot's.
+    auto to_robot = [&](double x, double y) {
+      const double wx = x - r.x, wy = y - r.y;
+      return FieldPoint{ch * wx + sh * wy, -sh * wx + ch * wy};
+    };
     field_points_.clear();
     for (int i = 0; i < LaserScan::kBeams; ++i) {
       if (!(s.ranges[i] < s.max_range)) continue;
       const double a = s.origin.h + LaserScan::BeamAngle(i);
-      const double wx = s.origin.x + s.ranges[i] * std::cos(a) - r.x;
-      const double wy = s.origin.y + s.ranges[i] * std::sin(a) - r.y;
-      field_points_.push_back({ch * wx + sh * wy, -sh * wx + ch * wy});
+      field_points_.push_back(
+          to_robot(s.origin.x + s.ranges[i] * std::cos(a), s.origin.y + s.ranges[i] * std::sin(a)));
     }
     const double reach = StopDistance(field_, request_.speed) + 0.02;
     const double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
+    moving_points_.clear();
+    for (const MovingEcho& e : moving_.Echoes()) {
+      const FieldPoint u{ch * e.velocity.x + sh * e.velocity.y, -sh * e.velocity.x + ch * e.velocity.y};
+      moving_points_.push_back({to_robot(e.at.x, e.at.y), e.stamp, u, e.tracked});
+    }
+    // Something moving near the way, or on a course to meet the body if
+    // it drives on: stop (and let it pass).
+    double near = 0;
+    double moving_lim = MovingAllowedSpeed(field_, moving_points_, request_.curvature, dir, reach,
+                                           now, &near);
+    const double meeting =
+        field_.moving > 0
+            ? PredictedMeeting(field_, moving_points_, request_.speed, request_.curvature, now,
+                               MeetingHorizon(field_, request_.speed))
+            : std::numeric_limits<double>::infinity();
+    if (std::isfinite(meeting)) moving_lim = 0;
+    const bool by_moving = moving_lim < lim;
+    lim = std::min(lim, moving_lim);
     if (lim < kFieldCreep) lim = 0;
     field_limit_ = lim;
     if (lim == 0 && !field_stopped_) {
       field_stopped_ = true;
       field_stopped_at_ = now;
       field_clear_since_.reset();
+      const std::string speed = fmt::format("{:.2f}", std::abs(last_drive_.speed));
       reports_.push_back(
-          {DiagId::RunFieldStop,
-           Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
-                dir > 0 ? "front" : "rear", fmt::format("{:.2f}", std::abs(last_drive_.speed))),
-           now, SensorId::Scanner});
+          by_moving
+              ? HalReport{DiagId::RunFieldMoving,
+                       Fill(DiagId::RunFieldMoving, fmt::format("{:.2f}", near),
+                            std::isfinite(meeting)
+                                ? fmt::format("on a course to meet it in {:.1f} s", meeting)
+                                : fmt::format("it may come at {:.1f} m/s", field_.moving),
+                            speed),
+                       now, SensorId::Scanner}
+              : HalReport{DiagId::RunFieldStop,
+                       Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
+                            dir > 0 ? "front" : "rear", speed),
+                       now, SensorId::Scanner});
     } else if (field_stopped_ && lim >= 2 * kFieldCreep) {
       if (!field_clear_since_) field_clear_since_ = now;
       if (now - *field_clear_since_ >= field_.hold - 1e-9) {
@@ -682,6 +720,7 @@ Verdict Hal::Locate(const Pose& pose) {
   located_at_ = Now();
   last_locate_ = Now();
   slip_window_.clear();
+  moving_.Clear();  // its scans are in the frame before
   return Verdict::Accept();
 }
 

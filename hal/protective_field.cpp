@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/body.h"
 
@@ -13,6 +14,31 @@ namespace {
 constexpr double kSweepStep = 0.01;
 // Below this curvature (1/m) the way ahead is straight.
 constexpr double kStraight = 1e-6;
+// Travel between two tested poses for moving echoes (their distance, not a
+// contact, is what counts).
+constexpr double kMovingStep = 0.05;
+// Scans kept for differencing, at most (5 Hz: 2.4 s).
+constexpr size_t kMaxFrames = 12;
+// Echoes farther than this (m) from the scanner are not compared: nothing
+// there can reach the robot within the field's horizons.
+constexpr double kNear = 6.0;
+// The sine of the smallest angle between a beam and the surface it meets
+// for an echo farther than kGrazingFrom (m) to be compared (10°). Nearer,
+// a person's edge is such a surface too.
+constexpr double kGrazing = 0.17;
+constexpr double kGrazingFrom = 3.0;
+// Neighbouring moving echoes farther apart than this (m) are two things.
+constexpr double kGroupGap = 0.3;
+// Two velocities of a group that differ by more than this (m/s) are no
+// course to follow.
+constexpr double kCourseAgree = 0.5;
+// How near (m, beyond the margin) a predicted course may pass the body
+// before it counts as meeting it: what its velocity's error makes of it.
+constexpr double kCourseSlack = 0.1;
+// The time step of a predicted course (s).
+constexpr double kPredictStep = 0.1;
+// Moving echoes remembered, at most (a few people over kMemory).
+constexpr size_t kMaxEchoes = 2048;
 }  // namespace
 
 FieldConfig FieldConfigFrom(const RobotModel& m) {
@@ -22,6 +48,8 @@ FieldConfig FieldConfigFrom(const RobotModel& m) {
   c.side = m.field_side;
   c.reaction = m.field_reaction;
   c.hold = m.field_hold;
+  c.moving = m.field_moving_speed;
+  c.noise = m.scanner_noise;
   c.timeout = m.stall_timeout;
   c.accel = m.max_accel;
   // The vehicle brakes at max_decel (the simulator's default 1.5 x max_accel,
@@ -101,6 +129,241 @@ double FreeTravel(const FieldConfig& c, std::span<const FieldPoint> points, doub
     }
   }
   return free;
+}
+
+namespace {
+// Distance from (x, y) in the body's frame to the footprint (0 under it).
+double ToFootprint(const FieldConfig& c, double x, double y) {
+  const double dx = std::max({-c.rear - x, 0.0, x - c.front});
+  const double dy = std::max(std::abs(y) - c.half_width, 0.0);
+  return std::hypot(dx, dy);
+}
+}  // namespace
+
+double MovingAllowedSpeed(const FieldConfig& c, std::span<const MovingEcho> moving,
+                          double curvature, int dir, double reach, double now, double* nearest) {
+  double d_near = std::numeric_limits<double>::infinity();
+  double lim = std::numeric_limits<double>::infinity();
+  const double sgn = dir >= 0 ? 1.0 : -1.0;
+  const int steps = dir == 0 ? 0 : static_cast<int>(std::ceil(std::max(0.0, reach) / kMovingStep));
+  for (const MovingEcho& e : moving) {
+    if (now - e.stamp > MovingEchoes::kMemory) continue;
+    const FieldPoint& p = e.at;
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= steps && d > 0; ++i) {
+      const double s = std::min(reach, i * kMovingStep);
+      double bx = p.x - sgn * s, by = p.y;
+      if (std::abs(curvature) >= kStraight) {
+        const double k = curvature, cy = 1 / k, phi = k * sgn * s;
+        const double dx = p.x, dy = p.y - cy;
+        const double cs = std::cos(phi), sn = std::sin(phi);
+        bx = cs * dx + sn * dy;
+        by = -sn * dx + cs * dy + cy;
+      }
+      d = std::min(d, ToFootprint(c, bx, by));
+    }
+    d_near = std::min(d_near, d);
+    if (!(c.moving > 0)) continue;
+    // moving · (reaction + age + v / brake) + margin <= d
+    const double t = (d - c.margin) / c.moving - c.reaction - std::max(0.0, now - e.stamp);
+    lim = std::min(lim, t > 0 ? c.brake * t : 0.0);
+  }
+  if (nearest != nullptr) *nearest = d_near;
+  return lim;
+}
+
+void MovingEchoes::Clear() {
+  frames_.clear();
+  echoes_.clear();
+  groups_.clear();
+}
+
+bool MovingEchoes::StandsAt(const Frame& f, FieldPoint p, double tol) {
+  const double dx = p.x - f.origin.x, dy = p.y - f.origin.y;
+  const double rho = std::hypot(dx, dy);
+  const double j = (WrapAngle(std::atan2(dy, dx) - f.origin.h) - f.first) / f.step;
+  const int m = static_cast<int>(f.ranges.size());
+  if (j < -0.5 || j > m - 0.5) return false;
+  const double r = f.ranges[static_cast<int>(std::lround(j))];
+  return r < f.max_range && std::abs(r - rho) <= tol;
+}
+
+void MovingEchoes::Add(const Pose& origin, std::span<const double> ranges, double max_range,
+                       double first, double step, double stamp, double noise) {
+  if (!frames_.empty() && stamp <= frames_.back().stamp) return;  // not a new scan
+  if (step <= 0) return;
+  Frame f;
+  f.origin = origin;
+  f.ranges.assign(ranges.begin(), ranges.end());
+  f.max_range = max_range;
+  f.first = first;
+  f.step = step;
+  f.stamp = stamp;
+  frames_.push_back(std::move(f));
+  while (frames_.size() > kMaxFrames) frames_.pop_front();
+  const Frame& now = frames_.back();
+  // What the noise cannot explain (m): of the range, and between an echo
+  // and an older one near it.
+  const double tol = 0.06 + 3 * std::max(0.0, noise);
+  // The newest scan at least kWindow older; right after start the oldest
+  // one kMinWindow older will do.
+  const Frame* ref = nullptr;
+  for (const Frame& g : frames_) {
+    if (g.stamp <= stamp - kWindow + 1e-9) ref = &g;
+  }
+  if (ref == nullptr && frames_.front().stamp <= stamp - kMinWindow + 1e-9) ref = &frames_.front();
+  if (ref == nullptr) return;
+  const int n = static_cast<int>(now.ranges.size());
+  const int m = static_cast<int>(ref->ranges.size());
+  std::vector<FieldPoint> at(n);
+  std::vector<char> moved(n, 0);
+  for (int i = 0; i < n; ++i) {
+    const double r = now.ranges[i];
+    if (!(r < now.max_range)) continue;
+    const double a = now.origin.h + now.first + i * now.step;
+    at[i] = {now.origin.x + r * std::cos(a), now.origin.y + r * std::sin(a)};
+  }
+  for (int i = 1; i + 1 < n; ++i) {
+    const double r = now.ranges[i];
+    if (!(r < kNear) || !(now.ranges[i - 1] < now.max_range) ||
+        !(now.ranges[i + 1] < now.max_range)) {
+      continue;
+    }
+    const FieldPoint p = at[i];
+    // A surface the beam meets at a grazing angle (a wall along the way,
+    // far off) shifts its echoes along itself with the smallest turn: not
+    // something moving.
+    const double a = now.origin.h + now.first + i * now.step;
+    const double tx = at[i + 1].x - at[i - 1].x, ty = at[i + 1].y - at[i - 1].y;
+    const double tl = std::hypot(tx, ty);
+    if (r > kGrazingFrom && tl > 0 && std::abs(tx * std::sin(a) - ty * std::cos(a)) < kGrazing * tl)
+      continue;
+    const double dx = p.x - ref->origin.x, dy = p.y - ref->origin.y;
+    const double rho = std::hypot(dx, dy);
+    const double beta = WrapAngle(std::atan2(dy, dx) - ref->origin.h);
+    const double j = (beta - ref->first) / ref->step;
+    if (j < -0.5 || j > m - 0.5) continue;  // the older scan did not look there
+    // The older beams toward the echo all went further (free space then),
+    // and none of the older echoes lies near it.
+    const int jc = static_cast<int>(std::lround(j));
+    const int w = 1 + static_cast<int>(std::ceil(tol / std::max(rho, 0.1) / ref->step));
+    bool free = true;
+    for (int k = std::max(0, jc - w); k <= std::min(m - 1, jc + w) && free; ++k) {
+      const double rk = ref->ranges[k];
+      if (!(rk < ref->max_range)) continue;  // no echo: free as far as it reached
+      if (std::abs(k - jc) <= 1 && rk <= rho + tol) free = false;
+      const double b = ref->origin.h + ref->first + k * ref->step;
+      const double qx = ref->origin.x + rk * std::cos(b), qy = ref->origin.y + rk * std::sin(b);
+      if (std::hypot(qx - p.x, qy - p.y) < tol) free = false;
+    }
+    moved[i] = free;
+  }
+  std::vector<FieldPoint> fresh;
+  std::vector<int> group_of;  // per fresh echo
+  std::vector<Group> groups;
+  for (int i = 0; i < n; ++i) {
+    if (!(moved[i] && ((i > 0 && moved[i - 1]) || (i + 1 < n && moved[i + 1])))) continue;
+    // A new group where the last echo was another beam's or far off.
+    if (fresh.empty() || !moved[i - 1] ||
+        std::hypot(at[i].x - fresh.back().x, at[i].y - fresh.back().y) > kGroupGap) {
+      groups.push_back({});
+    }
+    fresh.push_back(at[i]);
+    group_of.push_back(static_cast<int>(groups.size()) - 1);
+  }
+  // Each group's centre, and its velocity from the nearest group of the
+  // last scan it could have come from (smoothed: one scan's centre shifts
+  // with what the scanner sees of it).
+  std::vector<int> count(groups.size(), 0);
+  for (size_t k = 0; k < fresh.size(); ++k) {
+    Group& g = groups[group_of[k]];
+    g.centre.x += fresh[k].x;
+    g.centre.y += fresh[k].y;
+    ++count[group_of[k]];
+  }
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    Group& g = groups[gi];
+    g.centre = {g.centre.x / count[gi], g.centre.y / count[gi]};
+    g.stamp = stamp;
+    const Group* from = nullptr;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Group& h : groups_) {
+      const double dt = stamp - h.stamp;
+      const double d = std::hypot(g.centre.x - h.centre.x, g.centre.y - h.centre.y);
+      if (dt > 0 && dt <= kWindow + 1e-9 && d <= kFastest * dt && d < best) {
+        best = d;
+        from = &h;
+      }
+    }
+    if (from == nullptr) continue;
+    // A course is known from the third sighting on (two velocities that
+    // agree); one jump of a centre is not a course.
+    const double dt = stamp - from->stamp;
+    const FieldPoint v{(g.centre.x - from->centre.x) / dt, (g.centre.y - from->centre.y) / dt};
+    g.velocity = from->seen > 0 ? FieldPoint{0.5 * (v.x + from->velocity.x),
+                                             0.5 * (v.y + from->velocity.y)}
+                                : v;
+    g.seen = from->seen + 1;
+    g.tracked = g.seen >= 2 && std::hypot(v.x - from->velocity.x, v.y - from->velocity.y) <=
+                                   kCourseAgree;
+  }
+  Forget(now, fresh, tol);
+  for (size_t k = 0; k < fresh.size() && echoes_.size() < kMaxEchoes; ++k) {
+    const Group& g = groups[group_of[k]];
+    echoes_.push_back({fresh[k], stamp, g.velocity, g.tracked});
+  }
+  // Groups not seen again this scan are kept a little (a scan may miss one).
+  std::erase_if(groups_, [&](const Group& h) { return stamp - h.stamp > kWindow; });
+  groups_.insert(groups_.end(), groups.begin(), groups.end());
+}
+
+double MeetingHorizon(const FieldConfig& c, double speed) {
+  const double v = std::abs(speed);
+  const double length = c.front + c.rear;
+  return v * MovingEchoes::kPredictMax <= length
+             ? MovingEchoes::kPredictMax
+             : std::min(MovingEchoes::kPredictMax, MovingEchoes::kPredict + length / v);
+}
+
+double PredictedMeeting(const FieldConfig& c, std::span<const MovingEcho> moving, double speed,
+                        double curvature, double now, double horizon) {
+  double first = std::numeric_limits<double>::infinity();
+  for (const MovingEcho& e : moving) {
+    if (!e.tracked) continue;
+    const double age = std::max(0.0, now - e.stamp);
+    for (double t = 0; t <= horizon + 1e-9 && t < first; t += kPredictStep) {
+      // The echo then, and the body after travelling speed · t.
+      const double px = e.at.x + e.velocity.x * (age + t), py = e.at.y + e.velocity.y * (age + t);
+      const double s = speed * t;
+      double bx = px - s, by = py;
+      if (std::abs(curvature) >= kStraight) {
+        const double k = curvature, cy = 1 / k, phi = k * s;
+        const double dy = py - cy;
+        const double cs = std::cos(phi), sn = std::sin(phi);
+        bx = cs * px + sn * dy;
+        by = -sn * px + cs * dy + cy;
+      }
+      if (ToFootprint(c, bx, by) <= c.margin + kCourseSlack) first = t;
+    }
+  }
+  return first;
+}
+
+void MovingEchoes::Forget(const Frame& now, std::span<const FieldPoint> fresh, double tol) {
+  // A remembered echo goes when it is too old; when this scan saw it move
+  // on (a fresh echo within reach of it: the same person, seen again); or
+  // when something stands at its place now (it stopped there, and is an
+  // obstacle like any other). Its place seen free is not enough: it walked
+  // somewhere, perhaps out of view.
+  std::erase_if(echoes_, [&](const MovingEcho& e) {
+    const double age = now.stamp - e.stamp;
+    if (age > (e.tracked ? kTrackedMemory : kMemory)) return true;
+    const double reach = kFastest * age + tol;
+    for (const FieldPoint& q : fresh) {
+      if (std::hypot(q.x - e.at.x, q.y - e.at.y) <= reach) return true;
+    }
+    return StandsAt(now, e.at, tol);
+  });
 }
 
 }  // namespace ilmr::hal

@@ -11,7 +11,13 @@
 //     v · field_reaction + v² / (2 · max_decel) + field_margin ≤ free travel
 // (the reaction covers the tick and the drive's latency: each tick the field
 // measures the last scan from the robot's pose now, so a standing obstacle
-// is where the scan put it; one that moves is not foreseen). Where that allows less
+// is where the scan put it). Something the scanner sees moving (an echo
+// where a scan ~0.6 s older saw free space: MovingEchoes) may come at the
+// robot at `field_moving_speed`, so the robot must also stop before it can
+// reach the body's way:
+//     field_moving_speed · (field_reaction + age of the scan + v / max_decel)
+//         + field_margin ≤ distance from the echo to the swept footprint
+// Where that allows less
 // than the request, the robot slows (the slow-down zone) with its
 // curvature kept; where it allows next to nothing, the field stops the
 // robot (the stop zone): a note (RunFieldStop), the speed brought down at
@@ -22,9 +28,12 @@
 // ends the run. Only the model file turns the field off (`field 0`).
 #pragma once
 
+#include <deque>
 #include <span>
 #include <string>
+#include <vector>
 
+#include "grammar/geometry.h"
 #include "model/robot_model.h"
 
 namespace ilmr::hal {
@@ -35,6 +44,8 @@ struct FieldConfig {
   double side = 0.05;     // m, on each side of the footprint
   double reaction = 0.1;  // s, the tick and the drive's latency
   double hold = 1.0;      // s, the way clear before motion resumes
+  double moving = 1.0;    // m/s, how fast something seen moving may come at the robot
+  double noise = 0.01;    // m, the scanner's range noise (what differencing tolerates)
   double timeout = 30;    // s, a stop zone that does not clear latches
   double accel = 0.5;     // m/s², the resume after a stop
   double brake = 0.75;    // m/s², the stopping distance; the speed falls at most this fast
@@ -61,5 +72,85 @@ double AllowedSpeed(const FieldConfig& c, double free);
 // The distance the field needs ahead at speed `v`: the stopping distance
 // and the margin.
 double StopDistance(const FieldConfig& c, double v);
+
+// Something the scanner saw move: where (odometry frame), and when.
+// Something the scanner saw move: where (odometry frame), when, and how
+// fast its group of echoes went (m/s; `tracked` once it was seen twice).
+struct MovingEcho {
+  FieldPoint at;
+  double stamp = 0;
+  FieldPoint velocity;
+  bool tracked = false;
+};
+
+// How far ahead (s) PredictedMeeting looks at `speed`: kPredict and the time
+// the body takes to pass a point, at most kPredictMax.
+double MeetingHorizon(const FieldConfig& c, double speed);
+
+// When (s from `now`, within `horizon`) an echo going on at its velocity
+// first comes within the margin of the body driving on at `speed` along
+// `curvature`; infinity when none does. Echoes in the robot's frame here.
+double PredictedMeeting(const FieldConfig& c, std::span<const MovingEcho> moving, double speed,
+                        double curvature, double now, double horizon);
+
+// The highest speed from which the robot stops before something moving at
+// `c.moving` could reach the footprint on its way (swept over `reach` along
+// `curvature`): each echo seen `now - stamp` s ago may have come that much
+// nearer since. `c.brake`-limited; without limit when nothing moves or
+// `c.moving` is 0. `nearest` gets the smallest distance from an echo to the
+// swept footprint (m). `moving` is in the robot's frame here.
+double MovingAllowedSpeed(const FieldConfig& c, std::span<const MovingEcho> moving,
+                          double curvature, int dir, double reach, double now, double* nearest);
+
+// Scan differencing: which echoes of the newest scan stand where a scan
+// about kWindow s older saw free space (its beams toward them went further),
+// with no older echo near them — something that moved there (a person),
+// not a wall seen from a new place. An echo counts when a neighbouring beam
+// agrees (one noisy beam is not a person). What moved is remembered until a
+// newer scan sees it move on (a moving echo within kFastest m/s of it) or
+// something standing at its place (then it is an obstacle like any other),
+// or for kMemory s: a person who walked out of the scanner's view is still
+// near; one whose course is known (tracked), for kTrackedMemory s along it. The scans and the echoes are in the
+// odometry frame; Clear() when that frame jumps (locate).
+class MovingEchoes {
+ public:
+  static constexpr double kWindow = 0.6;     // s, how far back the scan compared with
+  static constexpr double kMinWindow = 0.3;  // s, the least, right after start
+  static constexpr double kMemory = 2.0;     // s, the longest an echo out of view is kept
+  static constexpr double kFastest = 2.0;    // m/s, how far a moving thing is followed
+  static constexpr double kPredict = 3.0;    // s, how far ahead a course is followed,
+  static constexpr double kPredictMax = 10;  // plus the time the body takes to pass, up to this
+  static constexpr double kTrackedMemory = 6.0;  // s, how long a course out of view is followed
+  // A new scan (finite, taken at `stamp` from `origin`): beam i points
+  // first + i · step from the heading; a range of max_range is no echo.
+  // `noise` is the range noise.
+  void Add(const Pose& origin, std::span<const double> ranges, double max_range, double first,
+           double step, double stamp, double noise);
+  void Clear();
+  // What moved: seen in the last scan added, or earlier and out of view since.
+  std::span<const MovingEcho> Echoes() const { return echoes_; }
+
+ private:
+  struct Frame {
+    Pose origin;
+    std::vector<double> ranges;
+    double max_range = 0, first = 0, step = 0;
+    double stamp = 0;
+  };
+  // Whether `f`'s beam toward `p` ended there: something stands at p.
+  static bool StandsAt(const Frame& f, FieldPoint p, double tol);
+  void Forget(const Frame& now, std::span<const FieldPoint> fresh, double tol);
+  // The groups of the last scan's moving echoes (neighbouring beams):
+  // where their centre was and how fast it went.
+  struct Group {
+    FieldPoint centre, velocity;
+    double stamp = 0;
+    int seen = 0;  // how many times it was followed from an earlier group
+    bool tracked = false;
+  };
+  std::deque<Frame> frames_;
+  std::vector<MovingEcho> echoes_;
+  std::vector<Group> groups_;
+};
 
 }  // namespace ilmr::hal

@@ -123,6 +123,7 @@ struct RobotModel {
   double field_side = 0;        // m, widening of the footprint on each side
   double field_reaction = 0.1;  // s, the tick and the drive's latency
   double field_hold = 1.0;      // s, the way clear before motion resumes
+  double field_moving_speed = 1.0;  // m/s, how fast something seen moving may come
 
   const DeviceSpec* FindDevice(std::string_view name) const;
   const DeviceSpec* FindDeviceById(int id) const;

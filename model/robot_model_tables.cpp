@@ -99,6 +99,9 @@ constexpr ParameterSpec kKeys[] = {
      "the protective field's reaction time (the tick and the drive's latency) in the stopping distance"},
     {"field_hold", "", &M::field_hold, "s", 0, 60, kCons, 2, "", "",
      "how long the way must be clear before motion resumes after a protective-field stop"},
+    {"field_moving_speed", "", &M::field_moving_speed, "m/s", 0, 3, kCons, 1.6, "", "",
+     "how fast the protective field assumes something it sees moving (a person) may come at the "
+     "robot; 0: moving things count only where they stand"},
     // The simulator's vehicle geometry (simulator/vehicle.cpp reads these names).
     {"wheelbase", "", nullptr, "m", 0.01, 100, kRefuse, kNone, "", "0.65 × robot_length",
      "front_steered: rear axle to front wheel (simulator)"},

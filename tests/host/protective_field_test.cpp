@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/body.h"
+#include "simulator/scanner.h"
 #include "tests/commands/rig.h"
 
 namespace ilmr {
@@ -79,6 +80,146 @@ TEST(FieldGeometry, TheAllowedSpeedStopsExactlyWithinTheFreeTravel) {
   }
   EXPECT_EQ(hal::AllowedSpeed(c, c.margin), 0);
   EXPECT_EQ(hal::AllowedSpeed(c, 0), 0);
+}
+
+// Moving echoes (scan differencing) on exact scans of a corridor: walls 0.5 m
+// to each side of the robot's line, a door jamb ahead, a person (radius
+// 0.25 m).
+struct Scene {
+  std::vector<sim::Segment> walls{{{-2, 0.5}, {10, 0.5}},
+                                  {{-2, -0.5}, {3, -0.5}},
+                                  {{3, -0.5}, {3, -2}},
+                                  {{3.9, -0.5}, {3.9, -2}},
+                                  {{3.9, -0.5}, {10, -0.5}}};
+  hal::LaserScan Scan(const hal::Pose& at, std::vector<sim::Circle> people = {}) const {
+    return sim::Scan(at, walls, people, 30, 0, nullptr);
+  }
+};
+
+std::vector<FieldPoint> Moving(hal::MovingEchoes& m, const hal::LaserScan& s, double t) {
+  m.Add(s.origin, s.ranges, s.max_range, hal::LaserScan::kFirstAngle, hal::LaserScan::kStep, t,
+        0.01);
+  std::vector<FieldPoint> out;
+  for (const hal::MovingEcho& e : m.Echoes()) {
+    if (e.stamp == t) out.push_back(e.at);
+  }
+  return out;
+}
+
+TEST(MovingEchoes, WallsSeenFromWhereTheRobotDroveAreNotMoving) {
+  const Scene scene;
+  hal::MovingEchoes m;
+  // Driving at 0.5 m/s past the door (its jambs come into view and go by),
+  // turning a little: no echo moves.
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.2 * i;
+    const hal::Pose at{0.1 * i, 0.05 * std::sin(t), 0.1 * std::sin(0.7 * t)};
+    EXPECT_TRUE(Moving(m, scene.Scan(at), t).empty()) << "t=" << t;
+  }
+}
+
+TEST(MovingEchoes, APersonWalkingAcrossIsSeenMovingWhereTheyStand) {
+  const Scene scene;
+  hal::MovingEchoes m;
+  std::vector<FieldPoint> last;
+  // The robot stands at the origin; a person walks across at 0.3 m/s, 2 m
+  // ahead, in the corridor.
+  for (int i = 0; i <= 7; ++i) {
+    const double t = 0.2 * i;
+    const sim::Vec2 person{2.0, -0.3 + 0.3 * t};
+    last = Moving(m, scene.Scan({0, 0, 0}, {{person, 0.25}}), t);
+    if (t < hal::MovingEchoes::kMinWindow) EXPECT_TRUE(last.empty()) << "nothing to compare yet";
+  }
+  ASSERT_FALSE(last.empty());
+  const sim::Vec2 person{2.0, -0.3 + 0.3 * 1.4};
+  for (const FieldPoint& p : last) {
+    EXPECT_NEAR(std::hypot(p.x - person.x, p.y - person.y), 0.25, 0.01) << "on the person";
+  }
+  // Once they stand, nothing new moves, and soon they are an obstacle like
+  // any other: nothing moving is left, not even remembered.
+  for (double t = 1.6; t < 1.5 + hal::MovingEchoes::kMemory; t += 0.2) {
+    const auto fresh = Moving(m, scene.Scan({0, 0, 0}, {{person, 0.25}}), t);
+    if (t > 1.4 + hal::MovingEchoes::kWindow) EXPECT_TRUE(fresh.empty()) << t;
+  }
+  EXPECT_TRUE(m.Echoes().empty());
+}
+
+TEST(MovingEchoes, SomeoneWhoWalkedOutOfViewIsRememberedForAWhile) {
+  const Scene scene;
+  hal::MovingEchoes m;
+  // Walking across 1 m ahead, then out of the scanner's view (it sees
+  // x > 0 only): where they were seen is free now, but they are near.
+  double t = 0;
+  for (; t < 1.01; t += 0.2) Moving(m, scene.Scan({0, 0, 0}, {{{0.3, -0.3 + 0.5 * t}, 0.15}}), t);
+  ASSERT_FALSE(m.Echoes().empty());
+  Moving(m, scene.Scan({0, 0, 0}, {{{-1.0, 0.2}, 0.15}}), 1.2);
+  Moving(m, scene.Scan({0, 0, 0}, {{{-1.0, 0.2}, 0.15}}), 1.4);
+  EXPECT_FALSE(m.Echoes().empty()) << "out of view: remembered";
+  // Past kMemory only those whose course is known are kept (for it), and
+  // past kTrackedMemory none.
+  Moving(m, scene.Scan({0, 0, 0}, {{{-1.0, 0.2}, 0.15}}), 1.0 + hal::MovingEchoes::kMemory + 0.3);
+  for (const hal::MovingEcho& e : m.Echoes()) EXPECT_TRUE(e.tracked);
+  Moving(m, scene.Scan({0, 0, 0}, {{{-1.0, 0.2}, 0.15}}),
+         1.0 + hal::MovingEchoes::kTrackedMemory + 0.3);
+  EXPECT_TRUE(m.Echoes().empty()) << "for kTrackedMemory s at most";
+}
+
+TEST(MovingEchoes, APersonSeenAgainReplacesWhereTheyWereAndIsTracked) {
+  const Scene scene;
+  hal::MovingEchoes m;
+  // Walking along the corridor toward the robot for 3 s: what is
+  // remembered is near where they are now, not the whole way behind them,
+  // and their velocity is known.
+  for (double t = 0; t < 3.01; t += 0.2)
+    Moving(m, scene.Scan({0, 0, 0}, {{{3.5 - 0.5 * t, 0}, 0.2}}), t);
+  ASSERT_FALSE(m.Echoes().empty());
+  for (const hal::MovingEcho& e : m.Echoes()) {
+    EXPECT_LT(e.at.x, 2.0) << "t=" << e.stamp;
+    EXPECT_TRUE(e.tracked);
+    EXPECT_NEAR(e.velocity.x, -0.5, 0.1);
+    EXPECT_NEAR(e.velocity.y, 0, 0.1);
+  }
+}
+
+TEST(MovingEchoes, AfterClearNothingIsComparedWithTheOldFrame) {
+  const Scene scene;
+  hal::MovingEchoes m;
+  Moving(m, scene.Scan({0, 0, 0}), 0);
+  m.Clear();
+  // The same place seen from a frame 1 m off (a locate moved the frame):
+  // compared with the old one, every wall would seem to have moved.
+  EXPECT_TRUE(Moving(m, scene.Scan({1, 0.2, 0.3}), 0.8).empty());
+}
+
+TEST(FieldGeometry, SomethingMovingLimitsTheSpeedByHowSoonItCouldReachTheBody) {
+  FieldConfig c = Box();
+  c.moving = 1.0;
+  c.reaction = 0.1;
+  c.brake = 0.75;
+  double near = 0;
+  auto now = [](std::vector<FieldPoint> pts, double stamp = 0) {
+    std::vector<hal::MovingEcho> out;
+    for (const FieldPoint& p : pts) out.push_back({p, stamp});
+    return out;
+  };
+  // 1.2 m to the left of the body, nothing ahead: the speed from which the
+  // robot stops before a person at 1 m/s could cover the distance.
+  const auto left = now({{0.5, 1.5}});
+  const double v = hal::MovingAllowedSpeed(c, left, 0, 1, 0.3, 0.2, &near);
+  EXPECT_NEAR(near, 1.2, 1e-9);
+  EXPECT_NEAR(v, 0.75 * ((1.2 - 0.05) / 1.0 - 0.1 - 0.2), 1e-9);
+  // Seen longer ago, it may have come nearer since.
+  EXPECT_LT(hal::MovingAllowedSpeed(c, left, 0, 1, 0.3, 0.6, &near), v);
+  // Nearer than the person covers in the reaction and the scan's age: stop.
+  const auto close = now({{0.5, 0.6}});
+  EXPECT_EQ(hal::MovingAllowedSpeed(c, close, 0, 1, 0.3, 0.2, &near), 0);
+  // Ahead on the way: the swept body comes nearer than it stands.
+  hal::MovingAllowedSpeed(c, now({{2.0, 0}}), 0, 1, 0.5, 0, &near);
+  EXPECT_NEAR(near, 0.5, 1e-9);
+  // Nothing moving, or field_moving_speed 0: no limit.
+  EXPECT_TRUE(std::isinf(hal::MovingAllowedSpeed(c, {}, 0, 1, 0.3, 0, &near)));
+  c.moving = 0;
+  EXPECT_TRUE(std::isinf(hal::MovingAllowedSpeed(c, close, 0, 1, 0.3, 0, &near)));
 }
 
 // A box across the way at x = 5 m; the task drives into it at 0.5 m/s with
@@ -193,6 +334,43 @@ TEST(ProtectiveField, ResumesAfterTheWayHasBeenClearForTheHold) {
   EXPECT_GE(clear->stamp - stop->stamp, rig.model.field_hold);
   EXPECT_GT(rig.Truth().x, 5.9);
 }
+
+// A person walking at 0.5 m/s across the line of a robot driving at
+// 0.3 m/s, timed to walk into its side: the field sees the person move and
+// stops the robot before they meet, on every vehicle; the person passes in
+// front, the way clears and the movement completes.
+class PersonCrossing : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(PersonCrossing, TheFieldStopsTheRobotBeforeAPersonWalkingAtItsSide) {
+  const auto [robot, seed] = GetParam();
+  test::Rig rig("speed(0.3)\ng = goahead(8)\nwait(g)\n", robot);
+  SourceManager sm;
+  DiagnosticEngine diags;
+  sim::World w = sim::ParseWorld(
+      sm,
+      sm.Add("w.world",
+             "name cross\nstart 0 0 0\nwall -3 -6 12 -6 12 6 -3 6 -3 -6\n"
+             "person p1 red 3 -5 0.25 path 0.5 3 5\n"),
+      diags);
+  ASSERT_FALSE(diags.HasErrors());
+  rig.Rebuild(std::make_unique<sim::Simulator>(
+      w, rig.model, sim::SimConfig{.seed = static_cast<uint64_t>(seed)}));
+  ASSERT_TRUE(rig.Run(120)) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
+  const auto& r = rig.hal->Reports();
+  EXPECT_TRUE(std::any_of(r.begin(), r.end(),
+                          [](const auto& x) { return x.id == DiagId::RunFieldMoving; }))
+      << "stopped for the person moving, not for where they stood";
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, PersonCrossing,
+                         ::testing::Combine(::testing::Values("moro", "workpartner", "diffdrive"),
+                                            ::testing::Values(1, 2, 3)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param)) + "_seed" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
 
 }  // namespace
 }  // namespace ilmr

@@ -7,7 +7,7 @@
 add_executable(ilmr_soak soak.cpp)
 target_link_libraries(ilmr_soak PRIVATE ilmr_run_session CLI11::CLI11 fmt::fmt)
 target_compile_definitions(ilmr_soak PRIVATE ILMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME soak.smoke COMMAND ilmr_soak --seeds 20 --check)
+add_test(NAME soak.smoke COMMAND ilmr_soak --seeds 20 --check --check-people)
 set_tests_properties(soak.smoke PROPERTIES TIMEOUT 300 LABELS slow)
 add_custom_target(soak COMMAND nice -n 19 $<TARGET_FILE:ilmr_soak> --seeds 200
                   DEPENDS ilmr_soak USES_TERMINAL

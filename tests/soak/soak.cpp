@@ -14,8 +14,7 @@
 //             [--max-time T] [--check [--check-people]]
 // --check: exit 1 when any run touched a wall, box, charger or target (a
 // collision or a contact), or ended without a reason; --check-people also
-// when a person touched the robot (open in issue 27: the protective field
-// does not foresee a person walking into the side of the moving robot).
+// when a person touched the robot (the issue 27 bar; the smoke runs it).
 // A failure with a note is allowed; a silent or touching one is not.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -117,8 +116,8 @@ int main(int argc, char** argv) {
                "exit 1 on any collision or contact with a wall, box, charger or target, or a run "
                "that ended without a reason");
   app.add_flag("--check-people", check_people,
-               "with --check: exit 1 also when a person touched the robot (open: issue 27, a "
-               "person walking into the side of the moving robot)");
+               "with --check: exit 1 also when a person touched the robot, moving or "
+               "standing");
   CLI11_PARSE(app, argc, argv);
 
   SourceManager sm;

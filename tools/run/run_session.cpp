@@ -301,7 +301,8 @@ void Session::Collect(RunSummary& s) const {
     s.note_ids.insert(s.note_ids.begin(), DiagId::RunFieldOff);
   }
   for (const hal::HalReport& r : hal.Reports()) {
-    if (r.id == DiagId::RunFieldStop || r.id == DiagId::RunFieldClear) {
+    if (r.id == DiagId::RunFieldStop || r.id == DiagId::RunFieldMoving ||
+        r.id == DiagId::RunFieldClear) {
       s.notes.push_back(fmt::format("t={:.2f} s field: {}",
                                     r.stamp - (stack_.Now() - stack_.Elapsed()),
                                     ErrorText(Error(r.id, r.message))));
