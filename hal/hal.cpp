@@ -647,14 +647,15 @@ void Hal::GuardField() {
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
     moving_points_.clear();
     for (const MovingEcho& e : moving_.Echoes()) {
-      const FieldPoint u{ch * e.velocity.x + sh * e.velocity.y, -sh * e.velocity.x + ch * e.velocity.y};
+      const FieldPoint u{ch * e.velocity.x + sh * e.velocity.y,
+                         -sh * e.velocity.x + ch * e.velocity.y};
       moving_points_.push_back({to_robot(e.at.x, e.at.y), e.stamp, u, e.tracked});
     }
     // Something moving near the way, or on a course to meet the body if
     // it drives on: stop (and let it pass).
     double near = 0;
-    double moving_lim = MovingAllowedSpeed(field_, moving_points_, request_.curvature, dir, reach,
-                                           now, &near);
+    double moving_lim =
+        MovingAllowedSpeed(field_, moving_points_, request_.curvature, dir, reach, now, &near);
     const double meeting =
         field_.moving > 0
             ? PredictedMeeting(field_, moving_points_, request_.speed, request_.curvature, now,
@@ -673,16 +674,16 @@ void Hal::GuardField() {
       reports_.push_back(
           by_moving
               ? HalReport{DiagId::RunFieldMoving,
-                       Fill(DiagId::RunFieldMoving, fmt::format("{:.2f}", near),
-                            std::isfinite(meeting)
-                                ? fmt::format("on a course to meet it in {:.1f} s", meeting)
-                                : fmt::format("it may come at {:.1f} m/s", field_.moving),
-                            speed),
-                       now, SensorId::Scanner}
+                          Fill(DiagId::RunFieldMoving, fmt::format("{:.2f}", near),
+                               std::isfinite(meeting)
+                                   ? fmt::format("on a course to meet it in {:.1f} s", meeting)
+                                   : fmt::format("it may come at {:.1f} m/s", field_.moving),
+                               speed),
+                          now, SensorId::Scanner}
               : HalReport{DiagId::RunFieldStop,
-                       Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
-                            dir > 0 ? "front" : "rear", speed),
-                       now, SensorId::Scanner});
+                          Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
+                               dir > 0 ? "front" : "rear", speed),
+                          now, SensorId::Scanner});
     } else if (field_stopped_ && lim >= 2 * kFieldCreep) {
       if (!field_clear_since_) field_clear_since_ = now;
       if (now - *field_clear_since_ >= field_.hold - 1e-9) {

@@ -458,9 +458,9 @@ class Hal {
   double field_stopped_at_ = 0;
   std::optional<double> field_clear_since_;
   double field_guarded_at_ = -1;
-  bool shaping_ = false;                  // the field holds the command below the request
-  std::vector<FieldPoint> field_points_;  // scratch
-  MovingEchoes moving_;                   // what the scanner saw move
+  bool shaping_ = false;                   // the field holds the command below the request
+  std::vector<FieldPoint> field_points_;   // scratch
+  MovingEchoes moving_;                    // what the scanner saw move
   std::vector<MovingEcho> moving_points_;  // scratch: them in the robot's frame
   // Applies the limit to the request: the command for the robot.
   DriveCommand FieldShaped(double dt) const;

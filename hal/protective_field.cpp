@@ -300,12 +300,12 @@ void MovingEchoes::Add(const Pose& origin, std::span<const double> ranges, doubl
     // agree); one jump of a centre is not a course.
     const double dt = stamp - from->stamp;
     const FieldPoint v{(g.centre.x - from->centre.x) / dt, (g.centre.y - from->centre.y) / dt};
-    g.velocity = from->seen > 0 ? FieldPoint{0.5 * (v.x + from->velocity.x),
-                                             0.5 * (v.y + from->velocity.y)}
-                                : v;
+    g.velocity = from->seen > 0
+                     ? FieldPoint{0.5 * (v.x + from->velocity.x), 0.5 * (v.y + from->velocity.y)}
+                     : v;
     g.seen = from->seen + 1;
-    g.tracked = g.seen >= 2 && std::hypot(v.x - from->velocity.x, v.y - from->velocity.y) <=
-                                   kCourseAgree;
+    g.tracked =
+        g.seen >= 2 && std::hypot(v.x - from->velocity.x, v.y - from->velocity.y) <= kCourseAgree;
   }
   Forget(now, fresh, tol);
   for (size_t k = 0; k < fresh.size() && echoes_.size() < kMaxEchoes; ++k) {

@@ -110,16 +110,16 @@ double MovingAllowedSpeed(const FieldConfig& c, std::span<const MovingEcho> movi
 // newer scan sees it move on (a moving echo within kFastest m/s of it) or
 // something standing at its place (then it is an obstacle like any other),
 // or for kMemory s: a person who walked out of the scanner's view is still
-// near; one whose course is known (tracked), for kTrackedMemory s along it. The scans and the echoes are in the
-// odometry frame; Clear() when that frame jumps (locate).
+// near; one whose course is known (tracked), for kTrackedMemory s along it. The scans and the
+// echoes are in the odometry frame; Clear() when that frame jumps (locate).
 class MovingEchoes {
  public:
-  static constexpr double kWindow = 0.6;     // s, how far back the scan compared with
-  static constexpr double kMinWindow = 0.3;  // s, the least, right after start
-  static constexpr double kMemory = 2.0;     // s, the longest an echo out of view is kept
-  static constexpr double kFastest = 2.0;    // m/s, how far a moving thing is followed
-  static constexpr double kPredict = 3.0;    // s, how far ahead a course is followed,
-  static constexpr double kPredictMax = 10;  // plus the time the body takes to pass, up to this
+  static constexpr double kWindow = 0.6;         // s, how far back the scan compared with
+  static constexpr double kMinWindow = 0.3;      // s, the least, right after start
+  static constexpr double kMemory = 2.0;         // s, the longest an echo out of view is kept
+  static constexpr double kFastest = 2.0;        // m/s, how far a moving thing is followed
+  static constexpr double kPredict = 3.0;        // s, how far ahead a course is followed,
+  static constexpr double kPredictMax = 10;      // plus the time the body takes to pass, up to this
   static constexpr double kTrackedMemory = 6.0;  // s, how long a course out of view is followed
   // A new scan (finite, taken at `stamp` from `origin`): beam i points
   // first + i · step from the heading; a range of max_range is no echo.

@@ -119,10 +119,10 @@ struct RobotModel {
   double sensor_timeout = 0.5;                       // s, staleness that stops a real robot
   // The protective field (hal/protective_field.h): on unless the file says 0.
   double field = 1;
-  double field_margin = 0.02;   // m, left before an obstacle at a stop
-  double field_side = 0;        // m, widening of the footprint on each side
-  double field_reaction = 0.1;  // s, the tick and the drive's latency
-  double field_hold = 1.0;      // s, the way clear before motion resumes
+  double field_margin = 0.02;       // m, left before an obstacle at a stop
+  double field_side = 0;            // m, widening of the footprint on each side
+  double field_reaction = 0.1;      // s, the tick and the drive's latency
+  double field_hold = 1.0;          // s, the way clear before motion resumes
   double field_moving_speed = 1.0;  // m/s, how fast something seen moving may come
 
   const DeviceSpec* FindDevice(std::string_view name) const;

@@ -346,12 +346,12 @@ TEST_P(PersonCrossing, TheFieldStopsTheRobotBeforeAPersonWalkingAtItsSide) {
   test::Rig rig("speed(0.3)\ng = goahead(8)\nwait(g)\n", robot);
   SourceManager sm;
   DiagnosticEngine diags;
-  sim::World w = sim::ParseWorld(
-      sm,
-      sm.Add("w.world",
-             "name cross\nstart 0 0 0\nwall -3 -6 12 -6 12 6 -3 6 -3 -6\n"
-             "person p1 red 3 -5 0.25 path 0.5 3 5\n"),
-      diags);
+  sim::World w =
+      sim::ParseWorld(sm,
+                      sm.Add("w.world",
+                             "name cross\nstart 0 0 0\nwall -3 -6 12 -6 12 6 -3 6 -3 -6\n"
+                             "person p1 red 3 -5 0.25 path 0.5 3 5\n"),
+                      diags);
   ASSERT_FALSE(diags.HasErrors());
   rig.Rebuild(std::make_unique<sim::Simulator>(
       w, rig.model, sim::SimConfig{.seed = static_cast<uint64_t>(seed)}));
@@ -359,9 +359,9 @@ TEST_P(PersonCrossing, TheFieldStopsTheRobotBeforeAPersonWalkingAtItsSide) {
   EXPECT_EQ(rig.sim->CollisionCount(), 0u) << rig.Notes();
   EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
   const auto& r = rig.hal->Reports();
-  EXPECT_TRUE(std::any_of(r.begin(), r.end(),
-                          [](const auto& x) { return x.id == DiagId::RunFieldMoving; }))
-      << "stopped for the person moving, not for where they stood";
+  EXPECT_TRUE(std::any_of(r.begin(), r.end(), [](const auto& x) {
+    return x.id == DiagId::RunFieldMoving;
+  })) << "stopped for the person moving, not for where they stood";
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, PersonCrossing,
