@@ -183,17 +183,43 @@ std::optional<PathHit> SweepHit(const std::vector<Sample>& pts, double from, dou
   return std::nullopt;
 }
 
+// BodyHit on samples: the padded footprint swept along them; a point inside
+// the padding at the first pose but outside the body checked against the
+// bare body (and the guard's margin) only.
+std::optional<PathHit> BodyHitIn(const std::vector<Sample>& pts, double from, double to,
+                                 const BodyClearance& bc, std::span<const Point2> map) {
+  if (pts.empty() || map.empty()) return std::nullopt;
+  const BodyExtent padded{bc.body.front + bc.margin, bc.body.rear + bc.margin};
+  const double padded_half = bc.half_width + bc.margin;
+  const Sample& q0 = pts.front();
+  const double c = std::cos(q0.h), sn = std::sin(q0.h);
+  std::vector<Point2> away, beside;
+  for (const Point2& p : map) {
+    const double dx = p.x - q0.x, dy = p.y - q0.y;
+    const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
+    const bool in_pad = ax <= padded.front && ax >= -padded.rear && std::abs(ay) < padded_half;
+    (in_pad ? beside : away).push_back(p);
+  }
+  auto hit = SweepHit(pts, from, to, padded, padded_half, away);
+  if (!beside.empty()) {
+    auto bare = SweepHit(pts, from, to, bc.body, bc.half_width + kGuardMargin, beside);
+    if (bare && (!hit || bare->s < hit->s)) hit = bare;
+  }
+  return hit;
+}
+
 // The least sideways distance of a map point from the body's centre line
 // while the body (front to rear) sweeps along the plan, every kSweepStep; a
 // large value when no point comes beside the body.
 double SweepClearance(const std::vector<Sample>& pts, const BodyExtent& body,
-                      std::span<const Point2> map, double reach) {
+                      std::span<const Point2> map, double reach, double step = kSweepStep,
+                      double* least_at = nullptr) {
   double least = reach;
   double next = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
     const Sample& q = pts[i];
     if (q.s + 1e-9 < next && i + 1 != pts.size()) continue;
-    next = q.s + kSweepStep;
+    next = q.s + step;
     const double c = std::cos(q.h), sn = std::sin(q.h);
     for (const Point2& p : map) {
       const double dx = p.x - q.x, dy = p.y - q.y;
@@ -201,7 +227,10 @@ double SweepClearance(const std::vector<Sample>& pts, const BodyExtent& body,
           std::abs(dy) > reach + body.front + body.rear)
         continue;
       const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
-      if (ax <= body.front && ax >= -body.rear) least = std::min(least, std::abs(ay));
+      if (ax <= body.front && ax >= -body.rear && std::abs(ay) < least) {
+        least = std::abs(ay);
+        if (least_at != nullptr) *least_at = q.s;
+      }
     }
   }
   return least;
@@ -230,16 +259,34 @@ Plan RestFromRobot(const Plan& plan, const Pose2& robot) {
   return out;
 }
 
+// One way onto the goal: `plan` scored by the room its padded footprint
+// keeps; the roomiest so far is kept in `best` when it beats `best_clear`.
+void TakeRoomiest(Plan plan, const Pose2& g, std::span<const Point2> map, const BodyExtent& padded,
+                  double reach, double* best_clear, std::optional<Detour>* best) {
+  plan.goal = g;
+  const double clear = SweepClearance(Flatten(plan), padded, map, reach, kOntoSweepStep);
+  if (clear <= *best_clear) return;
+  *best_clear = clear;
+  Detour d;
+  d.onto_goal = true;
+  d.room = clear;
+  d.hand_back = PlanLength(plan);
+  d.plan = std::move(plan);
+  *best = std::move(d);
+}
+
 // The goal lies right behind the obstacle (the jambs of a door the movement
-// drives into): a Bezier of equation (2)
-// with other handle lengths from the robot straight onto the movement's goal:
-// of those whose swept body keeps every map point kOntoMargin outside the
-// band, the one with the most room.
+// drives into): a Bezier of equation (2) with other handle lengths from the
+// robot straight onto the movement's goal: of those whose swept footprint
+// (front and rear padded by the margin too) keeps every map point
+// body_half_width + kOntoMargin from its centre line, the one with the most
+// room.
 std::optional<Detour> BezierOntoGoal(const Pose2& robot, const Plan& rest,
                                      std::span<const Point2> map, const DetourConfig& cfg) {
   const Pose2& g = rest.goal;
   const double trajdist = Distance(robot.x, robot.y, g.x, g.y);
   if (trajdist < 0.3) return std::nullopt;
+  const BodyExtent padded{cfg.body.front + cfg.margin, cfg.body.rear + cfg.margin};
   std::optional<Detour> best;
   double best_clear = cfg.body_half_width + kOntoMargin;
   for (double k1 = kOntoHandleMax; k1 >= kOntoHandleMin - 1e-9; k1 -= kOntoHandleStep) {
@@ -254,14 +301,7 @@ std::optional<Detour> BezierOntoGoal(const Pose2& robot, const Plan& rest,
       if (path.points.size() < 2 || path.MaxAbsCurvature() > cfg.limits.max_curvature) continue;
       Plan plan;
       AppendSegment(plan, std::move(path));
-      plan.goal = g;
-      const double clear = SweepClearance(Flatten(plan), cfg.body, map, 2 * cfg.half_width);
-      if (clear <= best_clear) continue;
-      best_clear = clear;
-      Detour d;
-      d.hand_back = PlanLength(plan);
-      d.plan = std::move(plan);
-      best = std::move(d);
+      TakeRoomiest(std::move(plan), g, map, padded, 2 * cfg.half_width, &best_clear, &best);
     }
   }
   return best;
@@ -329,6 +369,40 @@ std::optional<PathHit> CheckPath(const Plan& plan, const CheckArea& area, const 
   return hit;
 }
 
+std::optional<PathHit> BodyHit(const Plan& plan, double from, double to, const BodyClearance& bc,
+                               std::span<const Point2> map) {
+  return BodyHitIn(Flatten(plan), from, to, bc, map);
+}
+
+double LaneWidthAt(const Plan& plan, double s, const BodyExtent& body, double robot_width,
+                   std::span<const Point2> map) {
+  const std::vector<Sample> pts = Flatten(plan);
+  const double open = 2 * kMaxDetour;
+  if (pts.empty()) return open;
+  const Sample& q = pts[IndexAt(pts, s)];
+  const double c = std::cos(q.h), sn = std::sin(q.h);
+  double left = open, right = -open;
+  for (const Point2& p : map) {
+    const double dx = p.x - q.x, dy = p.y - q.y;
+    const double ax = c * dx + sn * dy, ay = -sn * dx + c * dy;
+    if (ax > body.front || ax < -body.rear || std::abs(ay) > kMaxDetour) continue;
+    if (ay >= 0) left = std::min(left, ay);
+    if (ay < 0) right = std::max(right, ay);
+  }
+  if (left >= open || right <= -open) return open;  // open on one side
+  const double lane = left - right;
+  // Points on both sides close to the line are something on the path, not
+  // the sides of a gap.
+  return lane < robot_width / 2 ? open : lane;
+}
+
+std::optional<Detour> PlanOntoGoal(const Pose2& robot, const Plan& rest,
+                                   std::span<const Point2> map, const DetourConfig& cfg) {
+  if (cfg.speed_sign < 0 || rest.segments.empty() || rest.segments.front().direction < 0)
+    return std::nullopt;
+  return BezierOntoGoal(robot, rest, map, cfg);
+}
+
 std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const PathHit& hit_in,
                                  std::span<const Point2> map, const DetourConfig& cfg) {
   if (cfg.speed_sign < 0) return std::nullopt;  // the scanner looks forwards
@@ -390,8 +464,8 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
     // slow down for an end it never reaches.
     AppendSegment(d.plan, ArcPath(pb, 0, 2.0, 1, cfg.limits.spacing));
     d.plan.goal = rest.goal;
-    if (SweepHit(Flatten(d.plan), 0, d.hand_back, cfg.body, cfg.half_width, map))
-      return std::nullopt;
+    const BodyClearance bc{cfg.body, cfg.body_half_width - cfg.margin, cfg.margin};
+    if (BodyHitIn(Flatten(d.plan), 0, d.hand_back, bc, map)) return std::nullopt;
     return d;
   };
   // Smallest offset first; for each, the gentlest way in that clears the
@@ -406,7 +480,9 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
       }
     }
   }
-  if (onto_goal) return BezierOntoGoal(robot, rest, map, cfg);
+  // No shift fits (a door the path crosses at a slant): within kOntoLook of
+  // the goal, another way onto it.
+  if (onto_goal || length <= kOntoLook) return BezierOntoGoal(robot, rest, map, cfg);
   return std::nullopt;
 }
 
@@ -579,6 +655,7 @@ std::string_view AvoidStateName(AvoidanceBehaviour::State s) {
 void AvoidanceBehaviour::Reset() {
   state_ = State::Watching;
   follower_.reset();
+  onto_goal_ = false;
   held_total_ = 0;
   free_since_ = 0;
   last_step_ = -1e9;
@@ -595,11 +672,31 @@ DetourConfig AvoidanceBehaviour::DetourCfg() const {
   DetourConfig d;
   d.body = cfg_.body;
   d.half_width = Area(0).width / 2;
-  d.body_half_width = std::min(cfg_.robot_width / 2 + kBodyMargin, d.half_width);
+  d.body_half_width = cfg_.robot_width / 2 + cfg_.margin;
+  d.margin = cfg_.margin;
   d.limits = cfg_.follower.plan;
   // Margin for the controller: detours use at most 0.8 of the curvature.
   d.limits.max_curvature *= 0.8;
   return d;
+}
+
+BodyClearance AvoidanceBehaviour::Clearance() const {
+  return {cfg_.body, cfg_.robot_width / 2, cfg_.margin};
+}
+
+std::optional<PathHit> AvoidanceBehaviour::WayHit(const Plan& plan, double v) const {
+  return BodyHit(plan, 0, Area(v).length, Clearance(), map_.Points());
+}
+
+Error AvoidanceBehaviour::HeldNote(const Plan& plan, const PathHit& hit) const {
+  const double ahead = std::max(0.0, hit.s);
+  // The body's length there with the margin: the hit may lie in it.
+  const BodyExtent padded{cfg_.body.front + cfg_.margin, cfg_.body.rear + cfg_.margin};
+  const double lane = LaneWidthAt(plan, hit.s, padded, cfg_.robot_width, map_.Points());
+  if (lane < cfg_.robot_width + 2 * cfg_.margin) {
+    return RunError(DiagId::RunGapTooNarrow, ahead, lane, cfg_.robot_width, cfg_.margin);
+  }
+  return RunError(DiagId::RunObstacleAhead, ahead, cfg_.drive_around ? " (no way around it)" : "");
 }
 
 // Before a held movement drives on: the way it will really drive from
@@ -615,7 +712,7 @@ bool AvoidanceBehaviour::ResumeBlocked(const VehicleState& s, const Plan& rest, 
     return true;
   if (rest.segments.empty()) return false;
   Result<Plan> back = RejoinPlan(s.pose, rest, rest.segments.front().direction, cfg_.follower.plan);
-  return back && CheckPath(*back, Area(v), cfg_.body, map).has_value();
+  return back && WayHit(*back, v).has_value();
 }
 
 AvoidanceBehaviour::Decision AvoidanceBehaviour::Hold(Error note) {
@@ -632,20 +729,79 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::StartDetour(const VehicleState&
                                                              double set_speed) {
   DetourConfig dc = DetourCfg();
   dc.speed_sign = 1;
-
   auto detour = PlanDetour(s.pose, rest, hit, map_.Points(), dc);
   if (!detour) return {Output::Stop, {}, {}};
+  return FollowDetour(s, std::move(*detour), std::max(0.0, hit.s - cfg_.body.front), set_speed);
+}
+
+AvoidanceBehaviour::Decision AvoidanceBehaviour::FollowDetour(const VehicleState& s, Detour detour,
+                                                              double ahead, double set_speed) {
   FollowerConfig fc = cfg_.follower;
   fc.open_ended = false;
-  follower_.emplace(std::move(detour->plan), fc, std::abs(s.speed));
+  follower_.emplace(std::move(detour.plan), fc, std::abs(s.speed));
   follower_->SetSpeed(set_speed);
-  hand_back_ = detour->hand_back;
+  hand_back_ = detour.hand_back;
+  onto_goal_ = detour.onto_goal;
+  room_ = detour.room;
   state_ = State::Avoiding;
   reason_ = {};
   Decision d{Output::Drive, follower_->Tick(s), {}};
-  d.note = RunError(DiagId::RunObstacleDetour, std::max(0.0, hit.s - cfg_.body.front),
-                    std::abs(detour->offset), detour->offset > 0 ? "left" : "right");
+  d.note = RunError(DiagId::RunObstacleDetour, ahead, std::abs(detour.offset),
+                    detour.offset > 0 ? "left" : "right");
   return d;
+}
+
+void AvoidanceBehaviour::RefineOntoGoal(const VehicleState& s) {
+  const Plan ahead = follower_->Rest();
+  const bool blocked = WayHit(ahead, std::abs(s.speed)).has_value();
+  DetourConfig dc = DetourCfg();
+  const BodyExtent padded{cfg_.body.front + cfg_.margin, cfg_.body.rear + cfg_.margin};
+  const double room = blocked ? 0
+                              : SweepClearance(Flatten(ahead), padded, map_.Points(),
+                                               2 * dc.half_width, kOntoSweepStep);
+  room_ = room;
+  if (room >= dc.body_half_width + kOntoMargin + kOntoRefine) return;
+  dc.speed_sign = 1;
+  auto better = PlanOntoGoal(s.pose, ahead, map_.Points(), dc);
+  if (!better || better->room <= room + 1e-3) return;
+  FollowerConfig fc = cfg_.follower;
+  fc.open_ended = false;
+  follower_.emplace(std::move(better->plan), fc, std::abs(s.speed));
+  hand_back_ = better->hand_back;
+  room_ = better->room;
+}
+
+// The goal within kOntoLook and the padded footprint along the rest of the
+// way touching something by the goal (the jambs of the door it lies in):
+// the way onto the goal that keeps the margin, while there is room to plan
+// it. nullopt when there is nothing there or no such way (the seed's check
+// then meets it as before).
+std::optional<AvoidanceBehaviour::Decision> AvoidanceBehaviour::OntoGoalEarly(const VehicleState& s,
+                                                                              const Plan& rest,
+                                                                              double set_speed) {
+  if (rest.segments.empty() || rest.segments.front().direction < 0) return std::nullopt;
+  const double length = PlanLength(rest);
+  if (length > kOntoLook) return std::nullopt;
+  auto hit = BodyHit(rest, 0, length, Clearance(), map_.Points());
+  DetourConfig dc = DetourCfg();
+  // Free but with less room than a way onto the goal is planned with (the
+  // movement's Bezier cutting the far jamb's corner by a few centimetres):
+  // a roomier way, if there is one.
+  double room = 0, tight_at = 0;
+  if (hit) {
+    tight_at = hit->s;
+  } else {
+    const BodyExtent padded{cfg_.body.front + cfg_.margin, cfg_.body.rear + cfg_.margin};
+    room = SweepClearance(Flatten(rest), padded, map_.Points(), 2 * dc.half_width, kOntoSweepStep,
+                          &tight_at);
+    if (room >= dc.body_half_width + kOntoMargin + kOntoRefine) return std::nullopt;
+  }
+  const double body_len = cfg_.body.front + cfg_.body.rear;
+  if (length - tight_at > body_len + kDetourMargin) return std::nullopt;
+  dc.speed_sign = 1;
+  auto onto = PlanOntoGoal(s.pose, rest, map_.Points(), dc);
+  if (!onto || onto->room <= room + 0.01) return std::nullopt;
+  return FollowDetour(s, std::move(*onto), std::max(0.0, tight_at), set_speed);
 }
 
 AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleState& s,
@@ -687,24 +843,35 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       // Two seconds of driving freely end a stall.
       if (now - free_since_ > 2.0) held_total_ = 0;
       if (!due) return {};
+      if (cfg_.drive_around) {
+        if (auto d = OntoGoalEarly(s, rest, set_speed)) return *d;
+      }
+      // The seed's check area finds the obstacle; a detour keeps the padded
+      // footprint off it. Without one the robot stops only where its own
+      // footprint and margin would touch it (a door's jamb inside the band).
       auto hit = CheckPath(rest, Area(v), cfg_.body, map_.Points());
       if (!hit) return {};
       if (cfg_.drive_around) {
         Decision d = StartDetour(s, rest, *hit, set_speed);
         if (d.out == Output::Drive) return d;
       }
-      return stall(Hold(RunError(DiagId::RunObstacleAhead, std::max(0.0, hit->s - cfg_.body.front),
-                                 cfg_.drive_around ? " (no way around it)" : "")));
+      auto way = WayHit(rest, v);
+      if (!way) return {};
+      return stall(Hold(HeldNote(rest, *way)));
     }
     case State::Avoiding: {
       if (due) {
+        if (onto_goal_) RefineOntoGoal(s);
         const Plan ahead = follower_->Rest();
-        if (auto hit = CheckPath(ahead, Area(v), cfg_.body, map_.Points())) {
-          return stall(
-              Hold(RunError(DiagId::RunObstacleOnDetour, std::max(0.0, hit->s - cfg_.body.front))));
+        if (auto hit = WayHit(ahead, v)) {
+          return stall(Hold(RunError(DiagId::RunObstacleOnDetour, std::max(0.0, hit->s))));
         }
       }
-      follower_->SetSpeed(set_speed);
+      // Little room onto the goal: slowly, so the body tracks the way it
+      // was planned on and each scan refines it sooner.
+      const bool tight =
+          onto_goal_ && room_ < cfg_.robot_width / 2 + cfg_.margin + kOntoMargin + kOntoRefine;
+      follower_->SetSpeed(tight ? std::min(set_speed, kOntoTightSpeed) : set_speed);
       Decision d{Output::Drive, follower_->Tick(s), {}};
       if (follower_->status() == FollowStatus::Failed) {
         return stall(Hold(RunError(DiagId::RunDetourLost, follower_->failure())));
@@ -721,23 +888,25 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::Step(double now, const VehicleS
       Decision d{Output::Stop, {}, {}};
       if (due) {
         const Plan here = RestFromRobot(rest, s.pose);
-        auto hit = CheckPath(here, Area(v), cfg_.body, map_.Points());
+        auto hit = WayHit(here, v);
         if (!hit && !ResumeBlocked(s, rest, v)) {
           state_ = State::Waiting;
           free_since_ = now;
           d.note = RunError(DiagId::RunWayFree, cfg_.security_wait);
-        } else if (cfg_.drive_around && std::abs(s.speed) < kStandstill &&
+        } else if (hit && cfg_.drive_around && std::abs(s.speed) < kStandstill &&
                    !GuardHit(s, cfg_.body, cfg_.robot_width, cfg_.follower.speed.max_accel,
                              cfg_.follower.controller.dt, map_.Points())) {
-          Decision det = StartDetour(s, here, *hit, set_speed);
+          // PlanDetour's hit is where the obstacle meets the front.
+          PathHit front_hit = *hit;
+          front_hit.s += cfg_.body.front;
+          Decision det = StartDetour(s, here, front_hit, set_speed);
           if (det.out == Output::Drive) return det;
         }
       }
       return stall(d);
     }
     case State::Waiting: {
-      if (due && (CheckPath(RestFromRobot(rest, s.pose), Area(v), cfg_.body, map_.Points()) ||
-                  ResumeBlocked(s, rest, v))) {
+      if (due && (WayHit(RestFromRobot(rest, s.pose), v) || ResumeBlocked(s, rest, v))) {
         state_ = State::Holding;
         return stall({Output::Stop, {}, RunError(DiagId::RunWayBlockedAgain)});
       }

@@ -139,6 +139,30 @@ std::optional<PathHit> FirstHit(const Plan& plan, double from, double to, double
 std::optional<PathHit> CheckPath(const Plan& plan, const CheckArea& area, const BodyExtent& body,
                                  std::span<const Point2> map);
 
+// The way is free for the body (the free-shift and "way is free" decisions,
+// issue 27 item 3): the robot's whole footprint, `margin` larger on every
+// side (the protective field's `field_margin`), swept along the plan from
+// arc length `from` to `to` (a pose every 0.1 m and the last). The first
+// pose whose padded footprint holds a map point: its arc length (of the
+// reference point) and the point. A point already inside the padding where
+// the robot stands (the plan's first pose) but outside its body counts only
+// when the bare body would touch it: the margin cannot be had there, and
+// the guard keeps the body off it.
+struct BodyClearance {
+  BodyExtent body;
+  double half_width = 0.3;  // robot_width / 2
+  double margin = 0.02;     // m on every side: the model's field_margin
+};
+std::optional<PathHit> BodyHit(const Plan& plan, double from, double to, const BodyClearance& bc,
+                               std::span<const Point2> map);
+// The lane (m) the path runs through at arc length `s`: in the frame of the
+// pose there, of the map points beside the body's length (front to rear,
+// within kMaxDetour either side), the nearest on the left to the nearest on
+// the right. 2 × kMaxDetour when one side is open or when the two lie less
+// than half the robot's width apart (something on the path, not a gap).
+double LaneWidthAt(const Plan& plan, double s, const BodyExtent& body, double robot_width,
+                   std::span<const Point2> map);
+
 // A detour around the obstacle `hit` on `rest` (the movement's remaining
 // plan, starting at the robot): the plan to follow and where (arc length of
 // that plan) control goes back to the movement.
@@ -146,32 +170,58 @@ struct Detour {
   Plan plan;
   double offset = 0;  // m, positive left of the path
   double hand_back = 0;
+  bool onto_goal = false;  // PlanOntoGoal's: a way onto the goal
+  double room = 0;         // PlanOntoGoal's: the least sideways room of the swept footprint (m)
 };
 struct DetourConfig {
   BodyExtent body;
   double half_width = 0.36;
-  double body_half_width = 0.33;  // robot_width / 2 + kBodyMargin
+  double body_half_width = 0.32;  // robot_width / 2 + margin: the swept footprint's
+  double margin = 0.02;           // m, the field's margin, also ahead and behind
   bool onto_goal = false;         // look for another way onto the goal anyway
   PlanLimits limits;
   int speed_sign = 1;
   double max_offset = kMaxDetour;
 };
 // The smallest lateral offset (both sides tried, nearest first) whose path
-// keeps the band free of map points. When there is none or the goal lies
-// right behind the obstacle, and the obstacle lies within a robot's length
-// (+ kDetourMargin) of the goal or `onto_goal` (the jambs of a door the
-// movement drives into: no room to come back onto the path): a Bezier of equation (2) from the
-// robot onto the goal with other handle lengths (kOntoHandleMin…kOntoHandleMax × trajdist at either
-// end) whose swept band keeps kOntoMargin more room (scan noise), the roomiest; the movement hands
-// back at the goal. nullopt when neither exists.
+// keeps the swept footprint and `margin` (BodyHit) free of map points. When
+// there is none or the goal lies right behind the obstacle, and the obstacle
+// lies within a robot's length (+ kDetourMargin) of the goal or `onto_goal`
+// (the jambs of a door the movement drives into: no room to come back onto
+// the path), or the goal lies within kOntoLook (a door crossed at a slant,
+// which no shift straightens): PlanOntoGoal. nullopt when neither exists.
+//
+// PlanOntoGoal: a Bezier of equation (2) from the robot onto the goal with
+// other handle lengths (kOntoHandleMin…kOntoHandleMax × trajdist at either
+// end) whose swept footprint, padded by `margin`, keeps kOntoMargin more
+// (scan noise) from every map point: the roomiest (Detour::room); the
+// movement hands back at the goal.
 inline constexpr double kOntoHandleMin = 0.2;
 inline constexpr double kOntoHandleMax = 0.8;
 inline constexpr double kOntoHandleStep = 0.1;
 inline constexpr double kOntoMargin = 0.02;  // m
+// A way onto the goal with less room than kOntoMargin + kOntoRefine beyond
+// the padded footprint is refined at each check (and a movement's own path
+// with less is replaced by the roomiest way near the goal).
+inline constexpr double kOntoRefine = 0.03;  // m
+// The sweep's pose spacing when the room onto the goal is measured (m):
+// kSweepStep's 0.1 m missed 2–3 cm at a turning front corner.
+inline constexpr double kOntoSweepStep = 0.05;
+// A way onto the goal with less room than kOntoMargin + kOntoRefine beyond
+// the padded footprint is driven at most this fast (m/s).
+inline constexpr double kOntoTightSpeed = 0.15;
 // Below this speed (m/s) the robot stands for the behaviour.
 inline constexpr double kStandstill = 0.02;
 std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest, const PathHit& hit,
                                  std::span<const Point2> map, const DetourConfig& cfg);
+std::optional<Detour> PlanOntoGoal(const Pose2& robot, const Plan& rest,
+                                   std::span<const Point2> map, const DetourConfig& cfg);
+// Where the rest of a movement ends this near (m of path), the behaviour
+// also sweeps the footprint along all of it: a door the goal lies in is seen
+// while there is still room to plan the way in (PlanOntoGoal), not only when
+// the check area reaches the jamb (Figure 27's gotoxy(door): then MoRo's
+// front corner was already on the far jamb's line).
+inline constexpr double kOntoLook = 5.0;
 
 // Back to the movement's path from `robot`: a Bezier to the nearest point
 // ahead on `rest` that can be reached within kRejoinCurvatureFraction of the
@@ -264,6 +314,9 @@ class AvoidanceBehaviour {
     FollowerConfig follower;
     BodyExtent body;
     double robot_width = 0.6;
+    // The protective field's margin (the model's field_margin): what the
+    // swept footprint keeps free on every side to call the way free.
+    double margin = 0.02;
     double max_curvature = 1.333;
     bool drive_around = true;  // obsavoid(on); false: obsavoid(stop)
     double stall_timeout = 30;
@@ -294,14 +347,31 @@ class AvoidanceBehaviour {
   bool ResumeBlocked(const VehicleState& s, const Plan& rest, double v) const;
   Decision StartDetour(const VehicleState& s, const Plan& rest, const PathHit& hit,
                        double set_speed);
+  Decision FollowDetour(const VehicleState& s, Detour detour, double ahead, double set_speed);
+  std::optional<Decision> OntoGoalEarly(const VehicleState& s, const Plan& rest, double set_speed);
+  // While a way onto the goal is driven, each check measures its room
+  // again in the new map and takes a roomier way from where the robot is
+  // (the jamb's end, seen at a grazing angle from afar, shows where it
+  // really is only from near) when the room left is below kOntoMargin +
+  // kOntoRefine.
+  void RefineOntoGoal(const VehicleState& s);
   CheckArea Area(double speed) const;
   DetourConfig DetourCfg() const;
+  BodyClearance Clearance() const;
+  // The "way is free" decision: the padded footprint swept along `plan`
+  // until the front has gone the check area's length.
+  std::optional<PathHit> WayHit(const Plan& plan, double v) const;
+  // Why the way is held when no detour fits: the lane narrower than the
+  // body and its margin (RunGapTooNarrow), else RunObstacleAhead.
+  Error HeldNote(const Plan& plan, const PathHit& hit) const;
 
   Config cfg_;
   ObstacleMap map_;
   State state_ = State::Watching;
   std::optional<PathFollower> follower_;
   double hand_back_ = 0;
+  bool onto_goal_ = false;  // the detour driven is a way onto the goal
+  double room_ = 0;         // its room (m, from the body's centre line) in the last map
   double last_check_ = -1e9;
   double held_total_ = 0;
   double free_since_ = 0;

@@ -93,6 +93,7 @@ RuntimeEnv::Subsumed RuntimeEnv::Subsume(const void* owner, const motion::Vehicl
   motion::AvoidanceBehaviour::Config& cfg = avoidance_.Settings();
   cfg.follower = FollowerConfig();
   cfg.robot_width = model_.robot_width;
+  cfg.margin = model_.field_margin;
   cfg.max_curvature = model_.max_curvature;
   cfg.stall_timeout = model_.stall_timeout;
   cfg.drive_around = settings_.ObsAvoid() == ObsAvoidMode::On;

@@ -3,6 +3,7 @@
 // approached off centre, holds and then fails a movement that stays blocked
 // (the stall watchdog), and fails closed: a frozen or NaN scanner is a
 // controlled stop, never "no obstacle" (issue 10, defect 1).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -170,6 +171,67 @@ TEST(ObsAvoid, AOneMetreDoorApproachedOffCentreIsPassed) {
     const size_t from = 300, to = rig.speeds.size() - 300;
     for (size_t i = from; i < to; ++i) ASSERT_GT(rig.speeds[i], 0.15) << robot << " tick " << i;
     EXPECT_EQ(rig.Notes().find("stopping"), std::string::npos) << robot << rig.Notes();
+  }
+}
+
+// A wall across the way at x = 3 with a gap of `gap` m on the path (walls,
+// not a `door`: a door is 0.8–1.2 m).
+std::string WallWithGap(double gap) {
+  return fmt::format("name g\nstart 0 0 0\nwall 3 -4 3 {:.3f}\nwall 3 {:.3f} 3 4\n", -gap / 2,
+                     gap / 2);
+}
+
+// Issue 27, item 3: the robot passes between jambs when the gap fits its
+// body and the protective field's margin (MoRo: 0.6 + 2 × 0.02 m), and
+// says why it holds when it does not.
+TEST(ObsAvoid, AGapNarrowerThanTheBodyAndTheFieldMarginIsRefusedWithTheNote) {
+  Rig rig("obsavoid(on)\nspeed(0.3)\ng = goahead(6)\nwait(g)\n", "moro");
+  Rebuild(rig, WorldText(WallWithGap(0.62)), 1, [](RobotModel& m) { m.stall_timeout = 5; });
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Failed);
+  const std::string notes = rig.Notes();
+  EXPECT_NE(notes.find("[RunGapTooNarrow]"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("narrower than the robot's 0.60 m and the field's margin of 0.02 m"),
+            std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("[RunMovementStalled]"), std::string::npos) << notes;
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  EXPECT_EQ(rig.sim->ContactCount(), 0u);
+  EXPECT_LT(rig.Truth().x + 0.96, 2.9);  // held before the wall, not at it
+}
+
+TEST(ObsAvoid, AGapWiderThanTheBodyAndTheFieldMarginIsPassedWithoutStopping) {
+  // 0.70 m lies inside the seed's band (1.2 × 0.6 m): before, the movement
+  // was held "(no way around it)" until stall_timeout.
+  Rig rig("obsavoid(on)\nspeed(0.3)\ng = goahead(6)\nwait(g)\n", "moro");
+  Rebuild(rig, WorldText(WallWithGap(0.70)));
+  ASSERT_TRUE(rig.Run(60)) << rig.Notes();
+  EXPECT_EQ(rig.Ok("g"), Outcome::Done) << rig.Notes();
+  EXPECT_EQ(rig.sim->CollisionCount(), 0u);
+  EXPECT_EQ(rig.sim->ContactCount(), 0u);
+  EXPECT_GT(rig.Truth().x, 5.8);
+  EXPECT_EQ(rig.Notes().find("[RunObstacleAhead]"), std::string::npos) << rig.Notes();
+  EXPECT_EQ(rig.Notes().find("[RunFieldStop]"), std::string::npos) << rig.Notes();
+}
+
+// Figure 27's last movement, gotoxy into a 1 m side door of a 2 m corridor
+// (the corridor world's geometry) to half a robot length through it, where
+// a found door's pose lies: MoRo's front corner has to swing past the far
+// jamb. Before, Figure 27 was held there until stall_timeout on 6 of 20
+// seeds.
+TEST(ObsAvoid, MoroTurnsIntoASideDoorOfTheCorridorWithoutStallingOrContact) {
+  const std::string world =
+      "name c\nstart 24 0 0\nwall 20 1  34 1  34 -1  20 -1  20 1\n"
+      "wall 26 1  26 5  32 5  32 1\ndoor 28.5 1  29.5 1  d\n";
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Rig rig("obsavoid(on)\nspeed(0.3)\ng = gotoxy(29, 1.6, 90)\nwait(g)\n", "moro");
+    Rebuild(rig, WorldText(world), seed);
+    ASSERT_TRUE(rig.Run(90)) << "seed " << seed << rig.Notes();
+    EXPECT_EQ(rig.Ok("g"), Outcome::Done) << "seed " << seed << rig.Notes();
+    EXPECT_EQ(rig.sim->CollisionCount(), 0u) << "seed " << seed;
+    EXPECT_EQ(rig.sim->ContactCount(), 0u) << "seed " << seed;
+    EXPECT_NEAR(rig.Truth().y, 1.6, 0.1) << "seed " << seed;
+    EXPECT_NEAR(rig.Truth().x, 29.0, 0.1) << "seed " << seed;
   }
 }
 

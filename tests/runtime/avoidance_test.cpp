@@ -141,8 +141,12 @@ TEST(Detour, GoesRoundABoxOnTheFreeSideAndComesBackPastIt) {
   ASSERT_TRUE(d.has_value());
   EXPECT_LT(d->offset, -0.6);  // to the right, clear of the box
   EXPECT_GT(d->offset, -0.8);
-  // Its band is free up to the hand-back point, which is past the box.
-  EXPECT_FALSE(FirstHit(d->plan, 0, d->hand_back, cfg.half_width, box).has_value());
+  // Its swept footprint, padded by the field's margin, is free up to the
+  // hand-back point, which is past the box (issue 27, item 3: the free
+  // shift keeps the body and the margin free, no longer the seed's band).
+  const BodyClearance bc{cfg.body, cfg.body_half_width - cfg.margin, cfg.margin};
+  EXPECT_FALSE(BodyHit(d->plan, 0, d->hand_back, bc, box).has_value());
+  EXPECT_GT(d->hand_back, 3.25 + cfg.body.rear);
   // Every point of the plan up to there stays within the curvature limit.
   for (const RefPath& seg : d->plan.segments) EXPECT_LE(seg.MaxAbsCurvature(), 2.0 + 1e-6);
 }
@@ -277,6 +281,105 @@ TEST(Guard, StopsARobotOffItsPathBeforeItsBodyReachesAPoint) {
   // Far from the point the guard is silent.
   EXPECT_FALSE(GuardHit({{0, 0.2, 0.52}, 0.3, 0}, body, 0.6, 0.5, 0.1, b.Map().Points()));
   EXPECT_TRUE(GuardHit({robot, 0.3, 0}, body, 0.6, 0.5, 0.1, b.Map().Points()));
+}
+
+// The swept footprint and the protective field's margin (issue 27, item 3).
+TEST(BodyHit, TheFieldMarginCountsOnEverySideOfTheSweptBody) {
+  const Plan rest = Straight(4);
+  const BodyClearance bc{{0.96, 0.24}, 0.3, 0.02};
+  // Beside the body's way: 0.31 m off the line is inside the margin, 0.33 m
+  // is not (the seed's band, 0.36 m, would hold both).
+  EXPECT_TRUE(BodyHit(rest, 0, 2, bc, std::vector<Point2>{{2.5, 0.31}}).has_value());
+  EXPECT_FALSE(BodyHit(rest, 0, 2, bc, std::vector<Point2>{{2.5, 0.33}}).has_value());
+  // Ahead of the front where the sweep ends: the front (0.96 + 2 m) plus
+  // the margin.
+  EXPECT_TRUE(BodyHit(rest, 0, 2, bc, std::vector<Point2>{{2.975, 0}}).has_value());
+  EXPECT_FALSE(BodyHit(rest, 0, 2, bc, std::vector<Point2>{{3.0, 0}}).has_value());
+  // Without the margin the first of them passes.
+  const BodyClearance bare{{0.96, 0.24}, 0.3, 0};
+  EXPECT_FALSE(BodyHit(rest, 0, 2, bare, std::vector<Point2>{{2.5, 0.31}}).has_value());
+}
+
+TEST(BodyHit, APointInTheMarginBesideTheStandingRobotHoldsItOnlyWhenTheBodyWouldTouchIt) {
+  const BodyClearance bc{{0.96, 0.24}, 0.3, 0.02};
+  // A jamb 0.015 m beside the robot's flank: the margin cannot be had there;
+  // driving straight on, the body never touches it.
+  const std::vector<Point2> jamb{{0.5, 0.315}};
+  EXPECT_FALSE(BodyHit(Straight(4), 0, 2, bc, jamb).has_value());
+  // Turning towards it the body would.
+  Plan left;
+  AppendSegment(left, ArcPath({0, 0, 0}, 1.0, 2, 1, kRefSpacing));
+  EXPECT_TRUE(BodyHit(left, 0, 2, bc, jamb).has_value());
+}
+
+// A wall across the way at x = 2 with a gap of `gap` m centred on the path.
+std::vector<Point2> WallWithGap(double gap) {
+  std::vector<Point2> w;
+  for (double y = gap / 2; y <= 4; y += 0.02) {
+    w.push_back({2, y});
+    w.push_back({2, -y});
+  }
+  return w;
+}
+
+TEST(Behaviour, AGapNarrowerThanTheBodyAndTheMarginIsRefusedWithTheNote) {
+  // MoRo is 0.6 m wide; with the field's 0.02 m either side it needs 0.64.
+  AvoidanceBehaviour b = Behaviour(true);
+  const Plan rest = Straight(6);
+  b.Map().Update(WallWithGap(0.62), {0.96, 0, 0}, 8, {0, 0, 0});
+  auto d = b.Step(0, {{0, 0, 0}, 0.3, 0}, rest, true, ScanState::Ok, true, 0.3, "");
+  EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop);
+  EXPECT_EQ(d.note.id, DiagId::RunGapTooNarrow) << d.note.message;
+  EXPECT_NE(d.note.message.find("0.62 m"), std::string::npos) << d.note.message;
+  EXPECT_EQ(b.GetState(), AvoidanceBehaviour::State::Holding);
+  // It stays held: the gap does not widen.
+  for (double t = 0.3; t < 3; t += 0.3) {
+    d = b.Step(t, {{0, 0, 0}, 0, 0}, rest, false, ScanState::Ok, true, 0.3, "");
+    EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Stop) << t;
+  }
+  // A box on the path is no gap: the plain note.
+  AvoidanceBehaviour box = Behaviour(true);
+  std::vector<Point2> wall;
+  for (double y = -4; y <= 4; y += 0.02) wall.push_back({2, y});
+  box.Map().Update(wall, {0.96, 0, 0}, 8, {0, 0, 0});
+  d = box.Step(0, {{0, 0, 0}, 0.3, 0}, rest, true, ScanState::Ok, true, 0.3, "");
+  EXPECT_EQ(d.note.id, DiagId::RunObstacleAhead) << d.note.message;
+}
+
+TEST(Behaviour, AGapWiderThanTheBodyAndTheMarginIsPassedInsideTheSeedsBand) {
+  // 0.70 m: the seed's band (1.2 × 0.6 = 0.72 m) holds the jambs, the body
+  // with its margin (0.64 m) passes between them; before, the movement was
+  // held "(no way around it)" until stall_timeout.
+  for (const bool around : {true, false}) {
+    AvoidanceBehaviour b = Behaviour(around);
+    const Plan rest = Straight(6);
+    const std::vector<Point2> wall = WallWithGap(0.70);
+    ASSERT_TRUE(CheckPath(rest, CheckAreaFor(1.333, 0.3, 0.6), BodyExtent{}, wall).has_value());
+    b.Map().Update(wall, {0.96, 0, 0}, 8, {0, 0, 0});
+    for (double t = 0; t < 2; t += 0.3) {
+      auto d = b.Step(t, {{0, 0, 0}, 0.3, 0}, rest, t == 0, ScanState::Ok, true, 0.3, "");
+      EXPECT_EQ(d.out, AvoidanceBehaviour::Output::Pass) << around << " " << d.note.message;
+    }
+  }
+}
+
+TEST(Detour, TheFreeShiftKeepsTheBodyAndTheMarginOffTheJamb) {
+  // A 0.8 m gap whose centre lies 0.15 m right of the path: the padded body
+  // (0.32 m either side) touches the left jamb; a shift of 0.05 m does not
+  // fit (0.07 m needed), 0.10 m does.
+  std::vector<Point2> wall;
+  for (double y = 0.25; y <= 4; y += 0.02) wall.push_back({2, y});
+  for (double y = -0.55; y >= -4; y -= 0.02) wall.push_back({2, y});
+  const Plan rest = Straight(8);
+  DetourConfig cfg;
+  cfg.limits = {1.333 * 0.8, kRefSpacing};
+  auto hit = CheckPath(rest, CheckAreaFor(1.333, 0.3, 0.6), cfg.body, wall);
+  ASSERT_TRUE(hit.has_value());
+  auto d = PlanDetour({0, 0, 0}, rest, *hit, wall, cfg);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(d->offset, -0.10, 1e-9);
+  const BodyClearance bc{cfg.body, 0.3, cfg.margin};
+  EXPECT_FALSE(BodyHit(d->plan, 0, d->hand_back, bc, wall).has_value());
 }
 
 }  // namespace
