@@ -465,21 +465,36 @@ std::optional<Detour> PlanDetour(const Pose2& robot, const Plan& rest_in, const 
     AppendSegment(d.plan, ArcPath(pb, 0, 2.0, 1, cfg.limits.spacing));
     d.plan.goal = rest.goal;
     const BodyClearance bc{cfg.body, cfg.body_half_width - cfg.margin, cfg.margin};
-    if (BodyHitIn(Flatten(d.plan), 0, d.hand_back, bc, map)) return std::nullopt;
+    const std::vector<Sample> way = Flatten(d.plan);
+    if (BodyHitIn(way, 0, d.hand_back, bc, map)) return std::nullopt;
+    d.band_free = !SweepHit(way, 0, d.hand_back, cfg.body, cfg.half_width, map);
     return d;
   };
   // Smallest offset first; for each, the gentlest way in that clears the
   // obstacle (joining the shifted path beside it rather than before it when
   // the robot is close). A detour never reverses: the scanner cannot see
-  // behind the robot, so space there is unknown, never free.
+  // behind the robot, so space there is unknown, never free. The padded
+  // footprint must be free; the seed's band too where a shift within
+  // kBandShiftSteps of the smallest such one keeps it free (a box in the
+  // open is passed with the seed's room; a door's jambs leave none).
+  std::optional<Detour> padded_only;
+  int padded_k = 0;
   for (int k = 1; k <= steps; ++k) {
+    if (padded_only && k > padded_k + kBandShiftSteps) break;
     for (const double side : {first_side, -first_side}) {
       const double offset = side * k * kDetourStep;
       for (double join = std::max(s_a, 0.3); join < s_b - 0.3; join += 0.25) {
-        if (auto d = candidate(offset, join, false)) return d;
+        auto d = candidate(offset, join, false);
+        if (!d) continue;
+        if (d->band_free) return d;
+        if (!padded_only) {
+          padded_only = std::move(d);
+          padded_k = k;
+        }
       }
     }
   }
+  if (padded_only) return padded_only;
   // No shift fits (a door the path crosses at a slant): within kOntoLook of
   // the goal, another way onto it.
   if (onto_goal || length <= kOntoLook) return BezierOntoGoal(robot, rest, map, cfg);

@@ -59,6 +59,9 @@ inline constexpr double kCheckPeriod = 0.25;  // s
 inline constexpr double kSecurityWait = 1.0;  // s
 // Detours: lateral offsets tried in steps of kDetourStep up to kMaxDetour.
 inline constexpr double kDetourStep = 0.05;  // m
+// A shift that keeps the seed's band free is taken up to this many steps
+// beyond the smallest that keeps only the padded footprint free.
+inline constexpr int kBandShiftSteps = 2;
 inline constexpr double kMaxDetour = 3.0;    // m
 // Margin between the robot's front or rear and the obstacle where a detour
 // begins and ends along the path (m).
@@ -170,6 +173,7 @@ struct Detour {
   Plan plan;
   double offset = 0;  // m, positive left of the path
   double hand_back = 0;
+  bool band_free = false;  // a shift whose sweep keeps the seed's band free too
   bool onto_goal = false;  // PlanOntoGoal's: a way onto the goal
   double room = 0;         // PlanOntoGoal's: the least sideways room of the swept footprint (m)
 };
@@ -184,7 +188,9 @@ struct DetourConfig {
   double max_offset = kMaxDetour;
 };
 // The smallest lateral offset (both sides tried, nearest first) whose path
-// keeps the swept footprint and `margin` (BodyHit) free of map points. When
+// keeps the swept footprint and `margin` (BodyHit) free of map points — or,
+// within kBandShiftSteps more, the smallest that keeps the seed's band
+// (`half_width`) free as well, the seed's room where there is room. When
 // there is none or the goal lies right behind the obstacle, and the obstacle
 // lies within a robot's length (+ kDetourMargin) of the goal or `onto_goal`
 // (the jambs of a door the movement drives into: no room to come back onto

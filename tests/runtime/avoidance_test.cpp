@@ -364,11 +364,11 @@ TEST(Behaviour, AGapWiderThanTheBodyAndTheMarginIsPassedInsideTheSeedsBand) {
 }
 
 TEST(Detour, TheFreeShiftKeepsTheBodyAndTheMarginOffTheJamb) {
-  // A 0.8 m gap whose centre lies 0.15 m right of the path: the padded body
-  // (0.32 m either side) touches the left jamb; a shift of 0.05 m does not
-  // fit (0.07 m needed), 0.10 m does.
+  // A 0.70 m gap whose centre lies 0.20 m right of the path: the padded body
+  // (0.32 m either side) touches the left jamb; shifts of 0.05–0.15 m do not
+  // fit, 0.20 m does; no shift keeps the seed's 0.72 m band free.
   std::vector<Point2> wall;
-  for (double y = 0.25; y <= 4; y += 0.02) wall.push_back({2, y});
+  for (double y = 0.15; y <= 4; y += 0.02) wall.push_back({2, y});
   for (double y = -0.55; y >= -4; y -= 0.02) wall.push_back({2, y});
   const Plan rest = Straight(8);
   DetourConfig cfg;
@@ -377,9 +377,21 @@ TEST(Detour, TheFreeShiftKeepsTheBodyAndTheMarginOffTheJamb) {
   ASSERT_TRUE(hit.has_value());
   auto d = PlanDetour({0, 0, 0}, rest, *hit, wall, cfg);
   ASSERT_TRUE(d.has_value());
-  EXPECT_NEAR(d->offset, -0.10, 1e-9);
+  EXPECT_NEAR(d->offset, -0.20, 1e-9);
+  EXPECT_FALSE(d->band_free);
   const BodyClearance bc{cfg.body, 0.3, cfg.margin};
   EXPECT_FALSE(BodyHit(d->plan, 0, d->hand_back, bc, wall).has_value());
+  // Where a shift a step or two further keeps the band free too (a 0.80 m
+  // gap), that one: the seed's room where there is room.
+  std::vector<Point2> wide;
+  for (double y = 0.25; y <= 4; y += 0.02) wide.push_back({2, y});
+  for (double y = -0.55; y >= -4; y -= 0.02) wide.push_back({2, y});
+  auto h2 = CheckPath(rest, CheckAreaFor(1.333, 0.3, 0.6), cfg.body, wide);
+  ASSERT_TRUE(h2.has_value());
+  auto d2 = PlanDetour({0, 0, 0}, rest, *h2, wide, cfg);
+  ASSERT_TRUE(d2.has_value());
+  EXPECT_NEAR(d2->offset, -0.15, 1e-9);
+  EXPECT_TRUE(d2->band_free);
 }
 
 }  // namespace
