@@ -288,7 +288,7 @@ std::optional<Detour> BezierOntoGoal(const Pose2& robot, const Plan& rest,
   if (trajdist < 0.3) return std::nullopt;
   const BodyExtent padded{cfg.body.front + cfg.margin, cfg.body.rear + cfg.margin};
   std::optional<Detour> best;
-  double best_clear = cfg.body_half_width + kOntoMargin;
+  double best_clear = cfg.body_half_width + cfg.onto_margin;
   for (double k1 = kOntoHandleMax; k1 >= kOntoHandleMin - 1e-9; k1 -= kOntoHandleStep) {
     for (double k0 = kOntoHandleMin; k0 <= kOntoHandleMax + 1e-9; k0 += kOntoHandleStep) {
       const CubicBezier b{
@@ -744,6 +744,9 @@ AvoidanceBehaviour::Decision AvoidanceBehaviour::StartDetour(const VehicleState&
                                                              double set_speed) {
   DetourConfig dc = DetourCfg();
   dc.speed_sign = 1;
+  // Standing, the map is as good as it gets from here: a way onto the goal
+  // needs only the padded footprint free (it is driven slowly, tight).
+  if (std::abs(s.speed) < kStandstill) dc.onto_margin = 0;
   auto detour = PlanDetour(s.pose, rest, hit, map_.Points(), dc);
   if (!detour) return {Output::Stop, {}, {}};
   return FollowDetour(s, std::move(*detour), std::max(0.0, hit.s - cfg_.body.front), set_speed);

@@ -183,6 +183,7 @@ struct DetourConfig {
   double body_half_width = 0.32;  // robot_width / 2 + margin: the swept footprint's
   double margin = 0.02;           // m, the field's margin, also ahead and behind
   bool onto_goal = false;         // look for another way onto the goal anyway
+  double onto_margin = 0.02;      // PlanOntoGoal: room beyond the padding (kOntoMargin)
   PlanLimits limits;
   int speed_sign = 1;
   double max_offset = kMaxDetour;
