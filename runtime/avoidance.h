@@ -59,10 +59,10 @@ inline constexpr double kCheckPeriod = 0.25;  // s
 inline constexpr double kSecurityWait = 1.0;  // s
 // Detours: lateral offsets tried in steps of kDetourStep up to kMaxDetour.
 inline constexpr double kDetourStep = 0.05;  // m
+inline constexpr double kMaxDetour = 3.0;    // m
 // A shift that keeps the seed's band free is taken up to this many steps
 // beyond the smallest that keeps only the padded footprint free.
 inline constexpr int kBandShiftSteps = 2;
-inline constexpr double kMaxDetour = 3.0;    // m
 // Margin between the robot's front or rear and the obstacle where a detour
 // begins and ends along the path (m).
 inline constexpr double kDetourMargin = 0.25;
