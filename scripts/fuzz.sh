@@ -11,7 +11,8 @@
 # repository's own inputs (grammar examples, examples, skills, robot models,
 # worlds, compiled images) and grows across runs; crashes land in
 # build-fuzz/crashes/TARGET/. Exit status: libFuzzer's (0 = no crash).
-# Runs niced (ILMR_FUZZ_NICE, default 19): the machine is shared.
+# Runs niced (ILMR_FUZZ_NICE, default 19): the machine is shared. The build
+# uses ILMR_FUZZ_JOBS jobs (default 2; 1 keeps it to one core).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets="compile image model world run link lsp mcp journal"
@@ -21,6 +22,11 @@ if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]];
 fi
 target=$1
 seconds=$2
+jobs=${ILMR_FUZZ_JOBS:-2}
+if ! [[ "$jobs" =~ ^[1-9][0-9]*$ ]]; then
+  echo "ilmr: ILMR_FUZZ_JOBS must be a positive number of build jobs, not '$jobs'" >&2
+  exit 2
+fi
 shift 2
 if ! command -v clang++ >/dev/null; then
   echo "ilmr: fuzzing needs clang (apt-get install clang)" >&2
@@ -30,7 +36,7 @@ if [ ! -f build-fuzz/build.ninja ]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DILMR_FUZZ=ON -DILMR_BUILD_TESTS=OFF -DILMR_BUILD_BENCH=OFF >/dev/null
 fi
-nice -n 15 cmake --build build-fuzz -j2 --target "fuzz_$target" ilmrc
+nice -n 15 cmake --build build-fuzz -j"$jobs" --target "fuzz_$target" ilmrc
 
 corpus=build-fuzz/corpus/$target
 crashes=build-fuzz/crashes/$target
