@@ -678,6 +678,11 @@ Verdict Hal::Locate(const Pose& pose) {
     return Refuse(DiagId::RunInputRefused,
                   Fill(DiagId::RunInputRefused, "locate() with a non-finite pose"));
   }
+  if (std::abs(pose.x) > kMaxPoseCoordinate || std::abs(pose.y) > kMaxPoseCoordinate) {
+    return Refuse(DiagId::RunInputRefused,
+                  Fill(DiagId::RunInputRefused,
+                       fmt::format("locate() with a position beyond ±{:g} m", kMaxPoseCoordinate)));
+  }
   backend_.SetPose(pose);
   located_at_ = Now();
   last_locate_ = Now();

@@ -297,6 +297,13 @@ struct Verdict {
 
 // The checking layer: the one place readings are validated and harmful
 // requests refused. Not thread-safe; the runtime calls it from its tick.
+// |x| and |y| of a pose that locate() may set, metres: any map frame on
+// Earth fits (a UTM northing is below 1e7 m), and a double there still holds
+// far below a millimetre. Beyond it the planner, the protective field and the
+// seen-space map work on noise: at y = -1.9e289 a double's step is ~1e273 m,
+// and a 91 m gotorelxy sampled a Bezier 1e277 m long (fuzz_image, 2026-12-25).
+inline constexpr double kMaxPoseCoordinate = 1e8;
+
 class Hal {
  public:
   Hal(RobotBackend& backend, const RobotModel& model, HalConfig config = {});
@@ -350,6 +357,8 @@ class Hal {
   // every source has given one (from then on it does nothing).
   bool SuperviseSources(bool motion_wanted);
   bool SourcesReady() const { return sources_ready_; }
+  // Sets the pose estimate (locate(x, y, h)). Refused (RunInputRefused): a
+  // non-finite pose, or |x| or |y| beyond kMaxPoseCoordinate.
   Verdict Locate(const Pose& pose);
 
   // Checks the request against the robot model; on success it goes to the

@@ -50,6 +50,17 @@ CubicBezier BezierBetween(const Pose2& start, const Pose2& end) {
 
 namespace {
 
+// Samples of one curve's length table at most.
+constexpr int kMaxTablePoints = 200000;
+
+// A count of points (perhaps huge or not finite when a caller's geometry is
+// noise) kept within [lo, hi] before it becomes an int: converting a double
+// beyond int's range is undefined behaviour.
+int ClampedCount(double count, int lo, int hi) {
+  if (!(count >= lo)) return lo;
+  return count >= hi ? hi : static_cast<int>(count);
+}
+
 // Dense samples of t and cumulative length of one curve.
 struct LengthTable {
   std::vector<double> t;
@@ -60,7 +71,7 @@ LengthTable Tabulate(const CubicBezier& b, double spacing) {
   const double chord = Distance(b.p[0].x, b.p[0].y, b.p[3].x, b.p[3].y) +
                        Distance(b.p[0].x, b.p[0].y, b.p[1].x, b.p[1].y) +
                        Distance(b.p[2].x, b.p[2].y, b.p[3].x, b.p[3].y);
-  const int n = std::clamp(static_cast<int>(chord / spacing * 8), 64, 200000);
+  const int n = ClampedCount(chord / spacing * 8, 64, kMaxTablePoints);
   LengthTable tab;
   tab.t.reserve(n + 1);
   tab.len.reserve(n + 1);
@@ -105,7 +116,7 @@ RefPath SampleCurves(std::span<const CubicBezier> curves, int direction, double 
     const LengthTable tab = Tabulate(b, spacing);
     const double total = tab.len.back();
     if (total < 1e-9) continue;
-    const int n = std::max(1, static_cast<int>(std::ceil(total / spacing - 1e-9)));
+    const int n = ClampedCount(std::ceil(total / spacing - 1e-9), 1, kMaxPathPoints);
     // Each curve's first point is the previous curve's last one: skip it.
     for (int k = path.points.empty() ? 0 : 1; k <= n; ++k) {
       const double l = total * k / n;
@@ -120,7 +131,7 @@ RefPath ArcPath(const Pose2& start, double c, double length, int direction, doub
   RefPath path;
   path.direction = direction < 0 ? -1 : 1;
   length = std::max(0.0, length);
-  const int n = std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
+  const int n = ClampedCount(std::ceil(length / spacing - 1e-9), 1, kMaxPathPoints);
   for (int k = 0; k <= n; ++k) {
     const double s = length * k / n;
     const Pose2 p = AdvanceOnArc(start, c, path.direction * s);

@@ -21,6 +21,12 @@ namespace ilmr::motion {
 // Spacing of reference points along every path (m). 5 cm keeps the sum of
 // equation (5) smooth at the seed's speeds and look-ahead distances.
 inline constexpr double kRefSpacing = 0.05;
+// Reference points one curve or arc is sampled into at most. A path the
+// planner allows (kMaxPathLength, 1 km; a Bezier at most ~1.8 times its
+// chord) needs under 40,000 at kRefSpacing; more means the geometry is noise
+// (a pose where a double's step is metres or more), and the spacing widens
+// instead of the memory growing without bound.
+inline constexpr int kMaxPathPoints = 200000;
 // Equation (3): control points sit this fraction of trajdist along the start
 // and end headings.
 inline constexpr double kBezierHandle = 0.4;

@@ -41,6 +41,25 @@ TEST(Bezier, SampledPathHasFixedSpacingAndExactEnds) {
   }
 }
 
+// fuzz_image (2026-12-25): from a pose at y = -1.9e289 (since refused by
+// the HAL's locate) a 91 m Bezier's length table summed rounding noise to
+// 1e277 m, and its point count was converted to int out of range (UBSan).
+// However noisy the geometry, the count stays within kMaxPathPoints.
+TEST(Bezier, NoisyGeometryFarOutKeepsTheSampleCountBounded) {
+  const double y = -1.9490628022799998e+289;
+  const CubicBezier c = BezierBetween({0, y, 0}, {91, y + 0.6, 0});
+  const RefPath p = SampleCurves(std::span<const CubicBezier>(&c, 1), 1);
+  EXPECT_LE(p.points.size(), static_cast<size_t>(kMaxPathPoints) + 1);
+  const RefPath arc = ArcPath({0, 0, 0}, 0.0, 1e300, 1);
+  EXPECT_EQ(arc.points.size(), static_cast<size_t>(kMaxPathPoints) + 1);
+  PlanLimits lim;
+  auto plan = PlanGotoRelXY({0, y, 0}, 91, 0.6, std::nullopt, false, 1, lim);
+  if (plan) {
+    for (const RefPath& seg : plan->segments)
+      EXPECT_LE(seg.points.size(), static_cast<size_t>(kMaxPathPoints) + 1);
+  }
+}
+
 TEST(Curvature, QuarterCircleBezierIsNearOneOverRadius) {
   // The 0.4·trajdist handles approximate a circle of radius 2 (ideal 0.39).
   const CubicBezier c = BezierBetween({0, 0, 0}, {2, 2, kPi / 2});

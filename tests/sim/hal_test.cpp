@@ -249,6 +249,28 @@ TEST(Hal, LocateRefusesNonFinitePoses) {
   EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().x, 1);
 }
 
+// fuzz_image (2026-12-25): locate(0, -1.9e289, 0) was taken, and the 91 m
+// gotorelxy after it sampled a Bezier 1e277 m long (a double's step there is
+// ~1e273 m), converting its point count to int out of range. A position
+// beyond kMaxPoseCoordinate is refused and the estimate stays where it was.
+TEST(Hal, LocateRefusesPositionsBeyondTheBound) {
+  Rig r;
+  const double lim = hal::kMaxPoseCoordinate;
+  EXPECT_TRUE(r.hal.Locate({lim, -lim, 0}));
+  EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().x, lim);
+  EXPECT_TRUE(r.hal.Locate({1, 2, 0}));
+  for (const ilmr::Pose p :
+       {ilmr::Pose{0, -1.9490628022799998e+289, 0}, ilmr::Pose{lim * 1.01, 0, 0},
+        ilmr::Pose{0, -lim * 1.01, 0}, ilmr::Pose{-1e300, 1e300, 0}}) {
+    const hal::Verdict v = r.hal.Locate(p);
+    EXPECT_FALSE(v);
+    EXPECT_EQ(v.id, DiagId::RunInputRefused);
+    EXPECT_NE(v.reason.find("beyond"), std::string::npos) << v.reason;
+  }
+  EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().x, 1);
+  EXPECT_DOUBLE_EQ(r.sim.DeadReckoning().y, 2);
+}
+
 // A backend whose clock and readings the test sets.
 struct ClockBackend : ilmr::testing_support::NullBackend {
   double now = 0;
