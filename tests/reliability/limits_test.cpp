@@ -217,20 +217,8 @@ TEST_F(SafetyLimits, AStartPoseOnAWallIsRefusedAndOneClearOfItIsAccepted) {
 
 // ---- M-01, M-03: a missing or broken robot model ----------------------------
 
-struct Model {
+struct Model : testing_support::Diagnosed {
   RobotModel model;
-  SourceManager sm;
-  DiagnosticEngine diags;
-  bool Has(DiagId id) const {
-    for (const auto& d : diags.All())
-      if (d.id == id) return true;
-    return false;
-  }
-  std::string Text() const {
-    std::string out;
-    for (const auto& d : diags.All()) out += FormatText(sm, d) + "\n";
-    return out;
-  }
 };
 
 std::unique_ptr<Model> LoadModel(const std::string& path) {

@@ -66,9 +66,8 @@ inline Exec Sh(const std::string& cmd, int seconds = 60) {
   return r;
 }
 
-// A world as sim::LoadWorld gave it, with the diagnostics it reported.
-struct LoadedWorld {
-  std::optional<sim::World> world;
+// What a loader reported: the sources it read and its diagnostics.
+struct Diagnosed {
   SourceManager sm;
   DiagnosticEngine diags;
   bool Has(DiagId id) const {
@@ -81,6 +80,11 @@ struct LoadedWorld {
     for (const auto& d : diags.All()) out += FormatText(sm, d) + "\n";
     return out;
   }
+};
+
+// A world as sim::LoadWorld gave it, with the diagnostics it reported.
+struct LoadedWorld : Diagnosed {
+  std::optional<sim::World> world;
 };
 
 }  // namespace ilmr::testing_support
