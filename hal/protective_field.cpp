@@ -27,6 +27,12 @@ constexpr double kNear = 6.0;
 // a person's edge is such a surface too.
 constexpr double kGrazing = 0.17;
 constexpr double kGrazingFrom = 3.0;
+// A surface's direction at an echo is fitted to the echoes of the beams
+// within kTangentBeams of it that lie within kTangentReach (m): a wider
+// base than the two neighbours, whose noise at near range is as large as
+// their spacing.
+constexpr int kTangentBeams = 8;
+constexpr double kTangentReach = 0.2;
 // Neighbouring moving echoes farther apart than this (m) are two things.
 constexpr double kGroupGap = 0.3;
 // Two velocities of a group that differ by more than this (m/s) are no
@@ -172,6 +178,48 @@ double MovingAllowedSpeed(const FieldConfig& c, std::span<const MovingEcho> movi
   return lim;
 }
 
+namespace {
+// The direction (a unit vector) of the surface at echo i of a scan
+// (`ranges`, `at` its echoes' places, `beam` the beam's direction): the
+// principal axis of the echoes near it. Both neighbours (i - 1, i + 1)
+// must be echoes.
+FieldPoint Tangent(std::span<const double> ranges, double max_range, std::span<const FieldPoint> at,
+                   int i, double beam) {
+  const int n = static_cast<int>(ranges.size());
+  double sx = 0, sy = 0;
+  int count = 0;
+  auto near = [&](int j) {
+    return j >= 0 && j < n && ranges[j] < max_range &&
+           std::hypot(at[j].x - at[i].x, at[j].y - at[i].y) <= kTangentReach;
+  };
+  for (int j = i - kTangentBeams; j <= i + kTangentBeams; ++j) {
+    if (!near(j)) continue;
+    sx += at[j].x;
+    sy += at[j].y;
+    ++count;
+  }
+  if (count < 2) {
+    // Its neighbours are far off: the surface met so slantwise that they
+    // lie far apart along it, or no surface. Through them, as far as they
+    // go; across the beam when they coincide.
+    const double tx = at[i + 1].x - at[i - 1].x, ty = at[i + 1].y - at[i - 1].y;
+    const double tl = std::hypot(tx, ty);
+    return tl > 0 ? FieldPoint{tx / tl, ty / tl} : FieldPoint{-std::sin(beam), std::cos(beam)};
+  }
+  const double mx = sx / count, my = sy / count;
+  double xx = 0, xy = 0, yy = 0;
+  for (int j = i - kTangentBeams; j <= i + kTangentBeams; ++j) {
+    if (!near(j)) continue;
+    const double dx = at[j].x - mx, dy = at[j].y - my;
+    xx += dx * dx;
+    xy += dx * dy;
+    yy += dy * dy;
+  }
+  const double phi = 0.5 * std::atan2(2 * xy, xx - yy);
+  return {std::cos(phi), std::sin(phi)};
+}
+}  // namespace
+
 void MovingEchoes::Clear() {
   frames_.clear();
   echoes_.clear();
@@ -234,12 +282,14 @@ void MovingEchoes::Add(const Pose& origin, std::span<const double> ranges, doubl
     // far off) shifts its echoes along itself with the smallest turn: not
     // something moving.
     const double a = now.origin.h + now.first + i * now.step;
-    const double tx = at[i + 1].x - at[i - 1].x, ty = at[i + 1].y - at[i - 1].y;
-    const double tl = std::hypot(tx, ty);
-    if (r > kGrazingFrom && tl > 0 && std::abs(tx * std::sin(a) - ty * std::cos(a)) < kGrazing * tl)
-      continue;
+    const FieldPoint t = Tangent(now.ranges, now.max_range, at, i, a);
+    if (r > kGrazingFrom && std::abs(t.x * std::sin(a) - t.y * std::cos(a)) < kGrazing) continue;
     const double dx = p.x - ref->origin.x, dy = p.y - ref->origin.y;
     const double rho = std::hypot(dx, dy);
+    // Nor is a surface the older beams met edge-on (the wall beside a door,
+    // seen from the doorway): they skim past it and go further, which says
+    // nothing of whether it stood there.
+    if (rho > 0 && std::abs(t.x * dy - t.y * dx) < kGrazing * rho) continue;
     const double beta = WrapAngle(std::atan2(dy, dx) - ref->origin.h);
     const double j = (beta - ref->first) / ref->step;
     if (j < -0.5 || j > m - 0.5) continue;  // the older scan did not look there

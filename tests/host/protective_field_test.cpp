@@ -118,6 +118,21 @@ TEST(MovingEchoes, WallsSeenFromWhereTheRobotDroveAreNotMoving) {
   }
 }
 
+TEST(MovingEchoes, AWallSeenEdgeOnFromTheDoorwayIsNotMovingWhenItsFaceComesIntoView) {
+  // A wall across the way with a door (x = 2.4, gap |y| < 0.6), driven
+  // through on a diagonal (Figure 20's box room door): from the doorway the
+  // wall beside the jamb is seen edge-on, the old beams skim past it; from
+  // inside the room its face shows. It stood there all along.
+  const std::vector<sim::Segment> walls{{{2.4, 0.6}, {2.4, 5}}, {{2.4, -0.6}, {2.4, -5}}};
+  hal::MovingEchoes m;
+  const double c = std::cos(-0.7), s = std::sin(-0.7);
+  for (int i = -20; i <= 20; ++i) {
+    const double t = 0.2 * i, d = 0.06 * i;
+    const hal::Pose at{2.4 + c * d, s * d, -0.7};
+    EXPECT_TRUE(Moving(m, sim::Scan(at, walls, {}, 30, 0, nullptr), t).empty()) << "t=" << t;
+  }
+}
+
 TEST(MovingEchoes, APersonWalkingAcrossIsSeenMovingWhereTheyStand) {
   const Scene scene;
   hal::MovingEchoes m;
