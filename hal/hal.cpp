@@ -368,10 +368,11 @@ std::optional<Ack> Hal::PollAck(RequestId id) {
   auto it = submitted_.find(id);
   if (it == submitted_.end() || Now() - it->second <= config_.max_ack_wait) return std::nullopt;
   submitted_.erase(it);
-  std::string why = fmt::format("{} [{}]", Fill(DiagId::RunRequestTimeout, config_.max_ack_wait),
-                                Info(DiagId::RunRequestTimeout).name);
-  reports_.push_back({DiagId::RunRequestTimeout, why, Now(), SensorId::Device});
-  return Ack{id, false, std::move(why), Now()};
+  std::string why = Fill(DiagId::RunRequestTimeout, config_.max_ack_wait);
+  reports_.push_back({DiagId::RunRequestTimeout,
+                      fmt::format("{} [{}]", why, Info(DiagId::RunRequestTimeout).name), Now(),
+                      SensorId::Device});
+  return Ack{id, false, std::move(why), Now(), DiagId::RunRequestTimeout};
 }
 SensorRead<LaserScan> Hal::ReadScan() {
   Seen& seen = seen_[static_cast<int>(SensorId::Scanner)];

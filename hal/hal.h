@@ -148,6 +148,9 @@ struct Ack {
   bool ok = false;
   std::string reason;  // why not, when !ok
   double stamp = 0;
+  // Why not, as an id: the robot refused it, or it was never acknowledged
+  // (RunRequestTimeout, a fault of the device, not the task's to handle).
+  DiagId why = DiagId::RunRequestRefused;
 };
 
 // Why a robot will not move now (a real robot's own watchdog: stale or

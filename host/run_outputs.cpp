@@ -5,13 +5,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <ostream>
 
+#include "bytecode/reads.h"
 #include "grammar/geometry.h"
 #include "host/sim_body.h"
 #include "simulator/svg.h"
 
 namespace ilmr::host {
+
+namespace {
+// A command that failed on one of these met a fault of the robot (a
+// sensor, the drive, the steering, a device, the e-stop) or a protective
+// stop, not a task's problem: the run ends whatever the task reads
+// (ILMR-NOTES "Failures": protective stops are not task failures).
+bool RobotFault(const std::optional<DiagId>& id) {
+  if (!id) return false;
+  switch (*id) {
+    case DiagId::RunSensorStale:
+    case DiagId::RunSensorNonFinite:
+    case DiagId::RunSensorOutOfRange:
+    case DiagId::RunSensorStuck:
+    case DiagId::RunSensorStuckStanding:
+    case DiagId::RunSensorNeverValid:
+    case DiagId::RunSensorNoReading:
+    case DiagId::RunScanMissing:
+    case DiagId::RunSteeringNotFollowing:
+    case DiagId::RunDriveNotFollowing:
+    case DiagId::RunOdometryJump:
+    case DiagId::RunRequestTimeout:
+    case DiagId::RunInitTimeout:
+    case DiagId::RunProtectiveStop:
+    case DiagId::RunFieldHeld:
+    case DiagId::RunEStop:
+      return true;
+    default:
+      return false;
+  }
+}
+}  // namespace
 
 EventLog::EventLog(const Program& p, std::ostream* jsonl) : prog_(p), out_(jsonl) {
   // Without --events only what the summary counts is built (issue 15:
@@ -33,10 +66,28 @@ void EventLog::OnEvent(const Event& e) {
       ++ended;
       if (e.outcome == Outcome::Failed) {
         ++failed;
-        if (first_failure.empty()) {
-          first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
-          if (!LastNote(e).empty()) first_failure_id = last_note_id_;
+        CommandFailure f;
+        f.where = Where(e);
+        // In a skill's own file: named, so the line is found.
+        if (prog_.main_block < prog_.blocks.size() &&
+            e.pos.file != prog_.blocks[prog_.main_block].pos.file &&
+            e.pos.file < prog_.files.size())
+          f.where =
+              std::filesystem::path(prog_.files[e.pos.file]).filename().string() + ":" + f.where;
+        f.command = e.subject;
+        f.variable = e.var;
+        if (!LastNote(e).empty()) {
+          f.note = last_note_;
+          f.id = last_note_id_;
         }
+        f.fault = RobotFault(f.id);
+        f.handled = !f.fault && Seen(e.site);
+        if (!f.handled && first_failure.empty()) {
+          first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
+          first_failure_id = f.id;
+          f.ended_run = true;
+        }
+        failures.push_back(std::move(f));
       }
       break;
     case EventKind::CommandNote:
@@ -70,6 +121,17 @@ void EventLog::OnEvent(const Event& e) {
     default:
       break;
   }
+}
+
+bool EventLog::Seen(uint32_t site) {
+  if (site >= prog_.sites.size()) return false;
+  // A live program grows: read again what its code reads now.
+  if (read_code_ != prog_.code.size() || read_.size() != prog_.variables.size()) {
+    read_ = VariablesRead(prog_);
+    read_code_ = prog_.code.size();
+  }
+  const int32_t b = prog_.sites[site].binding;
+  return b >= 0 && static_cast<size_t>(b) < read_.size() && read_[static_cast<size_t>(b)];
 }
 
 std::string EventLog::Where(const Event& e) {

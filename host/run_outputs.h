@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bytecode/program.h"
+#include "host/command_failure.h"
 #include "host/robot_stack.h"
 #include "simulator/geometry.h"
 #include "simulator/trace.h"
@@ -29,9 +30,12 @@ class EventLog : public TraceSink {
   void OnEvent(const Event& e) override;
 
   size_t started = 0, ended = 0, failed = 0, runtime_errors = 0;
-  // `line:col `cmd` failed: note` of the first failed command or runtime error.
+  // `line:col `cmd` failed: note` of the first failure the task did not
+  // handle (a failed command whose outcome it cannot read, a runtime error):
+  // the run ends on it.
   std::string first_failure;
   std::optional<DiagId> first_failure_id;       // its registry id, if it has one
+  std::vector<CommandFailure> failures;         // every failed command, in order
   std::vector<std::string> notes;               // `line:col cmd: text`
   std::vector<std::optional<DiagId>> note_ids;  // each note's registry id
   std::vector<std::string> unfired;             // `line:col` of guards that never fired
@@ -39,7 +43,11 @@ class EventLog : public TraceSink {
  private:
   static std::string Where(const Event& e);
   std::string LastNote(const Event& e) const;
+  // Whether the task reads the variable call site `site` is bound to.
+  bool Seen(uint32_t site);
   const Program& prog_;
+  std::vector<bool> read_;  // VariablesRead(prog_), for the code it had
+  size_t read_code_ = SIZE_MAX;
   std::ostream* out_;
   std::string last_note_subject_, last_note_;
   std::optional<DiagId> last_note_id_;

@@ -178,6 +178,13 @@ class Command {
   virtual void Suspend(CommandContext&) {}
   virtual void Resume(CommandContext&) {}
   virtual MovementCommand* AsMovement() { return nullptr; }
+  // A one-shot reading that can read again (ILMR-NOTES "Failures": a
+  // one-shot reading under a watching guard stays live). Asked when it ended
+  // done; when true the VM keeps it, and while a pending `if` guard reads
+  // its variable it ticks it again every tick (Tick; no events but its
+  // notes), so the variable holds the newest reading. A Tick that fails
+  // ends the watch (its note says why).
+  virtual bool Rereads(CommandContext&) const { return false; }
 };
 
 // What linking needs (notes "Movement lock"). Before the VM ticks the running

@@ -155,6 +155,7 @@ ExecStatus Vm::Dispatch(Fiber& f) {
         VarFields& v = vars[A(0)];
         v.Set(Field::Value, stack[--sp]);
         v.Set(Field::Status, 1);
+        DropReading(A(0));  // assigned: no longer a reading's
         writes_in_pass_ = in_pass_;
         if (Tracing(EventKind::VariableWritten)) {
           SAVE();

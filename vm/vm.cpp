@@ -31,6 +31,8 @@ void Vm::Load(const Program& program, ProgramTrust trust) {
   prog_ = &program;
   trusted_ = trust == ProgramTrust::Verified;
   vars_.assign(program.variables.size(), VarFields{});
+  readings_.clear();
+  guard_reads_.clear();
   if (program.main_block >= program.blocks.size()) {
     TraceTask(EventKind::RuntimeError,
               [](Event& e) { SetError(e, RunError(DiagId::RunNoMainBlock)); });
@@ -47,6 +49,7 @@ void Vm::Tick() {
   ++tick_;
   ++run_ticks_;
   TickCommands();
+  if (!readings_.empty()) RefreshReadings();
   RunFibers();
   // Guards whose scope has no other work get their last evaluation and are
   // dropped; what that completes (an iteration, a skill call) goes on in

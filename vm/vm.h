@@ -147,6 +147,13 @@ struct CommandRecord {
   uint64_t seq = 0;  // start order: cmds_ is sorted by it
 };
 
+// A one-shot reading kept after it ended done (Command::Rereads): read
+// again while a pending guard watches its variable.
+struct LiveReading {
+  uint32_t var = 0;
+  CommandRecord rec;  // not in the command list: it takes no lock, ends nothing
+};
+
 // Result of running one fiber's code (dispatch.cpp).
 enum class ExecStatus : uint8_t { Yield, Returned, Error };
 
@@ -283,6 +290,15 @@ class Vm {
   void EndCommand(CommandRecord& rec, Outcome outcome, bool halt);
   void AfterStatus(CommandRecord& rec, CommandStatus s);
   void Compact();
+  // Live readings: kept when a rereading command ends done; read again each
+  // tick while a pending `if` guard reads their variable; dropped when the
+  // variable is rebound, assigned or cleared, or a reading fails.
+  void KeepReading(CommandRecord& rec, uint32_t var);
+  void RefreshReadings();
+  void DropReading(uint32_t var) {
+    if (!readings_.empty())
+      std::erase_if(readings_, [var](const auto& r) { return r->var == var; });
+  }
   // The binding guard, once: the variable a binding (a site's, a block's or
   // a fiber's) names, or nullopt for -1 and for an index past the variables
   // (BoundVar: the values, vars_; BoundName: the program's names, which a
@@ -395,7 +411,11 @@ class Vm {
   std::vector<uint32_t> scope_of_;   // DropIdleGuards: each fiber's guard scope
   std::vector<uint8_t> scope_busy_;  // DropIdleGuards: scope has other pending work
   bool in_pass_ = false;
-  std::vector<std::unique_ptr<CommandRecord>> cmds_;  // start order
+  std::vector<std::unique_ptr<CommandRecord>> cmds_;    // start order
+  std::vector<std::unique_ptr<LiveReading>> readings_;  // in the order they were kept
+  // GuardReads per block, filled when first asked (RefreshReadings).
+  std::vector<std::optional<std::vector<uint32_t>>> guard_reads_;
+  std::vector<uint32_t> watched_;  // RefreshReadings: the variables pending guards read
   std::deque<CommandRecord*> lock_queue_;
   CommandRecord* lock_holder_ = nullptr;
   uint64_t kill_epoch_ = 0;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "bytecode/reads.h"
 #include "grammar/diagnostics.h"
 #include "vm/vm_internal.h"
 
@@ -232,6 +233,10 @@ void Vm::EndCommand(CommandRecord& rec, Outcome outcome, bool halt) {
     v.Set(Field::Status, 1);
     v.Set(Field::Ok, static_cast<double>(outcome));
     if (in_pass_) writes_in_pass_ = true;
+    if (outcome == Outcome::Done && rec.cmd != nullptr) {
+      CommandContext ctx(*this, rec);
+      if (rec.cmd->Rereads(ctx)) KeepReading(rec, *b);
+    }
   }
   TraceCommand(EventKind::CommandEnded, rec, [&](Event& e) { e.outcome = outcome; });
   Fiber& f = *fibers_[rec.fiber];
@@ -272,7 +277,56 @@ void Vm::Compact() {
 
 // ---- variables ----------------------------------------------------------------
 
+// ---- live readings -------------------------------------------------------------
+
+void Vm::KeepReading(CommandRecord& rec, uint32_t var) {
+  DropReading(var);
+  auto r = std::make_unique<LiveReading>();
+  r->var = var;
+  r->rec.site = rec.site;
+  r->rec.fiber = rec.fiber;
+  r->rec.args = rec.args;
+  r->rec.state = CommandState::Queued;  // its own instance starts at the first watch
+  readings_.push_back(std::move(r));
+}
+
+// Before the fibers run, so a pending guard sees the newest reading.
+void Vm::RefreshReadings() {
+  watched_.clear();
+  for (uint32_t id : live_) {
+    const Fiber& f = *fibers_[id];
+    if (f.state != FiberState::Poll || f.guard_fired) continue;
+    if (f.block >= guard_reads_.size()) guard_reads_.resize(prog_->blocks.size());
+    if (f.block >= guard_reads_.size()) continue;
+    auto& reads = guard_reads_[f.block];
+    if (!reads) reads = GuardReads(*prog_, f.block);
+    watched_.insert(watched_.end(), reads->begin(), reads->end());
+  }
+  std::erase_if(readings_, [this](const std::unique_ptr<LiveReading>& r) {
+    CommandRecord& rec = r->rec;
+    if (std::find(watched_.begin(), watched_.end(), r->var) == watched_.end()) {
+      // Nothing watches it now: it stops reading (a guard that is armed
+      // again later starts it afresh).
+      rec.cmd.reset();
+      rec.state = CommandState::Queued;
+      return false;
+    }
+    CommandContext ctx(*this, rec);
+    CommandStatus st;
+    if (rec.state == CommandState::Queued) {
+      rec.cmd = registry_.Create(prog_->sites[rec.site]);
+      if (rec.cmd == nullptr) return true;
+      rec.state = CommandState::Running;
+      st = rec.cmd->Start(ctx);
+    } else {
+      st = rec.cmd->Tick(ctx);
+    }
+    return st == CommandStatus::Failed;
+  });
+}
+
 void Vm::ClearVar(uint32_t v) {
+  DropReading(v);
   vars_[v] = VarFields{};
   if (in_pass_) writes_in_pass_ = true;
 }

@@ -70,6 +70,15 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
 
 // sensor(sensor[, what][, side][, forever])
 class SensorCmd : public RobotCommand {
+ public:
+  // A one-shot value (the battery, a range, a device) reads again while a
+  // pending guard watches it (Command::Rereads); a door search does not: a
+  // second look would find another door.
+  bool Rereads(CommandContext& ctx) const override {
+    return !FlagArg(ctx, "forever") && WordArg(ctx, "what") != "door";
+  }
+
+ private:
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     const std::string name = DeviceArg(ctx, "sensor", env.Model());
     const bool forever = FlagArg(ctx, "forever");

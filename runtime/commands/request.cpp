@@ -17,7 +17,12 @@ CommandStatus RequestCommand::Begin(CommandContext& ctx, RuntimeEnv& env) {
 CommandStatus RequestCommand::Step(CommandContext& ctx, RuntimeEnv& env) {
   auto ack = env.Hal().PollAck(id_);
   if (!ack) return CommandStatus::Running;
-  if (!ack->ok) return Fail(ctx, Refusal(DiagId::RunRequestRefused, ack->reason));
+  if (!ack->ok) {
+    // Never acknowledged: the device's fault, said as such; else the robot refused.
+    return Fail(ctx, ack->why == DiagId::RunRequestTimeout
+                         ? Error(ack->why, ack->reason)
+                         : Refusal(DiagId::RunRequestRefused, ack->reason));
+  }
   ctx.SetValue(value_);
   return CommandStatus::Done;
 }

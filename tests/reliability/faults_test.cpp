@@ -379,12 +379,12 @@ TEST_F(FaultInjection, BatteryNoiseAtTheThresholdSwitchesToChargingOnce) {
   EXPECT_EQ(fired, 1) << Notes(s);
 }
 
-// A one-shot `sensor(battery)` reads once: the guard on it never sees a
-// later drop (why find_door reads with `forever`).
-TEST_F(FaultInjection, AOneShotBatteryReadingDoesNotSeeALaterDrop) {
+// A one-shot `sensor(battery)` under the guard that reads it stays live
+// (ILMR-NOTES "Failures"): the guard sees a later drop, as with `forever`.
+TEST_F(FaultInjection, AOneShotBatteryReadingUnderAWatchingGuardSeesALaterDrop) {
   tools::RunSummary s = Run("b = sensor(battery)\nif(b < lowbattery)\n  stop\nendif\nwait(20)\n",
                             {"battery-drop@1:0.5"}, 25);
-  EXPECT_TRUE(std::isnan(FirstEvent("guard_fired"))) << Notes(s);
+  EXPECT_NEAR(FirstEvent("guard_fired"), 6.0, 1.05) << Notes(s);
   tools::RunSummary f =
       Run("b = sensor(battery,forever)\nif(b < lowbattery)\n  stop\nendif\nwait(20)\n",
           {"battery-drop@1:0.5"}, 25);
@@ -586,7 +586,9 @@ TEST_F(FaultInjection, AMovementWaitsForTheFirstValidScanAndThenGoesOn) {
   EXPECT_TRUE(s.completed) << s.why;
   EXPECT_THAT(Notes(s), HasSubstr("[RunAwaitingSensors]"));
   for (const Row& r : rows_) {
-    if (r.t < 0.99) ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+    if (r.t < 0.99) {
+      ASSERT_EQ(r.cmd_v, 0) << "commanded at t=" << r.t;
+    }
   }
 }
 

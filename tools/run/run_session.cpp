@@ -287,6 +287,7 @@ void Session::Collect(RunSummary& s) const {
   s.commands_started = sink_->started;
   s.commands_ended = sink_->ended;
   s.commands_failed = sink_->failed;
+  s.failures = sink_->failures;
   s.notes = sink_->notes;
   s.note_ids = sink_->note_ids;
   s.unfired_guards = sink_->unfired;
@@ -673,6 +674,15 @@ void AddDiagIds(ReportJson& j, const RunSummary& s) {
 }  // namespace
 
 namespace {
+// Handled failures named on the summary's first line, at most.
+constexpr size_t kFailuresShown = 3;
+
+size_t HandledFailures(const RunSummary& s) {
+  return static_cast<size_t>(
+      std::count_if(s.failures.begin(), s.failures.end(),
+                    [](const host::CommandFailure& f) { return f.handled; }));
+}
+
 // One contact of the summary: "contact t=4.46 s: person p1, robot at 0.50 m/s
 // (a collision)" or "…, robot standing".
 std::string ContactLine(const sim::SimEvent& c) {
@@ -685,6 +695,20 @@ std::string ContactLine(const sim::SimEvent& c) {
 
 std::string FormatSummary(const RunSummary& s) {
   std::string out = s.completed ? "completed" : "not completed: " + s.why;
+  if (const size_t n = HandledFailures(s); n > 0) {
+    // "completed, 1 failure handled at 5:1 [RunTurnNoRoom]"
+    out += fmt::format(", {} failure{} handled at ", n, n == 1 ? "" : "s");
+    size_t shown = 0;
+    for (const host::CommandFailure& f : s.failures) {
+      if (!f.handled) continue;
+      if (shown == kFailuresShown) {
+        out += ", …";
+        break;
+      }
+      out += (shown++ > 0 ? ", " : "") + f.where;
+      if (f.id) out += fmt::format(" [{}]", Info(*f.id).name);
+    }
+  }
   if (s.model_degraded) out += " (robot model degraded)";
   if (!s.has_truth) {
     out += fmt::format(
@@ -718,6 +742,23 @@ std::string FormatSummary(const RunSummary& s) {
   for (const sim::SimEvent& c : s.contacts) out += "  " + ContactLine(c) + "\n";
   out += fmt::format("  commands started {}, ended {} ({} failed)\n", s.commands_started,
                      s.commands_ended, s.commands_failed);
+  for (const host::CommandFailure& f : s.failures) {
+    std::string how;
+    if (f.handled) {
+      how = fmt::format("handled by the task (it reads `{}`)", f.variable);
+    } else if (f.fault) {
+      how = "a fault of the robot, which ends the run whatever the task reads";
+    } else {
+      how = f.variable.empty() ? "the task cannot read it (not bound)"
+                               : fmt::format("the task never reads `{}`", f.variable);
+      if (f.ended_run)
+        how += fmt::format(
+            ", so the run ended on it; to handle it, bind it (`ok = {}(...)`) and read `ok`",
+            f.command);
+    }
+    out += fmt::format("  failed at {} `{}`{}: {}\n", f.where, f.command,
+                       f.id ? fmt::format(" [{}]", Info(*f.id).name) : "", how);
+  }
   for (const auto& g : s.unfired_guards) out += "  guard at " + g + " never fired\n";
   for (const auto& n : s.notes) out += "  note " + n + "\n";
   return out + LatenessLines(s);
@@ -774,6 +815,19 @@ std::string FormatReportJson(const RunSummary& s, const RunOptions& opts) {
   j["commands_started"] = s.commands_started;
   j["commands_ended"] = s.commands_ended;
   j["commands_failed"] = s.commands_failed;
+  ReportJson failures = ReportJson::array();
+  for (const host::CommandFailure& f : s.failures) {
+    failures.push_back({{"at", f.where},
+                        {"command", f.command},
+                        {"variable", f.variable},
+                        {"id", f.id ? ReportJson(std::string(Info(*f.id).name)) : nullptr},
+                        {"note", f.note},
+                        {"handled", f.handled},
+                        {"fault", f.fault},
+                        {"ended_run", f.ended_run}});
+  }
+  j["failures"] = std::move(failures);
+  j["failures_handled"] = HandledFailures(s);
   j["notes"] = s.notes;
   j["guards_never_fired"] = s.unfired_guards;
   AddDiagIds(j, s);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "hal/hal.h"
+#include "host/command_failure.h"
 #include "host/pacer.h"
 #include "model/robot_model.h"
 #include "simulator/simulator.h"
@@ -88,6 +89,9 @@ struct RunSummary {
   double max_deviation = 0;
   double max_estimated_deviation = 0;
   size_t commands_started = 0, commands_ended = 0, commands_failed = 0;
+  // Every failed command, handled by the task (it reads the command's
+  // variable: the run went on) or not (the run ended on it).
+  std::vector<host::CommandFailure> failures;
   std::vector<std::string> notes;               // command notes, `line:col cmd: text`
   std::vector<std::optional<DiagId>> note_ids;  // each note's registry id, in order
   std::vector<std::string> unfired_guards;
