@@ -143,7 +143,9 @@ TEST(MovingEchoes, APersonWalkingAcrossIsSeenMovingWhereTheyStand) {
     const double t = 0.2 * i;
     const sim::Vec2 person{2.0, -0.3 + 0.3 * t};
     last = Moving(m, scene.Scan({0, 0, 0}, {{person, 0.25}}), t);
-    if (t < hal::MovingEchoes::kMinWindow) EXPECT_TRUE(last.empty()) << "nothing to compare yet";
+    if (t < hal::MovingEchoes::kMinWindow) {
+      EXPECT_TRUE(last.empty()) << "nothing to compare yet";
+    }
   }
   ASSERT_FALSE(last.empty());
   const sim::Vec2 person{2.0, -0.3 + 0.3 * 1.4};
@@ -154,7 +156,9 @@ TEST(MovingEchoes, APersonWalkingAcrossIsSeenMovingWhereTheyStand) {
   // any other: nothing moving is left, not even remembered.
   for (double t = 1.6; t < 1.5 + hal::MovingEchoes::kMemory; t += 0.2) {
     const auto fresh = Moving(m, scene.Scan({0, 0, 0}, {{person, 0.25}}), t);
-    if (t > 1.4 + hal::MovingEchoes::kWindow) EXPECT_TRUE(fresh.empty()) << t;
+    if (t > 1.4 + hal::MovingEchoes::kWindow) {
+      EXPECT_TRUE(fresh.empty()) << t;
+    }
   }
   EXPECT_TRUE(m.Echoes().empty());
 }
@@ -214,7 +218,7 @@ TEST(FieldGeometry, SomethingMovingLimitsTheSpeedByHowSoonItCouldReachTheBody) {
   double near = 0;
   auto now = [](std::vector<FieldPoint> pts, double stamp = 0) {
     std::vector<hal::MovingEcho> out;
-    for (const FieldPoint& p : pts) out.push_back({p, stamp});
+    for (const FieldPoint& p : pts) out.push_back({p, stamp, {}, false});
     return out;
   };
   // 1.2 m to the left of the body, nothing ahead: the speed from which the
