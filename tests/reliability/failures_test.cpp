@@ -84,6 +84,28 @@ TEST_F(Failures, TheSeedsIfOkPatternSkipsItsBodyAndTheTaskCompletes) {
   EXPECT_EQ(s.unfired_guards.size(), 1u);
 }
 
+// The case: in `lcorridor` a `turn(right)` toward the dead end is
+// refused (RunTurnNoRoom); the recovery backs up and turns left into the
+// corridor going north, and the run completes (it used to end at 26.1 s,
+// cutting the recovery).
+TEST_F(Failures, ARefusedTurnInTheLCorridorIsRecoveredByTheTask) {
+  tools::RunOptions o;
+  o.world = "lcorridor";
+  o.max_time = 120;
+  const tools::RunSummary s =
+      RunIn(o,
+            "speed(0.3)\nok = turn(right)\nif(ok.ok == 3)\nspeed(-0.3)\ngoahead(2)\nspeed(0.3)\n"
+            "turn(left)\nendif\n");
+  ASSERT_TRUE(s.loaded) << s.error;
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_EQ(s.collisions, 0u);
+  ASSERT_EQ(s.failures.size(), 1u);
+  EXPECT_EQ(s.failures[0].id, DiagId::RunTurnNoRoom);
+  EXPECT_TRUE(s.failures[0].handled);
+  EXPECT_GT(s.final_pose.y, 0.5) << "into the corridor going north";
+  EXPECT_NEAR(s.final_pose.h, kPi / 2, 0.1);
+}
+
 TEST_F(Failures, AFailureNothingCanReadEndsTheRun) {
   // Not bound: the goahead after it never gets far.
   const tools::RunSummary s = Run("approach(box,0.5)\nspeed(0.3)\ngoahead(3)\n");
