@@ -11,6 +11,9 @@
 //      ticked the linking hook runs (see MovementCommand); a command that
 //      ends writes its bound variable (status 1, ok) and a freed movement
 //      lock is granted to the head of the queue at once (unless stopped);
+//      then the live readings: a one-shot reading that ended done
+//      (Command::Rereads) reads again while a pending `if` guard reads its
+//      variable (ILMR-NOTES "Failures");
 //   3. every fiber that can go on runs, in the order the fibers were created
 //      (children forked during the pass run later in the same pass; a parent
 //      whose children all completed during the pass runs again after it),

@@ -32,6 +32,8 @@ struct FakeSpec {
   double start_value = NAN;  // sensor: a first reading written at Start
   bool fail = false;         // ends with Failed instead of Done
   uint64_t ticks = 0;        // instant/other: ticks until done (0: at Start)
+  bool rereads = false;      // sensor: a one-shot reading the VM may read again (Rereads)
+  double slope = 0;          // sensor: the reading rises this much per tick
 };
 
 struct Script {
@@ -116,11 +118,12 @@ class FakeSensor : public Command {
   }
   CommandStatus Tick(CommandContext& ctx) override { return Check(ctx); }
   void Halt(CommandContext& ctx) override { script_.Log(ctx, "halt"); }
+  bool Rereads(CommandContext&) const override { return spec_.rereads; }
 
  private:
   CommandStatus Check(CommandContext& ctx) {
     if (spec_.report_tick == 0 || ctx.Tick() < spec_.report_tick) return CommandStatus::Running;
-    ctx.SetValue(spec_.value);
+    ctx.SetValue(spec_.value + spec_.slope * static_cast<double>(ctx.Tick()));
     if (spec_.has_pose) ctx.SetPose(spec_.pose);
     if (spec_.has_place) ctx.SetPlace(spec_.place.x, spec_.place.y);
     script_.Log(ctx, "report");

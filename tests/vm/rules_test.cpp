@@ -233,6 +233,45 @@ TEST(IfRule, GuardIsAWhenThatDoesNotStopTheCursor) {
   EXPECT_EQ(h.Value("x"), 1);  // the body ran once
 }
 
+// ILMR-NOTES "Failures": a one-shot reading under a watching guard stays
+// live. The reading (0.1 per tick from its first report at tick 2) ends
+// done at 0.2; the guard `if(b > 5)` keeps it reading every tick until it
+// fires (tick 51), and then it reads no more. Without Rereads the guard
+// never sees more than 0.2.
+TEST(IfRule, AOneShotReadingUnderAPendingGuardStaysLiveUntilTheGuardFires) {
+  for (const bool rereads : {true, false}) {
+    SCOPED_TRACE(rereads);
+    Asm a;
+    uint32_t b = a.TopBlock(1);
+    a.Cmd(b, C::Sensor, 1, "b", {}, "b=sensor(battery)");
+    uint32_t body = a.If(b, 2, a.Compare("b", OpCode::Gt, 5));
+    a.AddTo(body, "x", 1);
+    a.End(body);
+    a.WaitT(b, 1);
+    a.End(b);
+    Harness h(a.Finish());
+    FakeSpec spec;
+    spec.report_after = 1;
+    spec.value = 0;
+    spec.slope = 0.1;
+    spec.rereads = rereads;
+    h.script.by_text["b=sensor(battery)"] = spec;
+    EXPECT_TRUE(h.Run(1000));
+    if (rereads) {
+      EXPECT_EQ(h.TickOf(EventKind::GuardFired), 51u);
+      EXPECT_EQ(h.Value("x"), 1);
+      EXPECT_NEAR(h.Value("b"), 5.1, 1e-9) << "no reading after the guard fired";
+    } else {
+      EXPECT_EQ(h.TickOf(EventKind::GuardFired), UINT64_MAX);
+      EXPECT_EQ(h.Count(EventKind::GuardDropped), 1);
+      EXPECT_NEAR(h.Value("b"), 0.2, 1e-9);
+    }
+    // One start, one end: the reads again are no commands of the task.
+    EXPECT_EQ(h.Count(EventKind::CommandStarted), 1);
+    EXPECT_EQ(h.Count(EventKind::CommandEnded), 1);
+  }
+}
+
 TEST(IfRule, UnfiredGuardAloneEndsTheTaskAndIsReported) {
   Asm a;
   uint32_t b = a.TopBlock(1);
