@@ -83,7 +83,7 @@ void EventLog::OnEvent(const Event& e) {
         f.fault = RobotFault(f.id);
         f.handled = !f.fault && Seen(e.site);
         if (!f.handled && first_failure.empty()) {
-          first_failure = Where(e) + " `" + e.subject + "` failed" + LastNote(e);
+          first_failure = f.where + " `" + e.subject + "` failed" + LastNote(e);
           first_failure_id = f.id;
           f.ended_run = true;
         }
