@@ -85,7 +85,9 @@ constexpr FormSpec kObsAvoidF[] = {{"obsavoid(on|off|stop)", kObsAvoidP}};
 
 constexpr ParamSpec kRecordCloseP[] = {Kw("close", "close", "stop recording")};
 constexpr ParamSpec kRecordP[] = {
-    P("path", kName, "", RangeKind::None, "name of the path to record into")};
+    P("path", kName, "", RangeKind::None,
+      "name of the path to record into; closed, it is kept as NAME.path in the run's paths "
+      "folder for later runs")};
 constexpr FormSpec kRecordF[] = {{"record(close)", kRecordCloseP}, {"record(path)", kRecordP}};
 
 constexpr ParamSpec kUseP[] = {
@@ -96,7 +98,8 @@ constexpr FormSpec kUseF[] = {{"use(abspos|goalpos)", kUseP}};
 constexpr ParamSpec kSavePosP[] = {
     P("name", kName, "", RangeKind::None, "name of the stored position"),
     O("device", kSens, "", RangeKind::None, "the robot's pose",
-      "pointing device whose hit point is stored, e.g. laser")};
+      "pointing device whose hit point is stored, e.g. laser: where its beam straight ahead "
+      "meets something")};
 constexpr FormSpec kSavePosF[] = {{"savepos(name[, device])", kSavePosP}};
 
 constexpr ParamSpec kCreatePathP[] = {P("name", kName, "", RangeKind::None, "name of the path"),
@@ -141,11 +144,15 @@ constexpr ParamSpec kGotoXYP[] = {
     P("x", kNum, "m", RangeKind::None, "goal x"), P("y", kNum, "m", RangeKind::None, "goal y"),
     O("h", kNum, "deg", RangeKind::HeadingDeg, "heading of the straight line to the goal",
       "goal heading"),
-    Flag("r", "may reverse and turn when the direct path is too tight")};
+    Flag("r",
+         "may reverse when the direct path is too tight: the reverse-and-turn, or the "
+         "shortest manoeuvre of arcs and straights")};
 constexpr ParamSpec kGotoVarP[] = {
     P("target", kVar, "", RangeKind::None,
       "a variable holding a pose (a found door, a saved position)"),
-    Flag("r", "may reverse and turn when the direct path is too tight")};
+    Flag("r",
+         "may reverse when the direct path is too tight: the reverse-and-turn, or the "
+         "shortest manoeuvre of arcs and straights")};
 constexpr FormSpec kGotoXYF[] = {{"gotoxy(x, y[, h][, r])", kGotoXYP},
                                  {"gotoxy(variable[, r])", kGotoVarP}};
 constexpr FormSpec kGotoRelXYF[] = {{"gotorelxy(x, y[, h][, r])", kGotoXYP},
@@ -161,7 +168,9 @@ constexpr FormSpec kApproachF[] = {{"approach(target[, distance])", kApproachP}}
 constexpr ParamSpec kSensorP[] = {
     P("sensor", kSens, "", RangeKind::None, "name or number of a sensor of the robot model"),
     O("what", kKw | kObj | kNum | kVar, "", RangeKind::None, "all readings",
-      "an object to look for (door), a side (left|right) or a reading index", "left|right"),
+      "an object to look for (door), a side (left|right: the nearest echo on it) or a reading "
+      "index",
+      "left|right"),
     O("side", kKw, "", RangeKind::None, "both sides", "look only on this side", "left|right"),
     Flag("forever", "keep looking after a find; the variable holds the latest")};
 constexpr FormSpec kSensorF[] = {{"sensor(sensor[, what][, side][, forever])", kSensorP}};
@@ -174,7 +183,9 @@ constexpr FormSpec kFindTargetF[] = {{"findtarget(sensor, object)", kFindTargetP
 constexpr ParamSpec kActuatorP[] = {
     P("actuator", kSens, "", RangeKind::None, "name or number of an actuator of the robot model"),
     P("value", kKw | kNum, "", RangeKind::ActuatorValue,
-      "on, off or a reference value within the actuator's range", "on|off")};
+      "on, off or a reference value within the actuator's range; `brake` on holds the robot "
+      "still",
+      "on|off")};
 constexpr FormSpec kActuatorF[] = {{"actuator(actuator, value)", kActuatorP}};
 
 constexpr ParamSpec kManipulateP[] = {
@@ -226,7 +237,9 @@ constexpr CommandSpec kCatalog[] = {
     {CommandId::ObsAvoid, "obsavoid", C::Define, false, false, false, false, kObsAvoidF,
      "status, ok", "switch the obstacle-avoidance behaviour", "obsavoid(on)"},
     {CommandId::Record, "record", C::Define, false, false, false, false, kRecordF,
-     "status, ok, dist", "record the driven path under a name, or close the recording",
+     "status, ok, dist",
+     "record the driven path under a name, or close the recording (and keep the path for "
+     "later runs)",
      "record(path_1), record(close)"},
     {CommandId::Use, "use", C::Define, false, false, false, false, kUseF, "status, ok",
      "plan the next movement from the measured pose or the previous goal", "use(goalpos)"},

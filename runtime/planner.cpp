@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "grammar/diagnostics.h"
+#include "runtime/reeds_shepp.h"
 
 namespace ilmr::motion {
 
@@ -61,8 +62,30 @@ bool Finite(std::initializer_list<double> v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
+// The curvature a sampled path asks of the vehicle: its points', or what
+// turning between two of them takes where that is more (a cusp).
+double RequiredCurvature(const RefPath& p) {
+  double c = p.MaxAbsCurvature();
+  for (size_t i = 1; i < p.points.size(); ++i) {
+    const double ds = p.points[i].s - p.points[i - 1].s;
+    if (ds > 1e-9) c = std::max(c, std::abs(WrapAngle(p.points[i].h - p.points[i - 1].h)) / ds);
+  }
+  return c;
+}
+
+// Whether the vehicle can follow a sampled path: its curvature within the
+// limit, and no heading change between two points larger than the limit
+// allows over their distance. A Bezier whose control points nearly line up
+// (a goal behind the robot, facing away) turns about on the spot: a cusp
+// between two samples whose own curvatures are small.
 bool Admissible(const RefPath& p, const PlanLimits& lim) {
-  return p.MaxAbsCurvature() <= lim.max_curvature * (1 + 1e-9);
+  if (p.MaxAbsCurvature() > lim.max_curvature * (1 + 1e-9)) return false;
+  for (size_t i = 1; i < p.points.size(); ++i) {
+    const double ds = p.points[i].s - p.points[i - 1].s;
+    const double dh = std::abs(WrapAngle(p.points[i].h - p.points[i - 1].h));
+    if (dh > lim.max_curvature * ds * kSampleTurnSlack + kSampleTurnAllowance) return false;
+  }
+  return true;
 }
 
 // The travel heading of a vehicle heading for a direction.
@@ -79,7 +102,10 @@ RefPath BezierPath(const Pose2& from, const Pose2& to, int dir, const PlanLimits
 // How far the reverse-and-turn manoeuvre must back up on the arc of vehicle
 // curvature c until the Bezier from there is admissible; 0 if never.
 int ReverseSteps(const Pose2& start, const Pose2& goal, double c, int dir, const PlanLimits& lim) {
-  for (int i = 1; i <= kMaxReverseSteps; ++i) {
+  // At most once round the circle: backing up further comes back to where
+  // it has been (the robot would drive reverse circles).
+  const int circle = static_cast<int>(std::ceil(2 * kPi / std::abs(c) / kReverseStep));
+  for (int i = 1; i <= std::min(kMaxReverseSteps, circle); ++i) {
     const Pose2 from = AdvanceOnArc(start, c, -dir * i * kReverseStep);
     if (Admissible(BezierPath(from, goal, dir, lim), lim)) return i;
   }
@@ -101,7 +127,9 @@ Result<Plan> ReverseAndTurn(const Pose2& start, const Pose2& goal, int dir, cons
     c_used = -c;
   }
   if (steps == 0) {
-    return RunError(DiagId::RunPlanNoReverse, goal.x, goal.y, kMaxReverseSteps * kReverseStep);
+    const double backed = std::min(kMaxReverseSteps * kReverseStep, 2 * kPi / std::abs(c));
+    return RunError(DiagId::RunPlanNoReverse, goal.x, goal.y,
+                    fmt::format("none after backing up {:.1f} m on an arc either way", backed));
   }
   const double len = steps * kReverseStep;
   Plan plan;
@@ -109,6 +137,41 @@ Result<Plan> ReverseAndTurn(const Pose2& start, const Pose2& goal, int dir, cons
   AppendSegment(plan, BezierPath(AdvanceOnArc(start, c_used, -dir * len), goal, dir, lim));
   plan.reverses_first = true;
   return plan;
+}
+
+// A Reeds–Shepp manoeuvre (reeds_shepp.h) on arcs of the reverse-and-turn
+// curvature, as a plan: one segment per run of one direction.
+Plan ManoeuvrePlan(const Pose2& start, const Pose2& goal, const Manoeuvre& m, int dir,
+                   const PlanLimits& lim) {
+  Plan plan;
+  Pose2 p = start;
+  for (const ManoeuvrePiece& piece : m.pieces) {
+    AppendSegment(plan, ArcPath(p, piece.curvature, piece.length, piece.direction, lim.spacing));
+    p = AdvanceOnArc(p, piece.curvature, piece.direction * piece.length);
+  }
+  plan.goal = goal;
+  plan.reverses_first = !m.pieces.empty() && m.pieces.front().direction != dir;
+  return plan;
+}
+
+// `r`: the goal is out of a single Bezier's reach. The seed's reverse-and-
+// turn (4.5.2.1: back up on an arc, then one Bezier) when it gets there
+// within kManoeuvreSlack of the shortest Reeds–Shepp manoeuvre — its Bezier
+// is smoother to follow — else that manoeuvre, which reaches any pose.
+Result<Plan> ReachByManoeuvre(const Pose2& start, const Pose2& goal, int dir,
+                              const PlanLimits& lim) {
+  const double radius = 1 / (kManoeuvreCurvatureFraction * lim.max_curvature);
+  auto shortest = ShortestManoeuvre(start, goal, radius, kCuspCost * radius);
+  Result<Plan> seed = ReverseAndTurn(start, goal, dir, lim);
+  if (!shortest || shortest->length > kMaxPathLength) {
+    if (seed) return seed;
+    return RunError(DiagId::RunPlanNoReverse, goal.x, goal.y,
+                    fmt::format("no manoeuvre shorter than {:.0f} m", kMaxPathLength));
+  }
+  if (seed &&
+      seed->Length() <= kManoeuvreSlack * (shortest->length + kCuspCost * radius * shortest->cusps))
+    return seed;
+  return ManoeuvrePlan(start, goal, *shortest, dir, lim);
 }
 
 }  // namespace
@@ -133,7 +196,8 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
 }
 
 Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
-                        bool allow_reverse, int speed_sign, const PlanLimits& lim) {
+                        bool allow_reverse, int speed_sign, const PlanLimits& lim,
+                        bool any_manoeuvre) {
   if (!Finite({x, y, h_deg.value_or(0)}))
     return RunError(DiagId::RunPlanNotFinite, "gotoxy", "coordinate");
   const int dir = speed_sign < 0 ? -1 : 1;
@@ -150,16 +214,18 @@ Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<do
     AppendSegment(plan, std::move(path));
     return plan;
   }
+  if (allow_reverse && any_manoeuvre) return ReachByManoeuvre(start, goal, dir, lim);
   if (allow_reverse) return ReverseAndTurn(start, goal, dir, lim);
-  return RunError(DiagId::RunPlanNeedsReverse, x, y, path.MaxAbsCurvature(), lim.max_curvature);
+  return RunError(DiagId::RunPlanNeedsReverse, x, y, RequiredCurvature(path), lim.max_curvature);
 }
 
 Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::optional<double> dh_deg,
-                           bool allow_reverse, int speed_sign, const PlanLimits& lim) {
+                           bool allow_reverse, int speed_sign, const PlanLimits& lim,
+                           bool any_manoeuvre) {
   const Pose2 g = FromFrame(start, {dx, dy, 0});
   std::optional<double> h;
   if (dh_deg) h = Rad2Deg(WrapAngle(start.h + Deg2Rad(*dh_deg)));
-  return PlanGotoXY(start, g.x, g.y, h, allow_reverse, speed_sign, lim);
+  return PlanGotoXY(start, g.x, g.y, h, allow_reverse, speed_sign, lim, any_manoeuvre);
 }
 
 namespace {

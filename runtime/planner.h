@@ -25,6 +25,19 @@ inline constexpr double kReverseCurvatureFraction = 0.9;
 // ...and gives up after this many tries (more than a full circle for every
 // bundled robot: 2π / (0.9 · 0.25) / 0.2 ≈ 140).
 inline constexpr int kMaxReverseSteps = 160;
+// The way a vehicle can follow (Admissible): between two reference points
+// the heading may change by the curvature limit times their distance, times
+// this slack, plus this allowance (rad) for the sampling.
+inline constexpr double kSampleTurnSlack = 1.5;
+inline constexpr double kSampleTurnAllowance = 0.02;
+// `r` manoeuvres: a cusp (stop, change of direction) counts as this many
+// turning radii of path more; the seed's reverse-and-turn is taken when it is
+// at most this factor longer than the shortest Reeds–Shepp manoeuvre.
+inline constexpr double kCuspCost = 1.0;
+// Its arcs are at this fraction of the maximum curvature: the controller
+// keeps room to steer back onto the path after each cusp.
+inline constexpr double kManoeuvreCurvatureFraction = 0.75;
+inline constexpr double kManoeuvreSlack = 1.3;
 // goahead() without a distance: the straight is this long and is extended
 // (ExtendOpenEnded) while the command runs.
 inline constexpr double kOpenEndedLength = 20.0;  // m
@@ -76,15 +89,22 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
 
 // gotoxy(x, y[, h][, r]): the Bezier of equations (2)–(3) from start to the
 // goal (h in degrees; without h the goal heading is the bearing from the start
-// to the goal). A path whose curvature exceeds the maximum is refused unless
-// `allow_reverse`: then the robot first backs up turning towards the goal
-// until the path from there is admissible. A goal farther than
-// kMaxPathLength is refused.
+// to the goal). A path the vehicle cannot follow (Admissible) is refused
+// unless `allow_reverse`: then the robot first backs up turning towards the
+// goal until the path from there is admissible (the seed's reverse-and-turn),
+// and with `any_manoeuvre` — the task's own `r`, which asks for it — the
+// shortest Reeds–Shepp manoeuvre where that is shorter or the only way (a
+// goal behind or beside the robot). The planner's other callers (obstacle
+// avoidance's ways back, approach, turn(variable)) keep to the seed's
+// manoeuvre: they reverse only where the task did not ask. A goal farther
+// than kMaxPathLength is refused.
 Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
-                        bool allow_reverse, int speed_sign, const PlanLimits& lim);
+                        bool allow_reverse, int speed_sign, const PlanLimits& lim,
+                        bool any_manoeuvre = false);
 // gotorelxy: x ahead and y left of the start pose, h relative to its heading.
 Result<Plan> PlanGotoRelXY(const Pose2& start, double dx, double dy, std::optional<double> dh_deg,
-                           bool allow_reverse, int speed_sign, const PlanLimits& lim);
+                           bool allow_reverse, int speed_sign, const PlanLimits& lim,
+                           bool any_manoeuvre = false);
 
 // followpath(points[, reverse][, backwards]): `backwards` follows the points
 // from the last to the first; `reverse` drives backwards (a negative speed

@@ -183,6 +183,9 @@ void Simulator::Step() {
     cut = cut || f.applied;
   }
   if (cut) drive.speed = 0;
+  // The model's `brake` actuator (actuator(brake,on), seed 4.5.4) holds the
+  // wheels: the vehicle decelerates at its limit and stands while it is on.
+  if (BrakeOn()) drive.speed = 0;
   if (Fault* f = ActiveFault(FaultKind::SteeringStuck)) {
     if (!f->applied) f->value = truth_.curvature, f->applied = true;
     drive.curvature = f->value;
@@ -412,6 +415,14 @@ hal::Pose Simulator::WorldToNav(const hal::Pose& p) const {
 void Simulator::SetPose(const hal::Pose& pose) {
   nav_origin_ = FromFrame(pose, Inverse(truth_.pose));
   dr_pose_ = pose;
+}
+
+bool Simulator::BrakeOn() const {
+  const DeviceSpec* brake = model_.FindDevice("brake");
+  if (brake == nullptr) return false;
+  auto it = devices_.find(brake->name);
+  if (it == devices_.end()) return false;
+  return it->second.value != model_.FindIdentifier("off").value_or(brake->min);
 }
 
 std::optional<hal::Reading<double>> Simulator::LatestDevice(std::string_view name) const {

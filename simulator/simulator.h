@@ -179,6 +179,8 @@ class Simulator : public hal::RobotBackend {
   const std::string& MoveMode() const { return movemode_; }
   // The robot's front centre (the scanner sits 5 cm behind it), world frame.
   Vec2 FrontPoint() const;
+  // The model's `brake` actuator was last set to anything but off.
+  bool BrakeOn() const;
   double BatteryVoltage() const { return voltage_; }
   hal::LocMode CurrentLocMode() const { return locmode_; }
   const hal::DriveCommand& Drive() const { return drive_; }

@@ -68,7 +68,8 @@ std::optional<DoorSighting> NextDoor(RuntimeEnv& env, const hal::LaserScan& scan
   return best;
 }
 
-// sensor(sensor[, what][, side][, forever])
+// sensor(sensor[, what][, side][, forever]): the scanner's nearest echo
+// (on `left` or `right` only when named), one beam by index, or a door.
 class SensorCmd : public RobotCommand {
  public:
   // A one-shot value (the battery, a range, a device) reads again while a
@@ -155,7 +156,13 @@ class SensorCmd : public RobotCommand {
       ctx.SetValue(r[static_cast<size_t>(i)]);
       return CommandStatus::Done;
     }
-    ctx.SetValue(*std::min_element(r.begin(), r.end()));
+    // The nearest echo: of the whole scan, or of the side named (seed
+    // 4.5.4, "the scanner readings on the left"): left the beams from just
+    // left of straight ahead to +90°, right those to −90°.
+    constexpr size_t kAhead = hal::LaserScan::kBeams / 2;
+    const auto first = s > 0 ? r.begin() + kAhead + 1 : r.begin();
+    const auto last = s < 0 ? r.begin() + kAhead : r.end();
+    ctx.SetValue(*std::min_element(first, last));
     return CommandStatus::Done;
   }
 

@@ -97,12 +97,16 @@ class ObsAvoidCmd : public RobotCommand {
   }
 };
 
-// record(path) | record(close)
+// record(path) | record(close): the path closed is kept in the run's paths
+// folder (PathStore::Keep), so `followpath(path)` of a later run follows it.
 class RecordCmd : public RobotCommand {
   CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
     if (ctx.FormHas("close")) {
+      const std::string name = env.Paths().RecordingName();
       auto len = env.Paths().CloseRecording(env.LastOdometry());
       if (!len) return Fail(ctx, Refusal(DiagId::RunRecordNotOpen));
+      // Kept for later runs in the paths folder, or said why not.
+      if (Error kept = env.Paths().Keep(name); !kept.message.empty()) ctx.Note(kept);
       ctx.SetDist(*len);
       return CommandStatus::Done;
     }
@@ -111,7 +115,8 @@ class RecordCmd : public RobotCommand {
   }
 };
 
-// savepos(name[, device]): the robot's pose, or the point a pointing device hits.
+// savepos(name[, device]): the robot's pose, or the point the device's beam
+// straight ahead hits (the laser scanner), with the robot's heading.
 class SavePosCmd : public RobotCommand {
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
@@ -119,11 +124,18 @@ class SavePosCmd : public RobotCommand {
     if (!fault.message.empty()) return Fail(ctx, fault);
     if (!s) return CommandStatus::Running;
     motion::Pose2 p = s->pose;
-    if (!DeviceArg(ctx, "device", env.Model()).empty()) {
+    if (const std::string device = DeviceArg(ctx, "device", env.Model()); !device.empty()) {
+      // The point the straight-ahead beam hits, from where the scanner was
+      // when it took the scan (its mount ahead of the reference point).
       auto scan = env.Hal().ReadScan();
+      if (scan.faulty()) return Fail(ctx, FaultNote(scan));
       if (!scan.ok()) return CommandStatus::Running;
-      const double r = scan.value().ranges[hal::LaserScan::kBeams / 2];
-      p = motion::AdvanceOnArc(p, 0, r);
+      const hal::LaserScan& sc = scan.value();
+      const double r = sc.ranges[hal::LaserScan::kBeams / 2];
+      if (!(r < sc.max_range))
+        return Fail(ctx, Refusal(DiagId::RunLaserNoEcho, device, sc.max_range));
+      p.x = sc.origin.x + r * std::cos(sc.origin.h);
+      p.y = sc.origin.y + r * std::sin(sc.origin.h);
     }
     const std::string name = WordArg(ctx, "name");
     // `name` becomes a pose variable: gotoxy(name), turn(name), approach(name).
@@ -164,7 +176,8 @@ class MoveModeCmd : public RequestCommand {
     if (s != CommandStatus::Done) return s;
     auto limit = env.Hal().ReadDevice("speed_limit");
     if (limit.ok() && std::isfinite(limit.value()) && limit.value() >= 0) {
-      env.Settings().SetSpeedCap(std::min(limit.value(), env.Model().max_speed));
+      env.Settings().SetSpeedCap(std::min(limit.value(), env.Model().max_speed),
+                                 NameArg(ctx, "mode"));
       if (std::abs(env.Settings().SetSpeedValue()) > env.Settings().SpeedCap()) {
         ctx.Note(Refusal(DiagId::RunSpeedLimited, env.Settings().SetSpeedValue(),
                          env.Settings().SpeedCap()));

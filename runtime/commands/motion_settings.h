@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "model/robot_model.h"
 #include "runtime/pose2.h"
@@ -31,9 +33,15 @@ class MotionSettings {
     if (pending_speed_) speed_ = *pending_speed_;
     pending_speed_.reset();
   }
-  // movemode: the robot reported a new speed limit for its mode.
-  void SetSpeedCap(double cap) { speed_cap_ = cap; }
+  // movemode: the robot reported a new speed limit for `mode`; a limit of 0
+  // (Workpartner's parking) holds the robot still (RuntimeEnv::HeldStill).
+  void SetSpeedCap(double cap, std::string mode = {}) {
+    speed_cap_ = cap;
+    mode_ = std::move(mode);
+  }
   double SpeedCap() const { return speed_cap_; }
+  // The movement mode the robot last acknowledged (empty before any).
+  const std::string& Mode() const { return mode_; }
 
   bool UseGoalPos() const { return use_goalpos_; }
   void SetUseGoalPos(bool on) { use_goalpos_ = on; }
@@ -54,6 +62,7 @@ class MotionSettings {
  private:
   double speed_;
   double speed_cap_;
+  std::string mode_;
   std::optional<double> pending_speed_;
   bool use_goalpos_ = false;
   std::optional<motion::Pose2> last_goal_;

@@ -93,6 +93,7 @@ CommandStatus PlannedMovement::Start(CommandContext& ctx) {
 
 CommandStatus PlannedMovement::Begin(CommandContext& ctx, RuntimeEnv& env,
                                      const motion::VehicleState& s) {
+  if (Error held = env.HeldStill(); !held.message.empty()) return Fail(ctx, env, held);
   motion::Pose2 start = s.pose;
   if (env.Settings().UseGoalPos() && env.Settings().LastGoal()) start = *env.Settings().LastGoal();
   Result<motion::Plan> plan = MakePlan(start, ctx, env);
@@ -176,6 +177,7 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   if (!fault.message.empty()) return Fail(ctx, env, fault);
   if (!s) return CommandStatus::Running;
   if (Error note = SensorFaultNote(env); !note.message.empty()) return Fail(ctx, env, note);
+  if (Error held = env.HeldStill(); !held.message.empty()) return Fail(ctx, env, held);
   UpdateDistance(ctx, env);
   if (auto p = Replan(*s, ctx, env)) {
     env.NotePlan(*p);

@@ -225,8 +225,9 @@ class GotoXY : public PlannedMovement {
     }
     if (!std::isfinite(x) || !std::isfinite(y) || (h && !std::isfinite(*h)))
       return NotFinite("goal");
-    if (relative_) return motion::PlanGotoRelXY(start, x, y, h, r, SpeedSign(env), Limits(env));
-    return motion::PlanGotoXY(start, x, y, h, r, SpeedSign(env), Limits(env));
+    // The task's own `r`: any manoeuvre that gets there (planner.h).
+    if (relative_) return motion::PlanGotoRelXY(start, x, y, h, r, SpeedSign(env), Limits(env), r);
+    return motion::PlanGotoXY(start, x, y, h, r, SpeedSign(env), Limits(env), r);
   }
 
  private:
@@ -252,6 +253,8 @@ class FollowPath : public PlannedMovement {
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
     std::string name = WordArg(ctx, "path");
     if (name.empty()) name = FirstArgText(ctx.SourceText());
+    // One this run has not recorded or created: kept by an earlier run?
+    if (Error bad = env.Paths().Fetch(name); !bad.message.empty()) return bad;
     const std::vector<motion::Point2>* pts = env.Paths().FindPath(name);
     if (pts == nullptr) {
       return RunError(DiagId::RunPathUnknown, name);

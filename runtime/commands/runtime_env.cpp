@@ -183,6 +183,24 @@ void RuntimeEnv::NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion
                std::min(scan.max_range, motion::kMapRange));
 }
 
+Error RuntimeEnv::HeldStill() {
+  if (settings_.SpeedCap() <= 0) {
+    const std::string& mode = settings_.Mode();
+    return Refusal(DiagId::RunMovementHeld,
+                   mode.empty() ? std::string("its movement mode allows no speed")
+                                : fmt::format("movement mode `{}` allows no speed", mode),
+                   "change the mode (`movemode(...)`)");
+  }
+  const DeviceSpec* brake = model_.FindDevice("brake");
+  if (brake == nullptr) return {};
+  const auto on = hal_.ReadDevice(brake->name);
+  const double off = model_.FindIdentifier("off").value_or(brake->min);
+  if (!on.ok() || !std::isfinite(on.value()) || on.value() == off) return {};
+  return Refusal(DiagId::RunMovementHeld,
+                 fmt::format("the brake is on (`{}` = {})", brake->name, on.value()),
+                 fmt::format("release it (`actuator({},off)`)", brake->name));
+}
+
 bool RuntimeEnv::SensorFaultNow() {
   const auto odo = hal_.ReadOdometry();
   if (odo.faulty()) return true;

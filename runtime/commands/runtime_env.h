@@ -73,6 +73,13 @@ class RuntimeEnv : public CommandEnv {
   DoorStore& Doors() { return doors_; }
 
   // ---- readings ----
+  // Why the robot cannot move now (a RunMovementHeld note naming `command`),
+  // or an empty Error: its movement mode holds it (a speed limit of 0,
+  // Workpartner's `parking`) or the model's `brake` actuator reads on
+  // (`actuator(brake,on)`). A movement fails with it at once rather than
+  // wait for a motion that cannot come, and stops when the hold begins on
+  // its way.
+  Error HeldStill();
   // A sensor the running movement depends on has just gone stale or
   // non-finite (odometry; the scanner while obstacle avoidance is on): the
   // movement's controller step runs now, so the protective stop starts in

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "grammar/diagnostics.h"
 #include "runtime/commands/scan_features.h"
 
 namespace ilmr::runtime {
@@ -86,6 +87,43 @@ std::optional<double> PathStore::CloseRecording(const std::optional<hal::Odometr
   path_travel_[recording_->name] = std::move(travel);
   recording_.reset();
   return len;
+}
+
+Error PathStore::Keep(const std::string& name) {
+  const auto it = paths_.find(name);
+  if (it == paths_.end()) return {};
+  if (it->second.size() < 2) {
+    return RunError(DiagId::RunPathNotKept, name,
+                    "it has a single point (the robot did not move while it was recorded)");
+  }
+  if (archive_ == nullptr) {
+    return RunError(DiagId::RunPathNotKept, name,
+                    "no paths folder was given (ilmr-run --paths DIR)");
+  }
+  StoredPath path{it->second, {}};
+  if (auto t = path_travel_.find(name); t != path_travel_.end()) path.travel = t->second;
+  Result<std::string> where = archive_->Keep(name, path);
+  if (!where) return RunError(DiagId::RunPathNotKept, name, where.error());
+  double len = 0;
+  const auto& pts = it->second;
+  for (size_t i = 1; i < pts.size(); ++i)
+    len += motion::Distance(pts[i - 1].x, pts[i - 1].y, pts[i].x, pts[i].y);
+  return RunError(DiagId::RunPathKept, name, pts.size(), len, *where, name);
+}
+
+Error PathStore::Fetch(const std::string& name) {
+  if (archive_ == nullptr || paths_.count(name) != 0) return {};
+  Result<std::optional<StoredPath>> kept = archive_->Load(name);
+  if (!kept) return kept.err();
+  if (!kept.value()) return {};
+  StoredPath& p = **kept;
+  paths_[name] = std::move(p.points);
+  if (p.travel.empty()) {
+    path_travel_.erase(name);
+  } else {
+    path_travel_[name] = std::move(p.travel);
+  }
+  return {};
 }
 
 void PathStore::SetPath(const std::string& name, std::vector<motion::Point2> pts) {

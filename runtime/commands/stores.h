@@ -12,11 +12,33 @@
 #include <vector>
 
 #include "bytecode/program.h"
+#include "grammar/result.h"
 #include "hal/hal.h"
 #include "runtime/path_follower.h"
 #include "runtime/pose2.h"
 
 namespace ilmr::runtime {
+
+// A path as it was recorded (or created): its points and, for a recorded
+// one, how it was driven at each (empty for a created path).
+struct StoredPath {
+  std::vector<motion::Point2> points;
+  std::vector<motion::RecordedTravel> travel;
+};
+
+// Where recorded paths are kept between runs (the host's files,
+// host/path_files.h): `record(close)` keeps the path it closed, and
+// `followpath(name)` of a path this run has not recorded or created loads
+// it. The runtime does no file I/O of its own.
+class PathArchive {
+ public:
+  virtual ~PathArchive() = default;
+  // Where the path was kept (for the note), or why it could not be.
+  virtual Result<std::string> Keep(const std::string& name, const StoredPath& path) = 0;
+  // The path kept under `name`; nullopt when there is none, an error when
+  // what is there is not a path.
+  virtual Result<std::optional<StoredPath>> Load(const std::string& name) = 0;
+};
 
 class PathStore {
  public:
@@ -30,6 +52,18 @@ class PathStore {
   // (m), or nullopt when none was open.
   std::optional<double> CloseRecording(const std::optional<hal::Odometry>& odo);
   bool Recording() const { return recording_.has_value(); }
+  // The name of the open recording (empty when none is open).
+  std::string RecordingName() const { return recording_ ? recording_->name : std::string(); }
+
+  // Recorded paths are kept in `archive` (not owned; null: this run only).
+  void SetArchive(PathArchive* archive) { archive_ = archive; }
+  // Keeps the path `name` in the archive: a RunPathKept note saying where,
+  // or a RunPathNotKept warning saying why not (also without an archive).
+  Error Keep(const std::string& name);
+  // Makes `name` known from the archive when this run has not recorded or
+  // created it (no file: nothing happens); a RunPathFileInvalid error when
+  // the file there is not a path.
+  Error Fetch(const std::string& name);
 
   void SetPath(const std::string& name, std::vector<motion::Point2> pts);
   const std::vector<motion::Point2>* FindPath(const std::string& name) const;
@@ -46,6 +80,7 @@ class PathStore {
     int dir = 0;                                 // the direction moving now; 0 before it moved
   };
   double pos_interval_;
+  PathArchive* archive_ = nullptr;
   std::optional<OpenRecording> recording_;
   std::map<std::string, std::vector<motion::Point2>> paths_;
   std::map<std::string, std::vector<motion::RecordedTravel>> path_travel_;

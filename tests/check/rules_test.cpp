@@ -114,7 +114,7 @@ const Rule kRules[] = {
      {"CheckUnknownSensor@1:12"},
      "b = sensor(battery)\nwait(b)\n"},
     {"UnknownSensorId",
-     "b = sensor(7)\nwait(b)\n",
+     "b = sensor(9)\nwait(b)\n",
      {"CheckUnknownSensor@1:12"},
      "b = sensor(4)\nwait(b)\n"},
     {"UnknownActuator", "actuator(brak,on)\n", {"CheckUnknownSensor@1:10"}, "actuator(brake,on)\n"},
@@ -407,7 +407,7 @@ TEST(CheckRules, DuplicateSkillNotesTheFirstDefinition) {
 }
 
 TEST(CheckRules, UnreachableLibrarySkillsAreNotCheckedAgainstTheTasksRobot) {
-  // clap uses moro's brake; workpartner has none, but this task never claps.
+  // clap uses moro's horn; workpartner has none, but this task never claps.
   auto c = CheckText("goahead(1)\n", {"workpartner", true});
   EXPECT_TRUE(c->diags.All().empty()) << c->Text();
   auto claps = CheckText("clap\n", {"workpartner", true});

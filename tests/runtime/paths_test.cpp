@@ -407,8 +407,24 @@ TEST(Planner, EveryRefusalHasItsRegistryId) {
     EXPECT_EQ(r.err().id, id) << r.error();
     EXPECT_EQ(r.error().find("{}"), std::string::npos) << r.error();
   }
-  // A goal the reversing manoeuvre cannot reach either: RunPlanNoReverse.
-  auto r = PlanGotoXY({0, 0, 0}, 0.0, 0.3, 0.0, true, 1, PlanLimits{0.02, kRefSpacing});
+  // Behind the robot, facing away (gotoxy(-3,0,180,r)): the single Bezier
+  // lines up and turns about at a point; it is refused, and with `r` the
+  // plan reverses and is shorter than the forward loop round (3 m + a half
+  // circle + the way back).
+  const PlanLimits moro{1.333, kRefSpacing};
+  auto behind = PlanGotoXY({0, 0, 0}, -3.0, 0.0, 180.0, false, 1, moro);
+  ASSERT_FALSE(behind.ok());
+  EXPECT_EQ(behind.err().id, DiagId::RunPlanNeedsReverse);
+  auto with_r = PlanGotoXY({0, 0, 0}, -3.0, 0.0, 180.0, true, 1, moro, /*any_manoeuvre=*/true);
+  ASSERT_TRUE(with_r.ok()) << with_r.error();
+  bool reverses = false;
+  for (const RefPath& seg : with_r->segments) reverses = reverses || seg.direction < 0;
+  EXPECT_TRUE(reverses);
+  EXPECT_LT(with_r->Length(), 6.0);
+  EXPECT_LT(Distance(with_r->goal, {-3, 0, kPi}), 0.01);
+  // A goal no manoeuvre reaches within kMaxPathLength (a turning radius of
+  // 1 km, the goal behind): RunPlanNoReverse.
+  auto r = PlanGotoXY({0, 0, 0}, -3.0, 0.0, 180.0, true, 1, PlanLimits{0.001, kRefSpacing}, true);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.err().id, DiagId::RunPlanNoReverse) << r.error();
 }

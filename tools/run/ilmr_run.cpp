@@ -39,8 +39,8 @@ constexpr int kExitUsage = 2;
 int Replay(const CLI::App& app, const ilmr::tools::RunOptions& opts, const std::string& file,
            const std::string& record) {
   using namespace ilmr::tools;
-  for (const char* o : {"--robot", "--world", "--skills", "--seed", "--max-time", "--fault",
-                        "--realtime", "--robot-bus", "TASK"}) {
+  for (const char* o : {"--robot", "--world", "--skills", "--paths", "--seed", "--max-time",
+                        "--fault", "--realtime", "--robot-bus", "TASK"}) {
     if (app.count(o) > 0 || !record.empty()) {
       fmt::print(stderr,
                  "ilmr-run: --replay takes the task and its options from the record; "
@@ -102,6 +102,10 @@ int Main(int argc, char** argv) {
   app.add_option("--skills", opts.skill_dirs,
                  "a folder of skill files to load after stdlib_skills/; repeatable")
       ->allow_extra_args(false);
+  app.add_option("--paths", opts.paths_dir,
+                 "folder where record(name) keeps a path as NAME.path and followpath(name) finds "
+                 "one an earlier run kept (default: paths/ in the first --skills folder, else "
+                 "none: a recorded path lasts for this run only)");
   app.add_option("--seed", opts.seed, "seed of the simulator's noise, 0…2^64-1 (default 1)")
       ->check(Unsigned64());
   app.add_option("--max-time", opts.max_time,

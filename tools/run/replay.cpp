@@ -149,6 +149,22 @@ Result<Json> Inputs(const RunOptions& o) {
     skills.push_back(Json{{"dir", dir}, {"files", files}});
   }
   j["skills"] = skills;
+  // The kept paths a run may follow (--paths, path_files.h) as they were
+  // when it began; a folder not made yet holds none.
+  if (const std::string folder = PathsFolder(o); !folder.empty()) {
+    Json files = Json::array();
+    std::error_code ec;
+    if (fs::is_directory(folder, ec)) {
+      auto paths = FilesIn(folder, ".path");
+      if (!paths) return Error{fmt::format("`{}`: {}", folder, paths.error())};
+      for (const std::string& p : *paths) {
+        auto f = FileEntry(p);
+        if (!f) return Error{f.error()};
+        files.push_back(*f);
+      }
+    }
+    j["paths"] = Json{{"dir", folder}, {"files", files}};
+  }
   j["seed"] = o.seed;
   j["max_time"] = o.max_time;
   Json faults = Json::array();
@@ -305,6 +321,20 @@ Result<RunOptions> Materialise(const Json& in, const std::string& dir) {
     std::error_code ec;
     fs::create_directories(o.skill_dirs.back(), ec);
     if (auto d = folder.At("dir").String()) o.shown_paths.emplace_back(o.skill_dirs.back(), *d);
+  }
+  if (inputs.j != nullptr && inputs.j->contains("paths")) {
+    const Field folder = inputs.At("paths");
+    const Field files = folder.At("files");
+    auto n = files.Array();
+    if (!n) return Error{n.error()};
+    for (size_t i = 0; i < *n; ++i) {
+      auto p = put(files.At(i), "paths");
+      if (!p) return Error{p.error()};
+    }
+    o.paths_dir = (fs::path(dir) / "paths").string();
+    std::error_code ec;
+    fs::create_directories(o.paths_dir, ec);
+    if (auto d = folder.At("dir").String()) o.shown_paths.emplace_back(o.paths_dir, *d);
   }
   const Field seed = inputs.At("seed");
   if (seed.j == nullptr || !seed.j->is_number_unsigned()) return seed.Wrong("a whole number >= 0");

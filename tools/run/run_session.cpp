@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -36,6 +37,7 @@
 #include "simulator/world.h"
 #include "tools/ilmrc_driver.h"
 #include "tools/run/journal.h"
+#include "tools/run/path_files.h"
 #include "vm/trace.h"
 #include "vm/vm.h"
 
@@ -168,7 +170,12 @@ std::string Interrupted(int sig) {
 class Session : public host::StepObserver {
  public:
   Session(const RunOptions& o, Loaded& l, host::Body& body, hal::HalConfig config = {})
-      : opts_(o), loaded_(l), body_(body), stack_(body, l.model, {.hal = config}) {}
+      : opts_(o), loaded_(l), body_(body), stack_(body, l.model, {.hal = config}) {
+    if (const std::string folder = PathsFolder(o); !folder.empty()) {
+      path_files_.emplace(folder);
+      stack_.Env().Paths().SetArchive(&*path_files_);
+    }
+  }
 
   RunSummary Run(std::ostream& err);
   void OnStep(const host::RobotStack& stack) override;
@@ -190,6 +197,7 @@ class Session : public host::StepObserver {
   host::Body& body_;
   std::unique_ptr<host::EventLog> sink_;
   host::RobotStack stack_;
+  std::optional<PathFiles> path_files_;  // --paths: the recorded paths kept between runs
   std::unique_ptr<std::ofstream> events_file_, trace_file_;
   std::unique_ptr<host::TickTrace> trace_;
   host::DrivenPath driven_;
@@ -766,6 +774,13 @@ std::string FormatSummary(const RunSummary& s) {
 
 // The report (--report, ilmr-mcp's simulate_task): nlohmann-json, keys in
 // this order, figures rounded as the text summary rounds them.
+std::string PathsFolder(const RunOptions& opts) {
+  if (!opts.paths_dir.empty()) return opts.paths_dir;
+  if (!opts.skill_dirs.empty())
+    return (std::filesystem::path(opts.skill_dirs.front()) / "paths").string();
+  return {};
+}
+
 std::string ShownPaths(const RunOptions& opts, std::string text) {
   for (const auto& [written, recorded] : opts.shown_paths) {
     if (written.empty()) continue;

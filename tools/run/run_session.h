@@ -32,6 +32,10 @@ struct RunOptions {
   std::string robot;  // empty: the task's `// robot:` comment, else moro
   std::string world;  // empty: the task's `// world:` comment, else open
   std::vector<std::string> skill_dirs;
+  // --paths DIR: where `record(name)` keeps a path and `followpath(name)`
+  // finds one kept by an earlier run (path_files.h); empty: `paths/` in the
+  // first skill folder, else this run only (PathsFolder).
+  std::string paths_dir;
   uint64_t seed = 1;
   double max_time = 600;  // s of virtual time
   bool realtime = false;
@@ -54,6 +58,10 @@ struct RunOptions {
   // events, notes, diagnostics, report and plot name the recorded path.
   std::vector<std::pair<std::string, std::string>> shown_paths;
 };
+
+// The folder recorded paths are kept in: --paths, else `paths/` in the
+// first --skills folder, else empty (kept for this run only).
+std::string PathsFolder(const RunOptions& opts);
 
 // `text` with every path of opts.shown_paths as it was recorded.
 std::string ShownPaths(const RunOptions& opts, std::string text);

@@ -1,0 +1,303 @@
+// Issue 28, items 3 and 4, through ilmr-run's code path: movements that find
+// their way (`gotoxy`/`gotorelxy` with `r` to a pose behind or beside the
+// robot; a movement the robot cannot make refused at once with an id) and
+// commands that honour every parameter (the scanner's sides, `savepos(…,
+// laser)` at the beam's hit, `actuator(brake,on)` braking the drive, a
+// recorded path kept in a file for the next run).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "tests/reliability/run_fixture.h"
+#include "tools/run/path_files.h"
+
+namespace {
+
+using namespace ilmr;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+class Movements : public testing_support::TempDirTest {
+ protected:
+  tools::RunSummary Run(const std::string& task, const std::string& robot = "moro",
+                        const std::string& world = "open") {
+    tools::RunOptions o;
+    o.robot = robot;
+    o.world = world;
+    o.max_time = 120;
+    tools::RunSummary s = RunIn(o, task);
+    EXPECT_TRUE(s.loaded) << s.error;
+    return s;
+  }
+  static std::optional<DiagId> FirstId(const tools::RunSummary& s) {
+    return s.failures.empty() ? std::nullopt : s.failures.front().id;
+  }
+};
+
+double HeadingErrorDeg(double h_rad, double want_deg) {
+  const double d = std::remainder(h_rad * 180 / M_PI - want_deg, 360.0);
+  return std::abs(d);
+}
+
+// gotoxy(-3,0,180,r): the goal behind the robot, facing away from it. The
+// single Bezier there lines its control points up and turns about on the
+// spot; before, it passed the curvature check and the robot left its path
+// (RunFollowFailed at 5.5 s). Now a manoeuvre the vehicle can follow.
+TEST_F(Movements, AGoalBehindTheRobotIsReachedWithR) {
+  for (const char* robot : {"moro", "workpartner", "diffdrive"}) {
+    SCOPED_TRACE(robot);
+    const std::string max = std::string(robot) == "workpartner" ? "-6" : "-3";
+    const tools::RunSummary s = Run("speed(0.3)\ngotoxy(" + max + ",0,180,r)\n", robot);
+    EXPECT_TRUE(s.completed) << s.why;
+    EXPECT_NEAR(s.final_pose.x, std::stod(max), 0.15);
+    EXPECT_NEAR(s.final_pose.y, 0, 0.15);
+    EXPECT_LT(HeadingErrorDeg(s.final_pose.h, 180), 10);
+    EXPECT_EQ(s.collisions, 0u);
+  }
+}
+
+// Without `r` the same goal is refused before the robot moves, with the
+// curvature the cusp would take.
+TEST_F(Movements, AGoalBehindWithoutRIsRefusedAtOnce) {
+  const tools::RunSummary s = Run("speed(0.3)\ngotoxy(-3,0,180)\n");
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(FirstId(s), DiagId::RunPlanNeedsReverse);
+  EXPECT_LT(s.distance, 0.01);
+  EXPECT_THAT(s.why, Not(HasSubstr("needs curvature 0.000")));
+}
+
+// Beside the robot and facing back: before, "no admissible path after
+// backing up 32.0 m" (RunPlanNoReverse).
+TEST_F(Movements, PosesBesideTheRobotAreReachedWithR) {
+  struct Case {
+    const char* move;
+    double x, y, h;
+  };
+  for (const Case& c : {Case{"gotoxy(0,2,180,r)", 0, 2, 180}, Case{"gotoxy(0,1,0,r)", 0, 1, 0},
+                        Case{"gotorelxy(0,-1.5,0,r)", 0, -1.5, 0}}) {
+    SCOPED_TRACE(c.move);
+    const tools::RunSummary s = Run(std::string("speed(0.3)\n") + c.move + "\n");
+    EXPECT_TRUE(s.completed) << s.why;
+    EXPECT_NEAR(s.final_pose.x, c.x, 0.15);
+    EXPECT_NEAR(s.final_pose.y, c.y, 0.15);
+    EXPECT_LT(HeadingErrorDeg(s.final_pose.h, c.h), 12);
+  }
+}
+
+// A robot saved where it started comes back there: the seed's pattern of
+// returning to a saved start (savepos, then gotoxy(start, r)).
+TEST_F(Movements, ReturningToASavedStartBehindTheRobotCompletes) {
+  const tools::RunSummary s =
+      Run("s = savepos(start)\nwait(s)\nspeed(0.4)\ngoahead(3)\ngotoxy(start,r)\n");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_pose.x, 0, 0.15);
+  EXPECT_NEAR(s.final_pose.y, 0, 0.15);
+}
+
+// movemode(parking): before, a movement waited silently to --max-time.
+TEST_F(Movements, AMovementInParkingModeFailsAtOnceWithItsId) {
+  const tools::RunSummary s = Run("m = movemode(parking)\nwait(m)\ngoahead(1)\n", "workpartner");
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(FirstId(s), DiagId::RunMovementHeld);
+  EXPECT_LT(s.sim_time, 3.0) << "refused at once, not at --max-time";
+  EXPECT_THAT(s.why, HasSubstr("movement mode `parking`"));
+  // Handled by the task, the run goes on: back to wheels, then it drives.
+  const tools::RunSummary back =
+      Run("m = movemode(parking)\nwait(m)\ng = goahead(1)\nwait(g)\nw = movemode(wheels)\nwait(w)\n"
+          "goahead(1)\n",
+          "workpartner");
+  EXPECT_TRUE(back.completed) << back.why;
+  EXPECT_NEAR(back.final_pose.x, 1.0, 0.1);
+}
+
+// actuator(brake,on) had no effect on motion. Now the simulated drive brakes
+// and the movement on its way fails with the id; one started while the
+// brake is on fails at once; released, the robot drives.
+TEST_F(Movements, TheBrakeStopsTheDriveAndHoldsTheRobot) {
+  const tools::RunSummary on_the_way = Run("speed(0.4)\ngoahead(6)\nwait(2)\nactuator(brake,on)\n");
+  EXPECT_FALSE(on_the_way.completed);
+  EXPECT_EQ(FirstId(on_the_way), DiagId::RunMovementHeld);
+  EXPECT_LT(on_the_way.distance, 1.2) << "it braked, not drove on";
+  EXPECT_THAT(on_the_way.why, HasSubstr("the brake is on"));
+
+  const tools::RunSummary released =
+      Run("b = actuator(brake,on)\nwait(b)\ng = goahead(1)\nwait(g)\nf = actuator(brake,off)\n"
+          "wait(f)\nspeed(0.3)\ngoahead(1)\n");
+  EXPECT_TRUE(released.completed) << released.why;
+  ASSERT_EQ(released.failures.size(), 1u);
+  EXPECT_EQ(released.failures[0].id, DiagId::RunMovementHeld);
+  EXPECT_NEAR(released.final_pose.x, 1.0, 0.1);
+}
+
+// A corridor whose left wall is 0.6 m from the robot and right wall 2 m.
+constexpr const char* kNarrowLeft =
+    "name narrow_left\nstart 0 0 0\nwall -5 0.6  25 0.6  25 -2  -5 -2  -5 0.6\n";
+
+// sensor(scanner,left|right) returned the minimum of all beams (0.6 m for
+// both). Now each side's nearest echo: the robot drives only if left is
+// near and right is far.
+TEST_F(Movements, TheScannersSidesAreEachSidesNearestEcho) {
+  const std::string world = Write("narrow.world", kNarrowLeft);
+  const tools::RunSummary s =
+      Run("l = sensor(scanner,left)\nr = sensor(scanner,right)\nwait(l)\nwait(r)\n"
+          "if(l < 0.8)\nif(r > 1.8)\nspeed(0.3)\ngoahead(1)\nendif\nendif\n",
+          "moro", world);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_pose.x, 1.0, 0.1) << "left is near and right is far";
+  const tools::RunSummary all = Run(
+      "a = sensor(scanner)\nwait(a)\nif(a < 0.8)\nspeed(0.3)\ngoahead(1)\nendif\n", "moro", world);
+  EXPECT_NEAR(all.final_pose.x, 1.0, 0.1) << "the whole scan's nearest is the left wall";
+}
+
+// savepos(p,laser) stored the point 0.91 m short of the beam's hit (the
+// scanner's mount ahead of the reference point was ignored).
+TEST_F(Movements, SavePosWithTheLaserStoresThePointItsBeamHits) {
+  const std::string world = Write("wall.world", "name wall_ahead\nstart 0 0 0\nwall 3 -3  3 3\n");
+  const tools::RunSummary s = Run(
+      "p = savepos(hit,laser)\nwait(p)\nif(p.x > 2.95)\nif(p.x < 3.05)\nspeed(0.3)\ngoahead(0.5)\n"
+      "endif\nendif\n",
+      "moro", world);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_pose.x, 0.5, 0.1) << "the saved point is on the wall at x = 3";
+  // Nothing in range: a failure with its id, not a point 30 m away.
+  const tools::RunSummary none = Run("p = savepos(hit,laser)\n");
+  EXPECT_FALSE(none.completed);
+  EXPECT_EQ(FirstId(none), DiagId::RunLaserNoEcho);
+}
+
+// init(x) of something that never publishes: the message reads as English
+// (before: "init: no a reading of `x`").
+TEST_F(Movements, AnInitThatTimesOutSaysWhatItWaitedFor) {
+  const tools::RunSummary s = Run("init(x)\n");
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(FirstId(s), DiagId::RunInitTimeout);
+  EXPECT_THAT(s.why, HasSubstr("still waiting for a reading of `x`"));
+  EXPECT_THAT(s.why, Not(HasSubstr("no a ")));
+}
+
+constexpr const char* kTeach =
+    "r = record(lap)\nwait(r)\nspeed(0.4)\ngoahead(2)\nturn(d=90,c=1)\ng = goahead(1)\nwait(g)\n"
+    "record(close)\n";
+constexpr const char* kRepeat = "speed(0.4)\nfollowpath(lap)\n";
+
+// record(name) lived in memory only: a path taught in one run could not be
+// repeated in the next (the seed's Workpartner test).
+TEST_F(Movements, APathRecordedInOneRunIsFollowedInTheNext) {
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 120;
+  o.paths_dir = Path("paths");
+  const tools::RunSummary taught = RunIn(o, kTeach);
+  ASSERT_TRUE(taught.completed) << taught.why;
+  EXPECT_TRUE(std::filesystem::exists(Path("paths/lap.path")));
+  bool kept = false;
+  for (const std::string& n : taught.notes)
+    kept = kept || n.find("[RunPathKept]") != std::string::npos;
+  EXPECT_TRUE(kept);
+  const tools::RunSummary repeated = RunIn(o, kRepeat);
+  EXPECT_TRUE(repeated.completed) << repeated.why;
+  EXPECT_NEAR(repeated.final_pose.x, taught.final_pose.x, 0.1);
+  EXPECT_NEAR(repeated.final_pose.y, taught.final_pose.y, 0.1);
+  EXPECT_GT(repeated.distance, 4.0);
+}
+
+// Without a paths folder the path lasts for its run, and the run says so.
+TEST_F(Movements, WithoutAPathsFolderARecordedPathIsSaidToLastForItsRun) {
+  const tools::RunSummary taught = Run(kTeach);
+  ASSERT_TRUE(taught.completed) << taught.why;
+  bool said = false;
+  for (const std::string& n : taught.notes)
+    said = said || n.find("[RunPathNotKept]") != std::string::npos;
+  EXPECT_TRUE(said);
+  const tools::RunSummary repeated = Run(kRepeat);
+  EXPECT_EQ(FirstId(repeated), DiagId::RunPathUnknown);
+}
+
+// The first --skills folder's paths/ is the default paths folder.
+TEST_F(Movements, TheSkillFoldersPathsFolderKeepsPathsByDefault) {
+  std::filesystem::create_directories(Path("skills"));
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 120;
+  o.skill_dirs = {Path("skills")};
+  EXPECT_EQ(tools::PathsFolder(o), Path("skills") + "/paths");
+  const tools::RunSummary taught = RunIn(o, kTeach);
+  ASSERT_TRUE(taught.completed) << taught.why;
+  EXPECT_TRUE(std::filesystem::exists(Path("skills/paths/lap.path")));
+}
+
+// A file that is not a path is refused with why, never followed.
+TEST_F(Movements, APathFileThatIsNotAPathIsRefusedWithWhy) {
+  std::filesystem::create_directories(Path("paths"));
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 30;
+  o.paths_dir = Path("paths");
+  struct Case {
+    const char* text;
+    const char* why;
+  };
+  for (const Case& c :
+       {Case{"not json", "not a JSON object"},
+        Case{R"({"ilmr_path":2,"points":[]})", "not a path file of this version"},
+        Case{R"({"ilmr_path":1,"points":[[0,0],[1,"x"]]})", "point 1"},
+        Case{R"({"ilmr_path":1,"points":[[0,0]]})", "at least two points"},
+        Case{R"({"ilmr_path":1,"points":[[0,0],[1,0]],"travel":[[0,1]]})",
+             "\"travel\" has 1 entries for 2 points"},
+        Case{R"({"ilmr_path":1,"points":[[0,0],[1,0]],"travel":[[0,1],[0,3]]})", "travel 1"},
+        Case{R"({"ilmr_path":1,"points":{"a":1}})", "\"points\" is not an array"}}) {
+    SCOPED_TRACE(c.text);
+    Write("paths/lap.path", c.text);
+    const tools::RunSummary s = RunIn(o, kRepeat);
+    EXPECT_FALSE(s.completed);
+    EXPECT_EQ(FirstId(s), DiagId::RunPathFileInvalid);
+    EXPECT_THAT(s.why, HasSubstr(c.why));
+    EXPECT_LT(s.distance, 0.01);
+  }
+}
+
+// Keeping replaces the file whole: nothing half-written is left beside it.
+TEST_F(Movements, KeepingAPathLeavesOnlyTheWholeFile) {
+  tools::PathFiles files(Path("kept"));
+  runtime::StoredPath p{{{0, 0}, {1, 0}, {2, 1}}, {}};
+  auto where = files.Keep("p1", p);
+  ASSERT_TRUE(where.ok()) << where.error();
+  auto again = files.Load("p1");
+  ASSERT_TRUE(again.ok()) << again.error();
+  ASSERT_TRUE(again->has_value());
+  EXPECT_EQ((*again)->points.size(), 3u);
+  size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(Path("kept"))) {
+    EXPECT_EQ(e.path().extension(), ".path") << e.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 1u);
+  EXPECT_FALSE(files.Keep("../x", p).ok()) << "a name that is not one file";
+  auto missing = files.Load("nothing");
+  ASSERT_TRUE(missing.ok());
+  EXPECT_FALSE(missing->has_value());
+}
+
+// --record/--replay of a run that followed a kept path: the path file is in
+// the record, so the replay is bit for bit even after the file is gone.
+TEST_F(Movements, AReplayBringsBackThePathFilesTheRunFound) {
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 120;
+  o.paths_dir = Path("paths");
+  ASSERT_TRUE(RunIn(o, kTeach).completed);
+  const std::string task = Write("repeat.ilmr", kRepeat);
+  const std::string run = std::string(ILMR_BINARY_DIR) + "/tools/run/ilmr-run";
+  const auto rec = testing_support::Sh(run + " -q --paths " + Path("paths") + " --record " +
+                                       Path("r.ilmrlog") + " " + task);
+  ASSERT_EQ(rec.code, 0) << rec.out;
+  std::filesystem::remove(Path("paths/lap.path"));
+  const auto rep = testing_support::Sh(run + " -q --replay " + Path("r.ilmrlog"));
+  EXPECT_EQ(rep.code, 0) << rep.out;
+  EXPECT_THAT(rep.out, HasSubstr("completed"));
+}
+
+}  // namespace
