@@ -286,11 +286,17 @@ std::optional<ArgFit> Checker::FitWord(const ParamSpec& p, const std::string& w,
   if (!IsKnownVariable(w)) {
     if (auto near = NearMiss(p, w, r)) return near;
   }
+  bool known = IsKnownVariable(w);
+  // A parameter that takes a name or a variable (init's subsystem): a word
+  // the task uses as a variable is that variable.
+  if ((p.accept & kAcceptName) && (p.accept & kAcceptVariable) && known) {
+    fit.role = ArgRole::Variable;
+    return fit;
+  }
   if (p.accept & kAcceptName) {
     fit.role = ArgRole::Name;
     return fit;
   }
-  bool known = IsKnownVariable(w);
   if (p.accept & kAcceptVariable) {
     fit.role = ArgRole::Variable;
     if (!known) fit.kind = FitKind::Soft, fit.weight = 2;

@@ -192,8 +192,10 @@ constexpr ParamSpec kManipulateP[] = {
     Kw("task", "take|leave|getball|giveball", "the manipulation task to start")};
 constexpr FormSpec kManipulateF[] = {{"manipulate(take|leave|getball|giveball)", kManipulateP}};
 
-constexpr ParamSpec kInitP[] = {Rep("subsystem", kSens | kName, "",
-                                    "a sensor, service or variable to initialise; none means all")};
+constexpr ParamSpec kInitP[] = {
+    Rep("subsystem", kSens | kName | kVar, "",
+        "a sensor or service to wait for, or a task variable to reset (as clear(v)); none "
+        "means all sensors and services")};
 constexpr FormSpec kInitF[] = {{"init([subsystem, ...])", kInitP}};
 
 // ---- control flow ------------------------------------------------------------

@@ -149,6 +149,10 @@ bool CommandContext::SetVariablePose(std::string_view name, const Pose& p) {
   return true;
 }
 
+void CommandContext::ClearVariable(uint32_t index) {
+  vm_.ClearVariable(index);
+}
+
 void CommandContext::Note(const Error& note) {
   vm_.CommandNote(rec_, note);
 }

@@ -135,6 +135,8 @@ class CommandContext {
   // Writes x, y, h and status 1 into the global variable `name` (lowercase),
   // as savepos(name) does; false when the program has no such variable.
   bool SetVariablePose(std::string_view name, const Pose& p);
+  // Resets a variable of the task as `clear(v)` does (init(variable)).
+  void ClearVariable(uint32_t index);
   // A line for the trace (why a command failed or refused its arguments),
   // with its registry id.
   void Note(const Error& note);

@@ -236,6 +236,10 @@ class Vm {
   // (savepos(name)); false when the program has no variable of that name.
   bool WriteNamed(CommandRecord& rec, std::string_view name, Field field, double value);
   void CommandNote(CommandRecord& rec, const Error& note);
+  // A command resets a variable it was given (init(variable)), as clear(v).
+  void ClearVariable(uint32_t v) {
+    if (v < vars_.size()) ClearVar(v);
+  }
   const CallSite& SiteOf(const CommandRecord& rec) const { return prog_->sites[rec.site]; }
 
  private:

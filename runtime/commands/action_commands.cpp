@@ -315,23 +315,36 @@ class FindTargetCmd : public RobotCommand {
   double last_h_ = 0;
 };
 
-// init([subsystem, ...]): each named sensor or service is ready — odometry
+// init([subsystem, ...]): a task variable named is reset (as clear(v)); each
+// named sensor or service is ready — odometry
 // always; `navi` (and gps) a navigation fix, `scanner` a scan, `camera` a
 // camera reading, `battery` a battery reading, any other device a reading
 // of it. Without arguments: odometry, a fix, a scan and the battery. The
 // task does not go on until it is done (notes: init stops the cursor);
 // failed with a note after max_time_to_search.
 class InitCmd : public RobotCommand {
+  // A task variable among the arguments is reset once, at the start (seed
+  // 4.5.4: "a sensor, service or a variable"); the rest are waited for.
+  CommandStatus Begin(CommandContext& ctx, RuntimeEnv& env) override {
+    for (const ArgValue* a : ctx.ArgsFor("subsystem"))
+      if (a->kind == ArgValue::Kind::Variable) ctx.ClearVariable(a->index);
+    return Step(ctx, env);
+  }
+
   CommandStatus Step(CommandContext& ctx, RuntimeEnv& env) override {
     SensorFault fault;
     auto s = env.ReadState(&fault);
     if (!fault.message.empty()) return Fail(ctx, fault);
     std::vector<std::string> wanted;
+    bool any = false;
     for (const ArgValue* a : ctx.ArgsFor("subsystem")) {
+      any = true;
+      if (a->kind == ArgValue::Kind::Variable) continue;
       std::string name = DeviceName(ctx, *a, env.Model());
       if (!name.empty()) wanted.push_back(std::move(name));
     }
-    if (wanted.empty()) wanted = {"navi", "scanner", "battery"};
+    // Without arguments, everything; with only variables, just odometry.
+    if (wanted.empty() && !any) wanted = {"navi", "scanner", "battery"};
     bool ready = s.has_value();
     std::string waiting = ready ? "" : "odometry";
     for (const std::string& w : wanted) {

@@ -178,6 +178,17 @@ TEST_F(Movements, AnInitThatTimesOutSaysWhatItWaitedFor) {
   EXPECT_THAT(s.why, Not(HasSubstr("no a ")));
 }
 
+// init(variable) (seed 4.5.4: "a sensor, service or a variable") waited 10 s
+// for a reading of a device `x` and failed. Now it resets the variable, as
+// clear(x) does, and waits for the sensors named beside it.
+TEST_F(Movements, InitOfATaskVariableResetsIt) {
+  const tools::RunSummary s =
+      Run("x = 5\ninit(x, scanner)\nif(x == 0)\nspeed(0.3)\ngoahead(1)\nendif\n");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_pose.x, 1.0, 0.1) << "x was reset to 0";
+  EXPECT_LT(s.sim_time, 6.0) << "it did not wait for a device `x`";
+}
+
 constexpr const char* kTeach =
     "r = record(lap)\nwait(r)\nspeed(0.4)\ngoahead(2)\nturn(d=90,c=1)\ng = goahead(1)\nwait(g)\n"
     "record(close)\n";
