@@ -29,6 +29,15 @@ constexpr double kSideTurnCurvatureFraction = 0.9;
 // searching this far (m).
 constexpr double kTurnLookAhead = 6.0;
 constexpr double kMaxTurnSearch = 20.0;
+// turn(left|right) waiting for room: it looks at the wall on its side every
+// kAlignEvery metres driven and steers onto the line parallel to it within
+// kAlignAhead metres when the wall (kAlignMinPoints echoes or more) lies
+// between kAlignedAngle and kAlignMaxAngle off its heading (rad).
+constexpr double kAlignEvery = 1.0;
+constexpr double kAlignAhead = 2.0;
+constexpr int kAlignMinPoints = 8;
+constexpr double kAlignedAngle = 0.026;  // 1.5°
+constexpr double kAlignMaxAngle = 0.35;  // 20°
 // turn(left|right) looks for room once the robot is this close to the start
 // of its straight (m; linked, the straight begins at the predecessor's goal).
 constexpr double kOnStraight = 0.05;
@@ -141,6 +150,13 @@ class SideTurn : public PlannedMovement {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
     }
+    if (note_.message.empty() && Travelled() >= aligned_at_ + kAlignEvery) {
+      aligned_at_ = Travelled();
+      if (auto p = AlongWall(s.pose, scan.value(), env)) {
+        straight_from_ = s.pose;
+        return std::move(*p);
+      }
+    }
     return std::nullopt;
   }
 
@@ -192,9 +208,33 @@ class SideTurn : public PlannedMovement {
     return std::nullopt;
   }
 
+  // While it waits for room it follows the wall on the turn's side (seed
+  // 4.5.3: "the robot follows the wall until there is room to turn"), at the
+  // distance it has from it: a wall seen at an angle (a corridor that is not
+  // along the robot's heading) is met by a Bezier onto the line through the
+  // robot parallel to it, then a straight along it. A wall within
+  // kAlignedAngle of the heading is already followed; one steeper than
+  // kAlignMaxAngle is not the corridor's (a corner, the room beyond it).
+  std::optional<Plan> AlongWall(const Pose2& pose, const hal::LaserScan& scan, RuntimeEnv& env) {
+    const auto w = FitWall(ScanPointsInFrame(scan, pose), side_);
+    if (!w || w->points < kAlignMinPoints) return std::nullopt;
+    const double angle = std::atan(w->slope);
+    if (std::abs(angle) < kAlignedAngle || std::abs(angle) > kAlignMaxAngle) return std::nullopt;
+    const Pose2 goal = motion::FromFrame(pose, {kAlignAhead, kAlignAhead * w->slope, angle});
+    Result<Plan> onto =
+        motion::PlanGotoXY(pose, goal.x, goal.y, motion::Rad2Deg(goal.h), false, 1, Limits(env));
+    if (!onto) return std::nullopt;
+    Result<Plan> along = motion::PlanGoahead(onto->goal, std::nullopt, 1, Limits(env));
+    if (!along) return std::nullopt;
+    for (auto& seg : along->segments) motion::AppendSegment(*onto, std::move(seg));
+    onto->goal = along->goal;
+    return std::move(*onto);
+  }
+
   std::string side_word_ = "left";
   int side_ = 1;
   bool committed_ = true;
+  double aligned_at_ = -1e9;  // distance driven at the last look at the wall
   Error note_;
   uint64_t last_seq_ = UINT64_MAX;
   double last_look_ = -1e9;

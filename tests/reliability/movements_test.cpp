@@ -97,6 +97,34 @@ TEST_F(Movements, ReturningToASavedStartBehindTheRobotCompletes) {
   EXPECT_NEAR(s.final_pose.y, 0, 0.15);
 }
 
+// Seed Test 2's corridor (lcorridor) turned 8° to the left of the robot's
+// heading. turn(left) held its heading while it waited for room and was
+// refused 3 of 3 ("the way ahead is blocked 0.20 m on"); now it follows the
+// wall on its side until the side corridor opens, and turns into it.
+constexpr const char* kLCorridor8 =
+    "name lcorridor8\nstart 0 0 0\n"
+    "wall -2.1197 0.7119  6.7927 1.9645  5.2618 12.8574\n"
+    "wall -1.8414 -1.2686  9.0516 0.2623  7.2423 13.1358\n"
+    "wall -1.8414 -1.2686  -2.1197 0.7119\n"
+    "wall 5.2618 12.8574  7.2423 13.1358\n";
+
+TEST_F(Movements, TurnLeftFollowsARotatedCorridorsWallUntilThereIsRoom) {
+  const std::string world = Write("lcorridor8.world", kLCorridor8);
+  for (uint64_t seed : {1, 2, 3}) {
+    SCOPED_TRACE(seed);
+    tools::RunOptions o;
+    o.world = world;
+    o.seed = seed;
+    o.max_time = 120;
+    const tools::RunSummary s = RunIn(o, "speed(0.3)\nt = turn(left)\nwait(t)\n");
+    EXPECT_TRUE(s.completed) << s.why;
+    EXPECT_TRUE(s.failures.empty()) << "the turn was not refused";
+    EXPECT_EQ(s.collisions, 0u);
+    EXPECT_GT(s.final_pose.y, 1.5) << "it turned into the side corridor";
+    EXPECT_LT(HeadingErrorDeg(s.final_pose.h, 98), 10);
+  }
+}
+
 // movemode(parking): before, a movement waited silently to --max-time.
 TEST_F(Movements, AMovementInParkingModeFailsAtOnceWithItsId) {
   const tools::RunSummary s = Run("m = movemode(parking)\nwait(m)\ngoahead(1)\n", "workpartner");
