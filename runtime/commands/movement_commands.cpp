@@ -360,7 +360,8 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
 // point `target`, facing it: arriving along target.h when `along` (square to
 // the face findtarget saw), else along the bearing from the start.
 Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distance, int sign,
-                         const motion::PlanLimits& lim, double front, bool along = false) {
+                         const motion::PlanLimits& lim, double front, bool along = false,
+                         bool may_reverse = true) {
   const double dx = target.x - start.x, dy = target.y - start.y;
   const double len = std::hypot(dx, dy);
   const double reach = distance + front;
@@ -372,8 +373,17 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
   const double bearing = along ? target.h : std::atan2(dy, dx);
   const double gx = target.x - reach * std::cos(bearing), gy = target.y - reach * std::sin(bearing);
   Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
-  if (p) return p;
-  return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
+  if (p || may_reverse) {
+    if (p) return p;
+    return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
+  }
+  // Forwards only (followtarget): too tight for a Bezier, the robot turns
+  // towards the target on an arc, at most a quarter circle, and looks again.
+  const double rel = std::clamp(motion::WrapAngle(std::atan2(dy, dx) - start.h), -motion::kPi / 2,
+                                motion::kPi / 2);
+  if (std::abs(rel) < 1e-3) return p;
+  return motion::PlanTurn(start, motion::Rad2Deg(rel),
+                          motion::kReverseCurvatureFraction * lim.max_curvature, sign, lim);
 }
 
 // approach(target[, distance])
@@ -392,7 +402,9 @@ class Approach : public PlannedMovement {
   }
 };
 
-// followtarget(target, distance): open-ended; re-plans every 0.5 s.
+// followtarget(target, distance): open-ended; re-plans every 0.5 s, always
+// forwards (a target that moves aside is turned towards on an arc, never
+// backed away from: the seed's Workpartner followed a walking user).
 class FollowTarget : public PlannedMovement {
  protected:
   Result<Plan> MakePlan(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) override {
@@ -411,7 +423,7 @@ class FollowTarget : public PlannedMovement {
       return stay;
     }
     return PlanTowards(start, target->surface, distance_, SpeedSign(env), Limits(env),
-                       env.FrontOffset());
+                       env.FrontOffset(), false, /*may_reverse=*/false);
   }
   bool OpenEnded() const override { return true; }
   // The camera (or scanner) that sees the target going stale or non-finite
@@ -435,7 +447,7 @@ class FollowTarget : public PlannedMovement {
     auto target = TargetNow(ctx, env, &why);
     if (!target) return std::nullopt;
     Result<Plan> p = PlanTowards(s.pose, target->surface, distance_, SpeedSign(env), Limits(env),
-                                 env.FrontOffset());
+                                 env.FrontOffset(), false, /*may_reverse=*/false);
     if (!p) return std::nullopt;
     return std::move(*p);
   }
