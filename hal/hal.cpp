@@ -31,6 +31,10 @@ std::string_view SensorName(SensorId s) {
 }
 
 namespace {
+// The slip check allows the fixes' own noise: this many of their stated
+// sigmas on the chord between two of them.
+constexpr double kSlipNoiseSigmas = 3.5;
+
 bool Finite(const Pose& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.h);
 }
@@ -302,7 +306,7 @@ void Hal::SuperviseFixes(const Reading<Odometry>& r) {
   if (dir != 0) slip_direction_ = dir;
   // The odometer at the fix's time (they come from different sensors).
   const double odometer = r.value.distance + std::abs(r.value.speed) * (fix->stamp - r.stamp);
-  slip_window_.push_back({fix->value.pose, odometer, fix->stamp});
+  slip_window_.push_back({fix->value.pose, odometer, fix->stamp, fix->value.sigma_xy});
   // Straight: every fix of the stretch within slip_max_turn of the newest.
   const double h = fix->value.pose.h;
   for (size_t i = slip_window_.size() - 1; i-- > 0;) {
@@ -323,7 +327,11 @@ void Hal::SuperviseFixes(const Reading<Odometry>& r) {
   const double moved = chord(a, b);
   if (protective_ || moved < config_.slip_window) return;
   const double counted = b.odometer - a.odometer;
-  if (std::abs(counted - moved) > config_.slip_tolerance + config_.slip_fraction * moved) {
+  // The chord between two fixes is as uncertain as they say they are: a
+  // satellite fix (locmode(gps), 5 cm) is not a slip at every stretch.
+  const double noise = kSlipNoiseSigmas * std::sqrt(2.0) * std::max(a.sigma, b.sigma);
+  if (std::abs(counted - moved) >
+      std::max(config_.slip_tolerance, noise) + config_.slip_fraction * moved) {
     // Feedback that disagrees with the ground (H-11): the drive watchdog's id.
     LatchProtectiveStop(DiagId::RunDriveNotFollowing,
                         fmt::format("the wheels slip: odometry counted {:.2f} m while the "

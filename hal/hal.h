@@ -261,7 +261,7 @@ struct HalConfig {
   // (RunDriveNotFollowing, "the wheels slip"). Only while fixes come (no outside reference, no
   // check).
   double slip_window = 1.0;
-  double slip_tolerance = 0.05;
+  double slip_tolerance = 0.05;  // m; at least 3.5·√2 of the fixes' stated sigma_xy
   double slip_fraction = 0.03;
   double slip_max_turn = 0.1;
   // The steering watchdog (a steering that does not follow, named before
@@ -448,6 +448,7 @@ class Hal {
   struct FixSample {
     Pose pose;
     double odometer = 0, stamp = 0;
+    double sigma = 0;  // the fix's stated accuracy (m)
   };
   std::deque<FixSample> slip_window_;
   int slip_direction_ = 0;  // the sign of the speed along the stretch

@@ -266,20 +266,41 @@ void Simulator::PublishOdometry() {
   devices_["battery"] = {voltage_, Now(), ++seq_};
 }
 
+// Whether the scanner sees enough of the world to match the scan to the map
+// (locmode(scanner)): kMapMatchEchoes of the last scan's beams met something
+// within kMapMatchRange.
+bool Simulator::ScanMatches() const {
+  if (!scan_) return false;
+  int echoes = 0;
+  for (const double r : scan_->value.ranges)
+    echoes += r < std::min(kMapMatchRange, model_.scanner_range);
+  return echoes >= kMapMatchEchoes;
+}
+
 // A fix is the true pose in the navigation frame plus noise; it resets dead
-// reckoning unless the robot is told to use odometry only.
+// reckoning unless the robot is told to use odometry only. Its source is the
+// locmode (seed 4.5.1): `automatic` the navigation subsystem's best, as
+// accurate as the seed's MoRo (fix_sigma_xy, fix_sigma_h) everywhere;
+// `scanner` matching the scan to the map, as accurate, but only where the
+// scanner sees enough of the world (ScanMatches; in the open, none);
+// `gps` a satellite fix of kGpsSigma in position with no heading of its own
+// (dead reckoning's is kept), anywhere; `odo` none used.
 void Simulator::PublishFix() {
   hal::Pose p = WorldToNav(truth_.pose);
-  p.x += fix_rng_.Normal(0, config_.fix_sigma_xy);
-  p.y += fix_rng_.Normal(0, config_.fix_sigma_xy);
+  const bool gps = locmode_ == hal::LocMode::Gps;
+  const double sigma = gps ? kGpsSigma : config_.fix_sigma_xy;
+  p.x += fix_rng_.Normal(0, sigma);
+  p.y += fix_rng_.Normal(0, sigma);
   p.h = WrapAngle(p.h + fix_rng_.Normal(0, config_.fix_sigma_h));
+  if (gps) p.h = dr_pose_.h;
   // Before fix_startup the navigation subsystem has no fix yet (the noise
   // is drawn all the same, so the fixes after it do not depend on it).
   if (Now() + 1e-9 < config_.fix_startup) return;
+  if (locmode_ == hal::LocMode::Scanner && !ScanMatches()) return;
   const bool frozen = Faulted(hal::SensorId::NavFix, FaultKind::Freeze) ||
                       Faulted(hal::SensorId::NavFix, FaultKind::NonFinite);
   if (step_ > 0 && locmode_ != hal::LocMode::Odo && !frozen) dr_pose_ = p;
-  Publish(fix_, hal::NavFix{p, config_.fix_sigma_xy, config_.fix_sigma_h}, hal::SensorId::NavFix);
+  Publish(fix_, hal::NavFix{p, sigma, gps ? kPi : config_.fix_sigma_h}, hal::SensorId::NavFix);
 }
 
 hal::Pose Simulator::ScannerPose(const hal::Pose& ref) const {

@@ -30,6 +30,14 @@
 
 namespace ilmr::sim {
 
+// locmode(gps): a satellite fix's position noise (m; a differential GPS of
+// the seed's era outdoors), with no heading of its own.
+inline constexpr double kGpsSigma = 0.05;
+// locmode(scanner): the scan matches the map when this many of its beams
+// meet something within this range (m).
+inline constexpr int kMapMatchEchoes = 60;
+inline constexpr double kMapMatchRange = 15.0;
+
 struct SimConfig {
   uint64_t seed = 1;
   double dt = 0.01;         // s, physics step
@@ -181,6 +189,8 @@ class Simulator : public hal::RobotBackend {
   Vec2 FrontPoint() const;
   // The model's `brake` actuator was last set to anything but off.
   bool BrakeOn() const;
+  // locmode(scanner): the last scan sees enough of the world to match it.
+  bool ScanMatches() const;
   double BatteryVoltage() const { return voltage_; }
   hal::LocMode CurrentLocMode() const { return locmode_; }
   const hal::DriveCommand& Drive() const { return drive_; }

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "simulator/faults.h"
 #include "tests/reliability/run_fixture.h"
 #include "tools/run/path_files.h"
 
@@ -249,6 +250,48 @@ TEST_F(Movements, FollowTargetNeverReversesAfterAWalkingUser) {
   }
   EXPECT_GT(rows, 3000);
   EXPECT_EQ(reversing, 0);
+}
+
+// locmode only distinguished `odo`. Now each mode has its own fix source in
+// the simulator: `scanner` matches the scan to the map only where the
+// scanner sees enough of the world (none in the open: init(navi) waits in
+// vain), `gps` is a position fix of 5 cm with no heading (the robot keeps
+// to its path less closely), `automatic` the best, everywhere.
+TEST_F(Movements, EachLocModeHasItsOwnFixSource) {
+  const std::string init = "l = locmode(scanner)\nwait(l)\ni = init(navi)\n";
+  const tools::RunSummary open = Run(init);
+  EXPECT_FALSE(open.completed);
+  EXPECT_EQ(FirstId(open), DiagId::RunInitTimeout);
+  EXPECT_THAT(open.why, HasSubstr("a navigation fix"));
+  EXPECT_TRUE(Run(init, "moro", "hall").completed) << "the hall's walls are matched";
+
+  auto drive = [&](const std::string& mode) {
+    tools::RunOptions o;
+    o.world = "open";
+    o.max_time = 60;
+    o.report_json = Path(mode + ".json");
+    const tools::RunSummary s = RunIn(
+        o, "l = locmode(" + mode + ")\nwait(l)\ni = init(navi)\nwait(i)\nspeed(0.4)\ngoahead(6)\n");
+    EXPECT_TRUE(s.completed) << mode << ": " << s.why;
+    return s;
+  };
+  const tools::RunSummary best = drive("automatic"), gps = drive("gps");
+  EXPECT_GT(gps.max_deviation, 2 * best.max_deviation);
+  EXPECT_NEAR(gps.final_pose.x, 6.0, 0.15);
+}
+
+// locmode(scanner) in the open has no fix to correct slipping wheels: the
+// robot drives on dead reckoning and stops short, as on odometry alone.
+TEST_F(Movements, WithoutAFixTheRobotDrivesOnDeadReckoning) {
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 60;
+  auto slip = sim::ParseFault("wheel-slip@0:1.1");
+  ASSERT_TRUE(slip.ok());
+  o.faults.push_back(*slip);
+  const tools::RunSummary s = RunIn(o, "l = locmode(scanner)\nwait(l)\nspeed(0.4)\ngoahead(4)\n");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_NEAR(s.final_pose.x, 4.0 / 1.1, 0.1);
 }
 
 constexpr const char* kTeach =
