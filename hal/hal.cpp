@@ -634,6 +634,8 @@ void Hal::GuardField() {
     const LaserScan& s = scan->value;
     moving_.Add(s.origin, s.ranges, s.max_range, LaserScan::kFirstAngle, LaserScan::kStep,
                 s.acquired.value_or(scan->stamp), field_.noise);
+    seen_echoes_.Add(s.origin, s.ranges, s.max_range, LaserScan::kFirstAngle, LaserScan::kStep,
+                     s.acquired.value_or(scan->stamp), odo->value.pose);
   }
   if (usable && dir != 0) {
     const LaserScan& s = scan->value;
@@ -651,8 +653,26 @@ void Hal::GuardField() {
       field_points_.push_back(
           to_robot(s.origin.x + s.ranges[i] * std::cos(a), s.origin.y + s.ranges[i] * std::sin(a)));
     }
+    // Reversing, the body sweeps space the scanner does not look at: what
+    // it saw there before counts too (EchoMemory).
+    if (dir < 0) {
+      remembered_.clear();
+      seen_echoes_.Behind(s.origin, &remembered_);
+      for (const FieldPoint& p : remembered_) field_points_.push_back(to_robot(p.x, p.y));
+    }
     const double reach = StopDistance(field_, request_.speed) + 0.02;
-    const double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
+    double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
+    if (dir < 0) {
+      // A reverse turn's front swings out as the steering goes on turning
+      // while the robot stops: the way is also swept at the curvature the
+      // steering can reach by then (curinc over the stopping time).
+      const double stop_time = field_.reaction + std::abs(request_.speed) / field_.brake;
+      const double d = std::abs(model_.curinc) * stop_time;
+      for (const double c : {request_.curvature - d, request_.curvature + d}) {
+        const double k = std::clamp(c, -model_.max_curvature, model_.max_curvature);
+        free = std::min(free, FreeTravel(field_, field_points_, k, dir, reach));
+      }
+    }
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
     moving_points_.clear();
     for (const MovingEcho& e : moving_.Echoes()) {
@@ -736,6 +756,7 @@ Verdict Hal::Locate(const Pose& pose) {
   last_locate_ = Now();
   slip_window_.clear();
   moving_.Clear();  // its scans are in the frame before
+  seen_echoes_.Clear();
   return Verdict::Accept();
 }
 

@@ -473,6 +473,8 @@ class Hal {
   double field_guarded_at_ = -1;
   bool shaping_ = false;                   // the field holds the command below the request
   std::vector<FieldPoint> field_points_;   // scratch
+  EchoMemory seen_echoes_;                 // what the scanner saw where it no longer looks
+  std::vector<FieldPoint> remembered_;     // scratch: those behind the newest scan
   MovingEchoes moving_;                    // what the scanner saw move
   std::vector<MovingEcho> moving_points_;  // scratch: them in the robot's frame
   // Applies the limit to the request: the command for the robot.

@@ -220,6 +220,37 @@ FieldPoint Tangent(std::span<const double> ranges, double max_range, std::span<c
 }
 }  // namespace
 
+void EchoMemory::Add(const Pose& origin, std::span<const double> ranges, double max_range,
+                     double first, double step, double stamp, const Pose& robot) {
+  if (stamp <= last_stamp_) return;
+  last_stamp_ = stamp;
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    const double r = ranges[i];
+    if (!(r < max_range) || !(r <= kSeenRange + 1.0)) continue;
+    const double a = origin.h + first + static_cast<double>(i) * step;
+    const FieldPoint p{origin.x + r * std::cos(a), origin.y + r * std::sin(a)};
+    if (std::hypot(p.x - robot.x, p.y - robot.y) > kSeenRange) continue;
+    const auto ix = static_cast<int64_t>(std::floor(p.x / kCell)),
+               iy = static_cast<int64_t>(std::floor(p.y / kCell));
+    cells_[ix * 2654435761LL ^ iy] = {p, stamp};
+  }
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    const Echo& e = it->second;
+    if (e.stamp < stamp - kMemory || std::hypot(e.at.x - robot.x, e.at.y - robot.y) > kKeepRange) {
+      it = cells_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void EchoMemory::Behind(const Pose& origin, std::vector<FieldPoint>* out) const {
+  const double ch = std::cos(origin.h), sh = std::sin(origin.h);
+  for (const auto& [key, e] : cells_) {
+    if ((e.at.x - origin.x) * ch + (e.at.y - origin.y) * sh < kViewEdge) out->push_back(e.at);
+  }
+}
+
 void MovingEchoes::Clear() {
   frames_.clear();
   echoes_.clear();

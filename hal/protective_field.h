@@ -28,9 +28,11 @@
 // ends the run. Only the model file turns the field off (`field 0`).
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "grammar/geometry.h"
@@ -151,6 +153,43 @@ class MovingEchoes {
   std::deque<Frame> frames_;
   std::vector<MovingEcho> echoes_;
   std::vector<Group> groups_;
+};
+
+// What the scanner saw where it no longer looks (issue 28: Figure 20's
+// reverse turn out of a door swept the body into a jamb the scanner, facing
+// the other way, had seen on the way in a minute before): the echoes seen
+// within kSeenRange m of the robot, kept for kMemory s while the robot stays
+// within kKeepRange m of them, one per kCell grid cell, in the odometry frame
+// (Clear() when that frame jumps). A reversing robot's field checks its way
+// against those behind the newest scan's view as well as that scan.
+class EchoMemory {
+ public:
+  static constexpr double kMemory = 180.0;    // s
+  static constexpr double kSeenRange = 6.0;   // m
+  static constexpr double kKeepRange = 10.0;  // m
+  static constexpr double kCell = 0.05;       // m
+  static constexpr double kViewEdge = 1.0;    // m
+  // A new scan taken at `stamp` from `origin` (beams as MovingEchoes::Add),
+  // the robot at `robot`; older or out-of-range echoes are forgotten.
+  void Add(const Pose& origin, std::span<const double> ranges, double max_range, double first,
+           double step, double stamp, const Pose& robot);
+  void Clear() {
+    cells_.clear();
+    last_stamp_ = -1;
+  }
+  // The remembered echoes behind the line kViewEdge m ahead of `origin`
+  // across its heading: where a scan from there cannot see, or sees only
+  // edge-on, its outermost beams grazing a jamb beside it (odometry frame).
+  void Behind(const Pose& origin, std::vector<FieldPoint>* out) const;
+  size_t size() const { return cells_.size(); }
+
+ private:
+  struct Echo {
+    FieldPoint at;
+    double stamp = 0;
+  };
+  std::unordered_map<int64_t, Echo> cells_;
+  double last_stamp_ = -1;
 };
 
 }  // namespace ilmr::hal

@@ -200,6 +200,43 @@ TEST(MovingEchoes, APersonSeenAgainReplacesWhereTheyWereAndIsTracked) {
   }
 }
 
+// EchoMemory: what the scanner saw beside a door it drove through is still
+// there when the robot reverses out with the scanner facing away; only what
+// lies behind (or at the edge of) the newest scan's view is handed out, and
+// old or far echoes are forgotten.
+TEST(EchoMemory, KeepsTheJambsOfADoorDrivenThroughForAReverseOut) {
+  const std::vector<sim::Segment> walls{{{2.4, 0.6}, {2.4, 5}}, {{2.4, -0.6}, {2.4, -5}}};
+  hal::EchoMemory mem;
+  // Towards the door and through it, 0.5 m per scan.
+  for (int i = 0; i <= 8; ++i) {
+    const hal::Pose at{0.5 * i - 1, 0, 0};
+    const hal::LaserScan s = sim::Scan(at, walls, {}, 30, 0, nullptr);
+    mem.Add(s.origin, s.ranges, s.max_range, hal::LaserScan::kFirstAngle, hal::LaserScan::kStep,
+            0.2 * i, at);
+  }
+  ASSERT_GT(mem.size(), 50u);
+  // In the room (x = 3), the scanner facing on into it: the jambs behind.
+  std::vector<FieldPoint> behind;
+  mem.Behind({3.0, 0, 0}, &behind);
+  const bool jamb = std::any_of(behind.begin(), behind.end(), [](const FieldPoint& p) {
+    return std::abs(p.x - 2.4) < 0.03 && std::abs(std::abs(p.y) - 0.62) < 0.05;
+  });
+  EXPECT_TRUE(jamb) << "the door's jambs are remembered";
+  // Facing the door from the room's far side: in view, not handed out.
+  std::vector<FieldPoint> ahead;
+  mem.Behind({0.0, 0, 0}, &ahead);
+  EXPECT_TRUE(std::none_of(ahead.begin(), ahead.end(),
+                           [](const FieldPoint& p) { return p.x > 1.0 + 1e-9; }));
+  // Far away or long after, forgotten.
+  const std::vector<sim::Segment> nothing;
+  const hal::LaserScan none = sim::Scan({40, 0, 0}, nothing, {}, 30, 0, nullptr);
+  mem.Add(none.origin, none.ranges, none.max_range, hal::LaserScan::kFirstAngle,
+          hal::LaserScan::kStep, 2.0, {40, 0, 0});
+  EXPECT_EQ(mem.size(), 0u);
+  mem.Clear();
+  EXPECT_EQ(mem.size(), 0u);
+}
+
 TEST(MovingEchoes, AfterClearNothingIsComparedWithTheOldFrame) {
   const Scene scene;
   hal::MovingEchoes m;

@@ -2,6 +2,7 @@
 # determinism) and the real binary (exit codes, output files).
 ilmr_add_test_suite(run ilmr_run_session
   SLOW SeedExamples.Figure20BringsTwoBoxesAndWatchesTheBattery
+       SeedExamples.Figure20sReverseTurnOutOfTheDoorTouchesNoJamb
   REALTIME RealtimeLoop.*)
 if(TARGET run_tests)
   add_dependencies(run_tests ilmr-run)

@@ -394,6 +394,20 @@ TEST(SeedExamples, Figure20BringsTwoBoxesAndWatchesTheBattery) {
   }
 }
 
+// Figure 20's blind reverse turn out of the box room's door swept the
+// robot's front corner into the north jamb at 0.30 m/s on seeds 12 and 42
+// (the scanner faced into the room; the field only looked at the newest
+// scan). The field now remembers the jambs it saw on the way in and allows
+// for the steering turning on while it stops (hal/protective_field.h,
+// EchoMemory): the robot stops short; whatever follows, nothing is touched.
+TEST(SeedExamples, Figure20sReverseTurnOutOfTheDoorTouchesNoJamb) {
+  for (uint64_t seed : {12, 42}) {
+    ExampleRun r = RunExample("fig20_bring_two_boxes.ilmr", "", "", seed);
+    EXPECT_EQ(r.s.collisions, 0u) << "seed " << seed << ": " << Why(r);
+    EXPECT_TRUE(r.s.contacts.empty()) << "seed " << seed;
+  }
+}
+
 // Figure 27 and the while example of 4.5.5 as written in grammar/examples/valid/
 // (issue 7, item 3; their scripted-double golden traces are
 // tests/vm/golden/fig27_as_written.trace and while_4_5_5.trace) in the
