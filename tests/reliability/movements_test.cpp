@@ -294,6 +294,21 @@ TEST_F(Movements, WithoutAFixTheRobotDrivesOnDeadReckoning) {
   EXPECT_NEAR(s.final_pose.x, 4.0 / 1.1, 0.1);
 }
 
+// Go_Charger (seed Figure 20) for MoRo in the dock world: its `charger`
+// object was 0.5 m wide only, the dock's charger 0.35 m, so findtarget never
+// recognised it (RunTargetNotFound after 10 s of turning). Now the object is
+// 0.3-0.6 m wide: found, approached round the box on the way (obstacle
+// avoidance on) and docked, the front within the charger's 0.3 m.
+TEST_F(Movements, GoChargerFindsAndDocksAtTheDocksCharger) {
+  const tools::RunSummary s = Run("obsavoid(on)\nGo_Charger\n", "moro", "dock");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_TRUE(s.failures.empty());
+  EXPECT_EQ(s.collisions, 0u);
+  const double front = s.final_pose.x + 0.96 * std::cos(s.final_pose.h);
+  EXPECT_NEAR(front, 9.7, 0.3) << "at the charger's face (x = 9.7)";
+  EXPECT_NEAR(s.final_pose.y, 2.5, 0.3);
+}
+
 constexpr const char* kTeach =
     "r = record(lap)\nwait(r)\nspeed(0.4)\ngoahead(2)\nturn(d=90,c=1)\ng = goahead(1)\nwait(g)\n"
     "record(close)\n";
