@@ -224,15 +224,21 @@ void EchoMemory::Add(const Pose& origin, std::span<const double> ranges, double 
                      double first, double step, double stamp, const Pose& robot) {
   if (stamp <= last_stamp_) return;
   last_stamp_ = stamp;
+  auto key = [](double x, double y) {
+    const auto ix = static_cast<int64_t>(std::floor(x / kCell)),
+               iy = static_cast<int64_t>(std::floor(y / kCell));
+    return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(ix)) << 32) |
+                                static_cast<uint32_t>(iy));
+  };
   for (size_t i = 0; i < ranges.size(); ++i) {
     const double r = ranges[i];
-    if (!(r < max_range) || !(r <= kSeenRange + 1.0)) continue;
+    if (!std::isfinite(r) || r < 0) continue;
     const double a = origin.h + first + static_cast<double>(i) * step;
-    const FieldPoint p{origin.x + r * std::cos(a), origin.y + r * std::sin(a)};
+    const double c = std::cos(a), sn = std::sin(a);
+    if (!(r < max_range) || !(r <= kSeenRange + 1.0)) continue;
+    const FieldPoint p{origin.x + r * c, origin.y + r * sn};
     if (std::hypot(p.x - robot.x, p.y - robot.y) > kSeenRange) continue;
-    const auto ix = static_cast<int64_t>(std::floor(p.x / kCell)),
-               iy = static_cast<int64_t>(std::floor(p.y / kCell));
-    cells_[ix * 2654435761LL ^ iy] = {p, stamp};
+    cells_[key(p.x, p.y)] = {p, stamp};
   }
   for (auto it = cells_.begin(); it != cells_.end();) {
     const Echo& e = it->second;

@@ -160,8 +160,10 @@ class MovingEchoes {
 // the other way, had seen on the way in a minute before): the echoes seen
 // within kSeenRange m of the robot, kept for kMemory s while the robot stays
 // within kKeepRange m of them, one per kCell grid cell, in the odometry frame
-// (Clear() when that frame jumps). A reversing robot's field checks its way
-// against those behind the newest scan's view as well as that scan.
+// (Clear() when that frame jumps). An echo a newer beam saw through is not
+// forgotten (a beam grazing a jamb's corner would clear the jamb): what moved
+// away is remembered until it is old or far, and may hold a reversing robot. A reversing robot's
+// field checks its way against those behind the newest scan's view as well as that scan.
 class EchoMemory {
  public:
   static constexpr double kMemory = 180.0;    // s

@@ -110,9 +110,10 @@ std::optional<Manoeuvre> ShortestManoeuvre(const Pose2& start, const Pose2& goal
   Transforms(LpSpLp, {Turn::L, Turn::S, Turn::L}, x, y, phi, false, words);
   Transforms(LpSpRp, {Turn::L, Turn::S, Turn::R}, x, y, phi, false, words);
   Transforms(LpRmLp, {Turn::L, Turn::R, Turn::L}, x, y, phi, true, words);
-  // Where a candidate must end: within a millimetre and a tenth of a degree
-  // of the goal (the closed forms are exact up to rounding).
-  constexpr double kEndTolerance = 1e-3, kEndHeading = 2e-3;
+  // Pieces shorter than kMinPiece are left out (a few millimetres the other
+  // way would stop the robot twice for nothing); a candidate must then still
+  // end within kEndTolerance m and kEndHeading rad of the goal.
+  constexpr double kMinPiece = 0.005, kEndTolerance = 0.01, kEndHeading = 0.01;
   std::optional<Manoeuvre> best;
   double best_cost = std::numeric_limits<double>::infinity();
   for (const Word& w : words) {
@@ -122,8 +123,8 @@ std::optional<Manoeuvre> ShortestManoeuvre(const Pose2& start, const Pose2& goal
     for (size_t i = 0; i < 3; ++i) {
       const double len = std::abs(w.t[i]) * radius;
       if (!std::isfinite(len)) break;
+      if (len < kMinPiece) continue;
       p = Drive(p, w.turns[i], w.t[i], radius);
-      if (len < 1e-6) continue;
       const int dir = w.t[i] < 0 ? -1 : 1;
       if (last_dir != 0 && dir != last_dir) ++m.cusps;
       last_dir = dir;

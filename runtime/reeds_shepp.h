@@ -8,7 +8,10 @@
 // with a cusp (L+R−L+), each under the paper's time-flip, reflection and
 // backwards transforms: 16 of the 48 words. L+S+L+ alone reaches every pose
 // forwards, so a manoeuvre always exists; the others give the shorter ones
-// with reversals. Every candidate is integrated from the start and kept only
+// with reversals. It is the shortest of these words, not always the true
+// Reeds–Shepp optimum: the CCCC and CCSC words are not searched, and each
+// piece's length is taken in [0, 2π) (the paper's signed wrap would add
+// L+R−L− and the like). Every candidate is integrated from the start and kept only
 // when it ends at the goal, so a word's closed form can never hand the
 // controller a path to somewhere else.
 #pragma once

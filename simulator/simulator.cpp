@@ -263,6 +263,12 @@ void Simulator::PublishOdometry() {
           hal::SensorId::Odometry);
   const double gyro = Rad2Deg(dr_pose_.h);
   devices_["gyro"] = {gyro, Now(), ++seq_};
+  // The brake reports its state with the odometry, as a robot's would: a
+  // state set once must not go stale while it holds.
+  if (const DeviceSpec* brake = model_.FindDevice("brake")) {
+    if (auto it = devices_.find(brake->name); it != devices_.end())
+      it->second = {it->second.value, Now(), ++seq_};
+  }
   devices_["battery"] = {voltage_, Now(), ++seq_};
 }
 

@@ -379,8 +379,11 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
   }
   // Forwards only (followtarget): too tight for a Bezier, the robot turns
   // towards the target on an arc, at most a quarter circle, and looks again.
-  const double rel = std::clamp(motion::WrapAngle(std::atan2(dy, dx) - start.h), -motion::kPi / 2,
-                                motion::kPi / 2);
+  // Any other refusal stands.
+  if (p.err().id != DiagId::RunPlanNeedsReverse) return p;
+  const double travel = sign < 0 ? motion::WrapAngle(start.h + motion::kPi) : start.h;
+  const double rel =
+      std::clamp(motion::WrapAngle(std::atan2(dy, dx) - travel), -motion::kPi / 2, motion::kPi / 2);
   if (std::abs(rel) < 1e-3) return p;
   return motion::PlanTurn(start, motion::Rad2Deg(rel),
                           motion::kReverseCurvatureFraction * lim.max_curvature, sign, lim);

@@ -194,8 +194,15 @@ Error RuntimeEnv::HeldStill() {
   const DeviceSpec* brake = model_.FindDevice("brake");
   if (brake == nullptr) return {};
   const auto on = hal_.ReadDevice(brake->name);
+  // A brake that said its state and then went quiet or non-finite is not
+  // known to be off: held (fail closed). One never set reads as off.
+  if (on.faulty()) {
+    return Refusal(DiagId::RunMovementHeld,
+                   fmt::format("the brake's state is not known ({})", ErrorText(FaultNote(on))),
+                   fmt::format("check `{}`", brake->name));
+  }
   const double off = model_.FindIdentifier("off").value_or(brake->min);
-  if (!on.ok() || !std::isfinite(on.value()) || on.value() == off) return {};
+  if (!on.ok() || on.value() == off) return {};
   return Refusal(DiagId::RunMovementHeld,
                  fmt::format("the brake is on (`{}` = {})", brake->name, on.value()),
                  fmt::format("release it (`actuator({},off)`)", brake->name));

@@ -237,6 +237,23 @@ TEST(EchoMemory, KeepsTheJambsOfADoorDrivenThroughForAReverseOut) {
   EXPECT_EQ(mem.size(), 0u);
 }
 
+// Echoes of cells mirrored through the frame's origin do not overwrite each
+// other (the cell key once collided: (1, 0) and (-1, -2) were one cell).
+TEST(EchoMemory, CellsEitherSideOfTheOriginAreKeptApart) {
+  // Two walls either side of the origin, 1.02 m left and 1.07 m right.
+  const std::vector<sim::Segment> walls{{{-3, 1.02}, {3, 1.02}}, {{-3, -1.07}, {3, -1.07}}};
+  hal::EchoMemory both;
+  const hal::LaserScan s = sim::Scan({-2.5, 0, 0}, walls, {}, 30, 0, nullptr);
+  both.Add(s.origin, s.ranges, s.max_range, hal::LaserScan::kFirstAngle, hal::LaserScan::kStep, 1.0,
+           {-2.5, 0, 0});
+  std::vector<FieldPoint> all;
+  both.Behind({10, 0, 0}, &all);
+  int left = 0, right = 0;
+  for (const FieldPoint& p : all) (p.y > 0 ? left : right) += (p.x > -1 && p.x < 1);
+  EXPECT_GT(left, 20);
+  EXPECT_GT(right, 20);
+}
+
 TEST(MovingEchoes, AfterClearNothingIsComparedWithTheOldFrame) {
   const Scene scene;
   hal::MovingEchoes m;

@@ -161,6 +161,14 @@ TEST_F(Movements, TheBrakeStopsTheDriveAndHoldsTheRobot) {
   ASSERT_EQ(released.failures.size(), 1u);
   EXPECT_EQ(released.failures[0].id, DiagId::RunMovementHeld);
   EXPECT_NEAR(released.final_pose.x, 1.0, 0.1);
+
+  // Still on seconds later: the brake's state does not go stale while it
+  // holds (it was read once, and after the HAL's 2 s device age a movement
+  // started against held wheels).
+  const tools::RunSummary later = Run("b = actuator(brake,on)\nwait(b)\nwait(3)\ngoahead(1)\n");
+  EXPECT_FALSE(later.completed);
+  EXPECT_EQ(FirstId(later), DiagId::RunMovementHeld) << later.why;
+  EXPECT_LT(later.sim_time, 5.0);
 }
 
 // A corridor whose left wall is 0.6 m from the robot and right wall 2 m.

@@ -26,12 +26,12 @@ TEST(ReedsShepp, EveryManoeuvreEndsAtItsGoalOnArcsOfItsRadius) {
     auto m = ShortestManoeuvre(start, goal, r, r);
     ASSERT_TRUE(m.has_value()) << "every pose is reachable (L+S+L+ always is)";
     const Pose2 end = DriveAll(start, *m);
-    EXPECT_LT(Distance(end, goal), 1e-3);
-    EXPECT_LT(std::abs(WrapAngle(end.h - goal.h)), 2e-3);
-    EXPECT_GE(m->length + 1e-9, Distance(start, goal));
+    EXPECT_LT(Distance(end, goal), 0.01);
+    EXPECT_LT(std::abs(WrapAngle(end.h - goal.h)), 0.01);
+    EXPECT_GE(m->length + 0.01, Distance(start, goal)) << "within the pieces left out";
     for (const ManoeuvrePiece& p : m->pieces) {
       EXPECT_TRUE(p.curvature == 0 || std::abs(std::abs(p.curvature) - 1 / r) < 1e-12);
-      EXPECT_GT(p.length, 0);
+      EXPECT_GE(p.length, 0.005) << "no piece of a few millimetres";
       EXPECT_TRUE(p.direction == 1 || p.direction == -1);
     }
   }

@@ -2,6 +2,7 @@
 #include "tools/run/path_files.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cmath>
@@ -37,6 +38,10 @@ std::string PathFiles::FileOf(const std::string& name) const {
 
 Result<std::string> PathFiles::Keep(const std::string& name, const runtime::StoredPath& path) {
   if (!SafeName(name)) return Error{fmt::format("`{}` cannot name a file", name)};
+  if (path.points.size() > kMaxPathFilePoints) {
+    return Error{fmt::format("{} points, more than the {} a path file may hold", path.points.size(),
+                             kMaxPathFilePoints)};
+  }
   std::error_code ec;
   fs::create_directories(folder_, ec);
   if (ec) return Error{fmt::format("cannot make the paths folder `{}`: {}", folder_, ec.message())};
@@ -48,7 +53,8 @@ Result<std::string> PathFiles::Keep(const std::string& name, const runtime::Stor
   for (const motion::RecordedTravel& t : path.travel) travel.push_back({t.h, t.dir});
   j["points"] = std::move(points);
   j["travel"] = std::move(travel);
-  const std::string file = FileOf(name), part = file + ".part";
+  // Written beside it under this process's name, then renamed over it.
+  const std::string file = FileOf(name), part = fmt::format("{}.part.{}", file, getpid());
   {
     std::ofstream out(part, std::ios::binary | std::ios::trunc);
     out << j.dump() << '\n';

@@ -3,9 +3,9 @@
 // as the seed's Workpartner test did): one JSON file per path, FOLDER/
 // NAME.path, in the folder `ilmr-run --paths DIR` names (else `paths/` in
 // the first `--skills` folder). A file is replaced whole (written beside it,
-// then renamed), so a crash while keeping leaves the old path or the new
-// one, never half of one. A file that is not a path is refused with why,
-// never followed.
+// then renamed), so a run that crashes while keeping leaves the old path or
+// the new one, never half of one (no fsync: a power loss may leave neither). A file that is not a
+// path is refused with why, never followed.
 //
 //   {"ilmr_path": 1, "name": "p1",
 //    "points": [[x, y], ...],          metres, the odometry frame of the run
