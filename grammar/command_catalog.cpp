@@ -124,7 +124,8 @@ constexpr FormSpec kTurnF[] = {{"turn(d=angle, c=curvature)", kTurnExactP},
                                {"turn(variable)", kTurnVarP}};
 
 constexpr ParamSpec kFollowPathP[] = {
-    P("path", kName | kVar, "", RangeKind::None, "a recorded or created path"),
+    P("path", kName | kVar, "", RangeKind::None,
+      "a recorded or created path; `home`: the way back to where the run started"),
     Flag("reverse", "drive backwards (same as a negative speed)"),
     Flag("backwards", "follow the path from its end to its beginning")};
 constexpr FormSpec kFollowPathF[] = {{"followpath(path[, reverse][, backwards])", kFollowPathP}};
@@ -258,8 +259,8 @@ constexpr CommandSpec kCatalog[] = {
      "turn along an arc: exact angle and curvature, to a side, or to a stored pose",
      "turn(d=90,c=0.2), turn(left), turn(todoor)"},
     {CommandId::FollowPath, "followpath", C::Movement, true, false, false, false, kFollowPathF,
-     kMoveWrites, "follow a recorded or created path",
-     "followpath(path_1), followpath(path2,reverse,backwards)"},
+     kMoveWrites, "follow a recorded or created path, or the way the robot came back home",
+     "followpath(path_1), followpath(path2,reverse,backwards), followpath(home)"},
     {CommandId::FollowWall, "followwall", C::Movement, true, false, false, false, kFollowWallF,
      kMoveWrites, "drive along a wall at a distance, or in the middle of a corridor",
      "followwall(middle), followwall(left,2.5)"},

@@ -634,8 +634,15 @@ void Hal::GuardField() {
     const LaserScan& s = scan->value;
     moving_.Add(s.origin, s.ranges, s.max_range, LaserScan::kFirstAngle, LaserScan::kStep,
                 s.acquired.value_or(scan->stamp), field_.noise);
+    const double taken = s.acquired.value_or(scan->stamp);
+    moved_now_.clear();
+    for (const MovingEcho& e : moving_.Echoes())
+      if (e.stamp >= taken - 1e-9) moved_now_.push_back(e.at);
     seen_echoes_.Add(s.origin, s.ranges, s.max_range, LaserScan::kFirstAngle, LaserScan::kStep,
-                     s.acquired.value_or(scan->stamp), odo->value.pose);
+                     taken, odo->value.pose, moved_now_);
+    seen_echoes_.ForgetUnder(odo->value.pose, field_.front - EchoMemory::kUnderInset,
+                             field_.rear - EchoMemory::kUnderInset,
+                             field_.half_width - EchoMemory::kUnderInset);
   }
   if (usable && dir != 0) {
     const LaserScan& s = scan->value;

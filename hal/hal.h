@@ -475,6 +475,7 @@ class Hal {
   std::vector<FieldPoint> field_points_;   // scratch
   EchoMemory seen_echoes_;                 // what the scanner saw where it no longer looks
   std::vector<FieldPoint> remembered_;     // scratch: those behind the newest scan
+  std::vector<FieldPoint> moved_now_;      // scratch: what the newest scan saw move
   MovingEchoes moving_;                    // what the scanner saw move
   std::vector<MovingEcho> moving_points_;  // scratch: them in the robot's frame
   // Applies the limit to the request: the command for the robot.

@@ -221,7 +221,8 @@ FieldPoint Tangent(std::span<const double> ranges, double max_range, std::span<c
 }  // namespace
 
 void EchoMemory::Add(const Pose& origin, std::span<const double> ranges, double max_range,
-                     double first, double step, double stamp, const Pose& robot) {
+                     double first, double step, double stamp, const Pose& robot,
+                     std::span<const FieldPoint> moving) {
   if (stamp <= last_stamp_) return;
   last_stamp_ = stamp;
   auto key = [](double x, double y) {
@@ -238,6 +239,10 @@ void EchoMemory::Add(const Pose& origin, std::span<const double> ranges, double 
     if (!(r < max_range) || !(r <= kSeenRange + 1.0)) continue;
     const FieldPoint p{origin.x + r * c, origin.y + r * sn};
     if (std::hypot(p.x - robot.x, p.y - robot.y) > kSeenRange) continue;
+    if (std::any_of(moving.begin(), moving.end(), [&](const FieldPoint& m) {
+          return std::hypot(m.x - p.x, m.y - p.y) < kMovingGap;
+        }))
+      continue;
     cells_[key(p.x, p.y)] = {p, stamp};
   }
   for (auto it = cells_.begin(); it != cells_.end();) {
@@ -254,6 +259,19 @@ void EchoMemory::Behind(const Pose& origin, std::vector<FieldPoint>* out) const 
   const double ch = std::cos(origin.h), sh = std::sin(origin.h);
   for (const auto& [key, e] : cells_) {
     if ((e.at.x - origin.x) * ch + (e.at.y - origin.y) * sh < kViewEdge) out->push_back(e.at);
+  }
+}
+
+void EchoMemory::ForgetUnder(const Pose& robot, double front, double rear, double half_width) {
+  const double ch = std::cos(robot.h), sh = std::sin(robot.h);
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    const double dx = it->second.at.x - robot.x, dy = it->second.at.y - robot.y;
+    const double ax = ch * dx + sh * dy, ay = -sh * dx + ch * dy;
+    if (ax < front && ax > -rear && std::abs(ay) < half_width) {
+      it = cells_.erase(it);
+    } else {
+      ++it;
+    }
   }
 }
 

@@ -173,8 +173,12 @@ class EchoMemory {
   static constexpr double kViewEdge = 1.0;    // m
   // A new scan taken at `stamp` from `origin` (beams as MovingEchoes::Add),
   // the robot at `robot`; older or out-of-range echoes are forgotten.
+  // Echoes within kMovingGap of one of `moving` (what this scan saw move:
+  // someone walking) are not kept, so a person who walked past leaves no
+  // trail of echoes to hold the robot.
   void Add(const Pose& origin, std::span<const double> ranges, double max_range, double first,
-           double step, double stamp, const Pose& robot);
+           double step, double stamp, const Pose& robot, std::span<const FieldPoint> moving = {});
+  static constexpr double kMovingGap = 0.15;  // m
   void Clear() {
     cells_.clear();
     last_stamp_ = -1;
@@ -183,6 +187,16 @@ class EchoMemory {
   // across its heading: where a scan from there cannot see, or sees only
   // edge-on, its outermost beams grazing a jamb beside it (odometry frame).
   void Behind(const Pose& origin, std::vector<FieldPoint>* out) const;
+  // Forgets the echoes under the robot's footprint at `robot` (`front` and
+  // `rear` of it along the heading, `half_width` either side): nothing
+  // stands where the robot is (the echoes of someone the robot has since
+  // driven over the place of, kept before the scans saw them move, would
+  // hold it when it reverses there). The HAL gives the footprint
+  // kUnderInset inside the body all round: an echo the body stands within
+  // centimetres of (a jamb it was stopped at, reversing) is within the
+  // estimate's error and stays.
+  void ForgetUnder(const Pose& robot, double front, double rear, double half_width);
+  static constexpr double kUnderInset = 0.1;  // m
   size_t size() const { return cells_.size(); }
 
  private:

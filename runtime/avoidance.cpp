@@ -569,6 +569,78 @@ std::vector<Pose2> PosesAlong(const std::vector<Sample>& pts, double from, doubl
 }
 }  // namespace
 
+SeenMap::Cell PlanSeen(const Plan& plan, const SeenMap& map, const BodyExtent& body,
+                       double half_width) {
+  const std::vector<Sample> pts = Flatten(plan);
+  if (pts.empty()) return SeenMap::Cell::Free;
+  return SweepSeen(map, PosesAlong(pts, 0, pts.back().s), body, half_width);
+}
+
+bool PlanSeenFree(const Plan& plan, const SeenMap& map, const BodyExtent& body, double half_width) {
+  return PlanSeen(plan, map, body, half_width) == SeenMap::Cell::Free;
+}
+
+std::optional<Plan> PlanTurnAbout(const Pose2& start, double heading, const SeenMap& map,
+                                  const BodyExtent& body, double half_width,
+                                  const PlanLimits& lim) {
+  const double k = kTurnAboutCurvature * lim.max_curvature;
+  if (!(k > 0)) return std::nullopt;
+  const BodyExtent padded{body.front + kTurnAboutMargin, body.rear + kTurnAboutMargin};
+  const double hw = half_width + kTurnAboutMargin;
+  std::optional<Plan> best;
+  int best_moves = 0;
+  for (const int side : {1, -1}) {
+    Plan plan;
+    Pose2 at = start;
+    double turned = 0;
+    int moves = 0;
+    bool ok = false;
+    // The turn to make this way round: left (side +1) counter-clockwise.
+    double total = WrapAngle(heading - start.h) * side;
+    if (total < 0) total += 2 * kPi;
+    while (moves < kMaxTurnAboutMoves) {
+      const double rest = total - turned;
+      if (rest <= kTurnAboutDone) {
+        ok = true;
+        break;
+      }
+      // Forwards turning to `side`; reversing with the steering the other
+      // way, which turns the heading the same way.
+      const int dir = moves % 2 == 0 ? 1 : -1;
+      const double c = side * dir * k;
+      RefPath arc = ArcPath(at, c, rest / k, dir, lim.spacing);
+      Plan one;
+      AppendSegment(one, arc);
+      const std::vector<Sample> pts = Flatten(one);
+      const std::vector<Pose2> poses = PosesAlong(pts, 0, pts.back().s);
+      size_t free_to = poses.size();
+      SweepSeen(map, poses, padded, hw, &free_to);
+      // The last pose whose sweep is free; the arc up to it.
+      double len = 0;
+      if (free_to >= poses.size()) {
+        len = rest / k;
+      } else if (free_to >= 2) {
+        // Poses lie at least kSeenCell apart along the arc: this is no
+        // farther than the last free one.
+        len = std::min(rest / k, kSeenCell * static_cast<double>(free_to - 1));
+      }
+      if (len < kMinTurnAboutMove) break;
+      RefPath piece = ArcPath(at, c, len, dir, lim.spacing);
+      at = piece.End();
+      turned += len * k;
+      AppendSegment(plan, std::move(piece));
+      ++moves;
+    }
+    if (!ok) continue;
+    plan.goal = at;
+    if (!best || moves < best_moves || (moves == best_moves && plan.Length() < best->Length())) {
+      best = std::move(plan);
+      best_moves = moves;
+    }
+  }
+  return best;
+}
+
 SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<const Point2> map,
                       const BodyExtent& body, double half_width, double look_ahead,
                       const PlanLimits& lim, const SeenSpace& seen) {
@@ -624,6 +696,7 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
   bool closed = false;        // the free stretch ended (blocked, or long enough)
   bool unseen = false;        // it ended where the scanner has not looked yet
   bool after_unseen = false;  // it began where unseen space ended
+  bool far_jamb = false;      // it ended blocked within kTurnOpening: an opening
   Room before = Room::Blocked;
   for (double d = 0; d <= out.free_ahead + 1e-9; d += kTurnStep) {
     const Room r = room_at(d);
@@ -640,6 +713,7 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
     }
     if (first && !ok) {
       closed = r == Room::Blocked;
+      far_jamb = closed;
       unseen = r == Room::Unseen;
       break;
     }
@@ -649,7 +723,14 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
   // space not seen yet, may go on beyond it: wait until its end is in view
   // (unless the way ahead is blocked there, or there is room at once).
   if (!closed && *first > 0 && (unseen || out.free_ahead >= look_ahead - 1e-9)) return out;
-  out.turn_at = *first < kTurnStep / 2 ? 0 : after_unseen ? *first : (*first + *last) / 2;
+  // In an opening closed on its far side (a door) the turn begins in the
+  // middle of the free stretch even where unseen space lies before it: the
+  // stretch's first turn clears the near jamb by the check's margin alone,
+  // which the controller's pre-steer into the arc eats (the office's right1
+  // door, 1.0 m, for MoRo's 0.6 m body: 0.06 m to spare, and the side swept
+  // onto the jamb).
+  const bool from_first = after_unseen && !(far_jamb && *last > *first);
+  out.turn_at = *first < kTurnStep / 2 ? 0 : from_first ? *first : (*first + *last) / 2;
   Plan plan;
   const Pose2 p = AdvanceOnArc(start, 0, out.turn_at);
   if (out.turn_at > 0) AppendSegment(plan, ArcPath(start, 0, out.turn_at, 1, lim.spacing));

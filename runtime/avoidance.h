@@ -40,6 +40,7 @@
 #include "runtime/planner.h"
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
+#include "runtime/seen_map.h"
 
 namespace ilmr::motion {
 
@@ -279,6 +280,34 @@ SideTurn PlanSideTurn(const Pose2& start, int side, double curvature, std::span<
                       const BodyExtent& body, double half_width, double look_ahead,
                       const PlanLimits& lim, const SeenSpace& seen = {});
 
+// Whether the body (`body` along the heading, `half_width` either side)
+// swept along the whole of `plan` passes only cells the scanner has seen
+// free (SweepSeen over its poses every kSeenCell): a manoeuvre planned
+// without a look at the obstacles (a reverse-and-turn, a Reeds–Shepp word)
+// is driven only through space seen free, never through unseen space
+// behind the robot.
+bool PlanSeenFree(const Plan& plan, const SeenMap& map, const BodyExtent& body, double half_width);
+// What that sweep meets: Free, Occupied when any point lies in a cell seen
+// occupied, else Unknown (SweepSeen).
+SeenMap::Cell PlanSeen(const Plan& plan, const SeenMap& map, const BodyExtent& body,
+                       double half_width);
+
+// Turning about to `heading` where a U-turn has no room (followpath(home)
+// in a corridor): arcs at kTurnAboutCurvature of the maximum curvature,
+// forwards and reversing by turns, each as long as the body
+// (kTurnAboutMargin more all round) swept along it stays in space the
+// scanner has seen free, until the heading is within kTurnAboutDone of
+// `heading`. Turning either way is tried, the one of fewer arcs (then the
+// shorter) kept. Nullopt when an arc would be shorter than
+// kMinTurnAboutMove or more than kMaxTurnAboutMoves are needed.
+inline constexpr double kTurnAboutCurvature = 0.9;
+inline constexpr double kTurnAboutMargin = 0.05;  // m
+inline constexpr double kTurnAboutDone = 0.26;    // rad, 15°
+inline constexpr int kMaxTurnAboutMoves = 12;
+inline constexpr double kMinTurnAboutMove = 0.05;  // m
+std::optional<Plan> PlanTurnAbout(const Pose2& start, double heading, const SeenMap& map,
+                                  const BodyExtent& body, double half_width, const PlanLimits& lim);
+
 // The guard on the robot's own way (every control period, not only when a
 // new scan is there): the footprint (its width + kGuardMargin either side)
 // swept along the arc the robot is driving now — its measured pose and
@@ -336,6 +365,7 @@ class AvoidanceBehaviour {
   // Forgets the running movement (a new one, a halt, obsavoid off).
   void Reset();
   ObstacleMap& Map() { return map_; }
+  const ObstacleMap& Map() const { return map_; }
   State GetState() const { return state_; }
 
   // One controller period of the running movement. `rest` is what is left

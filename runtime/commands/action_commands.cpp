@@ -178,11 +178,23 @@ class SensorCmd : public RobotCommand {
 // object is not in view and no movement drives, it searches: the robot
 // turns on its tightest circle (at kSearchSpeed) until the object comes
 // into view, it has turned a full circle (failed), or the way ahead is
-// blocked (failed); within max_time_to_search in any case.
+// blocked (failed); within max_time_to_search, or the time the full circle
+// takes when that is longer (MoRo's 0.75 m radius at kSearchSpeed: 24 s
+// against its 10 s; a shorter search looks over less than half the circle).
 constexpr double kSearchSpeed = 0.2;       // m/s
 constexpr double kSearchStartAfter = 0.5;  // s of looking before turning
 constexpr double kSearchClearance = 0.4;   // m free ahead of the front while turning
 constexpr double kSearchFullTurn = 2 * kPi;
+constexpr double kSearchSweep = 0.3;    // m of the turn ahead checked against the space seen
+constexpr double kSearchMargin = 0.05;  // m more than the body all round
+
+// How long findtarget looks: max_time_to_search, or the search circle's
+// time (and the look before it) when that is longer.
+double SearchTime(const RobotModel& m) {
+  const double v = std::min(kSearchSpeed, m.max_speed);
+  const double circle = m.max_curvature > 0 && v > 0 ? kSearchFullTurn / m.max_curvature / v : 0;
+  return std::max(m.max_time_to_search, kSearchStartAfter + circle + 1.0);
+}
 
 class FindTargetCmd : public RobotCommand {
  public:
@@ -228,11 +240,14 @@ class FindTargetCmd : public RobotCommand {
       stopping_ = true;
       return Settle(ctx, env);
     }
-    if (env.Now() - started_ > env.Model().max_time_to_search) {
-      return Fail(
-          ctx, env,
-          Refusal(DiagId::RunTargetNotFound, object,
-                  fmt::format("within max_time_to_search ({} s)", env.Model().max_time_to_search)));
+    const double limit = SearchTime(env.Model());
+    if (env.Now() - started_ > limit) {
+      return Fail(ctx, env,
+                  Refusal(DiagId::RunTargetNotFound, object,
+                          limit > env.Model().max_time_to_search
+                              ? fmt::format("within the {:.0f} s a full search circle takes", limit)
+                              : fmt::format("within max_time_to_search ({} s)",
+                                            env.Model().max_time_to_search)));
     }
     return Search(ctx, env, object);
   }
@@ -293,8 +308,30 @@ class FindTargetCmd : public RobotCommand {
         const double ahead = r[static_cast<size_t>(i)] * std::cos(a),
                      side = r[static_cast<size_t>(i)] * std::sin(a);
         if (ahead < kSearchClearance && std::abs(side) < env.Model().robot_width / 2 + 0.1) {
-          return Fail(ctx, env, Refusal(DiagId::RunTargetNoRoom, object, ahead));
+          return Fail(ctx, env,
+                      Refusal(DiagId::RunTargetNoRoom, object,
+                              fmt::format("an obstacle {:.2f} m ahead", ahead)));
         }
+      }
+    }
+    // The body swept along the next kSearchSweep of the turn, kSearchMargin
+    // more all round, through no cell the scanner has seen occupied: its
+    // side swings over what the scanner ahead no longer sees (beside
+    // Figure 20's box door the search turn touched the jamb at 0.16 m/s).
+    // Space not seen yet does not stop it (beside a robot that has just
+    // started); the protective field guards the way ahead.
+    {
+      const hal::Pose& p = odo->pose;
+      const motion::BodyExtent b = env.Body();
+      motion::Plan arc;
+      motion::AppendSegment(
+          arc, motion::ArcPath({p.x, p.y, p.h}, env.Model().max_curvature, kSearchSweep, 1));
+      if (motion::PlanSeen(arc, env.Seen(), {b.front + kSearchMargin, b.rear + kSearchMargin},
+                           env.Model().robot_width / 2 + motion::kBodyMargin + kSearchMargin) ==
+          motion::SeenMap::Cell::Occupied) {
+        return Fail(ctx, env,
+                    Refusal(DiagId::RunTargetNoRoom, object,
+                            "the turn would sweep the body over an obstacle beside it"));
       }
     }
     // Up to the search speed within max_accel (per tick of the caller).

@@ -183,7 +183,10 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
     env.NotePlan(*p);
     Follow(std::move(*p), s->speed, env);
   }
-  if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) return st;
+  if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) {
+    if (st == CommandStatus::Running && ArrivedWhereHeld(*s, env)) return Finish(ctx, env, *s);
+    return st;
+  }
   if (!env.Drive().Owns(this)) env.Drive().Take(this);
   follower_->SetSpeed(std::abs(env.Settings().Speed()));
   const motion::MotionCommand cmd = follower_->Tick(*s);

@@ -58,6 +58,12 @@ class PlannedMovement : public MovementCommand {
   // A sensor the movement depends on besides odometry (followwall: the
   // scanner) that is stale or non-finite: the note to stop and fail with.
   virtual Error SensorFaultNote(RuntimeEnv& /*env*/) { return {}; }
+  // Whether a robot standing where obstacle avoidance holds it has arrived
+  // all the same (approach: its front at the target's face, which is what
+  // holds it); the movement is then done.
+  virtual bool ArrivedWhereHeld(const motion::VehicleState& /*s*/, RuntimeEnv& /*env*/) {
+    return false;
+  }
   // The sign of the set speed (negative: reverse driving).
   int SpeedSign(const RuntimeEnv& env) const { return motion::SpeedSign(env.Settings().Speed()); }
   double Travelled() const { return travelled_; }

@@ -188,7 +188,13 @@ class SideTurn : public PlannedMovement {
     // a linked turn plans from the running movement's goal, not from the
     // robot, and the scanner's offset from that pose says nothing of the body.
     const motion::BodyExtent body = env.Body();
-    const auto pts = ScanPointsInFrame(scan, {0, 0, 0});
+    // The scan, and what obstacle avoidance's map keeps of earlier ones: a
+    // door's near jamb is beside the scanner, outside its view, by the time
+    // the turn into the door is planned (the office's right1 door: planned
+    // on the scan alone, MoRo's side swept onto that jamb).
+    auto pts = ScanPointsInFrame(scan, {0, 0, 0});
+    const auto& kept = env.Avoidance().Map().Points();
+    pts.insert(pts.end(), kept.begin(), kept.end());
     const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
     const motion::SideTurn t = motion::PlanSideTurn(
         pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body, half, kTurnLookAhead,
@@ -287,6 +293,24 @@ std::string FirstArgText(std::string_view text) {
   return AsciiLower(a);
 }
 
+// Where a manoeuvre may go: the space the scanner has seen free, for the
+// robot's body (approach's Reeds–Shepp fallback).
+struct SeenRoom {
+  const motion::SeenMap* map = nullptr;
+  motion::BodyExtent body;
+  double half_width = 0;
+};
+SeenRoom RoomOf(RuntimeEnv& env) {
+  return {&env.Seen(), env.Body(), env.Model().robot_width / 2 + motion::kBodyMargin};
+}
+
+// The path `followpath` takes for the way home when the task has none of
+// that name.
+constexpr std::string_view kHomePath = "home";
+// Within this distance of home (m) the way there may be straight, when
+// the space it sweeps is seen free.
+constexpr double kHomeInSight = 8.0;
+
 // followpath(path[, reverse][, backwards])
 class FollowPath : public PlannedMovement {
  protected:
@@ -296,6 +320,7 @@ class FollowPath : public PlannedMovement {
     // One this run has not recorded or created: kept by an earlier run?
     if (Error bad = env.Paths().Fetch(name); !bad.message.empty()) return bad;
     const std::vector<motion::Point2>* pts = env.Paths().FindPath(name);
+    if (pts == nullptr && name == kHomePath) return PlanHome(start, ctx, env);
     if (pts == nullptr) {
       return RunError(DiagId::RunPathUnknown, name);
     }
@@ -306,6 +331,63 @@ class FollowPath : public PlannedMovement {
     if (!path) return path;
     // From an off-path start (Figure 56, after a reverse turn) it joins the path.
     return motion::JoinPath(start, *path, Limits(env));
+  }
+
+ private:
+  // followpath(home): the way back along the way the robot came to where
+  // the run started (runtime/trail.h), driven forwards; first turning about
+  // where the robot faces away from it.
+  Result<Plan> PlanHome(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) {
+    if (SpeedSign(env) < 0 || FlagArg(ctx, "reverse") || FlagArg(ctx, "backwards")) {
+      return RunError(DiagId::RunNoWayHome,
+                      "the way home is driven forwards (a positive speed, no `reverse` or "
+                      "`backwards`)");
+    }
+    const auto trail = env.Trail().Points();
+    if (trail.size() >= 2) {
+      // Home in sight: straight there (a Bezier, else a manoeuvre), where
+      // the body sweeps only space seen free (a room the robot came back
+      // into, its way in ending in a reverse turn).
+      const motion::TrailPoint home = trail.front();
+      const SeenRoom room = RoomOf(env);
+      if (motion::Distance(start.x, start.y, home.x, home.y) < kHomeInSight) {
+        Result<Plan> direct = motion::PlanGotoXY(start, home.x, home.y, std::nullopt, true, 1,
+                                                 Limits(env), /*any_manoeuvre=*/true);
+        if (direct && motion::PlanSeenFree(*direct, *room.map, room.body, room.half_width))
+          return direct;
+      }
+    }
+    auto way = env.Trail().WayBack(start);
+    if (!way) {
+      return RunError(DiagId::RunNoWayHome, env.Trail().Points().size() < 2
+                                                ? "the robot has not moved since the run started"
+                                                : "the robot is not on the way it came");
+    }
+    Plan about;
+    Pose2 from = start;
+    if (way->turn_about) {
+      const motion::BodyExtent body = env.Body();
+      auto turn =
+          motion::PlanTurnAbout(start, way->heading, env.Seen(), body,
+                                env.Model().robot_width / 2 + motion::kBodyMargin, Limits(env));
+      if (!turn) {
+        return RunError(
+            DiagId::RunNoWayHome,
+            fmt::format("it faces {:.0f}° away from the way it came and has no room "
+                        "seen free to turn about",
+                        motion::Rad2Deg(std::abs(motion::WrapAngle(way->heading - start.h)))));
+      }
+      about = std::move(*turn);
+      from = about.goal;  // the way is joined from where the turn ends
+    }
+    Result<Plan> path =
+        motion::PlanFollowPath(way->points, false, false, 1, Limits(env), way->travel);
+    if (!path) return path;
+    Result<Plan> joined = motion::JoinPath(from, *path, Limits(env));
+    if (!joined || about.empty()) return joined;
+    Plan out = motion::LinkPlans(about, *joined);
+    out.goal = joined->goal;
+    return out;
   }
 };
 
@@ -356,26 +438,52 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
   return TargetFix{fix->surface, fix->distance, sized};
 }
 
+// A target within reach is faced when its bearing is this far off the way
+// the robot drives, at most (rad, 10°).
+constexpr double kApproachFacing = 0.175;
+// Held this close (m) to where approach was to stop, it has arrived.
+constexpr double kApproachArrived = 0.05;
+
 // A plan that ends with the robot's front `distance` short of the surface
 // point `target`, facing it: arriving along target.h when `along` (square to
-// the face findtarget saw), else along the bearing from the start.
+// the face findtarget saw), else along the bearing from the start. When
+// neither a Bezier nor the seed's reverse-and-turn gets there and `room` is
+// given, the shortest Reeds–Shepp manoeuvre whose swept body stays in space
+// seen free (a target close by, the robot pointing away from it: it turns
+// to face it first).
 Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distance, int sign,
                          const motion::PlanLimits& lim, double front, bool along = false,
-                         bool may_reverse = true) {
+                         bool may_reverse = true, const SeenRoom* room = nullptr) {
   const double dx = target.x - start.x, dy = target.y - start.y;
   const double len = std::hypot(dx, dy);
   const double reach = distance + front;
+  const double bearing = along ? target.h : std::atan2(dy, dx);
+  const double gx = target.x - reach * std::cos(bearing), gy = target.y - reach * std::sin(bearing);
   if (len <= reach + motion::kGoalTolerance) {
     Plan stay;
     stay.goal = start;
-    return stay;
+    // Close enough; facing it, or with no room to look for a manoeuvre
+    // (followtarget), it stays. Close but pointing away, it turns to face
+    // the target where the space it would sweep is seen free, else it is
+    // refused: done at once would hand manipulate(take) a box behind.
+    const double travel = sign < 0 ? motion::WrapAngle(start.h + motion::kPi) : start.h;
+    const double off = std::abs(motion::WrapAngle(std::atan2(dy, dx) - travel));
+    if (room == nullptr || room->map == nullptr || off <= kApproachFacing) return stay;
+    Result<Plan> any = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim,
+                                          /*any_manoeuvre=*/true);
+    if (any && motion::PlanSeenFree(*any, *room->map, room->body, room->half_width)) return any;
+    return RunError(DiagId::RunApproachNotFacing, motion::Rad2Deg(off));
   }
-  const double bearing = along ? target.h : std::atan2(dy, dx);
-  const double gx = target.x - reach * std::cos(bearing), gy = target.y - reach * std::sin(bearing);
   Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
   if (p || may_reverse) {
     if (p) return p;
-    return motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
+    Result<Plan> back =
+        motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
+    if (back || room == nullptr || room->map == nullptr) return back;
+    Result<Plan> any = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim,
+                                          /*any_manoeuvre=*/true);
+    if (any && motion::PlanSeenFree(*any, *room->map, room->body, room->half_width)) return any;
+    return back;
   }
   // Forwards only (followtarget): too tight for a Bezier, the robot turns
   // towards the target on an arc, at most a quarter circle, and looks again.
@@ -400,9 +508,32 @@ class Approach : public PlannedMovement {
     std::string why;
     auto target = TargetNow(ctx, env, &why);
     if (!target) return RunError(DiagId::RunApproachNoTarget, why);
+    const SeenRoom room = RoomOf(env);
+    surface_ = target->surface;
+    along_ = target->along_heading;
+    distance_ = d;
     return PlanTowards(start, target->surface, d, SpeedSign(env), Limits(env), env.FrontOffset(),
-                       target->along_heading);
+                       target->along_heading, /*may_reverse=*/true, &room);
   }
+
+  // Held standing with its front within kApproachArrived of where it was to
+  // stop, facing the target: what holds it is the target itself (a charger's
+  // face 0.1 m ahead is an obstacle to obstacle avoidance).
+  bool ArrivedWhereHeld(const motion::VehicleState& s, RuntimeEnv& env) override {
+    if (std::abs(s.speed) > 0.01) return false;
+    const double f = env.FrontOffset();
+    const double fx = s.pose.x + f * std::cos(s.pose.h), fy = s.pose.y + f * std::sin(s.pose.h);
+    const double gap = motion::Distance(fx, fy, surface_.x, surface_.y);
+    const double bearing = std::atan2(surface_.y - fy, surface_.x - fx);
+    const double face = along_ ? surface_.h : bearing;
+    return gap <= distance_ + kApproachArrived &&
+           std::abs(motion::WrapAngle(s.pose.h - face)) <= kApproachFacing;
+  }
+
+ private:
+  Pose2 surface_;
+  bool along_ = false;
+  double distance_ = 0;
 };
 
 // followtarget(target, distance): open-ended; re-plans every 0.5 s, always

@@ -44,6 +44,10 @@ void RuntimeEnv::Tick() {
   StepSeen();
   drive_.Step();
   paths_.Step(last_odo_);
+  if (last_odo_) {
+    const hal::Pose& p = last_odo_->pose;
+    trail_.Step({p.x, p.y, p.h}, last_odo_->speed);
+  }
 }
 
 void RuntimeEnv::Refresh() {
@@ -224,7 +228,11 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
   located_.emplace(p, hal_.Now());
   seen_.Clear();  // the old cells are in the old frame
   seen_seq_ = UINT64_MAX;
-  if (last_odo_) last_odo_->pose = {p.x, p.y, p.h};
+  if (last_odo_) {
+    const hal::Pose& was = last_odo_->pose;
+    trail_.Reframe({was.x, was.y, was.h}, p);
+    last_odo_->pose = {p.x, p.y, p.h};
+  }
   settings_.SetLastGoal(p);
   return v;
 }
@@ -320,11 +328,13 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
   if (!scan.ok() || !front || !last_odo_) return std::nullopt;
   for (const ScanObject& o : FindScanObjects(scan.value(), model_.scanner_noise)) {
     if (!MatchesObject(o, object, *size)) continue;
-    const hal::Pose& r = last_odo_->pose;
-    (void)r;
-    return ObjectFix{{o.surface.x, o.surface.y, o.facing},
+    // A charger is docked at on its wide face (its docking face; the world
+    // format's WIDTH), even where a narrower side faces the robot more.
+    const bool dock = object == "charger";
+    const motion::Point2 face = dock ? o.wide_surface : o.surface;
+    return ObjectFix{{face.x, face.y, dock ? o.wide_facing : o.facing},
                      o.width,
-                     motion::Distance(front->x, front->y, o.surface.x, o.surface.y)};
+                     motion::Distance(front->x, front->y, face.x, face.y)};
   }
   return std::nullopt;
 }

@@ -26,6 +26,7 @@
 #include "runtime/pose2.h"
 #include "runtime/ref_path.h"
 #include "runtime/seen_map.h"
+#include "runtime/trail.h"
 #include "vm/command.h"
 
 namespace ilmr::runtime {
@@ -121,6 +122,9 @@ class RuntimeEnv : public CommandEnv {
   // locate() (a new frame).
   void NoteScan(const hal::LaserScan& scan, uint64_t seq, const motion::Pose2& robot);
   const motion::SeenMap& Seen() const { return seen_; }
+  // The way the robot came since the run started (runtime/trail.h; every
+  // tick; moved with the frame by locate()): followpath(home).
+  const motion::Trail& Trail() const { return trail_; }
 
   // Where the camera sees an object of the model ([OBJECTS]): a sighting
   // whose colour is the object's name or its first parameter. Position in
@@ -190,6 +194,7 @@ class RuntimeEnv : public CommandEnv {
   const void* avoid_owner_ = nullptr;
   uint64_t map_seq_ = UINT64_MAX;
   motion::SeenMap seen_;
+  motion::Trail trail_;
   uint64_t seen_seq_ = UINT64_MAX;
   double last_scan_stamp_ = -1;  // the latest usable scan obstacle avoidance read
   MotionObserver* motion_observer_ = nullptr;

@@ -128,6 +128,8 @@ std::vector<ScanObject> FindScanObjects(const hal::LaserScan& scan, double noise
         obj.distance = std::hypot(obj.surface.x - o.x, obj.surface.y - o.y);
         obj.bearing = motion::WrapAngle(std::atan2(obj.surface.y - o.y, obj.surface.x - o.x) - o.h);
         obj.facing = Facing(sa, sb, obj.surface, {o.x, o.y});
+        obj.wide_surface = obj.surface;
+        obj.wide_facing = obj.facing;
         out.push_back(obj);
         continue;
       }
@@ -150,11 +152,19 @@ std::vector<ScanObject> FindScanObjects(const hal::LaserScan& scan, double noise
       } else {
         sa = corner;
       }
+      const P& wa = e1 >= e2 ? a : corner;
+      const P& wb = e1 >= e2 ? corner : b;
+      obj.wide_surface = {(wa.x + wb.x) / 2, (wa.y + wb.y) / 2};
+      obj.wide_facing = Facing(wa, wb, obj.wide_surface, {o.x, o.y});
     }
     obj.surface = {(sa.x + sb.x) / 2, (sa.y + sb.y) / 2};
     obj.distance = std::hypot(obj.surface.x - o.x, obj.surface.y - o.y);
     obj.bearing = motion::WrapAngle(std::atan2(obj.surface.y - o.y, obj.surface.x - o.x) - o.h);
     obj.facing = Facing(sa, sb, obj.surface, {o.x, o.y});
+    if (obj.depth == 0) {
+      obj.wide_surface = obj.surface;
+      obj.wide_facing = obj.facing;
+    }
     out.push_back(obj);
   }
   std::sort(out.begin(), out.end(),

@@ -34,13 +34,17 @@ inline constexpr double kObjectSearchRange = 8.0;
 inline constexpr double kObjectSizeSlack = 0.08;
 
 struct ScanObject {
-  motion::Point2 surface;   // middle of the visible edge that faces the scanner (scan frame)
-  motion::Point2 center;    // middle of the cluster's extreme points
-  double width = 0;         // longest visible edge, m
-  double depth = 0;         // the other visible edge (0: one edge seen), m
-  double distance = 0;      // scanner to `surface`, m
-  double bearing = 0;       // of `surface` from the scanner's heading, rad
-  double facing = 0;        // heading of the inward normal of that edge (into the object), rad
+  motion::Point2 surface;  // middle of the visible edge that faces the scanner (scan frame)
+  motion::Point2 center;   // middle of the cluster's extreme points
+  double width = 0;        // longest visible edge, m
+  double depth = 0;        // the other visible edge (0: one edge seen), m
+  double distance = 0;     // scanner to `surface`, m
+  double bearing = 0;      // of `surface` from the scanner's heading, rad
+  double facing = 0;       // heading of the inward normal of that edge (into the object), rad
+  // The longest visible edge (= surface / facing when one edge is seen): a
+  // charger docks on its wide face, whichever edge faces the scanner more.
+  motion::Point2 wide_surface;
+  double wide_facing = 0;
   bool reflective = false;  // most echoes from a retro-reflector
   int beams = 0;
 };

@@ -101,7 +101,8 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
   const std::pair<DiagId, Error> cases[] = {
       {DiagId::RunSensorNoReading, Refusal(DiagId::RunSensorNoReading, "inductive", 10.0)},
       {DiagId::RunInitTimeout, Refusal(DiagId::RunInitTimeout, "a navigation fix", 10.0)},
-      {DiagId::RunTargetNoRoom, Refusal(DiagId::RunTargetNoRoom, "door", 0.35)},
+      {DiagId::RunTargetNoRoom,
+       Refusal(DiagId::RunTargetNoRoom, "door", "an obstacle 0.35 m ahead")},
       {DiagId::RunNoSuchObject, Refusal(DiagId::RunNoSuchObject, std::string_view("chair"))},
       {DiagId::RunRecordNotOpen, Refusal(DiagId::RunRecordNotOpen)},
       {DiagId::RunPathKept,
@@ -125,6 +126,9 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
       {DiagId::RunPathUnknown, RunError(DiagId::RunPathUnknown, "p1")},
       {DiagId::RunApproachNoTarget,
        RunError(DiagId::RunApproachNoTarget, "the robot does not see `door`")},
+      {DiagId::RunApproachNotFacing, RunError(DiagId::RunApproachNotFacing, 140.0)},
+      {DiagId::RunNoWayHome,
+       RunError(DiagId::RunNoWayHome, "the robot has not moved since the run started")},
       // A message with no id of its own is wrapped in the caller's.
       {DiagId::RunNoPath, NoteWithId(DiagId::RunNoPath, Error("free text"))},
       // A motion-layer error that already has its id keeps it.

@@ -62,6 +62,14 @@ std::string NotRunHere(const std::string& cmd) {
   if (cmd.find("ros2") != std::string::npos || cmd.find("ilmr-sim-node") != std::string::npos)
     return "needs a DDS network and the simulator node (the ros2 suite runs it)";
   if (cmd.rfind("build/", 0) != 0) return "not a command of the tools";
+  // The benchmarks are an option of the build (ILMR_BUILD_BENCH; the
+  // sanitizer build leaves them out): a tree without them cannot run theirs.
+  if (cmd.rfind("build/bench/", 0) == 0) {
+    const std::string program =
+        cmd.substr(6, cmd.find(' ') == std::string::npos ? std::string::npos : cmd.find(' ') - 6);
+    if (!fs::exists(fs::path(ILMR_BINARY_DIR) / program))
+      return "the benchmarks are not built here (ILMR_BUILD_BENCH=OFF)";
+  }
   return {};
 }
 

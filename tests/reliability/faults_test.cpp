@@ -370,7 +370,8 @@ TEST_F(FaultInjection, BatteryNoiseAtTheThresholdSwitchesToChargingOnce) {
   for (std::string line; std::getline(ev, line);) {
     auto j = nlohmann::json::parse(line);
     const std::string event = j.value("event", ""), subject = j.value("subject", "");
-    fired += event == "guard_fired";  // the task's one `if`, on the battery
+    // The task's one `if`, on the battery (go_charger's own are its skill's).
+    fired += event == "guard_fired" && j.value("file", "").find("go_charger") == std::string::npos;
     charger += event == "block_started" && subject.find("go_charger") != std::string::npos;
     priority += event == "priority";
   }

@@ -4,6 +4,7 @@
 // commands that honour every parameter (the scanner's sides, `savepos(…,
 // laser)` at the beam's hit, `actuator(brake,on)` braking the drive, a
 // recorded path kept in a file for the next run).
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -440,3 +441,133 @@ TEST_F(Movements, AReplayBringsBackThePathFilesTheRunFound) {
 }
 
 }  // namespace
+
+// ---- the way home, Go_Charger from anywhere (issue 28 item 2) ----
+
+bool Charged(const tools::RunSummary& s) {
+  for (const auto& e : s.sim_events)
+    if (e.kind == sim::SimEvent::Kind::Charging) return true;
+  return false;
+}
+
+// followpath(home): out of the lab, right along the corridor 4 m, and back
+// the way it came: it turns about in the 2.4 m corridor (forwards and
+// reversing arcs through space seen free) and stands where the run began.
+TEST_F(Movements, FollowpathHomeTurnsAboutAndDrivesBackToWhereTheRunBegan) {
+  const tools::RunSummary s = Run(
+      "obsavoid(on)\nspeed(0.3)\nd = sensor(scanner,door)\nwait(d)\ngotoxy(d)\nt = turn(right)\n"
+      "wait(t)\ng = goahead(4)\nwait(g)\nh = followpath(home)\nwait(h)\n",
+      "moro", "boxroom");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_TRUE(s.failures.empty());
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_EQ(s.contacts.size(), 0u);
+  EXPECT_NEAR(s.final_pose.x, -4.0, 0.1);
+  EXPECT_NEAR(s.final_pose.y, 0.0, 0.1);
+}
+
+// Before the robot has moved there is no way home: refused with its id.
+TEST_F(Movements, FollowpathHomeBeforeTheRobotMovedIsRefused) {
+  const tools::RunSummary s = Run("h = followpath(home)\nwait(h)\n");
+  ASSERT_EQ(s.failures.size(), 1u);
+  EXPECT_EQ(FirstId(s), DiagId::RunNoWayHome);
+  EXPECT_THAT(s.failures[0].note, HasSubstr("has not moved"));
+}
+
+// A path the task recorded as `home` is the task's: followpath follows it,
+// not the way back.
+TEST_F(Movements, APathRecordedAsHomeIsTheTasksOwn) {
+  const tools::RunSummary s =
+      Run("r = record(home)\nwait(r)\nspeed(0.4)\ng = goahead(2)\nwait(g)\nrecord(close)\n"
+          "speed(-0.3)\nh = followpath(home,backwards)\nwait(h)\n");
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_TRUE(s.failures.empty());
+  EXPECT_NEAR(s.final_pose.x, 0.0, 0.15) << "reversing back along the recorded path";
+  EXPECT_LT(HeadingErrorDeg(s.final_pose.h, 0), 10) << "not turned about";
+}
+
+// approach(box,0.5) close to the box but pointing away used to be done at
+// once (manipulate(take) then failed): it turns to face the box first, by
+// a manoeuvre through space the scanner has seen free, and stops 0.5 m from
+// its face.
+TEST_F(Movements, ApproachCloseButPointingAwayTurnsToFaceItsTarget) {
+  const std::string world = Write("box.world", "name boxtest\nstart 0 0 0\nbox 2.2 0 0.4 0.4\n");
+  const tools::RunSummary s = Run(
+      "obsavoid(on)\nspeed(0.3)\nt = findtarget(scanner,box)\nwait(t)\ng = gotoxy(1.0, 0.9, 90)\n"
+      "wait(g)\na = approach(t, 0.5)\nwait(a)\n",
+      "moro", world);
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_TRUE(s.failures.empty());
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_LT(HeadingErrorDeg(s.final_pose.h, 0), 10) << "facing the box (east)";
+  const double front = s.final_pose.x + 0.96 * std::cos(s.final_pose.h);
+  EXPECT_NEAR(2.0 - front, 0.5, 0.08) << "0.5 m short of the face at x = 2.0";
+}
+
+// Close to a target behind it, facing away, with no space seen free behind
+// (the scanner looks ahead): no blind manoeuvre, the approach is refused
+// with its id and the robot does not move.
+TEST_F(Movements, ApproachCloseButFacingAwayWithNoRoomSeenIsRefused) {
+  const tools::RunSummary s =
+      Run("savepos(p)\nspeed(0.3)\ng = goahead(0.5)\nwait(g)\na = approach(p, 0.1)\nwait(a)\n");
+  ASSERT_EQ(s.failures.size(), 1u);
+  EXPECT_EQ(FirstId(s), DiagId::RunApproachNotFacing);
+  EXPECT_NEAR(s.final_pose.x, 0.5, 0.03) << "it stayed where it stood";
+}
+
+// The office's charger stands against the lab's west wall: seen from the
+// start, its narrow side faces the robot more than its docking face, and
+// approach drove to the side (no admissible path). Now the charger is
+// docked at on its wide face; facing west from the start, Go_Charger docks.
+TEST_F(Movements, GoChargerDocksOnTheChargersWideFace) {
+  std::ifstream in(std::string(ILMR_SOURCE_DIR) + "/simulator/worlds/office.world");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string w = text.str();
+  const size_t at = w.find("start -4 0 0");
+  ASSERT_NE(at, std::string::npos);
+  w.replace(at, 12, "start -4 0 180");
+  const tools::RunSummary s = Run("obsavoid(on)\nGo_Charger\n", "moro", Write("o.world", w));
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_TRUE(Charged(s));
+  const double front = s.final_pose.x + 0.96 * std::cos(s.final_pose.h);
+  EXPECT_NEAR(front, -5.7, 0.3) << "at the charger's face (x = -5.7)";
+  EXPECT_NEAR(s.final_pose.y, -2.0, 0.3);
+}
+
+// Figure 20's battery watch end to end (seed 4.1): the battery falls below
+// lowbattery while the robot is away in the corridor or the box room;
+// `Priority=Highest` ends the task, Go_Charger does not see the charger,
+// drives back the way it came to where the run began (the lab, beside the
+// charger), finds the charger there and docks; the run completes charging.
+// Before, Go_Charger failed in every bundled world with a charger but
+// `dock` (target not found, no room; approach "does not see" it).
+class FigureTwentyBattery : public Movements, public ::testing::WithParamInterface<int> {};
+
+TEST_P(FigureTwentyBattery, GoChargerDrivesHomeAndDocks) {
+  tools::RunOptions o;
+  o.world = "boxroom";
+  o.max_time = 600;
+  // 26.4 V falls at 0.5 V/s for 5.2 s to 23.8 V and stays there: below
+  // lowbattery (24 V), above the critical 21.6 V.
+  const int t = GetParam();
+  auto f = sim::ParseFault(fmt::format("battery-drop@{}:0.5,until={:.1f}", t, t + 5.2));
+  ASSERT_TRUE(f.ok());
+  o.faults.push_back(f.value());
+  std::ifstream in(std::string(ILMR_SOURCE_DIR) + "/examples/fig20_bring_two_boxes.ilmr");
+  std::stringstream task;
+  task << in.rdbuf();
+  const tools::RunSummary s = RunIn(o, task.str());
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_EQ(s.contacts.size(), 0u);
+  EXPECT_TRUE(Charged(s)) << "docked at the charger";
+  EXPECT_NEAR(s.final_pose.y, -2.0, 0.3);
+}
+
+// The battery runs low at 25 s (the robot in the corridor on its way to the
+// box room) and at 105 s (in the box room with the first box): the charger
+// out of sight, a room or two away. In docs/RELIABILITY.md: 12 of 16 such
+// moments, every 20 s of the figure, dock.
+INSTANTIATE_TEST_SUITE_P(Movements, FigureTwentyBattery, ::testing::Values(20, 100));
