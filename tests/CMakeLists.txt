@@ -57,6 +57,15 @@ function(ilmr_label_tests target)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
 
+# A GoogleTest case's time bound (s). Under the sanitizers a test runs 5-15
+# times slower (the runaway-loop fault test: 14 s, 212 s under ASan on a
+# loaded machine, past 300 s on a busier one).
+if(ILMR_SANITIZE)
+  set(ILMR_GTEST_TIMEOUT 1200)
+else()
+  set(ILMR_GTEST_TIMEOUT 300)
+endif()
+
 # ilmr_add_test_suite(NAME LIBS... [SLOW pattern...] [REALTIME pattern...]
 #                     [NETWORK pattern...]): NAME_tests from
 # tests/NAME/*_test.cpp, its tests labelled as ilmr_label_tests says.
@@ -72,7 +81,7 @@ function(ilmr_add_test_suite name)
   target_compile_definitions(${name}_tests PRIVATE ILMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    ILMR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
-                       NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
+                       NO_PRETTY_VALUES PROPERTIES TIMEOUT ${ILMR_GTEST_TIMEOUT})
   ilmr_label_tests(${name}_tests SLOW ${S_SLOW} REALTIME ${S_REALTIME} NETWORK ${S_NETWORK})
 endfunction()
 
