@@ -95,9 +95,10 @@ Result<Plan> PlanTurn(const Pose2& start, double angle_deg, double curvature, in
 // and with `any_manoeuvre` — the task's own `r`, which asks for it — the
 // shortest Reeds–Shepp manoeuvre where that is shorter or the only way (a
 // goal behind or beside the robot). The planner's other callers (obstacle
-// avoidance's ways back, approach, turn(variable)) keep to the seed's
-// manoeuvre: they reverse only where the task did not ask. A goal farther
-// than kMaxPathLength is refused.
+// avoidance's ways back, turn(variable)) keep to the seed's manoeuvre: they
+// reverse only where the task did not ask; approach and followpath(home)
+// take a Reeds–Shepp manoeuvre only where its swept body stays in space the
+// scanner has seen free. A goal farther than kMaxPathLength is refused.
 Result<Plan> PlanGotoXY(const Pose2& start, double x, double y, std::optional<double> h_deg,
                         bool allow_reverse, int speed_sign, const PlanLimits& lim,
                         bool any_manoeuvre = false);

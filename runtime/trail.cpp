@@ -274,12 +274,19 @@ std::optional<Trail::Way> Trail::WayBack(const Pose2& from, bool may_turn_about)
   for (size_t k : path) {
     const TrailPoint& p = pts_[k / 4];
     const int g = static_cast<int>(k % 2);
+    if (piece.empty() || Distance(piece.back().x, piece.back().y, p.x, p.y) > 1e-6)
+      piece.push_back({p.x, p.y});
     if (g != piece_gear) {
+      // The cusp: reached in the old gear, it ends that piece and begins
+      // the next.
       flush();
       piece_gear = g;
     }
-    if (piece.empty() || Distance(piece.back().x, piece.back().y, p.x, p.y) > 1e-6)
-      piece.push_back({p.x, p.y});
+  }
+  if (path.size() == 1) {
+    // The way begins at the first point itself (the robot is beside
+    // where the run started): from the robot there.
+    piece = {{from.x, from.y}, piece.front()};
   }
   flush();
   if (way.points.size() < 2) return std::nullopt;

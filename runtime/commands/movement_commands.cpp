@@ -193,8 +193,10 @@ class SideTurn : public PlannedMovement {
     // the turn into the door is planned (the office's right1 door: planned
     // on the scan alone, MoRo's side swept onto that jamb).
     auto pts = ScanPointsInFrame(scan, {0, 0, 0});
-    const auto& kept = env.Avoidance().Map().Points();
-    pts.insert(pts.end(), kept.begin(), kept.end());
+    if (env.Settings().ObsAvoid() != ObsAvoidMode::Off) {
+      const auto& kept = env.Avoidance().Map().Points();  // kept up while obsavoid is on
+      pts.insert(pts.end(), kept.begin(), kept.end());
+    }
     const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
     const motion::SideTurn t = motion::PlanSideTurn(
         pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body, half, kTurnLookAhead,
@@ -310,6 +312,8 @@ constexpr std::string_view kHomePath = "home";
 // Within this distance of home (m) the way there may be straight, when
 // the space it sweeps is seen free.
 constexpr double kHomeInSight = 8.0;
+// Within this distance of home (m) the robot is there.
+constexpr double kAtHome = 0.1;
 
 // followpath(path[, reverse][, backwards])
 class FollowPath : public PlannedMovement {
@@ -335,13 +339,15 @@ class FollowPath : public PlannedMovement {
 
  private:
   // followpath(home): the way back along the way the robot came to where
-  // the run started (runtime/trail.h), driven forwards; first turning about
-  // where the robot faces away from it.
+  // the run started (runtime/trail.h), forwards where it can (reversing
+  // only where the robot drove forwards into a dead end); first turning
+  // about where the robot faces away from it. Asked for at a positive
+  // speed: the way chooses each piece's direction itself.
   Result<Plan> PlanHome(const Pose2& start, CommandContext& ctx, RuntimeEnv& env) {
     if (SpeedSign(env) < 0 || FlagArg(ctx, "reverse") || FlagArg(ctx, "backwards")) {
       return RunError(DiagId::RunNoWayHome,
-                      "the way home is driven forwards (a positive speed, no `reverse` or "
-                      "`backwards`)");
+                      "the way home chooses its own direction (give a positive speed, no "
+                      "`reverse` or `backwards`)");
     }
     const auto trail = env.Trail().Points();
     if (trail.size() >= 2) {
@@ -350,6 +356,11 @@ class FollowPath : public PlannedMovement {
       // into, its way in ending in a reverse turn).
       const motion::TrailPoint home = trail.front();
       const SeenRoom room = RoomOf(env);
+      if (motion::Distance(start.x, start.y, home.x, home.y) < kAtHome) {
+        Plan stay;  // home already
+        stay.goal = start;
+        return stay;
+      }
       if (motion::Distance(start.x, start.y, home.x, home.y) < kHomeInSight) {
         Result<Plan> direct = motion::PlanGotoXY(start, home.x, home.y, std::nullopt, true, 1,
                                                  Limits(env), /*any_manoeuvre=*/true);
@@ -370,15 +381,18 @@ class FollowPath : public PlannedMovement {
       auto turn =
           motion::PlanTurnAbout(start, way->heading, env.Seen(), body,
                                 env.Model().robot_width / 2 + motion::kBodyMargin, Limits(env));
-      if (!turn) {
+      if (turn) {
+        about = std::move(*turn);
+        from = about.goal;  // the way is joined from where the turn ends
+      } else if (auto ahead = env.Trail().WayBack(start, /*may_turn_about=*/false)) {
+        way = std::move(ahead);  // no room to turn about: a way facing as it does
+      } else {
         return RunError(
             DiagId::RunNoWayHome,
             fmt::format("it faces {:.0f}° away from the way it came and has no room "
                         "seen free to turn about",
                         motion::Rad2Deg(std::abs(motion::WrapAngle(way->heading - start.h)))));
       }
-      about = std::move(*turn);
-      from = about.goal;  // the way is joined from where the turn ends
     }
     Result<Plan> path =
         motion::PlanFollowPath(way->points, false, false, 1, Limits(env), way->travel);
@@ -441,6 +455,9 @@ std::optional<TargetFix> TargetNow(CommandContext& ctx, RuntimeEnv& env, std::st
 // A target within reach is faced when its bearing is this far off the way
 // the robot drives, at most (rad, 10°).
 constexpr double kApproachFacing = 0.175;
+// ...and, arriving along a face's normal, the target no farther off the
+// way ahead than this (rad, 60°).
+constexpr double kApproachAhead = 1.05;
 // Held this close (m) to where approach was to stop, it has arrived.
 constexpr double kApproachArrived = 0.05;
 
@@ -467,12 +484,19 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
     // the target where the space it would sweep is seen free, else it is
     // refused: done at once would hand manipulate(take) a box behind.
     const double travel = sign < 0 ? motion::WrapAngle(start.h + motion::kPi) : start.h;
-    const double off = std::abs(motion::WrapAngle(std::atan2(dy, dx) - travel));
-    if (room == nullptr || room->map == nullptr || off <= kApproachFacing) return stay;
+    // Faced: arriving along the face's normal (`along`), the heading on it
+    // and the target ahead, within kApproachAhead (square to it, a little
+    // aside, needs no manoeuvre); else the target's bearing.
+    const double to_target = std::abs(motion::WrapAngle(std::atan2(dy, dx) - travel));
+    const double off = std::abs(motion::WrapAngle(bearing - travel));
+    const bool faced =
+        along ? off <= kApproachFacing && to_target < kApproachAhead : to_target <= kApproachFacing;
+    if (room == nullptr || room->map == nullptr || faced) return stay;
     Result<Plan> any = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim,
                                           /*any_manoeuvre=*/true);
     if (any && motion::PlanSeenFree(*any, *room->map, room->body, room->half_width)) return any;
-    return RunError(DiagId::RunApproachNotFacing, motion::Rad2Deg(off));
+    return RunError(DiagId::RunApproachNotFacing,
+                    motion::Rad2Deg(along ? std::max(off, to_target) : to_target));
   }
   Result<Plan> p = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), false, sign, lim);
   if (p || may_reverse) {

@@ -227,6 +227,7 @@ hal::Verdict RuntimeEnv::Locate(const motion::Pose2& p) {
   if (!v) return v;
   located_.emplace(p, hal_.Now());
   seen_.Clear();  // the old cells are in the old frame
+  avoidance_.Map().Clear();
   seen_seq_ = UINT64_MAX;
   if (last_odo_) {
     const hal::Pose& was = last_odo_->pose;

@@ -142,6 +142,14 @@ TEST(Trail, ThroughACuspTheWayBackChangesGear) {
   ASSERT_GE(w->travel.size(), 3u);
   EXPECT_EQ(w->travel.front().dir, 1) << "out of the dead end forwards";
   EXPECT_EQ(w->travel.back().dir, -1) << "the first piece reversing";
+  // One change of gear, at the cusp, and no spike: within a piece the
+  // heading turns smoothly, and across the cusp it is continuous.
+  int changes = 0;
+  for (size_t k = 1; k < w->travel.size(); ++k) {
+    changes += w->travel[k].dir != w->travel[k - 1].dir;
+    EXPECT_LT(std::abs(WrapAngle(w->travel[k].h - w->travel[k - 1].h)), 0.5) << "at point " << k;
+  }
+  EXPECT_EQ(changes, 1);
   EXPECT_NEAR(w->points.back().x, 0, 1e-9);
   EXPECT_NEAR(w->points.back().y, 0, 1e-9);
 }
