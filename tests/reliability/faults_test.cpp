@@ -667,9 +667,15 @@ TEST_F(FaultInjection, AnEStopHaltsEveryTaskInTheTickItIsSeen) {
 // S-11 through ilmr-run's path: a loop that spins is halted by the runaway
 // detector after limits::kRunawayTicks (60 s) and the run fails with its id;
 // meanwhile a concurrent movement drove as usual.
+// No event trace (every turn of the loop writes a variable event: 709 MB in
+// 60 s, 14 s of the test, 212 s under ASan).
 TEST_F(FaultInjection, ASpinningLoopIsHaltedAsARunawayWhileTheRobotDrivesOn) {
-  tools::RunSummary s = Run(
-      "w = while(1 == 1)\nn = n + 1\nendwhile\n\nspeed(0.5)\ng = goahead(2)\nwait(g)\n", {}, 120);
+  tools::RunOptions o;
+  o.world = "open";
+  o.max_time = 120;
+  tools::RunSummary s =
+      RunIn(o, "w = while(1 == 1)\nn = n + 1\nendwhile\n\nspeed(0.5)\ng = goahead(2)\nwait(g)\n");
+  ASSERT_TRUE(s.loaded) << s.error;
   EXPECT_FALSE(s.completed);
   EXPECT_THAT(s.why, HasSubstr("[RunRunawayLoop]"));
   EXPECT_THAT(s.why, HasSubstr("6000 ticks in a row (60.0 s)"));
