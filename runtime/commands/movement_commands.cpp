@@ -306,6 +306,20 @@ SeenRoom RoomOf(RuntimeEnv& env) {
   return {&env.Seen(), env.Body(), env.Model().robot_width / 2 + motion::kBodyMargin};
 }
 
+// The shortest Reeds–Shepp manoeuvre to (x, y, h_deg) (or along the travel
+// with no h), used only where the body it sweeps stays in `room`'s space
+// seen free: a manoeuvre planned without looking at the obstacles.
+std::optional<Plan> SeenManoeuvre(const Pose2& start, double x, double y,
+                                  std::optional<double> h_deg, int sign,
+                                  const motion::PlanLimits& lim, const SeenRoom& room) {
+  if (room.map == nullptr) return std::nullopt;
+  Result<Plan> any = motion::PlanGotoXY(start, x, y, h_deg, true, sign, lim,
+                                        /*any_manoeuvre=*/true);
+  if (!any || !motion::PlanSeenFree(*any, *room.map, room.body, room.half_width))
+    return std::nullopt;
+  return std::move(*any);
+}
+
 // The path `followpath` takes for the way home when the task has none of
 // that name.
 constexpr std::string_view kHomePath = "home";
@@ -355,17 +369,16 @@ class FollowPath : public PlannedMovement {
       // the body sweeps only space seen free (a room the robot came back
       // into, its way in ending in a reverse turn).
       const motion::TrailPoint home = trail.front();
-      const SeenRoom room = RoomOf(env);
-      if (motion::Distance(start.x, start.y, home.x, home.y) < kAtHome) {
+      const double far = motion::Distance(start.x, start.y, home.x, home.y);
+      if (far < kAtHome) {
         Plan stay;  // home already
         stay.goal = start;
         return stay;
       }
-      if (motion::Distance(start.x, start.y, home.x, home.y) < kHomeInSight) {
-        Result<Plan> direct = motion::PlanGotoXY(start, home.x, home.y, std::nullopt, true, 1,
-                                                 Limits(env), /*any_manoeuvre=*/true);
-        if (direct && motion::PlanSeenFree(*direct, *room.map, room.body, room.half_width))
-          return direct;
+      if (far < kHomeInSight) {
+        if (auto direct =
+                SeenManoeuvre(start, home.x, home.y, std::nullopt, 1, Limits(env), RoomOf(env)))
+          return std::move(*direct);
       }
     }
     auto way = env.Trail().WayBack(start);
@@ -377,10 +390,9 @@ class FollowPath : public PlannedMovement {
     Plan about;
     Pose2 from = start;
     if (way->turn_about) {
-      const motion::BodyExtent body = env.Body();
-      auto turn =
-          motion::PlanTurnAbout(start, way->heading, env.Seen(), body,
-                                env.Model().robot_width / 2 + motion::kBodyMargin, Limits(env));
+      const SeenRoom room = RoomOf(env);
+      auto turn = motion::PlanTurnAbout(start, way->heading, *room.map, room.body, room.half_width,
+                                        Limits(env));
       if (turn) {
         about = std::move(*turn);
         from = about.goal;  // the way is joined from where the turn ends
@@ -491,10 +503,9 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
     const double off = std::abs(motion::WrapAngle(bearing - travel));
     const bool faced =
         along ? off <= kApproachFacing && to_target < kApproachAhead : to_target <= kApproachFacing;
-    if (room == nullptr || room->map == nullptr || faced) return stay;
-    Result<Plan> any = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim,
-                                          /*any_manoeuvre=*/true);
-    if (any && motion::PlanSeenFree(*any, *room->map, room->body, room->half_width)) return any;
+    if (room == nullptr || faced) return stay;
+    if (auto turn = SeenManoeuvre(start, gx, gy, motion::Rad2Deg(bearing), sign, lim, *room))
+      return std::move(*turn);
     return RunError(DiagId::RunApproachNotFacing,
                     motion::Rad2Deg(along ? std::max(off, to_target) : to_target));
   }
@@ -503,10 +514,9 @@ Result<Plan> PlanTowards(const Pose2& start, const Pose2& target, double distanc
     if (p) return p;
     Result<Plan> back =
         motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim);
-    if (back || room == nullptr || room->map == nullptr) return back;
-    Result<Plan> any = motion::PlanGotoXY(start, gx, gy, motion::Rad2Deg(bearing), true, sign, lim,
-                                          /*any_manoeuvre=*/true);
-    if (any && motion::PlanSeenFree(*any, *room->map, room->body, room->half_width)) return any;
+    if (back || room == nullptr) return back;
+    if (auto any = SeenManoeuvre(start, gx, gy, motion::Rad2Deg(bearing), sign, lim, *room))
+      return std::move(*any);
     return back;
   }
   // Forwards only (followtarget): too tight for a Bezier, the robot turns

@@ -331,7 +331,7 @@ std::optional<RuntimeEnv::ObjectFix> RuntimeEnv::LocateObject(std::string_view s
     if (!MatchesObject(o, object, *size)) continue;
     // A charger is docked at on its wide face (its docking face; the world
     // format's WIDTH), even where a narrower side faces the robot more.
-    const bool dock = object == "charger";
+    const bool dock = IsCharger(object);
     const motion::Point2 face = dock ? o.wide_surface : o.surface;
     return ObjectFix{{face.x, face.y, dock ? o.wide_facing : o.facing},
                      o.width,

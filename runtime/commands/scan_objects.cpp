@@ -180,7 +180,7 @@ std::optional<ObjectSize> ObjectSizeOf(const ObjectSpec& spec) {
 }
 
 bool MatchesObject(const ScanObject& o, std::string_view name, const ObjectSize& size) {
-  if (o.reflective != (name == "charger")) return false;
+  if (o.reflective != IsCharger(name)) return false;
   return o.width >= size.min - kObjectSizeSlack && o.width <= size.max + kObjectSizeSlack &&
          o.depth <= size.max + kObjectSizeSlack;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "hal/hal.h"
@@ -61,6 +62,12 @@ struct ObjectSize {
   double max = 0;
 };
 std::optional<ObjectSize> ObjectSizeOf(const ObjectSpec& spec);
+
+// The charging station ([OBJECTS] `charger`): known by its reflectors, and
+// docked at on its wide face.
+inline bool IsCharger(std::string_view object) {
+  return object == "charger";
+}
 
 // Whether `o` is an instance of the object `name` with `size`: every
 // visible edge at most size.max, the longest at least size.min (both with
