@@ -41,6 +41,9 @@ constexpr double kAlignMaxAngle = 0.35;  // 20°
 // turn(left|right) looks for room once the robot is this close to the start
 // of its straight (m; linked, the straight begins at the predecessor's goal).
 constexpr double kOnStraight = 0.05;
+// turn(left|right) with the way ahead blocked before any room backs up at
+// most this far (m) through space seen free to find it.
+constexpr double kMaxTurnBackUp = 1.0;
 // followtarget: re-plan towards the target this often (s).
 constexpr double kFollowTargetReplan = 0.5;
 
@@ -119,7 +122,7 @@ class SideTurn : public PlannedMovement {
     }
     if (scan.ok()) {
       last_seq_ = scan.reading->seq;
-      if (auto p = TryTurn(start, scan.value(), last_seq_, env)) return std::move(*p);
+      if (auto p = TryTurn(start, scan.value(), last_seq_, ctx, env)) return std::move(*p);
       if (!note_.message.empty()) return note_;
     }
     committed_ = false;
@@ -129,7 +132,7 @@ class SideTurn : public PlannedMovement {
   bool OpenEnded() const override { return !committed_; }
   bool ExtendsAtEnd() const override { return !committed_; }
 
-  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext&,
+  std::optional<Plan> Replan(const motion::VehicleState& s, CommandContext& ctx,
                              RuntimeEnv& env) override {
     if (committed_) return std::nullopt;
     // Linked onto a running movement, the straight begins at its goal: the
@@ -145,7 +148,7 @@ class SideTurn : public PlannedMovement {
       return std::nullopt;
     last_seq_ = scan.reading->seq;
     last_look_ = env.Now();
-    if (auto p = TryTurn(s.pose, scan.value(), last_seq_, env)) return std::move(*p);
+    if (auto p = TryTurn(s.pose, scan.value(), last_seq_, ctx, env)) return std::move(*p);
     if (note_.message.empty() && Travelled() - searched_from_ > kMaxTurnSearch) {
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} within {} m", side_word_, kMaxTurnSearch));
@@ -177,7 +180,7 @@ class SideTurn : public PlannedMovement {
   // for it; otherwise nullopt, and note_ set when the way ahead is blocked
   // before any room.
   std::optional<Plan> TryTurn(const Pose2& pose, const hal::LaserScan& scan, uint64_t seq,
-                              RuntimeEnv& env) {
+                              CommandContext& ctx, RuntimeEnv& env) {
     const RobotModel& m = env.Model();
     // The scan enters the seen-space map first (obstacle avoidance may not
     // have read it yet), the footprint where the robot stands.
@@ -198,9 +201,10 @@ class SideTurn : public PlannedMovement {
       pts.insert(pts.end(), kept.begin(), kept.end());
     }
     const double half = motion::CheckAreaFor(m.max_curvature, 0, m.robot_width).width / 2;
-    const motion::SideTurn t = motion::PlanSideTurn(
-        pose, side_, kSideTurnCurvatureFraction * m.max_curvature, pts, body, half, kTurnLookAhead,
-        Limits(env), {&env.Seen(), m.robot_width / 2 + motion::kBodyMargin});
+    const double curvature = kSideTurnCurvatureFraction * m.max_curvature;
+    const motion::SeenSpace seen{&env.Seen(), m.robot_width / 2 + motion::kBodyMargin};
+    const motion::SideTurn t = motion::PlanSideTurn(pose, side_, curvature, pts, body, half,
+                                                    kTurnLookAhead, Limits(env), seen);
     if (t.plan) {
       committed_ = true;
       return t.plan;
@@ -209,9 +213,40 @@ class SideTurn : public PlannedMovement {
     const double v = std::abs(env.Settings().Speed());
     const double stopping = v * v / (2 * m.max_accel) + v * motion::kCheckPeriod + 0.3;
     if (t.free_ahead < stopping + motion::kTurnStep) {
+      if (auto back = BackUpAndTurn(pose, pts, body, half, curvature, seen, env)) {
+        committed_ = true;
+        ctx.Note(Refusal(DiagId::RunTurnBacksUp, side_word_, t.free_ahead,
+                         back->segments.front().Length()));
+        return back;
+      }
       note_ = Refusal(DiagId::RunTurnNoRoom, side_word_,
                       fmt::format("no room to turn {} before the way ahead is blocked {:.2f} m on",
                                   side_word_, t.free_ahead));
+    }
+    return std::nullopt;
+  }
+
+  // The way ahead blocked before any room (a robot come through a door onto
+  // a corridor's far wall, its front too near that wall for the quarter
+  // turn): back up along its heading, only through space seen free (where
+  // it came from), and turn from the first point within kMaxTurnBackUp
+  // where the turn has room. Nullopt when none has.
+  std::optional<Plan> BackUpAndTurn(const Pose2& pose, std::span<const motion::Point2> pts,
+                                    const motion::BodyExtent& body, double half, double curvature,
+                                    const motion::SeenSpace& seen, RuntimeEnv& env) {
+    const motion::PlanLimits lim = Limits(env);
+    for (double b = motion::kTurnStep; b <= kMaxTurnBackUp + 1e-9; b += motion::kTurnStep) {
+      Plan plan;
+      motion::RefPath back = motion::ArcPath(pose, 0, b, -1, lim.spacing);
+      plan.goal = back.End();
+      motion::AppendSegment(plan, std::move(back));
+      if (!motion::PlanSeenFree(plan, *seen.map, body, seen.half_width)) return std::nullopt;
+      motion::SideTurn t = motion::PlanSideTurn(plan.goal, side_, curvature, pts, body, half,
+                                                kTurnLookAhead, lim, seen);
+      if (!t.plan || t.turn_at >= b) continue;
+      for (auto& seg : t.plan->segments) motion::AppendSegment(plan, std::move(seg));
+      plan.goal = t.plan->goal;
+      return plan;
     }
     return std::nullopt;
   }

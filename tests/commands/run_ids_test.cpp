@@ -127,6 +127,7 @@ TEST(RunIds, EveryCommandNoteFormatsWithItsEmittersArguments) {
       {DiagId::RunApproachNoTarget,
        RunError(DiagId::RunApproachNoTarget, "the robot does not see `door`")},
       {DiagId::RunApproachNotFacing, RunError(DiagId::RunApproachNotFacing, 140.0)},
+      {DiagId::RunTurnBacksUp, RunError(DiagId::RunTurnBacksUp, "right", 0.4, 0.3)},
       {DiagId::RunNoWayHome,
        RunError(DiagId::RunNoWayHome, "the robot has not moved since the run started")},
       // A message with no id of its own is wrapped in the caller's.

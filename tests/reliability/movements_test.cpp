@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -127,6 +128,47 @@ TEST_F(Movements, TurnLeftFollowsARotatedCorridorsWallUntilThereIsRoom) {
     EXPECT_GT(s.final_pose.y, 1.5) << "it turned into the side corridor";
     EXPECT_LT(HeadingErrorDeg(s.final_pose.h, 98), 10);
   }
+}
+
+// Figure 20's first turn in the seed's proportions (boxroom_seed: a 2.0 m
+// corridor, 1.0 m doors): gotoxy(door) leaves MoRo half its length through
+// the lab's door, its front 0.44 m from the corridor's far wall, and
+// turn(right) was refused ("the way ahead is blocked 0.40 m on"). Now it
+// backs up into the door, through space it has seen free, and turns there.
+TEST_F(Movements, TurnRightBacksUpIntoTheDoorWhenTheCorridorIsTooNarrowAhead) {
+  for (uint64_t seed : {1, 2, 3}) {
+    SCOPED_TRACE(seed);
+    tools::RunOptions o;
+    o.world = "boxroom_seed";
+    o.seed = seed;
+    o.max_time = 120;
+    const tools::RunSummary s = RunIn(o,
+                                      "obsavoid(on)\nd = sensor(scanner,door)\nwait(d)\n"
+                                      "speed(0.3)\ngotoxy(d)\nok = turn(right)\nwait(ok)\n");
+    EXPECT_TRUE(s.completed) << s.why;
+    EXPECT_TRUE(s.failures.empty()) << "the turn was not refused";
+    EXPECT_EQ(s.collisions, 0u);
+    EXPECT_TRUE(s.contacts.empty());
+    EXPECT_NE(std::find(s.note_ids.begin(), s.note_ids.end(), DiagId::RunTurnBacksUp),
+              s.note_ids.end());
+    EXPECT_LT(HeadingErrorDeg(s.final_pose.h, -90), 10);
+    EXPECT_GT(s.final_pose.x, 0.6) << "out in the corridor";
+    EXPECT_LT(s.final_pose.x, 1.4);
+  }
+}
+
+// Without room behind it seen free (the robot has just started, facing a
+// wall), the turn is refused as before: it never backs up blind.
+TEST_F(Movements, TurnRightDoesNotBackUpIntoSpaceNotSeen) {
+  const std::string world = Write("facing.world", "name facing\nstart 0 0 0\nwall 1.4 -3 1.4 3\n");
+  tools::RunOptions o;
+  o.world = world;
+  o.max_time = 60;
+  const tools::RunSummary s = RunIn(o, "speed(0.3)\nok = turn(right)\nwait(ok)\n");
+  ASSERT_FALSE(s.failures.empty());
+  EXPECT_EQ(s.failures.front().id, DiagId::RunTurnNoRoom);
+  EXPECT_THAT(s.failures.front().note, HasSubstr("before the way ahead is blocked"));
+  EXPECT_LT(s.distance, 0.02) << "it did not move";
 }
 
 // movemode(parking): before, a movement waited silently to --max-time.

@@ -20,9 +20,9 @@ using testing::WorldFromText;
 
 TEST(World, BundledNames) {
   const auto names = BundledWorldNames();
-  const std::vector<std::string_view> want = {"boxpath", "boxroom", "corridor", "course",
-                                              "dock",    "hall",    "lab",      "lcorridor",
-                                              "office",  "open",    "yard"};
+  const std::vector<std::string_view> want = {"boxpath",   "boxroom", "boxroom_seed", "corridor",
+                                              "course",    "dock",    "hall",         "lab",
+                                              "lcorridor", "office",  "open",         "yard"};
   EXPECT_EQ(names, want);
 }
 
