@@ -407,10 +407,10 @@ TEST(CheckRules, DuplicateSkillNotesTheFirstDefinition) {
 }
 
 TEST(CheckRules, UnreachableLibrarySkillsAreNotCheckedAgainstTheTasksRobot) {
-  // clap uses moro's horn; workpartner has none, but this task never claps.
-  auto c = CheckText("goahead(1)\n", {"workpartner", true});
+  // clap uses the horn; diffdrive has none, but this task never claps.
+  auto c = CheckText("goahead(1)\n", {"diffdrive", true});
   EXPECT_TRUE(c->diags.All().empty()) << c->Text();
-  auto claps = CheckText("clap\n", {"workpartner", true});
+  auto claps = CheckText("clap\n", {"diffdrive", true});
   EXPECT_FALSE(claps->diags.All().empty());
 }
 

@@ -4,6 +4,7 @@
 // its summary and report say why, at which line — a bad geometry or a
 // device with min above max refuses it (exit 2, file:line:col), and an
 // actuator the model lacks is a static error.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -40,6 +41,18 @@ class ModelFailsClosed : public testing_support::TempDirTest {
     EXPECT_NE(changed, text) << from;
     return Write(name, changed);
   }
+  // The line (1-based) of `file` that starts with `key`, as a model
+  // diagnostic names it: the tests do not hard-code where a row of
+  // Workpartner's file happens to be.
+  static int LineOf(const std::string& file, const std::string& key) {
+    std::ifstream in(file);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (line.rfind(key, 0) == 0) return n;
+    }
+    ADD_FAILURE() << "no line starting with `" << key << "` in " << file;
+    return 0;
+  }
   // The largest true speed of a run's --trace (its `v` column).
   double MaxSpeed(const std::string& csv) const {
     std::ifstream in(csv);
@@ -75,19 +88,21 @@ TEST_F(ModelFailsClosed, ANegativeMaxSpeedDegradesTheModelAndTheRunSaysWhy) {
   tools::RunSummary s = RunIn(o, "goahead(2)\n", &errors_);
   ASSERT_TRUE(s.loaded) << s.error << errors_;
   EXPECT_TRUE(s.completed) << s.why;
-  EXPECT_THAT(errors_, HasSubstr("wp.ini:48:11: warning: parameter `max_speed` = -0.6"));
+  const int at = LineOf(o.robot, "max_speed");
+  EXPECT_THAT(errors_,
+              HasSubstr(fmt::format("wp.ini:{}:11: warning: parameter `max_speed` = -0.6", at)));
   EXPECT_TRUE(s.model_degraded);
   EXPECT_LE(MaxSpeed(o.trace_csv), 0.2 + 1e-9);
   const std::string summary = tools::FormatSummary(s);
   EXPECT_EQ(summary.rfind("completed (robot model degraded)\n", 0), 0u) << summary;
   EXPECT_THAT(summary, HasSubstr("robot model " + o.robot + " is degraded: 1 problem"));
-  EXPECT_THAT(summary, HasSubstr("line 48:11: parameter `max_speed` = -0.6"));
+  EXPECT_THAT(summary, HasSubstr(fmt::format("line {}:11: parameter `max_speed` = -0.6", at)));
   auto j = nlohmann::json::parse(tools::FormatReportJson(s, o));
   EXPECT_EQ(j["robot"], "workpartner");
   EXPECT_EQ(j["model"]["file"], o.robot);
   EXPECT_EQ(j["model"]["degraded"], true);
   ASSERT_EQ(j["model"]["reasons"].size(), 1u);
-  EXPECT_EQ(j["model"]["reasons"][0]["line"], 48);
+  EXPECT_EQ(j["model"]["reasons"][0]["line"], at);
   EXPECT_EQ(j["model"]["reasons"][0]["key"], "max_speed");
   EXPECT_EQ(j["model"]["reasons"][0]["id"], "ModelValueOutOfRange");
   EXPECT_THAT(j["model"]["reasons"][0]["message"].get<std::string>(), HasSubstr("assuming 0.2"));
@@ -133,9 +148,11 @@ TEST_F(ModelFailsClosed, AZeroWheelbaseIsRefusedByIlmrRunAndIlmrc) {
        {IlmrRun() + "--robot " + ini + " " + task, Ilmrc() + "check --robot " + ini + " " + task}) {
     Exec r = testing_support::Sh(cmd, 30);
     EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;
-    EXPECT_THAT(r.out, HasSubstr("wp.ini:72:11: error: parameter `wheelbase` = 0 is outside "
-                                 "0.01…100; no value of `wheelbase` is safe to assume, so the "
-                                 "robot model is refused [ModelRefused]"));
+    EXPECT_THAT(r.out,
+                HasSubstr(fmt::format("wp.ini:{}:11: error: parameter `wheelbase` = 0 is outside "
+                                      "0.01…100; no value of `wheelbase` is safe to assume, so the "
+                                      "robot model is refused [ModelRefused]",
+                                      LineOf(ini, "wheelbase"))));
   }
 }
 
@@ -147,7 +164,9 @@ TEST_F(ModelFailsClosed, ActuatorRangeAndAbsentActuatorAreStaticErrors) {
   const std::string task = Write("t.ilmr", "actuator(leg1,90)\n");
   Exec c = testing_support::Sh(Ilmrc() + "check --robot " + ini + " " + task, 30);
   EXPECT_EQ(c.code, 2) << c.out;
-  EXPECT_THAT(c.out, HasSubstr("wp.ini:23:1: error: device `brake` has min 1 above max 0"));
+  EXPECT_THAT(c.out,
+              HasSubstr(fmt::format("wp.ini:{}:1: error: device `brake` has min 1 above max 0",
+                                    LineOf(ini, "brake"))));
   EXPECT_THAT(c.out, HasSubstr("[ModelDeviceRange]"));
   const std::string absent = Write("absent.ilmr", "// robot: workpartner\nactuator(brake,on)\n");
   Exec a = testing_support::Sh(Ilmrc() + "check " + absent, 30);
@@ -167,8 +186,9 @@ TEST_F(ModelFailsClosed, IlmrcCheckWarnsOfEveryDegradationAtItsLine) {
   const std::string task = Write("t.ilmr", "goahead(1)\n");
   Exec c = testing_support::Sh(Ilmrc() + "check --robot " + ini + " " + task, 30);
   EXPECT_EQ(c.code, 0) << c.out;
-  EXPECT_THAT(c.out, HasSubstr("wp.ini:65:1: warning: parameter `body_roll_min` = 5 is outside "
-                               "-90…0; assuming 0 for both"));
+  EXPECT_THAT(c.out, HasSubstr(fmt::format("wp.ini:{}:1: warning: parameter `body_roll_min` = 5 "
+                                           "is outside -90…0; assuming 0 for both",
+                                           LineOf(ini, "body_roll_min"))));
   EXPECT_THAT(c.out, HasSubstr("[ModelValueOutOfRange]"));
 }
 

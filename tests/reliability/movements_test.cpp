@@ -608,6 +608,27 @@ TEST_P(FigureTwentyBattery, GoChargerDrivesHomeAndDocks) {
   EXPECT_NEAR(s.final_pose.y, -2.0, 0.3);
 }
 
+// Workpartner watches a battery and docks too (its model gained the battery
+// sensor, the charger object and lowbattery, marked as ours; before,
+// `sensor(battery)` and `findtarget(scanner,charger)` were check errors).
+TEST_F(Movements, WorkpartnerWatchesItsBatteryAndDocksInTheDock) {
+  tools::RunOptions o;
+  o.robot = "workpartner";
+  o.world = "dock";
+  o.max_time = 120;
+  auto f = sim::ParseFault("battery-drop@1:0.5,until=6.2");
+  ASSERT_TRUE(f.ok());
+  o.faults.push_back(f.value());
+  const tools::RunSummary s = RunIn(o,
+                                    "b = sensor(battery)\nif(b < lowbattery)\npriority = "
+                                    "highest\nGo_Charger\nendif\nwait(100)\n");
+  EXPECT_TRUE(s.loaded) << s.error;
+  EXPECT_TRUE(s.completed) << s.why;
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_TRUE(Charged(s)) << "docked at the charger";
+  EXPECT_NEAR(s.final_pose.y, 2.5, 0.3) << "in front of the charger (9.7, 2.5)";
+}
+
 // The battery runs low at 25 s (the robot in the corridor on its way to the
 // box room) and at 105 s (in the box room with the first box): the charger
 // out of sight, a room or two away. In docs/RELIABILITY.md: 12 of 16 such
