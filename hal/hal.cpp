@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/body.h"
+
 namespace ilmr::hal {
 
 std::string_view RequestKindName(RequestKind k) {
@@ -612,7 +614,10 @@ DriveCommand Hal::FieldShaped(double dt) const {
     out = std::min(want, last + field_.accel * dt);
   }
   // Held at a standstill by the field, the steering holds too: turning an
-  // articulated body (or a diff-drive in place) sweeps it at no speed.
+  // articulated body (or a diff-drive in place) sweeps it at no speed. A
+  // joint whose swing would meet something holds where it is at once.
+  if (field_swing_held_ && odometry_curvature_)
+    return {std::copysign(out, request_.speed), *odometry_curvature_};
   if (out == 0 && lim < want) return {std::copysign(0.0, request_.speed), last_drive_.curvature};
   return {std::copysign(out, request_.speed), request_.curvature};
 }
@@ -624,6 +629,8 @@ void Hal::GuardField() {
   field_guarded_at_ = now;
   const auto scan = backend_.LatestScan();
   const auto odo = backend_.LatestOdometry();
+  odometry_curvature_.reset();
+  if (odo && std::isfinite(odo->value.curvature)) odometry_curvature_ = odo->value.curvature;
   const int dir = request_.speed > 0 ? 1 : request_.speed < 0 ? -1 : 0;
   // A scan the field can read: finite, and in the frame the odometry is in.
   const bool usable = scan && odo && AllFinite(scan->value) && AllFinite(odo->value) &&
@@ -669,15 +676,43 @@ void Hal::GuardField() {
     }
     const double reach = StopDistance(field_, request_.speed) + 0.02;
     double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
-    if (dir < 0) {
-      // A reverse turn's front swings out as the steering goes on turning
-      // while the robot stops: the way is also swept at the curvature the
-      // steering can reach by then (curinc over the stopping time).
+    {
+      // A turn's far side swings out as the steering goes on turning while
+      // the robot stops (reversing, the front; forwards, the side toward a
+      // door's jamb: Figure 20 in boxroom_seed, MoRo turning into the lab's
+      // 1.0 m door at 0.30 m/s with the steering going from 0.52 to 0.84
+      // 1/m, its front corner onto the jamb): the way is also swept at the
+      // curvature the steering can reach by then (curinc over the stopping
+      // time).
       const double stop_time = field_.reaction + std::abs(request_.speed) / field_.brake;
       const double d = std::abs(model_.curinc) * stop_time;
       for (const double c : {request_.curvature - d, request_.curvature + d}) {
         const double k = std::clamp(c, -model_.max_curvature, model_.max_curvature);
         free = std::min(free, FreeTravel(field_, field_points_, k, dir, reach));
+      }
+    }
+    // An articulated front body also swings about its axle as the joint
+    // moves, with no travel (the heading changes by Δφ / (1 + cos φ) for a
+    // change Δφ of the joint angle φ = 2·atan(c·l)): reversing with the
+    // steering going from one lock to the other, Workpartner's body swung
+    // 14.5° in 0.3 m into a corridor's wall at 0.21 m/s. Where the swing to
+    // the requested curvature would bring the body within the margin of
+    // what the field sees, the robot stops and the joint holds where it is.
+    field_swing_held_ = false;
+    const double way_free = free;
+    double swing = 0;
+    bool swing_stops = false;
+    if (model_.vehicle == VehicleKind::Articulated) {
+      const double l = ArticulationHalf(model_);
+      const double phi_now = 2 * std::atan(odo->value.curvature * l);
+      const double target =
+          std::clamp(request_.curvature, -model_.max_curvature, model_.max_curvature);
+      swing = (2 * std::atan(target * l) - phi_now) / (1 + std::cos(phi_now));
+      if (SwingMeets(field_, field_points_, swing)) {
+        // Named as the cause only where the way alone would not stop it.
+        swing_stops = free >= reach || AllowedSpeed(field_, free) >= kFieldCreep;
+        free = 0;
+        field_swing_held_ = true;
       }
     }
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
@@ -708,7 +743,10 @@ void Hal::GuardField() {
       field_clear_since_.reset();
       const std::string speed = fmt::format("{:.2f}", std::abs(last_drive_.speed));
       reports_.push_back(
-          by_moving
+          swing_stops ? HalReport{DiagId::RunFieldSwing,
+                                  Fill(DiagId::RunFieldSwing, std::abs(Rad2Deg(swing)), speed), now,
+                                  SensorId::Scanner}
+          : by_moving
               ? HalReport{DiagId::RunFieldMoving,
                           Fill(DiagId::RunFieldMoving, fmt::format("{:.2f}", near),
                                std::isfinite(meeting)
@@ -717,7 +755,7 @@ void Hal::GuardField() {
                                speed),
                           now, SensorId::Scanner}
               : HalReport{DiagId::RunFieldStop,
-                          Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, free)),
+                          Fill(DiagId::RunFieldStop, fmt::format("{:.2f}", std::max(0.0, way_free)),
                                dir > 0 ? "front" : "rear", speed),
                           now, SensorId::Scanner});
     } else if (field_stopped_ && lim >= 2 * kFieldCreep) {
@@ -734,6 +772,7 @@ void Hal::GuardField() {
   } else if (dir == 0) {
     // Nothing asked to move: no stop to hold (a halted movement's ramp ended).
     field_stopped_ = false;
+    field_swing_held_ = false;
     field_limit_ = model_.max_speed;
   }
   if (field_stopped_ && !protective_ && now - field_stopped_at_ > field_.timeout) {

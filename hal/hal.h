@@ -468,6 +468,8 @@ class Hal {
   DriveCommand request_;
   double field_limit_ = 0;
   bool field_stopped_ = false;
+  bool field_swing_held_ = false;             // an articulated joint's swing would meet something
+  std::optional<double> odometry_curvature_;  // the last odometry's, this guard
   double field_stopped_at_ = 0;
   std::optional<double> field_clear_since_;
   double field_guarded_at_ = -1;

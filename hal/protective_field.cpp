@@ -12,6 +12,8 @@ namespace {
 // Travel between two tested poses of the swept footprint (m of the
 // reference point's arc): fine enough for the margin.
 constexpr double kSweepStep = 0.01;
+// An articulated body's swing is tested every this many radians.
+constexpr double kSwingStep = 0.02;
 // Below this curvature (1/m) the way ahead is straight.
 constexpr double kStraight = 1e-6;
 // Travel between two tested poses for moving echoes (their distance, not a
@@ -145,6 +147,25 @@ double ToFootprint(const FieldConfig& c, double x, double y) {
   return std::hypot(dx, dy);
 }
 }  // namespace
+
+bool SwingMeets(const FieldConfig& c, std::span<const FieldPoint> points, double swing) {
+  if (!(std::abs(swing) > kSwingStep / 2)) return false;
+  const double far = std::hypot(std::max(c.front, c.rear), c.half_width) + c.margin;
+  const int steps = static_cast<int>(std::ceil(std::abs(swing) / kSwingStep));
+  for (const FieldPoint& p : points) {
+    if (std::hypot(p.x, p.y) > far) continue;
+    // Already within the margin where the body stands: the stop and the
+    // straight way's checks have it; the swing counts what it adds.
+    if (ToFootprint(c, p.x, p.y) <= c.margin) continue;
+    for (int i = 1; i <= steps; ++i) {
+      // The point in the frame of the body turned by phi: rotate by -phi.
+      const double phi = swing * i / steps;
+      const double cs = std::cos(phi), sn = std::sin(phi);
+      if (ToFootprint(c, cs * p.x + sn * p.y, -sn * p.x + cs * p.y) <= c.margin) return true;
+    }
+  }
+  return false;
+}
 
 double MovingAllowedSpeed(const FieldConfig& c, std::span<const MovingEcho> moving,
                           double curvature, int dir, double reach, double now, double* nearest) {

@@ -68,6 +68,11 @@ struct FieldPoint {
 double FreeTravel(const FieldConfig& c, std::span<const FieldPoint> points, double curvature,
                   int dir, double reach);
 
+// Whether the footprint turned about the reference point by any angle up
+// to `swing` (rad; an articulated body's swing as its joint moves, with no
+// travel) comes within the margin of one of `points`.
+bool SwingMeets(const FieldConfig& c, std::span<const FieldPoint> points, double swing);
+
 // The highest speed from which the robot stops within `free` m, keeping the
 // margin (0 when the margin does not fit).
 double AllowedSpeed(const FieldConfig& c, double free);

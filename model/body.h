@@ -12,6 +12,15 @@
 
 namespace ilmr::hal {
 
+// An articulated body's half length, axle to joint (m): the model's
+// `articulation`, else 0.25 × length.
+inline double ArticulationHalf(const RobotModel& m) {
+  auto a = m.parameters.find("articulation");
+  return a != m.parameters.end() && std::isfinite(a->second) && a->second > 0
+             ? a->second
+             : 0.25 * m.robot_length;
+}
+
 // The footprint centre ahead of the reference point (m): the model's
 // `footprint_offset`, else moro 0.3 × length, workpartner −articulation
 // (default 0.25 × length), diffdrive 0.
@@ -21,13 +30,8 @@ inline double FootprintOffset(const RobotModel& m) {
   switch (m.vehicle) {
     case VehicleKind::FrontSteered:
       return 0.3 * m.robot_length;
-    case VehicleKind::Articulated: {
-      auto a = m.parameters.find("articulation");
-      const double half = a != m.parameters.end() && std::isfinite(a->second) && a->second > 0
-                              ? a->second
-                              : 0.25 * m.robot_length;
-      return -half;
-    }
+    case VehicleKind::Articulated:
+      return -ArticulationHalf(m);
     case VehicleKind::DiffDrive:
       return 0;
   }

@@ -57,6 +57,25 @@ TEST(FieldGeometry, OnAnArcTheSweptBodyMeetsWhatStraightWouldMiss) {
   EXPECT_EQ(hal::FreeTravel(c, pts, -1.0, 1, 3), 3);
 }
 
+// An articulated body (Workpartner: the front axle 0.55 m behind the front,
+// 1.65 m ahead of the rear) swings about its axle as the joint moves, with
+// no travel: a wall 0.2 m beside the rear is met by a clockwise swing of
+// 0.3 rad that no arc within the stopping distance reaches.
+TEST(FieldGeometry, AnArticulatedSwingMeetsWhatItsArcWouldMiss) {
+  FieldConfig c;
+  c.front = 0.55;
+  c.rear = 1.65;
+  c.half_width = 0.5;
+  c.side = 0;
+  c.margin = 0.02;
+  const std::vector<FieldPoint> wall{{-1.5, 0.7}};
+  EXPECT_EQ(hal::FreeTravel(c, wall, 0.25, -1, 0.2), 0.2);
+  EXPECT_TRUE(hal::SwingMeets(c, wall, -0.3));
+  EXPECT_FALSE(hal::SwingMeets(c, wall, 0.3)) << "the rear swings away";
+  EXPECT_FALSE(hal::SwingMeets(c, wall, -0.05)) << "a small swing leaves the margin";
+  EXPECT_FALSE(hal::SwingMeets(c, wall, 0));
+}
+
 TEST(FieldGeometry, APointUnderTheBodyLeavesNoRoom) {
   const FieldConfig c = Box();
   const std::vector<FieldPoint> pts{{0.5, 0.1}};

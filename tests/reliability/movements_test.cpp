@@ -171,6 +171,21 @@ TEST_F(Movements, TurnRightDoesNotBackUpIntoSpaceNotSeen) {
   EXPECT_LT(s.distance, 0.02) << "it did not move";
 }
 
+// Workpartner reversing the way it came in a 2 m corridor (followpath(home)
+// cannot turn it about there): its steering went from one lock to the other
+// and the body swung 14.5° about its axle in 0.3 m of travel, into the
+// corridor's wall at 0.21 m/s. Now the field stops it and holds the joint
+// before the swing meets the wall: no contact, and the run says why.
+TEST_F(Movements, AnArticulatedBodySwingingOntoAWallIsStoppedWithItsJointHeld) {
+  const tools::RunSummary s =
+      Run("speed(0.3)\nobsavoid(on)\ngoahead(8)\nh = followpath(home)\nwait(h)\n", "workpartner",
+          "corridor");
+  EXPECT_EQ(s.collisions, 0u) << s.why;
+  EXPECT_TRUE(s.contacts.empty());
+  EXPECT_NE(std::find(s.note_ids.begin(), s.note_ids.end(), DiagId::RunFieldSwing),
+            s.note_ids.end());
+}
+
 // movemode(parking): before, a movement waited silently to --max-time.
 TEST_F(Movements, AMovementInParkingModeFailsAtOnceWithItsId) {
   const tools::RunSummary s = Run("m = movemode(parking)\nwait(m)\ngoahead(1)\n", "workpartner");

@@ -311,7 +311,7 @@ void Session::Collect(RunSummary& s) const {
   }
   for (const hal::HalReport& r : hal.Reports()) {
     if (r.id == DiagId::RunFieldStop || r.id == DiagId::RunFieldMoving ||
-        r.id == DiagId::RunFieldClear) {
+        r.id == DiagId::RunFieldSwing || r.id == DiagId::RunFieldClear) {
       s.notes.push_back(fmt::format("t={:.2f} s field: {}",
                                     r.stamp - (stack_.Now() - stack_.Elapsed()),
                                     ErrorText(Error(r.id, r.message))));
