@@ -596,6 +596,9 @@ namespace {
 // Below this speed (m/s) the field allows, it stops the robot: creeping up
 // to the margin would never end. Twice it, the way counts as clear again.
 constexpr double kFieldCreep = 0.02;
+// An articulated joint's swing (rad) below this is within its tracking:
+// not tested.
+constexpr double kSwingCheckFrom = 0.01;
 }  // namespace
 
 DriveCommand Hal::FieldShaped(double dt) const {
@@ -651,6 +654,49 @@ void Hal::GuardField() {
                              field_.rear - EchoMemory::kUnderInset,
                              field_.half_width - EchoMemory::kUnderInset);
   }
+  // An articulated front body also swings about its axle as the joint
+  // moves, with no travel: the heading changes by l · Δc for a change Δc of
+  // the curvature (the joint angle φ = 2·atan(c·l), dh = Δφ / (1 + cos φ)).
+  // Reversing with the steering going from one lock to the other,
+  // Workpartner's body swung 14.5° in 0.3 m into a corridor's wall at
+  // 0.21 m/s; the path follower also steers at a standstill at every cusp.
+  // Where the swing to the requested curvature would bring the footprint
+  // within the margin of what the scanner sees or saw beside and behind the
+  // body, the robot stops (or stays) and the joint holds where it is.
+  double swing = 0;
+  bool swing_meets = false;
+  if (usable && model_.vehicle == VehicleKind::Articulated && std::isfinite(request_.curvature)) {
+    const double target =
+        std::clamp(request_.curvature, -model_.max_curvature, model_.max_curvature);
+    swing = ArticulationHalf(model_) * (target - odo->value.curvature);
+    if (std::abs(swing) > kSwingCheckFrom) {
+      const LaserScan& s = scan->value;
+      const Pose& r = odo->value.pose;
+      const double ch = std::cos(r.h), sh = std::sin(r.h);
+      swing_points_.clear();
+      auto add = [&](double x, double y, bool behind_only) {
+        const double wx = x - r.x, wy = y - r.y;
+        const FieldPoint p{ch * wx + sh * wy, -sh * wx + ch * wy};
+        if (!behind_only || p.x < 0) swing_points_.push_back(p);
+      };
+      for (int i = 0; i < LaserScan::kBeams; ++i) {
+        if (!(s.ranges[i] < s.max_range)) continue;
+        const double a = s.origin.h + LaserScan::BeamAngle(i);
+        add(s.origin.x + s.ranges[i] * std::cos(a), s.origin.y + s.ranges[i] * std::sin(a), false);
+      }
+      // Reversing or steering at a standstill, what it saw beside and
+      // behind the body too, behind the axle (ahead the scan looks). Not
+      // forwards: a robot following a person drives where they walked, and
+      // the echoes remembered of them beside its body would hold it.
+      if (dir <= 0) {
+        remembered_.clear();
+        seen_echoes_.Behind(s.origin, &remembered_);
+        for (const FieldPoint& p : remembered_) add(p.x, p.y, true);
+      }
+      swing_meets = SwingMeets(field_, swing_points_, swing);
+    }
+  }
+  field_swing_held_ = swing_meets;
   if (usable && dir != 0) {
     const LaserScan& s = scan->value;
     const Pose& r = odo->value.pose;
@@ -691,30 +737,11 @@ void Hal::GuardField() {
         free = std::min(free, FreeTravel(field_, field_points_, k, dir, reach));
       }
     }
-    // An articulated front body also swings about its axle as the joint
-    // moves, with no travel (the heading changes by Δφ / (1 + cos φ) for a
-    // change Δφ of the joint angle φ = 2·atan(c·l)): reversing with the
-    // steering going from one lock to the other, Workpartner's body swung
-    // 14.5° in 0.3 m into a corridor's wall at 0.21 m/s. Where the swing to
-    // the requested curvature would bring the body within the margin of
-    // what the field sees, the robot stops and the joint holds where it is.
-    field_swing_held_ = false;
     const double way_free = free;
-    double swing = 0;
-    bool swing_stops = false;
-    if (model_.vehicle == VehicleKind::Articulated) {
-      const double l = ArticulationHalf(model_);
-      const double phi_now = 2 * std::atan(odo->value.curvature * l);
-      const double target =
-          std::clamp(request_.curvature, -model_.max_curvature, model_.max_curvature);
-      swing = (2 * std::atan(target * l) - phi_now) / (1 + std::cos(phi_now));
-      if (SwingMeets(field_, field_points_, swing)) {
-        // Named as the cause only where the way alone would not stop it.
-        swing_stops = free >= reach || AllowedSpeed(field_, free) >= kFieldCreep;
-        free = 0;
-        field_swing_held_ = true;
-      }
-    }
+    // Named as the cause only where the way alone would not stop it.
+    const bool swing_stops =
+        swing_meets && (free >= reach || AllowedSpeed(field_, free) >= kFieldCreep);
+    if (swing_meets) free = 0;
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
     moving_points_.clear();
     for (const MovingEcho& e : moving_.Echoes()) {
@@ -769,10 +796,21 @@ void Hal::GuardField() {
     } else if (field_stopped_) {
       field_clear_since_.reset();
     }
+  } else if (dir == 0 && swing_meets) {
+    // Steering at a standstill (a cusp's pre-steer) into something: the
+    // joint holds, as a stop the latch times out.
+    if (!field_stopped_) {
+      field_stopped_ = true;
+      field_stopped_at_ = now;
+      reports_.push_back({DiagId::RunFieldSwing,
+                          Fill(DiagId::RunFieldSwing, std::abs(Rad2Deg(swing)), "0.00"), now,
+                          SensorId::Scanner});
+    }
+    field_clear_since_.reset();
+    field_limit_ = 0;
   } else if (dir == 0) {
     // Nothing asked to move: no stop to hold (a halted movement's ramp ended).
     field_stopped_ = false;
-    field_swing_held_ = false;
     field_limit_ = model_.max_speed;
   }
   if (field_stopped_ && !protective_ && now - field_stopped_at_ > field_.timeout) {

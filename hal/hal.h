@@ -475,6 +475,7 @@ class Hal {
   double field_guarded_at_ = -1;
   bool shaping_ = false;                   // the field holds the command below the request
   std::vector<FieldPoint> field_points_;   // scratch
+  std::vector<FieldPoint> swing_points_;   // scratch: around an articulated body
   EchoMemory seen_echoes_;                 // what the scanner saw where it no longer looks
   std::vector<FieldPoint> remembered_;     // scratch: those behind the newest scan
   std::vector<FieldPoint> moved_now_;      // scratch: what the newest scan saw move

@@ -12,8 +12,11 @@ namespace {
 // Travel between two tested poses of the swept footprint (m of the
 // reference point's arc): fine enough for the margin.
 constexpr double kSweepStep = 0.01;
-// An articulated body's swing is tested every this many radians.
+// An articulated body's swing is tested every this many radians; a point
+// already within the margin counts when the swing brings the body this
+// much nearer (m).
 constexpr double kSwingStep = 0.02;
+constexpr double kSwingCloser = 0.002;
 // Below this curvature (1/m) the way ahead is straight.
 constexpr double kStraight = 1e-6;
 // Travel between two tested poses for moving echoes (their distance, not a
@@ -154,14 +157,15 @@ bool SwingMeets(const FieldConfig& c, std::span<const FieldPoint> points, double
   const int steps = static_cast<int>(std::ceil(std::abs(swing) / kSwingStep));
   for (const FieldPoint& p : points) {
     if (std::hypot(p.x, p.y) > far) continue;
-    // Already within the margin where the body stands: the stop and the
-    // straight way's checks have it; the swing counts what it adds.
-    if (ToFootprint(c, p.x, p.y) <= c.margin) continue;
+    // A point already within the margin counts when the swing brings the
+    // body nearer to it (one it swings away from does not hold the joint).
+    const double d0 = ToFootprint(c, p.x, p.y);
     for (int i = 1; i <= steps; ++i) {
       // The point in the frame of the body turned by phi: rotate by -phi.
       const double phi = swing * i / steps;
       const double cs = std::cos(phi), sn = std::sin(phi);
-      if (ToFootprint(c, cs * p.x + sn * p.y, -sn * p.x + cs * p.y) <= c.margin) return true;
+      const double d = ToFootprint(c, cs * p.x + sn * p.y, -sn * p.x + cs * p.y);
+      if (d <= c.margin && (d0 > c.margin || d < d0 - kSwingCloser)) return true;
     }
   }
   return false;

@@ -69,8 +69,9 @@ double FreeTravel(const FieldConfig& c, std::span<const FieldPoint> points, doub
                   int dir, double reach);
 
 // Whether the footprint turned about the reference point by any angle up
-// to `swing` (rad; an articulated body's swing as its joint moves, with no
-// travel) comes within the margin of one of `points`.
+// to `swing` (rad; an articulated body's swing about its front axle as its
+// joint moves, with no travel) comes within the margin of one of `points`,
+// or nearer to one already within it.
 bool SwingMeets(const FieldConfig& c, std::span<const FieldPoint> points, double swing);
 
 // The highest speed from which the robot stops within `free` m, keeping the

@@ -181,7 +181,10 @@ CommandStatus PlannedMovement::ControlStep(CommandContext& ctx, RuntimeEnv& env)
   UpdateDistance(ctx, env);
   if (auto p = Replan(*s, ctx, env)) {
     env.NotePlan(*p);
-    Follow(std::move(*p), s->speed, env);
+    // A plan that begins the other way (turn(left|right) backing up) starts
+    // from rest: the robot stops first.
+    const int dir = p->segments.empty() ? 1 : p->segments.front().direction;
+    Follow(std::move(*p), s->speed * dir > 0 ? s->speed : 0.0, env);
   }
   if (CommandStatus st = CommandStatus::Running; Blocked(ctx, env, *s, &st)) {
     if (st == CommandStatus::Running && ArrivedWhereHeld(*s, env)) return Finish(ctx, env, *s);

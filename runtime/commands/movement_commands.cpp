@@ -229,8 +229,9 @@ class SideTurn : public PlannedMovement {
   // The way ahead blocked before any room (a robot come through a door onto
   // a corridor's far wall, its front too near that wall for the quarter
   // turn): back up along its heading, only through space seen free (where
-  // it came from), and turn from the first point within kMaxTurnBackUp
-  // where the turn has room. Nullopt when none has.
+  // it came from), to the first point within kMaxTurnBackUp from which the
+  // turn has room before it gets back there (PlanSideTurn may still begin
+  // it a little ahead, in the middle of an opening). Nullopt when none has.
   std::optional<Plan> BackUpAndTurn(const Pose2& pose, std::span<const motion::Point2> pts,
                                     const motion::BodyExtent& body, double half, double curvature,
                                     const motion::SeenSpace& seen, RuntimeEnv& env) {

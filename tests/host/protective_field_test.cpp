@@ -74,6 +74,11 @@ TEST(FieldGeometry, AnArticulatedSwingMeetsWhatItsArcWouldMiss) {
   EXPECT_FALSE(hal::SwingMeets(c, wall, 0.3)) << "the rear swings away";
   EXPECT_FALSE(hal::SwingMeets(c, wall, -0.05)) << "a small swing leaves the margin";
   EXPECT_FALSE(hal::SwingMeets(c, wall, 0));
+  // A wall already within the margin beside the rear: swinging towards it
+  // counts, swinging away does not hold the joint.
+  const std::vector<FieldPoint> close{{-1.5, 0.51}};
+  EXPECT_TRUE(hal::SwingMeets(c, close, -0.3));
+  EXPECT_FALSE(hal::SwingMeets(c, close, 0.3));
 }
 
 TEST(FieldGeometry, APointUnderTheBodyLeavesNoRoom) {

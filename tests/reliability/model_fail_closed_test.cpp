@@ -157,10 +157,10 @@ TEST_F(ModelFailsClosed, AZeroWheelbaseIsRefusedByIlmrRunAndIlmrc) {
 }
 
 // M-10: a device with min above max refuses the model at check time
-// (`brake 11 1 0` is no longer swapped); an actuator the task uses but the
+// (`brake 13 1 0` is no longer swapped); an actuator the task uses but the
 // model lacks is a static error.
 TEST_F(ModelFailsClosed, ActuatorRangeAndAbsentActuatorAreStaticErrors) {
-  const std::string ini = Workpartner("wp.ini", "\nnavi ", "\nbrake 11 1 0 1 actuator\nnavi ");
+  const std::string ini = Workpartner("wp.ini", "\nnavi ", "\nbrake 13 1 0 1 actuator\nnavi ");
   const std::string task = Write("t.ilmr", "actuator(leg1,90)\n");
   Exec c = testing_support::Sh(Ilmrc() + "check --robot " + ini + " " + task, 30);
   EXPECT_EQ(c.code, 2) << c.out;

@@ -184,6 +184,9 @@ TEST_F(Movements, AnArticulatedBodySwingingOntoAWallIsStoppedWithItsJointHeld) {
   EXPECT_TRUE(s.contacts.empty());
   EXPECT_NE(std::find(s.note_ids.begin(), s.note_ids.end(), DiagId::RunFieldSwing),
             s.note_ids.end());
+  // Against the wall, which stays, the stop latches: a controlled stop.
+  EXPECT_FALSE(s.completed);
+  EXPECT_THAT(s.why, HasSubstr("[RunFieldHeld]"));
 }
 
 // movemode(parking): before, a movement waited silently to --max-time.
