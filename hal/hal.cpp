@@ -599,6 +599,15 @@ constexpr double kFieldCreep = 0.02;
 // An articulated joint's swing (rad) below this is within its tracking:
 // not tested.
 constexpr double kSwingCheckFrom = 0.01;
+
+// Points of the odometry frame in the frame of the robot at `r`.
+struct RobotFrame {
+  explicit RobotFrame(const Pose& p) : r(p), ch(std::cos(p.h)), sh(std::sin(p.h)) {}
+  FieldPoint operator()(double x, double y) const { return Rotate({x - r.x, y - r.y}); }
+  FieldPoint Rotate(FieldPoint v) const { return {ch * v.x + sh * v.y, -sh * v.x + ch * v.y}; }
+  Pose r;
+  double ch, sh;
+};
 }  // namespace
 
 DriveCommand Hal::FieldShaped(double dt) const {
@@ -619,8 +628,7 @@ DriveCommand Hal::FieldShaped(double dt) const {
   // Held at a standstill by the field, the steering holds too: turning an
   // articulated body (or a diff-drive in place) sweeps it at no speed. A
   // joint whose swing would meet something holds where it is at once.
-  if (field_swing_held_ && odometry_curvature_)
-    return {std::copysign(out, request_.speed), *odometry_curvature_};
+  if (joint_hold_) return {std::copysign(out, request_.speed), *joint_hold_};
   if (out == 0 && lim < want) return {std::copysign(0.0, request_.speed), last_drive_.curvature};
   return {std::copysign(out, request_.speed), request_.curvature};
 }
@@ -632,8 +640,6 @@ void Hal::GuardField() {
   field_guarded_at_ = now;
   const auto scan = backend_.LatestScan();
   const auto odo = backend_.LatestOdometry();
-  odometry_curvature_.reset();
-  if (odo && std::isfinite(odo->value.curvature)) odometry_curvature_ = odo->value.curvature;
   const int dir = request_.speed > 0 ? 1 : request_.speed < 0 ? -1 : 0;
   // A scan the field can read: finite, and in the frame the odometry is in.
   const bool usable = scan && odo && AllFinite(scan->value) && AllFinite(odo->value) &&
@@ -664,48 +670,23 @@ void Hal::GuardField() {
   // within the margin of what the scanner sees or saw beside and behind the
   // body, the robot stops (or stays) and the joint holds where it is.
   double swing = 0;
-  bool swing_meets = false;
+  bool check_swing = false;
   if (usable && model_.vehicle == VehicleKind::Articulated && std::isfinite(request_.curvature)) {
     const double target =
         std::clamp(request_.curvature, -model_.max_curvature, model_.max_curvature);
     swing = ArticulationHalf(model_) * (target - odo->value.curvature);
-    if (std::abs(swing) > kSwingCheckFrom) {
-      const LaserScan& s = scan->value;
-      const Pose& r = odo->value.pose;
-      const double ch = std::cos(r.h), sh = std::sin(r.h);
-      swing_points_.clear();
-      auto add = [&](double x, double y, bool behind_only) {
-        const double wx = x - r.x, wy = y - r.y;
-        const FieldPoint p{ch * wx + sh * wy, -sh * wx + ch * wy};
-        if (!behind_only || p.x < 0) swing_points_.push_back(p);
-      };
-      for (int i = 0; i < LaserScan::kBeams; ++i) {
-        if (!(s.ranges[i] < s.max_range)) continue;
-        const double a = s.origin.h + LaserScan::BeamAngle(i);
-        add(s.origin.x + s.ranges[i] * std::cos(a), s.origin.y + s.ranges[i] * std::sin(a), false);
-      }
-      // Reversing or steering at a standstill, what it saw beside and
-      // behind the body too, behind the axle (ahead the scan looks). Not
-      // forwards: a robot following a person drives where they walked, and
-      // the echoes remembered of them beside its body would hold it.
-      if (dir <= 0) {
-        remembered_.clear();
-        seen_echoes_.Behind(s.origin, &remembered_);
-        for (const FieldPoint& p : remembered_) add(p.x, p.y, true);
-      }
-      swing_meets = SwingMeets(field_, swing_points_, swing);
-    }
+    check_swing = std::abs(swing) > kSwingCheckFrom;
   }
-  field_swing_held_ = swing_meets;
-  if (usable && dir != 0) {
+  // What the field checks against, in the robot's frame: the scan's
+  // echoes; reversing, what the scanner saw where it no longer looks
+  // (EchoMemory); standing with the joint asked to move, those of them
+  // behind the axle (ahead the scan looks). Not forwards: a robot following
+  // a person drives where they walked, and the echoes remembered of them
+  // beside its body would hold it.
+  bool swing_meets = false;
+  if (usable && (dir != 0 || check_swing)) {
     const LaserScan& s = scan->value;
-    const Pose& r = odo->value.pose;
-    const double ch = std::cos(r.h), sh = std::sin(r.h);
-    // A point of the odometry frame in the robot's.
-    auto to_robot = [&](double x, double y) {
-      const double wx = x - r.x, wy = y - r.y;
-      return FieldPoint{ch * wx + sh * wy, -sh * wx + ch * wy};
-    };
+    const RobotFrame to_robot(odo->value.pose);
     field_points_.clear();
     for (int i = 0; i < LaserScan::kBeams; ++i) {
       if (!(s.ranges[i] < s.max_range)) continue;
@@ -713,13 +694,19 @@ void Hal::GuardField() {
       field_points_.push_back(
           to_robot(s.origin.x + s.ranges[i] * std::cos(a), s.origin.y + s.ranges[i] * std::sin(a)));
     }
-    // Reversing, the body sweeps space the scanner does not look at: what
-    // it saw there before counts too (EchoMemory).
-    if (dir < 0) {
+    if (dir <= 0) {
       remembered_.clear();
       seen_echoes_.Behind(s.origin, &remembered_);
-      for (const FieldPoint& p : remembered_) field_points_.push_back(to_robot(p.x, p.y));
+      for (const FieldPoint& p : remembered_) {
+        const FieldPoint q = to_robot(p.x, p.y);
+        if (dir < 0 || q.x < 0) field_points_.push_back(q);
+      }
     }
+    swing_meets = check_swing && SwingMeets(field_, field_points_, swing);
+  }
+  joint_hold_.reset();
+  if (swing_meets) joint_hold_ = odo->value.curvature;
+  if (usable && dir != 0) {
     const double reach = StopDistance(field_, request_.speed) + 0.02;
     double free = FreeTravel(field_, field_points_, request_.curvature, dir, reach);
     {
@@ -744,10 +731,10 @@ void Hal::GuardField() {
     if (swing_meets) free = 0;
     double lim = free >= reach ? model_.max_speed : AllowedSpeed(field_, free);
     moving_points_.clear();
+    const RobotFrame to_robot(odo->value.pose);
     for (const MovingEcho& e : moving_.Echoes()) {
-      const FieldPoint u{ch * e.velocity.x + sh * e.velocity.y,
-                         -sh * e.velocity.x + ch * e.velocity.y};
-      moving_points_.push_back({to_robot(e.at.x, e.at.y), e.stamp, u, e.tracked});
+      moving_points_.push_back(
+          {to_robot(e.at.x, e.at.y), e.stamp, to_robot.Rotate(e.velocity), e.tracked});
     }
     // Something moving near the way, or on a course to meet the body if
     // it drives on: stop (and let it pass).

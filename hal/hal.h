@@ -468,14 +468,14 @@ class Hal {
   DriveCommand request_;
   double field_limit_ = 0;
   bool field_stopped_ = false;
-  bool field_swing_held_ = false;             // an articulated joint's swing would meet something
-  std::optional<double> odometry_curvature_;  // the last odometry's, this guard
+  // The curvature an articulated joint is held at: its swing to the one
+  // asked for would meet something (GuardField).
+  std::optional<double> joint_hold_;
   double field_stopped_at_ = 0;
   std::optional<double> field_clear_since_;
   double field_guarded_at_ = -1;
   bool shaping_ = false;                   // the field holds the command below the request
   std::vector<FieldPoint> field_points_;   // scratch
-  std::vector<FieldPoint> swing_points_;   // scratch: around an articulated body
   EchoMemory seen_echoes_;                 // what the scanner saw where it no longer looks
   std::vector<FieldPoint> remembered_;     // scratch: those behind the newest scan
   std::vector<FieldPoint> moved_now_;      // scratch: what the newest scan saw move

@@ -36,7 +36,7 @@ VehicleParams VehicleParams::FromModel(const RobotModel& m) {
   p.length = m.robot_length;
   p.width = m.robot_width;
   p.wheelbase = Param(m, "wheelbase", 0.65 * m.robot_length);
-  p.half_articulated = Param(m, "articulation", 0.25 * m.robot_length);
+  p.half_articulated = hal::ArticulationHalf(m);
   p.track = Param(m, "track", 0.8 * m.robot_width);
   p.footprint_offset = hal::FootprintOffset(m);
   return p;
